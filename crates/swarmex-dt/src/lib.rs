@@ -1,0 +1,267 @@
+//! Exact 8-connected geodesic distance transforms (DT) on a [`Grid`].
+//!
+//! A DT gives every cell its shortest path distance from the nearest of a set of source cells, moving
+//! orthogonally at cost 1 and diagonally at cost sqrt(2), through passable cells only, with the same corner
+//! rule as robot motion ([`swarmex_grid::step`]). Cells no path reaches hold [`Dist::UNREACHABLE`].
+//!
+//! # Exact arithmetic
+//! A path with `a` orthogonal and `b` diagonal steps has length `a + b * sqrt(2)`; because sqrt(2) is
+//! irrational, two paths have equal length exactly when they have the same `a` and `b`. [`Dist`] stores
+//! lengths as integers in units of 2^-32 cell, with sqrt(2) rounded once to [`DIAG`]: equal lengths are
+//! bit-identical whatever the order in which the steps were summed, so ties between robots are exact, and
+//! distinct lengths keep their true order on any grid up to billions of cells.
+//!
+//! # Algorithm
+//! A bucket queue in the manner of Dial and Dinitz: bucket `k` holds the cells whose tentative distance lies
+//! in `[k, k + 1)`. The smallest step costs exactly 1, so no cell of bucket `k` can improve another cell of
+//! the same bucket: when the sweep reaches bucket `k`, every cell in it is final and the order within the
+//! bucket does not matter. A step costs less than 2, so only buckets `k`, `k + 1` and `k + 2` are ever live
+//! and four reusable vectors in a ring suffice. Each cell is settled once: O(N) for N cells.
+//!
+//! ```
+//! use swarmex_dt::{Dist, DistanceTransform};
+//! use swarmex_grid::ascii;
+//! let grid = ascii::parse("....\n.##.\n....\n").unwrap();
+//! let mut dt = DistanceTransform::new();
+//! let mut field = grid.same_size(Dist::UNREACHABLE);
+//! dt.compute(&grid, &[0], &[], false, &mut field);
+//! assert_eq!(field[grid.index(3, 0)], Dist::cells(3, 0));
+//! // Round the wall: no diagonal may cut the wall's corner, so (0,0) -> (2,2) takes 4 orthogonal steps.
+//! assert_eq!(field[grid.index(2, 2)], Dist::cells(4, 0));
+//! assert_eq!(field[grid.index(1, 1)], Dist::UNREACHABLE);
+//! ```
+
+use std::fmt;
+use swarmex_grid::{CellChar, Grid, Passable, NEIGHBOURS};
+
+/// One orthogonal step, in [`Dist`] units.
+pub const UNIT: u64 = 1 << 32;
+/// One diagonal step, sqrt(2) rounded to the nearest [`Dist`] unit.
+pub const DIAG: u64 = 6_074_001_000;
+
+/// A path distance in units of 2^-32 cell, or [`Dist::UNREACHABLE`].
+///
+/// Ordering is the ordering of distances, with `UNREACHABLE` above every finite distance; still, never use
+/// `UNREACHABLE` as a number: test it with [`Dist::is_reachable`] first.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Dist(pub u64);
+
+impl Dist {
+    /// The distance of a source from itself.
+    pub const ZERO: Dist = Dist(0);
+    /// The value of a cell that no path reaches (the paper writes -1).
+    pub const UNREACHABLE: Dist = Dist(u64::MAX);
+
+    /// Returns the length of a path with `orthogonal` unit steps and `diagonal` sqrt(2) steps.
+    pub const fn cells(orthogonal: u64, diagonal: u64) -> Dist {
+        Dist(orthogonal * UNIT + diagonal * DIAG)
+    }
+
+    /// Returns true for a finite distance.
+    #[inline]
+    pub fn is_reachable(self) -> bool {
+        self != Dist::UNREACHABLE
+    }
+
+    /// Returns the distance in cells, or `None` when unreachable.
+    pub fn to_cells(self) -> Option<f64> {
+        self.is_reachable().then(|| self.0 as f64 / UNIT as f64)
+    }
+
+    /// Returns the whole number of cells (the distance rounded down), which is the bucket of the queue.
+    #[inline]
+    pub fn floor_cells(self) -> u64 {
+        self.0 >> 32
+    }
+
+    /// Converts a non-negative length in cells to `Dist` units, rounding to the nearest unit.
+    pub fn from_cells(cells: f64) -> Dist {
+        Dist((cells.max(0.0) * UNIT as f64).round() as u64)
+    }
+}
+
+impl fmt::Debug for Dist {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.to_cells() {
+            Some(d) => write!(f, "{d:.4}"),
+            None => f.write_str("unreachable"),
+        }
+    }
+}
+
+/// Pictures a distance field as the last digit of each rounded distance, `-` where unreachable.
+impl CellChar for Dist {
+    fn to_char(&self) -> char {
+        match self.to_cells() {
+            Some(d) => char::from_digit((d.round() as u64 % 10) as u32, 10).unwrap_or('?'),
+            None => '-',
+        }
+    }
+}
+
+/// Returns the cost of the move `(dx, dy)` between neighbours.
+#[inline]
+pub fn step_cost(dx: isize, dy: isize) -> u64 {
+    if dx != 0 && dy != 0 {
+        DIAG
+    } else {
+        UNIT
+    }
+}
+
+/// Computes distance transforms, keeping its queue and scratch buffers between calls.
+///
+/// One `DistanceTransform` can serve grids of any size; buffers grow to the largest grid seen.
+#[derive(Default)]
+pub struct DistanceTransform {
+    buckets: [Vec<u32>; 4],
+    /// `blocked_mark[c] == generation` marks the cells blocked in the current call.
+    blocked_mark: Vec<u32>,
+    generation: u32,
+}
+
+impl DistanceTransform {
+    /// Returns a transform with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Fills `out` with each cell's distance from the nearest cell of `sources`.
+    ///
+    /// A cell is passable when `grid` says so ([`Passable`]) and it is not listed in `blocked`; sources are
+    /// always passable, even if blocked or impassable. Without `corner_cutting`, a diagonal step needs both
+    /// cells it passes to be passable in `grid`; `blocked` cells never count for that rule (they model
+    /// robots, which the corner rule ignores). `out` is resized to the grid. Out-of-range source or blocked
+    /// indices are a caller bug and panic.
+    pub fn compute<T: Passable>(
+        &mut self,
+        grid: &Grid<T>,
+        sources: &[usize],
+        blocked: &[usize],
+        corner_cutting: bool,
+        out: &mut Grid<Dist>,
+    ) {
+        let (w, h) = (grid.width(), grid.height());
+        out.reset(w, h, Dist::UNREACHABLE);
+        if self.blocked_mark.len() < grid.len() {
+            self.blocked_mark.resize(grid.len(), 0);
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.blocked_mark.fill(0);
+            self.generation = 1;
+        }
+        let generation = self.generation;
+        for &b in blocked {
+            self.blocked_mark[b] = generation;
+        }
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        let cells = grid.cells();
+        let dist = out.cells_mut();
+        let mut pending = 0usize;
+        for &s in sources {
+            if dist[s] != Dist::ZERO {
+                dist[s] = Dist::ZERO;
+                self.buckets[0].push(s as u32);
+                pending += 1;
+            }
+        }
+        let mut k = 0u64;
+        let mut current = Vec::new();
+        while pending > 0 {
+            let slot = (k & 3) as usize;
+            std::mem::swap(&mut current, &mut self.buckets[slot]);
+            pending -= current.len();
+            for &c in &current {
+                let c = c as usize;
+                let d = dist[c];
+                if d.floor_cells() != k {
+                    continue; // a stale entry: the cell improved into an earlier bucket
+                }
+                let (x, y) = (c % w, c / w);
+                for &(dx, dy) in &NEIGHBOURS {
+                    let nx = x as isize + dx;
+                    let ny = y as isize + dy;
+                    if nx < 0 || ny < 0 || nx as usize >= w || ny as usize >= h {
+                        continue;
+                    }
+                    let n = ny as usize * w + nx as usize;
+                    if !cells[n].is_passable() || self.blocked_mark[n] == generation {
+                        continue;
+                    }
+                    let diagonal = dx != 0 && dy != 0;
+                    if diagonal
+                        && !corner_cutting
+                        && (!cells[y * w + nx as usize].is_passable()
+                            || !cells[ny as usize * w + x].is_passable())
+                    {
+                        continue;
+                    }
+                    let nd = Dist(d.0 + if diagonal { DIAG } else { UNIT });
+                    let old = dist[n];
+                    if nd < old {
+                        dist[n] = nd;
+                        // A cell already queued in the same bucket keeps its one entry.
+                        if !old.is_reachable() || old.floor_cells() != nd.floor_cells() {
+                            self.buckets[(nd.floor_cells() & 3) as usize].push(n as u32);
+                            pending += 1;
+                        }
+                    }
+                }
+            }
+            current.clear();
+            std::mem::swap(&mut current, &mut self.buckets[slot]);
+            k += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use swarmex_grid::{ascii, Terrain};
+
+    #[test]
+    fn diag_is_sqrt2_rounded() {
+        let exact = std::f64::consts::SQRT_2 * UNIT as f64;
+        assert!((DIAG as f64 - exact).abs() <= 0.5);
+    }
+
+    #[test]
+    fn blocked_cells_are_walls_but_not_corners() {
+        let g = ascii::parse("...\n...\n...\n").unwrap();
+        let mut dt = DistanceTransform::new();
+        let mut out = g.same_size(Dist::ZERO);
+        // Block the centre: (0,0) -> (2,2) must go round it, but (0,0) -> (1,0) -> (2,1) may pass diagonally
+        // beside the blocked centre.
+        dt.compute(&g, &[0], &[4], false, &mut out);
+        assert_eq!(out[4], Dist::UNREACHABLE);
+        assert_eq!(out[g.index(2, 1)], Dist::cells(1, 1));
+        assert_eq!(out[g.index(2, 2)], Dist::cells(2, 1));
+        // The next call forgets the blocked cell.
+        dt.compute(&g, &[0], &[], false, &mut out);
+        assert_eq!(out[g.index(2, 2)], Dist::cells(0, 2));
+    }
+
+    #[test]
+    fn multi_source_takes_the_nearest() {
+        let g = Grid::new(7, 1, Terrain::Free);
+        let mut dt = DistanceTransform::new();
+        let mut out = g.same_size(Dist::ZERO);
+        dt.compute(&g, &[0, 6], &[], false, &mut out);
+        let got: Vec<_> = out.cells().iter().map(|d| d.floor_cells()).collect();
+        assert_eq!(got, vec![0, 1, 2, 3, 2, 1, 0]);
+        assert_eq!(format!("{out:?}"), "Grid 7x1\n0123210\n");
+    }
+
+    #[test]
+    fn a_source_on_a_wall_still_spreads() {
+        let g = ascii::parse("#..\n").unwrap();
+        let mut dt = DistanceTransform::new();
+        let mut out = g.same_size(Dist::ZERO);
+        dt.compute(&g, &[0], &[0], false, &mut out);
+        assert_eq!(out[2], Dist::cells(2, 0));
+    }
+}

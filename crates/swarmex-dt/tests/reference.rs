@@ -1,0 +1,99 @@
+//! The bucket-queue DT must equal a plain binary-heap Dijkstra on random grids, sources and blocked cells.
+
+use proptest::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use swarmex_dt::{step_cost, Dist, DistanceTransform};
+use swarmex_grid::{step, Grid, Knowledge, Passable, NEIGHBOURS};
+
+/// Textbook Dijkstra over the same move rule, written independently of the kernel.
+fn dijkstra<T: Passable>(
+    grid: &Grid<T>,
+    sources: &[usize],
+    blocked: &[usize],
+    corner_cutting: bool,
+) -> Vec<Dist> {
+    let mut dist = vec![Dist::UNREACHABLE; grid.len()];
+    let mut heap = BinaryHeap::new();
+    for &s in sources {
+        dist[s] = Dist::ZERO;
+        heap.push(Reverse((Dist::ZERO, s)));
+    }
+    while let Some(Reverse((d, c))) = heap.pop() {
+        if d > dist[c] {
+            continue;
+        }
+        for &(dx, dy) in &NEIGHBOURS {
+            let Some(n) = step(grid, c, dx, dy, corner_cutting) else {
+                continue;
+            };
+            if blocked.contains(&n) && !sources.contains(&n) {
+                continue;
+            }
+            let nd = Dist(d.0 + step_cost(dx, dy));
+            if nd < dist[n] {
+                dist[n] = nd;
+                heap.push(Reverse((nd, n)));
+            }
+        }
+    }
+    dist
+}
+
+fn knowledge_grid() -> impl Strategy<Value = Grid<Knowledge>> {
+    (1usize..24, 1usize..24, 0u32..60).prop_flat_map(|(w, h, wall_pct)| {
+        proptest::collection::vec(0u32..100, w * h).prop_map(move |rolls| {
+            let cells = rolls
+                .iter()
+                .map(|&r| {
+                    if r < wall_pct {
+                        Knowledge::Obstacle
+                    } else if r % 3 == 0 {
+                        Knowledge::Unknown
+                    } else {
+                        Knowledge::Free
+                    }
+                })
+                .collect();
+            Grid::from_vec(w, h, cells).unwrap()
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    #[test]
+    fn equals_dijkstra(
+        grid in knowledge_grid(),
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..6),
+        blocks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..8),
+        corner_cutting in any::<bool>(),
+    ) {
+        let sources: Vec<usize> = picks.iter().map(|p| p.index(grid.len())).collect();
+        let blocked: Vec<usize> = blocks.iter().map(|p| p.index(grid.len())).collect();
+        let mut dt = DistanceTransform::new();
+        let mut out = Grid::new(1, 1, Dist::ZERO);
+        // Run twice with the same transform to check that reused buffers leave no trace.
+        dt.compute(&grid, &blocked, &sources, corner_cutting, &mut out);
+        dt.compute(&grid, &sources, &blocked, corner_cutting, &mut out);
+        let expected = dijkstra(&grid, &sources, &blocked, corner_cutting);
+        prop_assert_eq!(out.cells(), &expected[..], "{:?}", grid);
+    }
+}
+
+#[test]
+fn large_open_grid_matches_octile_distance() {
+    // On an empty grid the geodesic distance is the octile distance: max - min orthogonal steps, min diagonals.
+    let g = Grid::new(300, 200, Knowledge::Unknown);
+    let mut dt = DistanceTransform::new();
+    let mut out = g.same_size(Dist::ZERO);
+    let src = g.index(17, 140);
+    dt.compute(&g, &[src], &[], false, &mut out);
+    for i in 0..g.len() {
+        let (x, y) = g.xy(i);
+        let dx = x.abs_diff(17) as u64;
+        let dy = y.abs_diff(140) as u64;
+        assert_eq!(out[i], Dist::cells(dx.max(dy) - dx.min(dy), dx.min(dy)));
+    }
+}

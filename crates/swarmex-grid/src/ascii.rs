@@ -1,0 +1,147 @@
+//! The plain ASCII map format: one line per row, `#` for an obstacle, `.` for a free cell.
+//!
+//! Every row must have the same length. Lines may end in LF or CRLF; blank lines at the end of the file are
+//! ignored, anywhere else they are a ragged row.
+
+use crate::{CellChar, Grid, Terrain};
+use thiserror::Error;
+
+/// Why a text is not a valid ASCII map. Lines and columns count from 1.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum AsciiError {
+    /// The text holds no row at all.
+    #[error("the map is empty: expected rows of '#' (obstacle) and '.' (free)")]
+    Empty,
+    /// A row is longer or shorter than the first one.
+    #[error("line {line}: row has {found} cells, expected {expected} like line 1")]
+    Ragged {
+        /// The offending line.
+        line: usize,
+        /// The width of the first row.
+        expected: usize,
+        /// The width of this row.
+        found: usize,
+    },
+    /// A character other than `#` and `.`.
+    #[error("line {line}, column {column}: unexpected character {found:?}, expected '#' (obstacle) or '.' (free)")]
+    BadChar {
+        /// The offending line.
+        line: usize,
+        /// The offending column.
+        column: usize,
+        /// The character found.
+        found: char,
+    },
+}
+
+/// Parses an ASCII map into ground truth, or says where and why it is malformed.
+pub fn parse(text: &str) -> Result<Grid<Terrain>, AsciiError> {
+    let mut lines: Vec<&str> = text
+        .split('\n')
+        .map(|l| l.strip_suffix('\r').unwrap_or(l))
+        .collect();
+    while lines.last().is_some_and(|l| l.is_empty()) {
+        lines.pop();
+    }
+    let Some(first) = lines.first() else {
+        return Err(AsciiError::Empty);
+    };
+    let width = first.chars().count();
+    let mut cells = Vec::with_capacity(width * lines.len());
+    for (row, line) in lines.iter().enumerate() {
+        let mut found = 0;
+        for (col, ch) in line.chars().enumerate() {
+            cells.push(match ch {
+                '.' => Terrain::Free,
+                '#' => Terrain::Obstacle,
+                _ => {
+                    return Err(AsciiError::BadChar {
+                        line: row + 1,
+                        column: col + 1,
+                        found: ch,
+                    })
+                }
+            });
+            found += 1;
+        }
+        if found != width {
+            return Err(AsciiError::Ragged {
+                line: row + 1,
+                expected: width,
+                found,
+            });
+        }
+    }
+    Ok(Grid::from_vec(width, lines.len(), cells).expect("every row has `width` cells"))
+}
+
+/// Writes a grid in the ASCII format, each row ending in LF. `parse(&to_string(g)) == g` for ground truth.
+pub fn to_string<T: CellChar>(grid: &Grid<T>) -> String {
+    let mut out = String::with_capacity((grid.width() + 1) * grid.height());
+    for row in grid.cells().chunks(grid.width().max(1)) {
+        out.extend(row.iter().map(CellChar::to_char));
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn reads_crlf_and_trailing_blank_lines() {
+        let g = parse("##\r\n.#\r\n\r\n\n").unwrap();
+        assert_eq!((g.width(), g.height()), (2, 2));
+        assert_eq!(g[2], Terrain::Free);
+    }
+
+    #[test]
+    fn names_the_line_and_column_of_errors() {
+        assert_eq!(parse(""), Err(AsciiError::Empty));
+        assert_eq!(parse("\n\n"), Err(AsciiError::Empty));
+        assert_eq!(
+            parse("###\n#.\n"),
+            Err(AsciiError::Ragged {
+                line: 2,
+                expected: 3,
+                found: 2
+            })
+        );
+        assert_eq!(
+            parse("###\n\n###\n"),
+            Err(AsciiError::Ragged {
+                line: 2,
+                expected: 3,
+                found: 0
+            })
+        );
+        assert_eq!(
+            parse("###\n#x#\n"),
+            Err(AsciiError::BadChar {
+                line: 2,
+                column: 2,
+                found: 'x'
+            })
+        );
+        let msg = parse("#@").unwrap_err().to_string();
+        assert!(msg.contains("line 1, column 2"), "{msg}");
+    }
+
+    proptest! {
+        #[test]
+        fn round_trips(w in 1usize..20, h in 1usize..20, seed in any::<u64>()) {
+            let cells = (0..w * h)
+                .map(|i| if (seed >> (i % 64)) & 1 == 1 { Terrain::Obstacle } else { Terrain::Free })
+                .collect();
+            let g = Grid::from_vec(w, h, cells).unwrap();
+            prop_assert_eq!(parse(&to_string(&g)).unwrap(), g);
+        }
+
+        #[test]
+        fn never_panics(text in ".{0,200}") {
+            let _ = parse(&text);
+        }
+    }
+}

@@ -1,0 +1,389 @@
+//! The one configuration struct: every option of the model, with its documented default.
+//!
+//! A run is fully determined by its map and its [`Config`]; every run records the `Config` it used (with
+//! [`Config::resolved`] filling in the map-dependent defaults). Layers apply in order: defaults, a TOML file
+//! ([`Config::from_toml`]), then `KEY=VALUE` overrides ([`Config::set`]).
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// What a robot does when no unknown cell is nearer to it than to every other robot (SPEC 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Criterion {
+    /// Conserve energy: stay in place (the paper's setting for all its results).
+    Energy,
+    /// Finish sooner: head for the nearest reachable unknown cell anyway.
+    Time,
+}
+
+/// Which of a robot's candidate cells the Tang-Jarvis planner picks (SPEC 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Selection {
+    /// The candidate with the largest O - S, the paper's objective.
+    MaxGap,
+    /// The nearest candidate, the other reading of the paper's "move to the closest one".
+    NearestOwn,
+}
+
+/// How robots are placed at the start (SPEC 9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartMode {
+    /// Within `cluster_radius` of a random centre in the largest free component.
+    Cluster,
+    /// Anywhere in the largest free component.
+    Uniform,
+    /// At the cells listed in `starts`.
+    Fixed,
+}
+
+/// The exploration strategy that plans the robots' moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StrategyKind {
+    /// Tang & Jarvis 2003: Self-Map and Others-Map distance transforms.
+    TangJarvis,
+}
+
+/// Every option of a run. Field docs give the defaults; `Config::default()` holds them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// The map: a built-in environment (`maze`, `random`, `empty`, `chamber`) or a file path
+    /// (prefix `./` to load a file named like a built-in). Default `random`.
+    pub map: String,
+    /// Number of robots. Default 4.
+    pub robots: usize,
+    /// Base seed of every random choice (start placement, congestion, conflict order). Default 0.
+    pub seed: u64,
+    /// The exploration strategy. Default `tang-jarvis`.
+    pub strategy: StrategyKind,
+    /// Sensor range in cells, between cell centres (SPEC 3). Default 5.
+    pub sensor_range: f64,
+    /// Whether ground-truth obstacles block the sensor (Bresenham line). Default true.
+    pub line_of_sight: bool,
+    /// Whether a diagonal move may pass an obstacle at its corner. Default false (the MovingAI rule).
+    pub corner_cutting: bool,
+    /// Energy a robot pays for a step in which it moves (diagonal or not). Default 1.0.
+    pub move_cost: f64,
+    /// Energy a robot pays for a step in which it stays. Default 0.3.
+    pub stay_cost: f64,
+    /// Whether robots that are too close disperse one at a time (SPEC 6). Default true.
+    pub congestion: bool,
+    /// Chebyshev distance at or below which two robots are too close. Default 1.
+    pub congestion_distance: u32,
+    /// What a robot with no candidate does: `energy` (stay) or `time` (nearest unknown). Default `energy`.
+    pub criterion: Criterion,
+    /// Which candidate the planner takes: `max-gap` or `nearest-own`. Default `max-gap`.
+    pub selection: Selection,
+    /// Two O - S gaps within this many cells of each other are a tie. Default 1e-9.
+    pub tie_epsilon: f64,
+    /// Robots re-plan every this many steps and follow their last path in between. Default 1.
+    pub replan_every: u32,
+    /// The run ends incomplete after this many steps. Default (absent) 20 * W * H.
+    pub max_steps: Option<u64>,
+    /// The run ends incomplete when no robot moved for this many steps. Default (absent) 2 * W * H.
+    pub stall_steps: Option<u64>,
+    /// Start placement: `cluster`, `uniform` or `fixed`. Default `cluster`.
+    pub start: StartMode,
+    /// Radius (Euclidean, cells) of the start cluster around its centre. Default 3.
+    pub cluster_radius: f64,
+    /// The start cells `[x, y]` for `start = "fixed"`, one per robot. Default empty.
+    pub starts: Vec<[usize; 2]>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            map: "random".into(),
+            robots: 4,
+            seed: 0,
+            strategy: StrategyKind::TangJarvis,
+            sensor_range: 5.0,
+            line_of_sight: true,
+            corner_cutting: false,
+            move_cost: 1.0,
+            stay_cost: 0.3,
+            congestion: true,
+            congestion_distance: 1,
+            criterion: Criterion::Energy,
+            selection: Selection::MaxGap,
+            tie_epsilon: 1e-9,
+            replan_every: 1,
+            max_steps: None,
+            stall_steps: None,
+            start: StartMode::Cluster,
+            cluster_radius: 3.0,
+            starts: Vec::new(),
+        }
+    }
+}
+
+/// The keys a configuration accepts, in declaration order.
+pub const KEYS: &[&str] = &[
+    "map",
+    "robots",
+    "seed",
+    "strategy",
+    "sensor_range",
+    "line_of_sight",
+    "corner_cutting",
+    "move_cost",
+    "stay_cost",
+    "congestion",
+    "congestion_distance",
+    "criterion",
+    "selection",
+    "tie_epsilon",
+    "replan_every",
+    "max_steps",
+    "stall_steps",
+    "start",
+    "cluster_radius",
+    "starts",
+];
+
+/// Why a configuration is not acceptable.
+#[derive(Debug, Error)]
+pub enum ConfigError {
+    /// The TOML text does not parse or does not fit the struct (the message gives line and column).
+    #[error("{0}")]
+    Toml(#[from] toml::de::Error),
+    /// A `KEY=VALUE` override is not of that form.
+    #[error("expected KEY=VALUE, got {0:?}")]
+    NotKeyValue(String),
+    /// An override names a key that does not exist.
+    #[error("unknown key {key:?}; the keys are: {}", KEYS.join(", "))]
+    UnknownKey {
+        /// The key given.
+        key: String,
+    },
+    /// An override's value does not fit its key.
+    #[error("{key} = {value}: {reason}")]
+    BadValue {
+        /// The key given.
+        key: String,
+        /// The value given.
+        value: String,
+        /// What was expected.
+        reason: String,
+    },
+    /// A value is out of its range.
+    #[error("{key} = {value}: expected {expected}")]
+    OutOfRange {
+        /// The offending key.
+        key: &'static str,
+        /// The value, as written.
+        value: String,
+        /// The accepted range.
+        expected: &'static str,
+    },
+}
+
+impl Config {
+    /// Reads a configuration from TOML text; absent keys keep their defaults, unknown keys are an error.
+    pub fn from_toml(text: &str) -> Result<Config, ConfigError> {
+        let config: Config = toml::from_str(text)?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Applies one `KEY=VALUE` override. VALUE is read as a TOML value (`5`, `true`, `[[1, 2]]`, `"x"`);
+    /// anything that is not valid TOML is taken as a plain string, so `criterion=time` works unquoted.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ConfigError> {
+        if !KEYS.contains(&key) {
+            return Err(ConfigError::UnknownKey { key: key.into() });
+        }
+        let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(value.into()));
+        let mut table = toml::Table::try_from(&*self).expect("a Config always serialises");
+        table.insert(key.into(), parsed);
+        let bad = |reason: String| ConfigError::BadValue {
+            key: key.into(),
+            value: value.into(),
+            reason,
+        };
+        let updated: Config = table.try_into().map_err(|e: toml::de::Error| {
+            bad(e.message().trim().to_string())
+        })?;
+        updated.validate()?;
+        *self = updated;
+        Ok(())
+    }
+
+    /// Applies a `KEY=VALUE` string, as given to `--set`.
+    pub fn set_pair(&mut self, pair: &str) -> Result<(), ConfigError> {
+        let (key, value) = pair
+            .split_once('=')
+            .ok_or_else(|| ConfigError::NotKeyValue(pair.into()))?;
+        self.set(key.trim(), value.trim())
+    }
+
+    /// Checks every value against its range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        fn check(
+            ok: bool,
+            key: &'static str,
+            value: impl ToString,
+            expected: &'static str,
+        ) -> Result<(), ConfigError> {
+            if ok {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange {
+                    key,
+                    value: value.to_string(),
+                    expected,
+                })
+            }
+        }
+        let finite_nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        check(self.robots >= 1, "robots", self.robots, "at least 1")?;
+        check(self.robots <= 1 << 24, "robots", self.robots, "at most 16777216")?;
+        check(
+            finite_nonneg(self.sensor_range),
+            "sensor_range",
+            self.sensor_range,
+            "a finite number >= 0",
+        )?;
+        check(
+            finite_nonneg(self.move_cost),
+            "move_cost",
+            self.move_cost,
+            "a finite number >= 0",
+        )?;
+        check(
+            finite_nonneg(self.stay_cost),
+            "stay_cost",
+            self.stay_cost,
+            "a finite number >= 0",
+        )?;
+        check(
+            finite_nonneg(self.tie_epsilon),
+            "tie_epsilon",
+            self.tie_epsilon,
+            "a finite number >= 0",
+        )?;
+        check(
+            finite_nonneg(self.cluster_radius),
+            "cluster_radius",
+            self.cluster_radius,
+            "a finite number >= 0",
+        )?;
+        check(
+            self.replan_every >= 1,
+            "replan_every",
+            self.replan_every,
+            "at least 1",
+        )?;
+        check(
+            self.max_steps != Some(0),
+            "max_steps",
+            0,
+            "at least 1",
+        )?;
+        check(
+            self.stall_steps != Some(0),
+            "stall_steps",
+            0,
+            "at least 1",
+        )?;
+        check(!self.map.is_empty(), "map", "\"\"", "a built-in name or a file path")?;
+        Ok(())
+    }
+
+    /// Returns the step limit on a map of `cells` cells: `max_steps`, or 20 * cells when absent.
+    pub fn max_steps_for(&self, cells: usize) -> u64 {
+        self.max_steps.unwrap_or(20 * cells as u64)
+    }
+
+    /// Returns the stall limit on a map of `cells` cells: `stall_steps`, or 2 * cells when absent.
+    pub fn stall_steps_for(&self, cells: usize) -> u64 {
+        self.stall_steps.unwrap_or(2 * cells as u64)
+    }
+
+    /// Returns a copy with the map-dependent defaults filled in for a map of `cells` cells, as a run
+    /// records it.
+    pub fn resolved(&self, cells: usize) -> Config {
+        Config {
+            max_steps: Some(self.max_steps_for(cells)),
+            stall_steps: Some(self.stall_steps_for(cells)),
+            ..self.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_match_the_struct() {
+        let full = Config::default().resolved(100);
+        let table = toml::Table::try_from(&full).unwrap();
+        let names: Vec<&str> = table.keys().map(String::as_str).collect();
+        let mut sorted_keys = KEYS.to_vec();
+        sorted_keys.sort();
+        let mut sorted_names = names.clone();
+        sorted_names.sort();
+        assert_eq!(sorted_names, sorted_keys);
+    }
+
+    #[test]
+    fn toml_layers_over_defaults() {
+        let c = Config::from_toml("robots = 7\ncriterion = \"time\"\nstarts = [[1, 2]]\n").unwrap();
+        assert_eq!(c.robots, 7);
+        assert_eq!(c.criterion, Criterion::Time);
+        assert_eq!(c.starts, vec![[1, 2]]);
+        assert_eq!(c.stay_cost, 0.3);
+    }
+
+    #[test]
+    fn toml_errors_name_the_line() {
+        let e = Config::from_toml("robots = 3\nsensor_rang = 4\n").unwrap_err().to_string();
+        assert!(e.contains("line 2"), "{e}");
+        assert!(e.contains("sensor_rang"), "{e}");
+        let e = Config::from_toml("criterion = \"fast\"\n").unwrap_err().to_string();
+        assert!(e.contains("fast"), "{e}");
+    }
+
+    #[test]
+    fn set_parses_toml_values_and_bare_words() {
+        let mut c = Config::default();
+        c.set_pair("sensor_range=7.5").unwrap();
+        c.set_pair("criterion=time").unwrap();
+        c.set_pair("line_of_sight=false").unwrap();
+        c.set_pair("max_steps=100").unwrap();
+        c.set_pair("starts=[[3,4],[5,6]]").unwrap();
+        c.set_pair("map=maps/x.txt").unwrap();
+        assert_eq!(c.sensor_range, 7.5);
+        assert_eq!(c.criterion, Criterion::Time);
+        assert!(!c.line_of_sight);
+        assert_eq!(c.max_steps, Some(100));
+        assert_eq!(c.starts, vec![[3, 4], [5, 6]]);
+        assert_eq!(c.map, "maps/x.txt");
+        // Integers are accepted where floats are expected.
+        c.set_pair("move_cost=2").unwrap();
+        assert_eq!(c.move_cost, 2.0);
+    }
+
+    #[test]
+    fn set_rejects_what_does_not_fit() {
+        let mut c = Config::default();
+        let before = c.clone();
+        assert!(matches!(c.set_pair("robots"), Err(ConfigError::NotKeyValue(_))));
+        assert!(matches!(c.set_pair("robot=3"), Err(ConfigError::UnknownKey { .. })));
+        let e = c.set_pair("criterion=fast").unwrap_err().to_string();
+        assert!(e.contains("criterion = fast"), "{e}");
+        assert!(e.contains("energy"), "{e}");
+        assert!(matches!(c.set_pair("robots=0"), Err(ConfigError::OutOfRange { .. })));
+        assert!(matches!(c.set_pair("robots=-2"), Err(ConfigError::BadValue { .. })));
+        assert!(matches!(c.set_pair("stay_cost=-1"), Err(ConfigError::OutOfRange { .. })));
+        assert!(matches!(c.set_pair("replan_every=0"), Err(ConfigError::OutOfRange { .. })));
+        assert_eq!(c, before, "a rejected override leaves the config unchanged");
+    }
+}
