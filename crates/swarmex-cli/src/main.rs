@@ -1,1 +1,46 @@
-fn main() {}
+//! The `swarmex` command line: argument parsing, file I/O and printing around the swarmex libraries.
+
+mod commands;
+mod input;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Simulate a robot swarm exploring an unknown grid (Tang & Jarvis 2003 and friends).
+#[derive(Parser)]
+#[command(name = "swarmex", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one exploration and print its summary (or JSON), optionally drawing it.
+    Run(commands::run::Args),
+    /// Plan one moment from a JSON snapshot and print each robot's target and next step.
+    Plan(commands::plan::Args),
+    /// Write one of the paper's environments, freshly generated from a seed, as an ASCII map.
+    Generate(commands::generate::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => commands::run::run(args),
+        Command::Plan(args) => commands::plan::run(args),
+        Command::Generate(args) => commands::generate::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("swarmex: error: {err:#}");
+            if err.downcast_ref::<input::BadInput>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

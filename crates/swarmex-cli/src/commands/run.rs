@@ -1,0 +1,160 @@
+//! `swarmex run`: one exploration, summarised, as JSON, or drawn.
+
+use crate::input::{apply_flag, bad, load_map, ConfigArgs};
+use crate::output::write_png;
+use anyhow::Result;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+use swarmex_sim::envs::PaperEnv;
+use swarmex_sim::{Report, Simulation};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A built-in environment of the paper.
+    #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
+    env: Option<String>,
+    /// An ASCII map file ('#' obstacle, '.' free).
+    #[arg(long, value_name = "FILE")]
+    map: Option<PathBuf>,
+    /// Number of robots [default: 4].
+    #[arg(long)]
+    robots: Option<String>,
+    /// Seed of every random choice [default: 0].
+    #[arg(long)]
+    seed: Option<String>,
+    /// What a robot with no candidate does [default: energy].
+    #[arg(long, value_parser = ["energy", "time"])]
+    criterion: Option<String>,
+    /// Which candidate the planner takes [default: max-gap].
+    #[arg(long, value_parser = ["max-gap", "nearest-own"])]
+    selection: Option<String>,
+    /// Stop, incomplete, after this many steps [default: 20 x cells].
+    #[arg(long, value_name = "N")]
+    max_steps: Option<String>,
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Print exactly one JSON object with the report and every configuration value used.
+    #[arg(long)]
+    json: bool,
+    /// Draw the run (ground truth, what stayed unknown, trajectories) into this PNG file.
+    #[arg(long, value_name = "FILE")]
+    png: Option<PathBuf>,
+    /// Pixels per cell in the PNG [default: about 500 px on the longer side].
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
+    cell_px: Option<u32>,
+}
+
+/// The JSON document of a run: the report, flattened, and the map it ran on.
+#[derive(Serialize)]
+struct RunJson<'a> {
+    #[serde(flatten)]
+    report: &'a Report,
+    map: MapJson,
+}
+
+#[derive(Serialize)]
+struct MapJson {
+    width: usize,
+    height: usize,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let mut config = args.config.load()?;
+    apply_flag(&mut config, "env", "map", args.env.clone())?;
+    if let Some(path) = &args.map {
+        let mut name = path.to_string_lossy().into_owned();
+        if name.parse::<PaperEnv>().is_ok() {
+            name = format!("./{name}");
+        }
+        config.map = name;
+    }
+    apply_flag(&mut config, "robots", "robots", args.robots)?;
+    apply_flag(&mut config, "seed", "seed", args.seed)?;
+    apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
+    apply_flag(&mut config, "selection", "selection", args.selection)?;
+    apply_flag(&mut config, "max-steps", "max_steps", args.max_steps)?;
+
+    let truth = load_map(&config.map)?;
+    let (width, height) = (truth.width(), truth.height());
+    let started = Instant::now();
+    let mut sim = Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
+    let report = if args.png.is_some() {
+        sim.run_observed(|w| {
+            for (trail, &p) in trails.iter_mut().zip(&w.positions) {
+                if trail.last() != Some(&p) {
+                    trail.push(p);
+                }
+            }
+        })
+    } else {
+        sim.run()
+    };
+    let elapsed = started.elapsed();
+
+    if let Some(path) = &args.png {
+        let world = sim.world();
+        let px = args
+            .cell_px
+            .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
+        let img = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
+        write_png(path, &img)?;
+    }
+
+    if args.json {
+        let doc = RunJson {
+            report: &report,
+            map: MapJson { width, height },
+        };
+        println!("{}", serde_json::to_string(&doc)?);
+    } else {
+        print_summary(&report, width, height, elapsed.as_secs_f64());
+        if let Some(path) = &args.png {
+            println!("picture: {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
+    let c = &r.config;
+    println!(
+        "swarmex run: {} robots on {} ({width}x{height}), seed {}, criterion {}, selection {}",
+        r.robots.len(),
+        c.map,
+        c.seed,
+        serde_plain(&c.criterion),
+        serde_plain(&c.selection),
+    );
+    match r.reason {
+        None => println!("complete after {} steps", r.steps),
+        Some(reason) => println!(
+            "INCOMPLETE after {} steps ({reason}): {} of {} cells to explore still unknown",
+            r.steps, r.goal_unknown, r.goal_cells
+        ),
+    }
+    println!(
+        "energy {:.1} ({} moves, {} stays); {} of {} cells known; {:.3} s",
+        r.energy,
+        r.moves,
+        r.stays,
+        r.explored_cells,
+        width * height,
+        seconds
+    );
+    for (i, robot) in r.robots.iter().enumerate() {
+        println!(
+            "  robot {:>2}: ({:>3},{:>3}) -> ({:>3},{:>3})  {:>5} moves  {:>5} stays  energy {:.1}",
+            i, robot.start[0], robot.start[1], robot.end[0], robot.end[1], robot.moves, robot.stays, robot.energy
+        );
+    }
+}
+
+/// The serde name of a unit enum value, e.g. `max-gap`.
+fn serde_plain<T: Serialize>(value: &T) -> String {
+    serde_json::to_value(value)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}

@@ -1,0 +1,156 @@
+//! What must be known for an exploration to be complete (SPEC 8).
+
+use swarmex_grid::{step, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
+
+/// The cells an exploration must know: R, the free cells reachable from the starts, and B, the obstacles
+/// sharing an edge with a cell of R. Tracks how many of them are still unknown.
+#[derive(Clone, Debug)]
+pub struct Goal {
+    member: Vec<bool>,
+    total: usize,
+    remaining: usize,
+}
+
+impl Goal {
+    /// Computes R and B from the robots' starts on the ground truth, and counts which of them `known`
+    /// already knows.
+    pub fn new(
+        truth: &Grid<Terrain>,
+        known: &Grid<Knowledge>,
+        starts: &[usize],
+        corner_cutting: bool,
+    ) -> Self {
+        let mut member = vec![false; truth.len()];
+        let mut stack: Vec<usize> = Vec::new();
+        for &s in starts {
+            if !member[s] {
+                member[s] = true;
+                stack.push(s);
+            }
+        }
+        let mut border = Vec::new();
+        while let Some(c) = stack.pop() {
+            for &(dx, dy) in &NEIGHBOURS {
+                if let Some(n) = step(truth, c, dx, dy, corner_cutting) {
+                    if !member[n] {
+                        member[n] = true;
+                        stack.push(n);
+                    }
+                } else if dx == 0 || dy == 0 {
+                    if let Some(n) = truth.offset(c, dx, dy) {
+                        if truth[n] == Terrain::Obstacle {
+                            border.push(n);
+                        }
+                    }
+                }
+            }
+        }
+        for b in border {
+            member[b] = true;
+        }
+        let total = member.iter().filter(|&&m| m).count();
+        let remaining = (0..truth.len())
+            .filter(|&c| member[c] && known[c].is_unknown())
+            .count();
+        Goal {
+            member,
+            total,
+            remaining,
+        }
+    }
+
+    /// Records that cell `c` has just become known.
+    #[inline]
+    pub fn record(&mut self, c: usize) {
+        if self.member[c] {
+            self.remaining -= 1;
+        }
+    }
+
+    /// Returns true when every cell of R and B is known.
+    pub fn is_complete(&self) -> bool {
+        self.remaining == 0
+    }
+
+    /// Returns |R| + |B|.
+    pub fn total(&self) -> usize {
+        self.total
+    }
+
+    /// Returns how many cells of R and B are still unknown.
+    pub fn remaining(&self) -> usize {
+        self.remaining
+    }
+
+    /// Returns the known fraction of R and B, in [0, 1].
+    pub fn known_fraction(&self) -> f64 {
+        if self.total == 0 {
+            1.0
+        } else {
+            (self.total - self.remaining) as f64 / self.total as f64
+        }
+    }
+
+    /// Returns true when cell `c` belongs to R or B.
+    pub fn contains(&self, c: usize) -> bool {
+        self.member[c]
+    }
+}
+
+/// Returns true when some unknown cell can be reached from the robots on the known map (unknown cells
+/// passable, known obstacles not, corner rule on known obstacles): SPEC 8's second form of "incomplete".
+pub fn unknown_reachable(known: &Grid<Knowledge>, robots: &[usize], corner_cutting: bool) -> bool {
+    let mut seen = vec![false; known.len()];
+    let mut stack: Vec<usize> = robots.to_vec();
+    for &r in robots {
+        seen[r] = true;
+    }
+    while let Some(c) = stack.pop() {
+        if known[c].is_unknown() {
+            return true;
+        }
+        for &(dx, dy) in &NEIGHBOURS {
+            if let Some(n) = step(known, c, dx, dy, corner_cutting) {
+                if !seen[n] && known[n].is_passable() {
+                    seen[n] = true;
+                    stack.push(n);
+                }
+            }
+        }
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use swarmex_grid::ascii;
+
+    #[test]
+    fn corner_only_obstacles_are_not_required() {
+        // The free region is the left column and the middle; the obstacle at (2,0) touches R at a corner only.
+        let truth = ascii::parse("..#\n...\n###\n").unwrap();
+        let known = truth.same_size(Knowledge::Unknown);
+        let goal = Goal::new(&truth, &known, &[0], false);
+        // R: 5 free cells. B: (2,0) shares an edge with (1,0) and (2,1): in B; the bottom row: in B.
+        assert_eq!(goal.total(), 9);
+        let truth = ascii::parse(".#.\n#..\n").unwrap();
+        let goal = Goal::new(&truth, &truth.same_size(Knowledge::Unknown), &[0], false);
+        // (0,0) is boxed in by the corner rule: R = {(0,0)}, B = {(1,0), (0,1)}.
+        assert_eq!(goal.total(), 3);
+        assert!(!goal.contains(truth.index(2, 0)));
+    }
+
+    #[test]
+    fn unknown_reachable_respects_known_walls() {
+        let known = ascii::parse("..#..\n..#..\n")
+            .unwrap()
+            .map(|t| Knowledge::sensed(*t));
+        let mut k = known.clone();
+        assert!(!unknown_reachable(&k, &[0], false));
+        k[4] = Knowledge::Unknown;
+        assert!(!unknown_reachable(&k, &[0], false));
+        k[1] = Knowledge::Unknown;
+        assert!(unknown_reachable(&k, &[0], false));
+    }
+}

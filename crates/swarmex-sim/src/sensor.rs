@@ -1,0 +1,155 @@
+//! The range sensor (SPEC 3): every cell within Euclidean range whose line of sight is clear.
+
+use swarmex_grid::{Grid, Knowledge, Terrain};
+
+/// One cell the sensor can see, relative to the robot, with the cells its line of sight crosses.
+#[derive(Clone, Debug)]
+struct Ray {
+    dx: isize,
+    dy: isize,
+    /// The cells strictly between the robot's cell and the target on a Bresenham line.
+    between: Vec<(isize, isize)>,
+}
+
+/// A range sensor with precomputed rays, so sensing costs a few hundred lookups per robot.
+///
+/// A cell is sensed when the distance between cell centres is at most the range and, with line of sight on,
+/// no ground-truth obstacle lies strictly between the two centres on the Bresenham line from the robot to
+/// the cell. The blocking obstacle itself is sensed. Cells outside the grid are never recorded.
+#[derive(Clone, Debug)]
+pub struct Sensor {
+    rays: Vec<Ray>,
+    line_of_sight: bool,
+}
+
+impl Sensor {
+    /// Returns a sensor of the given range in cells.
+    pub fn new(range: f64, line_of_sight: bool) -> Self {
+        let reach = range.floor() as isize;
+        let limit = range * range + 1e-9;
+        let mut rays = Vec::new();
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                if ((dx * dx + dy * dy) as f64) <= limit {
+                    rays.push(Ray {
+                        dx,
+                        dy,
+                        between: bresenham_between(dx, dy),
+                    });
+                }
+            }
+        }
+        Sensor {
+            rays,
+            line_of_sight,
+        }
+    }
+
+    /// Returns the number of cells an unobstructed sensor covers.
+    pub fn footprint(&self) -> usize {
+        self.rays.len()
+    }
+
+    /// Senses from cell `at`: records what it sees of `truth` into `known`, and calls `newly_known` for each
+    /// cell that was unknown before.
+    pub fn sense(
+        &self,
+        truth: &Grid<Terrain>,
+        known: &mut Grid<Knowledge>,
+        at: usize,
+        mut newly_known: impl FnMut(usize),
+    ) {
+        let (x, y) = truth.xy(at);
+        let (x, y) = (x as isize, y as isize);
+        'rays: for ray in &self.rays {
+            let Some(target) = truth.checked_index(x + ray.dx, y + ray.dy) else {
+                continue;
+            };
+            if !known[target].is_unknown() {
+                continue;
+            }
+            if self.line_of_sight {
+                for &(bx, by) in &ray.between {
+                    // Cells between two cells of the grid lie inside the grid.
+                    let b = truth.index((x + bx) as usize, (y + by) as usize);
+                    if truth[b] == Terrain::Obstacle {
+                        continue 'rays;
+                    }
+                }
+            }
+            known[target] = Knowledge::sensed(truth[target]);
+            newly_known(target);
+        }
+    }
+}
+
+/// Returns the cells strictly between `(0, 0)` and `(dx, dy)` on the Bresenham line between them.
+fn bresenham_between(dx: isize, dy: isize) -> Vec<(isize, isize)> {
+    let (ax, ay) = (dx.abs(), dy.abs());
+    let (sx, sy) = (dx.signum(), dy.signum());
+    let (mut x, mut y) = (0isize, 0isize);
+    let mut err = ax - ay;
+    let mut cells = Vec::new();
+    while (x, y) != (dx, dy) {
+        let e2 = 2 * err;
+        if e2 > -ay {
+            err -= ay;
+            x += sx;
+        }
+        if e2 < ax {
+            err += ax;
+            y += sy;
+        }
+        if (x, y) != (dx, dy) {
+            cells.push((x, y));
+        }
+    }
+    cells
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use swarmex_grid::ascii;
+
+    #[test]
+    fn footprint_of_range_5_is_81_cells() {
+        // Cells with dx^2 + dy^2 <= 25.
+        assert_eq!(Sensor::new(5.0, true).footprint(), 81);
+        assert_eq!(Sensor::new(1.0, true).footprint(), 5);
+        assert_eq!(Sensor::new(1.5, true).footprint(), 9);
+        assert_eq!(Sensor::new(0.0, true).footprint(), 1);
+    }
+
+    #[test]
+    fn bresenham_lines() {
+        assert_eq!(bresenham_between(3, 0), vec![(1, 0), (2, 0)]);
+        assert_eq!(bresenham_between(-2, -2), vec![(-1, -1)]);
+        assert_eq!(bresenham_between(1, 1), vec![]);
+        assert_eq!(bresenham_between(4, 2), vec![(1, 0), (2, 1), (3, 1)]);
+    }
+
+    #[test]
+    fn walls_hide_what_is_behind_them_but_are_seen() {
+        let truth = ascii::parse(".......\n...#...\n.......\n").unwrap();
+        let mut known = truth.same_size(Knowledge::Unknown);
+        let at = truth.index(1, 1);
+        let mut fresh = Vec::new();
+        Sensor::new(5.0, true).sense(&truth, &mut known, at, |c| fresh.push(c));
+        assert_eq!(known[truth.index(3, 1)], Knowledge::Obstacle);
+        assert_eq!(known[truth.index(4, 1)], Knowledge::Unknown);
+        assert_eq!(known[truth.index(6, 1)], Knowledge::Unknown);
+        assert_eq!(known[truth.index(3, 0)], Knowledge::Free);
+        assert_eq!(known[truth.index(6, 0)], Knowledge::Unknown, "out of range");
+        assert_eq!(fresh.len(), known.cells().iter().filter(|k| !k.is_unknown()).count());
+        // Without line of sight everything in range is seen.
+        let mut all = truth.same_size(Knowledge::Unknown);
+        Sensor::new(5.0, false).sense(&truth, &mut all, at, |_| {});
+        assert_eq!(all[truth.index(4, 1)], Knowledge::Free);
+        for c in 0..truth.len() {
+            let (x, y) = truth.xy(c);
+            let in_range = (x as i64 - 1).pow(2) + (y as i64 - 1).pow(2) <= 25;
+            assert_eq!(!all[c].is_unknown(), in_range, "({x},{y})");
+        }
+    }
+}

@@ -1,0 +1,414 @@
+//! The simulation: a [`World`], a [`Strategy`], and the step pipeline that advances them.
+
+use crate::config::Config;
+use crate::goal::Goal;
+use crate::motion::{MotionRules, Resolver};
+use crate::sensor::Sensor;
+use crate::start::{self, StartError};
+use crate::strategy::{self, Plan, Strategy, TeamView};
+use crate::world::{RobotStats, World};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use swarmex_grid::{Grid, Knowledge, Terrain};
+
+/// The independent random streams of a run, all derived from its seed.
+#[derive(Clone, Copy, Debug)]
+#[repr(u64)]
+pub enum Stream {
+    /// Start placement; its first draw is the cluster centre.
+    Start = 0,
+    /// Congestion choices and the conflict order.
+    Motion = 1,
+    /// The strategy's own random choices.
+    Strategy = 2,
+}
+
+/// Returns the random stream `stream` of the run seeded with `seed`.
+pub fn rng_for(seed: u64, stream: Stream) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream as u64);
+    rng
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum End {
+    /// Every cell of R and B is known (SPEC 8).
+    Complete,
+    /// `max_steps` steps were taken first.
+    MaxSteps,
+    /// No robot moved for `stall_steps` steps.
+    Stall,
+}
+
+impl End {
+    /// Returns the reason an incomplete run stopped, as `max-steps` or `stall`; `None` when complete.
+    pub fn reason(self) -> Option<&'static str> {
+        match self {
+            End::Complete => None,
+            End::MaxSteps => Some("max-steps"),
+            End::Stall => Some("stall"),
+        }
+    }
+}
+
+/// Why a simulation cannot start.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The configuration is out of range.
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    /// The robots cannot be placed.
+    #[error(transparent)]
+    Start(#[from] StartError),
+}
+
+/// One robot's share of a [`Report`].
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RobotReport {
+    /// Start cell `[x, y]`.
+    pub start: [usize; 2],
+    /// Final cell `[x, y]`.
+    pub end: [usize; 2],
+    /// Steps in which it moved.
+    pub moves: u64,
+    /// Steps in which it stayed.
+    pub stays: u64,
+    /// Energy it paid.
+    pub energy: f64,
+}
+
+/// The outcome of a run.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Report {
+    /// True when the exploration finished (SPEC 8).
+    pub complete: bool,
+    /// Why an incomplete run stopped (`max-steps` or `stall`), `None` when complete.
+    pub reason: Option<&'static str>,
+    /// Steps taken: the time T of a complete run.
+    pub steps: u64,
+    /// Energy paid by all robots: the energy E.
+    pub energy: f64,
+    /// Moves of all robots.
+    pub moves: u64,
+    /// Stays of all robots.
+    pub stays: u64,
+    /// Known cells at the end (free and obstacle).
+    pub explored_cells: usize,
+    /// Cells of R and B, the cells a complete exploration must know.
+    pub goal_cells: usize,
+    /// Cells of R and B still unknown at the end.
+    pub goal_unknown: usize,
+    /// Each robot, robot 0 first.
+    pub robots: Vec<RobotReport>,
+    /// Every configuration value used, map-dependent defaults filled in.
+    pub config: Config,
+}
+
+/// The step pipeline's scratch: buffers reused across steps, no world state.
+struct Pipeline {
+    sensor: Sensor,
+    resolver: Resolver,
+    rules: MotionRules,
+    plans: Vec<Plan>,
+    /// Index of each robot's next cell on its current path.
+    cursor: Vec<usize>,
+    /// Steps since the last plan.
+    since_plan: u32,
+    wanted: Vec<usize>,
+    next: Vec<usize>,
+    moved: Vec<bool>,
+}
+
+/// A running exploration: the world, its strategy and its random streams.
+///
+/// [`Simulation::step`] runs SPEC 7's stages in order: plan, resolve, move, charge, sense, check.
+pub struct Simulation {
+    world: World,
+    config: Config,
+    strategy: Box<dyn Strategy>,
+    pipeline: Pipeline,
+    motion_rng: ChaCha8Rng,
+    strategy_rng: ChaCha8Rng,
+    max_steps: u64,
+    stall_steps: u64,
+    end: Option<End>,
+}
+
+impl Simulation {
+    /// Places the robots on `truth` as `config` says, senses once (time 0), and returns the simulation
+    /// ready for its first step, with the strategy `config` names.
+    pub fn new(truth: Grid<Terrain>, config: &Config) -> Result<Self, SimError> {
+        let strategy = strategy::from_config(config);
+        Self::with_strategy(truth, config, strategy)
+    }
+
+    /// Like [`Simulation::new`], with a strategy of the caller's.
+    pub fn with_strategy(
+        truth: Grid<Terrain>,
+        config: &Config,
+        strategy: Box<dyn Strategy>,
+    ) -> Result<Self, SimError> {
+        config.validate()?;
+        let starts = start::place(&truth, config, &mut rng_for(config.seed, Stream::Start))?;
+        let n = starts.len();
+        let mut known = truth.same_size(Knowledge::Unknown);
+        for &s in &starts {
+            known[s] = Knowledge::Free;
+        }
+        let goal = Goal::new(&truth, &known, &starts, config.corner_cutting);
+        let cells = truth.len();
+        let world = World {
+            truth,
+            known,
+            robots: starts
+                .iter()
+                .map(|&start| RobotStats {
+                    start,
+                    moves: 0,
+                    stays: 0,
+                })
+                .collect(),
+            positions: starts,
+            steps: 0,
+            idle_steps: 0,
+            goal,
+        };
+        let pipeline = Pipeline {
+            sensor: Sensor::new(config.sensor_range, config.line_of_sight),
+            resolver: Resolver::new(),
+            rules: MotionRules {
+                congestion: config.congestion,
+                congestion_distance: config.congestion_distance,
+                corner_cutting: config.corner_cutting,
+            },
+            plans: vec![Plan::default(); n],
+            cursor: vec![0; n],
+            since_plan: 0,
+            wanted: Vec::with_capacity(n),
+            next: Vec::with_capacity(n),
+            moved: Vec::with_capacity(n),
+        };
+        let mut sim = Simulation {
+            world,
+            config: config.resolved(cells),
+            strategy,
+            pipeline,
+            motion_rng: rng_for(config.seed, Stream::Motion),
+            strategy_rng: rng_for(config.seed, Stream::Strategy),
+            max_steps: config.max_steps_for(cells),
+            stall_steps: config.stall_steps_for(cells),
+            end: None,
+        };
+        sim.pipeline.sense_all(&mut sim.world);
+        sim.end = sim.check();
+        Ok(sim)
+    }
+
+    /// Returns the world as it is now.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Returns the configuration in use, map-dependent defaults filled in.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Returns the plans of the last planning moment, one per robot.
+    pub fn plans(&self) -> &[Plan] {
+        &self.pipeline.plans
+    }
+
+    /// Returns how the run ended, or `None` while it goes on.
+    pub fn end(&self) -> Option<End> {
+        self.end
+    }
+
+    /// Advances one step (SPEC 7) unless the run has ended, and returns how it ended, if it has.
+    pub fn step(&mut self) -> Option<End> {
+        if self.end.is_some() {
+            return self.end;
+        }
+        let p = &mut self.pipeline;
+        let w = &mut self.world;
+        p.plan(w, &mut *self.strategy, &mut self.strategy_rng, self.config.replan_every);
+        p.resolve(w, &mut self.motion_rng);
+        let moved = p.apply_moves(w);
+        p.charge(w);
+        p.sense_movers(w);
+        w.steps += 1;
+        w.idle_steps = if moved { 0 } else { w.idle_steps + 1 };
+        self.end = self.check();
+        self.end
+    }
+
+    /// Runs to the end and returns the report.
+    pub fn run(&mut self) -> Report {
+        self.run_observed(|_| {})
+    }
+
+    /// Runs to the end, calling `observe` with the world after the first sensing and after every step,
+    /// and returns the report.
+    pub fn run_observed(&mut self, mut observe: impl FnMut(&World)) -> Report {
+        observe(&self.world);
+        while self.end.is_none() {
+            self.step();
+            observe(&self.world);
+        }
+        self.report()
+    }
+
+    /// Returns the report of the run so far.
+    pub fn report(&self) -> Report {
+        let w = &self.world;
+        let (mc, sc) = (self.config.move_cost, self.config.stay_cost);
+        let robots: Vec<RobotReport> = w
+            .robots
+            .iter()
+            .zip(&w.positions)
+            .map(|(r, &pos)| {
+                let (sx, sy) = w.truth.xy(r.start);
+                let (ex, ey) = w.truth.xy(pos);
+                RobotReport {
+                    start: [sx, sy],
+                    end: [ex, ey],
+                    moves: r.moves,
+                    stays: r.stays,
+                    energy: r.energy(mc, sc),
+                }
+            })
+            .collect();
+        let end = self.end;
+        Report {
+            complete: end == Some(End::Complete),
+            reason: end.and_then(End::reason),
+            steps: w.steps,
+            energy: robots.iter().map(|r| r.energy).sum(),
+            moves: robots.iter().map(|r| r.moves).sum(),
+            stays: robots.iter().map(|r| r.stays).sum(),
+            explored_cells: w.known_cells(),
+            goal_cells: w.goal.total(),
+            goal_unknown: w.goal.remaining(),
+            robots,
+            config: self.config.clone(),
+        }
+    }
+
+    /// SPEC 8: complete, or out of steps, or stalled.
+    fn check(&self) -> Option<End> {
+        let w = &self.world;
+        if w.goal.is_complete() {
+            Some(End::Complete)
+        } else if w.steps >= self.max_steps {
+            Some(End::MaxSteps)
+        } else if w.idle_steps >= self.stall_steps {
+            Some(End::Stall)
+        } else {
+            None
+        }
+    }
+}
+
+impl Pipeline {
+    /// Stage 1: every robot plans from the same snapshot (re-planning every `replan_every` steps), and
+    /// says which cell it wants next.
+    fn plan(
+        &mut self,
+        world: &World,
+        strategy: &mut dyn Strategy,
+        rng: &mut ChaCha8Rng,
+        replan_every: u32,
+    ) {
+        if self.since_plan == 0 || self.since_plan >= replan_every {
+            let view = TeamView {
+                known: &world.known,
+                positions: &world.positions,
+                corner_cutting: self.rules.corner_cutting,
+            };
+            strategy.plan(&view, rng, &mut self.plans);
+            self.cursor.fill(0);
+            self.since_plan = 0;
+        }
+        self.since_plan += 1;
+        self.wanted.clear();
+        self.wanted.extend(
+            world
+                .positions
+                .iter()
+                .zip(&self.plans)
+                .zip(&self.cursor)
+                .map(|((&pos, plan), &k)| plan.path.get(k).copied().unwrap_or(pos)),
+        );
+    }
+
+    /// Stage 2: congestion and conflicts decide which wanted moves happen.
+    fn resolve(&mut self, world: &World, rng: &mut ChaCha8Rng) {
+        self.resolver.resolve(
+            &world.truth,
+            &world.positions,
+            &self.wanted,
+            self.rules,
+            rng,
+            &mut self.next,
+        );
+    }
+
+    /// Stage 3: moves are applied; returns true when any robot moved.
+    fn apply_moves(&mut self, world: &mut World) -> bool {
+        self.moved.clear();
+        for (i, (pos, &next)) in world.positions.iter_mut().zip(&self.next).enumerate() {
+            let moved = *pos != next;
+            if moved {
+                *pos = next;
+                self.cursor[i] += 1;
+            }
+            self.moved.push(moved);
+        }
+        self.moved.contains(&true)
+    }
+
+    /// Stage 4: every robot pays for its step, moved or not.
+    fn charge(&self, world: &mut World) {
+        for (r, &moved) in world.robots.iter_mut().zip(&self.moved) {
+            if moved {
+                r.moves += 1;
+            } else {
+                r.stays += 1;
+            }
+        }
+    }
+
+    /// Stage 5: the robots that moved sense; the shared map is updated. (A robot that stayed would sense
+    /// only what it already sensed from the same cell: the ground truth does not change.)
+    fn sense_movers(&self, world: &mut World) {
+        let World {
+            truth,
+            known,
+            positions,
+            goal,
+            ..
+        } = world;
+        for (&pos, &moved) in positions.iter().zip(&self.moved) {
+            if moved {
+                self.sensor.sense(truth, known, pos, |c| goal.record(c));
+            }
+        }
+    }
+
+    /// Every robot senses (time 0).
+    fn sense_all(&self, world: &mut World) {
+        let World {
+            truth,
+            known,
+            positions,
+            goal,
+            ..
+        } = world;
+        for &pos in positions.iter() {
+            self.sensor.sense(truth, known, pos, |c| goal.record(c));
+        }
+    }
+}
