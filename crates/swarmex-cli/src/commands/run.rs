@@ -18,10 +18,10 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     map: Option<PathBuf>,
     /// Number of robots [default: 4].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     robots: Option<String>,
     /// Seed of every random choice [default: 0].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     seed: Option<String>,
     /// What a robot with no candidate does [default: energy].
     #[arg(long, value_parser = ["energy", "time"])]
@@ -30,7 +30,7 @@ pub struct Args {
     #[arg(long, value_parser = ["max-gap", "nearest-own"])]
     selection: Option<String>,
     /// Stop, incomplete, after this many steps [default: 20 x cells].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     max_steps: Option<String>,
     #[command(flatten)]
     config: ConfigArgs,

@@ -1,0 +1,236 @@
+//! The `swarmex` binary end to end: outputs, determinism, and the handling of bad input.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn swarmex(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swarmex"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+/// Runs and expects exit code 2, one error line naming `needle`, and no panic.
+fn rejects(args: &[&str], needle: &str) {
+    let out = swarmex(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: expected {needle:?} in {err}");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
+    assert!(stdout(&out).is_empty(), "nothing on stdout: {}", stdout(&out));
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn run_json_has_the_documented_fields() {
+    let out = swarmex(&["run", "--env", "empty", "--robots", "3", "--seed", "4", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert_eq!(text.lines().count(), 1, "exactly one JSON object");
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["complete"], true);
+    assert_eq!(v["reason"], Value::Null);
+    for key in ["steps", "energy", "moves", "stays", "explored_cells"] {
+        assert!(v[key].is_number(), "{key}");
+    }
+    let robots = v["robots"].as_array().unwrap();
+    assert_eq!(robots.len(), 3);
+    for r in robots {
+        assert_eq!(r["start"].as_array().unwrap().len(), 2);
+        assert_eq!(r["end"].as_array().unwrap().len(), 2);
+        assert!(r["moves"].is_u64() && r["stays"].is_u64());
+    }
+    let config = &v["config"];
+    assert_eq!(config["seed"], 4);
+    assert_eq!(config["robots"], 3);
+    assert_eq!(config["map"], "empty");
+    assert_eq!(config["max_steps"], 20 * 2500);
+    assert_eq!(config["stall_steps"], 2 * 2500);
+    assert_eq!(config["stay_cost"], 0.3);
+    assert_eq!(config["criterion"], "energy");
+    assert_eq!(config["start"], "cluster");
+    let moves = v["moves"].as_f64().unwrap();
+    let stays = v["stays"].as_f64().unwrap();
+    assert!((v["energy"].as_f64().unwrap() - (moves + 0.3 * stays)).abs() < 1e-6);
+}
+
+#[test]
+fn same_seed_gives_the_same_json() {
+    let args = ["run", "--env", "chamber", "--robots", "5", "--seed", "17", "--json"];
+    let a = stdout(&swarmex(&args));
+    let b = stdout(&swarmex(&args));
+    assert!(!a.is_empty());
+    assert_eq!(a, b);
+    let c = stdout(&swarmex(&["run", "--env", "chamber", "--robots", "5", "--seed", "18", "--json"]));
+    assert_ne!(a, c);
+}
+
+#[test]
+fn options_come_from_toml_then_set_then_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = write(dir.path(), "c.toml", "robots = 2\nsensor_range = 3\nselection = \"nearest-own\"\n");
+    let out = swarmex(&["run", "--config", &toml, "--set", "sensor_range=4", "--set", "robots=6", "--robots", "3", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(v["config"]["robots"], 3);
+    assert_eq!(v["config"]["sensor_range"], 4.0);
+    assert_eq!(v["config"]["selection"], "nearest-own");
+    assert_eq!(v["robots"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn max_steps_ends_a_run_incomplete() {
+    let out = swarmex(&["run", "--env", "maze", "--max-steps", "5", "--json"]);
+    assert!(out.status.success());
+    let v: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(v["complete"], false);
+    assert_eq!(v["reason"], "max-steps");
+    assert_eq!(v["steps"], 5);
+    let human = stdout(&swarmex(&["run", "--env", "maze", "--max-steps", "5"]));
+    assert!(human.contains("INCOMPLETE after 5 steps (max-steps)"), "{human}");
+}
+
+#[test]
+fn map_files_load_and_png_is_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(dir.path(), "room.txt", "##########\n#........#\n#..##....#\n#........#\n##########\n");
+    let png = dir.path().join("run.png");
+    let out = swarmex(&["run", "--map", &map, "--robots", "2", "--png", png.to_str().unwrap(), "--cell-px", "8"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("complete after"));
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (80, 40));
+    // The top-left corner cell is wall and drawn dark; the wall (0,2) too.
+    assert_eq!(img.get_pixel(1, 1).0, [40, 40, 40]);
+    assert_eq!(img.get_pixel(4, 20).0, [40, 40, 40]);
+}
+
+#[test]
+fn plan_prints_targets_and_next_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let snap = write(
+        dir.path(),
+        "s.json",
+        &serde_json::json!({"rows": ["###########", "#?.......?#", "###########"], "robots": [[3, 1], [7, 1]]}).to_string(),
+    );
+    let out = swarmex(&["plan", &snap]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(
+        v,
+        serde_json::json!({"robots": [
+            {"target": [1, 1], "next": [2, 1], "fallback": false},
+            {"target": [9, 1], "next": [8, 1], "fallback": false}
+        ]})
+    );
+    // A robot with nothing of its own: energy stays, time moves.
+    let snap = write(
+        dir.path(),
+        "t.json",
+        &serde_json::json!({"rows": ["#######", "#?.....#"], "robots": [[2, 1], [5, 1]]}).to_string(),
+    );
+    rejects(&["plan", &snap], "rows[1] has 8 cells, expected 7");
+    let snap = write(
+        dir.path(),
+        "u.json",
+        &serde_json::json!({"rows": ["########", "#?.....#", "#......#", "########"], "robots": [[2, 1], [5, 1]]}).to_string(),
+    );
+    let energy: Value = serde_json::from_str(&stdout(&swarmex(&["plan", &snap]))).unwrap();
+    assert_eq!(energy["robots"][1], serde_json::json!({"target": null, "next": [5, 1], "fallback": true}));
+    let time: Value = serde_json::from_str(&stdout(&swarmex(&["plan", &snap, "--criterion", "time"]))).unwrap();
+    assert_eq!(time["robots"][1]["fallback"], true);
+    assert_eq!(time["robots"][1]["target"], serde_json::json!([1, 1]));
+    // Round A: (5,1) -> (4,1) -> (3,1) -> (2,2) -> (1,1); among equal predecessors the smaller index.
+    assert_eq!(time["robots"][1]["next"], serde_json::json!([4, 1]));
+}
+
+#[test]
+fn generate_reproduces_the_shipped_maps() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for env in ["maze", "random", "empty", "chamber"] {
+        let out = swarmex(&["generate", env]);
+        assert!(out.status.success());
+        let shipped = std::fs::read_to_string(root.join(format!("maps/paper/{env}.txt"))).unwrap();
+        assert_eq!(stdout(&out), shipped, "{env}");
+    }
+}
+
+#[test]
+fn every_command_has_help() {
+    for args in [vec!["--help"], vec!["run", "--help"], vec!["plan", "--help"], vec!["generate", "--help"]] {
+        let out = swarmex(&args);
+        assert!(out.status.success(), "{args:?}");
+        assert!(stdout(&out).contains("Usage:"), "{args:?}");
+    }
+}
+
+#[test]
+fn bad_maps_are_rejected_with_their_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    rejects(&["run", "--map", "/nonexistent/m.txt"], "cannot read map file /nonexistent/m.txt");
+    rejects(&["run", "--map", &write(d, "e.txt", "")], "is empty");
+    rejects(&["run", "--map", &write(d, "r.txt", "####\n#..#\n#.#\n")], "line 3: row has 3 cells, expected 4");
+    rejects(&["run", "--map", &write(d, "c.txt", "####\n#.x#\n####\n")], "line 2, column 3");
+    rejects(&["run", "--map", &write(d, "w.txt", "####\n####\n")], "no free cell");
+    rejects(&["run", "--map", &write(d, "s.txt", "#####\n#...#\n#####\n"), "--robots", "4"], "do not fit the start cluster");
+    rejects(&["run", "--set", "map=office"], "neither a built-in environment");
+}
+
+#[test]
+fn bad_options_are_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    rejects(&["run", "--set", "criterion=fast"], "--set criterion=fast");
+    rejects(&["run", "--set", "robot=3"], "unknown key \"robot\"");
+    rejects(&["run", "--set", "robots"], "expected KEY=VALUE");
+    rejects(&["run", "--robots", "0"], "robots");
+    rejects(&["run", "--robots", "many"], "--robots many");
+    rejects(&["run", "--seed", "-1"], "--seed -1");
+    rejects(&["run", "--set", "stay_cost=-0.5"], "stay_cost");
+    rejects(&["run", "--config", &write(d, "bad.toml", "robots = 3\nrobots = 4\n")], "bad.toml");
+    rejects(&["run", "--config", &write(d, "bad2.toml", "sensor_range = \"far\"\n")], "line 1");
+    rejects(&["run", "--config", "/nonexistent/c.toml"], "cannot read config file");
+    // clap's own errors also exit with 2.
+    rejects(&["run", "--criterion", "fast"], "invalid value 'fast'");
+    rejects(&["run", "--env", "maze", "--map", "x.txt"], "cannot be used with");
+    rejects(&["run", "--set", "start=fixed", "--set", "starts=[[1,1]]"], "needs one cell in `starts` per robot");
+}
+
+#[test]
+fn bad_snapshots_are_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    rejects(&["plan", &write(d, "a.json", "{\"rows\": [\"...\"], \"robots\": [[0, 0]]")], "a.json");
+    rejects(&["plan", &write(d, "b.json", "{\"rows\": [\"#.#\"], \"robots\": [[0, 0]]}")], "stands on '#'");
+    rejects(&["plan", &write(d, "c.json", "{\"rows\": [\"#.#\"], \"robots\": [[5, 0]]}")], "outside the 3x1 map");
+    rejects(&["plan", &write(d, "d.json", "{\"rows\": [\"#.#\"], \"robots\": []}")], "\"robots\" is empty");
+    rejects(&["plan", &write(d, "e.json", "{\"rows\": [\"#.Q\"], \"robots\": [[1, 0]]}")], "unexpected character 'Q'");
+    rejects(&["plan", &write(d, "f.json", "{\"rows\": [\"#..\"], \"robots\": [[1, 0]], \"extra\": 1}")], "unknown field");
+    rejects(&["plan", &write(d, "g.json", "[1, 2]")], "g.json");
+    rejects(&["plan", "/nonexistent/s.json"], "cannot read snapshot");
+}
+
+#[test]
+fn a_failed_png_write_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("missing-dir").join("run.png");
+    let out = swarmex(&["run", "--env", "empty", "--robots", "1", "--png", target.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "an output failure is not bad input");
+    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
+    assert!(!target.exists());
+}

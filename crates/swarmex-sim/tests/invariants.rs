@@ -1,0 +1,211 @@
+//! Every step of many seeded runs, on all four paper environments, keeps the model's invariants.
+
+use swarmex_grid::{Knowledge, Terrain};
+use swarmex_sim::envs::PaperEnv;
+use swarmex_sim::goal::unknown_reachable;
+use swarmex_sim::{Config, Criterion, End, Selection, Simulation, World};
+
+/// Checks one step's transition from `before` to `after`.
+fn check_step(before: &World, after: &World, config: &Config) {
+    let truth = &after.truth;
+    let n = after.positions.len();
+    assert_eq!(after.steps, before.steps + 1);
+    for i in 0..n {
+        let (from, to) = (before.positions[i], after.positions[i]);
+        assert_eq!(truth[to], Terrain::Free, "robot {i} in an obstacle");
+        let (fx, fy) = truth.xy(from);
+        let (tx, ty) = truth.xy(to);
+        assert!(fx.abs_diff(tx) <= 1 && fy.abs_diff(ty) <= 1, "robot {i} jumped");
+        if fx != tx && fy != ty && !config.corner_cutting {
+            assert_eq!(truth[truth.index(tx, fy)], Terrain::Free, "robot {i} cut a corner");
+            assert_eq!(truth[truth.index(fx, ty)], Terrain::Free, "robot {i} cut a corner");
+        }
+        for j in 0..i {
+            assert_ne!(to, after.positions[j], "robots {i} and {j} share a cell");
+            let swapped = to == before.positions[j] && after.positions[j] == from;
+            assert!(!swapped, "robots {i} and {j} swapped");
+        }
+        let (rb, ra) = (&before.robots[i], &after.robots[i]);
+        let moved = from != to;
+        assert_eq!(ra.moves, rb.moves + u64::from(moved), "robot {i} moves count");
+        assert_eq!(ra.stays, rb.stays + u64::from(!moved), "robot {i} stays count");
+        assert_eq!(ra.moves + ra.stays, after.steps, "robot {i} pays every step");
+    }
+    for c in 0..truth.len() {
+        let (k0, k1) = (before.known[c], after.known[c]);
+        if !k0.is_unknown() {
+            assert_eq!(k0, k1, "knowledge of cell {c} changed");
+        }
+    }
+    check_state(after, config);
+}
+
+/// Checks what must hold of any world.
+fn check_state(w: &World, config: &Config) {
+    for c in 0..w.truth.len() {
+        let k = w.known[c];
+        assert!(k.is_unknown() || k == Knowledge::sensed(w.truth[c]), "cell {c} known wrongly");
+    }
+    for &p in &w.positions {
+        assert_eq!(w.known[p], Knowledge::Free, "a robot's own cell is known free");
+    }
+    // SPEC 8's two forms of the end condition agree.
+    assert_eq!(
+        w.goal.is_complete(),
+        !unknown_reachable(&w.known, &w.positions, config.corner_cutting),
+        "end conditions disagree at step {}",
+        w.steps
+    );
+}
+
+fn run_checked(env: PaperEnv, config: &Config) -> swarmex_sim::Report {
+    let mut sim = Simulation::new(env.shipped(), config).unwrap();
+    let mut previous: Option<World> = None;
+    let report = sim.run_observed(|w| {
+        match &previous {
+            Some(before) => check_step(before, w, config),
+            None => check_state(w, config),
+        }
+        previous = Some(w.clone());
+    });
+    assert_eq!(report.moves + report.stays, report.steps * report.robots.len() as u64);
+    let energy = report.moves as f64 * config.move_cost + report.stays as f64 * config.stay_cost;
+    assert!((report.energy - energy).abs() < 1e-6 * energy.max(1.0));
+    report
+}
+
+#[test]
+fn paper_settings_on_every_environment() {
+    for env in PaperEnv::ALL {
+        for (robots, seed) in [(1, 0), (2, 1), (4, 2), (7, 3), (10, 4)] {
+            let config = Config {
+                robots,
+                seed,
+                ..Config::default()
+            };
+            let report = run_checked(env, &config);
+            assert!(report.complete, "{env} with {robots} robots: {:?}", report.reason);
+        }
+    }
+}
+
+#[test]
+fn other_options_keep_the_invariants() {
+    let variants = [
+        Config {
+            congestion: false,
+            ..Config::default()
+        },
+        Config {
+            corner_cutting: true,
+            ..Config::default()
+        },
+        Config {
+            criterion: Criterion::Time,
+            selection: Selection::NearestOwn,
+            ..Config::default()
+        },
+        Config {
+            replan_every: 4,
+            congestion_distance: 2,
+            ..Config::default()
+        },
+        Config {
+            line_of_sight: false,
+            sensor_range: 2.5,
+            ..Config::default()
+        },
+    ];
+    for (k, base) in variants.into_iter().enumerate() {
+        for env in PaperEnv::ALL {
+            let config = Config {
+                robots: 6,
+                seed: 10 + k as u64,
+                ..base.clone()
+            };
+            let report = run_checked(env, &config);
+            assert!(report.complete, "{env}, variant {k}: {:?}", report.reason);
+        }
+    }
+}
+
+#[test]
+fn lone_robot_explores_empty_completely() {
+    let config = Config {
+        robots: 1,
+        seed: 5,
+        ..Config::default()
+    };
+    let report = run_checked(PaperEnv::Empty, &config);
+    assert!(report.complete);
+    let r = &report.robots[0];
+    assert_eq!(report.energy, r.moves as f64 + 0.3 * r.stays as f64);
+    assert_eq!(r.moves + r.stays, report.steps);
+    // Every free cell is known at the end, and so is every wall cell that borders the floor.
+    assert_eq!(report.goal_unknown, 0);
+    assert_eq!(report.goal_cells, 50 * 50 - 4);
+}
+
+#[test]
+fn same_seed_same_run() {
+    for env in PaperEnv::ALL {
+        let config = Config {
+            robots: 5,
+            seed: 99,
+            ..Config::default()
+        };
+        let a = Simulation::new(env.shipped(), &config).unwrap().run();
+        let b = Simulation::new(env.shipped(), &config).unwrap().run();
+        assert_eq!(a, b);
+        let other = Config { seed: 100, ..config };
+        let c = Simulation::new(env.shipped(), &other).unwrap().run();
+        assert_ne!(a.robots, c.robots, "a different seed starts elsewhere");
+    }
+}
+
+#[test]
+fn end_conditions_max_steps_and_stall() {
+    let config = Config {
+        robots: 3,
+        max_steps: Some(10),
+        ..Config::default()
+    };
+    let report = Simulation::new(PaperEnv::Maze.shipped(), &config).unwrap().run();
+    assert!(!report.complete);
+    assert_eq!(report.reason, Some("max-steps"));
+    assert_eq!(report.steps, 10);
+    assert!(report.goal_unknown > 0);
+
+    // A map the start sensing already completes ends at time 0.
+    let boxed = swarmex_grid::ascii::parse("#####\n#...#\n#####\n").unwrap();
+    let config = Config {
+        robots: 3,
+        stall_steps: Some(7),
+        ..Config::default()
+    };
+    let mut sim = Simulation::new(boxed, &config).unwrap();
+    let report = sim.run();
+    // Three robots fill the corridor: all known at once, complete at time 0.
+    assert!(report.complete);
+    assert_eq!(report.steps, 0);
+    assert_eq!(sim.end(), Some(End::Complete));
+}
+
+#[test]
+fn stall_ends_a_run_where_nobody_can_move() {
+    // Sensor range 0: robots learn only the cells they stand on, so the walls stay unknown, the map never
+    // completes, and the robots end up pushing against unknown walls (passable for planning, not for
+    // motion) until the stall rule stops the run.
+    let truth = swarmex_grid::ascii::parse("#######\n#.....#\n#######\n").unwrap();
+    let config = Config {
+        robots: 2,
+        start: swarmex_sim::StartMode::Fixed,
+        starts: vec![[1, 1], [2, 1]],
+        sensor_range: 0.0,
+        stall_steps: Some(5),
+        ..Config::default()
+    };
+    let report = Simulation::new(truth, &config).unwrap().run();
+    assert!(!report.complete);
+    assert_eq!(report.reason, Some("stall"), "{report:?}");
+}

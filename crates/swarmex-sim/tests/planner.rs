@@ -1,0 +1,261 @@
+//! The Tang-Jarvis planner on hand-made snapshots, and against a literal reading of SPEC 5.
+
+use proptest::prelude::*;
+use proptest::strategy::Strategy as PropStrategy;
+use swarmex_dt::{step_cost, Dist, DistanceTransform};
+use swarmex_grid::{step, Grid, Knowledge, NEIGHBOURS};
+use swarmex_sim::snapshot::Snapshot;
+use swarmex_sim::{Criterion, Plan, Selection, Strategy, TangJarvis, TangJarvisParams, TeamView};
+
+fn params(criterion: Criterion, selection: Selection) -> TangJarvisParams {
+    TangJarvisParams {
+        criterion,
+        selection,
+        tie_epsilon: 1e-9,
+    }
+}
+
+/// Plans one moment drawn as rows of `#`, `.`, `?` and robot letters (`A` is robot 0, `B` robot 1, ...,
+/// each on a known free cell) and returns, per robot, (target, next, fallback) as coordinates.
+fn plan(rows: &[&str], p: TangJarvisParams) -> Vec<(Option<[usize; 2]>, [usize; 2], bool)> {
+    let mut robots: Vec<(char, [i64; 2])> = Vec::new();
+    for (y, row) in rows.iter().enumerate() {
+        for (x, ch) in row.chars().enumerate() {
+            if ch.is_ascii_uppercase() {
+                robots.push((ch, [x as i64, y as i64]));
+            }
+        }
+    }
+    robots.sort();
+    let snapshot = Snapshot {
+        rows: rows
+            .iter()
+            .map(|r| r.chars().map(|c| if c.is_ascii_uppercase() { '.' } else { c }).collect())
+            .collect(),
+        robots: robots.iter().map(|r| r.1).collect(),
+    };
+    let (known, positions) = snapshot.to_map().unwrap();
+    let plans = plan_map(&known, &positions, p);
+    let xy = |c: usize| {
+        let (x, y) = known.xy(c);
+        [x, y]
+    };
+    plans
+        .iter()
+        .zip(&positions)
+        .map(|(plan, &pos)| (plan.target.map(xy), xy(plan.next(pos)), plan.fallback))
+        .collect()
+}
+
+fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisParams) -> Vec<Plan> {
+    let view = TeamView {
+        known,
+        positions,
+        corner_cutting: false,
+    };
+    let mut plans = vec![Plan::default(); positions.len()];
+    let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
+    TangJarvis::new(p).plan(&view, &mut rng, &mut plans);
+    plans
+}
+
+const PAPER: (Criterion, Selection) = (Criterion::Energy, Selection::MaxGap);
+
+#[test]
+fn lone_robot_takes_the_nearest_unknown_cell() {
+    let rows = ["#########", "#?...A.?#", "#########"];
+    let got = plan(&rows, params(PAPER.0, PAPER.1));
+    // Every cell is the lone robot's (O = +infinity): the tie goes to the smallest S.
+    assert_eq!(got, vec![(Some([7, 1]), [6, 1], false)]);
+    // With the unknown cells at equal distance, the smaller index wins.
+    let rows = ["#######", "#?.A.?#", "#######"];
+    assert_eq!(plan(&rows, params(PAPER.0, PAPER.1)), vec![(Some([1, 1]), [2, 1], false)]);
+}
+
+#[test]
+fn two_robots_in_a_corridor_head_opposite_ways() {
+    let rows = [
+        "##############",
+        "#???......???#",
+        "#???..AB..???#",
+        "#???......???#",
+        "##############",
+    ];
+    for selection in [Selection::MaxGap, Selection::NearestOwn] {
+        let got = plan(&rows, params(Criterion::Energy, selection));
+        let (a, b) = (got[0], got[1]);
+        assert!(a.0.unwrap()[0] <= 3 && b.0.unwrap()[0] >= 10, "{got:?}");
+        assert_eq!(a.1[0], 5, "A steps left: {got:?}");
+        assert_eq!(b.1[0], 8, "B steps right: {got:?}");
+    }
+}
+
+#[test]
+fn a_cell_only_i_can_reach_counts_as_mine() {
+    // A stands between (1,1) and B, so B cannot reach (1,1): O_A is +infinity there, which ranks above the
+    // nearer (6,1) where A's gap is finite.
+    let rows = ["###########", "#?..A.?..B#", "###########"];
+    let got = plan(&rows, params(Criterion::Energy, Selection::MaxGap));
+    assert_eq!(got[0], (Some([1, 1]), [3, 1], false));
+    // With nearest-own, A takes its nearest candidate instead.
+    let got = plan(&rows, params(Criterion::Energy, Selection::NearestOwn));
+    assert_eq!(got[0], (Some([6, 1]), [5, 1], false));
+}
+
+#[test]
+fn energy_stays_and_time_moves_when_nothing_qualifies() {
+    // B can reach only (6,1), and A is nearer to it: B has no candidate.
+    let rows = ["###########", "#?..A.?..B#", "###########"];
+    let energy = plan(&rows, params(Criterion::Energy, Selection::MaxGap));
+    assert_eq!(energy[1], (None, [9, 1], true));
+    let time = plan(&rows, params(Criterion::Time, Selection::MaxGap));
+    assert_eq!(time[1], (Some([6, 1]), [8, 1], true));
+    // No reachable unknown at all: stay under either criterion.
+    let closed = ["#####", "#.A.#", "#####"];
+    for criterion in [Criterion::Energy, Criterion::Time] {
+        let got = plan(&closed, params(criterion, Selection::MaxGap));
+        assert_eq!(got, vec![(None, [2, 1], true)]);
+    }
+}
+
+#[test]
+fn tied_robots_share_a_candidate() {
+    let rows = ["#######", "#A.?.B#", "#######"];
+    let got = plan(&rows, params(PAPER.0, PAPER.1));
+    assert_eq!(got, vec![(Some([3, 1]), [2, 1], false), (Some([3, 1]), [4, 1], false)]);
+}
+
+#[test]
+fn paths_go_round_known_walls_and_never_cut_corners() {
+    let rows = ["######", "#A#??#", "#...?#", "######"];
+    let got = plan(&rows, params(PAPER.0, PAPER.1));
+    // (1,1) -> (2,2) would cut the corner of (2,1); the only way is down first.
+    assert_eq!(got[0].1, [1, 2]);
+}
+
+// ---- A literal reading of SPEC 5, one robot at a time, with a real multi-source Others-Map. ----
+
+fn reference(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisParams) -> Vec<(Option<usize>, usize, bool)> {
+    let n = positions.len();
+    let mut dt = DistanceTransform::new();
+    let mut s = Grid::new(1, 1, Dist::ZERO);
+    let mut o = Grid::new(1, 1, Dist::ZERO);
+    let mut out = Vec::new();
+    for i in 0..n {
+        let others: Vec<usize> = (0..n).filter(|&j| j != i).map(|j| positions[j]).collect();
+        dt.compute(known, &[positions[i]], &others, false, &mut s);
+        if n > 1 {
+            dt.compute(known, &others, &[positions[i]], false, &mut o);
+        } else {
+            o = known.same_size(Dist::UNREACHABLE);
+        }
+        let cells = |d: Dist| d.to_cells().unwrap_or(f64::INFINITY);
+        let mut candidates = Vec::new();
+        for c in 0..known.len() {
+            if !known[c].is_unknown() || !s[c].is_reachable() {
+                continue;
+            }
+            let (sc, oc) = (cells(s[c]), cells(o[c]));
+            if sc > 0.0 && oc >= sc && oc > 0.0 {
+                candidates.push((c, sc, oc - sc));
+            }
+        }
+        let goal = match p.selection {
+            Selection::MaxGap => {
+                let best = candidates.iter().map(|x| x.2).fold(f64::NEG_INFINITY, f64::max);
+                candidates
+                    .iter()
+                    .filter(|x| if best.is_infinite() { x.2.is_infinite() } else { x.2 >= best - p.tie_epsilon })
+                    .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
+                    .map(|x| x.0)
+            }
+            Selection::NearestOwn => candidates
+                .iter()
+                .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
+                .map(|x| x.0),
+        };
+        let fallback = goal.is_none();
+        let goal = goal.or_else(|| match p.criterion {
+            Criterion::Energy => None,
+            Criterion::Time => (0..known.len())
+                .filter(|&c| known[c].is_unknown() && s[c].is_reachable())
+                .min_by_key(|&c| (s[c], c)),
+        });
+        let next = match goal {
+            None => positions[i],
+            Some(g) => {
+                let mut cur = g;
+                loop {
+                    let pred = NEIGHBOURS
+                        .iter()
+                        .filter_map(|&(dx, dy)| {
+                            let q = step(known, cur, dx, dy, false)?;
+                            (s[q].is_reachable() && s[q].0 + step_cost(dx, dy) == s[cur].0).then_some(q)
+                        })
+                        .min()
+                        .unwrap();
+                    if pred == positions[i] {
+                        break cur;
+                    }
+                    cur = pred;
+                }
+            }
+        };
+        out.push((goal, next, fallback));
+    }
+    out
+}
+
+fn snapshot_strategy() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {
+    (2usize..14, 2usize..14, 1usize..6).prop_flat_map(|(w, h, n)| {
+        (
+            proptest::collection::vec(0u8..10, w * h),
+            proptest::collection::vec(any::<proptest::sample::Index>(), n),
+        )
+            .prop_map(move |(rolls, picks)| {
+                let cells = rolls
+                    .iter()
+                    .map(|&r| match r {
+                        0..=1 => Knowledge::Obstacle,
+                        2..=5 => Knowledge::Unknown,
+                        _ => Knowledge::Free,
+                    })
+                    .collect();
+                let mut grid = Grid::from_vec(w, h, cells).unwrap();
+                let mut robots = Vec::new();
+                for p in picks {
+                    let c = p.index(grid.len());
+                    if !robots.contains(&c) {
+                        grid[c] = Knowledge::Free;
+                        robots.push(c);
+                    }
+                }
+                (grid, robots)
+            })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn matches_the_literal_definition(
+        (known, robots) in snapshot_strategy(),
+        time in any::<bool>(),
+        nearest in any::<bool>(),
+        wide_ties in any::<bool>(),
+    ) {
+        let p = TangJarvisParams {
+            criterion: if time { Criterion::Time } else { Criterion::Energy },
+            selection: if nearest { Selection::NearestOwn } else { Selection::MaxGap },
+            tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
+        };
+        let expected = reference(&known, &robots, p);
+        let got: Vec<_> = plan_map(&known, &robots, p)
+            .iter()
+            .zip(&robots)
+            .map(|(plan, &pos)| (plan.target, plan.next(pos), plan.fallback))
+            .collect();
+        prop_assert_eq!(got, expected, "{:?} robots {:?}", known, robots);
+    }
+}
