@@ -47,7 +47,8 @@ impl ConfigArgs {
         let mut config = match &self.config {
             Some(path) => {
                 let text = read_text(path, "config file")?;
-                Config::from_toml(&text).map_err(|e| bad(format!("config file {}: {e}", path.display())))?
+                Config::from_toml(&text)
+                    .map_err(|e| bad(format!("config file {}: {e}", path.display())))?
             }
             None => Config::default(),
         };

@@ -24,9 +24,19 @@ fn rejects(args: &[&str], needle: &str) {
     let out = swarmex(args);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: expected {needle:?} in {err}");
-    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
-    assert!(stdout(&out).is_empty(), "nothing on stdout: {}", stdout(&out));
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected {needle:?} in {err}"
+    );
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{err}"
+    );
+    assert!(
+        stdout(&out).is_empty(),
+        "nothing on stdout: {}",
+        stdout(&out)
+    );
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
@@ -37,7 +47,9 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 
 #[test]
 fn run_json_has_the_documented_fields() {
-    let out = swarmex(&["run", "--env", "empty", "--robots", "3", "--seed", "4", "--json"]);
+    let out = swarmex(&[
+        "run", "--env", "empty", "--robots", "3", "--seed", "4", "--json",
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
     assert_eq!(text.lines().count(), 1, "exactly one JSON object");
@@ -70,20 +82,39 @@ fn run_json_has_the_documented_fields() {
 
 #[test]
 fn same_seed_gives_the_same_json() {
-    let args = ["run", "--env", "chamber", "--robots", "5", "--seed", "17", "--json"];
+    let args = [
+        "run", "--env", "chamber", "--robots", "5", "--seed", "17", "--json",
+    ];
     let a = stdout(&swarmex(&args));
     let b = stdout(&swarmex(&args));
     assert!(!a.is_empty());
     assert_eq!(a, b);
-    let c = stdout(&swarmex(&["run", "--env", "chamber", "--robots", "5", "--seed", "18", "--json"]));
+    let c = stdout(&swarmex(&[
+        "run", "--env", "chamber", "--robots", "5", "--seed", "18", "--json",
+    ]));
     assert_ne!(a, c);
 }
 
 #[test]
 fn options_come_from_toml_then_set_then_flags() {
     let dir = tempfile::tempdir().unwrap();
-    let toml = write(dir.path(), "c.toml", "robots = 2\nsensor_range = 3\nselection = \"nearest-own\"\n");
-    let out = swarmex(&["run", "--config", &toml, "--set", "sensor_range=4", "--set", "robots=6", "--robots", "3", "--json"]);
+    let toml = write(
+        dir.path(),
+        "c.toml",
+        "robots = 2\nsensor_range = 3\nselection = \"nearest-own\"\n",
+    );
+    let out = swarmex(&[
+        "run",
+        "--config",
+        &toml,
+        "--set",
+        "sensor_range=4",
+        "--set",
+        "robots=6",
+        "--robots",
+        "3",
+        "--json",
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let v: Value = serde_json::from_str(&stdout(&out)).unwrap();
     assert_eq!(v["config"]["robots"], 3);
@@ -101,15 +132,32 @@ fn max_steps_ends_a_run_incomplete() {
     assert_eq!(v["reason"], "max-steps");
     assert_eq!(v["steps"], 5);
     let human = stdout(&swarmex(&["run", "--env", "maze", "--max-steps", "5"]));
-    assert!(human.contains("INCOMPLETE after 5 steps (max-steps)"), "{human}");
+    assert!(
+        human.contains("INCOMPLETE after 5 steps (max-steps)"),
+        "{human}"
+    );
 }
 
 #[test]
 fn map_files_load_and_png_is_drawn() {
     let dir = tempfile::tempdir().unwrap();
-    let map = write(dir.path(), "room.txt", "##########\n#........#\n#..##....#\n#........#\n##########\n");
+    let map = write(
+        dir.path(),
+        "room.txt",
+        "##########\n#........#\n#..##....#\n#........#\n##########\n",
+    );
     let png = dir.path().join("run.png");
-    let out = swarmex(&["run", "--map", &map, "--robots", "2", "--png", png.to_str().unwrap(), "--cell-px", "8"]);
+    let out = swarmex(&[
+        "run",
+        "--map",
+        &map,
+        "--robots",
+        "2",
+        "--png",
+        png.to_str().unwrap(),
+        "--cell-px",
+        "8",
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stdout(&out).contains("complete after"));
     let img = image::open(&png).unwrap().to_rgb8();
@@ -141,7 +189,8 @@ fn plan_prints_targets_and_next_steps() {
     let snap = write(
         dir.path(),
         "t.json",
-        &serde_json::json!({"rows": ["#######", "#?.....#"], "robots": [[2, 1], [5, 1]]}).to_string(),
+        &serde_json::json!({"rows": ["#######", "#?.....#"], "robots": [[2, 1], [5, 1]]})
+            .to_string(),
     );
     rejects(&["plan", &snap], "rows[1] has 8 cells, expected 7");
     let snap = write(
@@ -150,8 +199,12 @@ fn plan_prints_targets_and_next_steps() {
         &serde_json::json!({"rows": ["########", "#?.....#", "#......#", "########"], "robots": [[2, 1], [5, 1]]}).to_string(),
     );
     let energy: Value = serde_json::from_str(&stdout(&swarmex(&["plan", &snap]))).unwrap();
-    assert_eq!(energy["robots"][1], serde_json::json!({"target": null, "next": [5, 1], "fallback": true}));
-    let time: Value = serde_json::from_str(&stdout(&swarmex(&["plan", &snap, "--criterion", "time"]))).unwrap();
+    assert_eq!(
+        energy["robots"][1],
+        serde_json::json!({"target": null, "next": [5, 1], "fallback": true})
+    );
+    let time: Value =
+        serde_json::from_str(&stdout(&swarmex(&["plan", &snap, "--criterion", "time"]))).unwrap();
     assert_eq!(time["robots"][1]["fallback"], true);
     assert_eq!(time["robots"][1]["target"], serde_json::json!([1, 1]));
     // Round A: (5,1) -> (4,1) -> (3,1) -> (2,2) -> (1,1); among equal predecessors the smaller index.
@@ -171,7 +224,12 @@ fn generate_reproduces_the_shipped_maps() {
 
 #[test]
 fn every_command_has_help() {
-    for args in [vec!["--help"], vec!["run", "--help"], vec!["plan", "--help"], vec!["generate", "--help"]] {
+    for args in [
+        vec!["--help"],
+        vec!["run", "--help"],
+        vec!["plan", "--help"],
+        vec!["generate", "--help"],
+    ] {
         let out = swarmex(&args);
         assert!(out.status.success(), "{args:?}");
         assert!(stdout(&out).contains("Usage:"), "{args:?}");
@@ -182,13 +240,37 @@ fn every_command_has_help() {
 fn bad_maps_are_rejected_with_their_place() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    rejects(&["run", "--map", "/nonexistent/m.txt"], "cannot read map file /nonexistent/m.txt");
+    rejects(
+        &["run", "--map", "/nonexistent/m.txt"],
+        "cannot read map file /nonexistent/m.txt",
+    );
     rejects(&["run", "--map", &write(d, "e.txt", "")], "is empty");
-    rejects(&["run", "--map", &write(d, "r.txt", "####\n#..#\n#.#\n")], "line 3: row has 3 cells, expected 4");
-    rejects(&["run", "--map", &write(d, "c.txt", "####\n#.x#\n####\n")], "line 2, column 3");
-    rejects(&["run", "--map", &write(d, "w.txt", "####\n####\n")], "no free cell");
-    rejects(&["run", "--map", &write(d, "s.txt", "#####\n#...#\n#####\n"), "--robots", "4"], "do not fit the start cluster");
-    rejects(&["run", "--set", "map=office"], "neither a built-in environment");
+    rejects(
+        &["run", "--map", &write(d, "r.txt", "####\n#..#\n#.#\n")],
+        "line 3: row has 3 cells, expected 4",
+    );
+    rejects(
+        &["run", "--map", &write(d, "c.txt", "####\n#.x#\n####\n")],
+        "line 2, column 3",
+    );
+    rejects(
+        &["run", "--map", &write(d, "w.txt", "####\n####\n")],
+        "no free cell",
+    );
+    rejects(
+        &[
+            "run",
+            "--map",
+            &write(d, "s.txt", "#####\n#...#\n#####\n"),
+            "--robots",
+            "4",
+        ],
+        "do not fit the start cluster",
+    );
+    rejects(
+        &["run", "--set", "map=office"],
+        "neither a built-in environment",
+    );
 }
 
 #[test]
@@ -202,25 +284,88 @@ fn bad_options_are_rejected() {
     rejects(&["run", "--robots", "many"], "--robots many");
     rejects(&["run", "--seed", "-1"], "--seed -1");
     rejects(&["run", "--set", "stay_cost=-0.5"], "stay_cost");
-    rejects(&["run", "--config", &write(d, "bad.toml", "robots = 3\nrobots = 4\n")], "bad.toml");
-    rejects(&["run", "--config", &write(d, "bad2.toml", "sensor_range = \"far\"\n")], "line 1");
-    rejects(&["run", "--config", "/nonexistent/c.toml"], "cannot read config file");
+    rejects(
+        &[
+            "run",
+            "--config",
+            &write(d, "bad.toml", "robots = 3\nrobots = 4\n"),
+        ],
+        "bad.toml",
+    );
+    rejects(
+        &[
+            "run",
+            "--config",
+            &write(d, "bad2.toml", "sensor_range = \"far\"\n"),
+        ],
+        "line 1",
+    );
+    rejects(
+        &["run", "--config", "/nonexistent/c.toml"],
+        "cannot read config file",
+    );
     // clap's own errors also exit with 2.
     rejects(&["run", "--criterion", "fast"], "invalid value 'fast'");
-    rejects(&["run", "--env", "maze", "--map", "x.txt"], "cannot be used with");
-    rejects(&["run", "--set", "start=fixed", "--set", "starts=[[1,1]]"], "needs one cell in `starts` per robot");
+    rejects(
+        &["run", "--env", "maze", "--map", "x.txt"],
+        "cannot be used with",
+    );
+    rejects(
+        &["run", "--set", "start=fixed", "--set", "starts=[[1,1]]"],
+        "needs one cell in `starts` per robot",
+    );
 }
 
 #[test]
 fn bad_snapshots_are_rejected() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    rejects(&["plan", &write(d, "a.json", "{\"rows\": [\"...\"], \"robots\": [[0, 0]]")], "a.json");
-    rejects(&["plan", &write(d, "b.json", "{\"rows\": [\"#.#\"], \"robots\": [[0, 0]]}")], "stands on '#'");
-    rejects(&["plan", &write(d, "c.json", "{\"rows\": [\"#.#\"], \"robots\": [[5, 0]]}")], "outside the 3x1 map");
-    rejects(&["plan", &write(d, "d.json", "{\"rows\": [\"#.#\"], \"robots\": []}")], "\"robots\" is empty");
-    rejects(&["plan", &write(d, "e.json", "{\"rows\": [\"#.Q\"], \"robots\": [[1, 0]]}")], "unexpected character 'Q'");
-    rejects(&["plan", &write(d, "f.json", "{\"rows\": [\"#..\"], \"robots\": [[1, 0]], \"extra\": 1}")], "unknown field");
+    rejects(
+        &[
+            "plan",
+            &write(d, "a.json", "{\"rows\": [\"...\"], \"robots\": [[0, 0]]"),
+        ],
+        "a.json",
+    );
+    rejects(
+        &[
+            "plan",
+            &write(d, "b.json", "{\"rows\": [\"#.#\"], \"robots\": [[0, 0]]}"),
+        ],
+        "stands on '#'",
+    );
+    rejects(
+        &[
+            "plan",
+            &write(d, "c.json", "{\"rows\": [\"#.#\"], \"robots\": [[5, 0]]}"),
+        ],
+        "outside the 3x1 map",
+    );
+    rejects(
+        &[
+            "plan",
+            &write(d, "d.json", "{\"rows\": [\"#.#\"], \"robots\": []}"),
+        ],
+        "\"robots\" is empty",
+    );
+    rejects(
+        &[
+            "plan",
+            &write(d, "e.json", "{\"rows\": [\"#.Q\"], \"robots\": [[1, 0]]}"),
+        ],
+        "unexpected character 'Q'",
+    );
+    rejects(
+        &[
+            "plan",
+            &write(
+                d,
+                "f.json",
+                "{\"rows\": [\"#..\"], \"robots\": [[1, 0]], \"extra\": 1}",
+            ),
+        ],
+        "unknown field",
+    );
     rejects(&["plan", &write(d, "g.json", "[1, 2]")], "g.json");
     rejects(&["plan", "/nonexistent/s.json"], "cannot read snapshot");
 }
@@ -229,8 +374,20 @@ fn bad_snapshots_are_rejected() {
 fn a_failed_png_write_leaves_nothing_behind() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("missing-dir").join("run.png");
-    let out = swarmex(&["run", "--env", "empty", "--robots", "1", "--png", target.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1), "an output failure is not bad input");
+    let out = swarmex(&[
+        "run",
+        "--env",
+        "empty",
+        "--robots",
+        "1",
+        "--png",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "an output failure is not bad input"
+    );
     assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
     assert!(!target.exists());
 }

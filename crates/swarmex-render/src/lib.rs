@@ -70,10 +70,7 @@ pub fn trajectories(
     }
     let centre = |c: usize| {
         let (x, y) = truth.xy(c);
-        (
-            (x as f32 + 0.5) * px as f32,
-            (y as f32 + 0.5) * px as f32,
-        )
+        ((x as f32 + 0.5) * px as f32, (y as f32 + 0.5) * px as f32)
     };
     let width = (px as f32 * 0.22).max(1.0);
     for (i, trail) in trails.iter().enumerate() {
@@ -87,10 +84,22 @@ pub fn trajectories(
         if let (Some(&first), Some(&last)) = (trail.first(), trail.last()) {
             let (sx, sy) = centre(first);
             disc(&mut img, sx, sy, px as f32 * 0.7, OBSTACLE);
-            disc(&mut img, sx, sy, px as f32 * 0.7 - width.max(1.5) * 0.6, colour);
+            disc(
+                &mut img,
+                sx,
+                sy,
+                px as f32 * 0.7 - width.max(1.5) * 0.6,
+                colour,
+            );
             let (ex, ey) = centre(last);
             disc(&mut img, ex, ey, px as f32 * 0.42, OBSTACLE);
-            disc(&mut img, ex, ey, px as f32 * 0.42 - width.max(1.5) * 0.5, colour);
+            disc(
+                &mut img,
+                ex,
+                ey,
+                px as f32 * 0.42 - width.max(1.5) * 0.5,
+                colour,
+            );
         }
     }
     img
@@ -99,7 +108,10 @@ pub fn trajectories(
 /// Encodes an image as PNG bytes.
 pub fn png_bytes(img: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )?;
     Ok(bytes)
 }
 

@@ -207,9 +207,9 @@ impl Config {
             value: value.into(),
             reason,
         };
-        let updated: Config = table.try_into().map_err(|e: toml::de::Error| {
-            bad(e.message().trim().to_string())
-        })?;
+        let updated: Config = table
+            .try_into()
+            .map_err(|e: toml::de::Error| bad(e.message().trim().to_string()))?;
         updated.validate()?;
         *self = updated;
         Ok(())
@@ -243,7 +243,12 @@ impl Config {
         }
         let finite_nonneg = |v: f64| v.is_finite() && v >= 0.0;
         check(self.robots >= 1, "robots", self.robots, "at least 1")?;
-        check(self.robots <= 1 << 24, "robots", self.robots, "at most 16777216")?;
+        check(
+            self.robots <= 1 << 24,
+            "robots",
+            self.robots,
+            "at most 16777216",
+        )?;
         check(
             finite_nonneg(self.sensor_range),
             "sensor_range",
@@ -280,19 +285,14 @@ impl Config {
             self.replan_every,
             "at least 1",
         )?;
+        check(self.max_steps != Some(0), "max_steps", 0, "at least 1")?;
+        check(self.stall_steps != Some(0), "stall_steps", 0, "at least 1")?;
         check(
-            self.max_steps != Some(0),
-            "max_steps",
-            0,
-            "at least 1",
+            !self.map.is_empty(),
+            "map",
+            "\"\"",
+            "a built-in name or a file path",
         )?;
-        check(
-            self.stall_steps != Some(0),
-            "stall_steps",
-            0,
-            "at least 1",
-        )?;
-        check(!self.map.is_empty(), "map", "\"\"", "a built-in name or a file path")?;
         Ok(())
     }
 
@@ -344,10 +344,14 @@ mod tests {
 
     #[test]
     fn toml_errors_name_the_line() {
-        let e = Config::from_toml("robots = 3\nsensor_rang = 4\n").unwrap_err().to_string();
+        let e = Config::from_toml("robots = 3\nsensor_rang = 4\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 2"), "{e}");
         assert!(e.contains("sensor_rang"), "{e}");
-        let e = Config::from_toml("criterion = \"fast\"\n").unwrap_err().to_string();
+        let e = Config::from_toml("criterion = \"fast\"\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("fast"), "{e}");
     }
 
@@ -375,15 +379,33 @@ mod tests {
     fn set_rejects_what_does_not_fit() {
         let mut c = Config::default();
         let before = c.clone();
-        assert!(matches!(c.set_pair("robots"), Err(ConfigError::NotKeyValue(_))));
-        assert!(matches!(c.set_pair("robot=3"), Err(ConfigError::UnknownKey { .. })));
+        assert!(matches!(
+            c.set_pair("robots"),
+            Err(ConfigError::NotKeyValue(_))
+        ));
+        assert!(matches!(
+            c.set_pair("robot=3"),
+            Err(ConfigError::UnknownKey { .. })
+        ));
         let e = c.set_pair("criterion=fast").unwrap_err().to_string();
         assert!(e.contains("criterion = fast"), "{e}");
         assert!(e.contains("energy"), "{e}");
-        assert!(matches!(c.set_pair("robots=0"), Err(ConfigError::OutOfRange { .. })));
-        assert!(matches!(c.set_pair("robots=-2"), Err(ConfigError::BadValue { .. })));
-        assert!(matches!(c.set_pair("stay_cost=-1"), Err(ConfigError::OutOfRange { .. })));
-        assert!(matches!(c.set_pair("replan_every=0"), Err(ConfigError::OutOfRange { .. })));
+        assert!(matches!(
+            c.set_pair("robots=0"),
+            Err(ConfigError::OutOfRange { .. })
+        ));
+        assert!(matches!(
+            c.set_pair("robots=-2"),
+            Err(ConfigError::BadValue { .. })
+        ));
+        assert!(matches!(
+            c.set_pair("stay_cost=-1"),
+            Err(ConfigError::OutOfRange { .. })
+        ));
+        assert!(matches!(
+            c.set_pair("replan_every=0"),
+            Err(ConfigError::OutOfRange { .. })
+        ));
         assert_eq!(c, before, "a rejected override leaves the config unchanged");
     }
 }

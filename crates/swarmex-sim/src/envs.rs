@@ -92,7 +92,9 @@ impl FromStr for PaperEnv {
         PaperEnv::ALL
             .into_iter()
             .find(|e| e.name() == s)
-            .ok_or_else(|| format!("unknown environment {s:?}; expected maze, random, empty or chamber"))
+            .ok_or_else(|| {
+                format!("unknown environment {s:?}; expected maze, random, empty or chamber")
+            })
     }
 }
 
@@ -121,7 +123,16 @@ fn random_blocks(grid: &mut Grid<Terrain>, rng: &mut ChaCha8Rng) {
     let (w, h) = (grid.width(), grid.height());
     let interior = (w - 2) * (h - 2);
     let target = interior * 17 / 100;
-    const SHAPES: [(usize, usize); 8] = [(1, 1), (1, 1), (1, 1), (2, 1), (1, 2), (2, 2), (3, 1), (1, 3)];
+    const SHAPES: [(usize, usize); 8] = [
+        (1, 1),
+        (1, 1),
+        (1, 1),
+        (2, 1),
+        (1, 2),
+        (2, 2),
+        (3, 1),
+        (1, 3),
+    ];
     let mut filled = 0;
     let mut attempts = 0;
     while filled < target && attempts < interior * 20 {
@@ -274,10 +285,19 @@ const MIN_ROOM: usize = 6;
 const DOOR: usize = 2;
 
 /// Divides the free rectangle at `(x0, y0)` of size `wd x ht` by one wall, then each side in turn.
-fn divide(grid: &mut Grid<Terrain>, rng: &mut ChaCha8Rng, x0: usize, y0: usize, wd: usize, ht: usize) {
-    let can_split_x = wd >= 2 * MIN_ROOM + 1;
-    let can_split_y = ht >= 2 * MIN_ROOM + 1;
-    if !can_split_x && !can_split_y || (wd < 2 * MIN_ROOM + 4 && ht < 2 * MIN_ROOM + 4 && rng.random_bool(0.3)) {
+fn divide(
+    grid: &mut Grid<Terrain>,
+    rng: &mut ChaCha8Rng,
+    x0: usize,
+    y0: usize,
+    wd: usize,
+    ht: usize,
+) {
+    let can_split_x = wd > 2 * MIN_ROOM;
+    let can_split_y = ht > 2 * MIN_ROOM;
+    if !can_split_x && !can_split_y
+        || (wd < 2 * MIN_ROOM + 4 && ht < 2 * MIN_ROOM + 4 && rng.random_bool(0.3))
+    {
         return;
     }
     let vertical = if can_split_x && can_split_y {
@@ -286,16 +306,20 @@ fn divide(grid: &mut Grid<Terrain>, rng: &mut ChaCha8Rng, x0: usize, y0: usize, 
         can_split_x
     };
     let is_free = |grid: &Grid<Terrain>, x: isize, y: isize| {
-        grid.checked_index(x, y).is_some_and(|c| grid[c] == Terrain::Free)
+        grid.checked_index(x, y)
+            .is_some_and(|c| grid[c] == Terrain::Free)
     };
     if vertical {
         // A wall at column x, from y0 to y0 + ht - 1; its ends must not face a doorway.
         let options: Vec<usize> = (x0 + MIN_ROOM..x0 + wd - MIN_ROOM)
             .filter(|&x| {
-                !is_free(grid, x as isize, y0 as isize - 1) && !is_free(grid, x as isize, (y0 + ht) as isize)
+                !is_free(grid, x as isize, y0 as isize - 1)
+                    && !is_free(grid, x as isize, (y0 + ht) as isize)
             })
             .collect();
-        let Some(&x) = options.choose(rng) else { return };
+        let Some(&x) = options.choose(rng) else {
+            return;
+        };
         let door = rng.random_range(y0..y0 + ht - DOOR + 1);
         for y in y0..y0 + ht {
             if !(door..door + DOOR).contains(&y) {
@@ -308,10 +332,13 @@ fn divide(grid: &mut Grid<Terrain>, rng: &mut ChaCha8Rng, x0: usize, y0: usize, 
     } else {
         let options: Vec<usize> = (y0 + MIN_ROOM..y0 + ht - MIN_ROOM)
             .filter(|&y| {
-                !is_free(grid, x0 as isize - 1, y as isize) && !is_free(grid, (x0 + wd) as isize, y as isize)
+                !is_free(grid, x0 as isize - 1, y as isize)
+                    && !is_free(grid, (x0 + wd) as isize, y as isize)
             })
             .collect();
-        let Some(&y) = options.choose(rng) else { return };
+        let Some(&y) = options.choose(rng) else {
+            return;
+        };
         let door = rng.random_range(x0..x0 + wd - DOOR + 1);
         for x in x0..x0 + wd {
             if !(door..door + DOOR).contains(&x) {
@@ -347,7 +374,12 @@ mod tests {
                     assert_eq!(g[g.index(x, 0)], Terrain::Obstacle);
                     assert_eq!(g[g.index(x, h - 1)], Terrain::Obstacle);
                 }
-                let walls = g.cells().iter().filter(|&&t| t == Terrain::Obstacle).count() - (2 * w + 2 * h - 4);
+                let walls = g
+                    .cells()
+                    .iter()
+                    .filter(|&&t| t == Terrain::Obstacle)
+                    .count()
+                    - (2 * w + 2 * h - 4);
                 let share = walls as f64 / ((w - 2) * (h - 2)) as f64;
                 match env {
                     PaperEnv::Empty => assert_eq!(walls, 0),

@@ -183,7 +183,13 @@ impl Resolver {
     }
 
     /// Returns true when a robot at `from` may move to `to` now.
-    fn may_enter(&self, truth: &Grid<Terrain>, from: usize, to: usize, corner_cutting: bool) -> bool {
+    fn may_enter(
+        &self,
+        truth: &Grid<Terrain>,
+        from: usize,
+        to: usize,
+        corner_cutting: bool,
+    ) -> bool {
         let (fx, fy) = truth.xy(from);
         let (tx, ty) = truth.xy(to);
         let (dx, dy) = (tx as isize - fx as isize, ty as isize - fy as isize);
@@ -226,7 +232,13 @@ mod tests {
         corner_cutting: false,
     };
 
-    fn resolve(map: &str, positions: &[usize], wanted: &[usize], rules: MotionRules, seed: u64) -> Vec<usize> {
+    fn resolve(
+        map: &str,
+        positions: &[usize],
+        wanted: &[usize],
+        rules: MotionRules,
+        seed: u64,
+    ) -> Vec<usize> {
         let truth = ascii::parse(map).unwrap();
         let mut next = Vec::new();
         Resolver::new().resolve(
@@ -255,7 +267,10 @@ mod tests {
             assert!(next == vec![1, 2] || next == vec![0, 1], "{next:?}");
             winners[usize::from(next[1] == 1)] += 1;
         }
-        assert!(winners[0] > 0 && winners[1] > 0, "the random order decides: {winners:?}");
+        assert!(
+            winners[0] > 0 && winners[1] > 0,
+            "the random order decides: {winners:?}"
+        );
     }
 
     #[test]
@@ -285,11 +300,18 @@ mod tests {
         let map = "...\n...\n";
         for seed in 0..20 {
             let next = resolve(map, &[0, 1, 2], &[3, 4, 5], rules, seed);
-            let moved = next.iter().zip([0, 1, 2]).filter(|(a, b)| **a != *b).count();
+            let moved = next
+                .iter()
+                .zip([0, 1, 2])
+                .filter(|(a, b)| **a != *b)
+                .count();
             assert_eq!(moved, 1, "{next:?}");
         }
         // Two robots three cells apart are not congested.
-        assert_eq!(resolve("....\n....\n", &[0, 3], &[4, 7], rules, 0), vec![4, 7]);
+        assert_eq!(
+            resolve("....\n....\n", &[0, 3], &[4, 7], rules, 0),
+            vec![4, 7]
+        );
         // A robot that wants to stay does not use up the group's move.
         assert_eq!(resolve(map, &[0, 1], &[0, 4], rules, 0), vec![0, 4]);
     }

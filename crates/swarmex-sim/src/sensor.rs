@@ -141,7 +141,10 @@ mod tests {
         assert_eq!(known[truth.index(6, 1)], Knowledge::Unknown);
         assert_eq!(known[truth.index(3, 0)], Knowledge::Free);
         assert_eq!(known[truth.index(6, 0)], Knowledge::Unknown, "out of range");
-        assert_eq!(fresh.len(), known.cells().iter().filter(|k| !k.is_unknown()).count());
+        assert_eq!(
+            fresh.len(),
+            known.cells().iter().filter(|k| !k.is_unknown()).count()
+        );
         // Without line of sight everything in range is seen.
         let mut all = truth.same_size(Knowledge::Unknown);
         Sensor::new(5.0, false).sense(&truth, &mut all, at, |_| {});

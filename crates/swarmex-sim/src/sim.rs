@@ -234,7 +234,12 @@ impl Simulation {
         }
         let p = &mut self.pipeline;
         let w = &mut self.world;
-        p.plan(w, &mut *self.strategy, &mut self.strategy_rng, self.config.replan_every);
+        p.plan(
+            w,
+            &mut *self.strategy,
+            &mut self.strategy_rng,
+            self.config.replan_every,
+        );
         p.resolve(w, &mut self.motion_rng);
         let moved = p.apply_moves(w);
         p.charge(w);

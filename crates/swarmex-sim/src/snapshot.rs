@@ -34,7 +34,9 @@ pub enum SnapshotError {
         found: usize,
     },
     /// A character other than `#`, `.` and `?`.
-    #[error("rows[{row}], column {column}: unexpected character {found:?}, expected '#', '.' or '?'")]
+    #[error(
+        "rows[{row}], column {column}: unexpected character {found:?}, expected '#', '.' or '?'"
+    )]
     BadChar {
         /// The row, from 0.
         row: usize,
@@ -108,11 +110,18 @@ impl Snapshot {
                     '#' => Knowledge::Obstacle,
                     '.' => Knowledge::Free,
                     '?' => Knowledge::Unknown,
-                    _ => return Err(SnapshotError::BadChar { row, column, found: ch }),
+                    _ => {
+                        return Err(SnapshotError::BadChar {
+                            row,
+                            column,
+                            found: ch,
+                        })
+                    }
                 });
             }
         }
-        let grid = Grid::from_vec(width, self.rows.len(), cells).expect("rows are all `width` long");
+        let grid =
+            Grid::from_vec(width, self.rows.len(), cells).expect("rows are all `width` long");
         if self.robots.is_empty() {
             return Err(SnapshotError::NoRobots);
         }
@@ -150,7 +159,10 @@ impl Snapshot {
 mod tests {
     use super::*;
 
-    fn snap(rows: &[&str], robots: &[[i64; 2]]) -> Result<(Grid<Knowledge>, Vec<usize>), SnapshotError> {
+    fn snap(
+        rows: &[&str],
+        robots: &[[i64; 2]],
+    ) -> Result<(Grid<Knowledge>, Vec<usize>), SnapshotError> {
         Snapshot {
             rows: rows.iter().map(|s| s.to_string()).collect(),
             robots: robots.to_vec(),
@@ -168,13 +180,34 @@ mod tests {
     #[test]
     fn rejects_bad_snapshots() {
         assert_eq!(snap(&[], &[[0, 0]]), Err(SnapshotError::NoRows));
-        assert!(matches!(snap(&["..", "."], &[[0, 0]]), Err(SnapshotError::Ragged { row: 1, .. })));
-        assert!(matches!(snap(&[".x"], &[[0, 0]]), Err(SnapshotError::BadChar { column: 1, .. })));
+        assert!(matches!(
+            snap(&["..", "."], &[[0, 0]]),
+            Err(SnapshotError::Ragged { row: 1, .. })
+        ));
+        assert!(matches!(
+            snap(&[".x"], &[[0, 0]]),
+            Err(SnapshotError::BadChar { column: 1, .. })
+        ));
         assert_eq!(snap(&[".."], &[]), Err(SnapshotError::NoRobots));
-        assert!(matches!(snap(&[".."], &[[2, 0]]), Err(SnapshotError::Outside { .. })));
-        assert!(matches!(snap(&[".."], &[[-1, 0]]), Err(SnapshotError::Outside { .. })));
-        assert!(matches!(snap(&[".#"], &[[1, 0]]), Err(SnapshotError::NotFree { found: '#', .. })));
-        assert!(matches!(snap(&[".?"], &[[1, 0]]), Err(SnapshotError::NotFree { found: '?', .. })));
-        assert!(matches!(snap(&[".."], &[[0, 0], [0, 0]]), Err(SnapshotError::Shared { other: 0, .. })));
+        assert!(matches!(
+            snap(&[".."], &[[2, 0]]),
+            Err(SnapshotError::Outside { .. })
+        ));
+        assert!(matches!(
+            snap(&[".."], &[[-1, 0]]),
+            Err(SnapshotError::Outside { .. })
+        ));
+        assert!(matches!(
+            snap(&[".#"], &[[1, 0]]),
+            Err(SnapshotError::NotFree { found: '#', .. })
+        ));
+        assert!(matches!(
+            snap(&[".?"], &[[1, 0]]),
+            Err(SnapshotError::NotFree { found: '?', .. })
+        ));
+        assert!(matches!(
+            snap(&[".."], &[[0, 0], [0, 0]]),
+            Err(SnapshotError::Shared { other: 0, .. })
+        ));
     }
 }

@@ -195,9 +195,17 @@ mod tests {
             ..Config::default()
         };
         let e = place(&open(20), &config, &mut ChaCha8Rng::seed_from_u64(0)).unwrap_err();
-        assert!(matches!(e, StartError::ClusterTooSmall { robots: 30, .. }), "{e}");
+        assert!(
+            matches!(e, StartError::ClusterTooSmall { robots: 30, .. }),
+            "{e}"
+        );
         let walls = ascii::parse("###\n###\n").unwrap();
-        let e = place(&walls, &Config::default(), &mut ChaCha8Rng::seed_from_u64(0)).unwrap_err();
+        let e = place(
+            &walls,
+            &Config::default(),
+            &mut ChaCha8Rng::seed_from_u64(0),
+        )
+        .unwrap_err();
         assert_eq!(e, StartError::NoFreeCell);
     }
 
@@ -211,7 +219,10 @@ mod tests {
             ..Config::default()
         };
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        assert_eq!(place(&truth, &with(vec![[0, 0], [1, 1]]), &mut rng), Ok(vec![0, 6]));
+        assert_eq!(
+            place(&truth, &with(vec![[0, 0], [1, 1]]), &mut rng),
+            Ok(vec![0, 6])
+        );
         let reason = |starts| match place(&truth, &with(starts), &mut rng.clone()) {
             Err(StartError::FixedCell { reason, .. }) => reason,
             other => panic!("{other:?}"),
@@ -222,6 +233,9 @@ mod tests {
         assert_eq!(reason(vec![[0, 0], [4, 1]]), "not reachable from starts[0]");
         let mut short = with(vec![[0, 0]]);
         short.robots = 2;
-        assert!(matches!(place(&truth, &short, &mut rng), Err(StartError::FixedCount { .. })));
+        assert!(matches!(
+            place(&truth, &short, &mut rng),
+            Err(StartError::FixedCount { .. })
+        ));
     }
 }

@@ -43,6 +43,10 @@ pub struct World {
 impl World {
     /// Returns the number of known cells (free or obstacle).
     pub fn known_cells(&self) -> usize {
-        self.known.cells().iter().filter(|k| !k.is_unknown()).count()
+        self.known
+            .cells()
+            .iter()
+            .filter(|k| !k.is_unknown())
+            .count()
     }
 }

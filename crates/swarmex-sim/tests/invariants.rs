@@ -15,10 +15,21 @@ fn check_step(before: &World, after: &World, config: &Config) {
         assert_eq!(truth[to], Terrain::Free, "robot {i} in an obstacle");
         let (fx, fy) = truth.xy(from);
         let (tx, ty) = truth.xy(to);
-        assert!(fx.abs_diff(tx) <= 1 && fy.abs_diff(ty) <= 1, "robot {i} jumped");
+        assert!(
+            fx.abs_diff(tx) <= 1 && fy.abs_diff(ty) <= 1,
+            "robot {i} jumped"
+        );
         if fx != tx && fy != ty && !config.corner_cutting {
-            assert_eq!(truth[truth.index(tx, fy)], Terrain::Free, "robot {i} cut a corner");
-            assert_eq!(truth[truth.index(fx, ty)], Terrain::Free, "robot {i} cut a corner");
+            assert_eq!(
+                truth[truth.index(tx, fy)],
+                Terrain::Free,
+                "robot {i} cut a corner"
+            );
+            assert_eq!(
+                truth[truth.index(fx, ty)],
+                Terrain::Free,
+                "robot {i} cut a corner"
+            );
         }
         for j in 0..i {
             assert_ne!(to, after.positions[j], "robots {i} and {j} share a cell");
@@ -27,9 +38,21 @@ fn check_step(before: &World, after: &World, config: &Config) {
         }
         let (rb, ra) = (&before.robots[i], &after.robots[i]);
         let moved = from != to;
-        assert_eq!(ra.moves, rb.moves + u64::from(moved), "robot {i} moves count");
-        assert_eq!(ra.stays, rb.stays + u64::from(!moved), "robot {i} stays count");
-        assert_eq!(ra.moves + ra.stays, after.steps, "robot {i} pays every step");
+        assert_eq!(
+            ra.moves,
+            rb.moves + u64::from(moved),
+            "robot {i} moves count"
+        );
+        assert_eq!(
+            ra.stays,
+            rb.stays + u64::from(!moved),
+            "robot {i} stays count"
+        );
+        assert_eq!(
+            ra.moves + ra.stays,
+            after.steps,
+            "robot {i} pays every step"
+        );
     }
     for c in 0..truth.len() {
         let (k0, k1) = (before.known[c], after.known[c]);
@@ -44,10 +67,17 @@ fn check_step(before: &World, after: &World, config: &Config) {
 fn check_state(w: &World, config: &Config) {
     for c in 0..w.truth.len() {
         let k = w.known[c];
-        assert!(k.is_unknown() || k == Knowledge::sensed(w.truth[c]), "cell {c} known wrongly");
+        assert!(
+            k.is_unknown() || k == Knowledge::sensed(w.truth[c]),
+            "cell {c} known wrongly"
+        );
     }
     for &p in &w.positions {
-        assert_eq!(w.known[p], Knowledge::Free, "a robot's own cell is known free");
+        assert_eq!(
+            w.known[p],
+            Knowledge::Free,
+            "a robot's own cell is known free"
+        );
     }
     // SPEC 8's two forms of the end condition agree.
     assert_eq!(
@@ -68,7 +98,10 @@ fn run_checked(env: PaperEnv, config: &Config) -> swarmex_sim::Report {
         }
         previous = Some(w.clone());
     });
-    assert_eq!(report.moves + report.stays, report.steps * report.robots.len() as u64);
+    assert_eq!(
+        report.moves + report.stays,
+        report.steps * report.robots.len() as u64
+    );
     let energy = report.moves as f64 * config.move_cost + report.stays as f64 * config.stay_cost;
     assert!((report.energy - energy).abs() < 1e-6 * energy.max(1.0));
     report
@@ -84,7 +117,11 @@ fn paper_settings_on_every_environment() {
                 ..Config::default()
             };
             let report = run_checked(env, &config);
-            assert!(report.complete, "{env} with {robots} robots: {:?}", report.reason);
+            assert!(
+                report.complete,
+                "{env} with {robots} robots: {:?}",
+                report.reason
+            );
         }
     }
 }
@@ -157,7 +194,10 @@ fn same_seed_same_run() {
         let a = Simulation::new(env.shipped(), &config).unwrap().run();
         let b = Simulation::new(env.shipped(), &config).unwrap().run();
         assert_eq!(a, b);
-        let other = Config { seed: 100, ..config };
+        let other = Config {
+            seed: 100,
+            ..config
+        };
         let c = Simulation::new(env.shipped(), &other).unwrap().run();
         assert_ne!(a.robots, c.robots, "a different seed starts elsewhere");
     }
@@ -170,7 +210,9 @@ fn end_conditions_max_steps_and_stall() {
         max_steps: Some(10),
         ..Config::default()
     };
-    let report = Simulation::new(PaperEnv::Maze.shipped(), &config).unwrap().run();
+    let report = Simulation::new(PaperEnv::Maze.shipped(), &config)
+        .unwrap()
+        .run();
     assert!(!report.complete);
     assert_eq!(report.reason, Some("max-steps"));
     assert_eq!(report.steps, 10);

@@ -30,7 +30,11 @@ fn plan(rows: &[&str], p: TangJarvisParams) -> Vec<(Option<[usize; 2]>, [usize; 
     let snapshot = Snapshot {
         rows: rows
             .iter()
-            .map(|r| r.chars().map(|c| if c.is_ascii_uppercase() { '.' } else { c }).collect())
+            .map(|r| {
+                r.chars()
+                    .map(|c| if c.is_ascii_uppercase() { '.' } else { c })
+                    .collect()
+            })
             .collect(),
         robots: robots.iter().map(|r| r.1).collect(),
     };
@@ -69,7 +73,10 @@ fn lone_robot_takes_the_nearest_unknown_cell() {
     assert_eq!(got, vec![(Some([7, 1]), [6, 1], false)]);
     // With the unknown cells at equal distance, the smaller index wins.
     let rows = ["#######", "#?.A.?#", "#######"];
-    assert_eq!(plan(&rows, params(PAPER.0, PAPER.1)), vec![(Some([1, 1]), [2, 1], false)]);
+    assert_eq!(
+        plan(&rows, params(PAPER.0, PAPER.1)),
+        vec![(Some([1, 1]), [2, 1], false)]
+    );
 }
 
 #[test]
@@ -122,7 +129,10 @@ fn energy_stays_and_time_moves_when_nothing_qualifies() {
 fn tied_robots_share_a_candidate() {
     let rows = ["#######", "#A.?.B#", "#######"];
     let got = plan(&rows, params(PAPER.0, PAPER.1));
-    assert_eq!(got, vec![(Some([3, 1]), [2, 1], false), (Some([3, 1]), [4, 1], false)]);
+    assert_eq!(
+        got,
+        vec![(Some([3, 1]), [2, 1], false), (Some([3, 1]), [4, 1], false)]
+    );
 }
 
 #[test]
@@ -135,7 +145,11 @@ fn paths_go_round_known_walls_and_never_cut_corners() {
 
 // ---- A literal reading of SPEC 5, one robot at a time, with a real multi-source Others-Map. ----
 
-fn reference(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisParams) -> Vec<(Option<usize>, usize, bool)> {
+fn reference(
+    known: &Grid<Knowledge>,
+    positions: &[usize],
+    p: TangJarvisParams,
+) -> Vec<(Option<usize>, usize, bool)> {
     let n = positions.len();
     let mut dt = DistanceTransform::new();
     let mut s = Grid::new(1, 1, Dist::ZERO);
@@ -162,10 +176,19 @@ fn reference(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisParams) 
         }
         let goal = match p.selection {
             Selection::MaxGap => {
-                let best = candidates.iter().map(|x| x.2).fold(f64::NEG_INFINITY, f64::max);
+                let best = candidates
+                    .iter()
+                    .map(|x| x.2)
+                    .fold(f64::NEG_INFINITY, f64::max);
                 candidates
                     .iter()
-                    .filter(|x| if best.is_infinite() { x.2.is_infinite() } else { x.2 >= best - p.tie_epsilon })
+                    .filter(|x| {
+                        if best.is_infinite() {
+                            x.2.is_infinite()
+                        } else {
+                            x.2 >= best - p.tie_epsilon
+                        }
+                    })
                     .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
                     .map(|x| x.0)
             }
@@ -190,7 +213,8 @@ fn reference(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisParams) 
                         .iter()
                         .filter_map(|&(dx, dy)| {
                             let q = step(known, cur, dx, dy, false)?;
-                            (s[q].is_reachable() && s[q].0 + step_cost(dx, dy) == s[cur].0).then_some(q)
+                            (s[q].is_reachable() && s[q].0 + step_cost(dx, dy) == s[cur].0)
+                                .then_some(q)
                         })
                         .min()
                         .unwrap();

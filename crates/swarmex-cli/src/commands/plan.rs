@@ -52,7 +52,11 @@ pub fn run(args: Args) -> Result<()> {
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); positions.len()];
-    planner.plan(&view, &mut rng_for(config.seed, Stream::Strategy), &mut plans);
+    planner.plan(
+        &view,
+        &mut rng_for(config.seed, Stream::Strategy),
+        &mut plans,
+    );
     let xy = |c: usize| {
         let (x, y) = known.xy(c);
         [x, y]

@@ -78,7 +78,8 @@ pub fn run(args: Args) -> Result<()> {
     let truth = load_map(&config.map)?;
     let (width, height) = (truth.width(), truth.height());
     let started = Instant::now();
-    let mut sim = Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let mut sim =
+        Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
     let report = if args.png.is_some() {
         sim.run_observed(|w| {
@@ -146,7 +147,14 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
     for (i, robot) in r.robots.iter().enumerate() {
         println!(
             "  robot {:>2}: ({:>3},{:>3}) -> ({:>3},{:>3})  {:>5} moves  {:>5} stays  energy {:.1}",
-            i, robot.start[0], robot.start[1], robot.end[0], robot.end[1], robot.moves, robot.stays, robot.energy
+            i,
+            robot.start[0],
+            robot.start[1],
+            robot.end[0],
+            robot.end[1],
+            robot.moves,
+            robot.stays,
+            robot.energy
         );
     }
 }

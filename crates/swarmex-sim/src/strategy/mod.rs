@@ -63,6 +63,8 @@ pub trait Strategy: Send {
 /// Returns the strategy a configuration names, with that configuration's parameters.
 pub fn from_config(config: &Config) -> Box<dyn Strategy> {
     match config.strategy {
-        StrategyKind::TangJarvis => Box::new(TangJarvis::new(TangJarvisParams::from_config(config))),
+        StrategyKind::TangJarvis => {
+            Box::new(TangJarvis::new(TangJarvisParams::from_config(config)))
+        }
     }
 }
