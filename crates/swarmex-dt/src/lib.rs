@@ -31,8 +31,16 @@
 //! assert_eq!(field[grid.index(1, 1)], Dist::UNREACHABLE);
 //! ```
 
+mod mask;
+mod nearest;
+mod transform;
+
+pub use mask::{Mask, BLOCKED, OPEN, WALL};
+pub use nearest::{Label, NearestTwo, NO_SOURCE};
+pub use transform::DistanceTransform;
+
 use std::fmt;
-use swarmex_grid::{CellChar, Grid, Passable, NEIGHBOURS};
+use swarmex_grid::CellChar;
 
 /// One orthogonal step, in [`Dist`] units.
 pub const UNIT: u64 = 1 << 32;
@@ -109,119 +117,10 @@ pub fn step_cost(dx: isize, dy: isize) -> u64 {
     }
 }
 
-/// Computes distance transforms, keeping its queue and scratch buffers between calls.
-///
-/// One `DistanceTransform` can serve grids of any size; buffers grow to the largest grid seen.
-#[derive(Default)]
-pub struct DistanceTransform {
-    buckets: [Vec<u32>; 4],
-    /// `blocked_mark[c] == generation` marks the cells blocked in the current call.
-    blocked_mark: Vec<u32>,
-    generation: u32,
-}
-
-impl DistanceTransform {
-    /// Returns a transform with empty buffers.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Fills `out` with each cell's distance from the nearest cell of `sources`.
-    ///
-    /// A cell is passable when `grid` says so ([`Passable`]) and it is not listed in `blocked`; sources are
-    /// always passable, even if blocked or impassable. Without `corner_cutting`, a diagonal step needs both
-    /// cells it passes to be passable in `grid`; `blocked` cells never count for that rule (they model
-    /// robots, which the corner rule ignores). `out` is resized to the grid. Out-of-range source or blocked
-    /// indices are a caller bug and panic.
-    pub fn compute<T: Passable>(
-        &mut self,
-        grid: &Grid<T>,
-        sources: &[usize],
-        blocked: &[usize],
-        corner_cutting: bool,
-        out: &mut Grid<Dist>,
-    ) {
-        let (w, h) = (grid.width(), grid.height());
-        out.reset(w, h, Dist::UNREACHABLE);
-        if self.blocked_mark.len() < grid.len() {
-            self.blocked_mark.resize(grid.len(), 0);
-        }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.blocked_mark.fill(0);
-            self.generation = 1;
-        }
-        let generation = self.generation;
-        for &b in blocked {
-            self.blocked_mark[b] = generation;
-        }
-        for b in &mut self.buckets {
-            b.clear();
-        }
-        let cells = grid.cells();
-        let dist = out.cells_mut();
-        let mut pending = 0usize;
-        for &s in sources {
-            if dist[s] != Dist::ZERO {
-                dist[s] = Dist::ZERO;
-                self.buckets[0].push(s as u32);
-                pending += 1;
-            }
-        }
-        let mut k = 0u64;
-        let mut current = Vec::new();
-        while pending > 0 {
-            let slot = (k & 3) as usize;
-            std::mem::swap(&mut current, &mut self.buckets[slot]);
-            pending -= current.len();
-            for &c in &current {
-                let c = c as usize;
-                let d = dist[c];
-                if d.floor_cells() != k {
-                    continue; // a stale entry: the cell improved into an earlier bucket
-                }
-                let (x, y) = (c % w, c / w);
-                for &(dx, dy) in &NEIGHBOURS {
-                    let nx = x as isize + dx;
-                    let ny = y as isize + dy;
-                    if nx < 0 || ny < 0 || nx as usize >= w || ny as usize >= h {
-                        continue;
-                    }
-                    let n = ny as usize * w + nx as usize;
-                    if !cells[n].is_passable() || self.blocked_mark[n] == generation {
-                        continue;
-                    }
-                    let diagonal = dx != 0 && dy != 0;
-                    if diagonal
-                        && !corner_cutting
-                        && (!cells[y * w + nx as usize].is_passable()
-                            || !cells[ny as usize * w + x].is_passable())
-                    {
-                        continue;
-                    }
-                    let nd = Dist(d.0 + if diagonal { DIAG } else { UNIT });
-                    let old = dist[n];
-                    if nd < old {
-                        dist[n] = nd;
-                        // A cell already queued in the same bucket keeps its one entry.
-                        if !old.is_reachable() || old.floor_cells() != nd.floor_cells() {
-                            self.buckets[(nd.floor_cells() & 3) as usize].push(n as u32);
-                            pending += 1;
-                        }
-                    }
-                }
-            }
-            current.clear();
-            std::mem::swap(&mut current, &mut self.buckets[slot]);
-            k += 1;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use swarmex_grid::{ascii, Terrain};
+    use swarmex_grid::{ascii, Grid, Terrain};
 
     #[test]
     fn diag_is_sqrt2_rounded() {
