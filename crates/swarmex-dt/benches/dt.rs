@@ -1,13 +1,19 @@
-//! DT time per cell on random grids: `cargo bench -p swarmex-dt`.
+//! Distance transforms per cell: `cargo bench -p swarmex-dt`.
+//!
+//! - `dt_random`: the single-source DT on random grids (20% known obstacles, the rest unknown), through the
+//!   `Grid` API (mask build and copy-out included);
+//! - `team`: the Self-Map minima of a team of robots on a 50 x 50 random grid, by one DT per robot and by
+//!   the two-label sweep, in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use swarmex_dt::{Dist, DistanceTransform};
-use swarmex_grid::{Grid, Knowledge};
+use swarmex_dt::{Dist, DistanceTransform, Mask, NearestTwo, BLOCKED};
+use swarmex_grid::{Components, Grid, Knowledge};
 
-/// A grid with 20% known obstacles, the rest unknown, and its centre cell cleared for the source.
+/// A grid with 20% known obstacles, the rest unknown, with the cells outside its largest connected region
+/// walled in, so that every source reaches every open cell.
 fn random_grid(side: usize) -> Grid<Knowledge> {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut g = Grid::new(side, side, Knowledge::Unknown);
@@ -16,16 +22,28 @@ fn random_grid(side: usize) -> Grid<Knowledge> {
             *c = Knowledge::Obstacle;
         }
     }
-    let centre = g.index(side / 2, side / 2);
-    g[centre] = Knowledge::Free;
+    let components = Components::new(&g, false);
+    let main = components.largest();
+    for i in 0..g.len() {
+        if components.label(i) != main {
+            g[i] = Knowledge::Obstacle;
+        }
+    }
     g
+}
+
+/// The first open cell at or after the centre.
+fn central_open_cell(g: &Grid<Knowledge>) -> usize {
+    (g.len() / 2 + g.width() / 2..g.len())
+        .find(|&i| g[i] != Knowledge::Obstacle)
+        .expect("an open cell")
 }
 
 fn bench_dt(c: &mut Criterion) {
     let mut group = c.benchmark_group("dt_random");
     for side in [50usize, 1024] {
         let grid = random_grid(side);
-        let source = grid.index(side / 2, side / 2);
+        let source = central_open_cell(&grid);
         let mut dt = DistanceTransform::new();
         let mut out = grid.same_size(Dist::ZERO);
         group.throughput(Throughput::Elements(grid.len() as u64));
@@ -39,5 +57,54 @@ fn bench_dt(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_dt);
+fn bench_team(c: &mut Criterion) {
+    let mut group = c.benchmark_group("team_50x50");
+    let grid = random_grid(50);
+    let mut mask = Mask::new();
+    mask.build(&grid);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for robots in [1usize, 4, 10] {
+        let mut sources: Vec<u32> = Vec::new();
+        while sources.len() < robots {
+            let p = mask.padded(rng.random_range(0..grid.len()));
+            if mask.get(p) == swarmex_dt::OPEN {
+                mask.set(p, BLOCKED);
+                sources.push(p as u32);
+            }
+        }
+        group.throughput(Throughput::Elements(grid.len() as u64));
+        let mut dt = DistanceTransform::new();
+        let mut fields = vec![Vec::new(); robots];
+        group.bench_function(format!("per-robot/{robots}"), |b| {
+            b.iter(|| {
+                for (f, &s) in fields.iter_mut().zip(&sources) {
+                    dt.run(&mask, &[s], false, f);
+                }
+                black_box(fields[0][0])
+            })
+        });
+        let mut one = Vec::new();
+        group.bench_function(format!("per-robot-shared-field/{robots}"), |b| {
+            b.iter(|| {
+                for &s in &sources {
+                    dt.run(&mask, &[s], false, &mut one);
+                }
+                black_box(one[0])
+            })
+        });
+        let mut two = NearestTwo::new();
+        group.bench_function(format!("two-label/{robots}"), |b| {
+            b.iter(|| {
+                two.run(&mask, &sources, false);
+                black_box(two.first(0))
+            })
+        });
+        for &s in &sources {
+            mask.set(s as usize, swarmex_dt::OPEN);
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_dt, bench_team);
 criterion_main!(benches);

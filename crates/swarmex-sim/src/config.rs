@@ -47,6 +47,16 @@ pub enum StrategyKind {
     TangJarvis,
 }
 
+/// How the Tang-Jarvis planner computes each cell's nearest robots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kernel {
+    /// One two-label sweep for the whole team, O(N) per step.
+    TwoLabel,
+    /// One Self-Map per robot, O(nN) per step: the direct reading, kept as the reference.
+    PerRobot,
+}
+
 /// Every option of a run. Field docs give the defaults; `Config::default()` holds them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -80,6 +90,9 @@ pub struct Config {
     pub selection: Selection,
     /// Two O - S gaps within this many cells of each other are a tie. Default 1e-9.
     pub tie_epsilon: f64,
+    /// How the planner computes each cell's nearest robots: `two-label` or `per-robot` (same results).
+    /// Default `two-label`.
+    pub kernel: Kernel,
     /// Robots re-plan every this many steps and follow their last path in between. Default 1.
     pub replan_every: u32,
     /// The run ends incomplete after this many steps. Default (absent) 20 * W * H.
@@ -111,6 +124,7 @@ impl Default for Config {
             criterion: Criterion::Energy,
             selection: Selection::MaxGap,
             tie_epsilon: 1e-9,
+            kernel: Kernel::TwoLabel,
             replan_every: 1,
             max_steps: None,
             stall_steps: None,
@@ -137,6 +151,7 @@ pub const KEYS: &[&str] = &[
     "criterion",
     "selection",
     "tie_epsilon",
+    "kernel",
     "replan_every",
     "max_steps",
     "stall_steps",

@@ -24,7 +24,7 @@ pub mod start;
 pub mod strategy;
 mod world;
 
-pub use config::{Config, ConfigError, Criterion, Selection, StartMode, StrategyKind};
+pub use config::{Config, ConfigError, Criterion, Kernel, Selection, StartMode, StrategyKind};
 pub use sim::{rng_for, End, Report, RobotReport, SimError, Simulation, Stream};
 pub use strategy::{Plan, Strategy, TangJarvis, TangJarvisParams, TeamView};
 pub use world::{RobotStats, World};

@@ -251,3 +251,27 @@ fn stall_ends_a_run_where_nobody_can_move() {
     assert!(!report.complete);
     assert_eq!(report.reason, Some("stall"), "{report:?}");
 }
+
+#[test]
+fn kernels_agree_on_whole_runs() {
+    for env in PaperEnv::ALL {
+        for (robots, seed) in [(1, 7), (3, 8), (9, 9)] {
+            for criterion in [Criterion::Energy, Criterion::Time] {
+                let two = Config {
+                    robots,
+                    seed,
+                    criterion,
+                    ..Config::default()
+                };
+                let per = Config {
+                    kernel: swarmex_sim::Kernel::PerRobot,
+                    ..two.clone()
+                };
+                let a = Simulation::new(env.shipped(), &two).unwrap().run();
+                let mut b = Simulation::new(env.shipped(), &per).unwrap().run();
+                b.config.kernel = a.config.kernel;
+                assert_eq!(a, b, "{env}, {robots} robots, seed {seed}");
+            }
+        }
+    }
+}

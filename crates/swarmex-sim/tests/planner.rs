@@ -5,13 +5,16 @@ use proptest::strategy::Strategy as PropStrategy;
 use swarmex_dt::{step_cost, Dist, DistanceTransform};
 use swarmex_grid::{step, Grid, Knowledge, NEIGHBOURS};
 use swarmex_sim::snapshot::Snapshot;
-use swarmex_sim::{Criterion, Plan, Selection, Strategy, TangJarvis, TangJarvisParams, TeamView};
+use swarmex_sim::{
+    Criterion, Kernel, Plan, Selection, Strategy, TangJarvis, TangJarvisParams, TeamView,
+};
 
 fn params(criterion: Criterion, selection: Selection) -> TangJarvisParams {
     TangJarvisParams {
         criterion,
         selection,
         tie_epsilon: 1e-9,
+        kernel: Kernel::TwoLabel,
     }
 }
 
@@ -40,6 +43,15 @@ fn plan(rows: &[&str], p: TangJarvisParams) -> Vec<(Option<[usize; 2]>, [usize; 
     };
     let (known, positions) = snapshot.to_map().unwrap();
     let plans = plan_map(&known, &positions, p);
+    let reference_kernel = TangJarvisParams {
+        kernel: Kernel::PerRobot,
+        ..p
+    };
+    assert_eq!(
+        plans,
+        plan_map(&known, &positions, reference_kernel),
+        "the kernels disagree"
+    );
     let xy = |c: usize| {
         let (x, y) = known.xy(c);
         [x, y]
@@ -268,11 +280,13 @@ proptest! {
         time in any::<bool>(),
         nearest in any::<bool>(),
         wide_ties in any::<bool>(),
+        per_robot in any::<bool>(),
     ) {
         let p = TangJarvisParams {
             criterion: if time { Criterion::Time } else { Criterion::Energy },
             selection: if nearest { Selection::NearestOwn } else { Selection::MaxGap },
             tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
+            kernel: if per_robot { Kernel::PerRobot } else { Kernel::TwoLabel },
         };
         let expected = reference(&known, &robots, p);
         let got: Vec<_> = plan_map(&known, &robots, p)

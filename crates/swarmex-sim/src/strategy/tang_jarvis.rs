@@ -7,15 +7,20 @@
 //! walking down S.
 //!
 //! The multi-source Others-Map never needs its own DT: a shortest path from the nearest other robot never
-//! passes through a further robot (that robot would be nearer), so O_i(c) = min over j != i of S_j(c), and
-//! the n Self-Maps give every Others-Map. Candidates of i are then exactly the cells where S_i is the
-//! smallest of all the Self-Maps, ties included; the gap is the second smallest minus the smallest.
+//! passes through a further robot (that robot would be nearer), so O_i(c) = min over j != i of S_j(c).
+//! The candidates of i are then exactly the cells where S_i is the smallest of all Self-Maps, ties
+//! included, and the gap there is the second smallest minus the smallest. Two kernels compute these:
+//!
+//! - [`Kernel::TwoLabel`] (the default): one sweep for the whole team ([`NearestTwo`]), which keeps per
+//!   cell the nearest and second-nearest robot; O(N) per step whatever the team size.
+//! - [`Kernel::PerRobot`]: one Self-Map per robot, the direct reading; O(nN). The reference the other must
+//!   equal.
 
 use super::{Plan, Strategy, TeamView};
-use crate::config::{Config, Criterion, Selection};
+use crate::config::{Config, Criterion, Kernel, Selection};
 use rand::RngCore;
-use swarmex_dt::{step_cost, Dist, DistanceTransform};
-use swarmex_grid::{step, Grid, NEIGHBOURS};
+use swarmex_dt::{Dist, DistanceTransform, Mask, NearestTwo, BLOCKED, DIAG, OPEN, UNIT, WALL};
+use swarmex_grid::NEIGHBOURS;
 
 /// The parameters of the Tang-Jarvis planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,6 +31,8 @@ pub struct TangJarvisParams {
     pub selection: Selection,
     /// Gaps within this many cells are tied.
     pub tie_epsilon: f64,
+    /// How the Self-Map minima are computed.
+    pub kernel: Kernel,
 }
 
 impl TangJarvisParams {
@@ -35,6 +42,7 @@ impl TangJarvisParams {
             criterion: config.criterion,
             selection: config.selection,
             tie_epsilon: config.tie_epsilon,
+            kernel: config.kernel,
         }
     }
 }
@@ -43,22 +51,58 @@ impl TangJarvisParams {
 type Gap = u64;
 const INFINITE: Gap = u64::MAX;
 
-/// The best candidate found so far for one robot.
+/// One reachable unknown cell: its nearest robot distance `d1` (from robot `who`, the first of any tied
+/// robots) and the nearest other robot's `d2` (equal to `d1` on a tie).
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    cell: u32,
+    who: u32,
+    d1: Dist,
+    d2: Dist,
+}
+
+impl Entry {
+    fn tied(&self) -> bool {
+        self.d1 == self.d2
+    }
+
+    /// The gap of the nearest robot, for an untied cell.
+    fn gap(&self) -> Gap {
+        if self.d2.is_reachable() {
+            self.d2.0 - self.d1.0
+        } else {
+            INFINITE
+        }
+    }
+}
+
+/// The best cell found so far for one robot, compared by distance then cell index.
 #[derive(Clone, Copy, Debug)]
 struct Choice {
-    cell: usize,
+    cell: u32,
     dist: Dist,
 }
 
-/// The Tang-Jarvis planner, with its DT and one Self-Map per robot kept between steps.
+/// Whether `(dist, cell)` beats the choice so far: smaller distance, then smaller index.
+#[inline]
+fn better(dist: Dist, cell: u32, so_far: Option<Choice>) -> bool {
+    so_far.is_none_or(|b| (dist, cell) < (b.dist, b.cell))
+}
+
+/// The Tang-Jarvis planner, with its kernels and scratch buffers kept between steps.
 pub struct TangJarvis {
     params: TangJarvisParams,
+    mask: Mask,
+    robots: Vec<u32>,
     dt: DistanceTransform,
-    self_maps: Vec<Grid<Dist>>,
-    blocked: Vec<usize>,
+    two: NearestTwo,
+    self_maps: Vec<Vec<Dist>>,
+    entries: Vec<Entry>,
     max_gap: Vec<Option<Gap>>,
     choice: Vec<Option<Choice>>,
-    nearest_unknown: Vec<Option<Choice>>,
+    fallback_field: Vec<Dist>,
+    found: Vec<u32>,
+    path: Vec<u32>,
 }
 
 impl TangJarvis {
@@ -66,90 +110,239 @@ impl TangJarvis {
     pub fn new(params: TangJarvisParams) -> Self {
         TangJarvis {
             params,
+            mask: Mask::new(),
+            robots: Vec::new(),
             dt: DistanceTransform::new(),
+            two: NearestTwo::new(),
             self_maps: Vec::new(),
-            blocked: Vec::new(),
+            entries: Vec::new(),
             max_gap: Vec::new(),
             choice: Vec::new(),
-            nearest_unknown: Vec::new(),
+            fallback_field: Vec::new(),
+            found: Vec::new(),
+            path: Vec::new(),
         }
     }
 
-    /// Returns robot i's Self-Map from the last call to `plan` (or `compute_maps`).
-    pub fn self_map(&self, i: usize) -> &Grid<Dist> {
-        &self.self_maps[i]
-    }
-
-    /// Fills `out` with robot i's Others-Map from the last computed Self-Maps: O_i = min over j != i of
-    /// S_j, unreachable everywhere when i is alone.
-    pub fn others_map(&self, i: usize, robots: usize, out: &mut Grid<Dist>) {
-        let s = &self.self_maps[0];
-        out.reset(s.width(), s.height(), Dist::UNREACHABLE);
-        for j in (0..robots).filter(|&j| j != i) {
-            for (o, &d) in out.cells_mut().iter_mut().zip(self.self_maps[j].cells()) {
-                *o = (*o).min(d);
+    /// Runs the kernel and lists every reachable unknown cell with its nearest two robot distances.
+    fn survey(&mut self, view: &TeamView<'_>) {
+        let n = self.robots.len();
+        let (w, h) = (view.known.width(), view.known.height());
+        let stride = self.mask.stride();
+        self.entries.clear();
+        match self.params.kernel {
+            Kernel::TwoLabel => {
+                self.two.run(&self.mask, &self.robots, view.corner_cutting);
+                for y in 0..h {
+                    for x in 0..w {
+                        if !view.known[y * w + x].is_unknown() {
+                            continue;
+                        }
+                        let p = (y + 1) * stride + x + 1;
+                        let (f, s) = (self.two.first(p), self.two.second(p));
+                        if f.dist.is_reachable() {
+                            self.entries.push(Entry {
+                                cell: p as u32,
+                                who: f.source,
+                                d1: f.dist,
+                                d2: s.dist,
+                            });
+                        }
+                    }
+                }
+            }
+            Kernel::PerRobot => {
+                while self.self_maps.len() < n {
+                    self.self_maps.push(Vec::new());
+                }
+                for (j, &r) in self.robots.iter().enumerate() {
+                    self.dt.run(
+                        &self.mask,
+                        &[r],
+                        view.corner_cutting,
+                        &mut self.self_maps[j],
+                    );
+                }
+                for y in 0..h {
+                    for x in 0..w {
+                        if !view.known[y * w + x].is_unknown() {
+                            continue;
+                        }
+                        let p = (y + 1) * stride + x + 1;
+                        let (mut d1, mut who, mut d2) = (Dist::UNREACHABLE, 0, Dist::UNREACHABLE);
+                        for (j, map) in self.self_maps[..n].iter().enumerate() {
+                            let d = map[p];
+                            if d < d1 {
+                                d2 = d1;
+                                d1 = d;
+                                who = j as u32;
+                            } else if d < d2 {
+                                d2 = d;
+                            }
+                        }
+                        if d1.is_reachable() {
+                            self.entries.push(Entry {
+                                cell: p as u32,
+                                who,
+                                d1,
+                                d2,
+                            });
+                        }
+                    }
+                }
             }
         }
     }
 
-    /// Computes every robot's Self-Map for `view`.
-    pub fn compute_maps(&mut self, view: &TeamView<'_>) {
-        let n = view.positions.len();
-        while self.self_maps.len() < n {
-            self.self_maps.push(Grid::new(0, 0, Dist::UNREACHABLE));
-        }
-        for (i, &p) in view.positions.iter().enumerate() {
-            self.blocked.clear();
-            self.blocked.extend(
-                view.positions
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &q)| q),
-            );
-            self.dt.compute(
-                view.known,
-                &[p],
-                &self.blocked,
-                view.corner_cutting,
-                &mut self.self_maps[i],
-            );
+    /// Calls `f` with every robot at the nearest distance of a tied entry.
+    fn for_each_tied(&self, e: &Entry, mut f: impl FnMut(usize)) {
+        let p = e.cell as usize;
+        match self.params.kernel {
+            Kernel::TwoLabel => {
+                f(self.two.first(p).source as usize);
+                f(self.two.second(p).source as usize);
+                self.two.for_each_extra_tie(p, |j| f(j as usize));
+            }
+            Kernel::PerRobot => {
+                for (j, map) in self.self_maps[..self.robots.len()].iter().enumerate() {
+                    if map[p] == e.d1 {
+                        f(j);
+                    }
+                }
+            }
         }
     }
 
-    /// The nearest and second-nearest robot distances at cell c: (smallest, first robot at it, second
-    /// smallest over the other robots).
+    /// Picks each robot's candidate from the surveyed entries.
+    fn select(&mut self) {
+        let n = self.robots.len();
+        self.choice.clear();
+        self.choice.resize(n, None);
+        let entries = std::mem::take(&mut self.entries);
+        let mut tied = Vec::new();
+        match self.params.selection {
+            Selection::NearestOwn => {
+                for e in &entries {
+                    if e.tied() {
+                        tied.clear();
+                        self.for_each_tied(e, |j| tied.push(j));
+                        for &j in &tied {
+                            if better(e.d1, e.cell, self.choice[j]) {
+                                self.choice[j] = Some(Choice {
+                                    cell: e.cell,
+                                    dist: e.d1,
+                                });
+                            }
+                        }
+                    } else if better(e.d1, e.cell, self.choice[e.who as usize]) {
+                        self.choice[e.who as usize] = Some(Choice {
+                            cell: e.cell,
+                            dist: e.d1,
+                        });
+                    }
+                }
+            }
+            Selection::MaxGap => {
+                // Pass 1: each robot's largest gap. Pass 2: among its candidates within tie_epsilon of
+                // that, the smallest S, then the smallest index.
+                self.max_gap.clear();
+                self.max_gap.resize(n, None);
+                for e in &entries {
+                    if e.tied() {
+                        tied.clear();
+                        self.for_each_tied(e, |j| tied.push(j));
+                        for &j in &tied {
+                            self.max_gap[j] = self.max_gap[j].max(Some(0));
+                        }
+                    } else {
+                        let w = e.who as usize;
+                        self.max_gap[w] = self.max_gap[w].max(Some(e.gap()));
+                    }
+                }
+                let eps = Dist::from_cells(self.params.tie_epsilon).0;
+                let qualifies = |g: Gap, best: Option<Gap>| match best {
+                    Some(INFINITE) => g == INFINITE,
+                    Some(b) => g == INFINITE || g.saturating_add(eps) >= b,
+                    None => false,
+                };
+                for e in &entries {
+                    if e.tied() {
+                        tied.clear();
+                        self.for_each_tied(e, |j| tied.push(j));
+                        for &j in &tied {
+                            if qualifies(0, self.max_gap[j]) && better(e.d1, e.cell, self.choice[j])
+                            {
+                                self.choice[j] = Some(Choice {
+                                    cell: e.cell,
+                                    dist: e.d1,
+                                });
+                            }
+                        }
+                    } else {
+                        let w = e.who as usize;
+                        if qualifies(e.gap(), self.max_gap[w])
+                            && better(e.d1, e.cell, self.choice[w])
+                        {
+                            self.choice[w] = Some(Choice {
+                                cell: e.cell,
+                                dist: e.d1,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        self.entries = entries;
+    }
+
+    /// Robot i's Self-Map value at padded cell p, wherever the kernel keeps it (always along shortest
+    /// paths to i's candidates).
     #[inline]
-    fn nearest_two(&self, n: usize, c: usize) -> (Dist, usize, Dist) {
-        let (mut d1, mut who, mut d2) = (Dist::UNREACHABLE, 0, Dist::UNREACHABLE);
-        for j in 0..n {
-            let d = self.self_maps[j][c];
-            if d < d1 {
-                d2 = d1;
-                d1 = d;
-                who = j;
-            } else if d < d2 {
-                d2 = d;
+    fn self_dist(&self, i: usize, p: usize) -> Dist {
+        match self.params.kernel {
+            Kernel::TwoLabel => self.two.dist_from(p, i as u32),
+            Kernel::PerRobot => self.self_maps[i][p],
+        }
+    }
+}
+
+/// Writes into `path` (padded indices) a shortest path from `from` to `goal` on the field `s`, excluding
+/// `from`: walking down from the goal, each cell's predecessor is the neighbour q with s(q) + step = s(cell)
+/// that the corner rule allows, the smallest index among equals.
+fn walk_down(
+    mask: &Mask,
+    s: impl Fn(usize) -> Dist,
+    from: usize,
+    goal: usize,
+    corner_cutting: bool,
+    path: &mut Vec<u32>,
+) {
+    path.clear();
+    let stride = mask.stride() as isize;
+    let mut cur = goal;
+    while cur != from {
+        path.push(cur as u32);
+        let here = s(cur);
+        let mut pred = None;
+        for &(dx, dy) in &NEIGHBOURS {
+            let diagonal = dx != 0 && dy != 0;
+            let at = |ox: isize, oy: isize| (cur as isize + oy * stride + ox) as usize;
+            if diagonal
+                && !corner_cutting
+                && (mask.get(at(dx, 0)) == WALL || mask.get(at(0, dy)) == WALL)
+            {
+                continue;
+            }
+            let q = at(dx, dy);
+            let dq = s(q);
+            let cost = if diagonal { DIAG } else { UNIT };
+            if dq.is_reachable() && dq.0 + cost == here.0 && pred.is_none_or(|p| q < p) {
+                pred = Some(q);
             }
         }
-        (d1, who, d2)
+        cur = pred.expect("a reachable cell has a predecessor on its distance field");
     }
-}
-
-/// The gap of the nearest robot at a cell, given the nearest and second-nearest distances.
-#[inline]
-fn gap(d1: Dist, d2: Dist) -> Gap {
-    if d2.is_reachable() {
-        d2.0 - d1.0
-    } else {
-        INFINITE
-    }
-}
-
-/// Whether `(dist, cell)` beats the choice so far: smaller distance, then smaller index.
-#[inline]
-fn better(dist: Dist, cell: usize, so_far: Option<Choice>) -> bool {
-    so_far.is_none_or(|b| (dist, cell) < (b.dist, b.cell))
+    path.reverse();
 }
 
 impl Strategy for TangJarvis {
@@ -158,134 +351,70 @@ impl Strategy for TangJarvis {
     }
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
-        let n = view.positions.len();
-        self.compute_maps(view);
-        self.max_gap.clear();
-        self.max_gap.resize(n, None);
-        self.choice.clear();
-        self.choice.resize(n, None);
-        self.nearest_unknown.clear();
-        self.nearest_unknown.resize(n, None);
-        let known = view.known;
-        let max_gap = self.params.selection == Selection::MaxGap;
-        let want_nearest = self.params.criterion == Criterion::Time;
-
-        // Pass 1: each robot's largest gap (max-gap) or nearest candidate (nearest-own), and its nearest
-        // unknown cell for the time criterion. Only robots at the smallest S of a cell have it as a
-        // candidate; a robot tied with another there has gap 0.
-        for c in (0..known.len()).filter(|&c| known[c].is_unknown()) {
-            let (d1, who, d2) = self.nearest_two(n, c);
-            if !d1.is_reachable() {
+        self.mask.build(view.known);
+        self.robots.clear();
+        for &r in view.positions {
+            let p = self.mask.padded(r);
+            self.mask.set(p, BLOCKED);
+            self.robots.push(p as u32);
+        }
+        self.survey(view);
+        self.select();
+        let mut path = std::mem::take(&mut self.path);
+        for (i, plan) in plans.iter_mut().enumerate().take(self.robots.len()) {
+            let from = self.robots[i] as usize;
+            if let Some(choice) = self.choice[i] {
+                walk_down(
+                    &self.mask,
+                    |p| self.self_dist(i, p),
+                    from,
+                    choice.cell as usize,
+                    view.corner_cutting,
+                    &mut path,
+                );
+                plan.target = Some(self.mask.unpadded(choice.cell as usize));
+                plan.fallback = false;
+            } else if self.params.criterion == Criterion::Time && self.nearest_unknown(view, i) {
+                let goal = self.found[0] as usize;
+                let field = &self.fallback_field;
+                walk_down(
+                    &self.mask,
+                    |p| field[p],
+                    from,
+                    goal,
+                    view.corner_cutting,
+                    &mut path,
+                );
+                plan.target = Some(self.mask.unpadded(goal));
+                plan.fallback = true;
+            } else {
+                plan.stay(true);
                 continue;
             }
-            if want_nearest {
-                for j in 0..n {
-                    let d = self.self_maps[j][c];
-                    if d.is_reachable() && better(d, c, self.nearest_unknown[j]) {
-                        self.nearest_unknown[j] = Some(Choice { cell: c, dist: d });
-                    }
-                }
-            }
-            if d2 == d1 {
-                for j in (0..n).filter(|&j| self.self_maps[j][c] == d1) {
-                    if max_gap {
-                        self.max_gap[j] = self.max_gap[j].max(Some(0));
-                    } else if better(d1, c, self.choice[j]) {
-                        self.choice[j] = Some(Choice { cell: c, dist: d1 });
-                    }
-                }
-            } else if max_gap {
-                self.max_gap[who] = self.max_gap[who].max(Some(gap(d1, d2)));
-            } else if better(d1, c, self.choice[who]) {
-                self.choice[who] = Some(Choice { cell: c, dist: d1 });
-            }
+            plan.path.clear();
+            plan.path
+                .extend(path.iter().map(|&p| self.mask.unpadded(p as usize)));
         }
-
-        // Pass 2 (max-gap): among the candidates whose gap is within tie_epsilon of the largest, the
-        // smallest S, then the smallest index.
-        if max_gap {
-            let eps = Dist::from_cells(self.params.tie_epsilon).0;
-            let qualifies = |g: Gap, best: Option<Gap>| match best {
-                Some(INFINITE) => g == INFINITE,
-                Some(b) => g == INFINITE || g.saturating_add(eps) >= b,
-                None => false,
-            };
-            for c in (0..known.len()).filter(|&c| known[c].is_unknown()) {
-                let (d1, who, d2) = self.nearest_two(n, c);
-                if !d1.is_reachable() {
-                    continue;
-                }
-                if d2 == d1 {
-                    for j in 0..n {
-                        if self.self_maps[j][c] == d1
-                            && qualifies(0, self.max_gap[j])
-                            && better(d1, c, self.choice[j])
-                        {
-                            self.choice[j] = Some(Choice { cell: c, dist: d1 });
-                        }
-                    }
-                } else if qualifies(gap(d1, d2), self.max_gap[who])
-                    && better(d1, c, self.choice[who])
-                {
-                    self.choice[who] = Some(Choice { cell: c, dist: d1 });
-                }
-            }
-        }
-
-        for (i, plan) in plans.iter_mut().enumerate().take(n) {
-            let (goal, fallback) = match (self.choice[i], self.params.criterion) {
-                (Some(choice), _) => (Some(choice.cell), false),
-                (None, Criterion::Energy) => (None, true),
-                (None, Criterion::Time) => (self.nearest_unknown[i].map(|c| c.cell), true),
-            };
-            match goal {
-                Some(goal) => {
-                    plan.target = Some(goal);
-                    plan.fallback = fallback;
-                    walk_down(
-                        known,
-                        &self.self_maps[i],
-                        view.positions[i],
-                        goal,
-                        view.corner_cutting,
-                        &mut plan.path,
-                    );
-                }
-                None => plan.stay(fallback),
-            }
-        }
+        self.path = path;
     }
 }
 
-/// Writes into `path` a shortest path from `from` to `goal` on the distance field `s` (computed from
-/// `from`), excluding `from`: walking down from the goal, each cell's predecessor is the neighbour q with
-/// s(q) + step = s(cell), the smallest index among equals.
-fn walk_down<T: swarmex_grid::Passable>(
-    grid: &Grid<T>,
-    s: &Grid<Dist>,
-    from: usize,
-    goal: usize,
-    corner_cutting: bool,
-    path: &mut Vec<usize>,
-) {
-    path.clear();
-    let mut cur = goal;
-    while cur != from {
-        path.push(cur);
-        let mut pred = None;
-        for &(dx, dy) in &NEIGHBOURS {
-            let Some(q) = step(grid, cur, dx, dy, corner_cutting) else {
-                continue;
-            };
-            let dq = s[q];
-            if dq.is_reachable()
-                && dq.0 + step_cost(dx, dy) == s[cur].0
-                && pred.is_none_or(|p| q < p)
-            {
-                pred = Some(q);
-            }
-        }
-        cur = pred.expect("a reachable cell has a predecessor on its distance field");
+impl TangJarvis {
+    /// The time criterion's fallback: finds robot i's nearest reachable unknown cell (smallest S, then
+    /// smallest index) into `found[0]`, with its Self-Map so far in `fallback_field`. Returns false when
+    /// no unknown cell is reachable.
+    fn nearest_unknown(&mut self, view: &TeamView<'_>, i: usize) -> bool {
+        let (mask, known) = (&self.mask, view.known);
+        let unknown = |p: usize| mask.get(p) == OPEN && known[mask.unpadded(p)].is_unknown();
+        self.dt.run_until(
+            mask,
+            &[self.robots[i]],
+            view.corner_cutting,
+            &mut self.fallback_field,
+            unknown,
+            &mut self.found,
+        );
+        self.found.sort_unstable();
+        !self.found.is_empty()
     }
-    path.reverse();
 }
