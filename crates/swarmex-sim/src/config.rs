@@ -68,6 +68,9 @@ pub struct Config {
     pub robots: usize,
     /// Base seed of every random choice (start placement, congestion, conflict order). Default 0.
     pub seed: u64,
+    /// Seed of the start placement alone, so that runs with different seeds can share their starts.
+    /// Default (absent): `seed`.
+    pub start_seed: Option<u64>,
     /// The exploration strategy. Default `tang-jarvis`.
     pub strategy: StrategyKind,
     /// Sensor range in cells, between cell centres (SPEC 3). Default 5.
@@ -113,6 +116,7 @@ impl Default for Config {
             map: "random".into(),
             robots: 4,
             seed: 0,
+            start_seed: None,
             strategy: StrategyKind::TangJarvis,
             sensor_range: 5.0,
             line_of_sight: true,
@@ -140,6 +144,7 @@ pub const KEYS: &[&str] = &[
     "map",
     "robots",
     "seed",
+    "start_seed",
     "strategy",
     "sensor_range",
     "line_of_sight",
@@ -208,18 +213,29 @@ impl Config {
     /// Applies one `KEY=VALUE` override. VALUE is read as a TOML value (`5`, `true`, `[[1, 2]]`, `"x"`);
     /// anything that is not valid TOML is taken as a plain string, so `criterion=time` works unquoted.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ConfigError> {
-        if !KEYS.contains(&key) {
-            return Err(ConfigError::UnknownKey { key: key.into() });
-        }
         let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
             .ok()
             .and_then(|mut t| t.remove("v"))
             .unwrap_or_else(|| toml::Value::String(value.into()));
+        self.set_value(key, parsed, value)
+    }
+
+    /// Sets `key` to a TOML value, checked like every other value; `shown` is how the value is named in an
+    /// error. A rejected value leaves the configuration unchanged.
+    pub fn set_value(
+        &mut self,
+        key: &str,
+        value: toml::Value,
+        shown: &str,
+    ) -> Result<(), ConfigError> {
+        if !KEYS.contains(&key) {
+            return Err(ConfigError::UnknownKey { key: key.into() });
+        }
         let mut table = toml::Table::try_from(&*self).expect("a Config always serialises");
-        table.insert(key.into(), parsed);
+        table.insert(key.into(), value);
         let bad = |reason: String| ConfigError::BadValue {
             key: key.into(),
-            value: value.into(),
+            value: shown.into(),
             reason,
         };
         let updated: Config = table
@@ -321,12 +337,18 @@ impl Config {
         self.stall_steps.unwrap_or(2 * cells as u64)
     }
 
-    /// Returns a copy with the map-dependent defaults filled in for a map of `cells` cells, as a run
+    /// Returns the seed of the start placement: `start_seed`, or `seed` when absent.
+    pub fn start_seed(&self) -> u64 {
+        self.start_seed.unwrap_or(self.seed)
+    }
+
+    /// Returns a copy with the defaults that depend on the map or on other values filled in, as a run
     /// records it.
     pub fn resolved(&self, cells: usize) -> Config {
         Config {
             max_steps: Some(self.max_steps_for(cells)),
             stall_steps: Some(self.stall_steps_for(cells)),
+            start_seed: Some(self.start_seed()),
             ..self.clone()
         }
     }

@@ -27,4 +27,4 @@ mod world;
 pub use config::{Config, ConfigError, Criterion, Kernel, Selection, StartMode, StrategyKind};
 pub use sim::{rng_for, End, Report, RobotReport, SimError, Simulation, Stream};
 pub use strategy::{Plan, Strategy, TangJarvis, TangJarvisParams, TeamView};
-pub use world::{RobotStats, World};
+pub use world::{Coverage, RobotStats, World};

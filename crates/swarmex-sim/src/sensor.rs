@@ -50,14 +50,14 @@ impl Sensor {
         self.rays.len()
     }
 
-    /// Senses from cell `at`: records what it sees of `truth` into `known`, and calls `newly_known` for each
-    /// cell that was unknown before.
+    /// Senses from cell `at`: records what it sees of `truth` into `known`, and calls `seen(cell, new)` for
+    /// every cell in view, `new` being true when the cell was unknown before.
     pub fn sense(
         &self,
         truth: &Grid<Terrain>,
         known: &mut Grid<Knowledge>,
         at: usize,
-        mut newly_known: impl FnMut(usize),
+        mut seen: impl FnMut(usize, bool),
     ) {
         let (x, y) = truth.xy(at);
         let (x, y) = (x as isize, y as isize);
@@ -65,9 +65,6 @@ impl Sensor {
             let Some(target) = truth.checked_index(x + ray.dx, y + ray.dy) else {
                 continue;
             };
-            if !known[target].is_unknown() {
-                continue;
-            }
             if self.line_of_sight {
                 for &(bx, by) in &ray.between {
                     // Cells between two cells of the grid lie inside the grid.
@@ -77,8 +74,11 @@ impl Sensor {
                     }
                 }
             }
-            known[target] = Knowledge::sensed(truth[target]);
-            newly_known(target);
+            let new = known[target].is_unknown();
+            if new {
+                known[target] = Knowledge::sensed(truth[target]);
+            }
+            seen(target, new);
         }
     }
 }
@@ -135,7 +135,13 @@ mod tests {
         let mut known = truth.same_size(Knowledge::Unknown);
         let at = truth.index(1, 1);
         let mut fresh = Vec::new();
-        Sensor::new(5.0, true).sense(&truth, &mut known, at, |c| fresh.push(c));
+        let mut in_view = 0;
+        Sensor::new(5.0, true).sense(&truth, &mut known, at, |c, new| {
+            in_view += 1;
+            if new {
+                fresh.push(c);
+            }
+        });
         assert_eq!(known[truth.index(3, 1)], Knowledge::Obstacle);
         assert_eq!(known[truth.index(4, 1)], Knowledge::Unknown);
         assert_eq!(known[truth.index(6, 1)], Knowledge::Unknown);
@@ -147,7 +153,7 @@ mod tests {
         );
         // Without line of sight everything in range is seen.
         let mut all = truth.same_size(Knowledge::Unknown);
-        Sensor::new(5.0, false).sense(&truth, &mut all, at, |_| {});
+        Sensor::new(5.0, false).sense(&truth, &mut all, at, |_, _| {});
         assert_eq!(all[truth.index(4, 1)], Knowledge::Free);
         for c in 0..truth.len() {
             let (x, y) = truth.xy(c);

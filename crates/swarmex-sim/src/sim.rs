@@ -6,7 +6,7 @@ use crate::motion::{MotionRules, Resolver};
 use crate::sensor::Sensor;
 use crate::start::{self, StartError};
 use crate::strategy::{self, Plan, Strategy, TeamView};
-use crate::world::{RobotStats, World};
+use crate::world::{Coverage, RobotStats, World};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -22,6 +22,8 @@ pub enum Stream {
     Motion = 1,
     /// The strategy's own random choices.
     Strategy = 2,
+    /// Which cells of the start cluster the robots take.
+    Placement = 3,
 }
 
 /// Returns the random stream `stream` of the run seeded with `seed`.
@@ -101,6 +103,12 @@ pub struct Report {
     pub goal_cells: usize,
     /// Cells of R and B still unknown at the end.
     pub goal_unknown: usize,
+    /// Steps until half of R and B was known (`None` if never).
+    pub t50: Option<u64>,
+    /// Steps until 90% of R and B was known (`None` if never).
+    pub t90: Option<u64>,
+    /// Share of the sensed cells that two or more robots sensed.
+    pub overlap: f64,
     /// Each robot, robot 0 first.
     pub robots: Vec<RobotReport>,
     /// Every configuration value used, map-dependent defaults filled in.
@@ -152,7 +160,7 @@ impl Simulation {
         strategy: Box<dyn Strategy>,
     ) -> Result<Self, SimError> {
         config.validate()?;
-        let starts = start::place(&truth, config, &mut rng_for(config.seed, Stream::Start))?;
+        let starts = start::place(&truth, config)?;
         let n = starts.len();
         let mut known = truth.same_size(Knowledge::Unknown);
         for &s in &starts {
@@ -175,6 +183,7 @@ impl Simulation {
             steps: 0,
             idle_steps: 0,
             goal,
+            coverage: Coverage::new(cells),
         };
         let pipeline = Pipeline {
             sensor: Sensor::new(config.sensor_range, config.line_of_sight),
@@ -203,6 +212,7 @@ impl Simulation {
             end: None,
         };
         sim.pipeline.sense_all(&mut sim.world);
+        sim.world.note_progress();
         sim.end = sim.check();
         Ok(sim)
     }
@@ -246,6 +256,7 @@ impl Simulation {
         p.sense_movers(w);
         w.steps += 1;
         w.idle_steps = if moved { 0 } else { w.idle_steps + 1 };
+        w.note_progress();
         self.end = self.check();
         self.end
     }
@@ -297,6 +308,9 @@ impl Simulation {
             explored_cells: w.known_cells(),
             goal_cells: w.goal.total(),
             goal_unknown: w.goal.remaining(),
+            t50: w.coverage.t50,
+            t90: w.coverage.t90,
+            overlap: w.coverage.overlap(),
             robots,
             config: self.config.clone(),
         }
@@ -389,31 +403,34 @@ impl Pipeline {
     /// Stage 5: the robots that moved sense; the shared map is updated. (A robot that stayed would sense
     /// only what it already sensed from the same cell: the ground truth does not change.)
     fn sense_movers(&self, world: &mut World) {
-        let World {
-            truth,
-            known,
-            positions,
-            goal,
-            ..
-        } = world;
-        for (&pos, &moved) in positions.iter().zip(&self.moved) {
-            if moved {
-                self.sensor.sense(truth, known, pos, |c| goal.record(c));
+        for r in 0..world.positions.len() {
+            if self.moved[r] {
+                self.sense(world, r);
             }
         }
     }
 
     /// Every robot senses (time 0).
     fn sense_all(&self, world: &mut World) {
+        for r in 0..world.positions.len() {
+            self.sense(world, r);
+        }
+    }
+
+    fn sense(&self, world: &mut World, r: usize) {
         let World {
             truth,
             known,
             positions,
             goal,
+            coverage,
             ..
         } = world;
-        for &pos in positions.iter() {
-            self.sensor.sense(truth, known, pos, |c| goal.record(c));
-        }
+        self.sensor.sense(truth, known, positions[r], |c, new| {
+            if new {
+                goal.record(c);
+            }
+            coverage.record(r, c);
+        });
     }
 }

@@ -1,9 +1,9 @@
 //! Start placement (SPEC 9): cluster, uniform or fixed.
 
 use crate::config::{Config, StartMode};
+use crate::sim::{rng_for, Stream};
 use rand::seq::SliceRandom;
 use rand::Rng;
-use rand_chacha::ChaCha8Rng;
 use swarmex_grid::{Components, Grid, Terrain};
 use thiserror::Error;
 
@@ -15,13 +15,14 @@ pub enum StartError {
     NoFreeCell,
     /// The cluster around the drawn centre has fewer free cells than robots.
     #[error(
-        "{robots} robots do not fit the start cluster: only {room} free cells lie within \
-         cluster_radius = {radius} of the centre {centre:?}; use fewer robots or a larger cluster_radius"
+        "{robots} robots do not fit the start cluster: no cell of the map has more than {room} free cells \
+         within cluster_radius = {radius} (first centre tried: {centre:?}); use fewer robots or a larger \
+         cluster_radius"
     )]
     ClusterTooSmall {
         /// Robots asked for.
         robots: usize,
-        /// Free cells in the cluster.
+        /// The most free cells any cluster of the map holds.
         room: usize,
         /// The cluster radius.
         radius: f64,
@@ -58,13 +59,13 @@ pub enum StartError {
 
 /// Places `config.robots` robots on `truth` and returns their cells, robot 0 first.
 ///
-/// `rng` should be the run's start stream: the cluster centre is its first draw, so that every robot
-/// count draws the same centre from the same seed (SPEC 9's common random numbers).
-pub fn place(
-    truth: &Grid<Terrain>,
-    config: &Config,
-    rng: &mut ChaCha8Rng,
-) -> Result<Vec<usize>, StartError> {
+/// Randomness comes from `config.start_seed()` alone. For `cluster`, the candidate centres are the cells of
+/// the largest free component in a random order that does not depend on the robot count; the centre is the
+/// first candidate whose cluster (free component cells within `cluster_radius`) holds all the robots, so
+/// runs of one trial with different robot counts share their centre unless the cluster is too small for
+/// the larger team (SPEC 9's common random numbers). The robots then take distinct random cells of the
+/// cluster, drawn so that the first k robots stand on the same cells whatever the team size.
+pub fn place(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, StartError> {
     let n = config.robots;
     if config.start == StartMode::Fixed {
         return fixed(truth, config);
@@ -72,29 +73,49 @@ pub fn place(
     let components = Components::new(truth, config.corner_cutting);
     let largest = components.largest().ok_or(StartError::NoFreeCell)?;
     let region = components.cells_of(largest);
-    let centre = region[rng.random_range(0..region.len())];
+    let mut placement = rng_for(config.start_seed(), Stream::Placement);
     let mut pool = match config.start {
         StartMode::Cluster => {
-            let (cx, cy) = truth.xy(centre);
+            let mut order = region.clone();
+            order.shuffle(&mut rng_for(config.start_seed(), Stream::Start));
             let r2 = config.cluster_radius * config.cluster_radius + 1e-9;
-            let pool: Vec<usize> = region
+            let cluster = |centre: usize| -> Vec<usize> {
+                let (cx, cy) = truth.xy(centre);
+                let reach = config.cluster_radius.floor() as isize;
+                let mut cells = Vec::new();
+                for dy in -reach..=reach {
+                    for dx in -reach..=reach {
+                        let Some(c) = truth.checked_index(cx as isize + dx, cy as isize + dy)
+                        else {
+                            continue;
+                        };
+                        if ((dx * dx + dy * dy) as f64) <= r2
+                            && components.label(c) == Some(largest)
+                        {
+                            cells.push(c);
+                        }
+                    }
+                }
+                cells.sort_unstable();
+                cells
+            };
+            let first = order[0];
+            match order
                 .iter()
-                .copied()
-                .filter(|&c| {
-                    let (x, y) = truth.xy(c);
-                    let (dx, dy) = (x as f64 - cx as f64, y as f64 - cy as f64);
-                    dx * dx + dy * dy <= r2
-                })
-                .collect();
-            if pool.len() < n {
-                return Err(StartError::ClusterTooSmall {
-                    robots: n,
-                    room: pool.len(),
-                    radius: config.cluster_radius,
-                    centre: [cx, cy],
-                });
+                .map(|&c| cluster(c))
+                .find(|pool| pool.len() >= n)
+            {
+                Some(pool) => pool,
+                None => {
+                    let (cx, cy) = truth.xy(first);
+                    return Err(StartError::ClusterTooSmall {
+                        robots: n,
+                        room: order.iter().map(|&c| cluster(c).len()).max().unwrap_or(0),
+                        radius: config.cluster_radius,
+                        centre: [cx, cy],
+                    });
+                }
             }
-            pool
         }
         StartMode::Uniform => {
             if region.len() < n {
@@ -107,8 +128,13 @@ pub fn place(
         }
         StartMode::Fixed => unreachable!("handled above"),
     };
-    let (chosen, _) = pool.partial_shuffle(rng, n);
-    Ok(chosen.to_vec())
+    // A forward partial Fisher-Yates: the k-th draw does not depend on how many follow.
+    for k in 0..n {
+        let j = placement.random_range(k..pool.len());
+        pool.swap(k, j);
+    }
+    pool.truncate(n);
+    Ok(pool)
 }
 
 fn fixed(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, StartError> {
@@ -149,64 +175,79 @@ fn fixed(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, StartErro
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
     use swarmex_grid::ascii;
 
     fn open(side: usize) -> Grid<Terrain> {
         Grid::new(side, side, Terrain::Free)
     }
 
-    #[test]
-    fn cluster_stays_within_radius_and_centre_ignores_count() {
-        let truth = open(30);
-        for n in [1, 5, 12] {
-            let config = Config {
-                robots: n,
-                ..Config::default()
-            };
-            let cells = place(&truth, &config, &mut ChaCha8Rng::seed_from_u64(3)).unwrap();
-            assert_eq!(cells.len(), n);
-            let mut sorted = cells.clone();
-            sorted.sort();
-            sorted.dedup();
-            assert_eq!(sorted.len(), n, "distinct cells");
+    fn cluster(robots: usize, seed: u64) -> Config {
+        Config {
+            robots,
+            seed,
+            ..Config::default()
         }
-        // The centre is the first draw whatever the robot count.
-        let centre = |n| {
-            let mut rng = ChaCha8Rng::seed_from_u64(3);
-            let _ = place(
-                &truth,
-                &Config {
-                    robots: n,
-                    ..Config::default()
-                },
-                &mut rng,
-            );
-            let mut again = ChaCha8Rng::seed_from_u64(3);
-            again.random_range(0..truth.len())
+    }
+
+    #[test]
+    fn cluster_stays_within_radius_and_grows_by_prefix() {
+        let truth = open(30);
+        let ten = place(&truth, &cluster(10, 3)).unwrap();
+        let mut sorted = ten.clone();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), 10, "distinct cells");
+        for n in 1..10 {
+            // Common random numbers: the first n robots of a larger team stand where an n-robot team does.
+            assert_eq!(place(&truth, &cluster(n, 3)).unwrap(), ten[..n]);
+        }
+        for &a in &ten {
+            for &b in &ten {
+                let ((ax, ay), (bx, by)) = (truth.xy(a), truth.xy(b));
+                let d2 = (ax as f64 - bx as f64).powi(2) + (ay as f64 - by as f64).powi(2);
+                assert!(d2 <= 36.0 + 1e-9, "within two radii of each other");
+            }
+        }
+        // start_seed decides, not seed.
+        let shared = Config {
+            start_seed: Some(3),
+            ..cluster(10, 99)
         };
-        assert_eq!(centre(1), centre(9));
+        assert_eq!(place(&truth, &shared).unwrap(), ten);
+    }
+
+    #[test]
+    fn a_cluster_too_small_for_the_team_moves_to_the_next_centre() {
+        // A 1-wide corridor holds at most 7 cells within radius 3, and the room at its end holds more.
+        let truth = ascii::parse(
+            "###########\n#.......###\n#####.....#\n#####.....#\n#####.....#\n###########\n",
+        )
+        .unwrap();
+        for seed in 0..20 {
+            let cells = place(&truth, &cluster(12, seed)).unwrap();
+            assert_eq!(cells.len(), 12);
+        }
     }
 
     #[test]
     fn too_many_robots_is_an_error() {
-        let config = Config {
-            robots: 30,
-            ..Config::default()
-        };
-        let e = place(&open(20), &config, &mut ChaCha8Rng::seed_from_u64(0)).unwrap_err();
+        let e = place(&open(20), &cluster(30, 0)).unwrap_err();
         assert!(
-            matches!(e, StartError::ClusterTooSmall { robots: 30, .. }),
+            matches!(
+                e,
+                StartError::ClusterTooSmall {
+                    robots: 30,
+                    room: 29,
+                    ..
+                }
+            ),
             "{e}"
         );
         let walls = ascii::parse("###\n###\n").unwrap();
-        let e = place(
-            &walls,
-            &Config::default(),
-            &mut ChaCha8Rng::seed_from_u64(0),
-        )
-        .unwrap_err();
-        assert_eq!(e, StartError::NoFreeCell);
+        assert_eq!(
+            place(&walls, &Config::default()).unwrap_err(),
+            StartError::NoFreeCell
+        );
     }
 
     #[test]
@@ -218,12 +259,8 @@ mod tests {
             starts,
             ..Config::default()
         };
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        assert_eq!(
-            place(&truth, &with(vec![[0, 0], [1, 1]]), &mut rng),
-            Ok(vec![0, 6])
-        );
-        let reason = |starts| match place(&truth, &with(starts), &mut rng.clone()) {
+        assert_eq!(place(&truth, &with(vec![[0, 0], [1, 1]])), Ok(vec![0, 6]));
+        let reason = |starts| match place(&truth, &with(starts)) {
             Err(StartError::FixedCell { reason, .. }) => reason,
             other => panic!("{other:?}"),
         };
@@ -234,7 +271,7 @@ mod tests {
         let mut short = with(vec![[0, 0]]);
         short.robots = 2;
         assert!(matches!(
-            place(&truth, &short, &mut rng),
+            place(&truth, &short),
             Err(StartError::FixedCount { .. })
         ));
     }

@@ -38,6 +38,74 @@ pub struct World {
     pub idle_steps: u64,
     /// The cells that must be known for the exploration to be complete, and how many still are not.
     pub goal: Goal,
+    /// Who sensed what, and how fast the goal became known.
+    pub coverage: Coverage,
+}
+
+/// Who sensed which cells, and when the goal became half and 90% known.
+#[derive(Clone, Debug)]
+pub struct Coverage {
+    /// For each cell: [`Coverage::NOBODY`], the index of the one robot that sensed it, or
+    /// [`Coverage::MANY`].
+    pub sensed_by: Vec<u32>,
+    /// Cells sensed by at least one robot.
+    pub sensed_cells: usize,
+    /// Cells sensed by two or more robots.
+    pub shared_cells: usize,
+    /// The first step at which half of the goal cells were known.
+    pub t50: Option<u64>,
+    /// The first step at which 90% of the goal cells were known.
+    pub t90: Option<u64>,
+}
+
+impl Coverage {
+    /// Nobody has sensed the cell.
+    pub const NOBODY: u32 = u32::MAX;
+    /// Two or more robots have sensed the cell.
+    pub const MANY: u32 = u32::MAX - 1;
+
+    /// Returns an empty record for a map of `cells` cells.
+    pub fn new(cells: usize) -> Self {
+        Coverage {
+            sensed_by: vec![Self::NOBODY; cells],
+            sensed_cells: 0,
+            shared_cells: 0,
+            t50: None,
+            t90: None,
+        }
+    }
+
+    /// Records that robot `r` sensed cell `c`.
+    #[inline]
+    pub fn record(&mut self, r: usize, c: usize) {
+        let by = &mut self.sensed_by[c];
+        if *by == Self::NOBODY {
+            *by = r as u32;
+            self.sensed_cells += 1;
+        } else if *by != r as u32 && *by != Self::MANY {
+            *by = Self::MANY;
+            self.shared_cells += 1;
+        }
+    }
+
+    /// Returns the share of sensed cells that two or more robots sensed (0 when nothing was sensed).
+    pub fn overlap(&self) -> f64 {
+        if self.sensed_cells == 0 {
+            0.0
+        } else {
+            self.shared_cells as f64 / self.sensed_cells as f64
+        }
+    }
+
+    /// Notes `step` as the time when half, and 90%, of the goal became known, if it is the first.
+    pub fn note_progress(&mut self, known_fraction: f64, step: u64) {
+        if self.t50.is_none() && known_fraction >= 0.5 {
+            self.t50 = Some(step);
+        }
+        if self.t90.is_none() && known_fraction >= 0.9 {
+            self.t90 = Some(step);
+        }
+    }
 }
 
 impl World {
@@ -48,5 +116,11 @@ impl World {
             .iter()
             .filter(|k| !k.is_unknown())
             .count()
+    }
+
+    /// Notes the step count as t50 or t90 when the goal has just become half or 90% known.
+    pub(crate) fn note_progress(&mut self) {
+        self.coverage
+            .note_progress(self.goal.known_fraction(), self.steps);
     }
 }

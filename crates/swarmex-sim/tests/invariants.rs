@@ -104,6 +104,35 @@ fn run_checked(env: PaperEnv, config: &Config) -> swarmex_sim::Report {
     );
     let energy = report.moves as f64 * config.move_cost + report.stays as f64 * config.stay_cost;
     assert!((report.energy - energy).abs() < 1e-6 * energy.max(1.0));
+    let c = &sim.world().coverage;
+    let sensed = c
+        .sensed_by
+        .iter()
+        .filter(|&&b| b != swarmex_sim::Coverage::NOBODY)
+        .count();
+    let shared = c
+        .sensed_by
+        .iter()
+        .filter(|&&b| b == swarmex_sim::Coverage::MANY)
+        .count();
+    assert_eq!((c.sensed_cells, c.shared_cells), (sensed, shared));
+    assert_eq!(
+        sensed,
+        sim.world().known_cells(),
+        "every known cell was sensed by someone"
+    );
+    assert!((0.0..=1.0).contains(&report.overlap));
+    if report.robots.len() == 1 {
+        assert_eq!(report.overlap, 0.0);
+    }
+    if report.complete {
+        let (t50, t90) = (report.t50.unwrap(), report.t90.unwrap());
+        assert!(
+            t50 <= t90 && t90 <= report.steps,
+            "{t50} {t90} {}",
+            report.steps
+        );
+    }
     report
 }
 
