@@ -73,10 +73,16 @@ pub fn apply_flag(config: &mut Config, flag: &str, key: &str, value: Option<Stri
 
 /// Loads the map a configuration names: a built-in environment, or an ASCII map file.
 pub fn load_map(name: &str) -> Result<Grid<Terrain>> {
+    load_map_from(name, Path::new(""))
+}
+
+/// Like [`load_map`], with relative file paths taken relative to `base`.
+pub fn load_map_from(name: &str, base: &Path) -> Result<Grid<Terrain>> {
     if let Ok(env) = name.parse::<PaperEnv>() {
         return Ok(env.shipped());
     }
-    let path = Path::new(name);
+    let joined = base.join(name);
+    let path = joined.as_path();
     if !path.exists() && !name.contains(['/', '.', '\\']) {
         return Err(bad(format!(
             "map {name:?} is neither a built-in environment (maze, random, empty, chamber) nor an existing file"

@@ -21,6 +21,12 @@ enum Command {
     Run(commands::run::Args),
     /// Plan one moment from a JSON snapshot and print each robot's target and next step.
     Plan(commands::plan::Args),
+    /// Run the paper's efficiency study (4 environments x 1-10 robots x 200 trials) and compare.
+    Reproduce(commands::reproduce::Args),
+    /// Run an experiment file: the product of its maps, strategies, option values, team sizes, trials.
+    Sweep(commands::sweep::Args),
+    /// Merge results folders of one experiment (e.g. its shards) and rebuild summaries and charts.
+    Merge(commands::merge::Args),
     /// Write one of the paper's environments, freshly generated from a seed, as an ASCII map.
     Generate(commands::generate::Args),
 }
@@ -30,6 +36,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
         Command::Plan(args) => commands::plan::run(args),
+        Command::Reproduce(args) => commands::reproduce::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
+        Command::Merge(args) => commands::merge::run(args),
         Command::Generate(args) => commands::generate::run(args),
     };
     match result {

@@ -52,6 +52,7 @@ pub const DIAG: u64 = 6_074_001_000;
 /// Ordering is the ordering of distances, with `UNREACHABLE` above every finite distance; still, never use
 /// `UNREACHABLE` as a number: test it with [`Dist::is_reachable`] first.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+#[repr(transparent)]
 pub struct Dist(pub u64);
 
 impl Dist {
@@ -80,6 +81,12 @@ impl Dist {
     #[inline]
     pub fn floor_cells(self) -> u64 {
         self.0 >> 32
+    }
+
+    /// Views a slice of distances as their raw units, for kernels that compute on integers.
+    pub fn as_raw_mut(dists: &mut [Dist]) -> &mut [u64] {
+        // SAFETY: `Dist` is `repr(transparent)` over `u64`.
+        unsafe { &mut *(dists as *mut [Dist] as *mut [u64]) }
     }
 
     /// Converts a non-negative length in cells to `Dist` units, rounding to the nearest unit.

@@ -9,7 +9,6 @@ use swarmex_grid::{Grid, Passable};
 #[derive(Default)]
 pub struct DistanceTransform {
     buckets: [Vec<u32>; 4],
-    current: Vec<u32>,
     mask: Mask,
     padded: Vec<Dist>,
     sources: Vec<u32>,
@@ -103,6 +102,11 @@ impl DistanceTransform {
 
     /// The bucket-queue sweep. With `until`, it stops after the first bucket in which a settled cell
     /// satisfies the predicate, collecting those cells.
+    ///
+    /// The inner loop has no data-dependent branches: a closed neighbour gets the candidate distance
+    /// `u64::MAX`, which never improves anything, and every candidate is written to its bucket's next
+    /// free slot, which only counts when the distance improved into a new bucket. Branch mispredictions,
+    /// not arithmetic, bound a DT on a grid that fits in cache.
     fn sweep<F: Fn(usize) -> bool>(
         &mut self,
         mask: &Mask,
@@ -113,30 +117,38 @@ impl DistanceTransform {
     ) {
         dist.clear();
         dist.resize(mask.len(), Dist::UNREACHABLE);
-        for b in &mut self.buckets {
-            b.clear();
-        }
+        let d = Dist::as_raw_mut(dist);
         let cells = mask.bytes();
         let stride = mask.stride();
-        let mut pending = 0usize;
-        for &s in sources {
-            if dist[s as usize] != Dist::ZERO {
-                dist[s as usize] = Dist::ZERO;
-                self.buckets[0].push(s);
-                pending += 1;
+        let buckets = &mut self.buckets;
+        let mut fill = [0usize; 4];
+        for b in buckets.iter_mut() {
+            if b.len() < 64 {
+                b.resize(64, 0);
             }
         }
+        for &s in sources {
+            if d[s as usize] != 0 {
+                d[s as usize] = 0;
+                buckets[0][fill[0]] = s;
+                fill[0] += 1;
+                if fill[0] + 8 > buckets[0].len() {
+                    let grow = buckets[0].len() * 2;
+                    buckets[0].resize(grow, 0);
+                }
+            }
+        }
+        // All-ones when corner cutting is allowed, so that the side test always passes.
+        let cut = if corner_cutting { u64::MAX } else { 0 };
         let mut k = 0u64;
-        let mut current = std::mem::take(&mut self.current);
-        while pending > 0 {
+        while fill.iter().any(|&f| f > 0) {
             let slot = (k & 3) as usize;
-            std::mem::swap(&mut current, &mut self.buckets[slot]);
-            pending -= current.len();
+            let len = fill[slot];
             let mut hit = false;
-            for &c in &current {
-                let c = c as usize;
-                let d = dist[c];
-                if d.floor_cells() != k {
+            for i in 0..len {
+                let c = buckets[slot][i] as usize;
+                let dc = d[c];
+                if dc >> 32 != k {
                     continue; // a stale entry: the cell improved into an earlier bucket
                 }
                 if let Some((stop, found)) = &mut until {
@@ -145,50 +157,55 @@ impl DistanceTransform {
                         hit = true;
                     }
                 }
-                let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                let orth = [north, west, east, south];
-                let open = orth.map(|n| cells[n]);
-                for (&n, &m) in orth.iter().zip(&open) {
-                    if m == OPEN {
-                        relax(dist, &mut self.buckets, &mut pending, n, Dist(d.0 + UNIT));
+                for b in buckets.iter_mut() {
+                    if b.len() < fill_max(&fill) + 9 {
+                        let grow = b.len() * 2 + 16;
+                        b.resize(grow, 0);
                     }
                 }
-                // Diagonals in NEIGHBOURS order: NW, NE, SW, SE, with their two side cells.
-                let diagonals = [
-                    (north - 1, open[0], open[1]),
-                    (north + 1, open[0], open[2]),
-                    (south - 1, open[3], open[1]),
-                    (south + 1, open[3], open[2]),
+                let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
+                // 1 for an open cell, 0 otherwise; "not a wall" the same way, for the corner rule.
+                let open = |n: usize| (cells[n] == OPEN) as u64;
+                let not_wall = |n: usize| (cells[n] != WALL) as u64 | cut & 1;
+                let (nn, nw, ne, ns) = (
+                    not_wall(north),
+                    not_wall(west),
+                    not_wall(east),
+                    not_wall(south),
+                );
+                let moves = [
+                    (north, open(north), UNIT),
+                    (west, open(west), UNIT),
+                    (east, open(east), UNIT),
+                    (south, open(south), UNIT),
+                    (north - 1, open(north - 1) & nn & nw, DIAG),
+                    (north + 1, open(north + 1) & nn & ne, DIAG),
+                    (south - 1, open(south - 1) & ns & nw, DIAG),
+                    (south + 1, open(south + 1) & ns & ne, DIAG),
                 ];
-                for (n, a, b) in diagonals {
-                    if cells[n] == OPEN && (corner_cutting || (a != WALL && b != WALL)) {
-                        relax(dist, &mut self.buckets, &mut pending, n, Dist(d.0 + DIAG));
-                    }
+                for (n, ok, w) in moves {
+                    // ok = 1: dc + w; ok = 0: all ones.
+                    let cand = (dc + w) | ok.wrapping_sub(1);
+                    let old = d[n];
+                    let better = cand < old;
+                    d[n] = if better { cand } else { old };
+                    let b = ((cand >> 32) & 3) as usize;
+                    buckets[b][fill[b]] = n as u32;
+                    fill[b] += (better & (cand >> 32 != old >> 32)) as usize;
                 }
             }
-            current.clear();
-            std::mem::swap(&mut current, &mut self.buckets[slot]);
+            fill[slot] = 0;
             k += 1;
             if hit {
                 break;
             }
         }
-        self.current = current;
     }
 }
 
-/// Lowers `dist[n]` to `nd` if that is an improvement, queueing `n` in `nd`'s bucket. A cell already
-/// queued in the same bucket keeps its one entry.
 #[inline(always)]
-fn relax(dist: &mut [Dist], buckets: &mut [Vec<u32>; 4], pending: &mut usize, n: usize, nd: Dist) {
-    let old = dist[n];
-    if nd < old {
-        dist[n] = nd;
-        if !old.is_reachable() || old.floor_cells() != nd.floor_cells() {
-            buckets[(nd.floor_cells() & 3) as usize].push(n as u32);
-            *pending += 1;
-        }
-    }
+fn fill_max(fill: &[usize; 4]) -> usize {
+    fill[0].max(fill[1]).max(fill[2]).max(fill[3])
 }
 
 #[cfg(test)]

@@ -2,7 +2,11 @@
 //!
 //! [`trajectories`] draws a finished run the way the paper's figure 2 does: the ground truth, what stayed
 //! unknown, each robot's path in its own colour, a large disc at its start and a small one at its end.
-//! The crate only builds images; writing files is the caller's business.
+//! [`charts`] draws line charts (efficiency against team size) as SVG and PNG with plotters, using a bundled
+//! DejaVu Sans so that text looks the same on every machine. The crate only builds images and SVG text;
+//! writing files is the caller's business.
+
+pub mod charts;
 
 pub use image;
 use image::{Rgb, RgbImage};

@@ -1,5 +1,9 @@
-//! One module per subcommand.
+//! One module per subcommand; `study` holds what the experiment commands share.
 
 pub mod generate;
+pub mod merge;
 pub mod plan;
+pub mod reproduce;
 pub mod run;
+mod study;
+pub mod sweep;

@@ -1,0 +1,286 @@
+//! What `reproduce`, `sweep` and `merge` share: running an experiment into a results folder, and writing
+//! its summaries and charts.
+
+use crate::input::{bad, load_map_from};
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+use swarmex_lab::store::{self, write_atomic};
+use swarmex_lab::{
+    runner, summarise, Experiment, RunKey, RunRecord, Store, StoreError, SummaryRow,
+};
+use swarmex_render::charts::{self, Chart, Series};
+
+/// Options of every command that runs an experiment.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// The results folder [default: results/<experiment name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: one per core]. Results do not depend on it.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Run only the K-th of N disjoint parts of the run set, e.g. --shard 2/8 (then `swarmex merge`).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<(usize, usize)>,
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let err = || format!("expected K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
+    let (k, n) = s.split_once('/').ok_or_else(err)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| err())?,
+        n.trim().parse().map_err(|_| err())?,
+    );
+    if k == 0 || n == 0 || k > n {
+        return Err(err());
+    }
+    Ok((k, n))
+}
+
+/// Store errors are about the user's folders (exit 2), except plain I/O failures (exit 1).
+fn store_error(e: StoreError) -> anyhow::Error {
+    match e {
+        StoreError::Io { .. } => anyhow::Error::new(e),
+        other => bad(other),
+    }
+}
+
+/// Runs what `experiment` still lacks in its results folder, then rewrites runs.csv sorted and writes the
+/// summaries and charts. `base` is the folder that relative map paths are relative to.
+pub fn run(
+    experiment: &Experiment,
+    base: &Path,
+    args: &RunArgs,
+) -> Result<(PathBuf, Vec<RunRecord>)> {
+    let maps = experiment
+        .maps
+        .iter()
+        .map(|m| load_map_from(m, base))
+        .collect::<Result<Vec<_>>>()?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("results").join(&experiment.name));
+    let (store, existing) = Store::open(&dir, experiment).map_err(store_error)?;
+    let done: HashSet<_> = existing.iter().map(RunRecord::key).collect();
+    let mut runs = experiment.runs();
+    if let Some((k, n)) = args.shard {
+        runs = swarmex_lab::shard(runs, k, n);
+    }
+    let total = runs.len();
+    runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
+    eprintln!(
+        "{}: {} runs{}, {} already in {}, {} to go",
+        experiment.name,
+        total,
+        args.shard
+            .map(|(k, n)| format!(" in shard {k}/{n}"))
+            .unwrap_or_default(),
+        total - runs.len(),
+        dir.display(),
+        runs.len()
+    );
+    let threads = args
+        .threads
+        .map(|t| t as usize)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let bar = ProgressBar::new(runs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
+            .expect("a valid template"),
+    );
+    let store = Mutex::new(store);
+    let fresh = Mutex::new(Vec::with_capacity(runs.len()));
+    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    let started = Instant::now();
+    let result = runner::execute(experiment, &maps, &runs, threads, |record| {
+        if let Err(e) = store
+            .lock()
+            .expect("no panics while holding the lock")
+            .append(&record)
+        {
+            failure.lock().expect("no panics").get_or_insert(e);
+        }
+        fresh.lock().expect("no panics").push(record);
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    result.map_err(bad)?;
+    if let Some(e) = failure.into_inner().expect("no panics") {
+        return Err(store_error(e));
+    }
+    let mut records = existing;
+    records.extend(fresh.into_inner().expect("no panics"));
+    store::write_sorted(&dir, experiment, &records).map_err(store_error)?;
+    eprintln!(
+        "ran {} runs in {seconds:.2} s on {threads} threads ({:.2} ms per run)",
+        runs.len(),
+        if runs.is_empty() {
+            0.0
+        } else {
+            1e3 * seconds * threads as f64 / runs.len() as f64
+        }
+    );
+    Ok((dir, records))
+}
+
+/// Writes summary.csv, summary.md and the efficiency charts into `dir`, and returns the summary rows.
+pub fn write_outputs(
+    dir: &Path,
+    experiment: &Experiment,
+    records: &[RunRecord],
+) -> Result<Vec<SummaryRow>> {
+    let rows = summarise(experiment, records);
+    let write = |name: &str, bytes: &[u8]| -> Result<()> {
+        let path = dir.join(name);
+        write_atomic(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
+    };
+    write(
+        "summary.csv",
+        swarmex_lab::summary::to_csv(experiment, &rows).as_bytes(),
+    )?;
+    let md = format!(
+        "# {}\n\n{}\n{}",
+        experiment.name,
+        experiment.description,
+        swarmex_lab::summary::to_markdown(experiment, &rows)
+    );
+    write("summary.md", md.as_bytes())?;
+    let mut combined_time = Vec::new();
+    let mut combined_energy = Vec::new();
+    for (m, map) in experiment.maps.iter().enumerate() {
+        let mut series = Vec::new();
+        let groups = groups_of(&rows, map);
+        for (g, (label, points)) in groups.iter().enumerate() {
+            let suffix = if label.is_empty() {
+                String::new()
+            } else {
+                format!(" {label}")
+            };
+            let time: Vec<_> = points
+                .iter()
+                .filter_map(|r| pct(r.robots, r.time_efficiency))
+                .collect();
+            let energy: Vec<_> = points
+                .iter()
+                .filter_map(|r| pct(r.robots, r.energy_efficiency))
+                .collect();
+            let colour = 2 * g;
+            series.push(Series {
+                label: format!("time{suffix}"),
+                colour,
+                dashed: false,
+                points: time.clone(),
+            });
+            series.push(Series {
+                label: format!("energy{suffix}"),
+                colour: colour + 1,
+                dashed: true,
+                points: energy.clone(),
+            });
+            let tag = if groups.len() > 1 {
+                format!("{map}{suffix}")
+            } else {
+                map.clone()
+            };
+            let c = m * groups.len() + g;
+            combined_time.push(Series {
+                label: tag.clone(),
+                colour: c,
+                dashed: false,
+                points: time,
+            });
+            combined_energy.push(Series {
+                label: tag,
+                colour: c,
+                dashed: false,
+                points: energy,
+            });
+        }
+        let chart = Chart {
+            title: format!("Efficiency in {map}"),
+            x_label: "robots".into(),
+            y_label: "efficiency (%)".into(),
+            series,
+            reference: Some((100.0, "100%".into())),
+        };
+        let stem = file_stem(map);
+        write(
+            &format!("efficiency-{stem}.svg"),
+            charts::svg(std::slice::from_ref(&chart), 720, 480).as_bytes(),
+        )?;
+        let png = swarmex_render::png_bytes(&charts::png(&[chart], 720, 480))
+            .context("cannot encode PNG")?;
+        write(&format!("efficiency-{stem}.png"), &png)?;
+    }
+    let panel = |title: &str, series: Vec<Series>| Chart {
+        title: title.into(),
+        x_label: "robots".into(),
+        y_label: "efficiency (%)".into(),
+        series,
+        reference: Some((100.0, "100%".into())),
+    };
+    let both = [
+        panel("Time efficiency", combined_time),
+        panel("Energy efficiency", combined_energy),
+    ];
+    write("efficiency.svg", charts::svg(&both, 1280, 480).as_bytes())?;
+    let png =
+        swarmex_render::png_bytes(&charts::png(&both, 1280, 480)).context("cannot encode PNG")?;
+    write("efficiency.png", &png)?;
+    Ok(rows)
+}
+
+/// The summary rows of one map, split by (strategy, swept values), each with a label.
+fn groups_of<'a>(rows: &'a [SummaryRow], map: &str) -> Vec<(String, Vec<&'a SummaryRow>)> {
+    let mut groups: Vec<(String, Vec<&SummaryRow>)> = Vec::new();
+    let distinct_strategies = rows
+        .iter()
+        .map(|r| &r.strategy)
+        .collect::<HashSet<_>>()
+        .len()
+        > 1;
+    for r in rows.iter().filter(|r| r.environment == map) {
+        let mut parts = Vec::new();
+        if distinct_strategies {
+            parts.push(r.strategy.clone());
+        }
+        parts.extend(r.values.iter().cloned());
+        let label = parts.join(" ");
+        match groups.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, v)) => v.push(r),
+            None => groups.push((label, vec![r])),
+        }
+    }
+    groups
+}
+
+fn pct(robots: usize, e: Option<swarmex_lab::summary::Estimate>) -> Option<(f64, f64, f64)> {
+    e.map(|e| (robots as f64, 100.0 * e.mean, 100.0 * e.ci95))
+}
+
+/// A name usable in a file name: the file stem of a map path, or the built-in name.
+fn file_stem(map: &str) -> String {
+    let stem = Path::new(map)
+        .file_stem()
+        .map_or(map.into(), |s| s.to_string_lossy().into_owned());
+    stem.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Prints the summary as a table on standard output.
+pub fn print_summary(experiment: &Experiment, rows: &[SummaryRow]) {
+    print!("{}", swarmex_lab::summary::to_markdown(experiment, rows));
+}

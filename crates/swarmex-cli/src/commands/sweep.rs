@@ -1,0 +1,42 @@
+//! `swarmex sweep`: any experiment file.
+
+use super::study::{self, RunArgs};
+use crate::input::{bad, read_text};
+use anyhow::Result;
+use std::path::PathBuf;
+use swarmex_lab::Experiment;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The experiment file (see experiments/*.toml and the README).
+    #[arg(value_name = "EXPERIMENT.toml")]
+    experiment: PathBuf,
+    /// Override the file's number of trials.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    trials: Option<u32>,
+    #[command(flatten)]
+    run: RunArgs,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let text = read_text(&args.experiment, "experiment file")?;
+    let mut experiment = Experiment::from_toml(&text).map_err(|e| {
+        bad(format!(
+            "experiment file {}: {e}",
+            args.experiment.display()
+        ))
+    })?;
+    if let Some(t) = args.trials {
+        experiment.trials = t as usize;
+    }
+    let base = args
+        .experiment
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_default();
+    let (dir, records) = study::run(&experiment, &base, &args.run)?;
+    let rows = study::write_outputs(&dir, &experiment, &records)?;
+    study::print_summary(&experiment, &rows);
+    println!("\nwritten to {}", dir.display());
+    Ok(())
+}

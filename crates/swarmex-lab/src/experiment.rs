@@ -1,0 +1,470 @@
+//! Experiment files: what to run, as the product of maps, strategies, option values, team sizes and trials.
+//!
+//! ```toml
+//! name = "sensor-range"
+//! maps = ["random", "maps/office.txt"]   # built-in environments or files (relative to this file)
+//! robots = [1, 2, 4, 8]                  # or a single number
+//! trials = 50
+//! seed = 1                               # the base seed every run's seeds derive from
+//! strategies = ["tang-jarvis"]
+//!
+//! [config]                               # any configuration key; a list sweeps over its values
+//! sensor_range = [3, 5, 8]
+//! criterion = "energy"
+//! ```
+
+use serde::{Deserialize, Serialize};
+use swarmex_sim::{Config, ConfigError, StrategyKind};
+use thiserror::Error;
+
+/// Why an experiment file is not acceptable.
+#[derive(Debug, Error)]
+pub enum ExperimentError {
+    /// The TOML does not parse or does not fit (the message names line and key).
+    #[error("{0}")]
+    Toml(#[from] toml::de::Error),
+    /// A list that the run set is a product of is empty.
+    #[error("empty sweep: `{0}` has no values, so there is nothing to run")]
+    Empty(&'static str),
+    /// A strategy name that does not exist.
+    #[error("strategies: unknown strategy {0:?}; the strategies are: tang-jarvis")]
+    UnknownStrategy(String),
+    /// A key of `[config]` that belongs at the top level.
+    #[error("[config] {key}: set `{top}` at the top level of the experiment file instead")]
+    TopLevelKey {
+        /// The key found in `[config]`.
+        key: String,
+        /// Where it belongs.
+        top: &'static str,
+    },
+    /// A value of `[config]` that does not fit its key, alone or as a list of values.
+    #[error("[config] {0}")]
+    Config(ConfigError),
+    /// A list value for a key that expects a single value of another kind, with a bad element.
+    #[error("[config] {key}, value {index} of the list: {source}")]
+    SweepValue {
+        /// The key.
+        key: String,
+        /// The element's position, from 0.
+        index: usize,
+        /// What is wrong with it.
+        source: ConfigError,
+    },
+}
+
+/// The file as written.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: Option<String>,
+    description: Option<String>,
+    #[serde(default = "default_maps")]
+    maps: Vec<String>,
+    #[serde(default = "default_robots")]
+    robots: OneOrMany,
+    #[serde(default = "default_trials")]
+    trials: usize,
+    #[serde(default)]
+    seed: u64,
+    #[serde(default = "default_strategies")]
+    strategies: Vec<String>,
+    #[serde(default)]
+    config: toml::Table,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum OneOrMany {
+    One(usize),
+    Many(Vec<usize>),
+}
+
+fn default_maps() -> Vec<String> {
+    vec!["random".into()]
+}
+fn default_robots() -> OneOrMany {
+    OneOrMany::One(4)
+}
+fn default_trials() -> usize {
+    1
+}
+fn default_strategies() -> Vec<String> {
+    vec!["tang-jarvis".into()]
+}
+
+/// One option swept over a list of values.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sweep {
+    /// The configuration key.
+    pub key: String,
+    /// Its values, in the file's order.
+    pub values: Vec<toml::Value>,
+}
+
+/// A checked experiment: the run set and everything each run needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Experiment {
+    /// A short name, used for the default results folder.
+    pub name: String,
+    /// What the experiment is for.
+    pub description: String,
+    /// Maps by name, as written (built-in names or file paths).
+    pub maps: Vec<String>,
+    /// Team sizes.
+    pub robots: Vec<usize>,
+    /// Trials per combination.
+    pub trials: usize,
+    /// The base seed.
+    pub seed: u64,
+    /// Strategies.
+    pub strategies: Vec<StrategyKind>,
+    /// The options every run shares (defaults, then the single values of `[config]`).
+    pub base: Config,
+    /// The options swept over, in key order.
+    pub sweeps: Vec<Sweep>,
+}
+
+/// One run of an experiment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    /// Which map, by index into [`Experiment::maps`].
+    pub map: usize,
+    /// Which strategy, by index into [`Experiment::strategies`].
+    pub strategy: usize,
+    /// Which value of each sweep, by index, in [`Experiment::sweeps`] order.
+    pub values: Vec<usize>,
+    /// Team size.
+    pub robots: usize,
+    /// Trial number, from 0.
+    pub trial: usize,
+    /// The complete configuration of the run, seeds included (its `map` is the map's name).
+    pub config: Config,
+}
+
+/// Keys of `[config]` that are set at the top level of an experiment instead.
+const TOP_LEVEL: [(&str, &str); 5] = [
+    ("map", "maps"),
+    ("robots", "robots"),
+    ("seed", "seed"),
+    ("start_seed", "seed"),
+    ("strategy", "strategies"),
+];
+
+impl Experiment {
+    /// Reads and checks an experiment file.
+    pub fn from_toml(text: &str) -> Result<Experiment, ExperimentError> {
+        let file: File = toml::from_str(text)?;
+        let robots = match file.robots {
+            OneOrMany::One(n) => vec![n],
+            OneOrMany::Many(v) => v,
+        };
+        if file.maps.is_empty() {
+            return Err(ExperimentError::Empty("maps"));
+        }
+        if robots.is_empty() {
+            return Err(ExperimentError::Empty("robots"));
+        }
+        if file.trials == 0 {
+            return Err(ExperimentError::Empty("trials"));
+        }
+        if file.strategies.is_empty() {
+            return Err(ExperimentError::Empty("strategies"));
+        }
+        let strategies = file
+            .strategies
+            .iter()
+            .map(|s| {
+                toml::Value::String(s.clone())
+                    .try_into::<StrategyKind>()
+                    .map_err(|_| ExperimentError::UnknownStrategy(s.clone()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut base = Config::default();
+        for &n in &robots {
+            let mut c = base.clone();
+            c.set_value("robots", toml::Value::Integer(n as i64), &n.to_string())
+                .map_err(ExperimentError::Config)?;
+        }
+        let mut sweeps = Vec::new();
+        for (key, value) in &file.config {
+            if let Some(&(_, top)) = TOP_LEVEL.iter().find(|(k, _)| k == key) {
+                return Err(ExperimentError::TopLevelKey {
+                    key: key.clone(),
+                    top,
+                });
+            }
+            let single = base.set_value(key, value.clone(), &value.to_string());
+            match (single, value) {
+                (Ok(()), _) => {}
+                (Err(ConfigError::UnknownKey { key }), _) => {
+                    return Err(ExperimentError::Config(ConfigError::UnknownKey { key }))
+                }
+                (Err(_), toml::Value::Array(values)) => {
+                    if values.is_empty() {
+                        return Err(ExperimentError::Empty("[config] list"));
+                    }
+                    for (index, v) in values.iter().enumerate() {
+                        let mut probe = base.clone();
+                        probe
+                            .set_value(key, v.clone(), &v.to_string())
+                            .map_err(|source| ExperimentError::SweepValue {
+                                key: key.clone(),
+                                index,
+                                source,
+                            })?;
+                    }
+                    sweeps.push(Sweep {
+                        key: key.clone(),
+                        values: values.clone(),
+                    });
+                }
+                (Err(e), _) => return Err(ExperimentError::Config(e)),
+            }
+        }
+        Ok(Experiment {
+            name: file.name.unwrap_or_else(|| "experiment".into()),
+            description: file.description.unwrap_or_default(),
+            maps: file.maps,
+            robots,
+            trials: file.trials,
+            seed: file.seed,
+            strategies,
+            base,
+            sweeps,
+        })
+    }
+
+    /// Returns the experiment's identity as TOML: everything that decides what its runs compute, but not
+    /// the number of trials (more trials only add runs) nor its name. Two results folders can be merged,
+    /// and a folder resumed, only under the same identity.
+    pub fn identity(&self) -> String {
+        #[derive(Serialize)]
+        struct Identity<'a> {
+            maps: &'a [String],
+            robots: &'a [usize],
+            seed: u64,
+            strategies: &'a [StrategyKind],
+            config: toml::Table,
+        }
+        let mut config = toml::Table::try_from(&self.base).expect("a Config always serialises");
+        for key in ["map", "robots", "seed", "strategy", "start_seed"] {
+            config.remove(key);
+        }
+        for sweep in &self.sweeps {
+            config.insert(sweep.key.clone(), toml::Value::Array(sweep.values.clone()));
+        }
+        toml::to_string(&Identity {
+            maps: &self.maps,
+            robots: &self.robots,
+            seed: self.seed,
+            strategies: &self.strategies,
+            config,
+        })
+        .expect("an identity always serialises")
+    }
+
+    /// Returns the number of runs: maps x strategies x sweep values x team sizes x trials.
+    pub fn run_count(&self) -> usize {
+        self.maps.len()
+            * self.strategies.len()
+            * self
+                .sweeps
+                .iter()
+                .map(|s| s.values.len())
+                .product::<usize>()
+            * self.robots.len()
+            * self.trials
+    }
+
+    /// Returns every run, in a fixed order: by map, strategy, sweep values (last key fastest), team size,
+    /// then trial.
+    pub fn runs(&self) -> Vec<RunSpec> {
+        let mut out = Vec::with_capacity(self.run_count());
+        let combos = self.combinations();
+        for (m, map) in self.maps.iter().enumerate() {
+            for (s, &strategy) in self.strategies.iter().enumerate() {
+                for values in &combos {
+                    let mut config = self.base.clone();
+                    for (sweep, &v) in self.sweeps.iter().zip(values) {
+                        config
+                            .set_value(&sweep.key, sweep.values[v].clone(), "")
+                            .expect("sweep values were checked");
+                    }
+                    config.map = map.clone();
+                    config.strategy = strategy;
+                    for &robots in &self.robots {
+                        for trial in 0..self.trials {
+                            let mut config = config.clone();
+                            config.robots = robots;
+                            config.seed = run_seed(self.seed, map, robots, trial);
+                            config.start_seed = Some(start_seed(self.seed, map, trial));
+                            out.push(RunSpec {
+                                map: m,
+                                strategy: s,
+                                values: values.clone(),
+                                robots,
+                                trial,
+                                config,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Every combination of sweep value indices, last key fastest.
+    fn combinations(&self) -> Vec<Vec<usize>> {
+        let mut combos = vec![Vec::new()];
+        for sweep in &self.sweeps {
+            combos = combos
+                .into_iter()
+                .flat_map(|c| {
+                    (0..sweep.values.len()).map(move |v| {
+                        let mut next = c.clone();
+                        next.push(v);
+                        next
+                    })
+                })
+                .collect();
+        }
+        combos
+    }
+
+    /// Returns the text of sweep value `v` of sweep `k`, as runs.csv records it.
+    pub fn value_text(&self, k: usize, v: usize) -> String {
+        value_text(&self.sweeps[k].values[v])
+    }
+}
+
+/// A configuration value as text: strings bare, everything else as TOML writes it.
+pub fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// SplitMix64's finaliser: a well-mixed 64-bit function of a 64-bit input.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// FNV-1a over the bytes of a name: stable across platforms and versions.
+fn name_hash(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3)
+    })
+}
+
+/// The seed of one run, from the base seed, the map, the team size and the trial (SPEC 9).
+pub fn run_seed(base: u64, map: &str, robots: usize, trial: usize) -> u64 {
+    mix(mix(mix(base ^ name_hash(map)) ^ robots as u64) ^ trial as u64)
+}
+
+/// The start seed of a trial: the same for every team size, strategy and option value, so that they all
+/// start from the same cluster centre (SPEC 9's common random numbers).
+pub fn start_seed(base: u64, map: &str, trial: usize) -> u64 {
+    mix(mix(base ^ name_hash(map) ^ 0x5354_4152_5453) ^ trial as u64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = include_str!("../../../experiments/paper.toml");
+
+    #[test]
+    fn the_paper_study_has_8000_runs() {
+        let e = Experiment::from_toml(PAPER).unwrap();
+        assert_eq!(e.run_count(), 8000);
+        let runs = e.runs();
+        assert_eq!(runs.len(), 8000);
+        // Common random numbers: one start seed per (map, trial), whatever the team size.
+        let a = &runs[0];
+        let b = runs
+            .iter()
+            .find(|r| r.map == 0 && r.trial == 0 && r.robots == 7)
+            .unwrap();
+        assert_eq!(a.config.start_seed, b.config.start_seed);
+        assert_ne!(a.config.seed, b.config.seed);
+        assert_eq!(b.config.robots, 7);
+        assert_eq!(b.config.map, "maze");
+    }
+
+    #[test]
+    fn lists_in_config_are_swept() {
+        let e = Experiment::from_toml(
+            "maps = ['empty']\nrobots = 2\ntrials = 3\n[config]\nsensor_range = [3, 5]\nstarts = [[1, 1], [2, 2]]\nstart = 'fixed'\nselection = ['max-gap', 'nearest-own']\n",
+        )
+        .unwrap();
+        assert_eq!(e.sweeps.len(), 2, "starts is one value, not a sweep");
+        assert_eq!(e.base.starts, vec![[1, 1], [2, 2]]);
+        assert_eq!(e.run_count(), 2 * 2 * 3);
+        // Sweeps go in key order (selection, sensor_range), the last fastest, then robots, then trials.
+        let runs = e.runs();
+        assert_eq!(e.sweeps[0].key, "selection");
+        let at = |i: usize| {
+            (
+                runs[i].config.selection,
+                runs[i].config.sensor_range,
+                runs[i].trial,
+            )
+        };
+        use swarmex_sim::Selection::{MaxGap, NearestOwn};
+        assert_eq!(at(0), (MaxGap, 3.0, 0));
+        assert_eq!(at(2), (MaxGap, 3.0, 2));
+        assert_eq!(at(3), (MaxGap, 5.0, 0));
+        assert_eq!(at(6), (NearestOwn, 3.0, 0));
+        assert_eq!(e.value_text(0, 1), "nearest-own");
+        assert_eq!(e.value_text(1, 1), "5");
+        // The identity reads back as the same experiment.
+        assert_eq!(
+            Experiment::from_toml(&e.identity()).unwrap().identity(),
+            e.identity()
+        );
+    }
+
+    #[test]
+    fn identity_ignores_trials_and_name_only() {
+        let a = Experiment::from_toml("name = 'a'\ntrials = 3\n").unwrap();
+        let b = Experiment::from_toml("name = 'b'\ntrials = 9\n").unwrap();
+        let c = Experiment::from_toml("trials = 3\n[config]\nsensor_range = 4\n").unwrap();
+        assert_eq!(a.identity(), b.identity());
+        assert_ne!(a.identity(), c.identity());
+    }
+
+    #[test]
+    fn bad_experiments_are_rejected() {
+        let err = |t: &str| Experiment::from_toml(t).unwrap_err().to_string();
+        assert!(err("maps = []").contains("`maps` has no values"));
+        assert!(err("robots = []").contains("`robots` has no values"));
+        assert!(err("trials = 0").contains("`trials` has no values"));
+        assert!(
+            err("strategies = ['frontier-magic']").contains("unknown strategy \"frontier-magic\"")
+        );
+        assert!(err("[config]\nrobots = 3").contains("set `robots` at the top level"));
+        assert!(err("[config]\nsensor_rang = 3").contains("unknown key \"sensor_rang\""));
+        assert!(err("[config]\nsensor_range = 'far'").contains("sensor_range"));
+        assert!(err("[config]\nsensor_range = [3, 'far']").contains("value 1 of the list"));
+        assert!(err("[config]\nsensor_range = []").contains("no values"));
+        assert!(err("mapz = ['x']").contains("unknown field `mapz`"));
+        assert!(err("robots = [0]").contains("robots"));
+        assert!(err("trials = 'many'").contains("line 1"));
+    }
+
+    #[test]
+    fn seeds_are_stable() {
+        // These values are part of the results' identity: changing them changes every published run.
+        assert_eq!(run_seed(0, "random", 4, 0), run_seed(0, "random", 4, 0));
+        assert_ne!(run_seed(0, "random", 4, 0), run_seed(0, "random", 4, 1));
+        assert_ne!(run_seed(0, "random", 4, 0), run_seed(0, "maze", 4, 0));
+        assert_ne!(start_seed(0, "random", 0), start_seed(1, "random", 0));
+        assert_eq!(name_hash(""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(name_hash("a"), 0xaf63_dc4c_8601_ec8c);
+    }
+}

@@ -1,0 +1,30 @@
+//! Experiments with swarmex: sweeps over maps, strategies, option values, team sizes and trials.
+//!
+//! - [`experiment`]: experiment files and the run set they describe, with SPEC 9's seeding;
+//! - [`runner`]: running a set of runs in parallel;
+//! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
+//! - [`summary`]: means, confidence intervals and efficiencies.
+
+pub mod experiment;
+pub mod record;
+pub mod runner;
+pub mod store;
+pub mod summary;
+
+pub use experiment::{Experiment, ExperimentError, RunSpec};
+pub use record::{RunKey, RunRecord};
+pub use store::{Store, StoreError};
+pub use summary::{summarise, SummaryRow};
+
+/// The paper's experiment file (Tang & Jarvis 2003, section 6), which `swarmex reproduce` runs.
+pub const PAPER_EXPERIMENT: &str = include_str!("../../../experiments/paper.toml");
+
+/// Returns the runs of `runs` whose index `i` satisfies `i % count == index - 1`: shard `index` of `count`
+/// (from 1). The shards of one run set are disjoint and together cover it.
+pub fn shard(runs: Vec<RunSpec>, index: usize, count: usize) -> Vec<RunSpec> {
+    runs.into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % count == index - 1)
+        .map(|(_, r)| r)
+        .collect()
+}

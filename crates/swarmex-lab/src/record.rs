@@ -1,0 +1,223 @@
+//! One row of `runs.csv`: what one run was and what it gave.
+
+use crate::experiment::{Experiment, RunSpec};
+use swarmex_sim::Report;
+
+/// The fixed columns of `runs.csv`; the swept option keys follow, one column each.
+pub const COLUMNS: [&str; 16] = [
+    "environment",
+    "strategy",
+    "robots",
+    "trial",
+    "seed",
+    "start_seed",
+    "complete",
+    "reason",
+    "steps",
+    "energy",
+    "moves",
+    "stays",
+    "t50",
+    "t90",
+    "overlap",
+    "explored_cells",
+];
+
+/// One run's row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRecord {
+    /// The map's name.
+    pub environment: String,
+    /// The strategy's name.
+    pub strategy: String,
+    /// Team size.
+    pub robots: usize,
+    /// Trial number, from 0.
+    pub trial: usize,
+    /// The run's seed.
+    pub seed: u64,
+    /// The run's start seed.
+    pub start_seed: u64,
+    /// Whether the exploration finished.
+    pub complete: bool,
+    /// Why it stopped incomplete (empty when complete).
+    pub reason: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// Energy paid by the whole team.
+    pub energy: f64,
+    /// Moves of the whole team.
+    pub moves: u64,
+    /// Stays of the whole team.
+    pub stays: u64,
+    /// Steps until half of R and B was known.
+    pub t50: Option<u64>,
+    /// Steps until 90% of R and B was known.
+    pub t90: Option<u64>,
+    /// Share of the sensed cells that two or more robots sensed.
+    pub overlap: f64,
+    /// Known cells at the end.
+    pub explored_cells: usize,
+    /// The value of each swept option, as text, in the experiment's sweep order.
+    pub values: Vec<String>,
+}
+
+/// The identity of a run within its experiment: everything but the outcome.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct RunKey {
+    /// The map's name.
+    pub environment: String,
+    /// The strategy's name.
+    pub strategy: String,
+    /// Swept values as text.
+    pub values: Vec<String>,
+    /// Team size.
+    pub robots: usize,
+    /// Trial number.
+    pub trial: usize,
+}
+
+impl RunKey {
+    /// Returns the identity of `spec`'s run.
+    pub fn of(experiment: &Experiment, spec: &RunSpec) -> RunKey {
+        RunKey {
+            environment: experiment.maps[spec.map].clone(),
+            strategy: strategy_name(experiment, spec.strategy),
+            values: spec
+                .values
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| experiment.value_text(k, v))
+                .collect(),
+            robots: spec.robots,
+            trial: spec.trial,
+        }
+    }
+}
+
+impl RunRecord {
+    /// Builds the row of `spec`'s run from its report.
+    pub fn new(experiment: &Experiment, spec: &RunSpec, report: &Report) -> Self {
+        let key = RunKey::of(experiment, spec);
+        RunRecord {
+            environment: key.environment,
+            strategy: key.strategy,
+            robots: spec.robots,
+            trial: spec.trial,
+            seed: spec.config.seed,
+            start_seed: spec.config.start_seed(),
+            complete: report.complete,
+            reason: report.reason.unwrap_or("").to_string(),
+            steps: report.steps,
+            energy: report.energy,
+            moves: report.moves,
+            stays: report.stays,
+            t50: report.t50,
+            t90: report.t90,
+            overlap: report.overlap,
+            explored_cells: report.explored_cells,
+            values: key.values,
+        }
+    }
+
+    /// Returns the run's identity.
+    pub fn key(&self) -> RunKey {
+        RunKey {
+            environment: self.environment.clone(),
+            strategy: self.strategy.clone(),
+            values: self.values.clone(),
+            robots: self.robots,
+            trial: self.trial,
+        }
+    }
+
+    /// Returns the row's fields as text, in column order.
+    pub fn fields(&self) -> Vec<String> {
+        let opt = |v: Option<u64>| v.map(|x| x.to_string()).unwrap_or_default();
+        let mut out = vec![
+            self.environment.clone(),
+            self.strategy.clone(),
+            self.robots.to_string(),
+            self.trial.to_string(),
+            self.seed.to_string(),
+            self.start_seed.to_string(),
+            self.complete.to_string(),
+            self.reason.clone(),
+            self.steps.to_string(),
+            self.energy.to_string(),
+            self.moves.to_string(),
+            self.stays.to_string(),
+            opt(self.t50),
+            opt(self.t90),
+            self.overlap.to_string(),
+            self.explored_cells.to_string(),
+        ];
+        out.extend(self.values.iter().cloned());
+        out
+    }
+
+    /// Reads a row from its fields, or says which field is wrong.
+    pub fn from_fields(fields: &[&str], sweeps: usize) -> Result<RunRecord, String> {
+        if fields.len() != COLUMNS.len() + sweeps {
+            return Err(format!(
+                "expected {} fields, found {}",
+                COLUMNS.len() + sweeps,
+                fields.len()
+            ));
+        }
+        fn num<T: std::str::FromStr>(fields: &[&str], i: usize) -> Result<T, String> {
+            fields[i]
+                .parse()
+                .map_err(|_| format!("{}: {:?} is not a number", COLUMNS[i], fields[i]))
+        }
+        let opt = |i: usize| -> Result<Option<u64>, String> {
+            if fields[i].is_empty() {
+                Ok(None)
+            } else {
+                num(fields, i).map(Some)
+            }
+        };
+        Ok(RunRecord {
+            environment: fields[0].to_string(),
+            strategy: fields[1].to_string(),
+            robots: num(fields, 2)?,
+            trial: num(fields, 3)?,
+            seed: num(fields, 4)?,
+            start_seed: num(fields, 5)?,
+            complete: match fields[6] {
+                "true" => true,
+                "false" => false,
+                other => return Err(format!("complete: {other:?} is not true or false")),
+            },
+            reason: fields[7].to_string(),
+            steps: num(fields, 8)?,
+            energy: num(fields, 9)?,
+            moves: num(fields, 10)?,
+            stays: num(fields, 11)?,
+            t50: opt(12)?,
+            t90: opt(13)?,
+            overlap: num(fields, 14)?,
+            explored_cells: num(fields, 15)?,
+            values: fields[COLUMNS.len()..]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+        })
+    }
+}
+
+/// The command-line name of strategy `s` of an experiment.
+pub fn strategy_name(experiment: &Experiment, s: usize) -> String {
+    crate::experiment::value_text(
+        &toml::Value::try_from(experiment.strategies[s]).expect("a strategy serialises"),
+    )
+}
+
+/// The header of `runs.csv` for an experiment.
+pub fn header(experiment: &Experiment) -> Vec<String> {
+    COLUMNS
+        .iter()
+        .map(|c| c.to_string())
+        .chain(experiment.sweeps.iter().map(|s| s.key.clone()))
+        .collect()
+}

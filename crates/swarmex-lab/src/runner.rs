@@ -1,0 +1,54 @@
+//! Running a set of runs in parallel.
+
+use crate::experiment::{Experiment, RunSpec};
+use crate::record::RunRecord;
+use rayon::prelude::*;
+use swarmex_grid::{Grid, Terrain};
+use swarmex_sim::{SimError, Simulation};
+
+/// A run that could not start.
+#[derive(Debug, thiserror::Error)]
+#[error("{map}, {robots} robots, trial {trial}: {source}")]
+pub struct RunError {
+    /// The map's name.
+    pub map: String,
+    /// Team size.
+    pub robots: usize,
+    /// Trial.
+    pub trial: usize,
+    /// Why.
+    #[source]
+    pub source: Box<SimError>,
+}
+
+/// Runs `runs` (of `experiment`, on `maps`, one grid per map of the experiment) on `threads` threads and
+/// hands each finished run's record to `done`, in the order they finish. Each run is a pure function of
+/// its spec, so results do not depend on the thread count. Stops at the first run that cannot start.
+pub fn execute(
+    experiment: &Experiment,
+    maps: &[Grid<Terrain>],
+    runs: &[RunSpec],
+    threads: usize,
+    done: impl Fn(RunRecord) + Sync,
+) -> Result<(), RunError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    pool.install(|| {
+        runs.par_iter().with_max_len(1).try_for_each(|spec| {
+            let mut sim =
+                Simulation::new(maps[spec.map].clone(), &spec.config).map_err(|source| {
+                    RunError {
+                        map: experiment.maps[spec.map].clone(),
+                        robots: spec.robots,
+                        trial: spec.trial,
+                        source: Box::new(source),
+                    }
+                })?;
+            let report = sim.run();
+            done(RunRecord::new(experiment, spec, &report));
+            Ok(())
+        })
+    })
+}

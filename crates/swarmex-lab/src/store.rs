@@ -1,0 +1,304 @@
+//! A results folder: `experiment.toml` (the identity of what it holds), `runs.csv` (one row per finished
+//! run, appended whole and flushed as runs finish, sorted when a sweep ends), and the summaries.
+
+use crate::experiment::Experiment;
+use crate::record::{header, RunKey, RunRecord};
+use std::collections::BTreeMap;
+use std::fs::{File, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The file in a results folder that names the experiment its runs belong to.
+pub const IDENTITY_FILE: &str = "experiment.toml";
+/// The file of runs.
+pub const RUNS_FILE: &str = "runs.csv";
+
+/// Why a results folder cannot be used.
+#[derive(Debug, Error)]
+pub enum StoreError {
+    /// Reading or writing failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The failure.
+        source: io::Error,
+    },
+    /// The folder holds results of another experiment.
+    #[error(
+        "{dir} holds results of a different experiment (its {IDENTITY_FILE} differs); \
+         choose another --out folder, or remove that one"
+    )]
+    Different {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// A results folder without its identity file.
+    #[error("{dir} is not a results folder: it has no {IDENTITY_FILE}")]
+    NotResults {
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// A malformed runs.csv.
+    #[error("{path}, line {line}: {reason}")]
+    BadRow {
+        /// The file.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Two folders disagree about one run.
+    #[error("{key:?} has different results in {first} and {second}")]
+    Conflict {
+        /// The run.
+        key: Box<RunKey>,
+        /// One folder.
+        first: PathBuf,
+        /// The other.
+        second: PathBuf,
+    },
+}
+
+fn io_err(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
+    move |source| StoreError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so that readers
+/// and crashes see either the old file or the new one, never half of one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "not a file path"))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = File::create(&tmp)
+        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_data()))
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// An open results folder that new runs are appended to.
+pub struct Store {
+    dir: PathBuf,
+    runs: File,
+}
+
+impl Store {
+    /// Opens (creating if needed) the results folder `dir` for `experiment`, and returns it with the runs
+    /// it already holds. Refuses a folder that holds another experiment, without touching it. A last row
+    /// cut short by a crash is dropped from the file.
+    pub fn open(
+        dir: &Path,
+        experiment: &Experiment,
+    ) -> Result<(Store, Vec<RunRecord>), StoreError> {
+        let identity = experiment.identity();
+        let id_path = dir.join(IDENTITY_FILE);
+        let runs_path = dir.join(RUNS_FILE);
+        match std::fs::read_to_string(&id_path) {
+            Ok(existing) if existing == identity => {}
+            Ok(_) => return Err(StoreError::Different { dir: dir.into() }),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                if runs_path.exists() {
+                    return Err(StoreError::NotResults { dir: dir.into() });
+                }
+                std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+                write_atomic(&id_path, identity.as_bytes()).map_err(io_err(&id_path))?;
+            }
+            Err(e) => return Err(io_err(&id_path)(e)),
+        }
+        let records = if runs_path.exists() {
+            read_runs(&runs_path, experiment, true)?
+        } else {
+            let mut text = csv_line(&header(experiment));
+            text.shrink_to_fit();
+            write_atomic(&runs_path, text.as_bytes()).map_err(io_err(&runs_path))?;
+            Vec::new()
+        };
+        let runs = OpenOptions::new()
+            .append(true)
+            .open(&runs_path)
+            .map_err(io_err(&runs_path))?;
+        Ok((
+            Store {
+                dir: dir.into(),
+                runs,
+            },
+            records,
+        ))
+    }
+
+    /// Returns the folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Appends one finished run as a whole line, in one write, flushed.
+    pub fn append(&mut self, record: &RunRecord) -> Result<(), StoreError> {
+        let line = csv_line(&record.fields());
+        let path = self.dir.join(RUNS_FILE);
+        self.runs
+            .write_all(line.as_bytes())
+            .map_err(io_err(&path))?;
+        self.runs.flush().map_err(io_err(&path))
+    }
+}
+
+/// Rewrites `dir/runs.csv` with `records` sorted into the experiment's run order, atomically, so that the
+/// same experiment gives the same file whatever order the runs finished in.
+pub fn write_sorted(
+    dir: &Path,
+    experiment: &Experiment,
+    records: &[RunRecord],
+) -> Result<(), StoreError> {
+    let mut text = csv_line(&header(experiment));
+    for r in sort(experiment, records) {
+        text.push_str(&csv_line(&r.fields()));
+    }
+    let path = dir.join(RUNS_FILE);
+    write_atomic(&path, text.as_bytes()).map_err(io_err(&path))
+}
+
+/// Returns the records in the experiment's run order: map, strategy, swept values, team size, trial.
+pub fn sort<'a>(experiment: &Experiment, records: &'a [RunRecord]) -> Vec<&'a RunRecord> {
+    let position =
+        |list: &[String], x: &str| list.iter().position(|m| m == x).unwrap_or(usize::MAX);
+    let strategies: Vec<String> = (0..experiment.strategies.len())
+        .map(|s| crate::record::strategy_name(experiment, s))
+        .collect();
+    let values: Vec<Vec<String>> = experiment
+        .sweeps
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            (0..s.values.len())
+                .map(|v| experiment.value_text(k, v))
+                .collect()
+        })
+        .collect();
+    let mut sorted: Vec<&RunRecord> = records.iter().collect();
+    sorted.sort_by_key(|r| {
+        (
+            position(&experiment.maps, &r.environment),
+            position(&strategies, &r.strategy),
+            r.values
+                .iter()
+                .zip(&values)
+                .map(|(v, list)| position(list, v))
+                .collect::<Vec<_>>(),
+            experiment.robots.iter().position(|&n| n == r.robots),
+            r.trial,
+        )
+    });
+    sorted
+}
+
+/// Reads a `runs.csv`. With `repair`, a last line without its newline (a row cut short by a crash) is
+/// removed from the file; without, it is an error.
+pub fn read_runs(
+    path: &Path,
+    experiment: &Experiment,
+    repair: bool,
+) -> Result<Vec<RunRecord>, StoreError> {
+    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+    let complete_len = text.rfind('\n').map_or(0, |i| i + 1);
+    if complete_len < text.len() {
+        if !repair {
+            return Err(StoreError::BadRow {
+                path: path.into(),
+                line: text.lines().count(),
+                reason: "the last row is cut short".into(),
+            });
+        }
+        let file = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(io_err(path))?;
+        file.set_len(complete_len as u64).map_err(io_err(path))?;
+    }
+    let text = &text[..complete_len];
+    let expected = header(experiment);
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let mut records = Vec::new();
+    for (i, row) in reader.records().enumerate() {
+        let line = i + 1;
+        let bad = |reason: String| StoreError::BadRow {
+            path: path.into(),
+            line,
+            reason,
+        };
+        let row = row.map_err(|e| bad(e.to_string()))?;
+        let fields: Vec<&str> = row.iter().collect();
+        if i == 0 {
+            if fields != expected {
+                return Err(bad(format!(
+                    "the header does not match this experiment: expected {}",
+                    expected.join(",")
+                )));
+            }
+            continue;
+        }
+        records.push(RunRecord::from_fields(&fields, experiment.sweeps.len()).map_err(bad)?);
+    }
+    Ok(records)
+}
+
+/// Merges the runs of several folders of one experiment; a run recorded in two folders must have the same
+/// results in both.
+pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>, StoreError> {
+    let mut all: BTreeMap<RunKey, (RunRecord, PathBuf)> = BTreeMap::new();
+    for dir in dirs {
+        let identity = std::fs::read_to_string(dir.join(IDENTITY_FILE)).map_err(|e| {
+            if e.kind() == io::ErrorKind::NotFound {
+                StoreError::NotResults { dir: dir.clone() }
+            } else {
+                io_err(&dir.join(IDENTITY_FILE))(e)
+            }
+        })?;
+        if identity != experiment.identity() {
+            return Err(StoreError::Different { dir: dir.clone() });
+        }
+        for r in read_runs(&dir.join(RUNS_FILE), experiment, false)? {
+            let key = r.key();
+            if let Some((earlier, from)) = all.get(&key) {
+                if *earlier != r {
+                    return Err(StoreError::Conflict {
+                        key: Box::new(key),
+                        first: from.clone(),
+                        second: dir.clone(),
+                    });
+                }
+            } else {
+                all.insert(key, (r, dir.clone()));
+            }
+        }
+    }
+    Ok(all.into_values().map(|(r, _)| r).collect())
+}
+
+/// One CSV line, quoted where needed, ending in LF.
+fn csv_line(fields: &[String]) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    w.write_record(fields).expect("writing to memory");
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("fields are text")
+}

@@ -1,0 +1,299 @@
+//! Summaries of runs: means with 95% confidence intervals, and the paper's efficiencies (SPEC 9).
+
+use crate::experiment::Experiment;
+use crate::record::RunRecord;
+use crate::store::sort;
+use std::fmt::Write as _;
+
+/// A mean and the half-width of its 95% confidence interval (Student's t).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// The mean.
+    pub mean: f64,
+    /// Half the width of the 95% confidence interval; `NaN` with fewer than two values.
+    pub ci95: f64,
+}
+
+/// One line of the summary: one team size of one (environment, strategy, swept values) group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SummaryRow {
+    /// The map.
+    pub environment: String,
+    /// The strategy.
+    pub strategy: String,
+    /// The swept values, in sweep order.
+    pub values: Vec<String>,
+    /// Team size.
+    pub robots: usize,
+    /// Runs recorded.
+    pub runs: usize,
+    /// Runs that ended incomplete (they are left out of every mean).
+    pub incomplete: usize,
+    /// Steps of the complete runs.
+    pub steps: Option<Estimate>,
+    /// Energy of the complete runs.
+    pub energy: Option<Estimate>,
+    /// T_1 / (n T_n) over the trials complete for both n and 1 robot.
+    pub time_efficiency: Option<Estimate>,
+    /// E_1 / E_n over the same trials.
+    pub energy_efficiency: Option<Estimate>,
+    /// Steps until 90% of R and B was known.
+    pub t90: Option<Estimate>,
+    /// Sensing overlap.
+    pub overlap: Option<Estimate>,
+}
+
+/// The two-sided 95% quantile of Student's t with `df` degrees of freedom.
+pub fn t95(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::NAN,
+        1..=30 => TABLE[df - 1],
+        _ => 1.96 + 2.4 / df as f64,
+    }
+}
+
+/// The mean of `xs` with its 95% confidence interval, or `None` for no values.
+pub fn estimate(xs: &[f64]) -> Option<Estimate> {
+    if xs.is_empty() {
+        return None;
+    }
+    let n = xs.len() as f64;
+    let mean = xs.iter().sum::<f64>() / n;
+    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    Some(Estimate {
+        mean,
+        ci95: t95(xs.len() - 1) * (var / n).sqrt(),
+    })
+}
+
+/// The ratio of means mean(x) / mean(y) over paired samples, with a 95% interval by the delta method
+/// (which accounts for the pairing through the covariance).
+pub fn ratio_estimate(pairs: &[(f64, f64)]) -> Option<Estimate> {
+    if pairs.is_empty() {
+        return None;
+    }
+    let m = pairs.len() as f64;
+    let mx = pairs.iter().map(|p| p.0).sum::<f64>() / m;
+    let my = pairs.iter().map(|p| p.1).sum::<f64>() / m;
+    if my == 0.0 {
+        return None;
+    }
+    let r = mx / my;
+    let d = m - 1.0;
+    let sxx = pairs.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>() / d;
+    let syy = pairs.iter().map(|p| (p.1 - my).powi(2)).sum::<f64>() / d;
+    let sxy = pairs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / d;
+    let var = (sxx - 2.0 * r * sxy + r * r * syy).max(0.0) / (m * my * my);
+    Some(Estimate {
+        mean: r,
+        ci95: t95(pairs.len() - 1) * var.sqrt(),
+    })
+}
+
+/// Summarises runs per (environment, strategy, swept values) group and team size, in the experiment's
+/// order. Efficiencies need the group's 1-robot runs; without them they are `None`.
+pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryRow> {
+    let sorted = sort(experiment, records);
+    let mut rows = Vec::new();
+    let mut i = 0;
+    while i < sorted.len() {
+        let group_key =
+            |r: &RunRecord| (r.environment.clone(), r.strategy.clone(), r.values.clone());
+        let g = group_key(sorted[i]);
+        let mut j = i;
+        while j < sorted.len() && group_key(sorted[j]) == g {
+            j += 1;
+        }
+        let group = &sorted[i..j];
+        let single: Vec<&&RunRecord> = group
+            .iter()
+            .filter(|r| r.robots == 1 && r.complete)
+            .collect();
+        let mut k = 0;
+        while k < group.len() {
+            let n = group[k].robots;
+            let mut l = k;
+            while l < group.len() && group[l].robots == n {
+                l += 1;
+            }
+            let runs = &group[k..l];
+            let complete: Vec<&&RunRecord> = runs.iter().filter(|r| r.complete).collect();
+            let values = |f: &dyn Fn(&RunRecord) -> Option<f64>| -> Vec<f64> {
+                complete.iter().filter_map(|r| f(r)).collect()
+            };
+            let paired = |f: &dyn Fn(&RunRecord) -> f64, scale: f64| -> Vec<(f64, f64)> {
+                complete
+                    .iter()
+                    .filter_map(|r| {
+                        single
+                            .iter()
+                            .find(|s| s.trial == r.trial)
+                            .map(|s| (f(s), scale * f(r)))
+                    })
+                    .collect()
+            };
+            rows.push(SummaryRow {
+                environment: g.0.clone(),
+                strategy: g.1.clone(),
+                values: g.2.clone(),
+                robots: n,
+                runs: runs.len(),
+                incomplete: runs.len() - complete.len(),
+                steps: estimate(&values(&|r| Some(r.steps as f64))),
+                energy: estimate(&values(&|r| Some(r.energy))),
+                time_efficiency: ratio_estimate(&paired(&|r| r.steps as f64, n as f64)),
+                energy_efficiency: ratio_estimate(&paired(&|r| r.energy, 1.0)),
+                t90: estimate(&values(&|r| r.t90.map(|t| t as f64))),
+                overlap: estimate(&values(&|r| Some(r.overlap))),
+            });
+            k = l;
+        }
+        i = j;
+    }
+    rows
+}
+
+fn num(e: Option<Estimate>, scale: f64, digits: usize) -> (String, String) {
+    match e {
+        Some(e) => (
+            format!("{:.*}", digits, e.mean * scale),
+            if e.ci95.is_nan() {
+                String::new()
+            } else {
+                format!("{:.*}", digits, e.ci95 * scale)
+            },
+        ),
+        None => (String::new(), String::new()),
+    }
+}
+
+/// `summary.csv`: one line per row; efficiencies as fractions (1 = 100%).
+pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
+    let mut out = String::from("environment,strategy,");
+    for s in &experiment.sweeps {
+        out.push_str(&s.key);
+        out.push(',');
+    }
+    out.push_str(
+        "robots,runs,incomplete,steps_mean,steps_ci95,energy_mean,energy_ci95,time_efficiency,\
+         time_efficiency_ci95,energy_efficiency,energy_efficiency_ci95,t90_mean,t90_ci95,overlap_mean,overlap_ci95\n",
+    );
+    for r in rows {
+        let mut fields = vec![r.environment.clone(), r.strategy.clone()];
+        fields.extend(r.values.iter().cloned());
+        fields.push(r.robots.to_string());
+        fields.push(r.runs.to_string());
+        fields.push(r.incomplete.to_string());
+        for (e, scale, digits) in [
+            (r.steps, 1.0, 2),
+            (r.energy, 1.0, 2),
+            (r.time_efficiency, 1.0, 4),
+            (r.energy_efficiency, 1.0, 4),
+            (r.t90, 1.0, 2),
+            (r.overlap, 1.0, 4),
+        ] {
+            let (m, c) = num(e, scale, digits);
+            fields.push(m);
+            fields.push(c);
+        }
+        let quoted: Vec<String> = fields
+            .into_iter()
+            .map(|f| {
+                if f.contains([',', '"']) {
+                    format!("\"{}\"", f.replace('"', "\"\""))
+                } else {
+                    f
+                }
+            })
+            .collect();
+        out.push_str(&quoted.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// `summary.md`: a Markdown table per group, efficiencies in percent, each value ± its 95% interval.
+pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
+    let mut out = String::new();
+    let pm = |e: Option<Estimate>, scale: f64, digits: usize| {
+        let (m, c) = num(e, scale, digits);
+        if c.is_empty() {
+            m
+        } else {
+            format!("{m} ± {c}")
+        }
+    };
+    let mut last: Option<(&str, &str, &[String])> = None;
+    for r in rows {
+        let group = (
+            r.environment.as_str(),
+            r.strategy.as_str(),
+            r.values.as_slice(),
+        );
+        if last != Some(group) {
+            let mut title = format!("{} · {}", r.environment, r.strategy);
+            for (s, v) in experiment.sweeps.iter().zip(&r.values) {
+                let _ = write!(title, " · {} = {}", s.key, v);
+            }
+            let _ = writeln!(out, "\n### {title}\n");
+            out.push_str(
+                "| robots | runs | incomplete | steps | energy | time eff. % | energy eff. % | t90 | overlap % |\n\
+                 |---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+            );
+            last = Some(group);
+        }
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.robots,
+            r.runs,
+            r.incomplete,
+            pm(r.steps, 1.0, 1),
+            pm(r.energy, 1.0, 1),
+            pm(r.time_efficiency, 100.0, 1),
+            pm(r.energy_efficiency, 100.0, 1),
+            pm(r.t90, 1.0, 1),
+            pm(r.overlap, 100.0, 1),
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn estimates_match_hand_computation() {
+        let e = estimate(&[1.0, 2.0, 3.0, 4.0]).unwrap();
+        assert_eq!(e.mean, 2.5);
+        // s = sqrt(5/3), t(3) = 3.182, ci = 3.182 * s / 2
+        assert!((e.ci95 - 3.182 * (5.0f64 / 3.0).sqrt() / 2.0).abs() < 1e-12);
+        assert!(estimate(&[7.0]).unwrap().ci95.is_nan());
+        assert_eq!(estimate(&[]), None);
+    }
+
+    #[test]
+    fn ratio_of_perfectly_paired_samples_has_no_spread() {
+        // y = 2x exactly: the ratio is 1/2 in every trial, so the delta-method interval is 0.
+        let pairs: Vec<(f64, f64)> = (1..10).map(|i| (i as f64, 2.0 * i as f64)).collect();
+        let r = ratio_estimate(&pairs).unwrap();
+        assert!((r.mean - 0.5).abs() < 1e-12);
+        assert!(r.ci95.abs() < 1e-9);
+        let noisy = [(10.0, 5.0), (10.0, 15.0), (10.0, 10.0)];
+        let r = ratio_estimate(&noisy).unwrap();
+        assert!((r.mean - 1.0).abs() < 1e-12 && r.ci95 > 0.5);
+    }
+
+    #[test]
+    fn t_quantiles() {
+        assert_eq!(t95(1), 12.706);
+        assert_eq!(t95(30), 2.042);
+        assert!((t95(199) - 1.972).abs() < 0.002);
+    }
+}

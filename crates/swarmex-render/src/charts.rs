@@ -1,0 +1,239 @@
+//! Line charts (efficiency against team size, and the like) as SVG and PNG, with plotters.
+
+use image::RgbImage;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::sync::Once;
+
+/// One line of a chart.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// The legend entry.
+    pub label: String,
+    /// Its colour index into [`crate::PALETTE`].
+    pub colour: usize,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+    /// `(x, y, half-width of the 95% interval)`; a `NaN` interval draws no bar.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// One panel: axes, lines, an optional horizontal reference line.
+#[derive(Clone, Debug)]
+pub struct Chart {
+    /// The title above the panel.
+    pub title: String,
+    /// The x axis label.
+    pub x_label: String,
+    /// The y axis label.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// A dashed grey line at this height, labelled, e.g. 100%.
+    pub reference: Option<(f64, String)>,
+}
+
+static FONT: Once = Once::new();
+
+/// Registers the bundled DejaVu Sans as plotters' sans-serif face (once per process), so that text renders
+/// the same everywhere without system fonts.
+fn register_font() {
+    FONT.call_once(|| {
+        let bytes: &'static [u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .unwrap_or_else(|_| panic!("the bundled font is valid"));
+    });
+}
+
+/// Renders the panels side by side as an SVG document.
+pub fn svg(panels: &[Chart], width: u32, height: u32) -> String {
+    register_font();
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        draw(&root, panels).expect("drawing into a string");
+    }
+    out
+}
+
+/// Renders the panels side by side as an image.
+pub fn png(panels: &[Chart], width: u32, height: u32) -> RgbImage {
+    register_font();
+    let mut buffer = vec![0u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
+        draw(&root, panels).expect("drawing into memory");
+    }
+    RgbImage::from_raw(width, height, buffer).expect("the buffer has width x height pixels")
+}
+
+fn colour(i: usize) -> RGBColor {
+    let image::Rgb([r, g, b]) = crate::robot_colour(i);
+    RGBColor(r, g, b)
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panels: &[Chart],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for (area, chart) in areas.iter().zip(panels) {
+        let xs = chart
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0));
+        let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+        let (x0, x1) = if x0.is_finite() {
+            (x0 - 0.5, x1 + 0.5)
+        } else {
+            (0.0, 1.0)
+        };
+        let ys = chart
+            .series
+            .iter()
+            .flat_map(|s| {
+                s.points
+                    .iter()
+                    .flat_map(|p| [p.1 - nan0(p.2), p.1 + nan0(p.2)])
+            })
+            .chain(chart.reference.iter().map(|r| r.0));
+        let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(y), b.max(y))
+        });
+        let (y0, y1) = if y0.is_finite() {
+            let pad = ((y1 - y0) * 0.08).max(1.0);
+            ((y0 - pad).max(0.0), y1 + pad)
+        } else {
+            (0.0, 1.0)
+        };
+        let mut ctx = ChartBuilder::on(area)
+            .caption(&chart.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        ctx.configure_mesh()
+            .x_desc(&chart.x_label)
+            .y_desc(&chart.y_label)
+            .x_labels(12)
+            .x_label_formatter(&|x| {
+                if (x - x.round()).abs() < 1e-9 {
+                    format!("{x:.0}")
+                } else {
+                    String::new()
+                }
+            })
+            .light_line_style(RGBColor(235, 235, 235))
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        if let Some((y, label)) = &chart.reference {
+            let grey = RGBColor(120, 120, 120);
+            ctx.draw_series(DashedLineSeries::new(
+                vec![(x0, *y), (x1, *y)],
+                6,
+                4,
+                grey.stroke_width(1),
+            ))?
+            .label(label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], grey.stroke_width(1))
+            });
+        }
+        for s in &chart.series {
+            let c = colour(s.colour);
+            let style = c.stroke_width(2);
+            let line: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
+            let drawn = if s.dashed {
+                ctx.draw_series(DashedLineSeries::new(line, 8, 4, style))?
+            } else {
+                ctx.draw_series(LineSeries::new(line, style))?
+            };
+            drawn.label(s.label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+            });
+            ctx.draw_series(
+                s.points
+                    .iter()
+                    .map(|&(x, y, _)| Circle::new((x, y), 3, c.filled())),
+            )?;
+            ctx.draw_series(
+                s.points
+                    .iter()
+                    .filter(|p| p.2.is_finite() && p.2 > 0.0)
+                    .map(|&(x, y, e)| {
+                        ErrorBar::new_vertical(x, y - e, y, y + e, c.stroke_width(1), 6)
+                    }),
+            )?;
+        }
+        ctx.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::LowerLeft)
+            .draw()?;
+    }
+    root.present()
+}
+
+fn nan0(x: f64) -> f64 {
+    if x.is_finite() {
+        x
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Vec<Chart> {
+        vec![Chart {
+            title: "Efficiency in Random".into(),
+            x_label: "robots".into(),
+            y_label: "efficiency %".into(),
+            series: vec![
+                Series {
+                    label: "time".into(),
+                    colour: 0,
+                    dashed: false,
+                    points: vec![(1.0, 100.0, f64::NAN), (2.0, 96.0, 2.0), (4.0, 91.0, 3.0)],
+                },
+                Series {
+                    label: "energy".into(),
+                    colour: 1,
+                    dashed: true,
+                    points: vec![(1.0, 100.0, f64::NAN), (2.0, 104.0, 2.0), (4.0, 99.0, 2.5)],
+                },
+            ],
+            reference: Some((100.0, "100%".into())),
+        }]
+    }
+
+    #[test]
+    fn svg_has_the_title_and_legend() {
+        let text = svg(&sample(), 640, 400);
+        assert!(text.starts_with("<svg"), "{}", &text[..40]);
+        assert!(text.contains("Efficiency in Random"));
+        assert!(text.contains(">energy<") || text.contains("energy"));
+    }
+
+    #[test]
+    fn png_draws_lines_in_the_series_colours() {
+        let img = png(&sample(), 640, 400);
+        assert_eq!(img.dimensions(), (640, 400));
+        let has = |c: image::Rgb<u8>| img.pixels().any(|p| *p == c);
+        assert!(has(crate::robot_colour(0)), "the time line");
+        assert!(has(crate::robot_colour(1)), "the energy line");
+        // Text was rendered: some dark grey-to-black pixels exist beyond the plotted lines.
+        assert!(
+            img.pixels()
+                .filter(|p| p.0[0] < 60 && p.0[1] < 60 && p.0[2] < 60)
+                .count()
+                > 200
+        );
+    }
+}
