@@ -1,0 +1,255 @@
+//! `swarmex sweep`, `reproduce` and `merge` end to end: outputs, determinism across thread counts,
+//! resuming, crash repair, shards, and bad input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn swarmex(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swarmex"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = swarmex(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn rejects(args: &[&str], needle: &str) {
+    let out = swarmex(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected {needle:?} in {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+const SMALL: &str =
+    "name = 'small'\nmaps = ['empty', 'random']\nrobots = [1, 3]\ntrials = 3\nseed = 5\n\
+                     [config]\nsensor_range = [4, 6]\n";
+
+fn experiment(dir: &Path, text: &str) -> String {
+    let path = dir.join("exp.toml");
+    std::fs::write(&path, text).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn sweep_writes_every_output_and_ignores_the_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(tmp.path(), SMALL);
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let table = ok(&[
+        "sweep",
+        &exp,
+        "--out",
+        a.to_str().unwrap(),
+        "--threads",
+        "1",
+    ]);
+    ok(&[
+        "sweep",
+        &exp,
+        "--out",
+        b.to_str().unwrap(),
+        "--threads",
+        "2",
+    ]);
+    assert_eq!(
+        read(&a.join("runs.csv")),
+        read(&b.join("runs.csv")),
+        "byte-identical runs.csv"
+    );
+    let runs = read(&a.join("runs.csv"));
+    assert_eq!(
+        runs.lines().count(),
+        1 + 2 * 2 * 2 * 3,
+        "header + maps x values x robots x trials"
+    );
+    assert!(runs
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",explored_cells,sensor_range"));
+    for f in [
+        "summary.csv",
+        "summary.md",
+        "efficiency-empty.svg",
+        "efficiency-empty.png",
+        "efficiency.svg",
+        "efficiency.png",
+        "experiment.toml",
+    ] {
+        assert!(a.join(f).exists(), "{f}");
+    }
+    assert!(
+        table.contains("### random · tang-jarvis · sensor_range = 6"),
+        "{table}"
+    );
+    let summary = read(&a.join("summary.csv"));
+    assert_eq!(summary.lines().count(), 1 + 2 * 2 * 2);
+    // The 1-robot rows are the reference: efficiency exactly 1.
+    let one = summary
+        .lines()
+        .find(|l| l.starts_with("empty,tang-jarvis,4,1,"))
+        .unwrap();
+    assert!(one.contains(",1.0000,"), "{one}");
+    let png = image::open(a.join("efficiency-random.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (720, 480));
+}
+
+#[test]
+fn rerunning_resumes_and_repairs_a_cut_row() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(tmp.path(), SMALL);
+    let (fresh, resumed) = (tmp.path().join("fresh"), tmp.path().join("resumed"));
+    let (fresh_s, resumed_s) = (fresh.to_str().unwrap(), resumed.to_str().unwrap());
+    ok(&["sweep", &exp, "--out", fresh_s]);
+    // Two trials first, then all three: the second run only adds what is missing.
+    ok(&["sweep", &exp, "--out", resumed_s, "--trials", "2"]);
+    let partial = read(&resumed.join("runs.csv"));
+    assert_eq!(partial.lines().count(), 1 + 16);
+    // A crash in the middle of writing a row leaves it without its newline.
+    let mut cut = partial.clone();
+    cut.push_str("empty,tang-jarvis,3,2,123");
+    std::fs::write(resumed.join("runs.csv"), cut).unwrap();
+    let out = swarmex(&["sweep", &exp, "--out", resumed_s]);
+    assert!(out.status.success());
+    let note = String::from_utf8_lossy(&out.stderr);
+    assert!(note.contains("16 already in"), "{note}");
+    assert_eq!(
+        read(&resumed.join("runs.csv")),
+        read(&fresh.join("runs.csv"))
+    );
+    // Nothing left to do.
+    let out = swarmex(&["sweep", &exp, "--out", resumed_s]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("0 to go"));
+    assert_eq!(
+        read(&resumed.join("runs.csv")),
+        read(&fresh.join("runs.csv"))
+    );
+}
+
+#[test]
+fn shards_merge_into_the_whole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(tmp.path(), SMALL);
+    let dir = |n: &str| tmp.path().join(n).to_string_lossy().into_owned();
+    ok(&["sweep", &exp, "--out", &dir("whole")]);
+    ok(&["sweep", &exp, "--out", &dir("s1"), "--shard", "1/3"]);
+    ok(&["sweep", &exp, "--out", &dir("s2"), "--shard", "2/3"]);
+    ok(&["sweep", &exp, "--out", &dir("s3"), "--shard", "3/3"]);
+    let counts: usize = ["s1", "s2", "s3"]
+        .iter()
+        .map(|s| read(&tmp.path().join(s).join("runs.csv")).lines().count() - 1)
+        .sum();
+    assert_eq!(counts, 24, "disjoint shards covering the run set");
+    let text = ok(&[
+        "merge",
+        &dir("s1"),
+        &dir("s2"),
+        &dir("s3"),
+        "--out",
+        &dir("merged"),
+    ]);
+    assert!(text.contains("merged 24 runs from 3 folders"));
+    let whole = tmp.path().join("whole");
+    let merged = tmp.path().join("merged");
+    assert_eq!(
+        read(&merged.join("runs.csv")),
+        read(&whole.join("runs.csv"))
+    );
+    assert_eq!(
+        read(&merged.join("summary.csv")),
+        read(&whole.join("summary.csv"))
+    );
+}
+
+#[test]
+fn reproduce_compares_with_the_paper() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("paper");
+    let text = ok(&["reproduce", "--trials", "1", "--out", out.to_str().unwrap()]);
+    assert!(
+        text.contains("| Random, 4 robots, time efficiency | 95% |"),
+        "{text}"
+    );
+    assert_eq!(read(&out.join("runs.csv")).lines().count(), 1 + 40);
+    for env in ["maze", "random", "empty", "chamber"] {
+        assert!(out.join(format!("efficiency-{env}.svg")).exists());
+    }
+}
+
+#[test]
+fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let write = |name: &str, text: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_string_lossy().into_owned()
+    };
+    rejects(&["sweep", &write("a.toml", "maps = ['empty'\n")], "a.toml");
+    rejects(
+        &["sweep", &write("b.toml", "mapz = ['empty']\n")],
+        "unknown field `mapz`",
+    );
+    rejects(
+        &["sweep", &write("c.toml", "strategies = ['greedy']\n")],
+        "unknown strategy \"greedy\"",
+    );
+    rejects(&["sweep", &write("e.toml", "robots = []\n")], "empty sweep");
+    rejects(
+        &["sweep", &write("f.toml", "[config]\nsensor_rnage = 3\n")],
+        "unknown key \"sensor_rnage\"",
+    );
+    rejects(
+        &["sweep", &write("g.toml", "maps = ['nowhere.txt']\n")],
+        "cannot read map file",
+    );
+    rejects(
+        &["sweep", "/nonexistent/x.toml"],
+        "cannot read experiment file",
+    );
+    rejects(
+        &["sweep", &write("h.toml", "robots = 40\nmaps = ['empty']\n")],
+        "do not fit the start cluster",
+    );
+    let exp = write("ok.toml", "maps = ['empty']\nrobots = [1, 2]\ntrials = 2\n");
+    rejects(&["sweep", &exp, "--shard", "3/2"], "expected K/N");
+    // A folder of another experiment is refused and left as it was.
+    let out = d.join("out");
+    ok(&["sweep", &exp, "--out", out.to_str().unwrap()]);
+    let before = read(&out.join("runs.csv"));
+    let other = write(
+        "other.toml",
+        "maps = ['empty']\nrobots = [1, 2]\ntrials = 2\n[config]\nsensor_range = 3\n",
+    );
+    rejects(
+        &["sweep", &other, "--out", out.to_str().unwrap()],
+        "holds results of a different experiment",
+    );
+    assert_eq!(read(&out.join("runs.csv")), before);
+    let elsewhere = d.join("elsewhere");
+    ok(&["sweep", &other, "--out", elsewhere.to_str().unwrap()]);
+    rejects(
+        &["merge", out.to_str().unwrap(), elsewhere.to_str().unwrap()],
+        "different experiment",
+    );
+    rejects(
+        &["merge", d.to_str().unwrap()],
+        "cannot read results identity",
+    );
+}
