@@ -103,10 +103,12 @@ impl DistanceTransform {
     /// The bucket-queue sweep. With `until`, it stops after the first bucket in which a settled cell
     /// satisfies the predicate, collecting those cells.
     ///
-    /// The inner loop has no data-dependent branches: a closed neighbour gets the candidate distance
-    /// `u64::MAX`, which never improves anything, and every candidate is written to its bucket's next
-    /// free slot, which only counts when the distance improved into a new bucket. Branch mispredictions,
-    /// not arithmetic, bound a DT on a grid that fits in cache.
+    /// Only two buckets are ever being filled while bucket `k` is swept: an orthogonal step from a cell
+    /// of `[k, k + 1)` lands in `k + 1`, and the four diagonal steps of one cell all land in `k + 1` or all
+    /// in `k + 2`. The inner loop has no data-dependent branch: a closed neighbour gets the candidate
+    /// distance `u64::MAX`, which never improves anything, and every candidate is written to its bucket's
+    /// next free slot, which only counts when the distance improved into a new bucket. Branch
+    /// mispredictions and dependency chains, not arithmetic, bound a DT on a grid that fits in cache.
     fn sweep<F: Fn(usize) -> bool>(
         &mut self,
         mask: &Mask,
@@ -115,14 +117,21 @@ impl DistanceTransform {
         dist: &mut Vec<Dist>,
         mut until: Option<(&F, &mut Vec<u32>)>,
     ) {
+        let stride = mask.stride();
+        for &s in sources {
+            let (x, y) = (s as usize % stride, s as usize / stride);
+            assert!(
+                (1..=mask.width()).contains(&x) && (1..=mask.height()).contains(&y),
+                "source {s} is not an interior cell of the padded mask"
+            );
+        }
         dist.clear();
         dist.resize(mask.len(), Dist::UNREACHABLE);
         let d = Dist::as_raw_mut(dist);
         let cells = mask.bytes();
-        let stride = mask.stride();
-        let buckets = &mut self.buckets;
-        let mut fill = [0usize; 4];
-        for b in buckets.iter_mut() {
+        let [current, next, later, _] = &mut self.buckets;
+        let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
+        for b in [&mut *current, &mut *next, &mut *later] {
             if b.len() < 64 {
                 b.resize(64, 0);
             }
@@ -130,23 +139,20 @@ impl DistanceTransform {
         for &s in sources {
             if d[s as usize] != 0 {
                 d[s as usize] = 0;
-                buckets[0][fill[0]] = s;
-                fill[0] += 1;
-                if fill[0] + 8 > buckets[0].len() {
-                    let grow = buckets[0].len() * 2;
-                    buckets[0].resize(grow, 0);
+                if n_current == current.len() {
+                    current.resize(2 * n_current, 0);
                 }
+                current[n_current] = s;
+                n_current += 1;
             }
         }
-        // All-ones when corner cutting is allowed, so that the side test always passes.
-        let cut = if corner_cutting { u64::MAX } else { 0 };
+        // Ones when corner cutting is allowed, so that the side test always passes.
+        let cut = corner_cutting as u64;
         let mut k = 0u64;
-        while fill.iter().any(|&f| f > 0) {
-            let slot = (k & 3) as usize;
-            let len = fill[slot];
+        while n_current + n_next + n_later > 0 {
             let mut hit = false;
-            for i in 0..len {
-                let c = buckets[slot][i] as usize;
+            for i in 0..n_current {
+                let c = current[i] as usize;
                 let dc = d[c];
                 if dc >> 32 != k {
                     continue; // a stale entry: the cell improved into an earlier bucket
@@ -157,55 +163,61 @@ impl DistanceTransform {
                         hit = true;
                     }
                 }
-                for b in buckets.iter_mut() {
-                    if b.len() < fill_max(&fill) + 9 {
-                        let grow = b.len() * 2 + 16;
-                        b.resize(grow, 0);
-                    }
+                if next.len() < n_next + 8 {
+                    next.resize(2 * next.len() + 8, 0);
+                }
+                if later.len() < n_later + 4 {
+                    later.resize(2 * later.len() + 4, 0);
                 }
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                // 1 for an open cell, 0 otherwise; "not a wall" the same way, for the corner rule.
-                let open = |n: usize| (cells[n] == OPEN) as u64;
-                let not_wall = |n: usize| (cells[n] != WALL) as u64 | cut & 1;
-                let (nn, nw, ne, ns) = (
-                    not_wall(north),
-                    not_wall(west),
-                    not_wall(east),
-                    not_wall(south),
-                );
-                let moves = [
-                    (north, open(north), UNIT),
-                    (west, open(west), UNIT),
-                    (east, open(east), UNIT),
-                    (south, open(south), UNIT),
-                    (north - 1, open(north - 1) & nn & nw, DIAG),
-                    (north + 1, open(north + 1) & nn & ne, DIAG),
-                    (south - 1, open(south - 1) & ns & nw, DIAG),
-                    (south + 1, open(south + 1) & ns & ne, DIAG),
-                ];
-                for (n, ok, w) in moves {
-                    // ok = 1: dc + w; ok = 0: all ones.
-                    let cand = (dc + w) | ok.wrapping_sub(1);
-                    let old = d[n];
+                // All ones for a closed target, zero for an open one: OR-ed into the candidate distance.
+                // SAFETY (here and below): every cell the sweep reaches is an interior cell of the
+                // padded mask (the border is WALL and never entered, sources are interior), so its
+                // eight neighbours are in range; the buckets have room for this cell's pushes.
+                let closed = |n: usize| ((unsafe { *cells.get_unchecked(n) } != OPEN) as u64).wrapping_neg();
+                let side = |n: usize| (unsafe { *cells.get_unchecked(n) } != WALL) as u64 | cut;
+                let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
+                let orth = (dc + UNIT) as u64;
+                let mut relax = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| unsafe {
+                    let slot = d.get_unchecked_mut(n);
+                    let old = *slot;
                     let better = cand < old;
-                    d[n] = if better { cand } else { old };
-                    let b = ((cand >> 32) & 3) as usize;
-                    buckets[b][fill[b]] = n as u32;
-                    fill[b] += (better & (cand >> 32 != old >> 32)) as usize;
+                    *slot = if better { cand } else { old };
+                    *bucket.get_unchecked_mut(*len) = n as u32;
+                    *len += (better & (cand >> 32 != old >> 32)) as usize;
+                };
+                for n in [north, west, east, south] {
+                    relax(n, orth | closed(n), next, &mut n_next);
+                }
+                let diag = dc + DIAG;
+                let diagonals = [
+                    (north - 1, sn & sw),
+                    (north + 1, sn & se),
+                    (south - 1, ss & sw),
+                    (south + 1, ss & se),
+                ];
+                if diag >> 32 == k + 1 {
+                    for (n, ok) in diagonals {
+                        relax(n, diag | closed(n) | (ok ^ 1).wrapping_neg(), next, &mut n_next);
+                    }
+                } else {
+                    for (n, ok) in diagonals {
+                        relax(n, diag | closed(n) | (ok ^ 1).wrapping_neg(), later, &mut n_later);
+                    }
                 }
             }
-            fill[slot] = 0;
+            // Bucket k is done: k + 1 becomes current, k + 2 becomes next.
+            std::mem::swap(current, next);
+            std::mem::swap(next, later);
+            n_current = n_next;
+            n_next = n_later;
+            n_later = 0;
             k += 1;
             if hit {
                 break;
             }
         }
     }
-}
-
-#[inline(always)]
-fn fill_max(fill: &[usize; 4]) -> usize {
-    fill[0].max(fill[1]).max(fill[2]).max(fill[3])
 }
 
 #[cfg(test)]
