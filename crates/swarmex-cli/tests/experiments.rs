@@ -143,6 +143,21 @@ fn rerunning_resumes_and_repairs_a_cut_row() {
 }
 
 #[test]
+fn set_overrides_every_run_and_is_part_of_the_identity() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(
+        tmp.path(),
+        "maps = ['empty']\nrobots = [1, 2]\ntrials = 2\n",
+    );
+    let out = tmp.path().join("o");
+    let o = out.to_str().unwrap();
+    ok(&["sweep", &exp, "--out", o, "--set", "sensor_range=2"]);
+    assert!(read(&out.join("experiment.toml")).contains("sensor_range = 2"));
+    rejects(&["sweep", &exp, "--out", o], "different experiment");
+    ok(&["sweep", &exp, "--out", o, "--set", "sensor_range=2"]);
+}
+
+#[test]
 fn shards_merge_into_the_whole() {
     let tmp = tempfile::tempdir().unwrap();
     let exp = experiment(tmp.path(), SMALL);
@@ -229,6 +244,18 @@ fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
     );
     let exp = write("ok.toml", "maps = ['empty']\nrobots = [1, 2]\ntrials = 2\n");
     rejects(&["sweep", &exp, "--shard", "3/2"], "expected K/N");
+    rejects(
+        &["sweep", &exp, "--set", "criterion=fast"],
+        "--set criterion=fast",
+    );
+    let swept = write(
+        "swept.toml",
+        "maps = ['empty']\n[config]\nsensor_range = [3, 4]\n",
+    );
+    rejects(
+        &["sweep", &swept, "--set", "sensor_range=5"],
+        "is swept over",
+    );
     // A folder of another experiment is refused and left as it was.
     let out = d.join("out");
     ok(&["sweep", &exp, "--out", out.to_str().unwrap()]);

@@ -174,7 +174,8 @@ impl DistanceTransform {
                 // SAFETY (here and below): every cell the sweep reaches is an interior cell of the
                 // padded mask (the border is WALL and never entered, sources are interior), so its
                 // eight neighbours are in range; the buckets have room for this cell's pushes.
-                let closed = |n: usize| ((unsafe { *cells.get_unchecked(n) } != OPEN) as u64).wrapping_neg();
+                let closed =
+                    |n: usize| ((unsafe { *cells.get_unchecked(n) } != OPEN) as u64).wrapping_neg();
                 let side = |n: usize| (unsafe { *cells.get_unchecked(n) } != WALL) as u64 | cut;
                 let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
                 let orth = (dc + UNIT) as u64;
@@ -198,11 +199,21 @@ impl DistanceTransform {
                 ];
                 if diag >> 32 == k + 1 {
                     for (n, ok) in diagonals {
-                        relax(n, diag | closed(n) | (ok ^ 1).wrapping_neg(), next, &mut n_next);
+                        relax(
+                            n,
+                            diag | closed(n) | (ok ^ 1).wrapping_neg(),
+                            next,
+                            &mut n_next,
+                        );
                     }
                 } else {
                     for (n, ok) in diagonals {
-                        relax(n, diag | closed(n) | (ok ^ 1).wrapping_neg(), later, &mut n_later);
+                        relax(
+                            n,
+                            diag | closed(n) | (ok ^ 1).wrapping_neg(),
+                            later,
+                            &mut n_later,
+                        );
                     }
                 }
             }

@@ -37,6 +37,9 @@ pub enum ExperimentError {
         /// Where it belongs.
         top: &'static str,
     },
+    /// An override of a key the experiment sweeps over.
+    #[error("{0} is swept over by the experiment; change its list in the file instead")]
+    Swept(String),
     /// A value of `[config]` that does not fit its key, alone or as a list of values.
     #[error("[config] {0}")]
     Config(ConfigError),
@@ -234,6 +237,21 @@ impl Experiment {
         })
     }
 
+    /// Sets one option of every run, as `--set KEY=VALUE` does; the key must not be swept or belong at
+    /// the top level.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ExperimentError> {
+        if let Some(&(_, top)) = TOP_LEVEL.iter().find(|(k, _)| *k == key) {
+            return Err(ExperimentError::TopLevelKey {
+                key: key.into(),
+                top,
+            });
+        }
+        if self.sweeps.iter().any(|s| s.key == key) {
+            return Err(ExperimentError::Swept(key.into()));
+        }
+        self.base.set(key, value).map_err(ExperimentError::Config)
+    }
+
     /// Returns the experiment's identity as TOML: everything that decides what its runs compute, but not
     /// the number of trials (more trials only add runs) nor its name. Two results folders can be merged,
     /// and a folder resumed, only under the same identity.
@@ -427,6 +445,27 @@ mod tests {
             Experiment::from_toml(&e.identity()).unwrap().identity(),
             e.identity()
         );
+    }
+
+    #[test]
+    fn overrides_change_the_identity_and_refuse_swept_keys() {
+        let mut e = Experiment::from_toml("[config]\nsensor_range = [3, 5]\n").unwrap();
+        let before = e.identity();
+        e.set("stay_cost", "0.5").unwrap();
+        assert_eq!(e.base.stay_cost, 0.5);
+        assert_ne!(e.identity(), before);
+        assert!(matches!(
+            e.set("sensor_range", "4"),
+            Err(ExperimentError::Swept(_))
+        ));
+        assert!(matches!(
+            e.set("robots", "4"),
+            Err(ExperimentError::TopLevelKey { .. })
+        ));
+        assert!(matches!(
+            e.set("stay_cost", "-1"),
+            Err(ExperimentError::Config(_))
+        ));
     }
 
     #[test]

@@ -4,7 +4,7 @@ use crate::experiment::{Experiment, RunSpec};
 use crate::record::RunRecord;
 use rayon::prelude::*;
 use swarmex_grid::{Grid, Terrain};
-use swarmex_sim::{SimError, Simulation};
+use swarmex_sim::{SimError, Simulation, StageTimes};
 
 /// A run that could not start.
 #[derive(Debug, thiserror::Error)]
@@ -22,14 +22,15 @@ pub struct RunError {
 }
 
 /// Runs `runs` (of `experiment`, on `maps`, one grid per map of the experiment) on `threads` threads and
-/// hands each finished run's record to `done`, in the order they finish. Each run is a pure function of
+/// hands each finished run's record, with the wall time of its pipeline stages, to `done`, in the order
+/// they finish. Each run is a pure function of
 /// its spec, so results do not depend on the thread count. Stops at the first run that cannot start.
 pub fn execute(
     experiment: &Experiment,
     maps: &[Grid<Terrain>],
     runs: &[RunSpec],
     threads: usize,
-    done: impl Fn(RunRecord) + Sync,
+    done: impl Fn(RunRecord, StageTimes) + Sync,
 ) -> Result<(), RunError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -47,7 +48,7 @@ pub fn execute(
                     }
                 })?;
             let report = sim.run();
-            done(RunRecord::new(experiment, spec, &report));
+            done(RunRecord::new(experiment, spec, &report), sim.stage_times());
             Ok(())
         })
     })

@@ -25,6 +25,6 @@ pub mod strategy;
 mod world;
 
 pub use config::{Config, ConfigError, Criterion, Kernel, Selection, StartMode, StrategyKind};
-pub use sim::{rng_for, End, Report, RobotReport, SimError, Simulation, Stream};
+pub use sim::{rng_for, End, Report, RobotReport, SimError, Simulation, StageTimes, Stream};
 pub use strategy::{Plan, Strategy, TangJarvis, TangJarvisParams, TeamView};
 pub use world::{Coverage, RobotStats, World};

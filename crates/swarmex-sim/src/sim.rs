@@ -10,6 +10,7 @@ use crate::world::{Coverage, RobotStats, World};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+use std::time::{Duration, Instant};
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
 /// The independent random streams of a run, all derived from its seed.
@@ -143,6 +144,51 @@ pub struct Simulation {
     max_steps: u64,
     stall_steps: u64,
     end: Option<End>,
+    times: StageTimes,
+}
+
+/// Wall time spent in each stage of the step pipeline, for profiling. Never part of a report: it is
+/// the only thing about a run that is not determined by its configuration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Stage 1: planning (the strategy).
+    pub plan: Duration,
+    /// Stages 2-4: congestion and conflicts, moves, energy.
+    pub motion: Duration,
+    /// Stage 5: sensing.
+    pub sense: Duration,
+    /// The end check and bookkeeping.
+    pub check: Duration,
+}
+
+impl StageTimes {
+    /// Returns the sum of two records.
+    pub fn add(self, other: StageTimes) -> StageTimes {
+        StageTimes {
+            plan: self.plan + other.plan,
+            motion: self.motion + other.motion,
+            sense: self.sense + other.sense,
+            check: self.check + other.check,
+        }
+    }
+
+    /// Returns the total.
+    pub fn total(&self) -> Duration {
+        self.plan + self.motion + self.sense + self.check
+    }
+
+    /// Returns "planning 91.0%, motion 1.2%, sensing 2.3%, the rest 5.5%" style shares of the total.
+    pub fn shares(&self) -> String {
+        let t = self.total().as_secs_f64().max(1e-12);
+        let pct = |d: Duration| 100.0 * d.as_secs_f64() / t;
+        format!(
+            "planning {:.1}%, motion {:.1}%, sensing {:.1}%, the rest {:.1}%",
+            pct(self.plan),
+            pct(self.motion),
+            pct(self.sense),
+            pct(self.check)
+        )
+    }
 }
 
 impl Simulation {
@@ -210,6 +256,7 @@ impl Simulation {
             max_steps: config.max_steps_for(cells),
             stall_steps: config.stall_steps_for(cells),
             end: None,
+            times: StageTimes::default(),
         };
         sim.pipeline.sense_all(&mut sim.world);
         sim.world.note_progress();
@@ -244,21 +291,36 @@ impl Simulation {
         }
         let p = &mut self.pipeline;
         let w = &mut self.world;
+        let t0 = Instant::now();
         p.plan(
             w,
             &mut *self.strategy,
             &mut self.strategy_rng,
             self.config.replan_every,
         );
+        let t1 = Instant::now();
         p.resolve(w, &mut self.motion_rng);
         let moved = p.apply_moves(w);
         p.charge(w);
+        let t2 = Instant::now();
         p.sense_movers(w);
+        let t3 = Instant::now();
         w.steps += 1;
         w.idle_steps = if moved { 0 } else { w.idle_steps + 1 };
         w.note_progress();
         self.end = self.check();
+        let t4 = Instant::now();
+        let times = &mut self.times;
+        times.plan += t1 - t0;
+        times.motion += t2 - t1;
+        times.sense += t3 - t2;
+        times.check += t4 - t3;
         self.end
+    }
+
+    /// Returns the wall time spent so far in each stage of the step pipeline.
+    pub fn stage_times(&self) -> StageTimes {
+        self.times
     }
 
     /// Runs to the end and returns the report.

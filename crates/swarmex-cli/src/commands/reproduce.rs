@@ -22,7 +22,7 @@ pub fn run(mut args: Args) -> Result<()> {
     if args.run.out.is_none() {
         args.run.out = Some(Path::new("results").join("paper"));
     }
-    let (dir, records) = study::run(&experiment, Path::new(""), &args.run)?;
+    let (dir, records) = study::run(&mut experiment, Path::new(""), &args.run)?;
     let rows = study::write_outputs(&dir, &experiment, &records)?;
     study::print_summary(&experiment, &rows);
     print_reference_points(&rows);

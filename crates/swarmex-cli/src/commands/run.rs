@@ -111,6 +111,7 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string(&doc)?);
     } else {
         print_summary(&report, width, height, elapsed.as_secs_f64());
+        println!("stages: {}", sim.stage_times().shares());
         if let Some(path) = &args.png {
             println!("picture: {}", path.display());
         }

@@ -13,6 +13,7 @@ use swarmex_lab::{
     runner, summarise, Experiment, RunKey, RunRecord, Store, StoreError, SummaryRow,
 };
 use swarmex_render::charts::{self, Chart, Series};
+use swarmex_sim::StageTimes;
 
 /// Options of every command that runs an experiment.
 #[derive(clap::Args)]
@@ -26,6 +27,25 @@ pub struct RunArgs {
     /// Run only the K-th of N disjoint parts of the run set, e.g. --shard 2/8 (then `swarmex merge`).
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
+    /// Set an option of every run, e.g. `--set sensor_range=7` (repeatable; not for swept keys). It is
+    /// part of the experiment's identity, so give such a variant its own --out folder.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl RunArgs {
+    /// Applies the `--set` overrides to an experiment.
+    pub fn apply(&self, experiment: &mut Experiment) -> Result<()> {
+        for pair in &self.set {
+            let (key, value) = pair
+                .split_once('=')
+                .ok_or_else(|| bad(format!("--set {pair}: expected KEY=VALUE")))?;
+            experiment
+                .set(key.trim(), value.trim())
+                .map_err(|e| bad(format!("--set {pair}: {e}")))?;
+        }
+        Ok(())
+    }
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
@@ -52,10 +72,12 @@ fn store_error(e: StoreError) -> anyhow::Error {
 /// Runs what `experiment` still lacks in its results folder, then rewrites runs.csv sorted and writes the
 /// summaries and charts. `base` is the folder that relative map paths are relative to.
 pub fn run(
-    experiment: &Experiment,
+    experiment: &mut Experiment,
     base: &Path,
     args: &RunArgs,
 ) -> Result<(PathBuf, Vec<RunRecord>)> {
+    args.apply(experiment)?;
+    let experiment = &*experiment;
     let maps = experiment
         .maps
         .iter()
@@ -96,8 +118,12 @@ pub fn run(
     let store = Mutex::new(store);
     let fresh = Mutex::new(Vec::with_capacity(runs.len()));
     let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    let times = Mutex::new(StageTimes::default());
     let started = Instant::now();
-    let result = runner::execute(experiment, &maps, &runs, threads, |record| {
+    let result = runner::execute(experiment, &maps, &runs, threads, |record, spent| {
+        let mut t = times.lock().expect("no panics");
+        *t = t.add(spent);
+        drop(t);
         if let Err(e) = store
             .lock()
             .expect("no panics while holding the lock")
@@ -117,15 +143,15 @@ pub fn run(
     let mut records = existing;
     records.extend(fresh.into_inner().expect("no panics"));
     store::write_sorted(&dir, experiment, &records).map_err(store_error)?;
-    eprintln!(
-        "ran {} runs in {seconds:.2} s on {threads} threads ({:.2} ms per run)",
-        runs.len(),
-        if runs.is_empty() {
-            0.0
-        } else {
-            1e3 * seconds * threads as f64 / runs.len() as f64
-        }
-    );
+    if !runs.is_empty() {
+        let spent = times.into_inner().expect("no panics");
+        eprintln!(
+            "ran {} runs in {seconds:.2} s on {threads} threads: {:.2} ms per run; {}",
+            runs.len(),
+            1e3 * spent.total().as_secs_f64() / runs.len() as f64,
+            spent.shares()
+        );
+    }
     Ok((dir, records))
 }
 

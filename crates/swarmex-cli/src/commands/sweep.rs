@@ -34,7 +34,7 @@ pub fn run(args: Args) -> Result<()> {
         .parent()
         .map(PathBuf::from)
         .unwrap_or_default();
-    let (dir, records) = study::run(&experiment, &base, &args.run)?;
+    let (dir, records) = study::run(&mut experiment, &base, &args.run)?;
     let rows = study::write_outputs(&dir, &experiment, &records)?;
     study::print_summary(&experiment, &rows);
     println!("\nwritten to {}", dir.display());
