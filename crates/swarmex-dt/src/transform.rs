@@ -151,8 +151,8 @@ impl DistanceTransform {
         let mut k = 0u64;
         while n_current + n_next + n_later > 0 {
             let mut hit = false;
-            for i in 0..n_current {
-                let c = current[i] as usize;
+            for &c in &current[..n_current] {
+                let c = c as usize;
                 let dc = d[c];
                 if dc >> 32 != k {
                     continue; // a stale entry: the cell improved into an earlier bucket
@@ -178,7 +178,7 @@ impl DistanceTransform {
                     |n: usize| ((unsafe { *cells.get_unchecked(n) } != OPEN) as u64).wrapping_neg();
                 let side = |n: usize| (unsafe { *cells.get_unchecked(n) } != WALL) as u64 | cut;
                 let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
-                let orth = (dc + UNIT) as u64;
+                let orth = dc + UNIT;
                 let mut relax = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| unsafe {
                     let slot = d.get_unchecked_mut(n);
                     let old = *slot;

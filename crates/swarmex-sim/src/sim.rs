@@ -161,17 +161,16 @@ pub struct StageTimes {
     pub check: Duration,
 }
 
-impl StageTimes {
-    /// Returns the sum of two records.
-    pub fn add(self, other: StageTimes) -> StageTimes {
-        StageTimes {
-            plan: self.plan + other.plan,
-            motion: self.motion + other.motion,
-            sense: self.sense + other.sense,
-            check: self.check + other.check,
-        }
+impl std::ops::AddAssign for StageTimes {
+    fn add_assign(&mut self, other: StageTimes) {
+        self.plan += other.plan;
+        self.motion += other.motion;
+        self.sense += other.sense;
+        self.check += other.check;
     }
+}
 
+impl StageTimes {
     /// Returns the total.
     pub fn total(&self) -> Duration {
         self.plan + self.motion + self.sense + self.check

@@ -121,9 +121,7 @@ pub fn run(
     let times = Mutex::new(StageTimes::default());
     let started = Instant::now();
     let result = runner::execute(experiment, &maps, &runs, threads, |record, spent| {
-        let mut t = times.lock().expect("no panics");
-        *t = t.add(spent);
-        drop(t);
+        *times.lock().expect("no panics") += spent;
         if let Err(e) = store
             .lock()
             .expect("no panics while holding the lock")
