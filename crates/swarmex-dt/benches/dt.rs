@@ -2,14 +2,14 @@
 //!
 //! - `dt_random`: the single-source DT on random grids (20% known obstacles, the rest unknown), through the
 //!   `Grid` API (mask build and copy-out included);
-//! - `team`: the Self-Map minima of a team of robots on a 50 x 50 random grid, by one DT per robot and by
-//!   the two-label sweep, in the same run.
+//! - `team`: the Self-Map minima of a team of robots on a 50 x 50 random grid, by one DT per robot, by the
+//!   two-label sweep and by the two-sweep bit-set kernel, in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use swarmex_dt::{Dist, DistanceTransform, Mask, NearestTwo, BLOCKED};
+use swarmex_dt::{Dist, DistanceTransform, Mask, NearestBits, NearestTwo, BLOCKED};
 use swarmex_grid::{Components, Grid, Knowledge};
 
 /// A grid with 20% known obstacles, the rest unknown, with the cells outside its largest connected region
@@ -83,20 +83,18 @@ fn bench_team(c: &mut Criterion) {
                 black_box(fields[0][0])
             })
         });
-        let mut one = Vec::new();
-        group.bench_function(format!("per-robot-shared-field/{robots}"), |b| {
-            b.iter(|| {
-                for &s in &sources {
-                    dt.run(&mask, &[s], false, &mut one);
-                }
-                black_box(one[0])
-            })
-        });
         let mut two = NearestTwo::new();
         group.bench_function(format!("two-label/{robots}"), |b| {
             b.iter(|| {
                 two.run(&mask, &sources, false);
                 black_box(two.first(0))
+            })
+        });
+        let mut bits = NearestBits::new();
+        group.bench_function(format!("two-label-bits/{robots}"), |b| {
+            b.iter(|| {
+                bits.run(&mask, &sources, false);
+                black_box(bits.first(0))
             })
         });
         for &s in &sources {

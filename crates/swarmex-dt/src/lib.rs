@@ -33,10 +33,55 @@
 
 mod mask;
 mod nearest;
+mod nearest_bits;
 mod transform;
 
 pub use mask::{Mask, BLOCKED, OPEN, WALL};
 pub use nearest::{Label, NearestTwo, NO_SOURCE};
+pub use nearest_bits::{NearestBits, MAX_SOURCES};
+
+/// What a two-label kernel ([`NearestTwo`], [`NearestBits`]) gives per padded cell after a run.
+pub trait NearestLabels {
+    /// The nearest source (the lowest-numbered where several tie) and its distance.
+    fn first(&self, p: usize) -> Label;
+    /// The second-nearest distance: the nearest again where sources tie, with a second tied source.
+    fn second(&self, p: usize) -> Label;
+    /// Calls `f` with every source tied with the nearest distance beyond the first two.
+    fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32));
+    /// Source `j`'s distance wherever `j` is a nearest source (exact along its shortest paths to such
+    /// cells); elsewhere `UNREACHABLE` or a distance the kernel happened to keep.
+    fn dist_from(&self, p: usize, j: u32) -> Dist;
+}
+
+impl NearestLabels for NearestTwo {
+    fn first(&self, p: usize) -> Label {
+        NearestTwo::first(self, p)
+    }
+    fn second(&self, p: usize) -> Label {
+        NearestTwo::second(self, p)
+    }
+    fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32)) {
+        NearestTwo::for_each_extra_tie(self, p, f)
+    }
+    fn dist_from(&self, p: usize, j: u32) -> Dist {
+        NearestTwo::dist_from(self, p, j)
+    }
+}
+
+impl NearestLabels for NearestBits {
+    fn first(&self, p: usize) -> Label {
+        NearestBits::first(self, p)
+    }
+    fn second(&self, p: usize) -> Label {
+        NearestBits::second(self, p)
+    }
+    fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32)) {
+        NearestBits::for_each_extra_tie(self, p, f)
+    }
+    fn dist_from(&self, p: usize, j: u32) -> Dist {
+        NearestBits::dist_from(self, p, j)
+    }
+}
 pub use transform::DistanceTransform;
 
 use std::fmt;

@@ -297,3 +297,43 @@ proptest! {
         prop_assert_eq!(got, expected, "{:?} robots {:?}", known, robots);
     }
 }
+
+#[test]
+fn large_teams_use_the_general_two_label_kernel_and_agree() {
+    // 70 robots: beyond the bit-set kernel's 64, so the two-slot kernel plans, and must equal the
+    // per-robot reference on every robot.
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..3 {
+        let mut known = Grid::new(30, 30, Knowledge::Unknown);
+        for c in known.cells_mut() {
+            let r = rng.random_range(0..10);
+            *c = if r < 2 {
+                Knowledge::Obstacle
+            } else if r < 6 {
+                Knowledge::Free
+            } else {
+                Knowledge::Unknown
+            };
+        }
+        let mut robots = Vec::new();
+        while robots.len() < 70 {
+            let c = rng.random_range(0..known.len());
+            if !robots.contains(&c) {
+                known[c] = Knowledge::Free;
+                robots.push(c);
+            }
+        }
+        for selection in [Selection::MaxGap, Selection::NearestOwn] {
+            let p = params(Criterion::Time, selection);
+            let reference = TangJarvisParams {
+                kernel: Kernel::PerRobot,
+                ..p
+            };
+            assert_eq!(
+                plan_map(&known, &robots, p),
+                plan_map(&known, &robots, reference)
+            );
+        }
+    }
+}

@@ -11,15 +11,19 @@
 //! The candidates of i are then exactly the cells where S_i is the smallest of all Self-Maps, ties
 //! included, and the gap there is the second smallest minus the smallest. Two kernels compute these:
 //!
-//! - [`Kernel::TwoLabel`] (the default): one sweep for the whole team ([`NearestTwo`]), which keeps per
-//!   cell the nearest and second-nearest robot; O(N) per step whatever the team size.
+//! - [`Kernel::TwoLabel`] (the default): the whole team at once, O(N) per step whatever its size:
+//!   [`NearestBits`] (two single-label sweeps with bit sets of tied robots) for up to 64 robots,
+//!   [`NearestTwo`] (one sweep of two labels per cell) beyond.
 //! - [`Kernel::PerRobot`]: one Self-Map per robot, the direct reading; O(nN). The reference the other must
 //!   equal.
 
 use super::{Plan, Strategy, TeamView};
 use crate::config::{Config, Criterion, Kernel, Selection};
 use rand::RngCore;
-use swarmex_dt::{Dist, DistanceTransform, Mask, NearestTwo, BLOCKED, DIAG, OPEN, UNIT, WALL};
+use swarmex_dt::{
+    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED, DIAG,
+    MAX_SOURCES, OPEN, UNIT, WALL,
+};
 use swarmex_grid::NEIGHBOURS;
 
 /// The parameters of the Tang-Jarvis planner.
@@ -96,6 +100,7 @@ pub struct TangJarvis {
     robots: Vec<u32>,
     dt: DistanceTransform,
     two: NearestTwo,
+    bits: NearestBits,
     self_maps: Vec<Vec<Dist>>,
     entries: Vec<Entry>,
     max_gap: Vec<Option<Gap>>,
@@ -114,6 +119,7 @@ impl TangJarvis {
             robots: Vec::new(),
             dt: DistanceTransform::new(),
             two: NearestTwo::new(),
+            bits: NearestBits::new(),
             self_maps: Vec::new(),
             entries: Vec::new(),
             max_gap: Vec::new(),
@@ -132,16 +138,22 @@ impl TangJarvis {
         self.entries.clear();
         match self.params.kernel {
             Kernel::TwoLabel => {
-                self.two.run(&self.mask, &self.robots, view.corner_cutting);
+                if n <= MAX_SOURCES {
+                    self.bits.run(&self.mask, &self.robots, view.corner_cutting);
+                } else {
+                    self.two.run(&self.mask, &self.robots, view.corner_cutting);
+                }
+                let mut entries = std::mem::take(&mut self.entries);
+                let labels = self.labels();
                 for y in 0..h {
                     for x in 0..w {
                         if !view.known[y * w + x].is_unknown() {
                             continue;
                         }
                         let p = (y + 1) * stride + x + 1;
-                        let (f, s) = (self.two.first(p), self.two.second(p));
+                        let (f, s) = (labels.first(p), labels.second(p));
                         if f.dist.is_reachable() {
-                            self.entries.push(Entry {
+                            entries.push(Entry {
                                 cell: p as u32,
                                 who: f.source,
                                 d1: f.dist,
@@ -150,6 +162,7 @@ impl TangJarvis {
                         }
                     }
                 }
+                self.entries = entries;
             }
             Kernel::PerRobot => {
                 while self.self_maps.len() < n {
@@ -194,14 +207,24 @@ impl TangJarvis {
         }
     }
 
+    /// The two-label kernel of the last plan: the bit-set one for teams it can hold, else the general one.
+    fn labels(&self) -> &dyn NearestLabels {
+        if self.robots.len() <= MAX_SOURCES {
+            &self.bits
+        } else {
+            &self.two
+        }
+    }
+
     /// Calls `f` with every robot at the nearest distance of a tied entry.
     fn for_each_tied(&self, e: &Entry, mut f: impl FnMut(usize)) {
         let p = e.cell as usize;
         match self.params.kernel {
             Kernel::TwoLabel => {
-                f(self.two.first(p).source as usize);
-                f(self.two.second(p).source as usize);
-                self.two.for_each_extra_tie(p, |j| f(j as usize));
+                let labels = self.labels();
+                f(labels.first(p).source as usize);
+                f(labels.second(p).source as usize);
+                labels.for_each_extra_tie(p, &mut |j| f(j as usize));
             }
             Kernel::PerRobot => {
                 for (j, map) in self.self_maps[..self.robots.len()].iter().enumerate() {
@@ -300,7 +323,7 @@ impl TangJarvis {
     #[inline]
     fn self_dist(&self, i: usize, p: usize) -> Dist {
         match self.params.kernel {
-            Kernel::TwoLabel => self.two.dist_from(p, i as u32),
+            Kernel::TwoLabel => self.labels().dist_from(p, i as u32),
             Kernel::PerRobot => self.self_maps[i][p],
         }
     }
