@@ -34,6 +34,7 @@
 mod mask;
 mod nearest;
 mod nearest_bits;
+mod sweep;
 mod transform;
 
 pub use mask::{Mask, BLOCKED, OPEN, WALL};

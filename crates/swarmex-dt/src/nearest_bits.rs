@@ -1,5 +1,6 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
+use crate::sweep::{check_interior, get, set, Ring, Wave};
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
 /// The largest team [`NearestBits`] handles: one bit per source.
@@ -22,9 +23,90 @@ pub struct NearestBits {
     d1: Vec<u64>,
     ties: Vec<u64>,
     d2: Vec<u64>,
-    buckets: [Vec<u32>; 3],
-    /// Phase 2's queue: one vector per whole distance, since its seeds start anywhere.
+    ring: Ring,
+    /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
+}
+
+/// Phase 1's wave: the nearest distance, and the set of sources at it. (Unchecked indexing: see
+/// [`Wave`].)
+struct Nearest<'a> {
+    d: &'a mut [u64],
+    ties: &'a mut [u64],
+    /// The tie set of the cell being spread from.
+    from: u64,
+}
+
+impl Wave for Nearest<'_> {
+    fn len(&self) -> usize {
+        self.d.len().min(self.ties.len())
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.d, c)
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, c: usize) {
+        self.from = get(self.ties, c);
+    }
+
+    #[inline(always)]
+    fn closed(&self, _n: usize, byte: u8) -> u64 {
+        ((byte != OPEN) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        let old = get(self.d, n);
+        let better = cand < old;
+        let equal = (cand == old) & (cand != u64::MAX);
+        set(self.d, n, if better { cand } else { old });
+        // Better: the sources of the origin replace the cell's; equal: they join them.
+        let keep = (!better as u64).wrapping_neg();
+        let add = ((better | equal) as u64).wrapping_neg();
+        set(self.ties, n, (get(self.ties, n) & keep) | (self.from & add));
+        better & (cand >> 32 != old >> 32)
+    }
+}
+
+/// Phase 2's wave: the second distance, spreading only between cells with the same single source.
+/// (Unchecked indexing: see [`Wave`].)
+struct Second<'a> {
+    d: &'a mut [u64],
+    ties: &'a [u64],
+    /// The single nearest source (as a bit set) of the cell being spread from.
+    owner: u64,
+}
+
+impl Wave for Second<'_> {
+    fn len(&self) -> usize {
+        self.d.len().min(self.ties.len())
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.d, c)
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, c: usize) {
+        self.owner = get(self.ties, c);
+    }
+
+    #[inline(always)]
+    fn closed(&self, n: usize, byte: u8) -> u64 {
+        (((byte != OPEN) | (get(self.ties, n) != self.owner)) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        let old = get(self.d, n);
+        let better = cand < old;
+        set(self.d, n, if better { cand } else { old });
+        better & (cand >> 32 != old >> 32)
+    }
 }
 
 impl NearestBits {
@@ -40,102 +122,42 @@ impl NearestBits {
             sources.len() <= MAX_SOURCES,
             "at most {MAX_SOURCES} sources"
         );
-        let stride = mask.stride();
-        for &s in sources {
-            let (x, y) = (s as usize % stride, s as usize / stride);
-            assert!(
-                (1..=mask.width()).contains(&x) && (1..=mask.height()).contains(&y),
-                "source {s} is not an interior cell of the padded mask"
-            );
-        }
-        self.nearest(mask, sources, corner_cutting);
-        self.spread_second(mask, corner_cutting);
-    }
-
-    /// Phase 1: `d1` and the tie sets.
-    fn nearest(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
+        check_interior(mask, sources);
         let len = mask.len();
         self.d1.clear();
         self.d1.resize(len, u64::MAX);
         self.ties.clear();
         self.ties.resize(len, 0);
-        let (d, ties) = (&mut self.d1, &mut self.ties);
-        let cells = mask.bytes();
-        let stride = mask.stride();
-        let [current, next, later] = &mut self.buckets;
-        let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
-        for b in [&mut *current, &mut *next, &mut *later] {
-            if b.len() < 64 + sources.len() {
-                b.resize(64 + sources.len(), 0);
-            }
+        self.levels.resize_with(1, Vec::new);
+        for level in &mut self.levels {
+            level.clear();
         }
         for (j, &s) in sources.iter().enumerate() {
-            d[s as usize] = 0;
-            ties[s as usize] = 1 << j;
-            current[n_current] = s;
-            n_current += 1;
+            self.d1[s as usize] = 0;
+            self.ties[s as usize] = 1 << j;
+            self.levels[0].push(s);
         }
-        let cut = corner_cutting as u64;
-        let mut k = 0u64;
-        while n_current + n_next + n_later > 0 {
-            for &c in &current[..n_current] {
-                let c = c as usize;
-                let dc = d[c];
-                if dc >> 32 != k {
-                    continue; // stale: the cell improved into an earlier bucket
-                }
-                if next.len() < n_next + 8 {
-                    next.resize(2 * next.len() + 8, 0);
-                }
-                if later.len() < n_later + 4 {
-                    later.resize(2 * later.len() + 4, 0);
-                }
-                let tc = ties[c];
-                let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                let closed = |n: usize| ((cells[n] != OPEN) as u64).wrapping_neg();
-                let side = |n: usize| (cells[n] != WALL) as u64 | cut;
-                let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
-                let mut relax = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
-                    let old = d[n];
-                    let better = cand < old;
-                    let equal = (cand == old) & (cand != u64::MAX);
-                    d[n] = if better { cand } else { old };
-                    let keep = (!better as u64).wrapping_neg();
-                    let add = ((better | equal) as u64).wrapping_neg();
-                    ties[n] = (ties[n] & keep) | (tc & add);
-                    bucket[*len] = n as u32;
-                    *len += (better & (cand >> 32 != old >> 32)) as usize;
-                };
-                for n in [north, west, east, south] {
-                    relax(n, (dc + UNIT) | closed(n), next, &mut n_next);
-                }
-                let diag = dc + DIAG;
-                let diagonals = [
-                    (north - 1, sn & sw),
-                    (north + 1, sn & se),
-                    (south - 1, ss & sw),
-                    (south + 1, ss & se),
-                ];
-                let (bucket, len) = if diag >> 32 == k + 1 {
-                    (&mut *next, &mut n_next)
-                } else {
-                    (&mut *later, &mut n_later)
-                };
-                for (n, ok) in diagonals {
-                    relax(n, diag | closed(n) | (ok ^ 1).wrapping_neg(), bucket, len);
-                }
-            }
-            std::mem::swap(current, next);
-            std::mem::swap(next, later);
-            n_current = n_next;
-            n_next = n_later;
-            n_later = 0;
-            k += 1;
-        }
+        let mut nearest = Nearest {
+            d: &mut self.d1,
+            ties: &mut self.ties,
+            from: 0,
+        };
+        self.ring
+            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+        self.seed_second(mask, corner_cutting);
+        let mut second = Second {
+            d: &mut self.d2,
+            ties: &self.ties,
+            owner: 0,
+        };
+        self.ring
+            .sweep(mask, corner_cutting, &self.levels, &mut second, |_| false);
     }
 
-    /// Phase 2: `d2` of the cells with one nearest source.
-    fn spread_second(&mut self, mask: &Mask, corner_cutting: bool) {
+    /// Phase 2's seeds: every cell with a single nearest source, one step from a cell whose nearest
+    /// sources are not exactly that one, gets the shortest such step as its first `d2`, and joins the
+    /// sweep at that whole distance.
+    fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
         self.d2.clear();
         self.d2.resize(len, u64::MAX);
@@ -143,47 +165,37 @@ impl NearestBits {
             level.clear();
         }
         let cells = mask.bytes();
-        let stride = mask.stride();
-        let (d1, ties, d2) = (&self.d1, &self.ties, &mut self.d2);
-        let levels = &mut self.levels;
-        // The eight moves into a cell: (offset of the origin, cost, offsets of the two side cells).
-        let s = stride as isize;
+        let stride = mask.stride() as isize;
+        let (d1, ties, d2, levels) = (&self.d1, &self.ties, &mut self.d2, &mut self.levels);
+        // The moves into a cell: (offset of the origin, cost, offsets of the two side cells).
         let moves: [(isize, u64, isize, isize); 8] = [
-            (-s, UNIT, 0, 0),
+            (-stride, UNIT, 0, 0),
             (-1, UNIT, 0, 0),
             (1, UNIT, 0, 0),
-            (s, UNIT, 0, 0),
-            (-s - 1, DIAG, -s, -1),
-            (-s + 1, DIAG, -s, 1),
-            (s - 1, DIAG, s, -1),
-            (s + 1, DIAG, s, 1),
+            (stride, UNIT, 0, 0),
+            (-stride - 1, DIAG, -stride, -1),
+            (-stride + 1, DIAG, -stride, 1),
+            (stride - 1, DIAG, stride, -1),
+            (stride + 1, DIAG, stride, 1),
         ];
-        let legal = |c: usize, (_, cost, a, b): (isize, u64, isize, isize)| {
-            cost == UNIT
-                || corner_cutting
-                || (cells[(c as isize + a) as usize] != WALL
-                    && cells[(c as isize + b) as usize] != WALL)
-        };
-        let single = |t: u64| t != 0 && t & (t - 1) == 0;
-        // Seeds: one step from a cell whose nearest sources are not exactly this cell's one.
-        for c in stride + 1..len - stride - 1 {
+        let at = |c: usize, off: isize| (c as isize + off) as usize;
+        for c in stride as usize + 1..len - stride as usize - 1 {
             let tc = ties[c];
-            if cells[c] != OPEN || !single(tc) {
+            if cells[c] != OPEN || tc == 0 || tc & (tc - 1) != 0 {
                 continue;
             }
-            // Inside a region every neighbour has the same nearest source: no seed (walls and
-            // unreached cells have no sources and count as different, which the loop below sorts out).
-            let differ = moves
-                .iter()
-                .fold(0, |acc, m| acc | (ties[(c as isize + m.0) as usize] ^ tc));
-            if differ == 0 {
+            // Inside a region every neighbour has the same nearest source: no seed.
+            if moves.iter().all(|m| ties[at(c, m.0)] == tc) {
                 continue;
             }
             let mut best = u64::MAX;
-            for m in moves {
-                let p = (c as isize + m.0) as usize;
-                if d1[p] != u64::MAX && ties[p] != ties[c] && legal(c, m) {
-                    best = best.min(d1[p] + m.1);
+            for &(origin, cost, a, b) in &moves {
+                let p = at(c, origin);
+                let legal = cost == UNIT
+                    || corner_cutting
+                    || (cells[at(c, a)] != WALL && cells[at(c, b)] != WALL);
+                if d1[p] != u64::MAX && ties[p] != tc && legal {
+                    best = best.min(d1[p] + cost);
                 }
             }
             if best != u64::MAX {
@@ -194,72 +206,6 @@ impl NearestBits {
                 }
                 levels[level].push(c as u32);
             }
-        }
-        // Spread through cells with the same single nearest source: the branch-free bucket sweep of the
-        // single-label DT, with the seeds of each whole distance joining when the sweep reaches it.
-        let [current, next, later] = &mut self.buckets;
-        let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
-        let cut = corner_cutting as u64;
-        let mut k = 0usize;
-        while k < levels.len() || n_current + n_next + n_later > 0 {
-            if let Some(seeds) = levels.get(k) {
-                if current.len() < n_current + seeds.len() {
-                    current.resize(n_current + seeds.len() + 64, 0);
-                }
-                current[n_current..n_current + seeds.len()].copy_from_slice(seeds);
-                n_current += seeds.len();
-            }
-            for &c in &current[..n_current] {
-                let c = c as usize;
-                let dc = d2[c];
-                if (dc >> 32) as usize != k {
-                    continue; // stale: improved into an earlier bucket
-                }
-                if next.len() < n_next + 8 {
-                    next.resize(2 * next.len() + 8, 0);
-                }
-                if later.len() < n_later + 4 {
-                    later.resize(2 * later.len() + 4, 0);
-                }
-                let tc = ties[c];
-                let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                // All ones unless the neighbour is open and has this cell's single nearest source.
-                let closed =
-                    |n: usize| (((cells[n] != OPEN) | (ties[n] != tc)) as u64).wrapping_neg();
-                let side = |n: usize| (cells[n] != WALL) as u64 | cut;
-                let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
-                let mut relax = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
-                    let old = d2[n];
-                    let better = cand < old;
-                    d2[n] = if better { cand } else { old };
-                    bucket[*len] = n as u32;
-                    *len += (better & (cand >> 32 != old >> 32)) as usize;
-                };
-                for n in [north, west, east, south] {
-                    relax(n, (dc + UNIT) | closed(n), next, &mut n_next);
-                }
-                let diag = dc + DIAG;
-                let diagonals = [
-                    (north - 1, sn & sw),
-                    (north + 1, sn & se),
-                    (south - 1, ss & sw),
-                    (south + 1, ss & se),
-                ];
-                let (bucket, len) = if (diag >> 32) as usize == k + 1 {
-                    (&mut *next, &mut n_next)
-                } else {
-                    (&mut *later, &mut n_later)
-                };
-                for (n, ok) in diagonals {
-                    relax(n, diag | closed(n) | (ok ^ 1).wrapping_neg(), bucket, len);
-                }
-            }
-            std::mem::swap(current, next);
-            std::mem::swap(next, later);
-            n_current = n_next;
-            n_next = n_later;
-            n_later = 0;
-            k += 1;
         }
     }
 

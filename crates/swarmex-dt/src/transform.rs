@@ -1,6 +1,7 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
-use crate::{Dist, Mask, BLOCKED, DIAG, OPEN, UNIT, WALL};
+use crate::sweep::{check_interior, get, set, Ring, Wave};
+use crate::{Dist, Mask, BLOCKED, OPEN};
 use swarmex_grid::{Grid, Passable};
 
 /// Computes distance transforms, keeping its queue and scratch buffers between calls.
@@ -8,7 +9,8 @@ use swarmex_grid::{Grid, Passable};
 /// One `DistanceTransform` can serve grids of any size; buffers grow to the largest grid seen.
 #[derive(Default)]
 pub struct DistanceTransform {
-    buckets: [Vec<u32>; 4],
+    ring: Ring,
+    levels: Vec<Vec<u32>>,
     mask: Mask,
     padded: Vec<Dist>,
     sources: Vec<u32>,
@@ -100,15 +102,8 @@ impl DistanceTransform {
         }
     }
 
-    /// The bucket-queue sweep. With `until`, it stops after the first bucket in which a settled cell
-    /// satisfies the predicate, collecting those cells.
-    ///
-    /// Only two buckets are ever being filled while bucket `k` is swept: an orthogonal step from a cell
-    /// of `[k, k + 1)` lands in `k + 1`, and the four diagonal steps of one cell all land in `k + 1` or all
-    /// in `k + 2`. The inner loop has no data-dependent branch: a closed neighbour gets the candidate
-    /// distance `u64::MAX`, which never improves anything, and every candidate is written to its bucket's
-    /// next free slot, which only counts when the distance improved into a new bucket. Branch
-    /// mispredictions and dependency chains, not arithmetic, bound a DT on a grid that fits in cache.
+    /// Runs the sweep; with `until`, stops after the first bucket in which a settled cell satisfies the
+    /// predicate, collecting those cells.
     fn sweep<F: Fn(usize) -> bool>(
         &mut self,
         mask: &Mask,
@@ -117,117 +112,64 @@ impl DistanceTransform {
         dist: &mut Vec<Dist>,
         mut until: Option<(&F, &mut Vec<u32>)>,
     ) {
-        let stride = mask.stride();
-        for &s in sources {
-            let (x, y) = (s as usize % stride, s as usize / stride);
-            assert!(
-                (1..=mask.width()).contains(&x) && (1..=mask.height()).contains(&y),
-                "source {s} is not an interior cell of the padded mask"
-            );
-        }
+        check_interior(mask, sources);
         dist.clear();
         dist.resize(mask.len(), Dist::UNREACHABLE);
         let d = Dist::as_raw_mut(dist);
-        let cells = mask.bytes();
-        let [current, next, later, _] = &mut self.buckets;
-        let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
-        for b in [&mut *current, &mut *next, &mut *later] {
-            if b.len() < 64 {
-                b.resize(64, 0);
-            }
-        }
+        self.levels.resize_with(1, Vec::new);
+        self.levels[0].clear();
         for &s in sources {
             if d[s as usize] != 0 {
                 d[s as usize] = 0;
-                if n_current == current.len() {
-                    current.resize(2 * n_current, 0);
-                }
-                current[n_current] = s;
-                n_current += 1;
+                self.levels[0].push(s);
             }
         }
-        // Ones when corner cutting is allowed, so that the side test always passes.
-        let cut = corner_cutting as u64;
-        let mut k = 0u64;
-        while n_current + n_next + n_later > 0 {
-            let mut hit = false;
-            for &c in &current[..n_current] {
-                let c = c as usize;
-                let dc = d[c];
-                if dc >> 32 != k {
-                    continue; // a stale entry: the cell improved into an earlier bucket
+        let mut wave = Distances { d };
+        self.ring.sweep(
+            mask,
+            corner_cutting,
+            &self.levels,
+            &mut wave,
+            |c| match &mut until {
+                Some((stop, found)) if stop(c) => {
+                    found.push(c as u32);
+                    true
                 }
-                if let Some((stop, found)) = &mut until {
-                    if stop(c) {
-                        found.push(c as u32);
-                        hit = true;
-                    }
-                }
-                if next.len() < n_next + 8 {
-                    next.resize(2 * next.len() + 8, 0);
-                }
-                if later.len() < n_later + 4 {
-                    later.resize(2 * later.len() + 4, 0);
-                }
-                let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                // All ones for a closed target, zero for an open one: OR-ed into the candidate distance.
-                // SAFETY (here and below): every cell the sweep reaches is an interior cell of the
-                // padded mask (the border is WALL and never entered, sources are interior), so its
-                // eight neighbours are in range; the buckets have room for this cell's pushes.
-                let closed =
-                    |n: usize| ((unsafe { *cells.get_unchecked(n) } != OPEN) as u64).wrapping_neg();
-                let side = |n: usize| (unsafe { *cells.get_unchecked(n) } != WALL) as u64 | cut;
-                let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
-                let orth = dc + UNIT;
-                let mut relax = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| unsafe {
-                    let slot = d.get_unchecked_mut(n);
-                    let old = *slot;
-                    let better = cand < old;
-                    *slot = if better { cand } else { old };
-                    *bucket.get_unchecked_mut(*len) = n as u32;
-                    *len += (better & (cand >> 32 != old >> 32)) as usize;
-                };
-                for n in [north, west, east, south] {
-                    relax(n, orth | closed(n), next, &mut n_next);
-                }
-                let diag = dc + DIAG;
-                let diagonals = [
-                    (north - 1, sn & sw),
-                    (north + 1, sn & se),
-                    (south - 1, ss & sw),
-                    (south + 1, ss & se),
-                ];
-                if diag >> 32 == k + 1 {
-                    for (n, ok) in diagonals {
-                        relax(
-                            n,
-                            diag | closed(n) | (ok ^ 1).wrapping_neg(),
-                            next,
-                            &mut n_next,
-                        );
-                    }
-                } else {
-                    for (n, ok) in diagonals {
-                        relax(
-                            n,
-                            diag | closed(n) | (ok ^ 1).wrapping_neg(),
-                            later,
-                            &mut n_later,
-                        );
-                    }
-                }
-            }
-            // Bucket k is done: k + 1 becomes current, k + 2 becomes next.
-            std::mem::swap(current, next);
-            std::mem::swap(next, later);
-            n_current = n_next;
-            n_next = n_later;
-            n_later = 0;
-            k += 1;
-            if hit {
-                break;
-            }
-        }
+                _ => false,
+            },
+        );
+    }
+}
+
+/// The plain wave: one distance per cell. (Unchecked indexing: see [`Wave`].)
+struct Distances<'a> {
+    d: &'a mut [u64],
+}
+
+impl Wave for Distances<'_> {
+    fn len(&self) -> usize {
+        self.d.len()
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.d, c)
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, _c: usize) {}
+
+    #[inline(always)]
+    fn closed(&self, _n: usize, byte: u8) -> u64 {
+        ((byte != OPEN) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        let old = get(self.d, n);
+        let better = cand < old;
+        set(self.d, n, if better { cand } else { old });
+        better & (cand >> 32 != old >> 32)
     }
 }
 

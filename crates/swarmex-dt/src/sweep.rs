@@ -1,0 +1,155 @@
+//! The bucket-queue sweep that every kernel of this crate runs, with a [`Wave`] saying what a step
+//! from one cell does to its neighbour.
+//!
+//! Bucket `k` holds the cells whose distance lies in `[k, k + 1)` (in whole cells). The smallest step
+//! costs exactly 1, so when the sweep reaches bucket `k` every cell in it is final and the order within the
+//! bucket does not matter. Only two buckets are filled while bucket `k` is swept: an orthogonal step from
+//! `[k, k + 1)` lands in `k + 1`, and the four diagonal steps of one cell all land in `k + 1` or all in
+//! `k + 2`. The step loop has no data-dependent branch: a closed neighbour gets the candidate `u64::MAX`,
+//! which improves nothing, and every candidate is written to its bucket's next free slot, which only
+//! counts when the wave says so. Branch mispredictions and dependency chains, not arithmetic, bound a
+//! sweep over a grid that fits in cache.
+
+use crate::{Mask, DIAG, UNIT, WALL};
+
+/// One kernel's rule: the distances it sweeps and how a step enters a neighbour.
+///
+/// The sweep calls these methods only with indices of cells of the mask it sweeps, and checks first that
+/// [`Wave::len`] is at least the mask's length, so implementations may index their arrays unchecked.
+pub(crate) trait Wave {
+    /// Returns the length of the wave's arrays.
+    fn len(&self) -> usize;
+    /// Returns the raw distance of padded cell `c`.
+    fn dist(&self, c: usize) -> u64;
+    /// Prepares to spread from cell `c`, which the sweep has just settled.
+    fn enter(&mut self, c: usize);
+    /// Returns all ones when the wave from the entered cell may not step into cell `n`, whose mask byte
+    /// is `byte`; zero when it may.
+    fn closed(&self, n: usize, byte: u8) -> u64;
+    /// Offers cell `n` the distance `cand` (`u64::MAX` for a closed step); returns true when `n` must be
+    /// queued: its distance improved into a whole distance it was not queued at.
+    fn offer(&mut self, n: usize, cand: u64) -> bool;
+}
+
+/// The three live buckets of a sweep, kept between sweeps.
+#[derive(Default)]
+pub(crate) struct Ring {
+    buckets: [Vec<u32>; 3],
+}
+
+impl Ring {
+    /// Sweeps `mask` in order of whole distance. `levels[k]` lists cells that join the sweep at bucket `k`
+    /// (the sources at 0; seeds anywhere), each already holding its distance in the wave. `visit` sees
+    /// every settled cell; when it returns true the sweep stops after the current bucket. Every listed and
+    /// reached cell must be an interior cell of the padded mask.
+    pub(crate) fn sweep<W: Wave>(
+        &mut self,
+        mask: &Mask,
+        corner_cutting: bool,
+        levels: &[Vec<u32>],
+        wave: &mut W,
+        mut visit: impl FnMut(usize) -> bool,
+    ) {
+        let cells = mask.bytes();
+        assert!(wave.len() >= cells.len(), "the wave covers the mask");
+        // SAFETY: the border of the padded mask is WALL, which no wave enters, and the joining cells are
+        // interior cells (checked by the kernels with `check_interior`), so every settled cell is interior
+        // and its eight neighbours are inside `cells`.
+        let byte = |n: usize| unsafe { *cells.get_unchecked(n) };
+        let stride = mask.stride();
+        let [current, next, later] = &mut self.buckets;
+        let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
+        // Ones when corner cutting is allowed, so that the side test always passes.
+        let cut = corner_cutting as u64;
+        let mut k = 0usize;
+        while k < levels.len() || n_current + n_next + n_later > 0 {
+            if let Some(joining) = levels.get(k) {
+                if current.len() < n_current + joining.len() {
+                    current.resize(n_current + joining.len() + 64, 0);
+                }
+                current[n_current..n_current + joining.len()].copy_from_slice(joining);
+                n_current += joining.len();
+            }
+            let mut stop = false;
+            for &c in &current[..n_current] {
+                let c = c as usize;
+                let dc = wave.dist(c);
+                if (dc >> 32) as usize != k {
+                    continue; // a stale entry: the cell improved into an earlier bucket
+                }
+                stop |= visit(c);
+                if next.len() < n_next + 8 {
+                    next.resize(2 * next.len() + 8, 0);
+                }
+                if later.len() < n_later + 4 {
+                    later.resize(2 * later.len() + 4, 0);
+                }
+                wave.enter(c);
+                let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
+                let side = |n: usize| (byte(n) != WALL) as u64 | cut;
+                let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
+                let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
+                    let cand = cand | wave.closed(n, byte(n));
+                    // SAFETY: `bucket` has room for this cell's pushes (resized above).
+                    unsafe { *bucket.get_unchecked_mut(*len) = n as u32 };
+                    *len += wave.offer(n, cand) as usize;
+                };
+                for n in [north, west, east, south] {
+                    step(n, dc + UNIT, next, &mut n_next);
+                }
+                let diag = dc + DIAG;
+                let (bucket, len) = if (diag >> 32) as usize == k + 1 {
+                    (&mut *next, &mut n_next)
+                } else {
+                    (&mut *later, &mut n_later)
+                };
+                for (n, ok) in [
+                    (north - 1, sn & sw),
+                    (north + 1, sn & se),
+                    (south - 1, ss & sw),
+                    (south + 1, ss & se),
+                ] {
+                    step(n, diag | (ok ^ 1).wrapping_neg(), bucket, len);
+                }
+            }
+            std::mem::swap(current, next);
+            std::mem::swap(next, later);
+            n_current = n_next;
+            n_next = n_later;
+            n_later = 0;
+            k += 1;
+            if stop {
+                break;
+            }
+        }
+    }
+}
+
+/// Reads `v[i]` without a bounds check, for [`Wave`] implementations (see its contract).
+#[inline(always)]
+pub(crate) fn get(v: &[u64], i: usize) -> u64 {
+    debug_assert!(i < v.len());
+    // SAFETY: the sweep only passes indices of mask cells, and checked that the wave covers the mask.
+    unsafe { *v.get_unchecked(i) }
+}
+
+/// Writes `v[i]` without a bounds check, for [`Wave`] implementations (see its contract).
+#[inline(always)]
+pub(crate) fn set(v: &mut [u64], i: usize, x: u64) {
+    debug_assert!(i < v.len());
+    // SAFETY: as for `get`.
+    unsafe { *v.get_unchecked_mut(i) = x }
+}
+
+/// Panics unless every cell of `sources` is an interior cell of the padded mask: the sweep reads the eight
+/// neighbours of every cell it settles.
+pub(crate) fn check_interior(mask: &Mask, sources: &[u32]) {
+    let stride = mask.stride();
+    for &s in sources {
+        let (x, y) = (s as usize % stride, s as usize / stride);
+        assert!(
+            (1..=mask.width()).contains(&x) && (1..=mask.height()).contains(&y),
+            "source {s} is not an interior cell of the padded mask"
+        );
+    }
+}
