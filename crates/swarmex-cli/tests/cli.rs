@@ -1,49 +1,10 @@
 //! The `swarmex` binary end to end: outputs, determinism, and the handling of bad input.
 
+mod common;
+
+use common::{rejects, stderr, stdout, swarmex, write};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn swarmex(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarmex"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8(out.stderr.clone()).unwrap()
-}
-
-/// Runs and expects exit code 2, one error line naming `needle`, and no panic.
-fn rejects(args: &[&str], needle: &str) {
-    let out = swarmex(args);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "{args:?}: expected {needle:?} in {err}"
-    );
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "{err}"
-    );
-    assert!(
-        stdout(&out).is_empty(),
-        "nothing on stdout: {}",
-        stdout(&out)
-    );
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_string_lossy().into_owned()
-}
 
 #[test]
 fn run_json_has_the_documented_fields() {

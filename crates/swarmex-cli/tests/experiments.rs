@@ -1,49 +1,17 @@
 //! `swarmex sweep`, `reproduce` and `merge` end to end: outputs, determinism across thread counts,
 //! resuming, crash repair, shards, and bad input.
 
+mod common;
+
+use common::{ok, read, rejects, swarmex};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn swarmex(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarmex"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = swarmex(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn rejects(args: &[&str], needle: &str) {
-    let out = swarmex(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "{args:?}: expected {needle:?} in {err}"
-    );
-    assert!(!err.contains("panicked"), "{err}");
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
 
 const SMALL: &str =
     "name = 'small'\nmaps = ['empty', 'random']\nrobots = [1, 3]\ntrials = 3\nseed = 5\n\
                      [config]\nsensor_range = [4, 6]\n";
 
 fn experiment(dir: &Path, text: &str) -> String {
-    let path = dir.join("exp.toml");
-    std::fs::write(&path, text).unwrap();
-    path.to_string_lossy().into_owned()
+    common::write(dir, "exp.toml", text)
 }
 
 #[test]
@@ -211,11 +179,7 @@ fn reproduce_compares_with_the_paper() {
 fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let write = |name: &str, text: &str| {
-        let p = d.join(name);
-        std::fs::write(&p, text).unwrap();
-        p.to_string_lossy().into_owned()
-    };
+    let write = |name: &str, text: &str| common::write(d, name, text);
     rejects(&["sweep", &write("a.toml", "maps = ['empty'\n")], "a.toml");
     rejects(
         &["sweep", &write("b.toml", "mapz = ['empty']\n")],

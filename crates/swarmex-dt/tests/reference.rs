@@ -1,9 +1,12 @@
 //! The bucket-queue DT must equal a plain binary-heap Dijkstra on random grids, sources and blocked cells.
 
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use swarmex_dt::{step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestTwo, BLOCKED};
+use swarmex_dt::{
+    step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED,
+};
 use swarmex_grid::{step, Grid, Knowledge, Passable, NEIGHBOURS};
 
 /// Textbook Dijkstra over the same move rule, written independently of the kernel.
@@ -98,12 +101,51 @@ fn large_open_grid_matches_octile_distance() {
     }
 }
 
+/// Checks a two-label kernel's labels on every cell against one DT per source.
+fn check_labels(
+    labels: &dyn NearestLabels,
+    grid: &Grid<Knowledge>,
+    mask: &Mask,
+    per_source: &[Vec<Dist>],
+) -> Result<(), TestCaseError> {
+    for i in 0..grid.len() {
+        let p = mask.padded(i);
+        let mut all: Vec<(Dist, u32)> = per_source
+            .iter()
+            .enumerate()
+            .map(|(j, d)| (d[p], j as u32))
+            .collect();
+        all.sort();
+        let min = all[0].0;
+        let (first, second) = (labels.first(p), labels.second(p));
+        prop_assert_eq!(first.dist, min, "cell {} of {:?}", i, grid);
+        let second_expected = all.get(1).map_or(Dist::UNREACHABLE, |x| x.0);
+        prop_assert_eq!(second.dist, second_expected, "cell {}", i);
+        if !min.is_reachable() {
+            continue;
+        }
+        let mut nearest: Vec<u32> = all.iter().filter(|x| x.0 == min).map(|x| x.1).collect();
+        nearest.sort();
+        let mut got = vec![first.source];
+        if second.dist == min {
+            got.push(second.source);
+        }
+        labels.for_each_extra_tie(p, &mut |j| got.push(j));
+        got.sort();
+        prop_assert_eq!(&got, &nearest, "tied sources at cell {}", i);
+        for &j in &nearest {
+            prop_assert_eq!(labels.dist_from(p, j), min);
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
-    /// The two-label sweep must give what one DT per source (every other source blocked) gives.
+    /// Both two-label kernels must give what one DT per source (every other source blocked) gives.
     #[test]
-    fn nearest_two_equals_one_dt_per_source(
+    fn two_label_kernels_equal_one_dt_per_source(
         grid in knowledge_grid(),
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..7),
         corner_cutting in any::<bool>(),
@@ -134,96 +176,9 @@ proptest! {
             .collect();
         let mut two = NearestTwo::new();
         two.run(&mask, &sources, corner_cutting);
-        for i in 0..grid.len() {
-            let p = mask.padded(i);
-            let mut all: Vec<(Dist, u32)> =
-                per_source.iter().enumerate().map(|(j, d)| (d[p], j as u32)).collect();
-            all.sort();
-            let min = all[0].0;
-            let (first, second) = (two.first(p), two.second(p));
-            prop_assert_eq!(first.dist, min, "cell {} of {:?}", i, grid);
-            let second_expected = all.get(1).map_or(Dist::UNREACHABLE, |x| x.0);
-            prop_assert_eq!(second.dist, second_expected, "cell {}", i);
-            if !min.is_reachable() {
-                continue;
-            }
-            let mut nearest: Vec<u32> = all.iter().filter(|x| x.0 == min).map(|x| x.1).collect();
-            nearest.sort();
-            let mut got = vec![first.source];
-            if second.dist == min {
-                got.push(second.source);
-            }
-            two.for_each_extra_tie(p, |j| got.push(j));
-            got.sort();
-            prop_assert_eq!(&got, &nearest, "tied sources at cell {}", i);
-            for &j in &nearest {
-                prop_assert_eq!(two.dist_from(p, j), min);
-            }
-        }
-    }
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
-
-    /// So must the bit-set kernel.
-    #[test]
-    fn nearest_bits_equals_one_dt_per_source(
-        grid in knowledge_grid(),
-        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..7),
-        corner_cutting in any::<bool>(),
-        ties in any::<bool>(),
-    ) {
-        // Optionally an obstacle-free grid, where ties between sources are everywhere.
-        let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
-        let mut mask = Mask::new();
-        mask.build(&grid);
-        let mut sources: Vec<u32> = Vec::new();
-        for p in picks {
-            let s = mask.padded(p.index(grid.len())) as u32;
-            if !sources.contains(&s) {
-                sources.push(s);
-            }
-        }
-        for &s in &sources {
-            mask.set(s as usize, BLOCKED);
-        }
-        let mut dt = DistanceTransform::new();
-        let per_source: Vec<Vec<Dist>> = sources
-            .iter()
-            .map(|&s| {
-                let mut d = Vec::new();
-                dt.run(&mask, &[s], corner_cutting, &mut d);
-                d
-            })
-            .collect();
-        let mut two = NearestBits::new();
-        two.run(&mask, &sources, corner_cutting);
-        for i in 0..grid.len() {
-            let p = mask.padded(i);
-            let mut all: Vec<(Dist, u32)> =
-                per_source.iter().enumerate().map(|(j, d)| (d[p], j as u32)).collect();
-            all.sort();
-            let min = all[0].0;
-            let (first, second) = (two.first(p), two.second(p));
-            prop_assert_eq!(first.dist, min, "cell {} of {:?}", i, grid);
-            let second_expected = all.get(1).map_or(Dist::UNREACHABLE, |x| x.0);
-            prop_assert_eq!(second.dist, second_expected, "cell {}", i);
-            if !min.is_reachable() {
-                continue;
-            }
-            let mut nearest: Vec<u32> = all.iter().filter(|x| x.0 == min).map(|x| x.1).collect();
-            nearest.sort();
-            let mut got = vec![first.source];
-            if second.dist == min {
-                got.push(second.source);
-            }
-            two.for_each_extra_tie(p, |j| got.push(j));
-            got.sort();
-            prop_assert_eq!(&got, &nearest, "tied sources at cell {}", i);
-            for &j in &nearest {
-                prop_assert_eq!(two.dist_from(p, j), min);
-            }
-        }
+        check_labels(&two, &grid, &mask, &per_source)?;
+        let mut bits = NearestBits::new();
+        bits.run(&mask, &sources, corner_cutting);
+        check_labels(&bits, &grid, &mask, &per_source)?;
     }
 }

@@ -2,6 +2,7 @@
 
 use super::study;
 use crate::input::{bad, read_text};
+use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use swarmex_lab::store::{self, IDENTITY_FILE};
@@ -33,8 +34,7 @@ pub fn run(args: Args) -> Result<()> {
             return Err(bad(store::StoreError::Different { dir: out }));
         }
         Ok(_) => {}
-        Err(_) => store::write_atomic(&out.join(IDENTITY_FILE), identity.as_bytes())
-            .with_context(|| format!("cannot write {}", out.display()))?,
+        Err(_) => write_atomic(&out.join(IDENTITY_FILE), identity.as_bytes())?,
     }
     store::write_sorted(&out, &experiment, &records).map_err(anyhow::Error::new)?;
     let rows = study::write_outputs(&out, &experiment, &records)?;

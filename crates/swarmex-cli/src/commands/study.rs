@@ -2,13 +2,14 @@
 //! its summaries and charts.
 
 use crate::input::{bad, load_map_from};
+use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
-use swarmex_lab::store::{self, write_atomic};
+use swarmex_lab::store;
 use swarmex_lab::{
     runner, summarise, Experiment, RunKey, RunRecord, Store, StoreError, SummaryRow,
 };
@@ -160,10 +161,7 @@ pub fn write_outputs(
     records: &[RunRecord],
 ) -> Result<Vec<SummaryRow>> {
     let rows = summarise(experiment, records);
-    let write = |name: &str, bytes: &[u8]| -> Result<()> {
-        let path = dir.join(name);
-        write_atomic(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
-    };
+    let write = |name: &str, bytes: &[u8]| write_atomic(&dir.join(name), bytes);
     write(
         "summary.csv",
         swarmex_lab::summary::to_csv(experiment, &rows).as_bytes(),
