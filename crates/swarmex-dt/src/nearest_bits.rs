@@ -1,6 +1,6 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
-use crate::sweep::{check_interior, get, set, Ring, Wave};
+use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
 /// The largest team [`NearestBits`] handles: one bit per source.
@@ -59,15 +59,14 @@ impl Wave for Nearest<'_> {
 
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
-        let old = get(self.d, n);
+        let old = lower(self.d, n, cand);
         let better = cand < old;
         let equal = (cand == old) & (cand != u64::MAX);
-        set(self.d, n, if better { cand } else { old });
         // Better: the sources of the origin replace the cell's; equal: they join them.
         let keep = (!better as u64).wrapping_neg();
         let add = ((better | equal) as u64).wrapping_neg();
         set(self.ties, n, (get(self.ties, n) & keep) | (self.from & add));
-        better & (cand >> 32 != old >> 32)
+        requeue(old, cand)
     }
 }
 
@@ -102,10 +101,7 @@ impl Wave for Second<'_> {
 
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
-        let old = get(self.d, n);
-        let better = cand < old;
-        set(self.d, n, if better { cand } else { old });
-        better & (cand >> 32 != old >> 32)
+        requeue(lower(self.d, n, cand), cand)
     }
 }
 

@@ -141,6 +141,22 @@ pub(crate) fn set(v: &mut [u64], i: usize, x: u64) {
     unsafe { *v.get_unchecked_mut(i) = x }
 }
 
+/// Lowers `d[n]` to `cand` where that is smaller, and returns the old value.
+#[inline(always)]
+pub(crate) fn lower(d: &mut [u64], n: usize, cand: u64) -> u64 {
+    let old = get(d, n);
+    set(d, n, old.min(cand));
+    old
+}
+
+/// Whether a cell whose distance was `old` and was offered `cand` must be queued: it improved into a
+/// whole distance where it is not queued yet (a cell already queued in the same bucket keeps its one
+/// entry).
+#[inline(always)]
+pub(crate) fn requeue(old: u64, cand: u64) -> bool {
+    (cand < old) & (cand >> 32 != old >> 32)
+}
+
 /// Panics unless every cell of `sources` is an interior cell of the padded mask: the sweep reads the eight
 /// neighbours of every cell it settles.
 pub(crate) fn check_interior(mask: &Mask, sources: &[u32]) {

@@ -1,6 +1,6 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
-use crate::sweep::{check_interior, get, set, Ring, Wave};
+use crate::sweep::{check_interior, get, lower, requeue, Ring, Wave};
 use crate::{Dist, Mask, BLOCKED, OPEN};
 use swarmex_grid::{Grid, Passable};
 
@@ -166,10 +166,7 @@ impl Wave for Distances<'_> {
 
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
-        let old = get(self.d, n);
-        let better = cand < old;
-        set(self.d, n, if better { cand } else { old });
-        better & (cand >> 32 != old >> 32)
+        requeue(lower(self.d, n, cand), cand)
     }
 }
 
