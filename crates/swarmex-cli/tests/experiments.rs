@@ -244,3 +244,52 @@ fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
         "cannot read results identity",
     );
 }
+
+#[test]
+fn a_killed_sweep_resumes_to_the_same_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(
+        tmp.path(),
+        "name = 'long'\nmaps = ['maze', 'random']\nrobots = [1, 2, 3]\ntrials = 12\n",
+    );
+    let (fresh, killed) = (tmp.path().join("fresh"), tmp.path().join("killed"));
+    ok(&["sweep", &exp, "--out", fresh.to_str().unwrap()]);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_swarmex"))
+        .args([
+            "sweep",
+            &exp,
+            "--out",
+            killed.to_str().unwrap(),
+            "--threads",
+            "2",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Let it record some runs, then SIGKILL it wherever it is.
+    let runs = killed.join("runs.csv");
+    let started = std::time::Instant::now();
+    while started.elapsed() < std::time::Duration::from_secs(20) {
+        if runs.exists() && read(&runs).lines().count() > 5 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    // Every complete line of what it left is a whole row.
+    let left = read(&runs);
+    let complete = &left[..left.rfind('\n').map_or(0, |i| i + 1)];
+    assert!(
+        complete.lines().count() < 1 + 72,
+        "the sweep was killed before it finished"
+    );
+    let width = complete.lines().next().unwrap().split(',').count();
+    assert!(
+        complete.lines().all(|l| l.split(',').count() == width),
+        "{left}"
+    );
+    ok(&["sweep", &exp, "--out", killed.to_str().unwrap()]);
+    assert_eq!(read(&runs), read(&fresh.join("runs.csv")));
+}
