@@ -381,49 +381,28 @@ impl Strategy for TangJarvis {
             self.mask.set(p, BLOCKED);
             self.robots.push(p as u32);
         }
-        let mut path = std::mem::take(&mut self.path);
-        if let [plan] = plans {
-            // A lone robot owns every cell it can reach (O = +infinity), so all its gaps tie at infinity
-            // and both selections take the nearest reachable unknown cell, smallest S then smallest
-            // index: a sweep that stops at the first unknown cell it settles gives exactly that.
-            if self.nearest_unknown(view, 0) {
-                let goal = self.found[0] as usize;
-                let field = &self.fallback_field;
-                walk_down(
-                    &self.mask,
-                    |p| field[p],
-                    self.robots[0] as usize,
-                    goal,
-                    view.corner_cutting,
-                    &mut path,
-                );
-                plan.target = Some(self.mask.unpadded(goal));
-                plan.fallback = false;
-                plan.path.clear();
-                plan.path
-                    .extend(path.iter().map(|&p| self.mask.unpadded(p as usize)));
-            } else {
-                plan.stay(true);
-            }
-            self.path = path;
-            return;
+        // A lone robot owns every cell it can reach (O = +infinity), so all its gaps tie at infinity and
+        // both selections take the nearest reachable unknown cell, smallest S then smallest index: a sweep
+        // that stops at the first unknown cell it settles gives exactly that, without the survey.
+        let lone = self.robots.len() == 1;
+        if !lone {
+            self.survey(view);
+            self.select();
         }
-        self.survey(view);
-        self.select();
+        let mut path = std::mem::take(&mut self.path);
         for (i, plan) in plans.iter_mut().enumerate().take(self.robots.len()) {
             let from = self.robots[i] as usize;
-            if let Some(choice) = self.choice[i] {
-                walk_down(
-                    &self.mask,
-                    |p| self.self_dist(i, p),
-                    from,
-                    choice.cell as usize,
-                    view.corner_cutting,
-                    &mut path,
-                );
-                plan.target = Some(self.mask.unpadded(choice.cell as usize));
+            let choice = if lone { None } else { self.choice[i] };
+            let goal = if let Some(choice) = choice {
+                let goal = choice.cell as usize;
+                let s = |p| self.self_dist(i, p);
+                walk_down(&self.mask, s, from, goal, view.corner_cutting, &mut path);
                 plan.fallback = false;
-            } else if self.params.criterion == Criterion::Time && self.nearest_unknown(view, i) {
+                goal
+            } else if (lone || self.params.criterion == Criterion::Time)
+                && self.nearest_unknown(view, i)
+            {
+                // Alone, this is the candidate; otherwise the time criterion's fallback.
                 let goal = self.found[0] as usize;
                 let field = &self.fallback_field;
                 walk_down(
@@ -434,12 +413,13 @@ impl Strategy for TangJarvis {
                     view.corner_cutting,
                     &mut path,
                 );
-                plan.target = Some(self.mask.unpadded(goal));
-                plan.fallback = true;
+                plan.fallback = !lone;
+                goal
             } else {
                 plan.stay(true);
                 continue;
-            }
+            };
+            plan.target = Some(self.mask.unpadded(goal));
             plan.path.clear();
             plan.path
                 .extend(path.iter().map(|&p| self.mask.unpadded(p as usize)));
