@@ -55,9 +55,11 @@ pub trait NearestLabels {
 }
 
 impl NearestLabels for NearestTwo {
+    #[inline]
     fn first(&self, p: usize) -> Label {
         NearestTwo::first(self, p)
     }
+    #[inline]
     fn second(&self, p: usize) -> Label {
         NearestTwo::second(self, p)
     }
@@ -70,9 +72,11 @@ impl NearestLabels for NearestTwo {
 }
 
 impl NearestLabels for NearestBits {
+    #[inline]
     fn first(&self, p: usize) -> Label {
         NearestBits::first(self, p)
     }
+    #[inline]
     fn second(&self, p: usize) -> Label {
         NearestBits::second(self, p)
     }

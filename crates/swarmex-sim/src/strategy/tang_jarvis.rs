@@ -24,7 +24,7 @@ use swarmex_dt::{
     Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED, DIAG,
     MAX_SOURCES, OPEN, UNIT, WALL,
 };
-use swarmex_grid::NEIGHBOURS;
+use swarmex_grid::{Grid, Knowledge, NEIGHBOURS};
 
 /// The parameters of the Tang-Jarvis planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,26 +143,11 @@ impl TangJarvis {
                 } else {
                     self.two.run(&self.mask, &self.robots, view.corner_cutting);
                 }
-                let mut entries = std::mem::take(&mut self.entries);
-                let labels = self.labels();
-                for y in 0..h {
-                    for x in 0..w {
-                        if !view.known[y * w + x].is_unknown() {
-                            continue;
-                        }
-                        let p = (y + 1) * stride + x + 1;
-                        let (f, s) = (labels.first(p), labels.second(p));
-                        if f.dist.is_reachable() {
-                            entries.push(Entry {
-                                cell: p as u32,
-                                who: f.source,
-                                d1: f.dist,
-                                d2: s.dist,
-                            });
-                        }
-                    }
+                if n <= MAX_SOURCES {
+                    collect(view.known, stride, &self.bits, &mut self.entries);
+                } else {
+                    collect(view.known, stride, &self.two, &mut self.entries);
                 }
-                self.entries = entries;
             }
             Kernel::PerRobot => {
                 while self.self_maps.len() < n {
@@ -325,6 +310,34 @@ impl TangJarvis {
         match self.params.kernel {
             Kernel::TwoLabel => self.labels().dist_from(p, i as u32),
             Kernel::PerRobot => self.self_maps[i][p],
+        }
+    }
+}
+
+/// Lists every reachable unknown cell of `known` with its nearest two robot distances from a two-label
+/// kernel (generic, so that the per-cell calls are direct).
+fn collect<K: NearestLabels>(
+    known: &Grid<Knowledge>,
+    stride: usize,
+    labels: &K,
+    entries: &mut Vec<Entry>,
+) {
+    let w = known.width();
+    for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
+        for (x, k) in row.iter().enumerate() {
+            if !k.is_unknown() {
+                continue;
+            }
+            let p = (y + 1) * stride + x + 1;
+            let (f, s) = (labels.first(p), labels.second(p));
+            if f.dist.is_reachable() {
+                entries.push(Entry {
+                    cell: p as u32,
+                    who: f.source,
+                    d1: f.dist,
+                    d2: s.dist,
+                });
+            }
         }
     }
 }
