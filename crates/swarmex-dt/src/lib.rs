@@ -16,7 +16,8 @@
 //! in `[k, k + 1)`. The smallest step costs exactly 1, so no cell of bucket `k` can improve another cell of
 //! the same bucket: when the sweep reaches bucket `k`, every cell in it is final and the order within the
 //! bucket does not matter. A step costs less than 2, so only buckets `k`, `k + 1` and `k + 2` are ever live
-//! and four reusable vectors in a ring suffice. Each cell is settled once: O(N) for N cells.
+//! and three reusable vectors suffice. Each cell is settled once: O(N) for N cells. One sweep engine
+//! (`sweep.rs`) serves the single-label DT and both phases of [`NearestBits`].
 //!
 //! ```
 //! use swarmex_dt::{Dist, DistanceTransform};

@@ -99,13 +99,6 @@ impl Mask {
     pub fn bytes(&self) -> &[u8] {
         &self.cells
     }
-
-    /// Returns the padded offsets of the 8 neighbours, in [`swarmex_grid::NEIGHBOURS`] order.
-    #[inline]
-    pub fn offsets(&self) -> [isize; 8] {
-        let s = self.stride() as isize;
-        [-s, -1, 1, s, -s - 1, -s + 1, s - 1, s + 1]
-    }
 }
 
 #[cfg(test)]
