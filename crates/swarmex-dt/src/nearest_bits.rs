@@ -26,6 +26,10 @@ pub struct NearestBits {
     ring: Ring,
     /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
+    /// The cells phase 2's seeds reached, each once.
+    seeded: Vec<u32>,
+    /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`).
+    region: Vec<u8>,
 }
 
 /// Phase 1's wave: the nearest distance, and the set of sources at it. (Unchecked indexing: see
@@ -74,14 +78,15 @@ impl Wave for Nearest<'_> {
 /// (Unchecked indexing: see [`Wave`].)
 struct Second<'a> {
     d: &'a mut [u64],
-    ties: &'a [u64],
-    /// The single nearest source (as a bit set) of the cell being spread from.
-    owner: u64,
+    /// Every cell's single nearest source plus one, or 0 where it has none or is not open.
+    region: &'a [u8],
+    /// The region of the cell being spread from.
+    owner: u8,
 }
 
 impl Wave for Second<'_> {
     fn len(&self) -> usize {
-        self.d.len().min(self.ties.len())
+        self.d.len().min(self.region.len())
     }
 
     #[inline(always)]
@@ -91,12 +96,14 @@ impl Wave for Second<'_> {
 
     #[inline(always)]
     fn enter(&mut self, c: usize) {
-        self.owner = get(self.ties, c);
+        // SAFETY: as for `get`.
+        self.owner = unsafe { *self.region.get_unchecked(c) };
     }
 
     #[inline(always)]
-    fn closed(&self, n: usize, byte: u8) -> u64 {
-        (((byte != OPEN) | (get(self.ties, n) != self.owner)) as u64).wrapping_neg()
+    fn closed(&self, n: usize, _byte: u8) -> u64 {
+        // SAFETY: as for `get`.
+        ((unsafe { *self.region.get_unchecked(n) } != self.owner) as u64).wrapping_neg()
     }
 
     #[inline(always)]
@@ -143,7 +150,7 @@ impl NearestBits {
         self.seed_second(mask, corner_cutting);
         let mut second = Second {
             d: &mut self.d2,
-            ties: &self.ties,
+            region: &self.region,
             owner: 0,
         };
         self.ring
@@ -153,6 +160,9 @@ impl NearestBits {
     /// Phase 2's seeds: every cell with a single nearest source, one step from a cell whose nearest
     /// sources are not exactly that one, gets the shortest such step as its first `d2`, and joins the
     /// sweep at that whole distance.
+    ///
+    /// Each pair of neighbours is looked at once, from its upper-left cell, and seeds both ways; inside a
+    /// region the four forward neighbours share the cell's sources, which one test rules out.
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
         self.d2.clear();
@@ -160,48 +170,76 @@ impl NearestBits {
         for level in &mut self.levels {
             level.clear();
         }
+        self.seeded.clear();
+        self.region.clear();
+        self.region.resize(len, 0);
         let cells = mask.bytes();
-        let stride = mask.stride() as isize;
-        let (d1, ties, d2, levels) = (&self.d1, &self.ties, &mut self.d2, &mut self.levels);
-        // The moves into a cell: (offset of the origin, cost, offsets of the two side cells).
-        let moves: [(isize, u64, isize, isize); 8] = [
-            (-stride, UNIT, 0, 0),
-            (-1, UNIT, 0, 0),
+        let stride = mask.stride();
+        let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
+        let region = &mut self.region;
+        // The forward neighbours of a cell: (offset, cost, offsets of the two side cells from the cell).
+        let forward: [(usize, u64, usize, usize); 4] = [
             (1, UNIT, 0, 0),
+            (stride - 1, DIAG, stride, usize::MAX),
             (stride, UNIT, 0, 0),
-            (-stride - 1, DIAG, -stride, -1),
-            (-stride + 1, DIAG, -stride, 1),
-            (stride - 1, DIAG, stride, -1),
             (stride + 1, DIAG, stride, 1),
         ];
-        let at = |c: usize, off: isize| (c as isize + off) as usize;
-        for c in stride as usize + 1..len - stride as usize - 1 {
-            let tc = ties[c];
-            if cells[c] != OPEN || tc == 0 || tc & (tc - 1) != 0 {
+        // Offers `cand` to cell `c` when it is open with a single nearest source.
+        let mut offer = |c: usize, t: u64, cand: u64| {
+            if cells[c] == OPEN && t & (t - 1) == 0 {
+                if d2[c] == u64::MAX {
+                    seeded.push(c as u32);
+                }
+                d2[c] = d2[c].min(cand);
+            }
+        };
+        // A pair differs when both cells are reached and their nearest sources are not the same.
+        let differs = |a: u64, b: u64| (a != b) & (b != 0);
+        for ((r, &byte), &t) in region.iter_mut().zip(cells).zip(ties.iter()) {
+            let single = (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
+            *r = if single {
+                t.trailing_zeros() as u8 + 1
+            } else {
+                0
+            };
+        }
+        // The cells `stride..len - stride - 1` (every cell with four forward neighbours in the mask),
+        // with those neighbours, as parallel slices.
+        let count = len - 2 * stride - 1;
+        let window = |from: usize| &ties[from..from + count];
+        let rows = window(stride)
+            .iter()
+            .zip(window(stride + 1))
+            .zip(window(2 * stride - 1))
+            .zip(window(2 * stride))
+            .zip(window(2 * stride + 1));
+        for (i, ((((&tc, &te), &tsw), &ts), &tse)) in rows.enumerate() {
+            let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
+            if !any | (tc == 0) {
                 continue;
             }
-            // Inside a region every neighbour has the same nearest source: no seed.
-            if moves.iter().all(|m| ties[at(c, m.0)] == tc) {
-                continue;
-            }
-            let mut best = u64::MAX;
-            for &(origin, cost, a, b) in &moves {
-                let p = at(c, origin);
+            let c = stride + i;
+            for &(off, cost, a, b) in &forward {
+                let n = c + off;
+                let tn = ties[n];
+                if !differs(tc, tn) {
+                    continue;
+                }
                 let legal = cost == UNIT
                     || corner_cutting
-                    || (cells[at(c, a)] != WALL && cells[at(c, b)] != WALL);
-                if d1[p] != u64::MAX && ties[p] != tc && legal {
-                    best = best.min(d1[p] + cost);
+                    || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
+                if legal {
+                    offer(c, tc, d1[n] + cost);
+                    offer(n, tn, d1[c] + cost);
                 }
             }
-            if best != u64::MAX {
-                d2[c] = best;
-                let level = (best >> 32) as usize;
-                if levels.len() <= level {
-                    levels.resize_with(level + 1, Vec::new);
-                }
-                levels[level].push(c as u32);
+        }
+        for &c in seeded.iter() {
+            let level = (d2[c as usize] >> 32) as usize;
+            if self.levels.len() <= level {
+                self.levels.resize_with(level + 1, Vec::new);
             }
+            self.levels[level].push(c);
         }
     }
 

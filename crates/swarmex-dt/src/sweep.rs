@@ -58,6 +58,13 @@ impl Ring {
         let byte = |n: usize| unsafe { *cells.get_unchecked(n) };
         let stride = mask.stride();
         let [current, next, later] = &mut self.buckets;
+        // A cell enters a bucket at most once (it is requeued only into another whole distance), so
+        // every bucket has room for the whole mask plus one unused slot written by the step loop.
+        for bucket in [&mut *current, &mut *next, &mut *later] {
+            if bucket.len() < cells.len() + 1 {
+                bucket.resize(cells.len() + 1, 0);
+            }
+        }
         let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
         // Ones when corner cutting is allowed, so that the side test always passes.
         let cut = corner_cutting as u64;
@@ -78,19 +85,13 @@ impl Ring {
                     continue; // a stale entry: the cell improved into an earlier bucket
                 }
                 stop |= visit(c);
-                if next.len() < n_next + 8 {
-                    next.resize(2 * next.len() + 8, 0);
-                }
-                if later.len() < n_later + 4 {
-                    later.resize(2 * later.len() + 4, 0);
-                }
                 wave.enter(c);
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
                 let side = |n: usize| (byte(n) != WALL) as u64 | cut;
                 let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
                 let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
                     let cand = cand | wave.closed(n, byte(n));
-                    // SAFETY: `bucket` has room for this cell's pushes (resized above).
+                    // SAFETY: `bucket` has room for every cell once and one slot more (sized above).
                     unsafe { *bucket.get_unchecked_mut(*len) = n as u32 };
                     *len += wave.offer(n, cand) as usize;
                 };
