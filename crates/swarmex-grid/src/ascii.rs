@@ -22,8 +22,8 @@ pub enum AsciiError {
         /// The width of this row.
         found: usize,
     },
-    /// A character other than `#` and `.`.
-    #[error("line {line}, column {column}: unexpected character {found:?}, expected '#' (obstacle) or '.' (free)")]
+    /// A character that stands for no cell.
+    #[error("line {line}, column {column}: unexpected character {found:?}, expected {expected}")]
     BadChar {
         /// The offending line.
         line: usize,
@@ -31,11 +31,31 @@ pub enum AsciiError {
         column: usize,
         /// The character found.
         found: char,
+        /// The characters that stand for cells, in words.
+        expected: &'static str,
     },
 }
 
 /// Parses an ASCII map into ground truth, or says where and why it is malformed.
 pub fn parse(text: &str) -> Result<Grid<Terrain>, AsciiError> {
+    parse_with(
+        text,
+        |ch| match ch {
+            '.' => Some(Terrain::Free),
+            '#' => Some(Terrain::Obstacle),
+            _ => None,
+        },
+        "'#' (obstacle) or '.' (free)",
+    )
+}
+
+/// Parses a grid of any cell type, one character per cell: `decode` returns the cell a character stands
+/// for, or `None` for a character that stands for none, which is an error naming `expected`.
+pub fn parse_with<T>(
+    text: &str,
+    decode: impl Fn(char) -> Option<T>,
+    expected: &'static str,
+) -> Result<Grid<T>, AsciiError> {
     let mut lines: Vec<&str> = text
         .split('\n')
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
@@ -51,17 +71,12 @@ pub fn parse(text: &str) -> Result<Grid<Terrain>, AsciiError> {
     for (row, line) in lines.iter().enumerate() {
         let mut found = 0;
         for (col, ch) in line.chars().enumerate() {
-            cells.push(match ch {
-                '.' => Terrain::Free,
-                '#' => Terrain::Obstacle,
-                _ => {
-                    return Err(AsciiError::BadChar {
-                        line: row + 1,
-                        column: col + 1,
-                        found: ch,
-                    })
-                }
-            });
+            cells.push(decode(ch).ok_or(AsciiError::BadChar {
+                line: row + 1,
+                column: col + 1,
+                found: ch,
+                expected,
+            })?);
             found += 1;
         }
         if found != width {
@@ -122,7 +137,8 @@ mod tests {
             Err(AsciiError::BadChar {
                 line: 2,
                 column: 2,
-                found: 'x'
+                found: 'x',
+                expected: "'#' (obstacle) or '.' (free)",
             })
         );
         let msg = parse("#@").unwrap_err().to_string();
