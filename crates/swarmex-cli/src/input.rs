@@ -3,9 +3,11 @@
 use anyhow::Result;
 use std::fmt;
 use std::path::Path;
-use swarmex_grid::{ascii, Grid, Terrain};
+use swarmex_grid::{Grid, Terrain};
+use swarmex_lab::runner::RunMap;
+use swarmex_maps::{Map, MapCell, ReadOptions, Water};
 use swarmex_sim::envs::PaperEnv;
-use swarmex_sim::Config;
+use swarmex_sim::{Config, WaterRule};
 
 /// An error in what the user gave (a file, a flag, a value): exit code 2.
 #[derive(Debug)]
@@ -61,6 +63,33 @@ impl ConfigArgs {
     }
 }
 
+/// How a map file is read and resampled, wherever `--map` is accepted.
+#[derive(clap::Args, Debug, Default)]
+pub struct MapArgs {
+    /// Make every K x K block of map pixels one cell (obstacle if any pixel is) [default: 1].
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub downsample: Option<String>,
+    /// Make cells this many metres wide, on a map with a resolution (ROS YAML).
+    #[arg(long, value_name = "METRES", allow_hyphen_values = true)]
+    pub cell_size: Option<String>,
+}
+
+impl MapArgs {
+    /// Applies `--map` (a file, named so that it is never taken for a built-in environment) and the
+    /// resampling flags to a configuration.
+    pub fn apply(&self, config: &mut Config, map: Option<&Path>) -> Result<()> {
+        if let Some(path) = map {
+            let mut name = path.to_string_lossy().into_owned();
+            if name.parse::<PaperEnv>().is_ok() {
+                name = format!("./{name}");
+            }
+            config.map = name;
+        }
+        apply_flag(config, "downsample", "downsample", self.downsample.clone())?;
+        apply_flag(config, "cell-size", "cell_size", self.cell_size.clone())
+    }
+}
+
 /// Applies a named flag's value through the same path as `--set`, so it is checked the same way.
 pub fn apply_flag(config: &mut Config, flag: &str, key: &str, value: Option<String>) -> Result<()> {
     if let Some(value) = value {
@@ -71,23 +100,96 @@ pub fn apply_flag(config: &mut Config, flag: &str, key: &str, value: Option<Stri
     Ok(())
 }
 
-/// Loads the map a configuration names: a built-in environment, or an ASCII map file.
-pub fn load_map(name: &str) -> Result<Grid<Terrain>> {
-    load_map_from(name, Path::new(""))
+/// A map as a run takes it: read, resampled, and made ground truth.
+pub struct LoadedMap {
+    /// The map's cells after resampling (unknown-in-the-map cells kept, for `maps show`).
+    pub map: Map,
+    /// The ground truth: unknown cells of the map are obstacles.
+    pub truth: Grid<Terrain>,
+    /// How many cells the map itself marked unknown (outside the world).
+    pub unknown: usize,
+    /// The downsampling factor applied.
+    pub factor: usize,
 }
 
-/// Like [`load_map`], with relative file paths taken relative to `base`.
-pub fn load_map_from(name: &str, base: &Path) -> Result<Grid<Terrain>> {
-    if let Ok(env) = name.parse::<PaperEnv>() {
-        return Ok(env.shipped());
+impl LoadedMap {
+    /// Returns the map as the experiment runner takes it.
+    pub fn run_map(&self) -> RunMap {
+        RunMap {
+            truth: self.truth.clone(),
+            resolution: self.map.resolution,
+        }
     }
-    let joined = base.join(name);
-    let path = joined.as_path();
-    if !path.exists() && !name.contains(['/', '.', '\\']) {
-        return Err(bad(format!(
-            "map {name:?} is neither a built-in environment (maze, random, empty, chamber) nor an existing file"
-        )));
+}
+
+/// Returns how a configuration says map files are read.
+pub fn read_options(config: &Config) -> ReadOptions {
+    ReadOptions {
+        max_cells: config.max_cells,
+        water: match config.water {
+            WaterRule::Obstacle => Water::Obstacle,
+            WaterRule::Free => Water::Free,
+        },
+        occupied_thresh: config.occupied_thresh,
+        free_thresh: config.free_thresh,
+        negate: config.negate,
     }
-    let text = read_text(path, "map file")?;
-    ascii::parse(&text).map_err(|e| bad(format!("map file {}: {e}", path.display())))
+}
+
+/// Returns a key that is equal for two configurations exactly when they load the same map.
+pub fn map_key(config: &Config) -> String {
+    format!(
+        "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{}",
+        config.map,
+        config.downsample,
+        config.cell_size,
+        config.water,
+        config.occupied_thresh,
+        config.free_thresh,
+        config.negate,
+        config.max_cells
+    )
+}
+
+/// Loads the map a configuration names (a built-in environment, or a map file in any format
+/// swarmex reads, relative paths from `base`), resampled as the configuration says.
+pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
+    let name = config.map.as_str();
+    let map = if let Ok(env) = name.parse::<PaperEnv>() {
+        Map::new(env.shipped().map(|t| match t {
+            Terrain::Free => MapCell::Free,
+            Terrain::Obstacle => MapCell::Obstacle,
+        }))
+    } else {
+        let joined = base.join(name);
+        let path = joined.as_path();
+        if !path.exists() && !name.contains(['/', '.', '\\']) {
+            return Err(bad(format!(
+                "map {name:?} is neither a built-in environment (maze, random, empty, chamber) nor an \
+                 existing file"
+            )));
+        }
+        swarmex_maps::read(path, &read_options(config)).map_err(bad)?
+    };
+    let factor = match config.cell_size {
+        None => config.downsample as usize,
+        Some(size) => {
+            let Some(resolution) = map.resolution else {
+                return Err(bad(format!(
+                    "cell_size = {size} needs a map with a resolution (a ROS YAML map), and {name} has \
+                     none: use downsample instead"
+                )));
+            };
+            ((size / resolution).round() as usize).max(1)
+        }
+    };
+    let map = map.downsample(factor);
+    let truth = map.truth();
+    let unknown = map.counts().unknown;
+    Ok(LoadedMap {
+        map,
+        truth,
+        unknown,
+        factor,
+    })
 }

@@ -429,7 +429,7 @@ mod tests {
         let at = |i: usize| {
             (
                 runs[i].config.selection,
-                runs[i].config.sensor_range,
+                runs[i].config.sensor_range.cells().unwrap(),
                 runs[i].trial,
             )
         };

@@ -21,13 +21,23 @@ pub struct RunError {
     pub source: Box<SimError>,
 }
 
-/// Runs `runs` (of `experiment`, on `maps`, one grid per map of the experiment) on `threads` threads and
-/// hands each finished run's record, with the wall time of its pipeline stages, to `done`, in the order
-/// they finish. Each run is a pure function of
-/// its spec, so results do not depend on the thread count. Stops at the first run that cannot start.
+/// A map ready to run on: its ground truth, and its resolution (metres per cell) where it has one.
+#[derive(Clone, Debug)]
+pub struct RunMap {
+    /// The ground truth.
+    pub truth: Grid<Terrain>,
+    /// Metres per cell, for lengths given in metres.
+    pub resolution: Option<f64>,
+}
+
+/// Runs `runs` (of `experiment`) on `threads` threads, run `r` on `maps[map_of(r)]`, and hands each
+/// finished run's record, with the wall time of its pipeline stages, to `done`, in the order they finish.
+/// Each run is a pure function of its spec, so results do not depend on the thread count. Stops at the
+/// first run that cannot start.
 pub fn execute(
     experiment: &Experiment,
-    maps: &[Grid<Terrain>],
+    maps: &[RunMap],
+    map_of: impl Fn(&RunSpec) -> usize + Sync,
     runs: &[RunSpec],
     threads: usize,
     done: impl Fn(RunRecord, StageTimes) + Sync,
@@ -38,15 +48,18 @@ pub fn execute(
         .expect("a thread pool");
     pool.install(|| {
         runs.par_iter().with_max_len(1).try_for_each(|spec| {
-            let mut sim =
-                Simulation::new(maps[spec.map].clone(), &spec.config).map_err(|source| {
-                    RunError {
-                        map: experiment.maps[spec.map].clone(),
-                        robots: spec.robots,
-                        trial: spec.trial,
-                        source: Box::new(source),
-                    }
-                })?;
+            let failed = |source: SimError| RunError {
+                map: experiment.maps[spec.map].clone(),
+                robots: spec.robots,
+                trial: spec.trial,
+                source: Box::new(source),
+            };
+            let map = &maps[map_of(spec)];
+            let config = spec
+                .config
+                .in_cells(map.resolution)
+                .map_err(|e| failed(e.into()))?;
+            let mut sim = Simulation::new(map.truth.clone(), &config).map_err(failed)?;
             let report = sim.run();
             done(RunRecord::new(experiment, spec, &report), sim.stage_times());
             Ok(())

@@ -58,13 +58,15 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster, Problem> {
     let plain = match bytes.get(..2) {
         Some(b"P5") => false,
         Some(b"P2") => true,
-        Some([b'P', d]) if d.is_ascii_digit() => return Err(Problem::line(
-            1,
-            format!(
+        Some([b'P', d]) if d.is_ascii_digit() => {
+            return Err(Problem::line(
+                1,
+                format!(
                 "Netpbm type P{} is not supported: expected a greymap, P5 (binary) or P2 (plain)",
                 *d as char
             ),
-        )),
+            ))
+        }
         _ => {
             return Err(Problem::line(
                 1,

@@ -57,6 +57,104 @@ pub enum Kernel {
     PerRobot,
 }
 
+/// What ground robots make of MovingAI's water cells (`W`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WaterRule {
+    /// Water is an obstacle (the benchmark's rule for ground units).
+    Obstacle,
+    /// Water is free.
+    Free,
+}
+
+/// A length: a number of cells, or metres on a map that has a resolution.
+///
+/// In TOML and `--set`, a number is cells (`sensor_range = 5`) and a string with the unit `m` is metres
+/// (`sensor_range = "1.5m"`); `"5 cells"` is also cells.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Length {
+    /// A number of cells.
+    Cells(f64),
+    /// Metres: converted to cells with the map's resolution before a run.
+    Metres(f64),
+}
+
+impl Length {
+    /// Returns the number of cells, or `None` for metres (see [`Config::in_cells`]).
+    pub fn cells(self) -> Option<f64> {
+        match self {
+            Length::Cells(c) => Some(c),
+            Length::Metres(_) => None,
+        }
+    }
+
+    fn value(self) -> f64 {
+        match self {
+            Length::Cells(v) | Length::Metres(v) => v,
+        }
+    }
+}
+
+impl std::fmt::Display for Length {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Length::Cells(c) => write!(f, "{c}"),
+            Length::Metres(m) => write!(f, "{m}m"),
+        }
+    }
+}
+
+impl std::str::FromStr for Length {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let t = s.trim();
+        let expected = || format!("{s:?}: expected a number of cells, or metres like \"1.5m\"");
+        let number = |v: &str| v.trim().parse::<f64>().map_err(|_| expected());
+        if let Some(v) = t.strip_suffix("cells").or_else(|| t.strip_suffix("cell")) {
+            Ok(Length::Cells(number(v)?))
+        } else if let Some(v) = t.strip_suffix('m') {
+            Ok(Length::Metres(number(v)?))
+        } else {
+            Ok(Length::Cells(number(t)?))
+        }
+    }
+}
+
+impl Serialize for Length {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Length::Cells(c) => s.serialize_f64(*c),
+            Length::Metres(_) => s.serialize_str(&self.to_string()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Length {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Length;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number of cells, or metres like \"1.5m\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Length, E> {
+                Ok(Length::Cells(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Length, E> {
+                Ok(Length::Cells(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Length, E> {
+                Ok(Length::Cells(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Length, E> {
+                v.parse().map_err(E::custom)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// Every option of a run. Field docs give the defaults; `Config::default()` holds them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -73,8 +171,9 @@ pub struct Config {
     pub start_seed: Option<u64>,
     /// The exploration strategy. Default `tang-jarvis`.
     pub strategy: StrategyKind,
-    /// Sensor range in cells, between cell centres (SPEC 3). Default 5.
-    pub sensor_range: f64,
+    /// Sensor range between cell centres (SPEC 3): cells, or metres with a unit (`"1.5m"`) on a map
+    /// with a resolution. Default 5 (cells).
+    pub sensor_range: Length,
     /// Whether ground-truth obstacles block the sensor (Bresenham line). Default true.
     pub line_of_sight: bool,
     /// Whether a diagonal move may pass an obstacle at its corner. Default false (the MovingAI rule).
@@ -104,10 +203,30 @@ pub struct Config {
     pub stall_steps: Option<u64>,
     /// Start placement: `cluster`, `uniform` or `fixed`. Default `cluster`.
     pub start: StartMode,
-    /// Radius (Euclidean, cells) of the start cluster around its centre. Default 3.
-    pub cluster_radius: f64,
+    /// Radius (Euclidean) of the start cluster around its centre: cells, or metres with a unit.
+    /// Default 3 (cells).
+    pub cluster_radius: Length,
     /// The start cells `[x, y]` for `start = "fixed"`, one per robot. Default empty.
     pub starts: Vec<[usize; 2]>,
+    /// Make every `downsample` x `downsample` block of map pixels one cell (an obstacle if any pixel is
+    /// one, else unknown-in-the-map if any is, else free). Default 1 (the map as it is).
+    pub downsample: u32,
+    /// Instead of `downsample`: the size of a cell in metres, on a map with a resolution; the factor is
+    /// cell_size / resolution, rounded. Default (absent): none.
+    pub cell_size: Option<f64>,
+    /// MovingAI water (`W`): `obstacle` or `free`. Default `obstacle`.
+    pub water: WaterRule,
+    /// Occupied threshold for map images, overriding the YAML's. Default (absent): the YAML's, or
+    /// map_server's 0.65 for a bare image.
+    pub occupied_thresh: Option<f64>,
+    /// Free threshold for map images, overriding the YAML's. Default (absent): the YAML's, or 0.196.
+    pub free_thresh: Option<f64>,
+    /// Whether dark pixels are free in map images, overriding the YAML's. Default (absent): the
+    /// YAML's, or false.
+    pub negate: Option<bool>,
+    /// Refuse maps of more cells than this (checked before the map is read into memory).
+    /// Default 67108864 (64 Mi).
+    pub max_cells: u64,
 }
 
 impl Default for Config {
@@ -118,7 +237,7 @@ impl Default for Config {
             seed: 0,
             start_seed: None,
             strategy: StrategyKind::TangJarvis,
-            sensor_range: 5.0,
+            sensor_range: Length::Cells(5.0),
             line_of_sight: true,
             corner_cutting: false,
             move_cost: 1.0,
@@ -133,8 +252,15 @@ impl Default for Config {
             max_steps: None,
             stall_steps: None,
             start: StartMode::Cluster,
-            cluster_radius: 3.0,
+            cluster_radius: Length::Cells(3.0),
             starts: Vec::new(),
+            downsample: 1,
+            cell_size: None,
+            water: WaterRule::Obstacle,
+            occupied_thresh: None,
+            free_thresh: None,
+            negate: None,
+            max_cells: 64 << 20,
         }
     }
 }
@@ -163,6 +289,13 @@ pub const KEYS: &[&str] = &[
     "start",
     "cluster_radius",
     "starts",
+    "downsample",
+    "cell_size",
+    "water",
+    "occupied_thresh",
+    "free_thresh",
+    "negate",
+    "max_cells",
 ];
 
 /// Why a configuration is not acceptable.
@@ -281,10 +414,10 @@ impl Config {
             "at most 16777216",
         )?;
         check(
-            finite_nonneg(self.sensor_range),
+            finite_nonneg(self.sensor_range.value()),
             "sensor_range",
             self.sensor_range,
-            "a finite number >= 0",
+            "a finite length >= 0",
         )?;
         check(
             finite_nonneg(self.move_cost),
@@ -305,10 +438,44 @@ impl Config {
             "a finite number >= 0",
         )?;
         check(
-            finite_nonneg(self.cluster_radius),
+            finite_nonneg(self.cluster_radius.value()),
             "cluster_radius",
             self.cluster_radius,
-            "a finite number >= 0",
+            "a finite length >= 0",
+        )?;
+        check(
+            self.downsample >= 1,
+            "downsample",
+            self.downsample,
+            "at least 1",
+        )?;
+        if let Some(size) = self.cell_size {
+            check(
+                size.is_finite() && size > 0.0,
+                "cell_size",
+                size,
+                "metres, a number > 0",
+            )?;
+            check(
+                self.downsample == 1,
+                "downsample",
+                self.downsample,
+                "1 when cell_size is given (give one of the two)",
+            )?;
+        }
+        for (key, t) in [
+            ("occupied_thresh", self.occupied_thresh),
+            ("free_thresh", self.free_thresh),
+        ] {
+            if let Some(t) = t {
+                check((0.0..=1.0).contains(&t), key, t, "a number in [0, 1]")?;
+            }
+        }
+        check(
+            self.max_cells >= 1,
+            "max_cells",
+            self.max_cells,
+            "at least 1",
         )?;
         check(
             self.replan_every >= 1,
@@ -325,6 +492,25 @@ impl Config {
             "a built-in name or a file path",
         )?;
         Ok(())
+    }
+
+    /// Returns a copy with every length in cells, converting metres with the map's `resolution` (metres
+    /// per cell); an error names the key when a length is in metres and the map has no resolution.
+    pub fn in_cells(&self, resolution: Option<f64>) -> Result<Config, ConfigError> {
+        let convert = |key: &'static str, l: Length| match (l, resolution) {
+            (Length::Cells(_), _) => Ok(l),
+            (Length::Metres(m), Some(r)) => Ok(Length::Cells(m / r)),
+            (Length::Metres(_), None) => Err(ConfigError::OutOfRange {
+                key,
+                value: l.to_string(),
+                expected: "a number of cells: this map has no resolution, so metres mean nothing",
+            }),
+        };
+        Ok(Config {
+            sensor_range: convert("sensor_range", self.sensor_range)?,
+            cluster_radius: convert("cluster_radius", self.cluster_radius)?,
+            ..self.clone()
+        })
     }
 
     /// Returns the step limit on a map of `cells` cells: `max_steps`, or 20 * cells when absent.
@@ -401,7 +587,7 @@ mod tests {
         c.set_pair("max_steps=100").unwrap();
         c.set_pair("starts=[[3,4],[5,6]]").unwrap();
         c.set_pair("map=maps/x.txt").unwrap();
-        assert_eq!(c.sensor_range, 7.5);
+        assert_eq!(c.sensor_range, Length::Cells(7.5));
         assert_eq!(c.criterion, Criterion::Time);
         assert!(!c.line_of_sight);
         assert_eq!(c.max_steps, Some(100));

@@ -24,7 +24,9 @@ pub mod start;
 pub mod strategy;
 mod world;
 
-pub use config::{Config, ConfigError, Criterion, Kernel, Selection, StartMode, StrategyKind};
+pub use config::{
+    Config, ConfigError, Criterion, Kernel, Length, Selection, StartMode, StrategyKind, WaterRule,
+};
 pub use sim::{rng_for, End, Report, RobotReport, SimError, Simulation, StageTimes, Stream};
 pub use strategy::{Plan, Strategy, TangJarvis, TangJarvisParams, TeamView};
 pub use world::{Coverage, RobotStats, World};

@@ -205,6 +205,8 @@ impl Simulation {
         strategy: Box<dyn Strategy>,
     ) -> Result<Self, SimError> {
         config.validate()?;
+        // Lengths in metres must have been converted with the map's resolution; this map has none.
+        let config = &config.in_cells(None)?;
         let starts = start::place(&truth, config)?;
         let n = starts.len();
         let mut known = truth.same_size(Knowledge::Unknown);
@@ -231,7 +233,13 @@ impl Simulation {
             coverage: Coverage::new(cells),
         };
         let pipeline = Pipeline {
-            sensor: Sensor::new(config.sensor_range, config.line_of_sight),
+            sensor: Sensor::new(
+                config
+                    .sensor_range
+                    .cells()
+                    .expect("converted to cells above"),
+                config.line_of_sight,
+            ),
             resolver: Resolver::new(),
             rules: MotionRules {
                 congestion: config.congestion,

@@ -10,6 +10,9 @@ use thiserror::Error;
 /// Why robots cannot be placed.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum StartError {
+    /// `cluster_radius` is in metres, not yet converted to cells with the map's resolution.
+    #[error("cluster_radius = {0} is in metres: convert it with Config::in_cells first")]
+    InMetres(String),
     /// The map has no free cell at all.
     #[error("the map has no free cell to start on")]
     NoFreeCell,
@@ -78,10 +81,14 @@ pub fn place(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, Start
         StartMode::Cluster => {
             let mut order = region.clone();
             order.shuffle(&mut rng_for(config.start_seed(), Stream::Start));
-            let r2 = config.cluster_radius * config.cluster_radius + 1e-9;
+            let radius = config
+                .cluster_radius
+                .cells()
+                .ok_or_else(|| StartError::InMetres(config.cluster_radius.to_string()))?;
+            let r2 = radius * radius + 1e-9;
             let cluster = |centre: usize| -> Vec<usize> {
                 let (cx, cy) = truth.xy(centre);
-                let reach = config.cluster_radius.floor() as isize;
+                let reach = radius.floor() as isize;
                 let mut cells = Vec::new();
                 for dy in -reach..=reach {
                     for dx in -reach..=reach {
@@ -111,7 +118,7 @@ pub fn place(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, Start
                     return Err(StartError::ClusterTooSmall {
                         robots: n,
                         room: order.iter().map(|&c| cluster(c).len()).max().unwrap_or(0),
-                        radius: config.cluster_radius,
+                        radius,
                         centre: [cx, cy],
                     });
                 }

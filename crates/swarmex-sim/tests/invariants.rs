@@ -178,7 +178,7 @@ fn other_options_keep_the_invariants() {
         },
         Config {
             line_of_sight: false,
-            sensor_range: 2.5,
+            sensor_range: swarmex_sim::Length::Cells(2.5),
             ..Config::default()
         },
     ];
@@ -272,7 +272,7 @@ fn stall_ends_a_run_where_nobody_can_move() {
         robots: 2,
         start: swarmex_sim::StartMode::Fixed,
         starts: vec![[1, 1], [2, 1]],
-        sensor_range: 0.0,
+        sensor_range: swarmex_sim::Length::Cells(0.0),
         stall_steps: Some(5),
         ..Config::default()
     };

@@ -1,12 +1,11 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
-use crate::input::{apply_flag, bad, load_map, ConfigArgs};
+use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapArgs};
 use crate::output::write_png;
 use anyhow::Result;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
-use swarmex_sim::envs::PaperEnv;
 use swarmex_sim::{Report, Simulation};
 
 #[derive(clap::Args)]
@@ -14,9 +13,11 @@ pub struct Args {
     /// A built-in environment of the paper.
     #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
     env: Option<String>,
-    /// An ASCII map file ('#' obstacle, '.' free).
+    /// A map file: MovingAI `.map`, ROS map_server `.yaml`, a `.pgm`/`.png` image, or ASCII `.txt`.
     #[arg(long, value_name = "FILE")]
     map: Option<PathBuf>,
+    #[command(flatten)]
+    resample: MapArgs,
     /// Number of robots [default: 4].
     #[arg(long, allow_hyphen_values = true)]
     robots: Option<String>,
@@ -62,22 +63,25 @@ struct MapJson {
 pub fn run(args: Args) -> Result<()> {
     let mut config = args.config.load()?;
     apply_flag(&mut config, "env", "map", args.env.clone())?;
-    if let Some(path) = &args.map {
-        let mut name = path.to_string_lossy().into_owned();
-        if name.parse::<PaperEnv>().is_ok() {
-            name = format!("./{name}");
-        }
-        config.map = name;
-    }
+    args.resample.apply(&mut config, args.map.as_deref())?;
     apply_flag(&mut config, "robots", "robots", args.robots)?;
     apply_flag(&mut config, "seed", "seed", args.seed)?;
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
     apply_flag(&mut config, "selection", "selection", args.selection)?;
     apply_flag(&mut config, "max-steps", "max_steps", args.max_steps)?;
 
-    let truth = load_map(&config.map)?;
-    let (width, height) = (truth.width(), truth.height());
+    let loaded = load_map(&config, Path::new(""))?;
+    let (width, height) = (loaded.truth.width(), loaded.truth.height());
+    let config = config
+        .in_cells(loaded.map.resolution)
+        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let started = Instant::now();
+    let LoadedMap {
+        truth,
+        unknown,
+        factor,
+        ..
+    } = loaded;
     let mut sim =
         Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
@@ -111,6 +115,14 @@ pub fn run(args: Args) -> Result<()> {
         println!("{}", serde_json::to_string(&doc)?);
     } else {
         print_summary(&report, width, height, elapsed.as_secs_f64());
+        if factor > 1 {
+            println!("map downsampled {factor} x {factor} pixels per cell");
+        }
+        if unknown > 0 {
+            println!(
+                "{unknown} cells unknown in the map were taken as obstacles (outside the world)"
+            );
+        }
         println!("stages: {}", sim.stage_times().shares());
         if let Some(path) = &args.png {
             println!("picture: {}", path.display());

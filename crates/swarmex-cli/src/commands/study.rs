@@ -1,17 +1,17 @@
 //! What `reproduce`, `sweep` and `merge` share: running an experiment into a results folder, and writing
 //! its summaries and charts.
 
-use crate::input::{bad, load_map_from};
+use crate::input::{bad, load_map, map_key};
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 use swarmex_lab::store;
 use swarmex_lab::{
-    runner, summarise, Experiment, RunKey, RunRecord, Store, StoreError, SummaryRow,
+    runner, summarise, Experiment, RunKey, RunRecord, RunSpec, Store, StoreError, SummaryRow,
 };
 use swarmex_render::charts::{self, Chart, Series};
 use swarmex_sim::StageTimes;
@@ -79,11 +79,6 @@ pub fn run(
 ) -> Result<(PathBuf, Vec<RunRecord>)> {
     args.apply(experiment)?;
     let experiment = &*experiment;
-    let maps = experiment
-        .maps
-        .iter()
-        .map(|m| load_map_from(m, base))
-        .collect::<Result<Vec<_>>>()?;
     let dir = args
         .out
         .clone()
@@ -96,6 +91,17 @@ pub fn run(
     }
     let total = runs.len();
     runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
+    // Each distinct map (a file and how it is read) is loaded once, before any run starts.
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut maps = Vec::new();
+    for spec in &runs {
+        let key = map_key(&spec.config);
+        if !index.contains_key(&key) {
+            index.insert(key, maps.len());
+            maps.push(load_map(&spec.config, base)?.run_map());
+        }
+    }
+    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
     eprintln!(
         "{}: {} runs{}, {} already in {}, {} to go",
         experiment.name,
@@ -121,18 +127,25 @@ pub fn run(
     let failure: Mutex<Option<StoreError>> = Mutex::new(None);
     let times = Mutex::new(StageTimes::default());
     let started = Instant::now();
-    let result = runner::execute(experiment, &maps, &runs, threads, |record, spent| {
-        *times.lock().expect("no panics") += spent;
-        if let Err(e) = store
-            .lock()
-            .expect("no panics while holding the lock")
-            .append(&record)
-        {
-            failure.lock().expect("no panics").get_or_insert(e);
-        }
-        fresh.lock().expect("no panics").push(record);
-        bar.inc(1);
-    });
+    let result = runner::execute(
+        experiment,
+        &maps,
+        map_of,
+        &runs,
+        threads,
+        |record, spent| {
+            *times.lock().expect("no panics") += spent;
+            if let Err(e) = store
+                .lock()
+                .expect("no panics while holding the lock")
+                .append(&record)
+            {
+                failure.lock().expect("no panics").get_or_insert(e);
+            }
+            fresh.lock().expect("no panics").push(record);
+            bar.inc(1);
+        },
+    );
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     result.map_err(bad)?;
