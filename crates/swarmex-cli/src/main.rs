@@ -27,6 +27,8 @@ enum Command {
     Sweep(commands::sweep::Args),
     /// Merge results folders of one experiment (e.g. its shards) and rebuild summaries and charts.
     Merge(commands::merge::Args),
+    /// Look at map files (show) and convert them between MovingAI, ROS YAML + PGM, PNG and ASCII.
+    Maps(commands::maps::Args),
     /// Write one of the paper's environments, freshly generated from a seed, as an ASCII map.
     Generate(commands::generate::Args),
 }
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep::run(args),
         Command::Merge(args) => commands::merge::run(args),
         Command::Generate(args) => commands::generate::run(args),
+        Command::Maps(args) => commands::maps::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

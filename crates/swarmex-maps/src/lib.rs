@@ -271,9 +271,9 @@ impl fmt::Display for Place {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Place::File => Ok(()),
-            Place::Line(l) => write!(f, ":{l}"),
-            Place::LineColumn(l, c) => write!(f, ":{l}:{c}"),
-            Place::Field(name) => write!(f, ": field `{name}`"),
+            Place::Line(l) => write!(f, ", line {l}"),
+            Place::LineColumn(l, c) => write!(f, ", line {l}, column {c}"),
+            Place::Field(name) => write!(f, ", field `{name}`"),
         }
     }
 }

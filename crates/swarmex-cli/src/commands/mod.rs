@@ -1,6 +1,7 @@
 //! One module per subcommand; `study` holds what the experiment commands share.
 
 pub mod generate;
+pub mod maps;
 pub mod merge;
 pub mod plan;
 pub mod reproduce;

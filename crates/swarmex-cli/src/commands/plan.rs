@@ -1,9 +1,11 @@
 //! `swarmex plan`: one planning moment from a JSON snapshot, for debugging and cross-checking.
 
-use crate::input::{apply_flag, bad, read_text, ConfigArgs};
+use crate::input::{apply_flag, bad, load_map, read_text, ConfigArgs, MapArgs};
 use anyhow::Result;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use swarmex_grid::{Grid, Knowledge};
+use swarmex_maps::MapCell;
 use swarmex_sim::snapshot::Snapshot;
 use swarmex_sim::{rng_for, strategy, Plan, Stream, TeamView};
 
@@ -11,8 +13,21 @@ use swarmex_sim::{rng_for, strategy, Plan, Stream, TeamView};
 pub struct Args {
     /// The snapshot: {"rows": ["#####", "#.?.#", ...], "robots": [[x, y], ...]} with '#' obstacle,
     /// '.' known free, '?' unknown.
-    #[arg(value_name = "SNAPSHOT.json")]
-    snapshot: PathBuf,
+    #[arg(
+        value_name = "SNAPSHOT.json",
+        required_unless_present = "map",
+        conflicts_with = "map"
+    )]
+    snapshot: Option<PathBuf>,
+    /// Instead of a snapshot: a map file as the robots' knowledge, its unknown cells (ROS -1, ASCII
+    /// '?') unknown, the rest known; with the robots given by --robot.
+    #[arg(long, value_name = "FILE", requires = "robot")]
+    map: Option<PathBuf>,
+    /// A robot's cell on --map, as X,Y (repeat for each robot).
+    #[arg(long, value_name = "X,Y")]
+    robot: Vec<String>,
+    #[command(flatten)]
+    resample: MapArgs,
     /// What a robot with no candidate does [default: energy].
     #[arg(long, value_parser = ["energy", "time"])]
     criterion: Option<String>,
@@ -39,12 +54,20 @@ pub fn run(args: Args) -> Result<()> {
     let mut config = args.config.load()?;
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
     apply_flag(&mut config, "selection", "selection", args.selection)?;
-    let text = read_text(&args.snapshot, "snapshot")?;
-    let snapshot: Snapshot = serde_json::from_str(&text)
-        .map_err(|e| bad(format!("snapshot {}: {e}", args.snapshot.display())))?;
-    let (known, positions) = snapshot
-        .to_map()
-        .map_err(|e| bad(format!("snapshot {}: {e}", args.snapshot.display())))?;
+    let (known, positions) = match &args.snapshot {
+        Some(path) => {
+            let text = read_text(path, "snapshot")?;
+            let snapshot: Snapshot = serde_json::from_str(&text)
+                .map_err(|e| bad(format!("snapshot {}: {e}", path.display())))?;
+            snapshot
+                .to_map()
+                .map_err(|e| bad(format!("snapshot {}: {e}", path.display())))?
+        }
+        None => {
+            args.resample.apply(&mut config, args.map.as_deref())?;
+            knowledge_from_map(&config, &args.robot)?
+        }
+    };
     let view = TeamView {
         known: &known,
         positions: &positions,
@@ -74,4 +97,42 @@ pub fn run(args: Args) -> Result<()> {
     };
     println!("{}", serde_json::to_string(&doc)?);
     Ok(())
+}
+
+/// The knowledge a map file stands for (its unknown cells unknown, the rest known) and the robots'
+/// cells, each given as `X,Y` on a free cell.
+fn knowledge_from_map(
+    config: &swarmex_sim::Config,
+    robots: &[String],
+) -> Result<(Grid<Knowledge>, Vec<usize>)> {
+    let loaded = load_map(config, Path::new(""))?;
+    let known = loaded.map.cells.map(|c| match c {
+        MapCell::Free => Knowledge::Free,
+        MapCell::Obstacle => Knowledge::Obstacle,
+        MapCell::Unknown => Knowledge::Unknown,
+    });
+    let mut positions = Vec::new();
+    for r in robots {
+        let parsed = r
+            .split_once(',')
+            .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)));
+        let Some((x, y)) = parsed else {
+            return Err(bad(format!("--robot {r}: expected X,Y, two whole numbers")));
+        };
+        let at = known
+            .checked_index(x, y)
+            .filter(|&i| known[i] == Knowledge::Free)
+            .ok_or_else(|| {
+                bad(format!(
+                    "--robot {r}: expected a known free cell of the {} x {} map",
+                    known.width(),
+                    known.height()
+                ))
+            })?;
+        if positions.contains(&at) {
+            return Err(bad(format!("--robot {r}: two robots on one cell")));
+        }
+        positions.push(at);
+    }
+    Ok((known, positions))
 }
