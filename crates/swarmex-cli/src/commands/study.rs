@@ -5,6 +5,7 @@ use crate::input::{bad, load_map, map_key};
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -96,8 +97,8 @@ pub fn run(
     let mut maps = Vec::new();
     for spec in &runs {
         let key = map_key(&spec.config);
-        if !index.contains_key(&key) {
-            index.insert(key, maps.len());
+        if let Entry::Vacant(slot) = index.entry(key) {
+            slot.insert(maps.len());
             maps.push(load_map(&spec.config, base)?.run_map());
         }
     }
