@@ -45,6 +45,31 @@ pub enum StartMode {
 pub enum StrategyKind {
     /// Tang & Jarvis 2003: Self-Map and Others-Map distance transforms.
     TangJarvis,
+    /// Yamauchi 1998: every robot to its nearest frontier cell, uncoordinated.
+    NearestFrontier,
+    /// Bautin et al. 2012: the frontier where the robot ranks best among its teammates.
+    Minpos,
+    /// Burgard et al. 2005: greedy assignment with utility reduced around assigned targets.
+    Burgard,
+    /// Optimal assignment of robots to frontier clusters (Kuhn-Munkres).
+    Hungarian,
+    /// nav2d's multi-wavefront planner: the nearest frontier in the robot's own region.
+    VoronoiFrontier,
+    /// A seeded random legal move each step: the lower bound.
+    RandomWalk,
+}
+
+impl StrategyKind {
+    /// Every strategy, in the order `compare` lists them.
+    pub const ALL: [StrategyKind; 7] = [
+        StrategyKind::TangJarvis,
+        StrategyKind::NearestFrontier,
+        StrategyKind::Minpos,
+        StrategyKind::Burgard,
+        StrategyKind::Hungarian,
+        StrategyKind::VoronoiFrontier,
+        StrategyKind::RandomWalk,
+    ];
 }
 
 /// How the Tang-Jarvis planner computes each cell's nearest robots.
@@ -169,8 +194,13 @@ pub struct Config {
     /// Seed of the start placement alone, so that runs with different seeds can share their starts.
     /// Default (absent): `seed`.
     pub start_seed: Option<u64>,
-    /// The exploration strategy. Default `tang-jarvis`.
+    /// The exploration strategy: `tang-jarvis`, `nearest-frontier`, `minpos`, `burgard`, `hungarian`,
+    /// `voronoi-frontier` or `random-walk`. Default `tang-jarvis`.
     pub strategy: StrategyKind,
+    /// Frontier strategies: the smallest cluster of frontier cells that counts. Default 1.
+    pub min_frontier_size: usize,
+    /// `burgard`: the weight of path cost against utility. Default 1.0.
+    pub burgard_beta: f64,
     /// Sensor range between cell centres (SPEC 3): cells, or metres with a unit (`"1.5m"`) on a map
     /// with a resolution. Default 5 (cells).
     pub sensor_range: Length,
@@ -237,6 +267,8 @@ impl Default for Config {
             seed: 0,
             start_seed: None,
             strategy: StrategyKind::TangJarvis,
+            min_frontier_size: 1,
+            burgard_beta: 1.0,
             sensor_range: Length::Cells(5.0),
             line_of_sight: true,
             corner_cutting: false,
@@ -272,6 +304,8 @@ pub const KEYS: &[&str] = &[
     "seed",
     "start_seed",
     "strategy",
+    "min_frontier_size",
+    "burgard_beta",
     "sensor_range",
     "line_of_sight",
     "corner_cutting",

@@ -194,6 +194,7 @@ impl Simulation {
     /// Places the robots on `truth` as `config` says, senses once (time 0), and returns the simulation
     /// ready for its first step, with the strategy `config` names.
     pub fn new(truth: Grid<Terrain>, config: &Config) -> Result<Self, SimError> {
+        let config = &config.in_cells(None)?;
         let strategy = strategy::from_config(config);
         Self::with_strategy(truth, config, strategy)
     }

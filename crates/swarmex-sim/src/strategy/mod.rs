@@ -4,13 +4,27 @@
 //! cell), writing one [`Plan`] per robot. Decentralised strategies such as [`TangJarvis`] loop over the
 //! robots; assignment and auction methods use the joint view. Each strategy owns its scratch buffers.
 
+mod burgard;
+mod frontier;
+mod hungarian;
+mod minpos;
+mod nearest_frontier;
+mod random_walk;
 mod tang_jarvis;
+mod voronoi;
 
+pub use burgard::Burgard;
+pub use hungarian::Hungarian;
+pub use minpos::MinPos;
+pub use nearest_frontier::NearestFrontier;
+pub use random_walk::RandomWalk;
 pub use tang_jarvis::{TangJarvis, TangJarvisParams};
+pub use voronoi::VoronoiFrontier;
 
 use crate::config::{Config, StrategyKind};
 use rand::RngCore;
-use swarmex_grid::{Grid, Knowledge};
+use swarmex_dt::{Dist, Mask, DIAG, UNIT, WALL};
+use swarmex_grid::{Grid, Knowledge, NEIGHBOURS};
 
 /// What a strategy sees when it plans: one shared map snapshot and every robot's cell.
 #[derive(Clone, Copy, Debug)]
@@ -62,9 +76,59 @@ pub trait Strategy: Send {
 
 /// Returns the strategy a configuration names, with that configuration's parameters.
 pub fn from_config(config: &Config) -> Box<dyn Strategy> {
+    let min = config.min_frontier_size;
     match config.strategy {
         StrategyKind::TangJarvis => {
             Box::new(TangJarvis::new(TangJarvisParams::from_config(config)))
         }
+        StrategyKind::NearestFrontier => Box::new(NearestFrontier::new(min)),
+        StrategyKind::Minpos => Box::new(MinPos::new(min)),
+        StrategyKind::Burgard => Box::new(Burgard::new(
+            config.burgard_beta,
+            config.sensor_range.cells().unwrap_or(0.0),
+            min,
+        )),
+        StrategyKind::Hungarian => Box::new(Hungarian::new(min)),
+        StrategyKind::VoronoiFrontier => Box::new(VoronoiFrontier::new(min)),
+        StrategyKind::RandomWalk => Box::new(RandomWalk::default()),
     }
+}
+
+/// Writes into `path` (padded indices) a shortest path from `from` to `goal` on the field `s`, excluding
+/// `from`: walking down from the goal, each cell's predecessor is the neighbour q with s(q) + step = s(cell)
+/// that the corner rule allows, the smallest index among equals.
+pub(crate) fn walk_down(
+    mask: &Mask,
+    s: impl Fn(usize) -> Dist,
+    from: usize,
+    goal: usize,
+    corner_cutting: bool,
+    path: &mut Vec<u32>,
+) {
+    path.clear();
+    let stride = mask.stride() as isize;
+    let mut cur = goal;
+    while cur != from {
+        path.push(cur as u32);
+        let here = s(cur);
+        let mut pred = None;
+        for &(dx, dy) in &NEIGHBOURS {
+            let diagonal = dx != 0 && dy != 0;
+            let at = |ox: isize, oy: isize| (cur as isize + oy * stride + ox) as usize;
+            if diagonal
+                && !corner_cutting
+                && (mask.get(at(dx, 0)) == WALL || mask.get(at(0, dy)) == WALL)
+            {
+                continue;
+            }
+            let q = at(dx, dy);
+            let dq = s(q);
+            let cost = if diagonal { DIAG } else { UNIT };
+            if dq.is_reachable() && dq.0 + cost == here.0 && pred.is_none_or(|p| q < p) {
+                pred = Some(q);
+            }
+        }
+        cur = pred.expect("a reachable cell has a predecessor on its distance field");
+    }
+    path.reverse();
 }

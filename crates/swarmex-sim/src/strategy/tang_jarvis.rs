@@ -17,14 +17,14 @@
 //! - [`Kernel::PerRobot`]: one Self-Map per robot, the direct reading; O(nN). The reference the other must
 //!   equal.
 
-use super::{Plan, Strategy, TeamView};
+use super::{walk_down, Plan, Strategy, TeamView};
 use crate::config::{Config, Criterion, Kernel, Selection};
 use rand::RngCore;
 use swarmex_dt::{
-    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED, DIAG,
-    MAX_SOURCES, OPEN, UNIT, WALL,
+    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED, MAX_SOURCES,
+    OPEN,
 };
-use swarmex_grid::{Grid, Knowledge, NEIGHBOURS};
+use swarmex_grid::{Grid, Knowledge};
 
 /// The parameters of the Tang-Jarvis planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -340,45 +340,6 @@ fn collect<K: NearestLabels>(
             }
         }
     }
-}
-
-/// Writes into `path` (padded indices) a shortest path from `from` to `goal` on the field `s`, excluding
-/// `from`: walking down from the goal, each cell's predecessor is the neighbour q with s(q) + step = s(cell)
-/// that the corner rule allows, the smallest index among equals.
-fn walk_down(
-    mask: &Mask,
-    s: impl Fn(usize) -> Dist,
-    from: usize,
-    goal: usize,
-    corner_cutting: bool,
-    path: &mut Vec<u32>,
-) {
-    path.clear();
-    let stride = mask.stride() as isize;
-    let mut cur = goal;
-    while cur != from {
-        path.push(cur as u32);
-        let here = s(cur);
-        let mut pred = None;
-        for &(dx, dy) in &NEIGHBOURS {
-            let diagonal = dx != 0 && dy != 0;
-            let at = |ox: isize, oy: isize| (cur as isize + oy * stride + ox) as usize;
-            if diagonal
-                && !corner_cutting
-                && (mask.get(at(dx, 0)) == WALL || mask.get(at(0, dy)) == WALL)
-            {
-                continue;
-            }
-            let q = at(dx, dy);
-            let dq = s(q);
-            let cost = if diagonal { DIAG } else { UNIT };
-            if dq.is_reachable() && dq.0 + cost == here.0 && pred.is_none_or(|p| q < p) {
-                pred = Some(q);
-            }
-        }
-        cur = pred.expect("a reachable cell has a predecessor on its distance field");
-    }
-    path.reverse();
 }
 
 impl Strategy for TangJarvis {

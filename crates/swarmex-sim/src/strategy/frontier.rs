@@ -1,0 +1,156 @@
+//! What the frontier strategies share: frontier cells and their clusters, and one Self-Map per robot.
+//!
+//! A frontier cell is a known free cell with an unknown 4-neighbour (Yamauchi 1998). Frontier cells are
+//! grouped into 8-connected clusters; clusters smaller than `min_frontier_size` are ignored. Each
+//! robot's distances come from the same DT kernel as Tang-Jarvis's Self-Map: from the robot, with every
+//! other robot's cell blocked, unknown cells passable.
+
+use super::{walk_down, Plan, TeamView};
+use swarmex_dt::{Dist, DistanceTransform, Mask, BLOCKED};
+use swarmex_grid::{Grid, Knowledge};
+
+/// The frontier of a shared map: its cells (unpadded indices, ascending) and their clusters.
+#[derive(Default)]
+pub(crate) struct Frontier {
+    /// Frontier cells in clusters of at least the minimum size, ascending.
+    pub cells: Vec<usize>,
+    /// The cluster of each of `cells`, numbered from 0 in order of each cluster's smallest cell.
+    pub cluster: Vec<usize>,
+    /// The number of clusters kept.
+    pub clusters: usize,
+    is_frontier: Vec<bool>,
+    label: Vec<usize>,
+    stack: Vec<usize>,
+    members: Vec<usize>,
+}
+
+impl Frontier {
+    /// Finds the frontier of `known`, keeping clusters of at least `min_size` cells.
+    pub fn find(&mut self, known: &Grid<Knowledge>, min_size: usize) {
+        let (w, h) = (known.width(), known.height());
+        self.is_frontier.clear();
+        self.is_frontier.extend((0..known.len()).map(|c| {
+            let (x, y) = (c % w, c / w);
+            known[c] == Knowledge::Free
+                && [(0, -1), (-1, 0), (1, 0), (0, 1)].iter().any(|&(dx, dy)| {
+                    known
+                        .checked_index(x as isize + dx, y as isize + dy)
+                        .is_some_and(|n| known[n].is_unknown())
+                })
+        }));
+        self.label.clear();
+        self.label.resize(known.len(), usize::MAX);
+        self.cells.clear();
+        self.cluster.clear();
+        self.clusters = 0;
+        let mut found: Vec<(usize, usize)> = Vec::new();
+        for start in 0..known.len() {
+            if !self.is_frontier[start] || self.label[start] != usize::MAX {
+                continue;
+            }
+            // Flood the 8-connected cluster of `start`.
+            self.members.clear();
+            self.stack.push(start);
+            self.label[start] = 0;
+            while let Some(c) = self.stack.pop() {
+                self.members.push(c);
+                let (x, y) = (c % w, c / w);
+                for dy in -1isize..=1 {
+                    for dx in -1isize..=1 {
+                        let (nx, ny) = (x as isize + dx, y as isize + dy);
+                        if nx < 0 || ny < 0 || nx >= w as isize || ny >= h as isize {
+                            continue;
+                        }
+                        let n = ny as usize * w + nx as usize;
+                        if self.is_frontier[n] && self.label[n] == usize::MAX {
+                            self.label[n] = 0;
+                            self.stack.push(n);
+                        }
+                    }
+                }
+            }
+            if self.members.len() >= min_size.max(1) {
+                found.extend(self.members.iter().map(|&c| (c, self.clusters)));
+                self.clusters += 1;
+            }
+        }
+        found.sort_unstable();
+        for (c, k) in found {
+            self.cells.push(c);
+            self.cluster.push(k);
+        }
+    }
+}
+
+/// One Self-Map per robot over a shared map, and the paths down them.
+#[derive(Default)]
+pub(crate) struct Fields {
+    /// The shared map as a mask, every robot's cell blocked.
+    pub mask: Mask,
+    /// Each robot's padded cell.
+    pub robots: Vec<u32>,
+    /// Robot i's distances, by padded cell.
+    pub maps: Vec<Vec<Dist>>,
+    dt: DistanceTransform,
+    path: Vec<u32>,
+}
+
+impl Fields {
+    /// Builds the mask of a view, and every robot's Self-Map when `all` is true.
+    pub fn compute(&mut self, view: &TeamView<'_>, all: bool) {
+        self.mask.build(view.known);
+        self.robots.clear();
+        for &r in view.positions {
+            let p = self.mask.padded(r);
+            self.mask.set(p, BLOCKED);
+            self.robots.push(p as u32);
+        }
+        if !all {
+            return;
+        }
+        let n = self.robots.len();
+        self.maps.resize_with(n.max(self.maps.len()), Vec::new);
+        for i in 0..n {
+            self.dt.run(
+                &self.mask,
+                &[self.robots[i]],
+                view.corner_cutting,
+                &mut self.maps[i],
+            );
+        }
+    }
+
+    /// Returns robot i's distance to unpadded cell `c`.
+    pub fn dist(&self, i: usize, c: usize) -> Dist {
+        self.maps[i][self.mask.padded(c)]
+    }
+
+    /// Makes `plan` robot i's shortest path to unpadded cell `goal` on its Self-Map.
+    pub fn head_for(&mut self, i: usize, goal: usize, corner_cutting: bool, plan: &mut Plan) {
+        let map = &self.maps[i];
+        let from = self.robots[i] as usize;
+        walk_down(
+            &self.mask,
+            |p| map[p],
+            from,
+            self.mask.padded(goal),
+            corner_cutting,
+            &mut self.path,
+        );
+        plan.target = Some(goal);
+        plan.fallback = false;
+        plan.path.clear();
+        plan.path
+            .extend(self.path.iter().map(|&p| self.mask.unpadded(p as usize)));
+    }
+}
+
+/// Returns robot i's nearest reachable cell among `cells` (distance > 0), smallest index on a tie.
+pub(crate) fn nearest(fields: &Fields, i: usize, cells: &[usize]) -> Option<usize> {
+    cells
+        .iter()
+        .map(|&c| (fields.dist(i, c), c))
+        .filter(|(d, _)| d.is_reachable() && *d > Dist::ZERO)
+        .min()
+        .map(|(_, c)| c)
+}

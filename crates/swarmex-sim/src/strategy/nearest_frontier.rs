@@ -1,0 +1,46 @@
+//! `nearest-frontier`: Yamauchi, "Frontier-based exploration using multiple robots", Agents 1998.
+//!
+//! Rule: each robot heads for its nearest reachable frontier cell (path distance on its Self-Map,
+//! smallest cell index on a tie), with no coordination: robots may pick the same cell. A robot with no
+//! reachable frontier stays.
+//!
+//! Parameter: `min_frontier_size` (default 1), the smallest frontier cluster that counts.
+
+use super::frontier::{nearest, Fields, Frontier};
+use super::{Plan, Strategy, TeamView};
+use rand::RngCore;
+
+/// Yamauchi's nearest-frontier exploration.
+pub struct NearestFrontier {
+    min_size: usize,
+    frontier: Frontier,
+    fields: Fields,
+}
+
+impl NearestFrontier {
+    /// Returns the strategy, counting frontier clusters of at least `min_size` cells.
+    pub fn new(min_size: usize) -> Self {
+        NearestFrontier {
+            min_size,
+            frontier: Frontier::default(),
+            fields: Fields::default(),
+        }
+    }
+}
+
+impl Strategy for NearestFrontier {
+    fn name(&self) -> &'static str {
+        "nearest-frontier"
+    }
+
+    fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
+        self.frontier.find(view.known, self.min_size);
+        self.fields.compute(view, true);
+        for (i, plan) in plans.iter_mut().enumerate() {
+            match nearest(&self.fields, i, &self.frontier.cells) {
+                Some(goal) => self.fields.head_for(i, goal, view.corner_cutting, plan),
+                None => plan.stay(true),
+            }
+        }
+    }
+}

@@ -1,0 +1,89 @@
+//! `voronoi-frontier`: the multi-wavefront planner of nav2d (Kulich et al.; the `MultiWavefrontPlanner`
+//! of the nav2d ROS stack).
+//!
+//! Rule: one multi-source DT from all robots at once splits the map into regions, each cell going to its
+//! nearest robot (the lowest-numbered one on a tie). A robot heads for the nearest frontier cell in its
+//! own region, or waits if its region has none. Its path stays in its region, so it walks down the
+//! shared DT.
+//!
+//! Parameter: `min_frontier_size` (default 1).
+
+use super::frontier::{Fields, Frontier};
+use super::{walk_down, Plan, Strategy, TeamView};
+use rand::RngCore;
+use swarmex_dt::{Dist, NearestBits, NearestLabels, NearestTwo, MAX_SOURCES};
+
+/// Frontier exploration in robot regions from one multi-source DT.
+pub struct VoronoiFrontier {
+    min_size: usize,
+    frontier: Frontier,
+    fields: Fields,
+    bits: NearestBits,
+    two: NearestTwo,
+    path: Vec<u32>,
+}
+
+impl VoronoiFrontier {
+    /// Returns the strategy, counting frontier clusters of at least `min_size` cells.
+    pub fn new(min_size: usize) -> Self {
+        VoronoiFrontier {
+            min_size,
+            frontier: Frontier::default(),
+            fields: Fields::default(),
+            bits: NearestBits::new(),
+            two: NearestTwo::new(),
+            path: Vec::new(),
+        }
+    }
+}
+
+impl Strategy for VoronoiFrontier {
+    fn name(&self) -> &'static str {
+        "voronoi-frontier"
+    }
+
+    fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
+        self.frontier.find(view.known, self.min_size);
+        self.fields.compute(view, false);
+        let (mask, robots) = (&self.fields.mask, &self.fields.robots);
+        let labels: &dyn NearestLabels = if robots.len() <= MAX_SOURCES {
+            self.bits.run(mask, robots, view.corner_cutting);
+            &self.bits
+        } else {
+            self.two.run(mask, robots, view.corner_cutting);
+            &self.two
+        };
+        // Each robot's nearest frontier cell in its own region: (distance, cell).
+        let mut goal: Vec<Option<(Dist, usize)>> = vec![None; robots.len()];
+        for &f in &self.frontier.cells {
+            let label = labels.first(mask.padded(f));
+            if !label.dist.is_reachable() || label.dist == Dist::ZERO {
+                continue;
+            }
+            let slot = &mut goal[label.source as usize];
+            if slot.is_none_or(|b| (label.dist, f) < b) {
+                *slot = Some((label.dist, f));
+            }
+        }
+        for (i, plan) in plans.iter_mut().enumerate() {
+            let Some((_, g)) = goal[i] else {
+                plan.stay(true);
+                continue;
+            };
+            let from = robots[i] as usize;
+            walk_down(
+                mask,
+                |p| labels.dist_from(p, i as u32),
+                from,
+                mask.padded(g),
+                view.corner_cutting,
+                &mut self.path,
+            );
+            plan.target = Some(g);
+            plan.fallback = false;
+            plan.path.clear();
+            plan.path
+                .extend(self.path.iter().map(|&p| mask.unpadded(p as usize)));
+        }
+    }
+}

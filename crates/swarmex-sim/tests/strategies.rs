@@ -1,0 +1,150 @@
+//! The competitor strategies: each explores every paper environment completely, and hand-made
+//! snapshots check each one's rule.
+
+use swarmex_grid::Knowledge;
+use swarmex_sim::envs::PaperEnv;
+use swarmex_sim::snapshot::Snapshot;
+use swarmex_sim::{rng_for, strategy, Config, Plan, Simulation, StrategyKind, Stream, TeamView};
+
+const PLANNED: [StrategyKind; 5] = [
+    StrategyKind::NearestFrontier,
+    StrategyKind::Minpos,
+    StrategyKind::Burgard,
+    StrategyKind::Hungarian,
+    StrategyKind::VoronoiFrontier,
+];
+
+fn config(kind: StrategyKind, robots: usize) -> Config {
+    Config {
+        strategy: kind,
+        robots,
+        ..Config::default()
+    }
+}
+
+#[test]
+fn every_frontier_strategy_explores_every_paper_environment() {
+    for kind in PLANNED {
+        for env in PaperEnv::ALL {
+            for robots in [1, 3, 8] {
+                let mut sim = Simulation::new(env.shipped(), &config(kind, robots)).unwrap();
+                let r = sim.run();
+                assert!(
+                    r.complete,
+                    "{kind:?} on {env:?} with {robots}: {:?}",
+                    r.reason
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn random_walk_is_seeded_and_finishes_the_empty_room() {
+    let c = config(StrategyKind::RandomWalk, 8);
+    let a = Simulation::new(PaperEnv::Empty.shipped(), &c)
+        .unwrap()
+        .run();
+    let b = Simulation::new(PaperEnv::Empty.shipped(), &c)
+        .unwrap()
+        .run();
+    assert_eq!(a, b);
+    assert!(a.complete);
+}
+
+/// Plans one moment of `rows` with robots at `robots` ([x, y]) and returns each robot's target [x, y].
+fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option<[usize; 2]>> {
+    let snapshot = Snapshot {
+        rows: rows.iter().map(|r| r.to_string()).collect(),
+        robots: robots.to_vec(),
+    };
+    let (known, positions) = snapshot.to_map().unwrap();
+    let view = TeamView {
+        known: &known,
+        positions: &positions,
+        corner_cutting: false,
+    };
+    let mut planner = strategy::from_config(&config(kind, robots.len()));
+    let mut plans = vec![Plan::default(); positions.len()];
+    planner.plan(&view, &mut rng_for(0, Stream::Strategy), &mut plans);
+    for (plan, &p) in plans.iter().zip(&positions) {
+        // Every path starts next to the robot and ends at the target.
+        if let Some(t) = plan.target {
+            assert_eq!(plan.path.last(), Some(&t));
+            let (x, y) = known.xy(plan.next(p));
+            let (px, py) = known.xy(p);
+            assert!(x.abs_diff(px) <= 1 && y.abs_diff(py) <= 1);
+            assert_ne!(known[plan.next(p)], Knowledge::Obstacle);
+        }
+    }
+    plans
+        .iter()
+        .map(|p| p.target.map(|t| known.xy(t).into()))
+        .collect()
+}
+
+/// A two-row corridor with a frontier at each end; both robots nearer the left one.
+const CORRIDOR: [&str; 4] = [
+    "##############",
+    "#?..........?#",
+    "#............#",
+    "##############",
+];
+
+#[test]
+fn nearest_frontier_sends_everyone_to_the_nearest() {
+    let t = targets(StrategyKind::NearestFrontier, &CORRIDOR, &[[3, 1], [5, 1]]);
+    assert_eq!(t, vec![Some([2, 1]), Some([2, 1])]);
+}
+
+#[test]
+fn minpos_sends_the_second_robot_where_it_ranks_first() {
+    // Robot 1 is second at the left frontier (robot 0 is nearer) but first at the right one.
+    let t = targets(StrategyKind::Minpos, &CORRIDOR, &[[3, 1], [5, 1]]);
+    assert_eq!(t, vec![Some([2, 1]), Some([11, 1])]);
+}
+
+#[test]
+fn burgard_splits_two_robots_between_two_nearby_frontiers() {
+    // Two frontier cells four cells apart, both nearer the robots at the left: without the utility
+    // reduction both robots would take the left frontier.
+    let rows = ["###########", "#?...?....#", "#.........#", "###########"];
+    let t = targets(StrategyKind::Burgard, &rows, &[[2, 2], [3, 2]]);
+    let nearest = targets(StrategyKind::NearestFrontier, &rows, &[[2, 2], [3, 2]]);
+    assert_eq!(
+        nearest[0], nearest[1],
+        "uncoordinated, both go to one frontier"
+    );
+    assert_ne!(t[0], t[1], "{t:?}");
+    assert!(t.iter().all(Option::is_some));
+}
+
+#[test]
+fn hungarian_minimises_the_total_path() {
+    // Frontiers at both ends of a two-row room. Robot 1 (x=4) is nearest the left one, robot 0 (x=6)
+    // too: both would go left uncoordinated. Robot 0 left and robot 1 right costs 4.4 + 8.4; robot 0
+    // right and robot 1 left costs 6.4 + 2.4, the optimum.
+    let rows = [
+        "###############",
+        "#?...........?#",
+        "#.............#",
+        "###############",
+    ];
+    let robots = [[6, 2], [4, 2]];
+    let nearest = targets(StrategyKind::NearestFrontier, &rows, &robots);
+    assert!(
+        nearest.iter().all(|t| t.is_some_and(|[x, _]| x < 7)),
+        "{nearest:?}"
+    );
+    let t = targets(StrategyKind::Hungarian, &rows, &robots);
+    assert!(t[0].is_some_and(|[x, _]| x > 7), "{t:?}");
+    assert!(t[1].is_some_and(|[x, _]| x < 7), "{t:?}");
+}
+
+#[test]
+fn voronoi_frontier_waits_without_a_frontier_in_its_region() {
+    // Robot 1 sits between robot 0 and the only frontier: robot 0's region has none, so it waits.
+    let rows = ["##########", "#......?.#", "##########"];
+    let t = targets(StrategyKind::VoronoiFrontier, &rows, &[[2, 1], [5, 1]]);
+    assert_eq!(t, vec![None, Some([6, 1])]);
+}
