@@ -80,6 +80,18 @@ pub fn run(
 ) -> Result<(PathBuf, Vec<RunRecord>)> {
     args.apply(experiment)?;
     let experiment = &*experiment;
+    // Each distinct map (a file and how it is read) is loaded once, before the results folder is
+    // touched, so that a bad map leaves nothing behind.
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut maps = Vec::new();
+    for spec in &experiment.runs() {
+        let key = map_key(&spec.config);
+        if let Entry::Vacant(slot) = index.entry(key) {
+            slot.insert(maps.len());
+            maps.push(load_map(&spec.config, base)?.run_map());
+        }
+    }
+    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
     let dir = args
         .out
         .clone()
@@ -92,17 +104,6 @@ pub fn run(
     }
     let total = runs.len();
     runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
-    // Each distinct map (a file and how it is read) is loaded once, before any run starts.
-    let mut index: HashMap<String, usize> = HashMap::new();
-    let mut maps = Vec::new();
-    for spec in &runs {
-        let key = map_key(&spec.config);
-        if let Entry::Vacant(slot) = index.entry(key) {
-            slot.insert(maps.len());
-            maps.push(load_map(&spec.config, base)?.run_map());
-        }
-    }
-    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
     eprintln!(
         "{}: {} runs{}, {} already in {}, {} to go",
         experiment.name,
