@@ -580,7 +580,14 @@ mod tests {
 
     #[test]
     fn keys_match_the_struct() {
-        let full = Config::default().resolved(100);
+        // Every optional key set, so that each appears in the table.
+        let full = Config {
+            cell_size: Some(0.5),
+            occupied_thresh: Some(0.6),
+            free_thresh: Some(0.2),
+            negate: Some(true),
+            ..Config::default().resolved(100)
+        };
         let table = toml::Table::try_from(&full).unwrap();
         let names: Vec<&str> = table.keys().map(String::as_str).collect();
         let mut sorted_keys = KEYS.to_vec();
