@@ -235,7 +235,7 @@ impl Format {
             Format::Pgm
         } else if bytes.starts_with(b"type ") {
             Format::MovingAi
-        } else if bytes.starts_with(b"image:") || bytes.windows(6).any(|w| w == b"image:") {
+        } else if bytes.windows(6).any(|w| w == b"image:") {
             Format::RosYaml
         } else {
             Format::Ascii

@@ -15,7 +15,7 @@
 //!   anything above 100 (map_server's -1 is 255) unknown.
 
 use crate::raster::Raster;
-use crate::{check_size, pgm, png, Format, Map, MapCell, MapError, Place, Problem, ReadOptions};
+use crate::{pgm, png, Format, Map, MapCell, MapError, Place, Problem, ReadOptions};
 use std::path::Path;
 use swarmex_grid::Grid;
 use yaml_rust2::{Yaml, YamlLoader};
@@ -338,13 +338,6 @@ pub fn read_yaml(text: &[u8], folder: &Path, options: &ReadOptions) -> Result<Ma
         Format::Pgm => pgm::parse(&bytes, options),
         _ => png::parse(&bytes, options),
     }
-    .map_err(|p| YamlError::Image(p.in_file(&path)))?;
-    check_size(
-        raster.width as u64,
-        raster.height as u64,
-        options,
-        Place::File,
-    )
     .map_err(|p| YamlError::Image(p.in_file(&path)))?;
     Ok(Map {
         cells: classify(&raster, &yaml.thresholds),

@@ -5,8 +5,8 @@
 //! robot's distances come from the same DT kernel as Tang-Jarvis's Self-Map: from the robot, with every
 //! other robot's cell blocked, unknown cells passable.
 
-use super::{walk_down, Plan, TeamView};
-use swarmex_dt::{Dist, DistanceTransform, Mask, BLOCKED};
+use super::{team_mask, walk_down, Plan, TeamView};
+use swarmex_dt::{Dist, DistanceTransform, Mask};
 use swarmex_grid::{Grid, Knowledge};
 
 /// The frontier of a shared map: its cells (unpadded indices, ascending) and their clusters.
@@ -98,13 +98,7 @@ pub(crate) struct Fields {
 impl Fields {
     /// Builds the mask of a view, and every robot's Self-Map when `all` is true.
     pub fn compute(&mut self, view: &TeamView<'_>, all: bool) {
-        self.mask.build(view.known);
-        self.robots.clear();
-        for &r in view.positions {
-            let p = self.mask.padded(r);
-            self.mask.set(p, BLOCKED);
-            self.robots.push(p as u32);
-        }
+        team_mask(view, &mut self.mask, &mut self.robots);
         if !all {
             return;
         }

@@ -94,6 +94,18 @@ pub fn from_config(config: &Config) -> Box<dyn Strategy> {
     }
 }
 
+/// Builds `mask` from the view's shared map with every robot's cell blocked, and lists each robot's
+/// padded cell in `robots`, robot 0 first: the map every strategy's DTs run on.
+pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<u32>) {
+    mask.build(view.known);
+    robots.clear();
+    for &r in view.positions {
+        let p = mask.padded(r);
+        mask.set(p, swarmex_dt::BLOCKED);
+        robots.push(p as u32);
+    }
+}
+
 /// Writes into `path` (padded indices) a shortest path from `from` to `goal` on the field `s`, excluding
 /// `from`: walking down from the goal, each cell's predecessor is the neighbour q with s(q) + step = s(cell)
 /// that the corner rule allows, the smallest index among equals.

@@ -17,12 +17,11 @@
 //! - [`Kernel::PerRobot`]: one Self-Map per robot, the direct reading; O(nN). The reference the other must
 //!   equal.
 
-use super::{walk_down, Plan, Strategy, TeamView};
+use super::{team_mask, walk_down, Plan, Strategy, TeamView};
 use crate::config::{Config, Criterion, Kernel, Selection};
 use rand::RngCore;
 use swarmex_dt::{
-    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED, MAX_SOURCES,
-    OPEN,
+    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, MAX_SOURCES, OPEN,
 };
 use swarmex_grid::{Grid, Knowledge};
 
@@ -348,13 +347,7 @@ impl Strategy for TangJarvis {
     }
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
-        self.mask.build(view.known);
-        self.robots.clear();
-        for &r in view.positions {
-            let p = self.mask.padded(r);
-            self.mask.set(p, BLOCKED);
-            self.robots.push(p as u32);
-        }
+        team_mask(view, &mut self.mask, &mut self.robots);
         // A lone robot owns every cell it can reach (O = +infinity), so all its gaps tie at infinity and
         // both selections take the nearest reachable unknown cell, smallest S then smallest index: a sweep
         // that stops at the first unknown cell it settles gives exactly that, without the survey.
