@@ -55,21 +55,38 @@ pub enum StrategyKind {
     Hungarian,
     /// nav2d's multi-wavefront planner: the nearest frontier in the robot's own region.
     VoronoiFrontier,
+    /// Howard et al. 2002: repulsion from obstacles and robots, attraction to the nearest frontier.
+    PotentialField,
     /// A seeded random legal move each step: the lower bound.
     RandomWalk,
 }
 
 impl StrategyKind {
     /// Every strategy, in the order `compare` lists them.
-    pub const ALL: [StrategyKind; 7] = [
+    pub const ALL: [StrategyKind; 8] = [
         StrategyKind::TangJarvis,
         StrategyKind::NearestFrontier,
         StrategyKind::Minpos,
         StrategyKind::Burgard,
         StrategyKind::Hungarian,
         StrategyKind::VoronoiFrontier,
+        StrategyKind::PotentialField,
         StrategyKind::RandomWalk,
     ];
+
+    /// Returns the strategy's command-line name (`tang-jarvis`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            StrategyKind::TangJarvis => "tang-jarvis",
+            StrategyKind::NearestFrontier => "nearest-frontier",
+            StrategyKind::Minpos => "minpos",
+            StrategyKind::Burgard => "burgard",
+            StrategyKind::Hungarian => "hungarian",
+            StrategyKind::VoronoiFrontier => "voronoi-frontier",
+            StrategyKind::PotentialField => "potential-field",
+            StrategyKind::RandomWalk => "random-walk",
+        }
+    }
 }
 
 /// How the Tang-Jarvis planner computes each cell's nearest robots.
@@ -195,12 +212,22 @@ pub struct Config {
     /// Default (absent): `seed`.
     pub start_seed: Option<u64>,
     /// The exploration strategy: `tang-jarvis`, `nearest-frontier`, `minpos`, `burgard`, `hungarian`,
-    /// `voronoi-frontier` or `random-walk`. Default `tang-jarvis`.
+    /// `voronoi-frontier`, `potential-field` or `random-walk`. Default `tang-jarvis`.
     pub strategy: StrategyKind,
     /// Frontier strategies: the smallest cluster of frontier cells that counts. Default 1.
     pub min_frontier_size: usize,
     /// `burgard`: the weight of path cost against utility. Default 1.0.
     pub burgard_beta: f64,
+    /// `potential-field`: how far obstacles and robots repel (Euclidean): cells, or metres with a unit.
+    /// Default 3 (cells).
+    pub pf_range: Length,
+    /// `potential-field`: the repulsion gain of a known obstacle cell, in units of the frontier's
+    /// attraction. Default 1.0.
+    pub pf_obstacle_gain: f64,
+    /// `potential-field`: the repulsion gain of another robot, in units of the attraction. Default 1.0.
+    pub pf_robot_gain: f64,
+    /// `potential-field`: how many of its last cells a robot avoids stepping back onto. Default 8.
+    pub pf_memory: usize,
     /// Sensor range between cell centres (SPEC 3): cells, or metres with a unit (`"1.5m"`) on a map
     /// with a resolution. Default 5 (cells).
     pub sensor_range: Length,
@@ -269,6 +296,10 @@ impl Default for Config {
             strategy: StrategyKind::TangJarvis,
             min_frontier_size: 1,
             burgard_beta: 1.0,
+            pf_range: Length::Cells(3.0),
+            pf_obstacle_gain: 1.0,
+            pf_robot_gain: 1.0,
+            pf_memory: 8,
             sensor_range: Length::Cells(5.0),
             line_of_sight: true,
             corner_cutting: false,
@@ -306,6 +337,10 @@ pub const KEYS: &[&str] = &[
     "strategy",
     "min_frontier_size",
     "burgard_beta",
+    "pf_range",
+    "pf_obstacle_gain",
+    "pf_robot_gain",
+    "pf_memory",
     "sensor_range",
     "line_of_sight",
     "corner_cutting",
@@ -454,6 +489,18 @@ impl Config {
             "a finite length >= 0",
         )?;
         check(
+            finite_nonneg(self.pf_range.value()),
+            "pf_range",
+            self.pf_range,
+            "a finite length >= 0",
+        )?;
+        for (key, gain) in [
+            ("pf_obstacle_gain", self.pf_obstacle_gain),
+            ("pf_robot_gain", self.pf_robot_gain),
+        ] {
+            check(finite_nonneg(gain), key, gain, "a finite number >= 0")?;
+        }
+        check(
             finite_nonneg(self.move_cost),
             "move_cost",
             self.move_cost,
@@ -543,6 +590,7 @@ impl Config {
         Ok(Config {
             sensor_range: convert("sensor_range", self.sensor_range)?,
             cluster_radius: convert("cluster_radius", self.cluster_radius)?,
+            pf_range: convert("pf_range", self.pf_range)?,
             ..self.clone()
         })
     }

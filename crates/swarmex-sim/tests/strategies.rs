@@ -52,6 +52,33 @@ fn random_walk_is_seeded_and_finishes_the_empty_room() {
     assert!(a.complete);
 }
 
+#[test]
+fn potential_field_explores_open_rooms_and_is_caught_in_clutter() {
+    // Documented in the module: the open rooms are explored completely...
+    for (env, robots) in [
+        (PaperEnv::Empty, 1),
+        (PaperEnv::Empty, 3),
+        (PaperEnv::Empty, 8),
+        (PaperEnv::Random, 3),
+        (PaperEnv::Random, 8),
+    ] {
+        let c = config(StrategyKind::PotentialField, robots);
+        let r = Simulation::new(env.shipped(), &c).unwrap().run();
+        assert!(r.complete, "{env:?} with {robots}: {:?}", r.reason);
+        let again = Simulation::new(env.shipped(), &c).unwrap().run();
+        assert_eq!(r, again);
+    }
+    // ...but in the maze and the chambers the robots end in local minima, or circle, until max_steps.
+    for env in [PaperEnv::Maze, PaperEnv::Chamber] {
+        let c = Config {
+            max_steps: Some(5000),
+            ..config(StrategyKind::PotentialField, 3)
+        };
+        let r = Simulation::new(env.shipped(), &c).unwrap().run();
+        assert!(!r.complete, "{env:?} explored: update the module's docs");
+    }
+}
+
 /// Plans one moment of `rows` with robots at `robots` ([x, y]) and returns each robot's target [x, y].
 fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option<[usize; 2]>> {
     let snapshot = Snapshot {

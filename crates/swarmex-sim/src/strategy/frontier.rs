@@ -18,6 +18,8 @@ pub(crate) struct Frontier {
     pub cluster: Vec<usize>,
     /// The number of clusters kept.
     pub clusters: usize,
+    /// The map and minimum size of the last `find`, to skip the work when neither changed.
+    last: Option<(Grid<Knowledge>, usize)>,
     is_frontier: Vec<bool>,
     label: Vec<usize>,
     stack: Vec<usize>,
@@ -25,8 +27,17 @@ pub(crate) struct Frontier {
 }
 
 impl Frontier {
-    /// Finds the frontier of `known`, keeping clusters of at least `min_size` cells.
+    /// Finds the frontier of `known`, keeping clusters of at least `min_size` cells. When the map is the
+    /// one of the last call (a team that learns nothing new), the last answer stands.
     pub fn find(&mut self, known: &Grid<Knowledge>, min_size: usize) {
+        if self
+            .last
+            .as_ref()
+            .is_some_and(|(map, size)| *size == min_size && map == known)
+        {
+            return;
+        }
+        self.last = Some((known.clone(), min_size));
         let (w, h) = (known.width(), known.height());
         self.is_frontier.clear();
         self.is_frontier.extend((0..known.len()).map(|c| {

@@ -9,6 +9,7 @@ mod frontier;
 mod hungarian;
 mod minpos;
 mod nearest_frontier;
+mod potential_field;
 mod random_walk;
 mod tang_jarvis;
 mod voronoi;
@@ -17,6 +18,7 @@ pub use burgard::Burgard;
 pub use hungarian::Hungarian;
 pub use minpos::MinPos;
 pub use nearest_frontier::NearestFrontier;
+pub use potential_field::{PotentialField, PotentialFieldParams};
 pub use random_walk::RandomWalk;
 pub use tang_jarvis::{TangJarvis, TangJarvisParams};
 pub use voronoi::VoronoiFrontier;
@@ -42,7 +44,9 @@ pub struct TeamView<'a> {
 pub struct Plan {
     /// The cell the robot is heading for, or `None` when it means to stay.
     pub target: Option<usize>,
-    /// The cells from the next step to the target, in order; empty to stay.
+    /// The cells from the next step towards the target, in order; empty to stay. Planning strategies
+    /// give the whole path, ending at the target; reactive ones (`potential-field`, `random-walk`) give
+    /// the next step alone.
     pub path: Vec<usize>,
     /// True when the strategy's main rule found nothing and a fallback decided (for Tang-Jarvis: no unknown
     /// cell met the candidate conditions).
@@ -90,6 +94,13 @@ pub fn from_config(config: &Config) -> Box<dyn Strategy> {
         )),
         StrategyKind::Hungarian => Box::new(Hungarian::new(min)),
         StrategyKind::VoronoiFrontier => Box::new(VoronoiFrontier::new(min)),
+        StrategyKind::PotentialField => Box::new(PotentialField::new(PotentialFieldParams {
+            range: config.pf_range.cells().unwrap_or(0.0),
+            obstacle_gain: config.pf_obstacle_gain,
+            robot_gain: config.pf_robot_gain,
+            memory: config.pf_memory,
+            min_frontier_size: min,
+        })),
         StrategyKind::RandomWalk => Box::new(RandomWalk::default()),
     }
 }
