@@ -25,6 +25,8 @@ enum Command {
     Reproduce(commands::reproduce::Args),
     /// Run an experiment file: the product of its maps, strategies, option values, team sizes, trials.
     Sweep(commands::sweep::Args),
+    /// Run every strategy head to head (a sweep) and tabulate strategies against team sizes.
+    Compare(commands::compare::Args),
     /// Merge results folders of one experiment (e.g. its shards) and rebuild summaries and charts.
     Merge(commands::merge::Args),
     /// Look at map files (show) and convert them between MovingAI, ROS YAML + PGM, PNG and ASCII.
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => commands::plan::run(args),
         Command::Reproduce(args) => commands::reproduce::run(args),
         Command::Sweep(args) => commands::sweep::run(args),
+        Command::Compare(args) => commands::compare::run(args),
         Command::Merge(args) => commands::merge::run(args),
         Command::Generate(args) => commands::generate::run(args),
         Command::Maps(args) => commands::maps::run(args),

@@ -26,9 +26,25 @@ pub enum ExperimentError {
     /// A list that the run set is a product of is empty.
     #[error("empty sweep: `{0}` has no values, so there is nothing to run")]
     Empty(&'static str),
-    /// A strategy name that does not exist.
-    #[error("strategies: unknown strategy {0:?}; the strategies are: tang-jarvis")]
-    UnknownStrategy(String),
+    /// A strategy name that does not exist (the message lists the strategies).
+    #[error("{key}: {message}")]
+    UnknownStrategy {
+        /// Where it was given: `strategies` or `[config] strategy`.
+        key: &'static str,
+        /// What is wrong, with every strategy's name.
+        message: String,
+    },
+    /// A list names one value twice, which would run the same runs twice.
+    #[error("{key}: {value} is listed twice")]
+    Duplicate {
+        /// The list.
+        key: &'static str,
+        /// The repeated value.
+        value: String,
+    },
+    /// Strategies given twice, at the top level and in `[config]`.
+    #[error("strategies are given twice: set either `strategies` at the top level or `strategy` in [config]")]
+    StrategiesTwice,
     /// A key of `[config]` that belongs at the top level.
     #[error("[config] {key}: set `{top}` at the top level of the experiment file instead")]
     TopLevelKey {
@@ -69,8 +85,7 @@ struct File {
     trials: usize,
     #[serde(default)]
     seed: u64,
-    #[serde(default = "default_strategies")]
-    strategies: Vec<String>,
+    strategies: Option<Vec<String>>,
     #[serde(default)]
     config: toml::Table,
 }
@@ -90,9 +105,6 @@ fn default_robots() -> OneOrMany {
 }
 fn default_trials() -> usize {
     1
-}
-fn default_strategies() -> Vec<String> {
-    vec!["tang-jarvis".into()]
 }
 
 /// One option swept over a list of values.
@@ -144,19 +156,46 @@ pub struct RunSpec {
     pub config: Config,
 }
 
-/// Keys of `[config]` that are set at the top level of an experiment instead.
-const TOP_LEVEL: [(&str, &str); 5] = [
+/// Keys of `[config]` that are set at the top level of an experiment instead. (`strategy` may be given in
+/// `[config]`, one name or a list, as the top-level `strategies` is.)
+const TOP_LEVEL: [(&str, &str); 4] = [
     ("map", "maps"),
     ("robots", "robots"),
     ("seed", "seed"),
     ("start_seed", "seed"),
-    ("strategy", "strategies"),
 ];
 
 impl Experiment {
     /// Reads and checks an experiment file.
     pub fn from_toml(text: &str) -> Result<Experiment, ExperimentError> {
-        let file: File = toml::from_str(text)?;
+        let mut file: File = toml::from_str(text)?;
+        let (names, key) = match (file.strategies.take(), file.config.remove("strategy")) {
+            (Some(_), Some(_)) => return Err(ExperimentError::StrategiesTwice),
+            (Some(names), None) => (names, "strategies"),
+            (None, Some(value)) => {
+                let names = match value {
+                    toml::Value::String(s) => vec![s],
+                    toml::Value::Array(values) => values
+                        .into_iter()
+                        .map(|v| match v {
+                            toml::Value::String(s) => Ok(s),
+                            other => Err(ExperimentError::UnknownStrategy {
+                                key: "[config] strategy",
+                                message: format!("expected strategy names, got {other}"),
+                            }),
+                        })
+                        .collect::<Result<_, _>>()?,
+                    other => {
+                        return Err(ExperimentError::UnknownStrategy {
+                            key: "[config] strategy",
+                            message: format!("expected a strategy name or a list, got {other}"),
+                        })
+                    }
+                };
+                (names, "[config] strategy")
+            }
+            (None, None) => (vec!["tang-jarvis".into()], "strategies"),
+        };
         let robots = match file.robots {
             OneOrMany::One(n) => vec![n],
             OneOrMany::Many(v) => v,
@@ -170,18 +209,35 @@ impl Experiment {
         if file.trials == 0 {
             return Err(ExperimentError::Empty("trials"));
         }
-        if file.strategies.is_empty() {
+        if names.is_empty() {
             return Err(ExperimentError::Empty("strategies"));
         }
-        let strategies = file
-            .strategies
+        let strategies = names
             .iter()
             .map(|s| {
-                toml::Value::String(s.clone())
-                    .try_into::<StrategyKind>()
-                    .map_err(|_| ExperimentError::UnknownStrategy(s.clone()))
+                s.parse::<StrategyKind>()
+                    .map_err(|message| ExperimentError::UnknownStrategy { key, message })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        fn once<T: PartialEq + std::fmt::Display>(
+            key: &'static str,
+            list: &[T],
+        ) -> Result<(), ExperimentError> {
+            match list
+                .iter()
+                .enumerate()
+                .find(|(i, v)| list[..*i].contains(v))
+            {
+                Some((_, v)) => Err(ExperimentError::Duplicate {
+                    key,
+                    value: v.to_string(),
+                }),
+                None => Ok(()),
+            }
+        }
+        once("maps", &file.maps)?;
+        once("robots", &robots)?;
+        once(key, &strategies)?;
         let mut base = Config::default();
         for &n in &robots {
             let mut c = base.clone();
@@ -240,7 +296,8 @@ impl Experiment {
     /// Sets one option of every run, as `--set KEY=VALUE` does; the key must not be swept or belong at
     /// the top level.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ExperimentError> {
-        if let Some(&(_, top)) = TOP_LEVEL.iter().find(|(k, _)| *k == key) {
+        let strategy = ("strategy", "strategies");
+        if let Some(&(_, top)) = TOP_LEVEL.iter().chain([&strategy]).find(|(k, _)| *k == key) {
             return Err(ExperimentError::TopLevelKey {
                 key: key.into(),
                 top,
@@ -415,6 +472,13 @@ mod tests {
     }
 
     #[test]
+    fn the_comparison_runs_every_strategy() {
+        let e = Experiment::from_toml(crate::COMPARE_EXPERIMENT).unwrap();
+        assert_eq!(e.strategies, StrategyKind::ALL);
+        assert_eq!(e.run_count(), 4 * 8 * 10 * 50);
+    }
+
+    #[test]
     fn lists_in_config_are_swept() {
         let e = Experiment::from_toml(
             "maps = ['empty']\nrobots = 2\ntrials = 3\n[config]\nsensor_range = [3, 5]\nstarts = [[1, 1], [2, 2]]\nstart = 'fixed'\nselection = ['max-gap', 'nearest-own']\n",
@@ -445,6 +509,27 @@ mod tests {
             Experiment::from_toml(&e.identity()).unwrap().identity(),
             e.identity()
         );
+    }
+
+    #[test]
+    fn strategy_is_a_sweepable_key() {
+        let a = Experiment::from_toml("[config]\nstrategy = ['minpos', 'burgard']\n").unwrap();
+        let b = Experiment::from_toml("strategies = ['minpos', 'burgard']\n").unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.strategies, [StrategyKind::Minpos, StrategyKind::Burgard]);
+        let one = Experiment::from_toml("[config]\nstrategy = 'potential-field'\n").unwrap();
+        assert_eq!(one.strategies, [StrategyKind::PotentialField]);
+        let err = |t: &str| Experiment::from_toml(t).unwrap_err().to_string();
+        assert!(err("strategies = ['minpos']\n[config]\nstrategy = 'burgard'\n").contains("twice"));
+        assert!(err("[config]\nstrategy = ['minpos', 'x']\n")
+            .contains("[config] strategy: unknown strategy \"x\""));
+        assert!(err("[config]\nstrategy = 3\n").contains("expected a strategy name"));
+        assert!(err("[config]\nstrategy = []\n").contains("`strategies` has no values"));
+        let mut e = a.clone();
+        assert!(matches!(
+            e.set("strategy", "minpos"),
+            Err(ExperimentError::TopLevelKey { .. })
+        ));
     }
 
     #[test]
@@ -484,7 +569,8 @@ mod tests {
         assert!(err("robots = []").contains("`robots` has no values"));
         assert!(err("trials = 0").contains("`trials` has no values"));
         assert!(
-            err("strategies = ['frontier-magic']").contains("unknown strategy \"frontier-magic\"")
+            err("strategies = ['frontier-magic']")
+                .contains("strategies: unknown strategy \"frontier-magic\"; the strategies are: tang-jarvis, nearest-frontier")
         );
         assert!(err("[config]\nrobots = 3").contains("set `robots` at the top level"));
         assert!(err("[config]\nsensor_rang = 3").contains("unknown key \"sensor_rang\""));
@@ -494,6 +580,9 @@ mod tests {
         assert!(err("mapz = ['x']").contains("unknown field `mapz`"));
         assert!(err("robots = [0]").contains("robots"));
         assert!(err("trials = 'many'").contains("line 1"));
+        assert!(err("maps = ['maze', 'empty', 'maze']").contains("maps: maze is listed twice"));
+        assert!(err("robots = [1, 2, 1]").contains("robots: 1 is listed twice"));
+        assert!(err("strategies = ['minpos', 'minpos']").contains("minpos is listed twice"));
     }
 
     #[test]

@@ -19,6 +19,9 @@ pub use summary::{summarise, SummaryRow};
 /// The paper's experiment file (Tang & Jarvis 2003, section 6), which `swarmex reproduce` runs.
 pub const PAPER_EXPERIMENT: &str = include_str!("../../../experiments/paper.toml");
 
+/// The comparison of every strategy in the paper's environments, which `swarmex compare` runs.
+pub const COMPARE_EXPERIMENT: &str = include_str!("../../../experiments/compare.toml");
+
 /// Returns the runs of `runs` whose index `i` satisfies `i % count == index - 1`: shard `index` of `count`
 /// (from 1). The shards of one run set are disjoint and together cover it.
 pub fn shard(runs: Vec<RunSpec>, index: usize, count: usize) -> Vec<RunSpec> {

@@ -264,6 +264,139 @@ pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     out
 }
 
+/// One measure of a [`SummaryRow`] as a comparison shows it.
+#[derive(Clone, Copy)]
+pub struct Metric {
+    /// The heading, e.g. "Time efficiency (%)".
+    pub title: &'static str,
+    /// A short name for file names and chart axes.
+    pub short: &'static str,
+    /// The value of a row, scaled for display.
+    pub value: fn(&SummaryRow) -> Option<Estimate>,
+    /// Decimal places shown.
+    pub digits: usize,
+    /// Whether 100 is the reference line (the efficiencies).
+    pub percent_of_lone_robot: bool,
+}
+
+fn scaled(e: Option<Estimate>, k: f64) -> Option<Estimate> {
+    e.map(|e| Estimate {
+        mean: k * e.mean,
+        ci95: k * e.ci95,
+    })
+}
+
+/// The measures a comparison of strategies reports, in order: steps, energy, t90, overlap and the two
+/// efficiencies (in percent).
+pub const METRICS: [Metric; 6] = [
+    Metric {
+        title: "Steps to complete (mean of complete runs)",
+        short: "steps",
+        value: |r| r.steps,
+        digits: 1,
+        percent_of_lone_robot: false,
+    },
+    Metric {
+        title: "Energy (mean of complete runs)",
+        short: "energy",
+        value: |r| r.energy,
+        digits: 1,
+        percent_of_lone_robot: false,
+    },
+    Metric {
+        title: "t90: steps until 90% is known",
+        short: "t90",
+        value: |r| r.t90,
+        digits: 1,
+        percent_of_lone_robot: false,
+    },
+    Metric {
+        title: "Sensing overlap (%)",
+        short: "overlap (%)",
+        value: |r| scaled(r.overlap, 100.0),
+        digits: 1,
+        percent_of_lone_robot: false,
+    },
+    Metric {
+        title: "Time efficiency (%)",
+        short: "time efficiency (%)",
+        value: |r| scaled(r.time_efficiency, 100.0),
+        digits: 1,
+        percent_of_lone_robot: true,
+    },
+    Metric {
+        title: "Energy efficiency (%)",
+        short: "energy efficiency (%)",
+        value: |r| scaled(r.energy_efficiency, 100.0),
+        digits: 1,
+        percent_of_lone_robot: true,
+    },
+];
+
+/// Returns the label of a row's group within its environment: the strategy, then the swept values.
+pub fn group_label(experiment: &Experiment, row: &SummaryRow) -> String {
+    let mut label = row.strategy.clone();
+    for (s, v) in experiment.sweeps.iter().zip(&row.values) {
+        let _ = write!(label, " {}={}", s.key, v);
+    }
+    label
+}
+
+/// `compare.md`: for each environment, one table per measure of [`METRICS`] with a line per strategy
+/// (and swept values) and a column per team size, then a table of incomplete runs. Means only; the
+/// confidence intervals are in `summary.md`. A blank cell has no complete run (or, for the
+/// efficiencies, no complete 1-robot run to compare with).
+pub fn compare_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
+    let mut out = String::new();
+    let mut environments: Vec<&str> = Vec::new();
+    for r in rows {
+        if !environments.contains(&r.environment.as_str()) {
+            environments.push(&r.environment);
+        }
+    }
+    for env in environments {
+        let here: Vec<&SummaryRow> = rows.iter().filter(|r| r.environment == env).collect();
+        let mut robots: Vec<usize> = here.iter().map(|r| r.robots).collect();
+        robots.sort_unstable();
+        robots.dedup();
+        let mut labels: Vec<String> = Vec::new();
+        for r in &here {
+            let l = group_label(experiment, r);
+            if !labels.contains(&l) {
+                labels.push(l);
+            }
+        }
+        let _ = writeln!(out, "\n## {env}");
+        let table = |out: &mut String, title: &str, cell: &dyn Fn(&SummaryRow) -> String| {
+            let _ = writeln!(out, "\n### {env} · {title}\n");
+            out.push_str("| strategy |");
+            for n in &robots {
+                let _ = write!(out, " {n} |");
+            }
+            out.push_str("\n|---|");
+            out.push_str(&"---:|".repeat(robots.len()));
+            out.push('\n');
+            for l in &labels {
+                let _ = write!(out, "| {l} |");
+                for &n in &robots {
+                    let r = here
+                        .iter()
+                        .find(|r| r.robots == n && group_label(experiment, r) == *l);
+                    let _ = write!(out, " {} |", r.map(|r| cell(r)).unwrap_or_default());
+                }
+                out.push('\n');
+            }
+        };
+        for m in METRICS {
+            table(&mut out, m.title, &|r| num((m.value)(r), 1.0, m.digits).0);
+        }
+        table(&mut out, "Incomplete runs (of all runs)", &|r| {
+            format!("{}/{}", r.incomplete, r.runs)
+        });
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -288,6 +421,53 @@ mod tests {
         let noisy = [(10.0, 5.0), (10.0, 15.0), (10.0, 10.0)];
         let r = ratio_estimate(&noisy).unwrap();
         assert!((r.mean - 1.0).abs() < 1e-12 && r.ci95 > 0.5);
+    }
+
+    fn row(strategy: &str, robots: usize, steps: f64, incomplete: usize) -> SummaryRow {
+        let e = |mean| Some(Estimate { mean, ci95: 1.0 });
+        SummaryRow {
+            environment: "maze".into(),
+            strategy: strategy.into(),
+            values: Vec::new(),
+            robots,
+            runs: 5,
+            incomplete,
+            steps: e(steps),
+            energy: e(2.0 * steps),
+            time_efficiency: if robots == 1 { e(1.0) } else { e(0.875) },
+            energy_efficiency: None,
+            t90: e(steps - 1.0),
+            overlap: e(0.25),
+        }
+    }
+
+    #[test]
+    fn comparison_tables_put_strategies_against_team_sizes() {
+        let experiment = Experiment::from_toml("maps = ['maze']").unwrap();
+        let rows = [
+            row("minpos", 1, 100.0, 0),
+            row("minpos", 2, 60.0, 1),
+            row("burgard", 1, 110.0, 0),
+            row("burgard", 2, 58.0, 0),
+        ];
+        let md = compare_markdown(&experiment, &rows);
+        let section = |title: &str| {
+            let at = md.find(title).unwrap_or_else(|| panic!("{title} in {md}"));
+            md[at..]
+                .lines()
+                .skip(2)
+                .take(4)
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        assert_eq!(
+            section("maze · Steps to complete"),
+            "| strategy | 1 | 2 |\n|---|---:|---:|\n| minpos | 100.0 | 60.0 |\n| burgard | 110.0 | 58.0 |"
+        );
+        assert!(section("maze · Time efficiency").contains("| minpos | 100.0 | 87.5 |"));
+        assert!(section("maze · Energy efficiency").contains("| burgard |  |  |"));
+        assert!(section("maze · Sensing overlap").contains("| 25.0 | 25.0 |"));
+        assert!(section("maze · Incomplete").contains("| minpos | 0/5 | 1/5 |"));
     }
 
     #[test]

@@ -31,6 +31,8 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// A dashed grey line at this height, labelled, e.g. 100%.
     pub reference: Option<(f64, String)>,
+    /// Whether the panel shows its legend (panels that share lines may leave it to one of them).
+    pub legend: bool,
 }
 
 static FONT: Once = Once::new();
@@ -45,24 +47,24 @@ fn register_font() {
     });
 }
 
-/// Renders the panels side by side as an SVG document.
-pub fn svg(panels: &[Chart], width: u32, height: u32) -> String {
+/// Renders the panels as an SVG document, `columns` to a row (rows fill from the top).
+pub fn svg(panels: &[Chart], columns: usize, width: u32, height: u32) -> String {
     register_font();
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
-        draw(&root, panels).expect("drawing into a string");
+        draw(&root, panels, columns).expect("drawing into a string");
     }
     out
 }
 
-/// Renders the panels side by side as an image.
-pub fn png(panels: &[Chart], width: u32, height: u32) -> RgbImage {
+/// Renders the panels as an image, `columns` to a row (rows fill from the top).
+pub fn png(panels: &[Chart], columns: usize, width: u32, height: u32) -> RgbImage {
     register_font();
     let mut buffer = vec![0u8; (width * height * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
-        draw(&root, panels).expect("drawing into memory");
+        draw(&root, panels, columns).expect("drawing into memory");
     }
     RgbImage::from_raw(width, height, buffer).expect("the buffer has width x height pixels")
 }
@@ -75,9 +77,12 @@ fn colour(i: usize) -> RGBColor {
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     panels: &[Chart],
+    columns: usize,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
+    let columns = columns.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(columns).max(1);
+    let areas = root.split_evenly((rows, columns));
     for (area, chart) in areas.iter().zip(panels) {
         let xs = chart
             .series
@@ -168,12 +173,14 @@ fn draw<DB: DrawingBackend>(
                     }),
             )?;
         }
-        ctx.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(200, 200, 200))
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::LowerLeft)
-            .draw()?;
+        if chart.legend {
+            ctx.configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font(("sans-serif", 13))
+                .position(SeriesLabelPosition::LowerLeft)
+                .draw()?;
+        }
     }
     root.present()
 }
@@ -210,20 +217,35 @@ mod tests {
                 },
             ],
             reference: Some((100.0, "100%".into())),
+            legend: true,
         }]
     }
 
     #[test]
     fn svg_has_the_title_and_legend() {
-        let text = svg(&sample(), 640, 400);
+        let text = svg(&sample(), 1, 640, 400);
         assert!(text.starts_with("<svg"), "{}", &text[..40]);
         assert!(text.contains("Efficiency in Random"));
         assert!(text.contains(">energy<") || text.contains("energy"));
     }
 
     #[test]
+    fn panels_fill_a_grid() {
+        // Three panels, two to a row: the second row's right half stays white.
+        let three = [sample(), sample(), sample()].concat();
+        let img = png(&three, 2, 800, 600);
+        let white = |x0: u32, y0: u32| {
+            (x0..x0 + 400)
+                .flat_map(|x| (y0..y0 + 300).map(move |y| (x, y)))
+                .all(|(x, y)| *img.get_pixel(x, y) == image::Rgb([255, 255, 255]))
+        };
+        assert!(!white(0, 0) && !white(400, 0) && !white(0, 300));
+        assert!(white(400, 300));
+    }
+
+    #[test]
     fn png_draws_lines_in_the_series_colours() {
-        let img = png(&sample(), 640, 400);
+        let img = png(&sample(), 1, 640, 400);
         assert_eq!(img.dimensions(), (640, 400));
         let has = |c: image::Rgb<u8>| img.pixels().any(|p| *p == c);
         assert!(has(crate::robot_colour(0)), "the time line");

@@ -89,6 +89,30 @@ impl StrategyKind {
     }
 }
 
+impl std::fmt::Display for StrategyKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for StrategyKind {
+    type Err = String;
+
+    /// Reads a command-line name; the error lists every name.
+    fn from_str(s: &str) -> Result<Self, String> {
+        StrategyKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s.trim())
+            .ok_or_else(|| {
+                let names: Vec<&str> = StrategyKind::ALL.iter().map(|k| k.name()).collect();
+                format!(
+                    "unknown strategy {s:?}; the strategies are: {}",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
 /// How the Tang-Jarvis planner computes each cell's nearest robots.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -625,6 +649,21 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn strategy_names_round_trip_through_serde_and_from_str() {
+        for kind in StrategyKind::ALL {
+            let via_serde: StrategyKind =
+                toml::Value::String(kind.name().into()).try_into().unwrap();
+            assert_eq!(via_serde, kind);
+            assert_eq!(kind.name().parse::<StrategyKind>(), Ok(kind));
+        }
+        let err = "frontier".parse::<StrategyKind>().unwrap_err();
+        assert!(
+            err.contains("\"frontier\"") && err.contains("potential-field"),
+            "{err}"
+        );
+    }
 
     #[test]
     fn keys_match_the_struct() {

@@ -1,5 +1,6 @@
 //! One module per subcommand; `study` holds what the experiment commands share.
 
+pub mod compare;
 pub mod generate;
 pub mod maps;
 pub mod merge;

@@ -245,13 +245,14 @@ pub fn write_outputs(
             y_label: "efficiency (%)".into(),
             series,
             reference: Some((100.0, "100%".into())),
+            legend: true,
         };
         let stem = file_stem(map);
         write(
             &format!("efficiency-{stem}.svg"),
-            charts::svg(std::slice::from_ref(&chart), 720, 480).as_bytes(),
+            charts::svg(std::slice::from_ref(&chart), 1, 720, 480).as_bytes(),
         )?;
-        let png = swarmex_render::png_bytes(&charts::png(&[chart], 720, 480))
+        let png = swarmex_render::png_bytes(&charts::png(&[chart], 1, 720, 480))
             .context("cannot encode PNG")?;
         write(&format!("efficiency-{stem}.png"), &png)?;
     }
@@ -261,16 +262,93 @@ pub fn write_outputs(
         y_label: "efficiency (%)".into(),
         series,
         reference: Some((100.0, "100%".into())),
+        legend: true,
     };
     let both = [
         panel("Time efficiency", combined_time),
         panel("Energy efficiency", combined_energy),
     ];
-    write("efficiency.svg", charts::svg(&both, 1280, 480).as_bytes())?;
-    let png =
-        swarmex_render::png_bytes(&charts::png(&both, 1280, 480)).context("cannot encode PNG")?;
+    write(
+        "efficiency.svg",
+        charts::svg(&both, 2, 1280, 480).as_bytes(),
+    )?;
+    let png = swarmex_render::png_bytes(&charts::png(&both, 2, 1280, 480))
+        .context("cannot encode PNG")?;
     write("efficiency.png", &png)?;
+    if experiment.strategies.len() > 1 {
+        write_comparison(dir, experiment, &rows)?;
+    }
     Ok(rows)
+}
+
+/// Writes compare.md and, per map, compare-<map>.svg/png: each measure against team size, one line per
+/// strategy (and swept values), a strategy keeping its colour in every chart.
+fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result<()> {
+    use swarmex_lab::summary::{compare_markdown, group_label, METRICS};
+    let write = |name: &str, bytes: &[u8]| write_atomic(&dir.join(name), bytes);
+    let md = format!(
+        "# {}\n\n{}\n{}",
+        experiment.name,
+        experiment.description,
+        compare_markdown(experiment, rows)
+    );
+    write("compare.md", md.as_bytes())?;
+    for map in &experiment.maps {
+        let here: Vec<&SummaryRow> = rows.iter().filter(|r| r.environment == *map).collect();
+        let mut labels: Vec<(String, &str)> = Vec::new();
+        for r in &here {
+            let label = group_label(experiment, r);
+            if !labels.iter().any(|(l, _)| *l == label) {
+                labels.push((label, &r.strategy));
+            }
+        }
+        let panels: Vec<Chart> = METRICS
+            .iter()
+            .enumerate()
+            .map(|(k, m)| Chart {
+                title: format!("{} in {map}", m.short),
+                x_label: "robots".into(),
+                y_label: m.short.into(),
+                series: labels
+                    .iter()
+                    .enumerate()
+                    .map(|(g, (label, strategy))| Series {
+                        label: label.clone(),
+                        colour: colour_of(strategy, g, experiment.sweeps.is_empty()),
+                        dashed: g >= swarmex_render::PALETTE.len(),
+                        points: here
+                            .iter()
+                            .filter(|r| group_label(experiment, r) == *label)
+                            .filter_map(|r| (m.value)(r).map(|e| (r.robots as f64, e.mean, e.ci95)))
+                            .collect(),
+                    })
+                    .collect(),
+                reference: m.percent_of_lone_robot.then(|| (100.0, "100%".into())),
+                legend: k == 0,
+            })
+            .collect();
+        let stem = file_stem(map);
+        write(
+            &format!("compare-{stem}.svg"),
+            charts::svg(&panels, 3, 1500, 900).as_bytes(),
+        )?;
+        let png = swarmex_render::png_bytes(&charts::png(&panels, 3, 1500, 900))
+            .context("cannot encode PNG")?;
+        write(&format!("compare-{stem}.png"), &png)?;
+    }
+    Ok(())
+}
+
+/// A line's colour: when the lines are one per strategy, the strategy's place among all strategies, so
+/// that it looks the same in every chart; else the line's own place.
+fn colour_of(strategy: &str, line: usize, one_per_strategy: bool) -> usize {
+    let place = swarmex_sim::StrategyKind::ALL
+        .iter()
+        .position(|k| k.name() == strategy);
+    match place {
+        Some(p) if one_per_strategy => p,
+        _ => line,
+    }
 }
 
 /// The summary rows of one map, split by (strategy, swept values), each with a label.
@@ -317,7 +395,15 @@ fn file_stem(map: &str) -> String {
         .collect()
 }
 
-/// Prints the summary as a table on standard output.
+/// Prints the summary on standard output: the comparison tables when the experiment has several
+/// strategies, else one table per group.
 pub fn print_summary(experiment: &Experiment, rows: &[SummaryRow]) {
-    print!("{}", swarmex_lab::summary::to_markdown(experiment, rows));
+    if experiment.strategies.len() > 1 {
+        print!(
+            "{}",
+            swarmex_lab::summary::compare_markdown(experiment, rows)
+        );
+    } else {
+        print!("{}", swarmex_lab::summary::to_markdown(experiment, rows));
+    }
 }

@@ -27,15 +27,16 @@ pub(crate) struct Frontier {
 }
 
 impl Frontier {
-    /// Finds the frontier of `known`, keeping clusters of at least `min_size` cells. When the map is the
-    /// one of the last call (a team that learns nothing new), the last answer stands.
-    pub fn find(&mut self, known: &Grid<Knowledge>, min_size: usize) {
+    /// Finds the frontier of `known`, keeping clusters of at least `min_size` cells, and returns true.
+    /// When the map is the one of the last call (a team that learns nothing new), the last answer stands
+    /// and it returns false.
+    pub fn find(&mut self, known: &Grid<Knowledge>, min_size: usize) -> bool {
         if self
             .last
             .as_ref()
             .is_some_and(|(map, size)| *size == min_size && map == known)
         {
-            return;
+            return false;
         }
         self.last = Some((known.clone(), min_size));
         let (w, h) = (known.width(), known.height());
@@ -90,6 +91,7 @@ impl Frontier {
             self.cells.push(c);
             self.cluster.push(k);
         }
+        true
     }
 }
 

@@ -51,7 +51,12 @@ pub struct PotentialField {
     /// Each robot's last cells, newest at the back.
     history: Vec<VecDeque<usize>>,
     moves: Vec<(usize, f64)>,
+    /// The nearest frontier cell of each cell, filled as robots ask and cleared when the frontier
+    /// changes (`usize::MAX`: not known yet; `NONE`: no frontier but the cell itself).
+    nearest: Vec<usize>,
 }
+
+const NONE: usize = usize::MAX - 1;
 
 impl PotentialField {
     /// Returns the strategy with `params`.
@@ -61,6 +66,7 @@ impl PotentialField {
             frontier: Frontier::default(),
             history: Vec::new(),
             moves: Vec::new(),
+            nearest: Vec::new(),
         }
     }
 
@@ -106,18 +112,28 @@ impl PotentialField {
     }
 
     /// Returns robot i's nearest frontier cell by straight-line distance, smallest index on a tie.
-    fn nearest_frontier(&self, view: &TeamView<'_>, i: usize) -> Option<usize> {
-        let w = view.known.width();
-        let (px, py) = xy(view.positions[i], w);
+    fn nearest_frontier(&mut self, view: &TeamView<'_>, i: usize) -> Option<usize> {
+        let at = view.positions[i];
+        if self.nearest[at] == usize::MAX {
+            self.nearest[at] = self.search_nearest(view.known.width(), at).unwrap_or(NONE);
+        }
+        Some(self.nearest[at]).filter(|&f| f != NONE)
+    }
+
+    /// Searches the frontier cells for the one nearest to cell `at` of a map `w` cells wide.
+    fn search_nearest(&self, w: usize, at: usize) -> Option<usize> {
+        let (px, py) = ((at % w) as i64, (at / w) as i64);
+        // Squared distances are exact integers; cells are ascending, so the first minimum is the
+        // smallest index.
         self.frontier
             .cells
             .iter()
-            .filter(|&&f| f != view.positions[i])
+            .filter(|&&f| f != at)
             .map(|&f| {
-                let (fx, fy) = xy(f, w);
-                ((fx - px).powi(2) + (fy - py).powi(2), f)
+                let (dx, dy) = ((f % w) as i64 - px, (f / w) as i64 - py);
+                (dx * dx + dy * dy, f)
             })
-            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .min()
             .map(|(_, f)| f)
     }
 }
@@ -133,8 +149,13 @@ impl Strategy for PotentialField {
     }
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
-        self.frontier
-            .find(view.known, self.params.min_frontier_size);
+        if self
+            .frontier
+            .find(view.known, self.params.min_frontier_size)
+        {
+            self.nearest.clear();
+            self.nearest.resize(view.known.len(), usize::MAX);
+        }
         let n = view.positions.len();
         self.history.resize_with(n, VecDeque::new);
         let memory = self.params.memory;
