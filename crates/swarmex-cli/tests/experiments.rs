@@ -202,8 +202,14 @@ fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
         &["sweep", "/nonexistent/x.toml"],
         "cannot read experiment file",
     );
+    let h = d.join("h");
     rejects(
-        &["sweep", &write("h.toml", "robots = 40\nmaps = ['empty']\n")],
+        &[
+            "sweep",
+            &write("h.toml", "robots = 40\nmaps = ['empty']\n"),
+            "--out",
+            h.to_str().unwrap(),
+        ],
         "do not fit the start cluster",
     );
     let exp = write("ok.toml", "maps = ['empty']\nrobots = [1, 2]\ntrials = 2\n");
@@ -243,6 +249,100 @@ fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
         &["merge", d.to_str().unwrap()],
         "cannot read results identity",
     );
+}
+
+#[test]
+fn compare_tabulates_strategies_against_team_sizes_and_resumes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("cmp");
+    let args = [
+        "compare",
+        "--maps",
+        "empty,random",
+        "--strategies",
+        "tang-jarvis,minpos,potential-field",
+        "--robots",
+        "1-2,4",
+        "--trials",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let printed = ok(&args);
+    let runs = read(&out.join("runs.csv"));
+    assert_eq!(runs.lines().count(), 1 + 2 * 3 * 3 * 2);
+    let md = read(&out.join("compare.md"));
+    assert!(
+        printed.contains(md.lines().nth(4).unwrap()),
+        "prints the tables"
+    );
+    for map in ["empty", "random"] {
+        for title in [
+            "Steps to complete",
+            "Energy",
+            "t90",
+            "Sensing overlap",
+            "Time efficiency",
+            "Energy efficiency",
+            "Incomplete runs",
+        ] {
+            let heading = format!("### {map} · {title}");
+            let at = md.find(&heading).unwrap_or_else(|| panic!("{heading}"));
+            let table: Vec<&str> = md[at..].lines().skip(2).take(5).collect();
+            assert_eq!(table[0], "| strategy | 1 | 2 | 4 |");
+            assert!(table[2].starts_with("| tang-jarvis | "));
+            assert!(table[3].starts_with("| minpos | "));
+            assert!(table[4].starts_with("| potential-field | "));
+        }
+        // Every lone robot is its own reference: 100% time efficiency.
+        let at = md.find(&format!("### {map} · Time efficiency")).unwrap();
+        assert!(md[at..]
+            .lines()
+            .nth(4)
+            .unwrap()
+            .starts_with("| tang-jarvis | 100.0 |"));
+        let png = image::open(out.join(format!("compare-{map}.png"))).unwrap();
+        assert_eq!((png.width(), png.height()), (1500, 900));
+        assert!(read(&out.join(format!("compare-{map}.svg"))).contains("energy efficiency (%) in"));
+    }
+    // The same command again has nothing to do and gives the same tables.
+    let again = swarmex(&args);
+    assert!(common::stderr(&again).contains("0 to go"));
+    assert_eq!(read(&out.join("compare.md")), md);
+    assert_eq!(read(&out.join("runs.csv")), runs);
+}
+
+#[test]
+fn compare_rejects_bad_lists() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let o = out.to_str().unwrap();
+    rejects(
+        &[
+            "compare",
+            "--strategies",
+            "tang-jarvis,frontier",
+            "--out",
+            o,
+        ],
+        "unknown strategy \"frontier\"; the strategies are: tang-jarvis, nearest-frontier",
+    );
+    rejects(
+        &["compare", "--robots", "4-1", "--out", o],
+        "from low to high",
+    );
+    rejects(&["compare", "--robots", "0,2", "--out", o], "at least 1");
+    rejects(&["compare", "--robots", "two", "--out", o], "\"two\"");
+    rejects(
+        &["compare", "--maps", "maze,maze", "--out", o],
+        "maps: maze is listed twice",
+    );
+    rejects(
+        &["compare", "--maps", "nowhere.map", "--out", o],
+        "nowhere.map",
+    );
+    rejects(&["compare", "--trials", "0", "--out", o], "--trials");
+    assert!(!out.exists(), "nothing written");
 }
 
 #[test]

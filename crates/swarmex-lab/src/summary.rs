@@ -277,6 +277,9 @@ pub struct Metric {
     pub digits: usize,
     /// Whether 100 is the reference line (the efficiencies).
     pub percent_of_lone_robot: bool,
+    /// Whether the values span orders of magnitude between strategies (steps, energy, t90), so that
+    /// a chart wants a logarithmic axis.
+    pub log_scale: bool,
 }
 
 fn scaled(e: Option<Estimate>, k: f64) -> Option<Estimate> {
@@ -292,6 +295,7 @@ pub const METRICS: [Metric; 6] = [
     Metric {
         title: "Steps to complete (mean of complete runs)",
         short: "steps",
+        log_scale: true,
         value: |r| r.steps,
         digits: 1,
         percent_of_lone_robot: false,
@@ -299,6 +303,7 @@ pub const METRICS: [Metric; 6] = [
     Metric {
         title: "Energy (mean of complete runs)",
         short: "energy",
+        log_scale: true,
         value: |r| r.energy,
         digits: 1,
         percent_of_lone_robot: false,
@@ -306,6 +311,7 @@ pub const METRICS: [Metric; 6] = [
     Metric {
         title: "t90: steps until 90% is known",
         short: "t90",
+        log_scale: true,
         value: |r| r.t90,
         digits: 1,
         percent_of_lone_robot: false,
@@ -313,6 +319,7 @@ pub const METRICS: [Metric; 6] = [
     Metric {
         title: "Sensing overlap (%)",
         short: "overlap (%)",
+        log_scale: false,
         value: |r| scaled(r.overlap, 100.0),
         digits: 1,
         percent_of_lone_robot: false,
@@ -320,6 +327,7 @@ pub const METRICS: [Metric; 6] = [
     Metric {
         title: "Time efficiency (%)",
         short: "time efficiency (%)",
+        log_scale: false,
         value: |r| scaled(r.time_efficiency, 100.0),
         digits: 1,
         percent_of_lone_robot: true,
@@ -327,6 +335,7 @@ pub const METRICS: [Metric; 6] = [
     Metric {
         title: "Energy efficiency (%)",
         short: "energy efficiency (%)",
+        log_scale: false,
         value: |r| scaled(r.energy_efficiency, 100.0),
         digits: 1,
         percent_of_lone_robot: true,

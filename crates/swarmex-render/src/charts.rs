@@ -1,6 +1,8 @@
 //! Line charts (efficiency against team size, and the like) as SVG and PNG, with plotters.
 
 use image::RgbImage;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::sync::Once;
@@ -33,6 +35,9 @@ pub struct Chart {
     pub reference: Option<(f64, String)>,
     /// Whether the panel shows its legend (panels that share lines may leave it to one of them).
     pub legend: bool,
+    /// A logarithmic y axis, for measures that span orders of magnitude (steps of a random walk beside
+    /// a planner's). Values and interval ends at or below zero are left out.
+    pub log_y: bool,
 }
 
 static FONT: Once = Once::new();
@@ -114,75 +119,115 @@ fn draw<DB: DrawingBackend>(
         } else {
             (0.0, 1.0)
         };
-        let mut ctx = ChartBuilder::on(area)
+        let mut builder = ChartBuilder::on(area);
+        builder
             .caption(&chart.title, ("sans-serif", 20))
             .margin(12)
             .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
-        ctx.configure_mesh()
-            .x_desc(&chart.x_label)
-            .y_desc(&chart.y_label)
-            .x_labels(12)
-            .x_label_formatter(&|x| {
-                if (x - x.round()).abs() < 1e-9 {
-                    format!("{x:.0}")
-                } else {
-                    String::new()
-                }
-            })
-            .light_line_style(RGBColor(235, 235, 235))
-            .label_style(("sans-serif", 13))
-            .draw()?;
-        if let Some((y, label)) = &chart.reference {
-            let grey = RGBColor(120, 120, 120);
-            ctx.draw_series(DashedLineSeries::new(
-                vec![(x0, *y), (x1, *y)],
-                6,
-                4,
-                grey.stroke_width(1),
-            ))?
-            .label(label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], grey.stroke_width(1))
+            .y_label_area_size(64);
+        if chart.log_y {
+            let positive = chart
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1))
+                .chain(chart.reference.iter().map(|r| r.0))
+                .filter(|&y| y > 0.0);
+            let (lo, hi) = positive.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                (a.min(y), b.max(y))
             });
-        }
-        for s in &chart.series {
-            let c = colour(s.colour);
-            let style = c.stroke_width(2);
-            let line: Vec<(f64, f64)> = s.points.iter().map(|p| (p.0, p.1)).collect();
-            let drawn = if s.dashed {
-                ctx.draw_series(DashedLineSeries::new(line, 8, 4, style))?
+            let (lo, hi) = if lo.is_finite() {
+                (lo / 1.5, hi * 1.5)
             } else {
-                ctx.draw_series(LineSeries::new(line, style))?
+                (1.0, 10.0)
             };
-            drawn.label(s.label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-            });
-            ctx.draw_series(
-                s.points
-                    .iter()
-                    .map(|&(x, y, _)| Circle::new((x, y), 3, c.filled())),
-            )?;
-            ctx.draw_series(
-                s.points
-                    .iter()
-                    .filter(|p| p.2.is_finite() && p.2 > 0.0)
-                    .map(|&(x, y, e)| {
-                        ErrorBar::new_vertical(x, y - e, y, y + e, c.stroke_width(1), 6)
-                    }),
-            )?;
-        }
-        if chart.legend {
-            ctx.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(200, 200, 200))
-                .label_font(("sans-serif", 13))
-                .position(SeriesLabelPosition::LowerLeft)
-                .draw()?;
+            let ctx = builder.build_cartesian_2d(x0..x1, (lo..hi).log_scale())?;
+            plot(ctx, chart, (x0, x1), lo)?;
+        } else {
+            let ctx = builder.build_cartesian_2d(x0..x1, y0..y1)?;
+            plot(ctx, chart, (x0, x1), f64::NEG_INFINITY)?;
         }
     }
     root.present()
+}
+
+/// Draws one panel's mesh, reference line, lines, points, error bars and legend on `ctx`, whatever
+/// its y axis; interval ends below `floor` are cut to it (a log axis has no zero).
+fn plot<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter<f64>>(
+    mut ctx: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
+    chart: &Chart,
+    (x0, x1): (f64, f64),
+    floor: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    ctx.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .x_labels(12)
+        .x_label_formatter(&|x| {
+            if (x - x.round()).abs() < 1e-9 {
+                format!("{x:.0}")
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|&y| number(y))
+        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    if let Some((y, label)) = &chart.reference {
+        let grey = RGBColor(120, 120, 120);
+        ctx.draw_series(DashedLineSeries::new(
+            vec![(x0, *y), (x1, *y)],
+            6,
+            4,
+            grey.stroke_width(1),
+        ))?
+        .label(label.clone())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], grey.stroke_width(1)));
+    }
+    for s in &chart.series {
+        let c = colour(s.colour);
+        let style = c.stroke_width(2);
+        let points: Vec<(f64, f64, f64)> =
+            s.points.iter().copied().filter(|p| p.1 > floor).collect();
+        let line: Vec<(f64, f64)> = points.iter().map(|p| (p.0, p.1)).collect();
+        let drawn = if s.dashed {
+            ctx.draw_series(DashedLineSeries::new(line, 8, 4, style))?
+        } else {
+            ctx.draw_series(LineSeries::new(line, style))?
+        };
+        drawn
+            .label(s.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        ctx.draw_series(
+            points
+                .iter()
+                .map(|&(x, y, _)| Circle::new((x, y), 3, c.filled())),
+        )?;
+        ctx.draw_series(points.iter().filter(|p| p.2.is_finite() && p.2 > 0.0).map(
+            |&(x, y, e)| {
+                let low = (y - e).max(floor);
+                ErrorBar::new_vertical(x, low, y, y + e, c.stroke_width(1), 6)
+            },
+        ))?;
+    }
+    if chart.legend {
+        ctx.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::LowerLeft)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// An axis label: whole numbers without decimals, others with one.
+fn number(y: f64) -> String {
+    if (y - y.round()).abs() < 1e-9 || y.abs() >= 100.0 {
+        format!("{y:.0}")
+    } else {
+        format!("{y:.1}")
+    }
 }
 
 fn nan0(x: f64) -> f64 {
@@ -218,6 +263,7 @@ mod tests {
             ],
             reference: Some((100.0, "100%".into())),
             legend: true,
+            log_y: false,
         }]
     }
 
@@ -227,6 +273,21 @@ mod tests {
         assert!(text.starts_with("<svg"), "{}", &text[..40]);
         assert!(text.contains("Efficiency in Random"));
         assert!(text.contains(">energy<") || text.contains("energy"));
+    }
+
+    #[test]
+    fn a_log_axis_shows_orders_of_magnitude() {
+        let mut chart = sample().remove(0);
+        chart.log_y = true;
+        chart.reference = None;
+        chart.series[0].points = vec![(1.0, 100.0, f64::NAN), (2.0, 50_000.0, 60_000.0)];
+        chart.series[1].points = vec![(1.0, 0.0, 1.0), (2.0, 20.0, 1.0)];
+        let text = svg(std::slice::from_ref(&chart), 1, 640, 400);
+        for label in ["\n100\n", "\n1000\n", "\n10000\n"] {
+            assert!(text.contains(label), "{label} on the axis");
+        }
+        // The zero value is left out, not drawn at minus infinity.
+        assert!(!text.contains("NaN") && !text.contains("inf"));
     }
 
     #[test]

@@ -18,7 +18,7 @@ pub struct Args {
     strategies: Vec<StrategyKind>,
     /// Team sizes, comma-separated numbers or ranges like 1-10 [default: 1-10]. Efficiencies need 1.
     #[arg(long, value_name = "LIST", value_parser = parse_robots)]
-    robots: Option<Vec<usize>>,
+    robots: Option<TeamSizes>,
     /// Trials per map, strategy and team size.
     #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..))]
     trials: u32,
@@ -30,8 +30,12 @@ fn parse_strategy(s: &str) -> Result<StrategyKind, String> {
     s.parse()
 }
 
+/// Team sizes as `--robots` lists them.
+#[derive(Clone)]
+struct TeamSizes(Vec<usize>);
+
 /// Reads "1-10", "1,2,4,8" or a mix such as "1,4-6".
-fn parse_robots(s: &str) -> Result<Vec<usize>, String> {
+fn parse_robots(s: &str) -> Result<TeamSizes, String> {
     let number = |t: &str| {
         t.trim()
             .parse::<usize>()
@@ -54,7 +58,7 @@ fn parse_robots(s: &str) -> Result<Vec<usize>, String> {
             None => out.push(number(part)?),
         }
     }
-    Ok(out)
+    Ok(TeamSizes(out))
 }
 
 pub fn run(mut args: Args) -> Result<()> {
@@ -75,7 +79,7 @@ pub fn run(mut args: Args) -> Result<()> {
             .map(|s| toml::Value::String(s.name().into()));
         file.insert("strategies".into(), list(names.collect()));
     }
-    if let Some(robots) = &args.robots {
+    if let Some(TeamSizes(robots)) = &args.robots {
         let sizes = robots.iter().map(|&n| toml::Value::Integer(n as i64));
         file.insert("robots".into(), list(sizes.collect()));
     }

@@ -246,6 +246,7 @@ pub fn write_outputs(
             series,
             reference: Some((100.0, "100%".into())),
             legend: true,
+            log_y: false,
         };
         let stem = file_stem(map);
         write(
@@ -263,6 +264,7 @@ pub fn write_outputs(
         series,
         reference: Some((100.0, "100%".into())),
         legend: true,
+        log_y: false,
     };
     let both = [
         panel("Time efficiency", combined_time),
@@ -302,6 +304,10 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
                 labels.push((label, &r.strategy));
             }
         }
+        let legend_panel = METRICS
+            .iter()
+            .position(|m| m.percent_of_lone_robot)
+            .unwrap_or(0);
         let panels: Vec<Chart> = METRICS
             .iter()
             .enumerate()
@@ -324,7 +330,9 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
                     })
                     .collect(),
                 reference: m.percent_of_lone_robot.then(|| (100.0, "100%".into())),
-                legend: k == 0,
+                // Efficiency lines start at 100% and fall: their lower left is free for the legend.
+                legend: k == legend_panel,
+                log_y: m.log_scale,
             })
             .collect();
         let stem = file_stem(map);
