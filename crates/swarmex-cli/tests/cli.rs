@@ -39,6 +39,23 @@ fn run_json_has_the_documented_fields() {
     let moves = v["moves"].as_f64().unwrap();
     let stays = v["stays"].as_f64().unwrap();
     assert!((v["energy"].as_f64().unwrap() - (moves + 0.3 * stays)).abs() < 1e-6);
+    // Coverage: after the first sensing and after every step, never falling, ending at 1; it agrees
+    // with t50, t90 and the whole-percent steps.
+    let coverage: Vec<f64> = v["coverage"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(coverage.len() as u64, v["steps"].as_u64().unwrap() + 1);
+    assert!(coverage[0] > 0.0 && coverage.windows(2).all(|w| w[0] <= w[1]));
+    assert_eq!(*coverage.last().unwrap(), 1.0);
+    let first = |f: f64| coverage.iter().position(|&c| c >= f).unwrap() as u64;
+    assert_eq!(v["t50"].as_u64(), Some(first(0.5)));
+    assert_eq!(v["t90"].as_u64(), Some(first(0.9)));
+    let percent = v["percent_steps"].as_array().unwrap();
+    assert_eq!(percent.len(), 101);
+    assert_eq!(percent[90].as_u64(), Some(first(0.9)));
 }
 
 #[test]

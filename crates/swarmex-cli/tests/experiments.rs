@@ -76,6 +76,28 @@ fn sweep_writes_every_output_and_ignores_the_thread_count() {
     assert!(one.contains(",1.0000,"), "{one}");
     let png = image::open(a.join("efficiency-random.png")).unwrap();
     assert_eq!((png.width(), png.height()), (720, 480));
+    // Coverage: a row per run, in the order of runs.csv, each as long as the percent reached allows,
+    // complete runs to 100%, agreeing with t50 and t90.
+    let coverage = read(&a.join("coverage.csv"));
+    assert_eq!(
+        coverage.lines().next().unwrap(),
+        "environment,strategy,robots,trial,sensor_range,percent_steps"
+    );
+    for (run, cov) in runs.lines().skip(1).zip(coverage.lines().skip(1)) {
+        let r: Vec<&str> = run.split(',').collect();
+        let c: Vec<&str> = cov.split(',').collect();
+        assert_eq!((r[0], r[1], r[2], r[3]), (c[0], c[1], c[2], c[3]));
+        let steps: Vec<u64> = c[5].split(' ').map(|t| t.parse().unwrap()).collect();
+        if r[6] == "true" {
+            assert_eq!(steps.len(), 101);
+            assert_eq!(steps[100].to_string(), r[8], "100% at the last step");
+        }
+        assert_eq!(steps[50].to_string(), r[12], "t50");
+        assert_eq!(steps[90].to_string(), r[13], "t90");
+    }
+    assert_eq!(coverage.lines().count(), runs.lines().count());
+    let png = image::open(a.join("coverage-random.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (720, 480));
 }
 
 #[test]
@@ -93,6 +115,10 @@ fn rerunning_resumes_and_repairs_a_cut_row() {
     let mut cut = partial.clone();
     cut.push_str("empty,tang-jarvis,3,2,123");
     std::fs::write(resumed.join("runs.csv"), cut).unwrap();
+    // Coverage is written first: a whole row of a run that never reached runs.csv, then a cut one.
+    let mut coverage = read(&resumed.join("coverage.csv"));
+    coverage.push_str("empty,tang-jarvis,3,2,4,0 1 2\nempty,tang-jarvis,3,2,6,0 1");
+    std::fs::write(resumed.join("coverage.csv"), coverage).unwrap();
     let out = swarmex(&["sweep", &exp, "--out", resumed_s]);
     assert!(out.status.success());
     let note = String::from_utf8_lossy(&out.stderr);
@@ -100,6 +126,10 @@ fn rerunning_resumes_and_repairs_a_cut_row() {
     assert_eq!(
         read(&resumed.join("runs.csv")),
         read(&fresh.join("runs.csv"))
+    );
+    assert_eq!(
+        read(&resumed.join("coverage.csv")),
+        read(&fresh.join("coverage.csv"))
     );
     // Nothing left to do.
     let out = swarmex(&["sweep", &exp, "--out", resumed_s]);
@@ -157,6 +187,14 @@ fn shards_merge_into_the_whole() {
     assert_eq!(
         read(&merged.join("summary.csv")),
         read(&whole.join("summary.csv"))
+    );
+    assert_eq!(
+        read(&merged.join("coverage.csv")),
+        read(&whole.join("coverage.csv"))
+    );
+    assert_eq!(
+        read(&merged.join("coverage-random.svg")),
+        read(&whole.join("coverage-random.svg"))
     );
 }
 
@@ -392,4 +430,8 @@ fn a_killed_sweep_resumes_to_the_same_result() {
     );
     ok(&["sweep", &exp, "--out", killed.to_str().unwrap()]);
     assert_eq!(read(&runs), read(&fresh.join("runs.csv")));
+    assert_eq!(
+        read(&killed.join("coverage.csv")),
+        read(&fresh.join("coverage.csv"))
+    );
 }

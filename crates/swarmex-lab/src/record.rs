@@ -60,6 +60,9 @@ pub struct RunRecord {
     pub explored_cells: usize,
     /// The value of each swept option, as text, in the experiment's sweep order.
     pub values: Vec<String>,
+    /// Coverage over time (kept in `coverage.csv`, not `runs.csv`): entry p is the first step at which
+    /// p% of R and B was known, up to the highest whole percent reached; empty when not recorded.
+    pub percent_steps: Vec<u64>,
 }
 
 /// The identity of a run within its experiment: everything but the outcome.
@@ -117,6 +120,7 @@ impl RunRecord {
             overlap: report.overlap,
             explored_cells: report.explored_cells,
             values: key.values,
+            percent_steps: report.percent_steps.clone(),
         }
     }
 
@@ -202,8 +206,71 @@ impl RunRecord {
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
+            percent_steps: Vec::new(),
         })
     }
+
+    /// Returns the row of `coverage.csv`: the run's identity, then its percent steps separated by
+    /// spaces.
+    pub fn coverage_fields(&self) -> Vec<String> {
+        let mut out = vec![
+            self.environment.clone(),
+            self.strategy.clone(),
+            self.robots.to_string(),
+            self.trial.to_string(),
+        ];
+        out.extend(self.values.iter().cloned());
+        let steps: Vec<String> = self.percent_steps.iter().map(u64::to_string).collect();
+        out.push(steps.join(" "));
+        out
+    }
+}
+
+/// Reads a row of `coverage.csv` into the run's identity and its percent steps, or says what is wrong.
+pub fn coverage_from_fields(fields: &[&str], sweeps: usize) -> Result<(RunKey, Vec<u64>), String> {
+    if fields.len() != 5 + sweeps {
+        return Err(format!(
+            "expected {} fields, found {}",
+            5 + sweeps,
+            fields.len()
+        ));
+    }
+    let num = |i: usize, name: &str| {
+        fields[i]
+            .parse::<usize>()
+            .map_err(|_| format!("{name}: {:?} is not a number", fields[i]))
+    };
+    let key = RunKey {
+        environment: fields[0].to_string(),
+        strategy: fields[1].to_string(),
+        robots: num(2, "robots")?,
+        trial: num(3, "trial")?,
+        values: fields[4..4 + sweeps]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+    };
+    let steps = fields[4 + sweeps]
+        .split_whitespace()
+        .map(|t| {
+            t.parse::<u64>()
+                .map_err(|_| format!("percent_steps: {t:?} is not a number"))
+        })
+        .collect::<Result<Vec<u64>, String>>()?;
+    if steps.len() > 101 || steps.windows(2).any(|w| w[0] > w[1]) {
+        return Err("percent_steps: expected at most 101 steps, never decreasing".into());
+    }
+    Ok((key, steps))
+}
+
+/// The header of `coverage.csv` for an experiment.
+pub fn coverage_header(experiment: &Experiment) -> Vec<String> {
+    ["environment", "strategy", "robots", "trial"]
+        .iter()
+        .map(|c| c.to_string())
+        .chain(experiment.sweeps.iter().map(|s| s.key.clone()))
+        .chain(["percent_steps".to_string()])
+        .collect()
 }
 
 /// The command-line name of strategy `s` of an experiment.

@@ -1,9 +1,10 @@
 //! A results folder: `experiment.toml` (the identity of what it holds), `runs.csv` (one row per finished
-//! run, appended whole and flushed as runs finish, sorted when a sweep ends), and the summaries.
+//! run, appended whole and flushed as runs finish, sorted when a sweep ends), `coverage.csv` (each run's
+//! coverage over time, kept the same way), and the summaries.
 
 use crate::experiment::Experiment;
-use crate::record::{header, RunKey, RunRecord};
-use std::collections::BTreeMap;
+use crate::record::{coverage_from_fields, coverage_header, header, RunKey, RunRecord};
+use std::collections::{BTreeMap, HashMap};
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -13,6 +14,8 @@ use thiserror::Error;
 pub const IDENTITY_FILE: &str = "experiment.toml";
 /// The file of runs.
 pub const RUNS_FILE: &str = "runs.csv";
+/// The file of each run's coverage over time.
+pub const COVERAGE_FILE: &str = "coverage.csv";
 
 /// Why a results folder cannot be used.
 #[derive(Debug, Error)]
@@ -97,12 +100,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 pub struct Store {
     dir: PathBuf,
     runs: File,
+    coverage: File,
 }
 
 impl Store {
     /// Opens (creating if needed) the results folder `dir` for `experiment`, and returns it with the runs
-    /// it already holds. Refuses a folder that holds another experiment, without touching it. A last row
-    /// cut short by a crash is dropped from the file.
+    /// it already holds, each with its coverage where `coverage.csv` has it. Refuses a folder that holds
+    /// another experiment, without touching it. A last row cut short by a crash is dropped from the file.
     pub fn open(
         dir: &Path,
         experiment: &Experiment,
@@ -122,22 +126,34 @@ impl Store {
             }
             Err(e) => return Err(io_err(&id_path)(e)),
         }
-        let records = if runs_path.exists() {
+        let mut records = if runs_path.exists() {
             read_runs(&runs_path, experiment, true)?
         } else {
-            let mut text = csv_line(&header(experiment));
-            text.shrink_to_fit();
+            let text = csv_line(&header(experiment));
             write_atomic(&runs_path, text.as_bytes()).map_err(io_err(&runs_path))?;
             Vec::new()
         };
-        let runs = OpenOptions::new()
-            .append(true)
-            .open(&runs_path)
-            .map_err(io_err(&runs_path))?;
+        let coverage_path = dir.join(COVERAGE_FILE);
+        if coverage_path.exists() {
+            attach_coverage(
+                &mut records,
+                read_coverage(&coverage_path, experiment, true)?,
+            );
+        } else {
+            let text = csv_line(&coverage_header(experiment));
+            write_atomic(&coverage_path, text.as_bytes()).map_err(io_err(&coverage_path))?;
+        }
+        let append = |path: &Path| {
+            OpenOptions::new()
+                .append(true)
+                .open(path)
+                .map_err(io_err(path))
+        };
         Ok((
             Store {
                 dir: dir.into(),
-                runs,
+                runs: append(&runs_path)?,
+                coverage: append(&coverage_path)?,
             },
             records,
         ))
@@ -148,15 +164,54 @@ impl Store {
         &self.dir
     }
 
-    /// Appends one finished run as a whole line, in one write, flushed.
+    /// Appends one finished run: its coverage line, then its runs line, each whole in one write,
+    /// flushed. (A run counts as done once its runs line is there; a coverage line without one is
+    /// ignored, and replaced when the run is run again.)
     pub fn append(&mut self, record: &RunRecord) -> Result<(), StoreError> {
-        let line = csv_line(&record.fields());
-        let path = self.dir.join(RUNS_FILE);
-        self.runs
-            .write_all(line.as_bytes())
-            .map_err(io_err(&path))?;
-        self.runs.flush().map_err(io_err(&path))
+        for (file, name, line) in [
+            (&mut self.coverage, COVERAGE_FILE, record.coverage_fields()),
+            (&mut self.runs, RUNS_FILE, record.fields()),
+        ] {
+            let path = self.dir.join(name);
+            file.write_all(csv_line(&line).as_bytes())
+                .map_err(io_err(&path))?;
+            file.flush().map_err(io_err(&path))?;
+        }
+        Ok(())
     }
+}
+
+/// Gives each record the coverage recorded for its run, if any.
+fn attach_coverage(records: &mut [RunRecord], mut coverage: HashMap<RunKey, Vec<u64>>) {
+    for r in records {
+        if let Some(steps) = coverage.remove(&r.key()) {
+            r.percent_steps = steps;
+        }
+    }
+}
+
+/// Reads a `coverage.csv` into each run's percent steps (a later row of a run replaces an earlier
+/// one). With `repair`, a last line cut short is removed from the file; without, it is an error.
+pub fn read_coverage(
+    path: &Path,
+    experiment: &Experiment,
+    repair: bool,
+) -> Result<HashMap<RunKey, Vec<u64>>, StoreError> {
+    let rows = read_rows(path, &coverage_header(experiment), repair)?;
+    let mut out = HashMap::new();
+    for (line, fields) in rows {
+        let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
+        let (key, steps) =
+            coverage_from_fields(&fields, experiment.sweeps.len()).map_err(|reason| {
+                StoreError::BadRow {
+                    path: path.into(),
+                    line,
+                    reason,
+                }
+            })?;
+        out.insert(key, steps);
+    }
+    Ok(out)
 }
 
 /// Rewrites `dir/runs.csv` with `records` sorted into the experiment's run order, atomically, so that the
@@ -166,8 +221,15 @@ pub fn write_sorted(
     experiment: &Experiment,
     records: &[RunRecord],
 ) -> Result<(), StoreError> {
+    let sorted = sort(experiment, records);
+    let mut coverage = csv_line(&coverage_header(experiment));
+    for r in sorted.iter().filter(|r| !r.percent_steps.is_empty()) {
+        coverage.push_str(&csv_line(&r.coverage_fields()));
+    }
+    let path = dir.join(COVERAGE_FILE);
+    write_atomic(&path, coverage.as_bytes()).map_err(io_err(&path))?;
     let mut text = csv_line(&header(experiment));
-    for r in sort(experiment, records) {
+    for r in sorted {
         text.push_str(&csv_line(&r.fields()));
     }
     let path = dir.join(RUNS_FILE);
@@ -215,6 +277,28 @@ pub fn read_runs(
     experiment: &Experiment,
     repair: bool,
 ) -> Result<Vec<RunRecord>, StoreError> {
+    let rows = read_rows(path, &header(experiment), repair)?;
+    rows.into_iter()
+        .map(|(line, fields)| {
+            let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
+            RunRecord::from_fields(&fields, experiment.sweeps.len()).map_err(|reason| {
+                StoreError::BadRow {
+                    path: path.into(),
+                    line,
+                    reason,
+                }
+            })
+        })
+        .collect()
+}
+
+/// Reads the rows of a CSV file whose first line must be `expected`, each with its line number. With
+/// `repair`, a last line without its newline is removed from the file; without, it is an error.
+fn read_rows(
+    path: &Path,
+    expected: &[String],
+    repair: bool,
+) -> Result<Vec<(usize, Vec<String>)>, StoreError> {
     let text = std::fs::read_to_string(path).map_err(io_err(path))?;
     let complete_len = text.rfind('\n').map_or(0, |i| i + 1);
     if complete_len < text.len() {
@@ -232,12 +316,11 @@ pub fn read_runs(
         file.set_len(complete_len as u64).map_err(io_err(path))?;
     }
     let text = &text[..complete_len];
-    let expected = header(experiment);
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
         .from_reader(text.as_bytes());
-    let mut records = Vec::new();
+    let mut rows = Vec::new();
     for (i, row) in reader.records().enumerate() {
         let line = i + 1;
         let bad = |reason: String| StoreError::BadRow {
@@ -246,7 +329,7 @@ pub fn read_runs(
             reason,
         };
         let row = row.map_err(|e| bad(e.to_string()))?;
-        let fields: Vec<&str> = row.iter().collect();
+        let fields: Vec<String> = row.iter().map(str::to_string).collect();
         if i == 0 {
             if fields != expected {
                 return Err(bad(format!(
@@ -256,13 +339,13 @@ pub fn read_runs(
             }
             continue;
         }
-        records.push(RunRecord::from_fields(&fields, experiment.sweeps.len()).map_err(bad)?);
+        rows.push((line, fields));
     }
-    Ok(records)
+    Ok(rows)
 }
 
-/// Merges the runs of several folders of one experiment; a run recorded in two folders must have the same
-/// results in both.
+/// Merges the runs of several folders of one experiment, with their coverage; a run recorded in two
+/// folders must have the same results in both.
 pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>, StoreError> {
     let mut all: BTreeMap<RunKey, (RunRecord, PathBuf)> = BTreeMap::new();
     for dir in dirs {
@@ -276,15 +359,31 @@ pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>
         if identity != experiment.identity() {
             return Err(StoreError::Different { dir: dir.clone() });
         }
-        for r in read_runs(&dir.join(RUNS_FILE), experiment, false)? {
+        let mut records = read_runs(&dir.join(RUNS_FILE), experiment, false)?;
+        let coverage_path = dir.join(COVERAGE_FILE);
+        if coverage_path.exists() {
+            attach_coverage(
+                &mut records,
+                read_coverage(&coverage_path, experiment, false)?,
+            );
+        }
+        for r in records {
             let key = r.key();
-            if let Some((earlier, from)) = all.get(&key) {
-                if *earlier != r {
+            let outcome = |r: &RunRecord| RunRecord {
+                percent_steps: Vec::new(),
+                ..r.clone()
+            };
+            if let Some((earlier, from)) = all.get_mut(&key) {
+                if outcome(earlier) != outcome(&r) {
                     return Err(StoreError::Conflict {
                         key: Box::new(key),
                         first: from.clone(),
                         second: dir.clone(),
                     });
+                }
+                // A folder without coverage (from an older swarmex) gives way to one with it.
+                if earlier.percent_steps.is_empty() {
+                    earlier.percent_steps = r.percent_steps;
                 }
             } else {
                 all.insert(key, (r, dir.clone()));

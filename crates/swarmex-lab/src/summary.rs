@@ -264,6 +264,94 @@ pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     out
 }
 
+/// The mean coverage over time of one (environment, strategy, swept values, team size) group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoverageCurve {
+    /// The map.
+    pub environment: String,
+    /// The strategy.
+    pub strategy: String,
+    /// The swept values, in sweep order.
+    pub values: Vec<String>,
+    /// Team size.
+    pub robots: usize,
+    /// Runs with a recorded coverage.
+    pub runs: usize,
+    /// `(step, mean known fraction of R and B)`, steps ascending. A run that has ended counts with its
+    /// final coverage (1 when complete).
+    pub points: Vec<(u64, f64)>,
+}
+
+/// Returns one coverage curve per group with recorded coverage, in the experiment's order, each sampled
+/// at about `samples` steps from 0 (or 1, when `log`, spaced evenly on a log axis) up to the last step
+/// at which any of its runs gained a whole percent.
+pub fn coverage_curves(
+    experiment: &Experiment,
+    records: &[RunRecord],
+    samples: usize,
+    log: bool,
+) -> Vec<CoverageCurve> {
+    let sorted = sort(experiment, records);
+    let mut curves: Vec<CoverageCurve> = Vec::new();
+    let mut groups: Vec<Vec<&RunRecord>> = Vec::new();
+    for r in sorted.into_iter().filter(|r| !r.percent_steps.is_empty()) {
+        let same = curves.last().is_some_and(|c| {
+            c.environment == r.environment
+                && c.strategy == r.strategy
+                && c.values == r.values
+                && c.robots == r.robots
+        });
+        if !same {
+            curves.push(CoverageCurve {
+                environment: r.environment.clone(),
+                strategy: r.strategy.clone(),
+                values: r.values.clone(),
+                robots: r.robots,
+                runs: 0,
+                points: Vec::new(),
+            });
+            groups.push(Vec::new());
+        }
+        groups.last_mut().expect("pushed above").push(r);
+    }
+    for (curve, runs) in curves.iter_mut().zip(&groups) {
+        curve.runs = runs.len();
+        let end = runs
+            .iter()
+            .filter_map(|r| r.percent_steps.last().copied())
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        let n = samples.max(2);
+        let mut steps: Vec<u64> = (0..n)
+            .map(|k| {
+                let f = k as f64 / (n - 1) as f64;
+                if log {
+                    (end as f64).powf(f).round() as u64
+                } else {
+                    (f * end as f64).round() as u64
+                }
+            })
+            .collect();
+        steps.dedup();
+        curve.points = steps
+            .into_iter()
+            .map(|t| {
+                let known: usize = runs
+                    .iter()
+                    .map(|r| {
+                        r.percent_steps
+                            .partition_point(|&s| s <= t)
+                            .saturating_sub(1)
+                    })
+                    .sum();
+                (t, known as f64 / (100 * runs.len()) as f64)
+            })
+            .collect();
+    }
+    curves
+}
+
 /// One measure of a [`SummaryRow`] as a comparison shows it.
 #[derive(Clone, Copy)]
 pub struct Metric {
@@ -477,6 +565,54 @@ mod tests {
         assert!(section("maze · Energy efficiency").contains("| burgard |  |  |"));
         assert!(section("maze · Sensing overlap").contains("| 25.0 | 25.0 |"));
         assert!(section("maze · Incomplete").contains("| minpos | 0/5 | 1/5 |"));
+    }
+
+    #[test]
+    fn coverage_curves_average_the_runs_step_by_step() {
+        let experiment = Experiment::from_toml("maps = ['maze']\nrobots = [1, 2]").unwrap();
+        let record = |robots, trial, percent_steps: Vec<u64>| RunRecord {
+            environment: "maze".into(),
+            strategy: "tang-jarvis".into(),
+            robots,
+            trial,
+            seed: 0,
+            start_seed: 0,
+            complete: percent_steps.len() == 101,
+            reason: String::new(),
+            steps: 0,
+            energy: 0.0,
+            moves: 0,
+            stays: 0,
+            t50: None,
+            t90: None,
+            overlap: 0.0,
+            explored_cells: 0,
+            values: Vec::new(),
+            percent_steps,
+        };
+        // Run A reaches p% at step p (complete at 100); run B stops at 50% after step 50 and stays.
+        let a: Vec<u64> = (0..=100).collect();
+        let b: Vec<u64> = (0..=50).collect();
+        let records = [record(2, 0, a.clone()), record(2, 1, b), record(1, 0, a)];
+        let curves = coverage_curves(&experiment, &records, 11, false);
+        assert_eq!(curves.len(), 2);
+        assert_eq!(
+            (curves[0].robots, curves[1].robots),
+            (1, 2),
+            "experiment order"
+        );
+        let two = &curves[1];
+        assert_eq!(two.runs, 2);
+        let at = |t: u64| two.points.iter().find(|p| p.0 == t).unwrap().1;
+        assert!((at(0) - 0.0).abs() < 1e-12);
+        assert!((at(30) - 0.30).abs() < 1e-12);
+        assert!((at(80) - (0.8 + 0.5) / 2.0).abs() < 1e-12);
+        assert!((at(100) - 0.75).abs() < 1e-12);
+        assert_eq!(two.points.last().unwrap().0, 100);
+        // On a log axis the samples start at step 1 and spread geometrically.
+        let log = coverage_curves(&experiment, &records, 3, true);
+        let steps: Vec<u64> = log[1].points.iter().map(|p| p.0).collect();
+        assert_eq!(steps, [1, 10, 100]);
     }
 
     #[test]

@@ -2,7 +2,6 @@
 
 use image::RgbImage;
 use plotters::coord::ranged1d::ValueFormatter;
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::sync::Once;
@@ -33,11 +32,22 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// A dashed grey line at this height, labelled, e.g. 100%.
     pub reference: Option<(f64, String)>,
-    /// Whether the panel shows its legend (panels that share lines may leave it to one of them).
-    pub legend: bool,
+    /// Where the panel shows its legend, if it does (panels that share lines may leave it to one).
+    pub legend: Option<Corner>,
+    /// A logarithmic x axis. Points at x <= 0 are left out.
+    pub log_x: bool,
     /// A logarithmic y axis, for measures that span orders of magnitude (steps of a random walk beside
-    /// a planner's). Values and interval ends at or below zero are left out.
+    /// a planner's). Values at or below zero are left out, and intervals cut at the axis.
     pub log_y: bool,
+}
+
+/// A corner of a panel, for its legend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Corner {
+    /// Lower left: free when lines fall from a common start (efficiencies).
+    LowerLeft,
+    /// Lower right: free when lines rise and level off (coverage).
+    LowerRight,
 }
 
 static FONT: Once = Once::new();
@@ -92,40 +102,18 @@ fn draw<DB: DrawingBackend>(
         let xs = chart
             .series
             .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.0));
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .filter(|&x| !chart.log_x || x > 0.0);
         let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(x), b.max(x))
         });
-        let (x0, x1) = if x0.is_finite() {
-            (x0 - 0.5, x1 + 0.5)
-        } else {
-            (0.0, 1.0)
+        let (x0, x1) = match (x0.is_finite(), chart.log_x) {
+            (false, false) => (0.0, 1.0),
+            (false, true) => (1.0, 10.0),
+            (true, false) => (x0 - 0.5, x1 + 0.5),
+            (true, true) => (x0 / 1.2, x1 * 1.2),
         };
-        let ys = chart
-            .series
-            .iter()
-            .flat_map(|s| {
-                s.points
-                    .iter()
-                    .flat_map(|p| [p.1 - nan0(p.2), p.1 + nan0(p.2)])
-            })
-            .chain(chart.reference.iter().map(|r| r.0));
-        let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-            (a.min(y), b.max(y))
-        });
-        let (y0, y1) = if y0.is_finite() {
-            let pad = ((y1 - y0) * 0.08).max(1.0);
-            ((y0 - pad).max(0.0), y1 + pad)
-        } else {
-            (0.0, 1.0)
-        };
-        let mut builder = ChartBuilder::on(area);
-        builder
-            .caption(&chart.title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(64);
-        if chart.log_y {
+        let (y0, y1) = if chart.log_y {
             let positive = chart
                 .series
                 .iter()
@@ -135,36 +123,108 @@ fn draw<DB: DrawingBackend>(
             let (lo, hi) = positive.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
                 (a.min(y), b.max(y))
             });
-            let (lo, hi) = if lo.is_finite() {
+            if lo.is_finite() {
                 (lo / 1.5, hi * 1.5)
             } else {
                 (1.0, 10.0)
-            };
-            let ctx = builder.build_cartesian_2d(x0..x1, (lo..hi).log_scale())?;
-            plot(ctx, chart, (x0, x1), lo)?;
+            }
         } else {
-            let ctx = builder.build_cartesian_2d(x0..x1, y0..y1)?;
-            plot(ctx, chart, (x0, x1), f64::NEG_INFINITY)?;
+            let ys = chart
+                .series
+                .iter()
+                .flat_map(|s| {
+                    s.points
+                        .iter()
+                        .flat_map(|p| [p.1 - nan0(p.2), p.1 + nan0(p.2)])
+                })
+                .chain(chart.reference.iter().map(|r| r.0));
+            let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                (a.min(y), b.max(y))
+            });
+            if y0.is_finite() {
+                let pad = ((y1 - y0) * 0.08).max(chart_pad(y1 - y0));
+                ((y0 - pad).max(0.0), y1 + pad)
+            } else {
+                (0.0, 1.0)
+            }
+        };
+        let mut builder = ChartBuilder::on(area);
+        builder
+            .caption(&chart.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(64);
+        let floor = if chart.log_y { y0 } else { f64::NEG_INFINITY };
+        let view = View {
+            x: (x0, x1),
+            floor,
+            x_floor: if chart.log_x { 0.0 } else { f64::NEG_INFINITY },
+        };
+        match (chart.log_x, chart.log_y) {
+            (false, false) => plot(builder.build_cartesian_2d(x0..x1, y0..y1)?, chart, view)?,
+            (false, true) => plot(
+                builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())?,
+                chart,
+                view,
+            )?,
+            (true, false) => plot(
+                builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?,
+                chart,
+                view,
+            )?,
+            (true, true) => plot(
+                builder.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?,
+                chart,
+                view,
+            )?,
         }
     }
     root.present()
 }
 
-/// Draws one panel's mesh, reference line, lines, points, error bars and legend on `ctx`, whatever
-/// its y axis; interval ends below `floor` are cut to it (a log axis has no zero).
-fn plot<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter<f64>>(
-    mut ctx: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
-    chart: &Chart,
-    (x0, x1): (f64, f64),
+/// What `plot` needs to know of a panel's axes.
+#[derive(Clone, Copy)]
+struct View {
+    /// The x range.
+    x: (f64, f64),
+    /// Values at or below this are left out and intervals cut to it (a log axis has no zero).
     floor: f64,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    /// Points at or below this x are left out.
+    x_floor: f64,
+}
+
+/// The smallest padding of a linear y axis: 1 for spans of a few units or more, less for fractions.
+fn chart_pad(span: f64) -> f64 {
+    if span >= 5.0 {
+        1.0
+    } else {
+        (span * 0.08).max(0.01)
+    }
+}
+
+/// Draws one panel's mesh, reference line, lines, points, error bars and legend on `ctx`, whatever
+/// its axes.
+fn plot<'a, DB, X, Y>(
+    mut ctx: ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    chart: &Chart,
+    view: View,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let (x0, x1) = view.x;
+    let floor = view.floor;
     ctx.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
         .x_labels(12)
-        .x_label_formatter(&|x| {
+        .x_label_formatter(&|&x| {
             if (x - x.round()).abs() < 1e-9 {
                 format!("{x:.0}")
+            } else if chart.log_x {
+                number(x)
             } else {
                 String::new()
             }
@@ -187,8 +247,12 @@ fn plot<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter
     for s in &chart.series {
         let c = colour(s.colour);
         let style = c.stroke_width(2);
-        let points: Vec<(f64, f64, f64)> =
-            s.points.iter().copied().filter(|p| p.1 > floor).collect();
+        let points: Vec<(f64, f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.1 > floor && p.0 > view.x_floor)
+            .collect();
         let line: Vec<(f64, f64)> = points.iter().map(|p| (p.0, p.1)).collect();
         let drawn = if s.dashed {
             ctx.draw_series(DashedLineSeries::new(line, 8, 4, style))?
@@ -198,11 +262,14 @@ fn plot<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter
         drawn
             .label(s.label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
-        ctx.draw_series(
-            points
-                .iter()
-                .map(|&(x, y, _)| Circle::new((x, y), 3, c.filled())),
-        )?;
+        // Markers show where the measured points are; a dense curve is its own marker.
+        if points.len() <= 40 {
+            ctx.draw_series(
+                points
+                    .iter()
+                    .map(|&(x, y, _)| Circle::new((x, y), 3, c.filled())),
+            )?;
+        }
         ctx.draw_series(points.iter().filter(|p| p.2.is_finite() && p.2 > 0.0).map(
             |&(x, y, e)| {
                 let low = (y - e).max(floor);
@@ -210,12 +277,15 @@ fn plot<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter
             },
         ))?;
     }
-    if chart.legend {
+    if let Some(corner) = chart.legend {
         ctx.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(200, 200, 200))
             .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::LowerLeft)
+            .position(match corner {
+                Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+                Corner::LowerRight => SeriesLabelPosition::LowerRight,
+            })
             .draw()?;
     }
     Ok(())
@@ -262,7 +332,8 @@ mod tests {
                 },
             ],
             reference: Some((100.0, "100%".into())),
-            legend: true,
+            legend: Some(Corner::LowerLeft),
+            log_x: false,
             log_y: false,
         }]
     }

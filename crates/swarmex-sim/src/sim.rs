@@ -110,6 +110,9 @@ pub struct Report {
     pub t90: Option<u64>,
     /// Share of the sensed cells that two or more robots sensed.
     pub overlap: f64,
+    /// Coverage over time: entry p is the first step at which at least p% of R and B was known, for
+    /// p = 0, 1, ... up to the highest whole percent reached (101 entries when complete).
+    pub percent_steps: Vec<u64>,
     /// Each robot, robot 0 first.
     pub robots: Vec<RobotReport>,
     /// Every configuration value used, map-dependent defaults filled in.
@@ -381,6 +384,7 @@ impl Simulation {
             t50: w.coverage.t50,
             t90: w.coverage.t90,
             overlap: w.coverage.overlap(),
+            percent_steps: w.coverage.percent_steps.clone(),
             robots,
             config: self.config.clone(),
         }

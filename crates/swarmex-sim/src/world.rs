@@ -56,6 +56,9 @@ pub struct Coverage {
     pub t50: Option<u64>,
     /// The first step at which 90% of the goal cells were known.
     pub t90: Option<u64>,
+    /// Entry p is the first step at which at least p% of the goal cells were known, for p = 0, 1, ...
+    /// up to the highest whole percent reached (so 101 entries once complete).
+    pub percent_steps: Vec<u64>,
 }
 
 impl Coverage {
@@ -72,6 +75,7 @@ impl Coverage {
             shared_cells: 0,
             t50: None,
             t90: None,
+            percent_steps: Vec::new(),
         }
     }
 
@@ -97,8 +101,14 @@ impl Coverage {
         }
     }
 
-    /// Notes `step` as the time when half, and 90%, of the goal became known, if it is the first.
-    pub fn note_progress(&mut self, known_fraction: f64, step: u64) {
+    /// Notes `step` as the time when half, and 90%, of the goal became known, if it is the first, and
+    /// as the time of every whole percent first reached with `known` of `total` goal cells known.
+    pub fn note_progress(&mut self, known_fraction: f64, known: usize, total: usize, step: u64) {
+        while self.percent_steps.len() <= 100
+            && known as u128 * 100 >= self.percent_steps.len() as u128 * total as u128
+        {
+            self.percent_steps.push(step);
+        }
         if self.t50.is_none() && known_fraction >= 0.5 {
             self.t50 = Some(step);
         }
@@ -120,7 +130,8 @@ impl World {
 
     /// Notes the step count as t50 or t90 when the goal has just become half or 90% known.
     pub(crate) fn note_progress(&mut self) {
+        let (total, left) = (self.goal.total(), self.goal.remaining());
         self.coverage
-            .note_progress(self.goal.known_fraction(), self.steps);
+            .note_progress(self.goal.known_fraction(), total - left, total, self.steps);
     }
 }

@@ -304,3 +304,34 @@ fn kernels_agree_on_whole_runs() {
         }
     }
 }
+
+#[test]
+fn percent_steps_follow_the_known_fraction() {
+    for env in [PaperEnv::Maze, PaperEnv::Random] {
+        let config = Config {
+            robots: 3,
+            ..Config::default()
+        };
+        let mut sim = Simulation::new(env.shipped(), &config).unwrap();
+        // The known goal cells after each step, counted from the ground truth's goal set.
+        let mut known_after: Vec<(usize, usize)> = Vec::new();
+        let report = sim.run_observed(|w| {
+            let total = w.goal.total();
+            let known = (0..w.known.len())
+                .filter(|&c| w.goal.contains(c) && !w.known[c].is_unknown())
+                .count();
+            known_after.push((known, total));
+        });
+        assert!(report.complete);
+        assert_eq!(report.percent_steps.len(), 101);
+        for (p, &step) in report.percent_steps.iter().enumerate() {
+            let first = known_after
+                .iter()
+                .position(|&(k, t)| k * 100 >= p * t)
+                .unwrap() as u64;
+            assert_eq!(step, first, "{env:?}: {p}%");
+        }
+        assert_eq!(report.t50, Some(report.percent_steps[50]));
+        assert_eq!(report.t90, Some(report.percent_steps[90]));
+    }
+}

@@ -52,6 +52,8 @@ struct RunJson<'a> {
     #[serde(flatten)]
     report: &'a Report,
     map: MapJson,
+    /// The known fraction of R and B after the first sensing (entry 0) and after each step.
+    coverage: &'a [f64],
 }
 
 #[derive(Serialize)]
@@ -85,17 +87,17 @@ pub fn run(args: Args) -> Result<()> {
     let mut sim =
         Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
-    let report = if args.png.is_some() {
-        sim.run_observed(|w| {
+    let mut coverage = Vec::new();
+    let report = sim.run_observed(|w| {
+        coverage.push(w.goal.known_fraction());
+        if args.png.is_some() {
             for (trail, &p) in trails.iter_mut().zip(&w.positions) {
                 if trail.last() != Some(&p) {
                     trail.push(p);
                 }
             }
-        })
-    } else {
-        sim.run()
-    };
+        }
+    });
     let elapsed = started.elapsed();
 
     if let Some(path) = &args.png {
@@ -111,6 +113,7 @@ pub fn run(args: Args) -> Result<()> {
         let doc = RunJson {
             report: &report,
             map: MapJson { width, height },
+            coverage: &coverage,
         };
         println!("{}", serde_json::to_string(&doc)?);
     } else {

@@ -14,7 +14,7 @@ use swarmex_lab::store;
 use swarmex_lab::{
     runner, summarise, Experiment, RunKey, RunRecord, RunSpec, Store, StoreError, SummaryRow,
 };
-use swarmex_render::charts::{self, Chart, Series};
+use swarmex_render::charts::{self, Chart, Corner, Series};
 use swarmex_sim::StageTimes;
 
 /// Options of every command that runs an experiment.
@@ -245,7 +245,8 @@ pub fn write_outputs(
             y_label: "efficiency (%)".into(),
             series,
             reference: Some((100.0, "100%".into())),
-            legend: true,
+            legend: Some(Corner::LowerLeft),
+            log_x: false,
             log_y: false,
         };
         let stem = file_stem(map);
@@ -263,7 +264,8 @@ pub fn write_outputs(
         y_label: "efficiency (%)".into(),
         series,
         reference: Some((100.0, "100%".into())),
-        legend: true,
+        legend: Some(Corner::LowerLeft),
+        log_x: false,
         log_y: false,
     };
     let both = [
@@ -280,7 +282,117 @@ pub fn write_outputs(
     if experiment.strategies.len() > 1 {
         write_comparison(dir, experiment, &rows)?;
     }
+    write_coverage(dir, experiment, records)?;
     Ok(rows)
+}
+
+/// Writes coverage-<map>.svg/png: the mean known fraction of R and B against steps. With one strategy,
+/// one panel with a line per team size (and swept values); with several, a panel per team size with a
+/// line per strategy, on a log step axis since their times differ by orders of magnitude.
+fn write_coverage(dir: &Path, experiment: &Experiment, records: &[RunRecord]) -> Result<()> {
+    use swarmex_lab::summary::coverage_curves;
+    let compare = experiment.strategies.len() > 1;
+    let curves = coverage_curves(experiment, records, 240, compare);
+    for map in &experiment.maps {
+        let here: Vec<_> = curves.iter().filter(|c| c.environment == *map).collect();
+        if here.is_empty() {
+            continue;
+        }
+        let label = |c: &swarmex_lab::summary::CoverageCurve, with_robots: bool| {
+            let mut parts = Vec::new();
+            if compare {
+                parts.push(c.strategy.clone());
+            }
+            for (s, v) in experiment.sweeps.iter().zip(&c.values) {
+                parts.push(format!("{}={v}", s.key));
+            }
+            if with_robots {
+                parts.push(format!(
+                    "{} robot{}",
+                    c.robots,
+                    if c.robots == 1 { "" } else { "s" }
+                ));
+            }
+            parts.join(" ")
+        };
+        let series = |curves: &[&swarmex_lab::summary::CoverageCurve], with_robots: bool| {
+            curves
+                .iter()
+                .enumerate()
+                .map(|(i, c)| Series {
+                    label: label(c, with_robots),
+                    colour: if compare {
+                        colour_of(&c.strategy, i, experiment.sweeps.is_empty())
+                    } else {
+                        i
+                    },
+                    dashed: !compare && i >= swarmex_render::PALETTE.len(),
+                    points: c
+                        .points
+                        .iter()
+                        .map(|&(t, f)| (t as f64, 100.0 * f, f64::NAN))
+                        .collect(),
+                })
+                .collect::<Vec<_>>()
+        };
+        let panel = |title: String, series: Vec<Series>, legend: bool| Chart {
+            title,
+            x_label: if compare { "steps (log)" } else { "steps" }.into(),
+            y_label: "known (% of R ∪ B)".into(),
+            series,
+            reference: None,
+            legend: legend.then_some(Corner::LowerRight),
+            log_x: compare,
+            log_y: false,
+        };
+        let (panels, columns, size) = if compare {
+            let mut sizes: Vec<usize> = here.iter().map(|c| c.robots).collect();
+            sizes.sort_unstable();
+            sizes.dedup();
+            let panels: Vec<Chart> = sizes
+                .iter()
+                .enumerate()
+                .map(|(k, &n)| {
+                    let of_size: Vec<_> = here.iter().copied().filter(|c| c.robots == n).collect();
+                    panel(
+                        format!(
+                            "Coverage in {map}, {n} robot{}",
+                            if n == 1 { "" } else { "s" }
+                        ),
+                        series(&of_size, false),
+                        k == 0,
+                    )
+                })
+                .collect();
+            let columns = panels.len().min(5);
+            let rows = panels.len().div_ceil(columns) as u32;
+            (panels, columns, (300 * columns as u32, 300 * rows))
+        } else {
+            (
+                vec![panel(
+                    format!("Coverage in {map}"),
+                    series(&here, true),
+                    true,
+                )],
+                1,
+                (720, 480),
+            )
+        };
+        let stem = file_stem(map);
+        write(
+            dir,
+            &format!("coverage-{stem}.svg"),
+            charts::svg(&panels, columns, size.0, size.1).as_bytes(),
+        )?;
+        let png = swarmex_render::png_bytes(&charts::png(&panels, columns, size.0, size.1))
+            .context("cannot encode PNG")?;
+        write(dir, &format!("coverage-{stem}.png"), &png)?;
+    }
+    Ok(())
+}
+
+fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<()> {
+    write_atomic(&dir.join(name), bytes)
 }
 
 /// Writes compare.md and, per map, compare-<map>.svg/png: each measure against team size, one line per
@@ -331,7 +443,8 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
                     .collect(),
                 reference: m.percent_of_lone_robot.then(|| (100.0, "100%".into())),
                 // Efficiency lines start at 100% and fall: their lower left is free for the legend.
-                legend: k == legend_panel,
+                legend: (k == legend_panel).then_some(Corner::LowerLeft),
+                log_x: false,
                 log_y: m.log_scale,
             })
             .collect();
