@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{rejects, stderr, stdout, swarmex, write};
+use common::{ok, rejects, stderr, stdout, swarmex, write};
 use serde_json::Value;
 use std::path::Path;
 
@@ -368,4 +368,64 @@ fn a_failed_png_write_leaves_nothing_behind() {
     );
     assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
     assert!(!target.exists());
+}
+
+/// Decodes a GIF into (delay, width, height) per frame.
+fn gif_frames(path: &Path) -> Vec<(u16, u16, u16)> {
+    let bytes = std::fs::read(path).unwrap();
+    let mut decoder = gif::DecodeOptions::new().read_info(&bytes[..]).unwrap();
+    let mut frames = Vec::new();
+    while let Some(f) = decoder.read_next_frame().unwrap() {
+        frames.push((f.delay, f.width, f.height));
+    }
+    frames
+}
+
+#[test]
+fn run_animates_into_a_gif() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.gif");
+    let p = path.to_str().unwrap();
+    let json = ok(&[
+        "run", "--env", "random", "--robots", "4", "--json", "--gif", p,
+    ]);
+    let v: Value = serde_json::from_str(&json).unwrap();
+    let steps = v["steps"].as_u64().unwrap() as usize;
+    let frames = gif_frames(&path);
+    assert_eq!(frames.len(), steps + 1, "the first sensing and every step");
+    assert!(frames.iter().all(|f| (f.1, f.2) == (500, 522)));
+    assert_eq!(
+        frames.last().unwrap().0,
+        100,
+        "the last frame holds a second"
+    );
+    assert!(frames[..steps].iter().all(|f| f.0 == 10));
+    // Every 5th step at 4 fps, and the last step.
+    let text = ok(&[
+        "run", "--env", "random", "--robots", "4", "--gif", p, "--every", "5", "--fps", "4",
+    ]);
+    let frames = gif_frames(&path);
+    assert_eq!(frames.len(), steps / 5 + 1 + usize::from(steps % 5 != 0));
+    assert_eq!(frames[0].0, 25);
+    assert!(
+        text.contains(&format!(
+            "animation: {p} ({} frames, one every 5 steps",
+            frames.len()
+        )),
+        "{text}"
+    );
+    rejects(&["run", "--gif", p, "--fps", "0"], "--fps");
+    rejects(&["run", "--gif", p, "--every", "0"], "--every");
+    let missing = dir.path().join("missing").join("a.gif");
+    let out = swarmex(&[
+        "run",
+        "--env",
+        "empty",
+        "--robots",
+        "1",
+        "--gif",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
 }

@@ -54,7 +54,7 @@ static FONT: Once = Once::new();
 
 /// Registers the bundled DejaVu Sans as plotters' sans-serif face (once per process), so that text renders
 /// the same everywhere without system fonts.
-fn register_font() {
+pub(crate) fn register_font() {
     FONT.call_once(|| {
         let bytes: &'static [u8] = include_bytes!("../fonts/DejaVuSans.ttf");
         plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)

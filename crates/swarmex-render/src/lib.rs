@@ -6,6 +6,7 @@
 //! DejaVu Sans so that text looks the same on every machine. The crate only builds images and SVG text;
 //! writing files is the caller's business.
 
+pub mod animation;
 pub mod charts;
 
 pub use image;

@@ -1,11 +1,12 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
 use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapArgs};
-use crate::output::write_png;
-use anyhow::Result;
+use crate::output::{write_atomic, write_png};
+use anyhow::{Context, Result};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_sim::{Report, Simulation};
 
 #[derive(clap::Args)]
@@ -41,9 +42,19 @@ pub struct Args {
     /// Draw the run (ground truth, what stayed unknown, trajectories) into this PNG file.
     #[arg(long, value_name = "FILE")]
     png: Option<PathBuf>,
-    /// Pixels per cell in the PNG [default: about 500 px on the longer side].
+    /// Pixels per cell in the PNG and GIF [default: about 500 px on the longer side].
     #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
     cell_px: Option<u32>,
+    /// Animate the run into this GIF file: what is known, each robot with its target and recent trail.
+    /// Large maps are drawn at most 800 px on a side, and frames are thinned to keep it under 20 MB.
+    #[arg(long, value_name = "FILE")]
+    gif: Option<PathBuf>,
+    /// Frames per second of the GIF.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=50))]
+    fps: u32,
+    /// Draw a GIF frame every K steps (more when the size limit demands).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    every: u64,
 }
 
 /// The JSON document of a run: the report, flattened, and the map it ran on.
@@ -88,7 +99,21 @@ pub fn run(args: Args) -> Result<()> {
         Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
     let mut coverage = Vec::new();
-    let report = sim.run_observed(|w| {
+    let mut animation = args.gif.as_ref().map(|_| {
+        Animation::new(
+            width,
+            height,
+            AnimationOptions {
+                fps: args.fps,
+                every: args.every,
+                cell_px: args.cell_px,
+                ..AnimationOptions::default()
+            },
+        )
+    });
+    let mut targets = Vec::new();
+    loop {
+        let w = sim.world();
         coverage.push(w.goal.known_fraction());
         if args.png.is_some() {
             for (trail, &p) in trails.iter_mut().zip(&w.positions) {
@@ -97,7 +122,24 @@ pub fn run(args: Args) -> Result<()> {
                 }
             }
         }
-    });
+        if let Some(a) = &mut animation {
+            targets.clear();
+            targets.extend(sim.plans().iter().map(|p| p.target));
+            targets.resize(w.positions.len(), None);
+            a.observe(
+                w.steps,
+                &w.known,
+                &w.positions,
+                &targets,
+                w.goal.known_fraction(),
+            );
+        }
+        if sim.end().is_some() {
+            break;
+        }
+        sim.step();
+    }
+    let report = sim.report();
     let elapsed = started.elapsed();
 
     if let Some(path) = &args.png {
@@ -107,6 +149,19 @@ pub fn run(args: Args) -> Result<()> {
             .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
         let img = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
         write_png(path, &img)?;
+    }
+    let mut gif_note = None;
+    if let (Some(path), Some(a)) = (&args.gif, animation) {
+        let (gw, gh) = a.size();
+        let gif = a.finish().context("cannot encode the GIF")?;
+        write_atomic(path, &gif.bytes)?;
+        gif_note = Some(format!(
+            "animation: {} ({} frames, one every {} steps, {gw}x{gh} px, {:.2} MB)",
+            path.display(),
+            gif.frames,
+            gif.every,
+            gif.bytes.len() as f64 / (1 << 20) as f64
+        ));
     }
 
     if args.json {
@@ -129,6 +184,9 @@ pub fn run(args: Args) -> Result<()> {
         println!("stages: {}", sim.stage_times().shares());
         if let Some(path) = &args.png {
             println!("picture: {}", path.display());
+        }
+        if let Some(note) = gif_note {
+            println!("{note}");
         }
     }
     Ok(())
