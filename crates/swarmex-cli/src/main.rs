@@ -19,6 +19,8 @@ struct Cli {
 enum Command {
     /// Run one exploration and print its summary (or JSON), optionally drawing it.
     Run(commands::run::Args),
+    /// Draw the paper's figures 2-9 for a moment of a run: snapshot, Self-/Others-Maps, candidates, gaps.
+    Figures(commands::figures::Args),
     /// Plan one moment from a JSON snapshot and print each robot's target and next step.
     Plan(commands::plan::Args),
     /// Run the paper's efficiency study (4 environments x 1-10 robots x 200 trials) and compare.
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
         Command::Plan(args) => commands::plan::run(args),
+        Command::Figures(args) => commands::figures::run(args),
         Command::Reproduce(args) => commands::reproduce::run(args),
         Command::Sweep(args) => commands::sweep::run(args),
         Command::Compare(args) => commands::compare::run(args),

@@ -429,3 +429,52 @@ fn run_animates_into_a_gif() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
 }
+
+#[test]
+fn figures_draws_every_picture_of_a_moment() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fig");
+    let o = out.to_str().unwrap();
+    let text = ok(&[
+        "figures", "--env", "maze", "--robots", "2", "--at", "7", "--out", o,
+    ]);
+    assert!(
+        text.starts_with("10 figures of 2 robots on maze after 7 steps"),
+        "{text}"
+    );
+    let mut names = vec!["trajectories.png".to_string(), "snapshot.png".to_string()];
+    for x in ["A", "B"] {
+        for kind in ["self", "others", "candidates", "gap"] {
+            names.push(format!("{kind}-{x}.png"));
+        }
+    }
+    for name in &names {
+        let img = image::open(out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // 50 x 50 cells at 10 px, framed.
+        assert!(
+            img.width() >= 520 && img.height() >= 534,
+            "{name}: {}x{}",
+            img.width(),
+            img.height()
+        );
+    }
+    assert!(!out.join("self-C.png").exists());
+    // The top-left map cell is the maze's border wall: dark in the trajectories (the ground truth),
+    // and in the snapshot unknown after 7 steps, at the frame's offset (10, 34).
+    let traj = image::open(out.join("trajectories.png")).unwrap().to_rgb8();
+    assert_eq!(*traj.get_pixel(15, 39), image::Rgb([40, 40, 40]));
+    let snap = image::open(out.join("snapshot.png")).unwrap().to_rgb8();
+    assert_eq!(*snap.get_pixel(15, 39), image::Rgb([160, 160, 172]));
+    rejects(
+        &["figures", "--env", "empty", "--at", "100000", "--out", o],
+        "--at 100000: the run ended after",
+    );
+    rejects(
+        &["figures", "--set", "strategy=minpos", "--out", o],
+        "the figures show the Tang-Jarvis planner's maps",
+    );
+    rejects(
+        &["figures", "--map", "/nonexistent.map", "--out", o],
+        "nonexistent.map",
+    );
+}

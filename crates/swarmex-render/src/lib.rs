@@ -8,6 +8,7 @@
 
 pub mod animation;
 pub mod charts;
+pub mod figures;
 
 pub use image;
 use image::{Rgb, RgbImage};

@@ -1,6 +1,7 @@
 //! One module per subcommand; `study` holds what the experiment commands share.
 
 pub mod compare;
+pub mod figures;
 pub mod generate;
 pub mod maps;
 pub mod merge;

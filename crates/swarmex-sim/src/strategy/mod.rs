@@ -20,7 +20,7 @@ pub use minpos::MinPos;
 pub use nearest_frontier::NearestFrontier;
 pub use potential_field::{PotentialField, PotentialFieldParams};
 pub use random_walk::RandomWalk;
-pub use tang_jarvis::{TangJarvis, TangJarvisParams};
+pub use tang_jarvis::{explain, Explanation, TangJarvis, TangJarvisParams};
 pub use voronoi::VoronoiFrontier;
 
 use crate::config::{Config, StrategyKind};

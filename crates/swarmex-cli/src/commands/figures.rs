@@ -1,0 +1,228 @@
+//! `swarmex figures`: the paper's figures 2-9 for any map and moment of a Tang-Jarvis run.
+
+use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapArgs};
+use crate::output::write_png;
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+use swarmex_grid::{Grid, Knowledge};
+use swarmex_render::figures::{self, robot_label, Label, Legend};
+use swarmex_sim::strategy::{self, explain};
+use swarmex_sim::{rng_for, Plan, Simulation, StrategyKind, Stream, TeamView};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A built-in environment of the paper [default: random].
+    #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
+    env: Option<String>,
+    /// A map file: MovingAI `.map`, ROS map_server `.yaml`, a `.pgm`/`.png` image, or ASCII `.txt`.
+    #[arg(long, value_name = "FILE")]
+    map: Option<PathBuf>,
+    #[command(flatten)]
+    resample: MapArgs,
+    /// Number of robots.
+    #[arg(long, default_value = "3", allow_hyphen_values = true)]
+    robots: String,
+    /// Seed of every random choice [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    seed: Option<String>,
+    /// The moment drawn: after this many steps (the paper's figure 3 is after 5).
+    #[arg(long, default_value_t = 5)]
+    at: u64,
+    /// The folder to write into.
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    out: PathBuf,
+    /// Pixels per cell [default: about 500 px on the longer side].
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
+    cell_px: Option<u32>,
+    #[command(flatten)]
+    config: ConfigArgs,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let mut config = args.config.load()?;
+    apply_flag(&mut config, "env", "map", args.env.clone())?;
+    args.resample.apply(&mut config, args.map.as_deref())?;
+    apply_flag(&mut config, "robots", "robots", Some(args.robots.clone()))?;
+    apply_flag(&mut config, "seed", "seed", args.seed.clone())?;
+    if config.strategy != StrategyKind::TangJarvis {
+        return Err(bad(format!(
+            "strategy = {}: the figures show the Tang-Jarvis planner's maps; use `swarmex run --png` \
+             to draw another strategy's run",
+            config.strategy
+        )));
+    }
+    let loaded = load_map(&config, Path::new(""))?;
+    let config = config
+        .in_cells(loaded.map.resolution)
+        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let LoadedMap { truth, .. } = loaded;
+    let (width, height) = (truth.width(), truth.height());
+    let mut sim =
+        Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let n = sim.world().positions.len();
+    let mut trails: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut moment: Option<(Grid<Knowledge>, Vec<usize>)> = None;
+    let report = sim.run_observed(|w| {
+        for (trail, &p) in trails.iter_mut().zip(&w.positions) {
+            if trail.last() != Some(&p) {
+                trail.push(p);
+            }
+        }
+        if w.steps == args.at {
+            moment = Some((w.known.clone(), w.positions.clone()));
+        }
+    });
+    let Some((known, positions)) = moment else {
+        return Err(bad(format!(
+            "--at {}: the run ended after {} steps; choose a moment up to {}",
+            args.at, report.steps, report.steps
+        )));
+    };
+    let px = args
+        .cell_px
+        .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let save = |name: &str, img: &swarmex_render::image::RgbImage| -> Result<()> {
+        write_png(&args.out.join(name), img)
+    };
+    let map = &config.map;
+    let mut written = Vec::new();
+
+    // Figure 2: the whole run.
+    let world = sim.world();
+    let raster = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
+    let labels: Vec<Label> = trails
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let &start = t.first()?;
+            let (x, y) = (start % width, start / width);
+            Some(Label {
+                text: robot_label(i),
+                at: ((x as f32 + 0.5) * px as f32, (y as f32 + 0.5) * px as f32),
+            })
+        })
+        .collect();
+    let outcome = match report.reason {
+        None => format!("complete after {} steps", report.steps),
+        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
+    };
+    let mut keys = vec![
+        (Some(swarmex_render::FREE), "free".to_string()),
+        (Some(swarmex_render::OBSTACLE), "obstacle".to_string()),
+        (
+            Some(swarmex_render::UNKNOWN_FREE),
+            "never sensed".to_string(),
+        ),
+    ];
+    keys.extend((0..n).map(|i| {
+        let colour = swarmex_render::robot_colour(i);
+        (Some(colour), format!("robot {}", robot_label(i)))
+    }));
+    keys.push((
+        None,
+        "discs: large at the start, small at the end".to_string(),
+    ));
+    let img = figures::frame(
+        &raster,
+        &format!("Trajectories: {n} robots on {map}, {outcome}"),
+        &Legend::Keys(keys),
+        &labels,
+    );
+    save("trajectories.png", &img)?;
+    written.push("trajectories.png".to_string());
+
+    // Figure 3: the moment.
+    let img = figures::snapshot(
+        &known,
+        &positions,
+        px,
+        &format!(
+            "The shared map after {} steps: {n} robots on {map}",
+            args.at
+        ),
+    );
+    save("snapshot.png", &img)?;
+    written.push("snapshot.png".to_string());
+
+    // Figures 4-9, per robot, with the target the planner picks at this moment.
+    let view = TeamView {
+        known: &known,
+        positions: &positions,
+        corner_cutting: config.corner_cutting,
+    };
+    let mut plans = vec![Plan::default(); n];
+    strategy::from_config(&config).plan(
+        &view,
+        &mut rng_for(config.seed, Stream::Strategy),
+        &mut plans,
+    );
+    for i in 0..n {
+        let x = robot_label(i);
+        let e = explain(&view, i);
+        let pictures = [
+            (
+                format!("self-{x}.png"),
+                figures::distance_map(
+                    &e.self_map,
+                    &known,
+                    &positions,
+                    px,
+                    &format!("Self-Map S of robot {x}: distance from {x}, other robots blocked"),
+                    "S",
+                ),
+            ),
+            (
+                format!("others-{x}.png"),
+                figures::distance_map(
+                    &e.others_map,
+                    &known,
+                    &positions,
+                    px,
+                    &format!("Others-Map O of robot {x}: distance from the nearest other robot"),
+                    "O",
+                ),
+            ),
+            (
+                format!("candidates-{x}.png"),
+                figures::candidates(
+                    &known,
+                    &positions,
+                    &e.candidates,
+                    px,
+                    &format!("Candidates of robot {x}: {} cells", e.candidates.len()),
+                ),
+            ),
+            (
+                format!("gap-{x}.png"),
+                figures::gaps(
+                    &known,
+                    &positions,
+                    i,
+                    |c| e.gap(c),
+                    plans[i].target,
+                    px,
+                    &match plans[i].target {
+                        Some(t) => {
+                            format!("O - S for robot {x}: target ({}, {})", t % width, t / width)
+                        }
+                        None => format!("O - S for robot {x}: no candidate, it stays"),
+                    },
+                ),
+            ),
+        ];
+        for (name, img) in pictures {
+            save(&name, &img)?;
+            written.push(name);
+        }
+    }
+    println!(
+        "{} figures of {n} robots on {map} after {} steps (the run: {outcome}) in {}: {}",
+        written.len(),
+        args.at,
+        args.out.display(),
+        written.join(", ")
+    );
+    Ok(())
+}
