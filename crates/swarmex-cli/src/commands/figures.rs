@@ -158,7 +158,7 @@ pub fn run(args: Args) -> Result<()> {
         &mut rng_for(config.seed, Stream::Strategy),
         &mut plans,
     );
-    for i in 0..n {
+    for (i, plan) in plans.iter().enumerate() {
         let x = robot_label(i);
         let e = explain(&view, i);
         let pictures = [
@@ -201,9 +201,9 @@ pub fn run(args: Args) -> Result<()> {
                     &positions,
                     i,
                     |c| e.gap(c),
-                    plans[i].target,
+                    plan.target,
                     px,
-                    &match plans[i].target {
+                    &match plan.target {
                         Some(t) => {
                             format!("O - S for robot {x}: target ({}, {})", t % width, t / width)
                         }
