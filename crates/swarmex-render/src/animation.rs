@@ -29,7 +29,8 @@ pub struct AnimationOptions {
     pub every: u64,
     /// The longest side of the map in pixels, at most.
     pub max_side: u32,
-    /// Pixels per cell when the map fits `max_side` (default: about 500 px on the longer side).
+    /// Pixels per cell when the map fits `max_side` [default: 700 / the longer side, from 1 to 10: a
+    /// 50 x 50 map at 500 px, a 256 x 256 one at 512].
     pub cell_px: Option<u32>,
     /// The largest file, in bytes.
     pub max_bytes: usize,
@@ -92,7 +93,7 @@ impl Animation {
         let side = grid_width.max(grid_height).max(1) as f32;
         let wanted = options
             .cell_px
-            .unwrap_or_else(|| crate::default_cell_px(grid_width, grid_height))
+            .unwrap_or_else(|| (700 / grid_width.max(grid_height).max(1)).clamp(1, 10) as u32)
             .max(1) as f32;
         let scale = wanted.min(options.max_side.max(16) as f32 / side);
         let width = ((grid_width as f32 * scale).ceil() as u32).max(1);

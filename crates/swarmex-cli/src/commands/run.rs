@@ -42,7 +42,8 @@ pub struct Args {
     /// Draw the run (ground truth, what stayed unknown, trajectories) into this PNG file.
     #[arg(long, value_name = "FILE")]
     png: Option<PathBuf>,
-    /// Pixels per cell in the PNG and GIF [default: about 500 px on the longer side].
+    /// Pixels per cell in the PNG and the GIF [default: about 500 px on the longer side for the PNG;
+    /// 700 / the longer side, from 1 to 10, for the GIF].
     #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
     cell_px: Option<u32>,
     /// Animate the run into this GIF file: what is known, each robot with its target and recent trail.
