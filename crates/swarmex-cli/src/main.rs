@@ -31,6 +31,8 @@ enum Command {
     Compare(commands::compare::Args),
     /// Merge results folders of one experiment (e.g. its shards) and rebuild summaries and charts.
     Merge(commands::merge::Args),
+    /// Time the distance transform, the planner's kernels and a whole run on this machine.
+    Bench(commands::bench::Args),
     /// Look at map files (show) and convert them between MovingAI, ROS YAML + PGM, PNG and ASCII.
     Maps(commands::maps::Args),
     /// Write one of the paper's environments, freshly generated from a seed, as an ASCII map.
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => commands::compare::run(args),
         Command::Merge(args) => commands::merge::run(args),
         Command::Generate(args) => commands::generate::run(args),
+        Command::Bench(args) => commands::bench::run(args),
         Command::Maps(args) => commands::maps::run(args),
     };
     match result {

@@ -478,3 +478,27 @@ fn figures_draws_every_picture_of_a_moment() {
         "nonexistent.map",
     );
 }
+
+#[test]
+fn both_kernels_give_the_same_run_and_plan() {
+    let run = |kernel: &str| {
+        let text = ok(&[
+            "run", "--env", "chamber", "--robots", "7", "--seed", "2", "--json", "--kernel", kernel,
+        ]);
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["config"]["kernel"], kernel);
+        v["config"]["kernel"] = Value::Null;
+        v
+    };
+    assert_eq!(run("two-label"), run("per-robot"));
+    let dir = tempfile::tempdir().unwrap();
+    let snapshot = write(
+        dir.path(),
+        "s.json",
+        concat!("{", "\"rows\": [\"#########\", \"#..?????#\", \"#..?????#\", \"#...????#\", \"#########\"], \"robots\": [[1, 1], [2, 3], [1, 2]]}"),
+    );
+    let a = ok(&["plan", &snapshot, "--kernel", "two-label"]);
+    let b = ok(&["plan", &snapshot, "--kernel", "per-robot"]);
+    assert_eq!(a, b);
+    rejects(&["run", "--kernel", "fast"], "--kernel");
+}

@@ -3,8 +3,10 @@
 //! - [`experiment`]: experiment files and the run set they describe, with SPEC 9's seeding;
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
-//! - [`summary`]: means, confidence intervals and efficiencies.
+//! - [`summary`]: means, confidence intervals and efficiencies;
+//! - [`bench`]: the workloads of `swarmex bench`.
 
+pub mod bench;
 pub mod experiment;
 pub mod record;
 pub mod runner;

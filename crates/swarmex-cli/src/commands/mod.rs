@@ -1,5 +1,6 @@
 //! One module per subcommand; `study` holds what the experiment commands share.
 
+pub mod bench;
 pub mod compare;
 pub mod figures;
 pub mod generate;

@@ -34,6 +34,10 @@ pub struct Args {
     /// Which candidate the planner takes [default: max-gap].
     #[arg(long, value_parser = ["max-gap", "nearest-own"])]
     selection: Option<String>,
+    /// How the Tang-Jarvis planner finds each cell's nearest robots: one two-label sweep for the team,
+    /// or one Self-Map per robot (the reference; same results, slower) [default: two-label].
+    #[arg(long, value_parser = ["two-label", "per-robot"])]
+    kernel: Option<String>,
     #[command(flatten)]
     config: ConfigArgs,
 }
@@ -54,6 +58,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut config = args.config.load()?;
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
     apply_flag(&mut config, "selection", "selection", args.selection)?;
+    apply_flag(&mut config, "kernel", "kernel", args.kernel)?;
     let (known, positions) = match &args.snapshot {
         Some(path) => {
             let text = read_text(path, "snapshot")?;

@@ -31,6 +31,10 @@ pub struct Args {
     /// Which candidate the planner takes [default: max-gap].
     #[arg(long, value_parser = ["max-gap", "nearest-own"])]
     selection: Option<String>,
+    /// How the Tang-Jarvis planner finds each cell's nearest robots: one two-label sweep for the team,
+    /// or one Self-Map per robot (the reference; same results, slower) [default: two-label].
+    #[arg(long, value_parser = ["two-label", "per-robot"])]
+    kernel: Option<String>,
     /// Stop, incomplete, after this many steps [default: 20 x cells].
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     max_steps: Option<String>,
@@ -82,6 +86,7 @@ pub fn run(args: Args) -> Result<()> {
     apply_flag(&mut config, "seed", "seed", args.seed)?;
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
     apply_flag(&mut config, "selection", "selection", args.selection)?;
+    apply_flag(&mut config, "kernel", "kernel", args.kernel)?;
     apply_flag(&mut config, "max-steps", "max_steps", args.max_steps)?;
 
     let loaded = load_map(&config, Path::new(""))?;

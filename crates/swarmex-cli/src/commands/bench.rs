@@ -1,0 +1,176 @@
+//! `swarmex bench`: how fast the distance transform, the planner and a whole run are on this machine,
+//! printed as tables (the workloads are in `swarmex_lab::bench`).
+
+use crate::input::bad;
+use anyhow::Result;
+use std::time::Duration;
+use swarmex_grid::{Grid, Terrain};
+use swarmex_lab::bench::{self, GridKind};
+use swarmex_sim::Kernel;
+
+/// The large map of the planner and whole-run benchmarks: MovingAI's den520d, upscaled 4 x.
+const DEN520D: &str = include_str!("../../../../maps/real/den520d.map");
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Which planner kernels to time: both side by side (with their ratio), or one.
+    #[arg(long, value_parser = ["both", "two-label", "per-robot"], default_value = "both")]
+    kernel: String,
+    /// Team sizes of the planner benchmark, comma-separated.
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        default_value = "1,4,16,64,256,1024"
+    )]
+    robots: Vec<usize>,
+    /// Team size of the whole-run benchmark (0 to skip it).
+    #[arg(long, value_name = "N", default_value_t = 64)]
+    run_robots: usize,
+    /// A short version: DT up to 1024 x 1024, the per-robot reference up to 64 robots, no whole run.
+    #[arg(long)]
+    quick: bool,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if let Some(&n) = args.robots.iter().find(|&&n| n == 0 || n > 1 << 20) {
+        return Err(bad(format!(
+            "--robots {n}: expected team sizes from 1 to 1048576"
+        )));
+    }
+    let (two, per) = match args.kernel.as_str() {
+        "two-label" => (true, false),
+        "per-robot" => (false, true),
+        _ => (true, true),
+    };
+    println!("# swarmex bench\n");
+    println!(
+        "{} build, {} threads available; times are the fastest of several repetitions.\n",
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        },
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+
+    // 1. The DT alone.
+    let sides: &[usize] = if args.quick {
+        &[50, 256, 1024]
+    } else {
+        &[50, 256, 1024, 2048]
+    };
+    println!("## Distance transform: one source, the sweep alone (mask built once), ns per cell\n");
+    print!("| grid |");
+    for s in sides {
+        print!(" {s}x{s} |");
+    }
+    println!("\n|---|{}", "---:|".repeat(sides.len()));
+    for kind in GridKind::ALL {
+        print!("| {} |", kind.name());
+        for &side in sides {
+            let grid = bench::bench_grid(kind, side);
+            let t = bench::time_dt(&grid, 3, Duration::from_millis(300));
+            print!(" {:.1} |", t.ns_per_cell());
+        }
+        println!();
+    }
+
+    // 2. One planning step of a team.
+    let map = bench::upscale(&parse_movingai(DEN520D)?, 4);
+    let cells = map.len();
+    println!(
+        "\n## Planner step: Tang-Jarvis on den520d upscaled 4x ({}x{}, {} cells), robots placed uniformly\n",
+        map.width(),
+        map.height(),
+        cells
+    );
+    println!("| robots | two-label | per-robot | per-robot / two-label | peak memory (two-label) | steps/s (two-label) |");
+    println!("|---:|---:|---:|---:|---:|---:|");
+    for &n in &args.robots {
+        let reps = if n >= 256 { 2 } else { 5 };
+        let mut row = format!("| {n} |");
+        let mut fast = None;
+        if two {
+            memory::reset_peak();
+            let (t, _) = bench::time_plan(&map, n, Kernel::TwoLabel, reps)
+                .map_err(|e| bad(format!("{n} robots: {e}")))?;
+            fast = Some(t);
+            row.push_str(&format!(" {} |", ms(t)));
+            let peak = memory::peak_mib().map_or("n/a".to_string(), |m| format!("{m:.0} MiB"));
+            // Filled in below, after the reference.
+            row.push_str(&format!("{{ref}}| {peak} | {:.1} |", 1.0 / t.as_secs_f64()));
+        }
+        let reference = per && (!args.quick || n <= 64);
+        let slow = if reference {
+            let (t, _) = bench::time_plan(&map, n, Kernel::PerRobot, if n >= 64 { 1 } else { 3 })
+                .map_err(|e| bad(format!("{n} robots: {e}")))?;
+            Some(t)
+        } else {
+            None
+        };
+        let reference_cells = match (slow, fast) {
+            (Some(s), Some(f)) => {
+                format!(" {} | {:.1}x ", ms(s), s.as_secs_f64() / f.as_secs_f64())
+            }
+            (Some(s), None) => format!(" {} | ", ms(s)),
+            (None, _) => " skipped | ".to_string(),
+        };
+        if two {
+            println!("{}", row.replace("{ref}", &reference_cells));
+        } else {
+            println!("| {n} | |{reference_cells}| | |");
+        }
+    }
+
+    // 3. A whole run.
+    if !args.quick && args.run_robots > 0 {
+        let n = args.run_robots;
+        let (t, report) = bench::time_run(&map, n, Kernel::TwoLabel)
+            .map_err(|e| bad(format!("{n} robots: {e}")))?;
+        println!(
+            "\n## Whole run: {n} robots on den520d upscaled 4x, two-label kernel\n\n{} after {} steps \
+             in {:.1} s: {:.1} ms per step",
+            if report.complete { "complete" } else { "INCOMPLETE" },
+            report.steps,
+            t.as_secs_f64(),
+            1e3 * t.as_secs_f64() / report.steps.max(1) as f64
+        );
+    }
+    Ok(())
+}
+
+fn ms(d: Duration) -> String {
+    let ms = d.as_secs_f64() * 1e3;
+    if ms >= 100.0 {
+        format!("{ms:.0} ms")
+    } else {
+        format!("{ms:.2} ms")
+    }
+}
+
+fn parse_movingai(text: &str) -> Result<Grid<Terrain>> {
+    let map = swarmex_maps::parse(
+        text.as_bytes(),
+        swarmex_maps::Format::MovingAi,
+        &Default::default(),
+    )
+    .map_err(|e| anyhow::anyhow!("the bundled den520d: {e:?}"))?;
+    Ok(map.truth())
+}
+
+/// The process's peak resident memory, where the system tells it (Linux).
+mod memory {
+    /// Resets the peak to the current resident size (Linux: `5` into `/proc/self/clear_refs`).
+    pub fn reset_peak() {
+        let _ = std::fs::write("/proc/self/clear_refs", "5");
+    }
+
+    /// Returns the peak resident size since the last reset, in MiB (`VmHWM`), or `None` elsewhere.
+    pub fn peak_mib() -> Option<f64> {
+        let status = std::fs::read_to_string("/proc/self/status").ok()?;
+        let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+        let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kib / 1024.0)
+    }
+}

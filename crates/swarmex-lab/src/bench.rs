@@ -1,0 +1,252 @@
+//! The workloads of `swarmex bench`, and their timing: the distance transform per cell on grids of every
+//! size and kind, one planning step of a large team with either kernel, and a whole run.
+//!
+//! Every workload is seeded, so two runs of the bench time the same work. Times are wall-clock minima
+//! over repetitions (the least disturbed run), taken with [`std::time::Instant`].
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::{Duration, Instant};
+use swarmex_dt::{Dist, DistanceTransform, Mask, OPEN};
+use swarmex_grid::{Components, Grid, Knowledge, Terrain};
+use swarmex_sim::envs::PaperEnv;
+use swarmex_sim::{
+    rng_for, strategy, Config, Kernel, Plan, Report, SimError, Simulation, StartMode, Stream,
+    TeamView,
+};
+
+/// The kinds of grid the DT is timed on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GridKind {
+    /// No obstacle but the border.
+    Empty,
+    /// 20% of the cells obstacles, uniformly at random, the cells cut off from the largest region walled.
+    Random,
+    /// The paper's maze generator at the given size.
+    Maze,
+}
+
+impl GridKind {
+    /// Every kind, in table order.
+    pub const ALL: [GridKind; 3] = [GridKind::Empty, GridKind::Random, GridKind::Maze];
+
+    /// Returns the kind's name in the table.
+    pub fn name(self) -> &'static str {
+        match self {
+            GridKind::Empty => "empty",
+            GridKind::Random => "random",
+            GridKind::Maze => "maze",
+        }
+    }
+}
+
+/// Returns a `side` x `side` ground truth of `kind`, seeded.
+pub fn bench_grid(kind: GridKind, side: usize) -> Grid<Terrain> {
+    match kind {
+        GridKind::Empty => PaperEnv::Empty.generate(side, side, 1),
+        GridKind::Maze => PaperEnv::Maze.generate(side, side, 1),
+        GridKind::Random => {
+            let mut rng = ChaCha8Rng::seed_from_u64(7);
+            let mut g = Grid::new(side, side, Terrain::Free);
+            for c in g.cells_mut() {
+                if rng.random_bool(0.2) {
+                    *c = Terrain::Obstacle;
+                }
+            }
+            let components = Components::new(&g, false);
+            let main = components.largest();
+            for i in 0..g.len() {
+                if components.label(i) != main {
+                    g[i] = Terrain::Obstacle;
+                }
+            }
+            g
+        }
+    }
+}
+
+/// Returns the free cell nearest the centre of `g` (by index from the centre onwards, then before).
+pub fn central_free_cell(g: &Grid<Terrain>) -> usize {
+    let mid = g.index(g.width() / 2, g.height() / 2);
+    (mid..g.len())
+        .chain(0..mid)
+        .find(|&i| g[i] == Terrain::Free)
+        .expect("a free cell")
+}
+
+/// One timed DT.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DtTiming {
+    /// Cells of the grid (width x height).
+    pub cells: usize,
+    /// Cells the wave settled.
+    pub settled: usize,
+    /// The fastest sweep.
+    pub best: Duration,
+    /// Repetitions.
+    pub reps: u32,
+}
+
+impl DtTiming {
+    /// Returns nanoseconds per grid cell of the fastest sweep.
+    pub fn ns_per_cell(&self) -> f64 {
+        self.best.as_secs_f64() * 1e9 / self.cells as f64
+    }
+}
+
+/// Times the single-source DT from the central free cell of `truth` (all free cells open, as unknown
+/// cells are for planning), the mask built once: the sweep alone, the best of at least `reps`
+/// repetitions and of as many as fit in `budget`.
+pub fn time_dt(truth: &Grid<Terrain>, reps: u32, budget: Duration) -> DtTiming {
+    let known = truth.map(|t| match t {
+        Terrain::Free => Knowledge::Unknown,
+        Terrain::Obstacle => Knowledge::Obstacle,
+    });
+    let mut mask = Mask::new();
+    mask.build(&known);
+    let source = mask.padded(central_free_cell(truth)) as u32;
+    let mut dt = DistanceTransform::new();
+    let mut out: Vec<Dist> = Vec::new();
+    dt.run(&mask, &[source], false, &mut out); // warm up: buffers sized, pages touched
+    let settled = out.iter().filter(|d| d.is_reachable()).count();
+    let started = Instant::now();
+    let mut best = Duration::MAX;
+    let mut done = 0;
+    while done < reps || (started.elapsed() < budget && done < 1000) {
+        let t = Instant::now();
+        dt.run(&mask, &[source], false, &mut out);
+        best = best.min(t.elapsed());
+        done += 1;
+    }
+    debug_assert!(mask.get(source as usize) == OPEN);
+    DtTiming {
+        cells: truth.len(),
+        settled,
+        best,
+        reps: done,
+    }
+}
+
+/// Returns `truth` with every cell made a `k` x `k` block: a larger map of the same shape.
+pub fn upscale(truth: &Grid<Terrain>, k: usize) -> Grid<Terrain> {
+    let (w, h) = (truth.width() * k, truth.height() * k);
+    let mut out = Grid::new(w, h, Terrain::Free);
+    for y in 0..h {
+        for x in 0..w {
+            let i = out.index(x, y);
+            out[i] = truth[truth.index(x / k, y / k)];
+        }
+    }
+    out
+}
+
+/// The configuration of the planner benchmarks: `robots` Tang-Jarvis robots placed uniformly at random
+/// (seed 1) over the largest free region, with `kernel`.
+pub fn team_config(robots: usize, kernel: Kernel) -> Config {
+    Config {
+        robots,
+        kernel,
+        start: StartMode::Uniform,
+        seed: 1,
+        ..Config::default()
+    }
+}
+
+/// Times one Tang-Jarvis planning step of `robots` robots on `truth` at the start of a run (after the
+/// first sensing), the best of `reps` after one warm-up step; returns it with the number of robots that
+/// got a target.
+pub fn time_plan(
+    truth: &Grid<Terrain>,
+    robots: usize,
+    kernel: Kernel,
+    reps: u32,
+) -> Result<(Duration, usize), SimError> {
+    let config = team_config(robots, kernel);
+    let sim = Simulation::new(truth.clone(), &config)?;
+    let w = sim.world();
+    let view = TeamView {
+        known: &w.known,
+        positions: &w.positions,
+        corner_cutting: config.corner_cutting,
+    };
+    let mut planner = strategy::from_config(&config);
+    let mut plans = vec![Plan::default(); robots];
+    let mut rng = rng_for(config.seed, Stream::Strategy);
+    planner.plan(&view, &mut rng, &mut plans);
+    let mut best = Duration::MAX;
+    for _ in 0..reps.max(1) {
+        let t = Instant::now();
+        planner.plan(&view, &mut rng, &mut plans);
+        best = best.min(t.elapsed());
+    }
+    let with_target = plans.iter().filter(|p| p.target.is_some()).count();
+    Ok((best, with_target))
+}
+
+/// Runs `robots` Tang-Jarvis robots (see [`team_config`]) on `truth` to the end and returns the wall
+/// time and the report.
+pub fn time_run(
+    truth: &Grid<Terrain>,
+    robots: usize,
+    kernel: Kernel,
+) -> Result<(Duration, Report), SimError> {
+    let config = team_config(robots, kernel);
+    let t = Instant::now();
+    let mut sim = Simulation::new(truth.clone(), &config)?;
+    let report = sim.run();
+    Ok((t.elapsed(), report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grids_have_their_size_and_kind() {
+        for kind in GridKind::ALL {
+            let g = bench_grid(kind, 64);
+            assert_eq!((g.width(), g.height()), (64, 64));
+            let obstacles = g
+                .cells()
+                .iter()
+                .filter(|&&t| t == Terrain::Obstacle)
+                .count();
+            match kind {
+                GridKind::Empty => assert_eq!(obstacles, 4 * 63),
+                GridKind::Random => assert!(obstacles > 64 * 64 / 6, "{obstacles}"),
+                GridKind::Maze => assert!(obstacles > 64 * 64 / 4, "{obstacles}"),
+            }
+        }
+    }
+
+    #[test]
+    fn the_dt_settles_the_whole_free_region() {
+        for kind in GridKind::ALL {
+            let g = bench_grid(kind, 40);
+            let t = time_dt(&g, 2, Duration::ZERO);
+            let free = Components::new(&g, false);
+            let region = free.label(central_free_cell(&g));
+            let reachable = (0..g.len()).filter(|&i| free.label(i) == region).count();
+            assert_eq!(t.settled, reachable, "{kind:?}");
+            assert!(t.reps >= 2 && t.ns_per_cell() > 0.0);
+        }
+    }
+
+    #[test]
+    fn upscaling_keeps_the_shape() {
+        let g = swarmex_grid::ascii::parse("#.\n..\n").unwrap();
+        let big = upscale(&g, 3);
+        assert_eq!((big.width(), big.height()), (6, 6));
+        assert_eq!(big[big.index(2, 2)], Terrain::Obstacle);
+        assert_eq!(big[big.index(3, 2)], Terrain::Free);
+    }
+
+    #[test]
+    fn both_kernels_plan_the_same_step() {
+        let map = bench_grid(GridKind::Random, 80);
+        let a = time_plan(&map, 12, Kernel::TwoLabel, 1).unwrap().1;
+        let b = time_plan(&map, 12, Kernel::PerRobot, 1).unwrap().1;
+        assert_eq!(a, b);
+        assert!(a > 0);
+    }
+}
