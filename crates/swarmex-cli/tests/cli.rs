@@ -502,3 +502,28 @@ fn both_kernels_give_the_same_run_and_plan() {
     assert_eq!(a, b);
     rejects(&["run", "--kernel", "fast"], "--kernel");
 }
+
+#[test]
+fn bench_prints_its_tables() {
+    let text = ok(&["bench", "--quick", "--robots", "1,3", "--kernel", "both"]);
+    for heading in [
+        "## Distance transform",
+        "| grid | 50x50 | 256x256 | 1024x1024 |",
+        "## Planner step: Tang-Jarvis on den520d upscaled 4x (1024x1028",
+    ] {
+        assert!(text.contains(heading), "{heading} in {text}");
+    }
+    for kind in ["empty", "random", "maze"] {
+        let row = text.lines().find(|l| l.starts_with(&format!("| {kind} |"))).unwrap();
+        let figures: Vec<f64> = row
+            .split('|')
+            .filter_map(|f| f.trim().parse().ok())
+            .collect();
+        assert_eq!(figures.len(), 3, "{row}");
+        assert!(figures.iter().all(|&ns| ns > 0.0 && ns < 10_000.0), "{row}");
+    }
+    let three = text.lines().find(|l| l.starts_with("| 3 |")).unwrap();
+    assert!(three.contains(" ms |") && three.contains("x |"), "{three}");
+    assert!(!text.contains("## Whole run"), "--quick skips the whole run");
+    rejects(&["bench", "--robots", "0"], "--robots 0");
+}
