@@ -514,7 +514,10 @@ fn bench_prints_its_tables() {
         assert!(text.contains(heading), "{heading} in {text}");
     }
     for kind in ["empty", "random", "maze"] {
-        let row = text.lines().find(|l| l.starts_with(&format!("| {kind} |"))).unwrap();
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&format!("| {kind} |")))
+            .unwrap();
         let figures: Vec<f64> = row
             .split('|')
             .filter_map(|f| f.trim().parse().ok())
@@ -524,6 +527,9 @@ fn bench_prints_its_tables() {
     }
     let three = text.lines().find(|l| l.starts_with("| 3 |")).unwrap();
     assert!(three.contains(" ms |") && three.contains("x |"), "{three}");
-    assert!(!text.contains("## Whole run"), "--quick skips the whole run");
+    assert!(
+        !text.contains("## Whole run"),
+        "--quick skips the whole run"
+    );
     rejects(&["bench", "--robots", "0"], "--robots 0");
 }

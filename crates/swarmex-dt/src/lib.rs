@@ -35,12 +35,14 @@
 mod mask;
 mod nearest;
 mod nearest_bits;
+mod nearest_sets;
 mod sweep;
 mod transform;
 
 pub use mask::{Mask, BLOCKED, OPEN, WALL};
 pub use nearest::{Label, NearestTwo, NO_SOURCE};
 pub use nearest_bits::{NearestBits, MAX_SOURCES};
+pub use nearest_sets::NearestSets;
 
 /// What a two-label kernel ([`NearestTwo`], [`NearestBits`]) gives per padded cell after a run.
 pub trait NearestLabels {
@@ -69,6 +71,23 @@ impl NearestLabels for NearestTwo {
     }
     fn dist_from(&self, p: usize, j: u32) -> Dist {
         NearestTwo::dist_from(self, p, j)
+    }
+}
+
+impl NearestLabels for NearestSets {
+    #[inline]
+    fn first(&self, p: usize) -> Label {
+        NearestSets::first(self, p)
+    }
+    #[inline]
+    fn second(&self, p: usize) -> Label {
+        NearestSets::second(self, p)
+    }
+    fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32)) {
+        NearestSets::for_each_extra_tie(self, p, f)
+    }
+    fn dist_from(&self, p: usize, j: u32) -> Dist {
+        NearestSets::dist_from(self, p, j)
     }
 }
 

@@ -5,7 +5,8 @@ use proptest::test_runner::TestCaseError;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use swarmex_dt::{
-    step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, BLOCKED,
+    step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, NearestTwo,
+    BLOCKED,
 };
 use swarmex_grid::{step, Grid, Knowledge, Passable, NEIGHBOURS};
 
@@ -180,5 +181,46 @@ proptest! {
         let mut bits = NearestBits::new();
         bits.run(&mask, &sources, corner_cutting);
         check_labels(&bits, &grid, &mask, &per_source)?;
+        let mut sets = NearestSets::new();
+        sets.run(&mask, &sources, corner_cutting);
+        check_labels(&sets, &grid, &mask, &per_source)?;
+    }
+
+    /// The general kernel with more sources than a bit set holds, ties everywhere on open grids.
+    #[test]
+    fn the_set_kernel_equals_one_dt_per_source_for_large_teams(
+        grid in knowledge_grid(),
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 60..140),
+        corner_cutting in any::<bool>(),
+        ties in any::<bool>(),
+    ) {
+        let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
+        let mut mask = Mask::new();
+        mask.build(&grid);
+        let mut sources: Vec<u32> = Vec::new();
+        for p in picks {
+            let s = mask.padded(p.index(grid.len())) as u32;
+            if !sources.contains(&s) {
+                sources.push(s);
+            }
+        }
+        for &s in &sources {
+            mask.set(s as usize, BLOCKED);
+        }
+        let mut dt = DistanceTransform::new();
+        let per_source: Vec<Vec<Dist>> = sources
+            .iter()
+            .map(|&s| {
+                let mut d = Vec::new();
+                dt.run(&mask, &[s], corner_cutting, &mut d);
+                d
+            })
+            .collect();
+        let mut sets = NearestSets::new();
+        sets.run(&mask, &sources, corner_cutting);
+        check_labels(&sets, &grid, &mask, &per_source)?;
+        let mut two = NearestTwo::new();
+        two.run(&mask, &sources, corner_cutting);
+        check_labels(&two, &grid, &mask, &per_source)?;
     }
 }

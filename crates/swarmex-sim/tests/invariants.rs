@@ -306,6 +306,29 @@ fn kernels_agree_on_whole_runs() {
 }
 
 #[test]
+fn kernels_agree_on_whole_runs_of_large_teams() {
+    // Beyond 64 robots the tie-list kernel plans; on 90 x 90 maps the runs last long enough to matter.
+    for (env, robots) in [(PaperEnv::Random, 80), (PaperEnv::Empty, 100)] {
+        let two = Config {
+            robots,
+            start: swarmex_sim::StartMode::Uniform,
+            seed: 5,
+            ..Config::default()
+        };
+        let per = Config {
+            kernel: swarmex_sim::Kernel::PerRobot,
+            ..two.clone()
+        };
+        let map = env.generate(90, 90, 4);
+        let a = Simulation::new(map.clone(), &two).unwrap().run();
+        let mut b = Simulation::new(map, &per).unwrap().run();
+        b.config.kernel = a.config.kernel;
+        assert!(a.complete, "{env}: {:?}", a.reason);
+        assert_eq!(a, b, "{env}, {robots} robots");
+    }
+}
+
+#[test]
 fn percent_steps_follow_the_known_fraction() {
     for env in [PaperEnv::Maze, PaperEnv::Random] {
         let config = Config {

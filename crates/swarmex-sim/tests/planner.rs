@@ -300,15 +300,16 @@ proptest! {
 
 #[test]
 fn large_teams_use_the_general_two_label_kernel_and_agree() {
-    // 70 robots: beyond the bit-set kernel's 64, so the two-slot kernel plans, and must equal the
-    // per-robot reference on every robot.
+    // 70 to 210 robots: beyond the bit-set kernel's 64, so the tie-list kernel plans, and must equal
+    // the per-robot reference on every robot; every other map has no obstacle, so ties abound.
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    for _ in 0..3 {
+    for round in 0..8 {
+        let team = 70 + 20 * round;
         let mut known = Grid::new(30, 30, Knowledge::Unknown);
         for c in known.cells_mut() {
             let r = rng.random_range(0..10);
-            *c = if r < 2 {
+            *c = if r < 2 && round % 2 == 0 {
                 Knowledge::Obstacle
             } else if r < 6 {
                 Knowledge::Free
@@ -317,7 +318,7 @@ fn large_teams_use_the_general_two_label_kernel_and_agree() {
             };
         }
         let mut robots = Vec::new();
-        while robots.len() < 70 {
+        while robots.len() < team {
             let c = rng.random_range(0..known.len());
             if !robots.contains(&c) {
                 known[c] = Knowledge::Free;

@@ -13,7 +13,7 @@
 //!
 //! - [`Kernel::TwoLabel`] (the default): the whole team at once, O(N) per step whatever its size:
 //!   [`NearestBits`] (two single-label sweeps with bit sets of tied robots) for up to 64 robots,
-//!   [`NearestTwo`] (one sweep of two labels per cell) beyond.
+//!   [`NearestSets`] (the same sweeps with tie lists) beyond.
 //! - [`Kernel::PerRobot`]: one Self-Map per robot, the direct reading; O(nN). The reference the other must
 //!   equal.
 
@@ -21,7 +21,7 @@ use super::{team_mask, walk_down, Plan, Strategy, TeamView};
 use crate::config::{Config, Criterion, Kernel, Selection};
 use rand::RngCore;
 use swarmex_dt::{
-    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestTwo, MAX_SOURCES, OPEN,
+    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, MAX_SOURCES, OPEN,
 };
 use swarmex_grid::{Grid, Knowledge};
 
@@ -98,7 +98,7 @@ pub struct TangJarvis {
     mask: Mask,
     robots: Vec<u32>,
     dt: DistanceTransform,
-    two: NearestTwo,
+    sets: NearestSets,
     bits: NearestBits,
     self_maps: Vec<Vec<Dist>>,
     entries: Vec<Entry>,
@@ -117,7 +117,7 @@ impl TangJarvis {
             mask: Mask::new(),
             robots: Vec::new(),
             dt: DistanceTransform::new(),
-            two: NearestTwo::new(),
+            sets: NearestSets::new(),
             bits: NearestBits::new(),
             self_maps: Vec::new(),
             entries: Vec::new(),
@@ -140,12 +140,12 @@ impl TangJarvis {
                 if n <= MAX_SOURCES {
                     self.bits.run(&self.mask, &self.robots, view.corner_cutting);
                 } else {
-                    self.two.run(&self.mask, &self.robots, view.corner_cutting);
+                    self.sets.run(&self.mask, &self.robots, view.corner_cutting);
                 }
                 if n <= MAX_SOURCES {
                     collect(view.known, stride, &self.bits, &mut self.entries);
                 } else {
-                    collect(view.known, stride, &self.two, &mut self.entries);
+                    collect(view.known, stride, &self.sets, &mut self.entries);
                 }
             }
             Kernel::PerRobot => {
@@ -196,7 +196,7 @@ impl TangJarvis {
         if self.robots.len() <= MAX_SOURCES {
             &self.bits
         } else {
-            &self.two
+            &self.sets
         }
     }
 

@@ -11,7 +11,7 @@
 use super::frontier::{Fields, Frontier};
 use super::{walk_down, Plan, Strategy, TeamView};
 use rand::RngCore;
-use swarmex_dt::{Dist, NearestBits, NearestLabels, NearestTwo, MAX_SOURCES};
+use swarmex_dt::{Dist, NearestBits, NearestLabels, NearestSets, MAX_SOURCES};
 
 /// Frontier exploration in robot regions from one multi-source DT.
 pub struct VoronoiFrontier {
@@ -19,7 +19,7 @@ pub struct VoronoiFrontier {
     frontier: Frontier,
     fields: Fields,
     bits: NearestBits,
-    two: NearestTwo,
+    sets: NearestSets,
     path: Vec<u32>,
 }
 
@@ -31,7 +31,7 @@ impl VoronoiFrontier {
             frontier: Frontier::default(),
             fields: Fields::default(),
             bits: NearestBits::new(),
-            two: NearestTwo::new(),
+            sets: NearestSets::new(),
             path: Vec::new(),
         }
     }
@@ -50,8 +50,8 @@ impl Strategy for VoronoiFrontier {
             self.bits.run(mask, robots, view.corner_cutting);
             &self.bits
         } else {
-            self.two.run(mask, robots, view.corner_cutting);
-            &self.two
+            self.sets.run(mask, robots, view.corner_cutting);
+            &self.sets
         };
         // Each robot's nearest frontier cell in its own region: (distance, cell).
         let mut goal: Vec<Option<(Dist, usize)>> = vec![None; robots.len()];

@@ -1,0 +1,382 @@
+//! The two-label transform for teams of any size, in two single-label sweeps: [`NearestBits`]' method
+//! with each tie set kept as one source number, or as a shared list where several sources tie.
+//!
+//! [`NearestBits`]: crate::NearestBits
+
+use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
+use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
+
+/// No source reaches the cell.
+const NONE: u64 = u64::MAX;
+/// Tie values from here on name a list in the table: `SET + index`.
+const SET: u64 = 1 << 62;
+
+/// What [`crate::NearestTwo`] computes, for any number of sources, in the two sweeps of
+/// [`crate::NearestBits`]:
+///
+/// 1. A multi-source sweep gives every cell its nearest distance `d1` and the set `T` of the sources at
+///    it. Most cells have one nearest source, kept as its number; a cell where several tie (along the
+///    bisectors) names a sorted list in a table, made when two waves meet it at equal distance. `T(c)` is
+///    final when `c` is settled, since every predecessor on a shortest path was settled before it.
+/// 2. For a cell with a single nearest source `a`, the nearest other source's distance `d2`: a second
+///    sweep seeded, at every pair of neighbours whose nearest sources differ, with one step from the
+///    other cell's `d1`, and spreading only through cells whose single nearest source is `a`.
+///
+/// Each source's wave is kept out of other sources' cells: mark them `BLOCKED` in the mask.
+#[derive(Default)]
+pub struct NearestSets {
+    d1: Vec<u64>,
+    ties: Vec<u64>,
+    d2: Vec<u64>,
+    table: Table,
+    ring: Ring,
+    /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
+    levels: Vec<Vec<u32>>,
+    /// The cells phase 2's seeds reached, each once.
+    seeded: Vec<u32>,
+    /// Phase 2's regions: a cell's single nearest source plus one, or 0.
+    region: Vec<u32>,
+}
+
+/// The tie lists: sorted source numbers, stored end to end.
+#[derive(Default)]
+struct Table {
+    members: Vec<u32>,
+    /// Each list's `(start, length)` in `members`.
+    lists: Vec<(u32, u32)>,
+}
+
+impl Table {
+    /// Returns the sources of tie value `t` (not [`NONE`]) in ascending order.
+    #[inline]
+    fn sources(&self, t: u64) -> Sources<'_> {
+        if t >= SET {
+            let (start, len) = self.lists[(t - SET) as usize];
+            Sources::Many(&self.members[start as usize..(start + len) as usize])
+        } else {
+            Sources::One(t as u32)
+        }
+    }
+
+    /// Returns the tie value of the union of `a` and `b` (neither [`NONE`]), as a new list.
+    fn union(&mut self, a: u64, b: u64) -> u64 {
+        let start = self.members.len();
+        let (mut i, mut j) = (0, 0);
+        let (la, lb) = (self.sources(a).len(), self.sources(b).len());
+        while i < la || j < lb {
+            let x = (i < la).then(|| self.sources(a).get(i));
+            let y = (j < lb).then(|| self.sources(b).get(j));
+            let next = match (x, y) {
+                (Some(x), Some(y)) if x == y => {
+                    i += 1;
+                    j += 1;
+                    x
+                }
+                (Some(x), Some(y)) if x < y => {
+                    i += 1;
+                    x
+                }
+                (Some(x), None) => {
+                    i += 1;
+                    x
+                }
+                (_, Some(y)) => {
+                    j += 1;
+                    y
+                }
+                (None, None) => unreachable!("the loop runs while one list has members"),
+            };
+            self.members.push(next);
+        }
+        let len = self.members.len() - start;
+        self.lists.push((start as u32, len as u32));
+        SET + (self.lists.len() - 1) as u64
+    }
+}
+
+/// The sources of one cell.
+enum Sources<'a> {
+    One(u32),
+    Many(&'a [u32]),
+}
+
+impl Sources<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Sources::One(_) => 1,
+            Sources::Many(m) => m.len(),
+        }
+    }
+
+    fn get(&self, k: usize) -> u32 {
+        match self {
+            Sources::One(j) => *j,
+            Sources::Many(m) => m[k],
+        }
+    }
+
+    fn contains(&self, j: u32) -> bool {
+        match self {
+            Sources::One(s) => *s == j,
+            Sources::Many(m) => m.binary_search(&j).is_ok(),
+        }
+    }
+}
+
+/// Phase 1's wave: the nearest distance, and the sources at it. (Unchecked indexing: see [`Wave`].)
+struct Nearest<'a> {
+    d: &'a mut [u64],
+    ties: &'a mut [u64],
+    table: &'a mut Table,
+    /// The tie value of the cell being spread from.
+    from: u64,
+}
+
+impl Wave for Nearest<'_> {
+    fn len(&self) -> usize {
+        self.d.len().min(self.ties.len())
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.d, c)
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, c: usize) {
+        self.from = get(self.ties, c);
+    }
+
+    #[inline(always)]
+    fn closed(&self, _n: usize, byte: u8) -> u64 {
+        ((byte != OPEN) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        let old = lower(self.d, n, cand);
+        if cand < old {
+            set(self.ties, n, self.from);
+        } else if cand == old && cand != u64::MAX {
+            // Two waves meet at equal distance: rare, off the bisectors.
+            let t = get(self.ties, n);
+            if t != self.from {
+                let u = self.table.union(t, self.from);
+                set(self.ties, n, u);
+            }
+        }
+        requeue(old, cand)
+    }
+}
+
+/// Phase 2's wave: the second distance, spreading only between cells with the same single source.
+/// (Unchecked indexing: see [`Wave`].)
+struct Second<'a> {
+    d: &'a mut [u64],
+    region: &'a [u32],
+    owner: u32,
+}
+
+impl Wave for Second<'_> {
+    fn len(&self) -> usize {
+        self.d.len().min(self.region.len())
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.d, c)
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, c: usize) {
+        // SAFETY: as for `get`.
+        self.owner = unsafe { *self.region.get_unchecked(c) };
+    }
+
+    #[inline(always)]
+    fn closed(&self, n: usize, _byte: u8) -> u64 {
+        // SAFETY: as for `get`.
+        ((unsafe { *self.region.get_unchecked(n) } != self.owner) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        requeue(lower(self.d, n, cand), cand)
+    }
+}
+
+impl NearestSets {
+    /// Returns a kernel with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, fewer
+    /// than 2^32), moving as [`crate::DistanceTransform::run`] does.
+    pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
+        assert!(sources.len() < u32::MAX as usize, "fewer than 2^32 sources");
+        check_interior(mask, sources);
+        let len = mask.len();
+        self.d1.clear();
+        self.d1.resize(len, u64::MAX);
+        self.ties.clear();
+        self.ties.resize(len, NONE);
+        self.table.members.clear();
+        self.table.lists.clear();
+        self.levels.resize_with(1, Vec::new);
+        for level in &mut self.levels {
+            level.clear();
+        }
+        for (j, &s) in sources.iter().enumerate() {
+            self.d1[s as usize] = 0;
+            self.ties[s as usize] = j as u64;
+            self.levels[0].push(s);
+        }
+        let mut nearest = Nearest {
+            d: &mut self.d1,
+            ties: &mut self.ties,
+            table: &mut self.table,
+            from: NONE,
+        };
+        self.ring
+            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+        self.seed_second(mask, corner_cutting);
+        let mut second = Second {
+            d: &mut self.d2,
+            region: &self.region,
+            owner: 0,
+        };
+        self.ring
+            .sweep(mask, corner_cutting, &self.levels, &mut second, |_| false);
+    }
+
+    /// Phase 2's seeds: every cell with a single nearest source, one step from a reached cell whose
+    /// nearest sources are not exactly that one, gets the shortest such step as its first `d2`, and
+    /// joins the sweep at that whole distance.
+    fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
+        let len = mask.len();
+        self.d2.clear();
+        self.d2.resize(len, u64::MAX);
+        for level in &mut self.levels {
+            level.clear();
+        }
+        self.seeded.clear();
+        let cells = mask.bytes();
+        let stride = mask.stride();
+        let single = |t: u64| t < SET;
+        self.region.clear();
+        self.region
+            .extend(cells.iter().zip(&self.ties).map(|(&b, &t)| {
+                if b == OPEN && single(t) {
+                    t as u32 + 1
+                } else {
+                    0
+                }
+            }));
+        let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
+        // The forward neighbours of a cell: (offset, cost, offsets of the two side cells from the cell).
+        let forward: [(usize, u64, usize, usize); 4] = [
+            (1, UNIT, 0, 0),
+            (stride - 1, DIAG, stride, usize::MAX),
+            (stride, UNIT, 0, 0),
+            (stride + 1, DIAG, stride, 1),
+        ];
+        let mut offer = |c: usize, t: u64, cand: u64| {
+            if cells[c] == OPEN && single(t) {
+                if d2[c] == u64::MAX {
+                    seeded.push(c as u32);
+                }
+                d2[c] = d2[c].min(cand);
+            }
+        };
+        // A pair differs when both cells are reached and their nearest sources are not the same (two
+        // list values may hold the same sources, but a seed is only ever given to a single-source cell,
+        // which differs from any list).
+        let differs = |a: u64, b: u64| (a != b) & (a != NONE) & (b != NONE);
+        for c in stride..len - stride - 1 {
+            let tc = ties[c];
+            if tc == NONE {
+                continue;
+            }
+            for &(off, cost, a, b) in &forward {
+                let n = c + off;
+                let tn = ties[n];
+                if !differs(tc, tn) {
+                    continue;
+                }
+                let legal = cost == UNIT
+                    || corner_cutting
+                    || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
+                if legal {
+                    offer(c, tc, d1[n] + cost);
+                    offer(n, tn, d1[c] + cost);
+                }
+            }
+        }
+        for &c in seeded.iter() {
+            let level = (d2[c as usize] >> 32) as usize;
+            if self.levels.len() <= level {
+                self.levels.resize_with(level + 1, Vec::new);
+            }
+            self.levels[level].push(c);
+        }
+    }
+
+    /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
+    #[inline]
+    pub fn first(&self, p: usize) -> Label {
+        let t = self.ties[p];
+        if t == NONE {
+            return Label {
+                dist: Dist::UNREACHABLE,
+                source: NO_SOURCE,
+            };
+        }
+        Label {
+            dist: Dist(self.d1[p]),
+            source: self.table.sources(t).get(0),
+        }
+    }
+
+    /// Returns the second-nearest distance of padded cell `p`: the nearest distance again where sources
+    /// tie (with the second-lowest tied source), else the nearest other source's distance (whose source
+    /// is not tracked: [`NO_SOURCE`]).
+    #[inline]
+    pub fn second(&self, p: usize) -> Label {
+        let t = self.ties[p];
+        if t != NONE && t >= SET {
+            Label {
+                dist: Dist(self.d1[p]),
+                source: self.table.sources(t).get(1),
+            }
+        } else {
+            Label {
+                dist: Dist(self.d2[p]),
+                source: NO_SOURCE,
+            }
+        }
+    }
+
+    /// Calls `f` with every source tied with the nearest distance at padded cell `p` beyond the first two.
+    pub fn for_each_extra_tie(&self, p: usize, mut f: impl FnMut(u32)) {
+        let t = self.ties[p];
+        if t != NONE {
+            let s = self.table.sources(t);
+            for k in 2..s.len() {
+                f(s.get(k));
+            }
+        }
+    }
+
+    /// Returns source `j`'s distance at padded cell `p` where `j` is a nearest source, else
+    /// `UNREACHABLE`: exact along every shortest path from `j` to a cell where it is nearest.
+    #[inline]
+    pub fn dist_from(&self, p: usize, j: u32) -> Dist {
+        let t = self.ties[p];
+        if t != NONE && self.table.sources(t).contains(j) {
+            Dist(self.d1[p])
+        } else {
+            Dist::UNREACHABLE
+        }
+    }
+}
