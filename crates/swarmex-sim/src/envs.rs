@@ -112,8 +112,116 @@ fn border(grid: &mut Grid<Terrain>) {
     }
 }
 
+/// Whether the free space is one region (the reference [`still_connected`] is checked against).
+#[cfg(test)]
 fn is_connected(grid: &Grid<Terrain>) -> bool {
     Components::new(grid, false).count() <= 1
+}
+
+/// Whether the free space stays connected after the `block` cells (free until now) became obstacles,
+/// given that it was connected before. That holds exactly when the free 8-neighbours of the block are
+/// still connected to one another: a path that went through the block, or round one of its corners,
+/// enters and leaves its neighbourhood. Searches from every neighbour at once, a step each in turn,
+/// merging searches that meet; the first search to run out proves a split, so the work is about the
+/// size of the smallest piece the block would cut off, not of the map.
+fn still_connected(grid: &Grid<Terrain>, block: &[usize], search: &mut Search) -> bool {
+    let mut starts: Vec<usize> = Vec::new();
+    for &c in block {
+        for &(dx, dy) in &swarmex_grid::NEIGHBOURS {
+            if let Some(n) = grid.offset(c, dx, dy) {
+                if grid[n] == Terrain::Free && !starts.contains(&n) {
+                    starts.push(n);
+                }
+            }
+        }
+    }
+    if starts.len() <= 1 {
+        return true;
+    }
+    search.reset(grid.len());
+    let k = starts.len();
+    let mut parent: Vec<usize> = (0..k).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut queues: Vec<std::collections::VecDeque<usize>> = vec![Default::default(); k];
+    for (i, &s) in starts.iter().enumerate() {
+        match search.owner(s) {
+            Some(j) => {
+                let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                parent[a] = b;
+            }
+            None => {
+                search.mark(s, i);
+                queues[i].push_back(s);
+            }
+        }
+    }
+    let mut groups = (0..k).filter(|&i| root(&mut parent, i) == i).count();
+    while groups > 1 {
+        for i in 0..k {
+            let Some(c) = queues[i].pop_front() else {
+                // A search with nothing left whose group has no other live search: a cut-off piece.
+                let r = root(&mut parent, i);
+                if (0..k).all(|j| root(&mut parent, j) != r || queues[j].is_empty()) {
+                    return false;
+                }
+                continue;
+            };
+            for &(dx, dy) in &swarmex_grid::NEIGHBOURS {
+                let Some(n) = swarmex_grid::step(grid, c, dx, dy, false) else {
+                    continue;
+                };
+                match search.owner(n) {
+                    None => {
+                        search.mark(n, i);
+                        queues[i].push_back(n);
+                    }
+                    Some(j) => {
+                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                        if a != b {
+                            parent[a] = b;
+                            groups -= 1;
+                            if groups == 1 {
+                                return true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    true
+}
+
+/// The marks of [`still_connected`]'s searches, cleared in O(1) by a new generation.
+#[derive(Default)]
+struct Search {
+    mark: Vec<(u32, u32)>,
+    generation: u32,
+}
+
+impl Search {
+    fn reset(&mut self, cells: usize) {
+        if self.mark.len() != cells || self.generation == u32::MAX {
+            self.mark = vec![(0, 0); cells];
+            self.generation = 0;
+        }
+        self.generation += 1;
+    }
+
+    fn owner(&self, c: usize) -> Option<usize> {
+        let (g, who) = self.mark[c];
+        (g == self.generation).then_some(who as usize)
+    }
+
+    fn mark(&mut self, c: usize, who: usize) {
+        self.mark[c] = (self.generation, who as u32);
+    }
 }
 
 /// Random: drop small blocks (1x1 most often, up to 3x2) anywhere inside the border, refusing any that
@@ -135,6 +243,7 @@ fn random_blocks(grid: &mut Grid<Terrain>, rng: &mut ChaCha8Rng) {
     ];
     let mut filled = 0;
     let mut attempts = 0;
+    let mut search = Search::default();
     while filled < target && attempts < interior * 20 {
         attempts += 1;
         let (bw, bh) = SHAPES[rng.random_range(0..SHAPES.len())];
@@ -151,7 +260,7 @@ fn random_blocks(grid: &mut Grid<Terrain>, rng: &mut ChaCha8Rng) {
         for &c in &cells {
             grid[c] = Terrain::Obstacle;
         }
-        if is_connected(grid) {
+        if still_connected(grid, &cells, &mut search) {
             filled += cells.len();
         } else {
             for &c in &cells {
@@ -361,6 +470,59 @@ mod tests {
             let made = env.generate(PAPER_SIDE, PAPER_SIDE, PAPER_SEED);
             assert_eq!(ascii::to_string(&made), env.shipped_text(), "{env}");
         }
+    }
+
+    #[test]
+    fn the_local_connectivity_test_agrees_with_the_global_one() {
+        // Random blocks on random connected maps: the local test and a full component count agree on
+        // every placement, accepted or not.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut search = Search::default();
+        let (mut accepted, mut refused) = (0, 0);
+        for _ in 0..20 {
+            let mut g =
+                PaperEnv::Empty.generate(rng.random_range(8..30), rng.random_range(8..30), 1);
+            for _ in 0..400 {
+                let (w, h) = (g.width(), g.height());
+                let (bw, bh) = (rng.random_range(1..4), rng.random_range(1..3));
+                let x0 = rng.random_range(1..w - bw);
+                let y0 = rng.random_range(1..h - bh);
+                let block: Vec<usize> = (y0..y0 + bh)
+                    .flat_map(|y| (x0..x0 + bw).map(move |x| (x, y)))
+                    .map(|(x, y)| g.index(x, y))
+                    .filter(|&c| g[c] == Terrain::Free)
+                    .collect();
+                for &c in &block {
+                    g[c] = Terrain::Obstacle;
+                }
+                let local = still_connected(&g, &block, &mut search);
+                assert_eq!(local, is_connected(&g), "{g:?}");
+                if local {
+                    accepted += 1;
+                } else {
+                    refused += 1;
+                    for &c in &block {
+                        g[c] = Terrain::Free;
+                    }
+                }
+            }
+        }
+        assert!(
+            accepted > 100 && refused > 100,
+            "{accepted} accepted, {refused} refused"
+        );
+    }
+
+    #[test]
+    fn large_random_maps_are_connected() {
+        let g = PaperEnv::Random.generate(300, 200, 5);
+        assert!(is_connected(&g));
+        let obstacles = g
+            .cells()
+            .iter()
+            .filter(|&&t| t == Terrain::Obstacle)
+            .count();
+        assert!(obstacles > 300 * 200 * 15 / 100, "{obstacles}");
     }
 
     #[test]
