@@ -9,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt;
 use std::str::FromStr;
-use swarmex_grid::{ascii, Components, Grid, Terrain};
+use swarmex_grid::{ascii, Grid, Terrain};
 
 /// The seed the shipped maps were generated with.
 pub const PAPER_SEED: u64 = 2003;
@@ -115,7 +115,7 @@ fn border(grid: &mut Grid<Terrain>) {
 /// Whether the free space is one region (the reference [`still_connected`] is checked against).
 #[cfg(test)]
 fn is_connected(grid: &Grid<Terrain>) -> bool {
-    Components::new(grid, false).count() <= 1
+    swarmex_grid::Components::new(grid, false).count() <= 1
 }
 
 /// Whether the free space stays connected after the `block` cells (free until now) became obstacles,
