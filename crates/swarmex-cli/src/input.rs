@@ -90,6 +90,27 @@ impl MapArgs {
     }
 }
 
+/// The map of a run: a paper environment or a map file, and how the file is resampled.
+#[derive(clap::Args, Debug, Default)]
+pub struct MapChoice {
+    /// A built-in environment of the paper [default: random].
+    #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
+    pub env: Option<String>,
+    /// A map file: MovingAI `.map`, ROS map_server `.yaml`, a `.pgm`/`.png` image, or ASCII `.txt`.
+    #[arg(long, value_name = "FILE")]
+    pub map: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub resample: MapArgs,
+}
+
+impl MapChoice {
+    /// Applies `--env`, or `--map` and its resampling flags, to a configuration.
+    pub fn apply(&self, config: &mut Config) -> Result<()> {
+        apply_flag(config, "env", "map", self.env.clone())?;
+        self.resample.apply(config, self.map.as_deref())
+    }
+}
+
 /// Applies a named flag's value through the same path as `--set`, so it is checked the same way.
 pub fn apply_flag(config: &mut Config, flag: &str, key: &str, value: Option<String>) -> Result<()> {
     if let Some(value) = value {

@@ -74,17 +74,17 @@ impl Wave for Nearest<'_> {
     }
 }
 
-/// Phase 2's wave: the second distance, spreading only between cells with the same single source.
-/// (Unchecked indexing: see [`Wave`].)
-struct Second<'a> {
-    d: &'a mut [u64],
-    /// Every cell's single nearest source plus one, or 0 where it has none or is not open.
-    region: &'a [u8],
+/// Phase 2's wave, shared with [`crate::NearestSets`]: the second distance, spreading only between cells
+/// of the same region (a cell's single nearest source plus one; 0 for none). (Unchecked indexing: see
+/// [`Wave`].)
+pub(crate) struct Second<'a, R> {
+    pub d: &'a mut [u64],
+    pub region: &'a [R],
     /// The region of the cell being spread from.
-    owner: u8,
+    pub owner: R,
 }
 
-impl Wave for Second<'_> {
+impl<R: Copy + PartialEq> Wave for Second<'_, R> {
     fn len(&self) -> usize {
         self.d.len().min(self.region.len())
     }

@@ -3,6 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
+use crate::nearest_bits::Second;
 use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
@@ -166,42 +167,6 @@ impl Wave for Nearest<'_> {
             }
         }
         requeue(old, cand)
-    }
-}
-
-/// Phase 2's wave: the second distance, spreading only between cells with the same single source.
-/// (Unchecked indexing: see [`Wave`].)
-struct Second<'a> {
-    d: &'a mut [u64],
-    region: &'a [u32],
-    owner: u32,
-}
-
-impl Wave for Second<'_> {
-    fn len(&self) -> usize {
-        self.d.len().min(self.region.len())
-    }
-
-    #[inline(always)]
-    fn dist(&self, c: usize) -> u64 {
-        get(self.d, c)
-    }
-
-    #[inline(always)]
-    fn enter(&mut self, c: usize) {
-        // SAFETY: as for `get`.
-        self.owner = unsafe { *self.region.get_unchecked(c) };
-    }
-
-    #[inline(always)]
-    fn closed(&self, n: usize, _byte: u8) -> u64 {
-        // SAFETY: as for `get`.
-        ((unsafe { *self.region.get_unchecked(n) } != self.owner) as u64).wrapping_neg()
-    }
-
-    #[inline(always)]
-    fn offer(&mut self, n: usize, cand: u64) -> bool {
-        requeue(lower(self.d, n, cand), cand)
     }
 }
 

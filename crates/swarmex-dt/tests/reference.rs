@@ -141,6 +141,37 @@ fn check_labels(
     Ok(())
 }
 
+/// Blocks the distinct cells `picks` name in a mask of `grid` (as robots are) and returns them with
+/// one DT per source, every other source blocked: the reference every two-label kernel must equal.
+fn sources_and_fields(
+    grid: &Grid<Knowledge>,
+    picks: &[proptest::sample::Index],
+    corner_cutting: bool,
+) -> (Mask, Vec<u32>, Vec<Vec<Dist>>) {
+    let mut mask = Mask::new();
+    mask.build(grid);
+    let mut sources: Vec<u32> = Vec::new();
+    for p in picks {
+        let s = mask.padded(p.index(grid.len())) as u32;
+        if !sources.contains(&s) {
+            sources.push(s);
+        }
+    }
+    for &s in &sources {
+        mask.set(s as usize, BLOCKED);
+    }
+    let mut dt = DistanceTransform::new();
+    let per_source = sources
+        .iter()
+        .map(|&s| {
+            let mut d = Vec::new();
+            dt.run(&mask, &[s], corner_cutting, &mut d);
+            d
+        })
+        .collect();
+    (mask, sources, per_source)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -154,27 +185,7 @@ proptest! {
     ) {
         // Optionally an obstacle-free grid, where ties between sources are everywhere.
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
-        let mut mask = Mask::new();
-        mask.build(&grid);
-        let mut sources: Vec<u32> = Vec::new();
-        for p in picks {
-            let s = mask.padded(p.index(grid.len())) as u32;
-            if !sources.contains(&s) {
-                sources.push(s);
-            }
-        }
-        for &s in &sources {
-            mask.set(s as usize, BLOCKED);
-        }
-        let mut dt = DistanceTransform::new();
-        let per_source: Vec<Vec<Dist>> = sources
-            .iter()
-            .map(|&s| {
-                let mut d = Vec::new();
-                dt.run(&mask, &[s], corner_cutting, &mut d);
-                d
-            })
-            .collect();
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
         let mut two = NearestTwo::new();
         two.run(&mask, &sources, corner_cutting);
         check_labels(&two, &grid, &mask, &per_source)?;
@@ -195,27 +206,7 @@ proptest! {
         ties in any::<bool>(),
     ) {
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
-        let mut mask = Mask::new();
-        mask.build(&grid);
-        let mut sources: Vec<u32> = Vec::new();
-        for p in picks {
-            let s = mask.padded(p.index(grid.len())) as u32;
-            if !sources.contains(&s) {
-                sources.push(s);
-            }
-        }
-        for &s in &sources {
-            mask.set(s as usize, BLOCKED);
-        }
-        let mut dt = DistanceTransform::new();
-        let per_source: Vec<Vec<Dist>> = sources
-            .iter()
-            .map(|&s| {
-                let mut d = Vec::new();
-                dt.run(&mask, &[s], corner_cutting, &mut d);
-                d
-            })
-            .collect();
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
         let mut sets = NearestSets::new();
         sets.run(&mask, &sources, corner_cutting);
         check_labels(&sets, &grid, &mask, &per_source)?;

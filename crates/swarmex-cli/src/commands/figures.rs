@@ -1,6 +1,6 @@
 //! `swarmex figures`: the paper's figures 2-9 for any map and moment of a Tang-Jarvis run.
 
-use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapArgs};
+use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapChoice};
 use crate::output::write_png;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -11,14 +11,8 @@ use swarmex_sim::{rng_for, Plan, Simulation, StrategyKind, Stream, TeamView};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A built-in environment of the paper [default: random].
-    #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
-    env: Option<String>,
-    /// A map file: MovingAI `.map`, ROS map_server `.yaml`, a `.pgm`/`.png` image, or ASCII `.txt`.
-    #[arg(long, value_name = "FILE")]
-    map: Option<PathBuf>,
     #[command(flatten)]
-    resample: MapArgs,
+    map: MapChoice,
     /// Number of robots.
     #[arg(long, default_value = "3", allow_hyphen_values = true)]
     robots: String,
@@ -40,8 +34,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let mut config = args.config.load()?;
-    apply_flag(&mut config, "env", "map", args.env.clone())?;
-    args.resample.apply(&mut config, args.map.as_deref())?;
+    args.map.apply(&mut config)?;
     apply_flag(&mut config, "robots", "robots", Some(args.robots.clone()))?;
     apply_flag(&mut config, "seed", "seed", args.seed.clone())?;
     if config.strategy != StrategyKind::TangJarvis {

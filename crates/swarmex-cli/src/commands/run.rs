@@ -1,6 +1,6 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
-use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapArgs};
+use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapChoice};
 use crate::output::{write_atomic, write_png};
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -11,14 +11,8 @@ use swarmex_sim::{Report, Simulation};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A built-in environment of the paper.
-    #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
-    env: Option<String>,
-    /// A map file: MovingAI `.map`, ROS map_server `.yaml`, a `.pgm`/`.png` image, or ASCII `.txt`.
-    #[arg(long, value_name = "FILE")]
-    map: Option<PathBuf>,
     #[command(flatten)]
-    resample: MapArgs,
+    map: MapChoice,
     /// Number of robots [default: 4].
     #[arg(long, allow_hyphen_values = true)]
     robots: Option<String>,
@@ -80,8 +74,7 @@ struct MapJson {
 
 pub fn run(args: Args) -> Result<()> {
     let mut config = args.config.load()?;
-    apply_flag(&mut config, "env", "map", args.env.clone())?;
-    args.resample.apply(&mut config, args.map.as_deref())?;
+    args.map.apply(&mut config)?;
     apply_flag(&mut config, "robots", "robots", args.robots)?;
     apply_flag(&mut config, "seed", "seed", args.seed)?;
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
