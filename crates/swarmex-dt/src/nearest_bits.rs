@@ -112,6 +112,63 @@ impl<R: Copy + PartialEq> Wave for Second<'_, R> {
     }
 }
 
+/// A forward neighbour of a cell, for phase 2's seeding: (offset, step cost, offsets of the two side
+/// cells from the cell, for the corner rule).
+pub(crate) type Forward = (usize, u64, usize, usize);
+
+/// The four forward neighbours (east, south-west, south, south-east) of a mask with `stride`: each pair
+/// of neighbours is looked at once, from its upper or left cell.
+pub(crate) fn forward(stride: usize) -> [Forward; 4] {
+    [
+        (1, UNIT, 0, 0),
+        (stride - 1, DIAG, stride, usize::MAX),
+        (stride, UNIT, 0, 0),
+        (stride + 1, DIAG, stride, 1),
+    ]
+}
+
+/// Phase 2's seeding at cell `c`: across every legal step to a forward neighbour whose nearest sources
+/// differ from `c`'s, offers each cell the other's nearest distance plus the step.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn seed_pairs<T: Copy>(
+    c: usize,
+    forward: &[Forward; 4],
+    cells: &[u8],
+    ties: &[T],
+    d1: &[u64],
+    corner_cutting: bool,
+    differs: &impl Fn(T, T) -> bool,
+    offer: &mut impl FnMut(usize, T, u64),
+) {
+    let tc = ties[c];
+    for &(off, cost, a, b) in forward {
+        let n = c + off;
+        let tn = ties[n];
+        if !differs(tc, tn) {
+            continue;
+        }
+        let legal = cost == UNIT
+            || corner_cutting
+            || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
+        if legal {
+            offer(c, tc, d1[n] + cost);
+            offer(n, tn, d1[c] + cost);
+        }
+    }
+}
+
+/// Puts every seeded cell in the level of its whole second distance, where it joins phase 2's sweep.
+pub(crate) fn queue_seeds(levels: &mut Vec<Vec<u32>>, seeded: &[u32], d2: &[u64]) {
+    for &c in seeded {
+        let level = (d2[c as usize] >> 32) as usize;
+        if levels.len() <= level {
+            levels.resize_with(level + 1, Vec::new);
+        }
+        levels[level].push(c);
+    }
+}
+
 impl NearestBits {
     /// Returns a kernel with empty buffers.
     pub fn new() -> Self {
@@ -177,13 +234,7 @@ impl NearestBits {
         let stride = mask.stride();
         let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
         let region = &mut self.region;
-        // The forward neighbours of a cell: (offset, cost, offsets of the two side cells from the cell).
-        let forward: [(usize, u64, usize, usize); 4] = [
-            (1, UNIT, 0, 0),
-            (stride - 1, DIAG, stride, usize::MAX),
-            (stride, UNIT, 0, 0),
-            (stride + 1, DIAG, stride, 1),
-        ];
+        let forward = forward(stride);
         // Offers `cand` to cell `c` when it is open with a single nearest source.
         let mut offer = |c: usize, t: u64, cand: u64| {
             if cells[c] == OPEN && t & (t - 1) == 0 {
@@ -219,28 +270,18 @@ impl NearestBits {
                 continue;
             }
             let c = stride + i;
-            for &(off, cost, a, b) in &forward {
-                let n = c + off;
-                let tn = ties[n];
-                if !differs(tc, tn) {
-                    continue;
-                }
-                let legal = cost == UNIT
-                    || corner_cutting
-                    || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
-                if legal {
-                    offer(c, tc, d1[n] + cost);
-                    offer(n, tn, d1[c] + cost);
-                }
-            }
+            seed_pairs(
+                c,
+                &forward,
+                cells,
+                ties,
+                d1,
+                corner_cutting,
+                &differs,
+                &mut offer,
+            );
         }
-        for &c in seeded.iter() {
-            let level = (d2[c as usize] >> 32) as usize;
-            if self.levels.len() <= level {
-                self.levels.resize_with(level + 1, Vec::new);
-            }
-            self.levels[level].push(c);
-        }
+        queue_seeds(&mut self.levels, seeded, d2);
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.

@@ -3,9 +3,9 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::Second;
+use crate::nearest_bits::{forward, queue_seeds, seed_pairs, Second};
 use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
-use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
+use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
 /// No source reaches the cell.
 const NONE: u64 = u64::MAX;
@@ -239,13 +239,7 @@ impl NearestSets {
                 }
             }));
         let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
-        // The forward neighbours of a cell: (offset, cost, offsets of the two side cells from the cell).
-        let forward: [(usize, u64, usize, usize); 4] = [
-            (1, UNIT, 0, 0),
-            (stride - 1, DIAG, stride, usize::MAX),
-            (stride, UNIT, 0, 0),
-            (stride + 1, DIAG, stride, 1),
-        ];
+        let forward = forward(stride);
         let mut offer = |c: usize, t: u64, cand: u64| {
             if cells[c] == OPEN && single(t) {
                 if d2[c] == u64::MAX {
@@ -259,32 +253,20 @@ impl NearestSets {
         // which differs from any list).
         let differs = |a: u64, b: u64| (a != b) & (a != NONE) & (b != NONE);
         for c in stride..len - stride - 1 {
-            let tc = ties[c];
-            if tc == NONE {
-                continue;
-            }
-            for &(off, cost, a, b) in &forward {
-                let n = c + off;
-                let tn = ties[n];
-                if !differs(tc, tn) {
-                    continue;
-                }
-                let legal = cost == UNIT
-                    || corner_cutting
-                    || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
-                if legal {
-                    offer(c, tc, d1[n] + cost);
-                    offer(n, tn, d1[c] + cost);
-                }
+            if ties[c] != NONE {
+                seed_pairs(
+                    c,
+                    &forward,
+                    cells,
+                    ties,
+                    d1,
+                    corner_cutting,
+                    &differs,
+                    &mut offer,
+                );
             }
         }
-        for &c in seeded.iter() {
-            let level = (d2[c as usize] >> 32) as usize;
-            if self.levels.len() <= level {
-                self.levels.resize_with(level + 1, Vec::new);
-            }
-            self.levels[level].push(c);
-        }
+        queue_seeds(&mut self.levels, seeded, d2);
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
