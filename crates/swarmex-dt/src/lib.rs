@@ -1,4 +1,4 @@
-//! Exact 8-connected geodesic distance transforms (DT) on a [`Grid`].
+//! Exact 8-connected geodesic distance transforms (DT) on a [`Grid`](swarmex_grid::Grid).
 //!
 //! A DT gives every cell its shortest path distance from the nearest of a set of source cells, moving
 //! orthogonally at cost 1 and diagonally at cost sqrt(2), through passable cells only, with the same corner

@@ -4,7 +4,7 @@
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`summary`]: means, confidence intervals and efficiencies;
-//! - [`bench`]: the workloads of `swarmex bench`.
+//! - [`bench`](mod@bench): the workloads of `swarmex bench`.
 
 pub mod bench;
 pub mod experiment;

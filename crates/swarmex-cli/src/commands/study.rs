@@ -286,7 +286,7 @@ pub fn write_outputs(
     Ok(rows)
 }
 
-/// Writes coverage-<map>.svg/png: the mean known fraction of R and B against steps. With one strategy,
+/// Writes `coverage-<map>.svg/png`: the mean known fraction of R and B against steps. With one strategy,
 /// one panel with a line per team size (and swept values); with several, a panel per team size with a
 /// line per strategy, on a log step axis since their times differ by orders of magnitude.
 fn write_coverage(dir: &Path, experiment: &Experiment, records: &[RunRecord]) -> Result<()> {
@@ -395,7 +395,7 @@ fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<()> {
     write_atomic(&dir.join(name), bytes)
 }
 
-/// Writes compare.md and, per map, compare-<map>.svg/png: each measure against team size, one line per
+/// Writes `compare.md` and, per map, `compare-<map>.svg/png`: each measure against team size, one line per
 /// strategy (and swept values), a strategy keeping its colour in every chart.
 fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result<()> {
     use swarmex_lab::summary::{compare_markdown, group_label, METRICS};
