@@ -111,6 +111,25 @@ impl MapChoice {
     }
 }
 
+/// The largest picture drawn cell by cell, in pixels (64 Mi: 192 MiB of RGB).
+pub const MAX_PICTURE_PIXELS: u64 = 64 << 20;
+
+/// Checks that a `width` x `height` map drawn at `px` pixels per cell stays within
+/// [`MAX_PICTURE_PIXELS`], before anything is run or drawn.
+pub fn check_picture(width: usize, height: usize, px: u32) -> Result<()> {
+    let pixels = (width as u64 * px as u64) * (height as u64 * px as u64);
+    if pixels > MAX_PICTURE_PIXELS {
+        return Err(bad(format!(
+            "--cell-px {px}: a {width} x {height} map would be a {} x {} pixel picture; at most {} \
+             megapixels, so choose a smaller --cell-px",
+            width as u64 * px as u64,
+            height as u64 * px as u64,
+            MAX_PICTURE_PIXELS >> 20
+        )));
+    }
+    Ok(())
+}
+
 /// Applies a named flag's value through the same path as `--set`, so it is checked the same way.
 pub fn apply_flag(config: &mut Config, flag: &str, key: &str, value: Option<String>) -> Result<()> {
     if let Some(value) = value {

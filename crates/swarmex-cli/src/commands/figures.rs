@@ -1,6 +1,6 @@
 //! `swarmex figures`: the paper's figures 2-9 for any map and moment of a Tang-Jarvis run.
 
-use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapChoice};
+use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
 use crate::output::write_png;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -50,6 +50,10 @@ pub fn run(args: Args) -> Result<()> {
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let LoadedMap { truth, .. } = loaded;
     let (width, height) = (truth.width(), truth.height());
+    let px = args
+        .cell_px
+        .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
+    check_picture(width, height, px)?;
     let mut sim =
         Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let n = sim.world().positions.len();
@@ -71,9 +75,6 @@ pub fn run(args: Args) -> Result<()> {
             args.at, report.steps, report.steps
         )));
     };
-    let px = args
-        .cell_px
-        .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let save = |name: &str, img: &swarmex_render::image::RgbImage| -> Result<()> {

@@ -1,6 +1,6 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
-use crate::input::{apply_flag, bad, load_map, ConfigArgs, LoadedMap, MapChoice};
+use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
 use crate::output::{write_atomic, write_png};
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -87,6 +87,12 @@ pub fn run(args: Args) -> Result<()> {
     let config = config
         .in_cells(loaded.map.resolution)
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let px = args
+        .cell_px
+        .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
+    if args.png.is_some() {
+        check_picture(width, height, px)?;
+    }
     let started = Instant::now();
     let LoadedMap {
         truth,
@@ -143,9 +149,6 @@ pub fn run(args: Args) -> Result<()> {
 
     if let Some(path) = &args.png {
         let world = sim.world();
-        let px = args
-            .cell_px
-            .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
         let img = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
         write_png(path, &img)?;
     }
