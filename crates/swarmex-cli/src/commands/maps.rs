@@ -1,6 +1,6 @@
 //! `swarmex maps`: look at a map file, and convert it between formats.
 
-use crate::input::{bad, load_map, ConfigArgs, LoadedMap, MapArgs};
+use crate::input::{bad, check_picture, load_map, ConfigArgs, LoadedMap, MapArgs};
 use crate::output::write_atomic;
 use anyhow::Result;
 use std::path::{Path, PathBuf};
@@ -77,6 +77,9 @@ fn show(args: ShowArgs) -> Result<()> {
     let loaded = load(&args.map, &args.resample, &args.config)?;
     let map = &loaded.map;
     let (w, h) = (map.cells.width(), map.cells.height());
+    if args.png.is_some() {
+        check_picture(w, h, args.cell_px.unwrap_or(1))?;
+    }
     let format =
         Format::from_extension(Path::new(&args.map)).map_or("built-in environment", Format::name);
     print!("{}: {format}, {w} x {h} cells", args.map);
