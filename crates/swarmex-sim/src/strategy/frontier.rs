@@ -18,6 +18,8 @@ pub(crate) struct Frontier {
     pub cluster: Vec<usize>,
     /// The number of clusters kept.
     pub clusters: usize,
+    /// Whether each cell (unpadded index) is one of `cells`.
+    pub member: Vec<bool>,
     /// The map and minimum size of the last `find`, to skip the work when neither changed.
     last: Option<(Grid<Knowledge>, usize)>,
     is_frontier: Vec<bool>,
@@ -87,9 +89,12 @@ impl Frontier {
             }
         }
         found.sort_unstable();
+        self.member.clear();
+        self.member.resize(known.len(), false);
         for (c, k) in found {
             self.cells.push(c);
             self.cluster.push(k);
+            self.member[c] = true;
         }
         true
     }
@@ -105,6 +110,7 @@ pub(crate) struct Fields {
     /// Robot i's distances, by padded cell.
     pub maps: Vec<Vec<Dist>>,
     dt: DistanceTransform,
+    found: Vec<u32>,
     path: Vec<u32>,
 }
 
@@ -125,6 +131,34 @@ impl Fields {
                 &mut self.maps[i],
             );
         }
+    }
+
+    /// Returns robot i's nearest cell among those `target` accepts (unpadded indices), other than its
+    /// own, smallest index on a tie; its Self-Map is then exact up to that distance, enough to head for
+    /// it. The sweep stops at the first such cells it settles, instead of covering the map. Needs
+    /// [`Fields::compute`] first.
+    pub fn nearest_until(
+        &mut self,
+        i: usize,
+        corner_cutting: bool,
+        target: impl Fn(usize) -> bool,
+    ) -> Option<usize> {
+        let n = self.robots.len();
+        self.maps.resize_with(n.max(self.maps.len()), Vec::new);
+        let (mask, from) = (&self.mask, self.robots[i] as usize);
+        let stop = |p: usize| p != from && target(mask.unpadded(p));
+        self.dt.run_until(
+            mask,
+            &[self.robots[i]],
+            corner_cutting,
+            &mut self.maps[i],
+            stop,
+            &mut self.found,
+        );
+        self.found
+            .iter()
+            .map(|&p| self.mask.unpadded(p as usize))
+            .min()
     }
 
     /// Returns robot i's distance to unpadded cell `c`.

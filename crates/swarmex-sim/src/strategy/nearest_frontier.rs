@@ -6,7 +6,7 @@
 //!
 //! Parameter: `min_frontier_size` (default 1), the smallest frontier cluster that counts.
 
-use super::frontier::{nearest, Fields, Frontier};
+use super::frontier::{Fields, Frontier};
 use super::{Plan, Strategy, TeamView};
 use rand::RngCore;
 
@@ -35,9 +35,14 @@ impl Strategy for NearestFrontier {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        self.fields.compute(view, true);
+        self.fields.compute(view, false);
+        let member = &self.frontier.member;
         for (i, plan) in plans.iter_mut().enumerate() {
-            match nearest(&self.fields, i, &self.frontier.cells) {
+            // Only the nearest frontier cell matters: each robot's DT stops where it finds one.
+            match self
+                .fields
+                .nearest_until(i, view.corner_cutting, |c| member[c])
+            {
                 Some(goal) => self.fields.head_for(i, goal, view.corner_cutting, plan),
                 None => plan.stay(true),
             }
