@@ -192,6 +192,12 @@ fn shards_merge_into_the_whole() {
         read(&merged.join("coverage.csv")),
         read(&whole.join("coverage.csv"))
     );
+    // The merged summary keeps the experiment's name.
+    assert!(read(&merged.join("summary.md")).starts_with("# small\n"));
+    assert_eq!(
+        read(&merged.join("summary.md")),
+        read(&whole.join("summary.md"))
+    );
     assert_eq!(
         read(&merged.join("coverage-random.svg")),
         read(&whole.join("coverage-random.svg"))

@@ -338,6 +338,25 @@ impl Experiment {
         .expect("an identity always serialises")
     }
 
+    /// Returns the text of a results folder's identity file: the experiment's name and description (which
+    /// [`Experiment::same_as`] ignores), then its [`Experiment::identity`]. It reads back as an experiment
+    /// with no trials beyond the first.
+    pub fn identity_file(&self) -> String {
+        let quote = |s: &str| toml::Value::String(s.into()).to_string();
+        format!(
+            "name = {}\ndescription = {}\n{}",
+            quote(&self.name),
+            quote(&self.description),
+            self.identity()
+        )
+    }
+
+    /// Returns true when `text` (an identity file) describes this experiment: the same identity, whatever
+    /// the name, description and number of trials. Text that is not an experiment describes none.
+    pub fn same_as(&self, text: &str) -> bool {
+        Experiment::from_toml(text).is_ok_and(|e| e.identity() == self.identity())
+    }
+
     /// Returns the number of runs: maps x strategies x sweep values x team sizes x trials.
     pub fn run_count(&self) -> usize {
         self.maps.len()
@@ -551,6 +570,27 @@ mod tests {
             e.set("stay_cost", "-1"),
             Err(ExperimentError::Config(_))
         ));
+    }
+
+    #[test]
+    fn the_identity_file_keeps_the_name_and_matches_by_identity() {
+        let a = Experiment::from_toml("name = 'a \"quoted\"'\ndescription = 'x'\ntrials = 3\n")
+            .unwrap();
+        let file = a.identity_file();
+        let back = Experiment::from_toml(&file).unwrap();
+        assert_eq!(
+            (back.name.as_str(), back.description.as_str()),
+            ("a \"quoted\"", "x")
+        );
+        assert_eq!(back.identity(), a.identity());
+        let b = Experiment::from_toml("name = 'b'\ntrials = 9\n").unwrap();
+        assert!(
+            b.same_as(&file) && a.same_as(&a.identity()),
+            "names and trials do not count"
+        );
+        let c = Experiment::from_toml("[config]\nsensor_range = 4\n").unwrap();
+        assert!(!c.same_as(&file));
+        assert!(!a.same_as("not toml ["));
     }
 
     #[test]

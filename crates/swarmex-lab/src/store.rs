@@ -111,17 +111,17 @@ impl Store {
         dir: &Path,
         experiment: &Experiment,
     ) -> Result<(Store, Vec<RunRecord>), StoreError> {
-        let identity = experiment.identity();
         let id_path = dir.join(IDENTITY_FILE);
         let runs_path = dir.join(RUNS_FILE);
         match std::fs::read_to_string(&id_path) {
-            Ok(existing) if existing == identity => {}
+            Ok(existing) if experiment.same_as(&existing) => {}
             Ok(_) => return Err(StoreError::Different { dir: dir.into() }),
             Err(e) if e.kind() == io::ErrorKind::NotFound => {
                 if runs_path.exists() {
                     return Err(StoreError::NotResults { dir: dir.into() });
                 }
                 std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+                let identity = experiment.identity_file();
                 write_atomic(&id_path, identity.as_bytes()).map_err(io_err(&id_path))?;
             }
             Err(e) => return Err(io_err(&id_path)(e)),
@@ -356,7 +356,7 @@ pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>
                 io_err(&dir.join(IDENTITY_FILE))(e)
             }
         })?;
-        if identity != experiment.identity() {
+        if !experiment.same_as(&identity) {
             return Err(StoreError::Different { dir: dir.clone() });
         }
         let mut records = read_runs(&dir.join(RUNS_FILE), experiment, false)?;

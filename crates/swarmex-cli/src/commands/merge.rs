@@ -30,7 +30,7 @@ pub fn run(args: Args) -> Result<()> {
     let out = args.out.unwrap_or_else(|| first.clone());
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     match std::fs::read_to_string(out.join(IDENTITY_FILE)) {
-        Ok(existing) if existing != identity => {
+        Ok(existing) if !experiment.same_as(&existing) => {
             return Err(bad(store::StoreError::Different { dir: out }));
         }
         Ok(_) => {}
