@@ -73,7 +73,7 @@ impl DistanceTransform {
         corner_cutting: bool,
         dist: &mut Vec<Dist>,
     ) {
-        self.sweep::<fn(usize) -> bool>(mask, sources, corner_cutting, dist, None);
+        self.sweep(mask, sources, corner_cutting, dist, |_| false);
     }
 
     /// Like [`DistanceTransform::run`], but stops as soon as the wave settles cells satisfying `stop`:
@@ -90,27 +90,52 @@ impl DistanceTransform {
         found: &mut Vec<u32>,
     ) {
         found.clear();
-        self.sweep(
-            mask,
-            sources,
-            corner_cutting,
-            dist,
-            Some((&stop, &mut *found)),
-        );
+        self.sweep(mask, sources, corner_cutting, dist, |c| {
+            let hit = stop(c);
+            if hit {
+                found.push(c as u32);
+            }
+            hit
+        });
         if let Some(best) = found.iter().map(|&c| dist[c as usize]).min() {
             found.retain(|&c| dist[c as usize] == best);
         }
     }
 
-    /// Runs the sweep; with `until`, stops after the first bucket in which a settled cell satisfies the
-    /// predicate, collecting those cells.
-    fn sweep<F: Fn(usize) -> bool>(
+    /// Like [`DistanceTransform::run`], but stops once `count` settled cells satisfy `target`: every
+    /// such cell then holds its exact distance, as does every cell nearer than the farthest of them;
+    /// farther cells hold upper bounds or `UNREACHABLE`. Returns how many target cells it settled (fewer
+    /// than `count` when the rest are unreachable; the sweep then covered everything reachable).
+    pub fn run_covering(
         &mut self,
         mask: &Mask,
         sources: &[u32],
         corner_cutting: bool,
         dist: &mut Vec<Dist>,
-        mut until: Option<(&F, &mut Vec<u32>)>,
+        target: impl Fn(usize) -> bool,
+        count: usize,
+    ) -> usize {
+        let mut settled = 0;
+        if count == 0 {
+            self.sweep(mask, sources, corner_cutting, dist, |_| true);
+            return 0;
+        }
+        self.sweep(mask, sources, corner_cutting, dist, |c| {
+            settled += target(c) as usize;
+            settled >= count
+        });
+        settled
+    }
+
+    /// Runs the sweep, calling `visit` with every settled cell; when it returns true the sweep stops
+    /// after the current bucket.
+    fn sweep(
+        &mut self,
+        mask: &Mask,
+        sources: &[u32],
+        corner_cutting: bool,
+        dist: &mut Vec<Dist>,
+        visit: impl FnMut(usize) -> bool,
     ) {
         check_interior(mask, sources);
         dist.clear();
@@ -125,19 +150,8 @@ impl DistanceTransform {
             }
         }
         let mut wave = Distances { d };
-        self.ring.sweep(
-            mask,
-            corner_cutting,
-            &self.levels,
-            &mut wave,
-            |c| match &mut until {
-                Some((stop, found)) if stop(c) => {
-                    found.push(c as u32);
-                    true
-                }
-                _ => false,
-            },
-        );
+        self.ring
+            .sweep(mask, corner_cutting, &self.levels, &mut wave, visit);
     }
 }
 

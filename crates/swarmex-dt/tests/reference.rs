@@ -197,6 +197,43 @@ proptest! {
         check_labels(&sets, &grid, &mask, &per_source)?;
     }
 
+    /// A sweep that stops once it has covered a set of targets is exact on them and on every cell
+    /// nearer than the farthest.
+    #[test]
+    fn covering_sweeps_are_exact_up_to_their_farthest_target(
+        grid in knowledge_grid(),
+        source in any::<proptest::sample::Index>(),
+        targets in proptest::collection::vec(any::<proptest::sample::Index>(), 0..6),
+        corner_cutting in any::<bool>(),
+    ) {
+        let mut mask = Mask::new();
+        mask.build(&grid);
+        let s = mask.padded(source.index(grid.len())) as u32;
+        let mut is_target = vec![false; mask.len()];
+        for t in &targets {
+            is_target[mask.padded(t.index(grid.len()))] = true;
+        }
+        let count = is_target.iter().filter(|&&t| t).count();
+        let mut dt = DistanceTransform::new();
+        let mut full = Vec::new();
+        dt.run(&mask, &[s], corner_cutting, &mut full);
+        let mut part = Vec::new();
+        let settled = dt.run_covering(&mask, &[s], corner_cutting, &mut part, |c| is_target[c], count);
+        let reachable: Vec<usize> = (0..mask.len()).filter(|&c| is_target[c] && full[c].is_reachable()).collect();
+        if count > 0 {
+            prop_assert_eq!(settled, reachable.len());
+        }
+        let farthest = reachable.iter().map(|&c| full[c]).max();
+        for c in 0..mask.len() {
+            if is_target[c] {
+                prop_assert_eq!(part[c], full[c], "target {}", c);
+            }
+            if farthest.is_some_and(|f| full[c] < f) {
+                prop_assert_eq!(part[c], full[c], "cell {} nearer than the farthest target", c);
+            }
+        }
+    }
+
     /// The general kernel with more sources than a bit set holds, ties everywhere on open grids.
     #[test]
     fn the_set_kernel_equals_one_dt_per_source_for_large_teams(

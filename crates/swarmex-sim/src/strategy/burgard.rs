@@ -46,7 +46,7 @@ impl Strategy for Burgard {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        self.fields.compute(view, true);
+        self.fields.compute_covering(view, &self.frontier);
         let n = view.positions.len();
         let targets = &self.frontier.cells;
         // V_i(t): distance over the robot's largest distance to a reachable target.

@@ -3,7 +3,9 @@
 //! A frontier cell is a known free cell with an unknown 4-neighbour (Yamauchi 1998). Frontier cells are
 //! grouped into 8-connected clusters; clusters smaller than `min_frontier_size` are ignored. Each
 //! robot's distances come from the same DT kernel as Tang-Jarvis's Self-Map: from the robot, with every
-//! other robot's cell blocked, unknown cells passable.
+//! other robot's cell blocked, unknown cells passable. The sweeps go only as far as the frontier needs:
+//! to the nearest frontier cell (`nearest_until`), or until every frontier cell is settled
+//! (`compute_covering`), never over the unknown space beyond.
 
 use super::{team_mask, walk_down, Plan, TeamView};
 use swarmex_dt::{Dist, DistanceTransform, Mask};
@@ -115,20 +117,28 @@ pub(crate) struct Fields {
 }
 
 impl Fields {
-    /// Builds the mask of a view, and every robot's Self-Map when `all` is true.
-    pub fn compute(&mut self, view: &TeamView<'_>, all: bool) {
+    /// Builds the mask of a view (every robot's cell blocked) without any Self-Map, for strategies that
+    /// run their own sweeps on it.
+    pub fn mask_only(&mut self, view: &TeamView<'_>) {
         team_mask(view, &mut self.mask, &mut self.robots);
-        if !all {
-            return;
-        }
+    }
+
+    /// Builds the mask of a view and every robot's Self-Map, each exact on the frontier cells of
+    /// `frontier` and on every cell nearer than the farthest of them (enough to rank them and head for
+    /// any): each sweep stops once it has settled them all, instead of covering the map.
+    pub fn compute_covering(&mut self, view: &TeamView<'_>, frontier: &Frontier) {
+        team_mask(view, &mut self.mask, &mut self.robots);
         let n = self.robots.len();
         self.maps.resize_with(n.max(self.maps.len()), Vec::new);
+        let (mask, member) = (&self.mask, &frontier.member);
         for i in 0..n {
-            self.dt.run(
-                &self.mask,
+            self.dt.run_covering(
+                mask,
                 &[self.robots[i]],
                 view.corner_cutting,
                 &mut self.maps[i],
+                |p| member[mask.unpadded(p)],
+                frontier.cells.len(),
             );
         }
     }
@@ -136,7 +146,7 @@ impl Fields {
     /// Returns robot i's nearest cell among those `target` accepts (unpadded indices), other than its
     /// own, smallest index on a tie; its Self-Map is then exact up to that distance, enough to head for
     /// it. The sweep stops at the first such cells it settles, instead of covering the map. Needs
-    /// [`Fields::compute`] first.
+    /// [`Fields::mask_only`] first.
     pub fn nearest_until(
         &mut self,
         i: usize,

@@ -48,7 +48,7 @@ impl Strategy for Hungarian {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        self.fields.compute(view, true);
+        self.fields.compute_covering(view, &self.frontier);
         let (n, k) = (view.positions.len(), self.frontier.clusters);
         self.best.clear();
         self.best.resize(n * k, None);

@@ -40,7 +40,7 @@ impl Strategy for MinPos {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        self.fields.compute(view, true);
+        self.fields.compute_covering(view, &self.frontier);
         let n = view.positions.len();
         for (i, plan) in plans.iter_mut().enumerate() {
             let mut best: Option<(usize, Dist, usize)> = None;

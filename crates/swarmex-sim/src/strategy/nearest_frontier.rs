@@ -35,7 +35,7 @@ impl Strategy for NearestFrontier {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        self.fields.compute(view, false);
+        self.fields.mask_only(view);
         let member = &self.frontier.member;
         for (i, plan) in plans.iter_mut().enumerate() {
             // Only the nearest frontier cell matters: each robot's DT stops where it finds one.

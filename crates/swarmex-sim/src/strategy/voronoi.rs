@@ -44,7 +44,7 @@ impl Strategy for VoronoiFrontier {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        self.fields.compute(view, false);
+        self.fields.mask_only(view);
         let (mask, robots) = (&self.fields.mask, &self.fields.robots);
         let labels: &dyn NearestLabels = if robots.len() <= MAX_SOURCES {
             self.bits.run(mask, robots, view.corner_cutting);
