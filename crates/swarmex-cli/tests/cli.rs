@@ -349,25 +349,27 @@ fn bad_snapshots_are_rejected() {
 }
 
 #[test]
-fn a_failed_png_write_leaves_nothing_behind() {
+fn a_failed_picture_write_leaves_nothing_behind() {
     let dir = tempfile::tempdir().unwrap();
-    let target = dir.path().join("missing-dir").join("run.png");
-    let out = swarmex(&[
-        "run",
-        "--env",
-        "empty",
-        "--robots",
-        "1",
-        "--png",
-        target.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "an output failure is not bad input"
-    );
-    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
-    assert!(!target.exists());
+    for (flag, name) in [("--png", "run.png"), ("--gif", "run.gif")] {
+        let target = dir.path().join("missing-dir").join(name);
+        let out = swarmex(&[
+            "run",
+            "--env",
+            "empty",
+            "--robots",
+            "1",
+            flag,
+            target.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{flag}: an output failure is not bad input"
+        );
+        assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
+        assert!(!target.exists());
+    }
 }
 
 /// Decodes a GIF into (delay, width, height) per frame.
@@ -416,18 +418,6 @@ fn run_animates_into_a_gif() {
     );
     rejects(&["run", "--gif", p, "--fps", "0"], "--fps");
     rejects(&["run", "--gif", p, "--every", "0"], "--every");
-    let missing = dir.path().join("missing").join("a.gif");
-    let out = swarmex(&[
-        "run",
-        "--env",
-        "empty",
-        "--robots",
-        "1",
-        "--gif",
-        missing.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
 }
 
 #[test]

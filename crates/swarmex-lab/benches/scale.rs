@@ -31,19 +31,8 @@ fn bench_dt(c: &mut Criterion) {
     group.finish();
 }
 
-fn den520d_x4() -> swarmex_grid::Grid<swarmex_grid::Terrain> {
-    let text = include_str!("../../../maps/real/den520d.map");
-    let map = swarmex_maps::parse(
-        text.as_bytes(),
-        swarmex_maps::Format::MovingAi,
-        &Default::default(),
-    )
-    .expect("the shipped map reads");
-    bench::upscale(&map.truth(), 4)
-}
-
 fn bench_planner(c: &mut Criterion) {
-    let map = den520d_x4();
+    let map = bench::den520d_x4();
     let mut group = c.benchmark_group("planner");
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(3));

@@ -140,6 +140,21 @@ pub fn upscale(truth: &Grid<Terrain>, k: usize) -> Grid<Terrain> {
     out
 }
 
+/// MovingAI's den520d (256 x 257, in `maps/real/`, compiled in).
+const DEN520D: &str = include_str!("../../../maps/real/den520d.map");
+
+/// Returns the large map of the planner and whole-run benchmarks: MovingAI's den520d upscaled 4 x,
+/// 1024 x 1028 cells.
+pub fn den520d_x4() -> Grid<Terrain> {
+    let map = swarmex_maps::parse(
+        DEN520D.as_bytes(),
+        swarmex_maps::Format::MovingAi,
+        &Default::default(),
+    )
+    .expect("the bundled den520d is a valid map (checked by the tests)");
+    upscale(&map.truth(), 4)
+}
+
 /// The configuration of the planner benchmarks: `robots` Tang-Jarvis robots placed uniformly at random
 /// (seed 1) over the largest free region, with `kernel`.
 pub fn team_config(robots: usize, kernel: Kernel) -> Config {
@@ -230,6 +245,14 @@ mod tests {
             assert_eq!(t.settled, reachable, "{kind:?}");
             assert!(t.reps >= 2 && t.ns_per_cell() > 0.0);
         }
+    }
+
+    #[test]
+    fn the_large_map_is_den520d_upscaled() {
+        let g = den520d_x4();
+        assert_eq!((g.width(), g.height()), (1024, 1028));
+        let free = g.cells().iter().filter(|&&t| t == Terrain::Free).count();
+        assert!(free > 100_000, "{free}");
     }
 
     #[test]

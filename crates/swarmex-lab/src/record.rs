@@ -275,9 +275,7 @@ pub fn coverage_header(experiment: &Experiment) -> Vec<String> {
 
 /// The command-line name of strategy `s` of an experiment.
 pub fn strategy_name(experiment: &Experiment, s: usize) -> String {
-    crate::experiment::value_text(
-        &toml::Value::try_from(experiment.strategies[s]).expect("a strategy serialises"),
-    )
+    experiment.strategies[s].name().to_string()
 }
 
 /// The header of `runs.csv` for an experiment.

@@ -111,6 +111,16 @@ pub fn trajectories(
     img
 }
 
+/// Adds each robot's cell in `positions` to its trail in `trails` (for [`trajectories`]) when it differs
+/// from the trail's last cell.
+pub fn extend_trails(trails: &mut [Vec<usize>], positions: &[usize]) {
+    for (trail, &p) in trails.iter_mut().zip(positions) {
+        if trail.last() != Some(&p) {
+            trail.push(p);
+        }
+    }
+}
+
 /// Encodes an image as PNG bytes.
 pub fn png_bytes(img: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();

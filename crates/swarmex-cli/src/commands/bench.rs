@@ -4,12 +4,8 @@
 use crate::input::bad;
 use anyhow::Result;
 use std::time::Duration;
-use swarmex_grid::{Grid, Terrain};
 use swarmex_lab::bench::{self, GridKind};
 use swarmex_sim::Kernel;
-
-/// The large map of the planner and whole-run benchmarks: MovingAI's den520d, upscaled 4 x.
-const DEN520D: &str = include_str!("../../../../maps/real/den520d.map");
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -77,7 +73,7 @@ pub fn run(args: Args) -> Result<()> {
     }
 
     // 2. One planning step of a team.
-    let map = bench::upscale(&parse_movingai(DEN520D)?, 4);
+    let map = bench::den520d_x4();
     let cells = map.len();
     println!(
         "\n## Planner step: Tang-Jarvis on den520d upscaled 4x ({}x{}, {} cells), robots placed uniformly\n",
@@ -89,38 +85,37 @@ pub fn run(args: Args) -> Result<()> {
     println!("|---:|---:|---:|---:|---:|---:|");
     for &n in &args.robots {
         let reps = if n >= 256 { 2 } else { 5 };
-        let mut row = format!("| {n} |");
-        let mut fast = None;
-        if two {
+        let fast = if two {
             memory::reset_peak();
             let (t, _) = bench::time_plan(&map, n, Kernel::TwoLabel, reps)
                 .map_err(|e| bad(format!("{n} robots: {e}")))?;
-            fast = Some(t);
-            row.push_str(&format!(" {} |", ms(t)));
-            let peak = memory::peak_mib().map_or("n/a".to_string(), |m| format!("{m:.0} MiB"));
-            // Filled in below, after the reference.
-            row.push_str(&format!("{{ref}}| {peak} | {:.1} |", 1.0 / t.as_secs_f64()));
-        }
-        let reference = per && (!args.quick || n <= 64);
-        let slow = if reference {
+            Some((t, memory::peak_mib()))
+        } else {
+            None
+        };
+        let slow = if per && (!args.quick || n <= 64) {
             let (t, _) = bench::time_plan(&map, n, Kernel::PerRobot, if n >= 64 { 1 } else { 3 })
                 .map_err(|e| bad(format!("{n} robots: {e}")))?;
             Some(t)
         } else {
             None
         };
-        let reference_cells = match (slow, fast) {
-            (Some(s), Some(f)) => {
-                format!(" {} | {:.1}x ", ms(s), s.as_secs_f64() / f.as_secs_f64())
+        let cells = [
+            fast.map(|(t, _)| ms(t)),
+            Some(slow.map_or("skipped".to_string(), ms)),
+            fast.zip(slow)
+                .map(|((f, _), s)| format!("{:.1}x", s.as_secs_f64() / f.as_secs_f64())),
+            fast.map(|(_, peak)| peak.map_or("n/a".to_string(), |m| format!("{m:.0} MiB"))),
+            fast.map(|(t, _)| format!("{:.1}", 1.0 / t.as_secs_f64())),
+        ];
+        let mut row = format!("| {n} |");
+        for cell in cells {
+            match cell {
+                Some(text) => row.push_str(&format!(" {text} |")),
+                None => row.push_str(" |"),
             }
-            (Some(s), None) => format!(" {} | ", ms(s)),
-            (None, _) => " skipped | ".to_string(),
-        };
-        if two {
-            println!("{}", row.replace("{ref}", &reference_cells));
-        } else {
-            println!("| {n} | |{reference_cells}| | |");
         }
+        println!("{row}");
     }
 
     // 3. A whole run.
@@ -147,16 +142,6 @@ fn ms(d: Duration) -> String {
     } else {
         format!("{ms:.2} ms")
     }
-}
-
-fn parse_movingai(text: &str) -> Result<Grid<Terrain>> {
-    let map = swarmex_maps::parse(
-        text.as_bytes(),
-        swarmex_maps::Format::MovingAi,
-        &Default::default(),
-    )
-    .map_err(|e| anyhow::anyhow!("the bundled den520d: {e:?}"))?;
-    Ok(map.truth())
 }
 
 /// The process's peak resident memory, where the system tells it (Linux).

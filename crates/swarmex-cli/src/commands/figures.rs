@@ -60,11 +60,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut moment: Option<(Grid<Knowledge>, Vec<usize>)> = None;
     let report = sim.run_observed(|w| {
-        for (trail, &p) in trails.iter_mut().zip(&w.positions) {
-            if trail.last() != Some(&p) {
-                trail.push(p);
-            }
-        }
+        swarmex_render::extend_trails(&mut trails, &w.positions);
         if w.steps == args.at {
             moment = Some((w.known.clone(), w.positions.clone()));
         }

@@ -121,11 +121,7 @@ pub fn run(args: Args) -> Result<()> {
         let w = sim.world();
         coverage.push(w.goal.known_fraction());
         if args.png.is_some() {
-            for (trail, &p) in trails.iter_mut().zip(&w.positions) {
-                if trail.last() != Some(&p) {
-                    trail.push(p);
-                }
-            }
+            swarmex_render::extend_trails(&mut trails, &w.positions);
         }
         if let Some(a) = &mut animation {
             targets.clear();

@@ -250,13 +250,7 @@ pub fn write_outputs(
             log_y: false,
         };
         let stem = file_stem(map);
-        write(
-            &format!("efficiency-{stem}.svg"),
-            charts::svg(std::slice::from_ref(&chart), 1, 720, 480).as_bytes(),
-        )?;
-        let png = swarmex_render::png_bytes(&charts::png(&[chart], 1, 720, 480))
-            .context("cannot encode PNG")?;
-        write(&format!("efficiency-{stem}.png"), &png)?;
+        write_chart(dir, &format!("efficiency-{stem}"), &[chart], 1, (720, 480))?;
     }
     let panel = |title: &str, series: Vec<Series>| Chart {
         title: title.into(),
@@ -272,13 +266,7 @@ pub fn write_outputs(
         panel("Time efficiency", combined_time),
         panel("Energy efficiency", combined_energy),
     ];
-    write(
-        "efficiency.svg",
-        charts::svg(&both, 2, 1280, 480).as_bytes(),
-    )?;
-    let png = swarmex_render::png_bytes(&charts::png(&both, 2, 1280, 480))
-        .context("cannot encode PNG")?;
-    write("efficiency.png", &png)?;
+    write_chart(dir, "efficiency", &both, 2, (1280, 480))?;
     if experiment.strategies.len() > 1 {
         write_comparison(dir, experiment, &rows)?;
     }
@@ -379,34 +367,37 @@ fn write_coverage(dir: &Path, experiment: &Experiment, records: &[RunRecord]) ->
             )
         };
         let stem = file_stem(map);
-        write(
-            dir,
-            &format!("coverage-{stem}.svg"),
-            charts::svg(&panels, columns, size.0, size.1).as_bytes(),
-        )?;
-        let png = swarmex_render::png_bytes(&charts::png(&panels, columns, size.0, size.1))
-            .context("cannot encode PNG")?;
-        write(dir, &format!("coverage-{stem}.png"), &png)?;
+        write_chart(dir, &format!("coverage-{stem}"), &panels, columns, size)?;
     }
     Ok(())
 }
 
-fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<()> {
-    write_atomic(&dir.join(name), bytes)
+/// Writes `panels` (`columns` to a row, `size` pixels in all) as `<stem>.svg` and `<stem>.png` in `dir`.
+fn write_chart(
+    dir: &Path,
+    stem: &str,
+    panels: &[Chart],
+    columns: usize,
+    (width, height): (u32, u32),
+) -> Result<()> {
+    let svg = charts::svg(panels, columns, width, height);
+    write_atomic(&dir.join(format!("{stem}.svg")), svg.as_bytes())?;
+    let png = swarmex_render::png_bytes(&charts::png(panels, columns, width, height))
+        .context("cannot encode PNG")?;
+    write_atomic(&dir.join(format!("{stem}.png")), &png)
 }
 
 /// Writes `compare.md` and, per map, `compare-<map>.svg/png`: each measure against team size, one line per
 /// strategy (and swept values), a strategy keeping its colour in every chart.
 fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result<()> {
     use swarmex_lab::summary::{compare_markdown, group_label, METRICS};
-    let write = |name: &str, bytes: &[u8]| write_atomic(&dir.join(name), bytes);
     let md = format!(
         "# {}\n\n{}\n{}",
         experiment.name,
         experiment.description,
         compare_markdown(experiment, rows)
     );
-    write("compare.md", md.as_bytes())?;
+    write_atomic(&dir.join("compare.md"), md.as_bytes())?;
     for map in &experiment.maps {
         let here: Vec<&SummaryRow> = rows.iter().filter(|r| r.environment == *map).collect();
         let mut labels: Vec<(String, &str)> = Vec::new();
@@ -449,13 +440,7 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
             })
             .collect();
         let stem = file_stem(map);
-        write(
-            &format!("compare-{stem}.svg"),
-            charts::svg(&panels, 3, 1500, 900).as_bytes(),
-        )?;
-        let png = swarmex_render::png_bytes(&charts::png(&panels, 3, 1500, 900))
-            .context("cannot encode PNG")?;
-        write(&format!("compare-{stem}.png"), &png)?;
+        write_chart(dir, &format!("compare-{stem}"), &panels, 3, (1500, 900))?;
     }
     Ok(())
 }
