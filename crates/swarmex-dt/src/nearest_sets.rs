@@ -8,9 +8,9 @@ use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
 use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
 /// No source reaches the cell.
-const NONE: u64 = u64::MAX;
+const NONE: u32 = u32::MAX;
 /// Tie values from here on name a list in the table: `SET + index`.
-const SET: u64 = 1 << 62;
+const SET: u32 = 1 << 31;
 
 /// What [`crate::NearestTwo`] computes, for any number of sources, in the two sweeps of
 /// [`crate::NearestBits`]:
@@ -27,7 +27,7 @@ const SET: u64 = 1 << 62;
 #[derive(Default)]
 pub struct NearestSets {
     d1: Vec<u64>,
-    ties: Vec<u64>,
+    ties: Vec<u32>,
     d2: Vec<u64>,
     table: Table,
     ring: Ring,
@@ -50,17 +50,17 @@ struct Table {
 impl Table {
     /// Returns the sources of tie value `t` (not [`NONE`]) in ascending order.
     #[inline]
-    fn sources(&self, t: u64) -> Sources<'_> {
+    fn sources(&self, t: u32) -> Sources<'_> {
         if t >= SET {
             let (start, len) = self.lists[(t - SET) as usize];
             Sources::Many(&self.members[start as usize..(start + len) as usize])
         } else {
-            Sources::One(t as u32)
+            Sources::One(t)
         }
     }
 
     /// Returns the tie value of the union of `a` and `b` (neither [`NONE`]), as a new list.
-    fn union(&mut self, a: u64, b: u64) -> u64 {
+    fn union(&mut self, a: u32, b: u32) -> u32 {
         let start = self.members.len();
         let (mut i, mut j) = (0, 0);
         let (la, lb) = (self.sources(a).len(), self.sources(b).len());
@@ -90,8 +90,9 @@ impl Table {
             self.members.push(next);
         }
         let len = self.members.len() - start;
+        assert!(self.lists.len() < (NONE - SET) as usize, "too many tie lists");
         self.lists.push((start as u32, len as u32));
-        SET + (self.lists.len() - 1) as u64
+        SET + (self.lists.len() - 1) as u32
     }
 }
 
@@ -127,10 +128,10 @@ impl Sources<'_> {
 /// Phase 1's wave: the nearest distance, and the sources at it. (Unchecked indexing: see [`Wave`].)
 struct Nearest<'a> {
     d: &'a mut [u64],
-    ties: &'a mut [u64],
+    ties: &'a mut [u32],
     table: &'a mut Table,
     /// The tie value of the cell being spread from.
-    from: u64,
+    from: u32,
 }
 
 impl Wave for Nearest<'_> {
@@ -156,15 +157,13 @@ impl Wave for Nearest<'_> {
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
         let old = lower(self.d, n, cand);
-        if cand < old {
-            set(self.ties, n, self.from);
-        } else if cand == old && cand != u64::MAX {
+        let t = get(self.ties, n);
+        // Better: the origin's sources replace the cell's (a select, not a branch).
+        set(self.ties, n, if cand < old { self.from } else { t });
+        if cand == old && cand != u64::MAX && t != self.from {
             // Two waves meet at equal distance: rare, off the bisectors.
-            let t = get(self.ties, n);
-            if t != self.from {
-                let u = self.table.union(t, self.from);
-                set(self.ties, n, u);
-            }
+            let u = self.table.union(t, self.from);
+            set(self.ties, n, u);
         }
         requeue(old, cand)
     }
@@ -177,9 +176,9 @@ impl NearestSets {
     }
 
     /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, fewer
-    /// than 2^32), moving as [`crate::DistanceTransform::run`] does.
+    /// than 2^31), moving as [`crate::DistanceTransform::run`] does.
     pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
-        assert!(sources.len() < u32::MAX as usize, "fewer than 2^32 sources");
+        assert!(sources.len() < SET as usize, "fewer than 2^31 sources");
         check_interior(mask, sources);
         let len = mask.len();
         self.d1.clear();
@@ -194,7 +193,7 @@ impl NearestSets {
         }
         for (j, &s) in sources.iter().enumerate() {
             self.d1[s as usize] = 0;
-            self.ties[s as usize] = j as u64;
+            self.ties[s as usize] = j as u32;
             self.levels[0].push(s);
         }
         let mut nearest = Nearest {
@@ -228,19 +227,19 @@ impl NearestSets {
         self.seeded.clear();
         let cells = mask.bytes();
         let stride = mask.stride();
-        let single = |t: u64| t < SET;
+        let single = |t: u32| t < SET;
         self.region.clear();
         self.region
             .extend(cells.iter().zip(&self.ties).map(|(&b, &t)| {
                 if b == OPEN && single(t) {
-                    t as u32 + 1
+                    t + 1
                 } else {
                     0
                 }
             }));
         let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
         let forward = forward(stride);
-        let mut offer = |c: usize, t: u64, cand: u64| {
+        let mut offer = |c: usize, t: u32, cand: u64| {
             if cells[c] == OPEN && single(t) {
                 if d2[c] == u64::MAX {
                     seeded.push(c as u32);
@@ -251,7 +250,7 @@ impl NearestSets {
         // A pair differs when both cells are reached and their nearest sources are not the same (two
         // list values may hold the same sources, but a seed is only ever given to a single-source cell,
         // which differs from any list).
-        let differs = |a: u64, b: u64| (a != b) & (a != NONE) & (b != NONE);
+        let differs = |a: u32, b: u32| (a != b) & (a != NONE) & (b != NONE);
         for c in stride..len - stride - 1 {
             if ties[c] != NONE {
                 seed_pairs(

@@ -128,7 +128,7 @@ impl Ring {
 
 /// Reads `v[i]` without a bounds check, for [`Wave`] implementations (see its contract).
 #[inline(always)]
-pub(crate) fn get(v: &[u64], i: usize) -> u64 {
+pub(crate) fn get<T: Copy>(v: &[T], i: usize) -> T {
     debug_assert!(i < v.len());
     // SAFETY: the sweep only passes indices of mask cells, and checked that the wave covers the mask.
     unsafe { *v.get_unchecked(i) }
@@ -136,7 +136,7 @@ pub(crate) fn get(v: &[u64], i: usize) -> u64 {
 
 /// Writes `v[i]` without a bounds check, for [`Wave`] implementations (see its contract).
 #[inline(always)]
-pub(crate) fn set(v: &mut [u64], i: usize, x: u64) {
+pub(crate) fn set<T>(v: &mut [T], i: usize, x: T) {
     debug_assert!(i < v.len());
     // SAFETY: as for `get`.
     unsafe { *v.get_unchecked_mut(i) = x }

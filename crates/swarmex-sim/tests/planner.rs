@@ -272,7 +272,7 @@ fn snapshot_strategy() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig::with_cases(500))]
 
     #[test]
     fn matches_the_literal_definition(

@@ -107,6 +107,10 @@ pub struct TangJarvis {
     fallback_field: Vec<Dist>,
     found: Vec<u32>,
     path: Vec<u32>,
+    /// The unknown cells the two-label kernel's choice is made among, and the known free cells they are
+    /// found from.
+    targets: Vec<u32>,
+    free: Vec<u8>,
 }
 
 impl TangJarvis {
@@ -126,6 +130,8 @@ impl TangJarvis {
             fallback_field: Vec::new(),
             found: Vec::new(),
             path: Vec::new(),
+            targets: Vec::new(),
+            free: Vec::new(),
         }
     }
 
@@ -142,10 +148,12 @@ impl TangJarvis {
                 } else {
                     self.sets.run(&self.mask, &self.robots, view.corner_cutting);
                 }
+                // Only the unknown cells next to known free ones can be chosen (see `frontier`).
+                frontier(view.known, &self.mask, &mut self.free, &mut self.targets);
                 if n <= MAX_SOURCES {
-                    collect(view.known, stride, &self.bits, &mut self.entries);
+                    collect(&self.targets, &self.bits, &mut self.entries);
                 } else {
-                    collect(view.known, stride, &self.sets, &mut self.entries);
+                    collect(&self.targets, &self.sets, &mut self.entries);
                 }
             }
             Kernel::PerRobot => {
@@ -313,30 +321,56 @@ impl TangJarvis {
     }
 }
 
-/// Lists every reachable unknown cell of `known` with its nearest two robot distances from a two-label
-/// kernel (generic, so that the per-cell calls are direct).
-fn collect<K: NearestLabels>(
-    known: &Grid<Knowledge>,
-    stride: usize,
-    labels: &K,
-    entries: &mut Vec<Entry>,
-) {
-    let w = known.width();
+/// Lists into `targets` (padded indices, ascending) the unknown cells of `known` with a known free
+/// 8-neighbour, using `free` as scratch.
+///
+/// The planner's choice is always one of these. Along a shortest path from robot i to a cell where i is
+/// nearest, i stays nearest and the gap O - S never grows: a step c' -> c gives S(c) = S(c') + step and
+/// O(c) <= O(c') + step. So the first unknown cell on such a path is a candidate at least as good as the
+/// cell (a gap as large, a smaller S), and the cell chosen, by either selection, has a known free
+/// predecessor: the robot's own cell, or a cell it sensed.
+fn frontier(known: &Grid<Knowledge>, mask: &Mask, free: &mut Vec<u8>, targets: &mut Vec<u32>) {
+    let (w, stride) = (known.width(), mask.stride());
+    free.clear();
+    free.resize(mask.len(), 0);
+    for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
+        let start = (y + 1) * stride + 1;
+        for (f, k) in free[start..start + w].iter_mut().zip(row) {
+            *f = (*k == Knowledge::Free) as u8;
+        }
+    }
+    targets.clear();
     for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
         for (x, k) in row.iter().enumerate() {
             if !k.is_unknown() {
                 continue;
             }
             let p = (y + 1) * stride + x + 1;
-            let (f, s) = (labels.first(p), labels.second(p));
-            if f.dist.is_reachable() {
-                entries.push(Entry {
-                    cell: p as u32,
-                    who: f.source,
-                    d1: f.dist,
-                    d2: s.dist,
-                });
+            let near = free[p - stride - 1..=p - stride + 1]
+                .iter()
+                .chain(&free[p - 1..=p + 1])
+                .chain(&free[p + stride - 1..=p + stride + 1])
+                .any(|&f| f != 0);
+            if near {
+                targets.push(p as u32);
             }
+        }
+    }
+}
+
+/// Lists every reachable cell of `targets` with its nearest two robot distances from a two-label kernel
+/// (generic, so that the per-cell calls are direct).
+fn collect<K: NearestLabels>(targets: &[u32], labels: &K, entries: &mut Vec<Entry>) {
+    for &p in targets {
+        let p = p as usize;
+        let (f, s) = (labels.first(p), labels.second(p));
+        if f.dist.is_reachable() {
+            entries.push(Entry {
+                cell: p as u32,
+                who: f.source,
+                d1: f.dist,
+                d2: s.dist,
+            });
         }
     }
 }
