@@ -16,6 +16,10 @@
 //!   [`NearestSets`] (the same sweeps with tie lists) beyond.
 //! - [`Kernel::PerRobot`]: one Self-Map per robot, the direct reading; O(nN). The reference the other must
 //!   equal.
+//!
+//! The two-label kernel also looks only at the unknown cells next to known free ones: the gap never
+//! grows along a robot's shortest paths, so a robot's choice always lies there (see `frontier`). The
+//! per-robot reference looks at every unknown cell, so the two agreeing checks that too.
 
 use super::{team_mask, walk_down, Plan, Strategy, TeamView};
 use crate::config::{Config, Criterion, Kernel, Selection};
@@ -135,7 +139,8 @@ impl TangJarvis {
         }
     }
 
-    /// Runs the kernel and lists every reachable unknown cell with its nearest two robot distances.
+    /// Runs the kernel and lists the reachable unknown cells the choice is made among (with the two-label
+    /// kernel the frontier ones, with the reference all), each with its nearest two robot distances.
     fn survey(&mut self, view: &TeamView<'_>) {
         let n = self.robots.len();
         let (w, h) = (view.known.width(), view.known.height());
