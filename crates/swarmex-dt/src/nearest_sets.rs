@@ -90,7 +90,10 @@ impl Table {
             self.members.push(next);
         }
         let len = self.members.len() - start;
-        assert!(self.lists.len() < (NONE - SET) as usize, "too many tie lists");
+        assert!(
+            self.lists.len() < (NONE - SET) as usize,
+            "too many tie lists"
+        );
         self.lists.push((start as u32, len as u32));
         SET + (self.lists.len() - 1) as u32
     }
