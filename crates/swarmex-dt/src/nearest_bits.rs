@@ -28,6 +28,9 @@ pub struct NearestBits {
     levels: Vec<Vec<u32>>,
     /// The cells phase 2's seeds reached, each once.
     seeded: Vec<u32>,
+    /// `run_for`'s targets that need a second distance, and the regions that have seeds.
+    target: Vec<bool>,
+    seeded_regions: Vec<bool>,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`).
     region: Vec<u8>,
 }
@@ -169,6 +172,39 @@ pub(crate) fn queue_seeds(levels: &mut Vec<Vec<u32>>, seeded: &[u32], d2: &[u64]
     }
 }
 
+/// The phase 2 targets a run may stop at: marks in `flags` (resized to `len`, cleared) every target whose
+/// region (nonzero: a single nearest source) received a phase 2 seed, and returns how many it marked.
+/// Targets with several nearest sources need no second distance; in a region with no seed none gets
+/// one, so waiting for them would only sweep everything.
+pub(crate) fn phase2_targets<R: Copy>(
+    targets: &[u32],
+    region: &[R],
+    seeded: &[u32],
+    index: impl Fn(R) -> usize,
+    flags: &mut Vec<bool>,
+    seeded_regions: &mut Vec<bool>,
+) -> usize {
+    flags.clear();
+    flags.resize(region.len(), false);
+    seeded_regions.clear();
+    for &c in seeded {
+        let r = index(region[c as usize]);
+        if seeded_regions.len() <= r {
+            seeded_regions.resize(r + 1, false);
+        }
+        seeded_regions[r] = true;
+    }
+    let mut wanted = 0;
+    for &t in targets {
+        let r = index(region[t as usize]);
+        if r != 0 && seeded_regions.get(r) == Some(&true) && !flags[t as usize] {
+            flags[t as usize] = true;
+            wanted += 1;
+        }
+    }
+    wanted
+}
+
 impl NearestBits {
     /// Returns a kernel with empty buffers.
     pub fn new() -> Self {
@@ -178,6 +214,24 @@ impl NearestBits {
     /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, at most
     /// [`MAX_SOURCES`]), moving as [`crate::DistanceTransform::run`] does.
     pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
+        self.sweep(mask, sources, corner_cutting, None);
+    }
+
+    /// Like [`NearestBits::run`], but phase 2 (the second distances) stops once every cell of `targets`
+    /// that needs one has it. The targets then hold exact labels, as every cell does after `run`;
+    /// other cells may lack their second distance. Phase 1 covers everything reachable either way.
+    pub fn run_for(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool, targets: &[u32]) {
+        check_interior(mask, targets);
+        self.sweep(mask, sources, corner_cutting, Some(targets));
+    }
+
+    fn sweep(
+        &mut self,
+        mask: &Mask,
+        sources: &[u32],
+        corner_cutting: bool,
+        targets: Option<&[u32]>,
+    ) {
         assert!(
             sources.len() <= MAX_SOURCES,
             "at most {MAX_SOURCES} sources"
@@ -205,13 +259,31 @@ impl NearestBits {
         self.ring
             .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
         self.seed_second(mask, corner_cutting);
+        let wanted = match targets {
+            None => usize::MAX,
+            Some(targets) => phase2_targets(
+                targets,
+                &self.region,
+                &self.seeded,
+                |r: u8| r as usize,
+                &mut self.target,
+                &mut self.seeded_regions,
+            ),
+        };
+        if wanted == 0 {
+            return;
+        }
+        let (target, mut got) = (&self.target, 0);
         let mut second = Second {
             d: &mut self.d2,
             region: &self.region,
             owner: 0,
         };
         self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut second, |_| false);
+            .sweep(mask, corner_cutting, &self.levels, &mut second, |c| {
+                got += (wanted != usize::MAX && target[c]) as usize;
+                got >= wanted
+            });
     }
 
     /// Phase 2's seeds: every cell with a single nearest source, one step from a cell whose nearest

@@ -3,7 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{forward, queue_seeds, seed_pairs, Second};
+use crate::nearest_bits::{forward, phase2_targets, queue_seeds, seed_pairs, Second};
 use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
 use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
@@ -35,6 +35,9 @@ pub struct NearestSets {
     levels: Vec<Vec<u32>>,
     /// The cells phase 2's seeds reached, each once.
     seeded: Vec<u32>,
+    /// `run_for`'s targets that need a second distance, and the regions that have seeds.
+    target: Vec<bool>,
+    seeded_regions: Vec<bool>,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0.
     region: Vec<u32>,
 }
@@ -181,6 +184,24 @@ impl NearestSets {
     /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, fewer
     /// than 2^31), moving as [`crate::DistanceTransform::run`] does.
     pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
+        self.sweep(mask, sources, corner_cutting, None);
+    }
+
+    /// Like [`NearestSets::run`], but phase 2 (the second distances) stops once every cell of `targets`
+    /// that needs one has it. The targets then hold exact labels, as every cell does after `run`;
+    /// other cells may lack their second distance. Phase 1 covers everything reachable either way.
+    pub fn run_for(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool, targets: &[u32]) {
+        check_interior(mask, targets);
+        self.sweep(mask, sources, corner_cutting, Some(targets));
+    }
+
+    fn sweep(
+        &mut self,
+        mask: &Mask,
+        sources: &[u32],
+        corner_cutting: bool,
+        targets: Option<&[u32]>,
+    ) {
         assert!(sources.len() < SET as usize, "fewer than 2^31 sources");
         check_interior(mask, sources);
         let len = mask.len();
@@ -208,13 +229,31 @@ impl NearestSets {
         self.ring
             .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
         self.seed_second(mask, corner_cutting);
+        let wanted = match targets {
+            None => usize::MAX,
+            Some(targets) => phase2_targets(
+                targets,
+                &self.region,
+                &self.seeded,
+                |r: u32| r as usize,
+                &mut self.target,
+                &mut self.seeded_regions,
+            ),
+        };
+        if wanted == 0 {
+            return;
+        }
+        let (target, mut got) = (&self.target, 0);
         let mut second = Second {
             d: &mut self.d2,
             region: &self.region,
             owner: 0,
         };
         self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut second, |_| false);
+            .sweep(mask, corner_cutting, &self.levels, &mut second, |c| {
+                got += (wanted != usize::MAX && target[c]) as usize;
+                got >= wanted
+            });
     }
 
     /// Phase 2's seeds: every cell with a single nearest source, one step from a reached cell whose

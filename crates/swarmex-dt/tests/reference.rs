@@ -109,7 +109,19 @@ fn check_labels(
     mask: &Mask,
     per_source: &[Vec<Dist>],
 ) -> Result<(), TestCaseError> {
-    for i in 0..grid.len() {
+    let all: Vec<usize> = (0..grid.len()).collect();
+    check_labels_at(labels, grid, mask, per_source, &all)
+}
+
+/// Checks a two-label kernel's labels on the cells `cells` (unpadded) against one DT per source.
+fn check_labels_at(
+    labels: &dyn NearestLabels,
+    grid: &Grid<Knowledge>,
+    mask: &Mask,
+    per_source: &[Vec<Dist>],
+    cells: &[usize],
+) -> Result<(), TestCaseError> {
+    for &i in cells {
         let p = mask.padded(i);
         let mut all: Vec<(Dist, u32)> = per_source
             .iter()
@@ -231,6 +243,30 @@ proptest! {
             if farthest.is_some_and(|f| full[c] < f) {
                 prop_assert_eq!(part[c], full[c], "cell {} nearer than the farthest target", c);
             }
+        }
+    }
+
+    /// Stopping the second distances once a set of targets has them leaves those targets' labels exact,
+    /// for teams of either kernel.
+    #[test]
+    fn target_runs_are_exact_on_their_targets(
+        grid in knowledge_grid(),
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..80),
+        targets in proptest::collection::vec(any::<proptest::sample::Index>(), 0..12),
+        corner_cutting in any::<bool>(),
+        ties in any::<bool>(),
+    ) {
+        let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
+        let cells: Vec<usize> = targets.iter().map(|t| t.index(grid.len())).collect();
+        let padded: Vec<u32> = cells.iter().map(|&c| mask.padded(c) as u32).collect();
+        let mut sets = NearestSets::new();
+        sets.run_for(&mask, &sources, corner_cutting, &padded);
+        check_labels_at(&sets, &grid, &mask, &per_source, &cells)?;
+        if sources.len() <= 64 {
+            let mut bits = NearestBits::new();
+            bits.run_for(&mask, &sources, corner_cutting, &padded);
+            check_labels_at(&bits, &grid, &mask, &per_source, &cells)?;
         }
     }
 

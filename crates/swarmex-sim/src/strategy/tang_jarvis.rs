@@ -148,13 +148,17 @@ impl TangJarvis {
         self.entries.clear();
         match self.params.kernel {
             Kernel::TwoLabel => {
-                if n <= MAX_SOURCES {
-                    self.bits.run(&self.mask, &self.robots, view.corner_cutting);
-                } else {
-                    self.sets.run(&self.mask, &self.robots, view.corner_cutting);
-                }
-                // Only the unknown cells next to known free ones can be chosen (see `frontier`).
+                // Only the unknown cells next to known free ones can be chosen (see `frontier`), so
+                // only they need their second distance.
                 frontier(view.known, &self.mask, &mut self.free, &mut self.targets);
+                let (mask, robots, targets) = (&self.mask, &self.robots, &self.targets);
+                if n <= MAX_SOURCES {
+                    self.bits
+                        .run_for(mask, robots, view.corner_cutting, targets);
+                } else {
+                    self.sets
+                        .run_for(mask, robots, view.corner_cutting, targets);
+                }
                 if n <= MAX_SOURCES {
                     collect(&self.targets, &self.bits, &mut self.entries);
                 } else {
