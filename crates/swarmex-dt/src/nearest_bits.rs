@@ -33,6 +33,8 @@ pub struct NearestBits {
     seeded_regions: Vec<bool>,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`).
     region: Vec<u8>,
+    /// Phase 1's packed words for small teams on small grids (see [`Packed`]).
+    packed: Vec<u64>,
 }
 
 /// Phase 1's wave: the nearest distance, and the set of sources at it. (Unchecked indexing: see
@@ -73,6 +75,65 @@ impl Wave for Nearest<'_> {
         let keep = (!better as u64).wrapping_neg();
         let add = ((better | equal) as u64).wrapping_neg();
         set(self.ties, n, (get(self.ties, n) & keep) | (self.from & add));
+        requeue(old, cand)
+    }
+}
+
+/// The largest team phase 1 packs: one tie bit per source in the low bits of the distance word.
+const PACKED_SOURCES: usize = 16;
+const TIE_BITS: u32 = 16;
+const TIE_MASK: u64 = (1 << TIE_BITS) - 1;
+/// The largest padded grid phase 1 packs: a shortest path crosses each cell at most once at a cost of at
+/// most sqrt(2), so every distance is below 2^16 cells and fits the 48 bits left above the tie bits.
+const PACKED_CELLS: usize = 1 << 15;
+
+/// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
+/// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both (`u64::MAX`:
+/// unreached). (Unchecked indexing: see [`Wave`].)
+struct Packed<'a> {
+    p: &'a mut [u64],
+    /// The tie set of the cell being spread from.
+    from: u64,
+}
+
+impl Wave for Packed<'_> {
+    fn len(&self) -> usize {
+        self.p.len()
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.p, c) >> TIE_BITS
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, c: usize) {
+        self.from = get(self.p, c) & TIE_MASK;
+    }
+
+    #[inline(always)]
+    fn closed(&self, _n: usize, byte: u8) -> u64 {
+        ((byte != OPEN) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        let word = get(self.p, n);
+        // An unreached cell reads as 2^48 - 1, above every distance of a packed grid.
+        let old = word >> TIE_BITS;
+        let better = cand < old;
+        let equal = cand == old;
+        // Better: the origin's distance and sources replace the cell's; equal: its sources join them.
+        let replaced = (cand << TIE_BITS) | self.from;
+        let joined = word | self.from;
+        let new = if better {
+            replaced
+        } else if equal {
+            joined
+        } else {
+            word
+        };
+        set(self.p, n, new);
         requeue(old, cand)
     }
 }
@@ -238,26 +299,30 @@ impl NearestBits {
         );
         check_interior(mask, sources);
         let len = mask.len();
-        self.d1.clear();
-        self.d1.resize(len, u64::MAX);
-        self.ties.clear();
-        self.ties.resize(len, 0);
         self.levels.resize_with(1, Vec::new);
         for level in &mut self.levels {
             level.clear();
         }
-        for (j, &s) in sources.iter().enumerate() {
-            self.d1[s as usize] = 0;
-            self.ties[s as usize] = 1 << j;
-            self.levels[0].push(s);
+        self.levels[0].extend_from_slice(sources);
+        if sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS {
+            self.nearest_packed(mask, sources, corner_cutting);
+        } else {
+            self.d1.clear();
+            self.d1.resize(len, u64::MAX);
+            self.ties.clear();
+            self.ties.resize(len, 0);
+            for (j, &s) in sources.iter().enumerate() {
+                self.d1[s as usize] = 0;
+                self.ties[s as usize] = 1 << j;
+            }
+            let mut nearest = Nearest {
+                d: &mut self.d1,
+                ties: &mut self.ties,
+                from: 0,
+            };
+            self.ring
+                .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
         }
-        let mut nearest = Nearest {
-            d: &mut self.d1,
-            ties: &mut self.ties,
-            from: 0,
-        };
-        self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
         self.seed_second(mask, corner_cutting);
         let wanted = match targets {
             None => usize::MAX,
@@ -284,6 +349,36 @@ impl NearestBits {
                 got += (wanted != usize::MAX && target[c]) as usize;
                 got >= wanted
             });
+    }
+
+    /// Phase 1 for a small team on a small grid, with each cell's distance and tie set packed in one
+    /// word (see [`Packed`]), then unpacked into `d1` and `ties`.
+    fn nearest_packed(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
+        self.packed.clear();
+        self.packed.resize(mask.len(), u64::MAX);
+        for (j, &s) in sources.iter().enumerate() {
+            self.packed[s as usize] = 1 << j;
+        }
+        let mut nearest = Packed {
+            p: &mut self.packed,
+            from: 0,
+        };
+        self.ring
+            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+        self.d1.clear();
+        self.d1.extend(self.packed.iter().map(|&p| {
+            if p == u64::MAX {
+                u64::MAX
+            } else {
+                p >> TIE_BITS
+            }
+        }));
+        self.ties.clear();
+        self.ties.extend(
+            self.packed
+                .iter()
+                .map(|&p| if p == u64::MAX { 0 } else { p & TIE_MASK }),
+        );
     }
 
     /// Phase 2's seeds: every cell with a single nearest source, one step from a cell whose nearest

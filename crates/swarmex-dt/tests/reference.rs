@@ -191,7 +191,8 @@ proptest! {
     #[test]
     fn two_label_kernels_equal_one_dt_per_source(
         grid in knowledge_grid(),
-        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..7),
+        // Up to 16 sources the bit-set kernel packs distance and ties in one word; beyond, it does not.
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..30),
         corner_cutting in any::<bool>(),
         ties in any::<bool>(),
     ) {
