@@ -1,6 +1,6 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
-use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
+use crate::sweep::{check_interior, get, lower, prefetch, requeue, set, Ring, Wave};
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
 /// The largest team [`NearestBits`] handles: one bit per source.
@@ -62,6 +62,12 @@ impl Wave for Nearest<'_> {
     }
 
     #[inline(always)]
+    fn prefetch(&self, c: usize) {
+        prefetch(self.d, c);
+        prefetch(self.ties, c);
+    }
+
+    #[inline(always)]
     fn closed(&self, _n: usize, byte: u8) -> u64 {
         ((byte != OPEN) as u64).wrapping_neg()
     }
@@ -87,9 +93,15 @@ const TIE_MASK: u64 = (1 << TIE_BITS) - 1;
 /// most sqrt(2), so every distance is below 2^16 cells and fits the 48 bits left above the tie bits.
 const PACKED_CELLS: usize = 1 << 15;
 
+/// A wall's word in [`Packed`]: distance 0 and no source, so no step improves it or joins it.
+const PACKED_WALL: u64 = 0;
+/// A blocked cell's word in [`Packed`]: closed like a wall, but no wall for the corner rule.
+const PACKED_BLOCKED: u64 = 1 << TIE_BITS;
+
 /// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
 /// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both (`u64::MAX`:
-/// unreached). (Unchecked indexing: see [`Wave`].)
+/// unreached); closed cells are marked in it ([`PACKED_WALL`], [`PACKED_BLOCKED`]), so that a step
+/// reads no mask byte. (Unchecked indexing: see [`Wave`].)
 struct Packed<'a> {
     p: &'a mut [u64],
     /// The tie set of the cell being spread from.
@@ -112,8 +124,13 @@ impl Wave for Packed<'_> {
     }
 
     #[inline(always)]
-    fn closed(&self, _n: usize, byte: u8) -> u64 {
-        ((byte != OPEN) as u64).wrapping_neg()
+    fn closed(&self, _n: usize, _byte: u8) -> u64 {
+        0
+    }
+
+    #[inline(always)]
+    fn wall(&self, n: usize, _byte: u8) -> bool {
+        get(self.p, n) == PACKED_WALL
     }
 
     #[inline(always)]
@@ -162,6 +179,12 @@ impl<R: Copy + PartialEq> Wave for Second<'_, R> {
     fn enter(&mut self, c: usize) {
         // SAFETY: as for `get`.
         self.owner = unsafe { *self.region.get_unchecked(c) };
+    }
+
+    #[inline(always)]
+    fn prefetch(&self, c: usize) {
+        prefetch(self.d, c);
+        prefetch(self.region, c);
     }
 
     #[inline(always)]
@@ -355,7 +378,18 @@ impl NearestBits {
     /// word (see [`Packed`]), then unpacked into `d1` and `ties`.
     fn nearest_packed(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
         self.packed.clear();
-        self.packed.resize(mask.len(), u64::MAX);
+        self.packed.extend(mask.bytes().iter().map(|&b| {
+            let closed = if b == WALL {
+                PACKED_WALL
+            } else {
+                PACKED_BLOCKED
+            };
+            if b == OPEN {
+                u64::MAX
+            } else {
+                closed
+            }
+        }));
         for (j, &s) in sources.iter().enumerate() {
             self.packed[s as usize] = 1 << j;
         }
@@ -365,19 +399,23 @@ impl NearestBits {
         };
         self.ring
             .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+        // A cell was reached when its word has tie bits and is not all ones.
+        let reached = |p: u64| (p != u64::MAX) & (p & TIE_MASK != 0);
         self.d1.clear();
-        self.d1.extend(self.packed.iter().map(|&p| {
-            if p == u64::MAX {
-                u64::MAX
-            } else {
-                p >> TIE_BITS
-            }
-        }));
+        self.d1.extend(self.packed.iter().map(
+            |&p| {
+                if reached(p) {
+                    p >> TIE_BITS
+                } else {
+                    u64::MAX
+                }
+            },
+        ));
         self.ties.clear();
         self.ties.extend(
             self.packed
                 .iter()
-                .map(|&p| if p == u64::MAX { 0 } else { p & TIE_MASK }),
+                .map(|&p| if reached(p) { p & TIE_MASK } else { 0 }),
         );
     }
 

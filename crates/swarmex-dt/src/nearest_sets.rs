@@ -4,7 +4,7 @@
 //! [`NearestBits`]: crate::NearestBits
 
 use crate::nearest_bits::{forward, phase2_targets, queue_seeds, seed_pairs, Second};
-use crate::sweep::{check_interior, get, lower, requeue, set, Ring, Wave};
+use crate::sweep::{check_interior, get, lower, prefetch, requeue, set, Ring, Wave};
 use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
 /// No source reaches the cell.
@@ -153,6 +153,12 @@ impl Wave for Nearest<'_> {
     #[inline(always)]
     fn enter(&mut self, c: usize) {
         self.from = get(self.ties, c);
+    }
+
+    #[inline(always)]
+    fn prefetch(&self, c: usize) {
+        prefetch(self.d, c);
+        prefetch(self.ties, c);
     }
 
     #[inline(always)]

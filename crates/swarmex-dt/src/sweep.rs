@@ -26,6 +26,15 @@ pub(crate) trait Wave {
     /// Returns all ones when the wave from the entered cell may not step into cell `n`, whose mask byte
     /// is `byte`; zero when it may.
     fn closed(&self, n: usize, byte: u8) -> u64;
+    /// Returns true when cell `n`, whose mask byte is `byte`, is a wall for the corner rule. A wave
+    /// that keeps walls apart in its own array says so from there, and the sweep never reads the mask.
+    #[inline(always)]
+    fn wall(&self, _n: usize, byte: u8) -> bool {
+        byte == WALL
+    }
+    /// Hints that the cells around `c` will be read soon.
+    #[inline(always)]
+    fn prefetch(&self, _c: usize) {}
     /// Offers cell `n` the distance `cand` (`u64::MAX` for a closed step); returns true when `n` must be
     /// queued: its distance improved into a whole distance it was not queued at.
     fn offer(&mut self, n: usize, cand: u64) -> bool;
@@ -68,6 +77,8 @@ impl Ring {
         let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
         // Ones when corner cutting is allowed, so that the side test always passes.
         let cut = corner_cutting as u64;
+        // Grids this small stay in the nearest caches, where prefetching only costs.
+        let fetch = cells.len() > PREFETCH_CELLS;
         let mut k = 0usize;
         while k < levels.len() || n_current + n_next + n_later > 0 {
             if let Some(joining) = levels.get(k) {
@@ -78,8 +89,17 @@ impl Ring {
                 n_current += joining.len();
             }
             let mut stop = false;
-            for &c in &current[..n_current] {
-                let c = c as usize;
+            for i in 0..n_current {
+                // SAFETY: i < n_current <= current.len().
+                let c = unsafe { *current.get_unchecked(i) } as usize;
+                if fetch && i + AHEAD < n_current {
+                    // SAFETY: as for `c`.
+                    let ahead = unsafe { *current.get_unchecked(i + AHEAD) };
+                    let a = ahead as usize;
+                    wave.prefetch(a - stride);
+                    wave.prefetch(a);
+                    wave.prefetch(a + stride);
+                }
                 let dc = wave.dist(c);
                 if (dc >> 32) as usize != k {
                     continue; // a stale entry: the cell improved into an earlier bucket
@@ -87,7 +107,7 @@ impl Ring {
                 stop |= visit(c);
                 wave.enter(c);
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                let side = |n: usize| (byte(n) != WALL) as u64 | cut;
+                let side = |n: usize| (!wave.wall(n, byte(n))) as u64 | cut;
                 let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
                 let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
                     let cand = cand | wave.closed(n, byte(n));
@@ -124,6 +144,24 @@ impl Ring {
             }
         }
     }
+}
+
+/// How many queued cells ahead of the one being settled the sweep prefetches.
+const AHEAD: usize = 8;
+/// The largest mask (in cells) the sweep does not prefetch for.
+const PREFETCH_CELLS: usize = 1 << 14;
+
+/// Hints that `v[i]` will be read soon (nothing where the target has no such hint).
+#[inline(always)]
+pub(crate) fn prefetch<T>(v: &[T], i: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        // SAFETY: a prefetch never faults, whatever the address.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(v.as_ptr().wrapping_add(i) as *const i8) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (v, i);
 }
 
 /// Reads `v[i]` without a bounds check, for [`Wave`] implementations (see its contract).

@@ -1,7 +1,7 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
-use crate::sweep::{check_interior, get, lower, requeue, Ring, Wave};
-use crate::{Dist, Mask, BLOCKED, OPEN};
+use crate::sweep::{check_interior, get, lower, prefetch, requeue, Ring, Wave};
+use crate::{Dist, Mask, BLOCKED, OPEN, WALL};
 use swarmex_grid::{Grid, Passable};
 
 /// Computes distance transforms, keeping its queue and scratch buffers between calls.
@@ -138,8 +138,12 @@ impl DistanceTransform {
         visit: impl FnMut(usize) -> bool,
     ) {
         check_interior(mask, sources);
+        // Closed cells hold sentinels no step improves (see `Distances`), put back to UNREACHABLE after.
         dist.clear();
-        dist.resize(mask.len(), Dist::UNREACHABLE);
+        dist.extend(mask.bytes().iter().map(|&b| {
+            let closed = if b == WALL { WALL_MARK } else { BLOCKED_MARK };
+            Dist(if b == OPEN { u64::MAX } else { closed })
+        }));
         let d = Dist::as_raw_mut(dist);
         self.levels.resize_with(1, Vec::new);
         self.levels[0].clear();
@@ -152,10 +156,25 @@ impl DistanceTransform {
         let mut wave = Distances { d };
         self.ring
             .sweep(mask, corner_cutting, &self.levels, &mut wave, visit);
+        for x in d.iter_mut() {
+            // WALL_MARK and BLOCKED_MARK, and nothing else, are 1 and 2.
+            *x = if x.wrapping_sub(WALL_MARK) <= BLOCKED_MARK - WALL_MARK {
+                u64::MAX
+            } else {
+                *x
+            };
+        }
     }
 }
 
-/// The plain wave: one distance per cell. (Unchecked indexing: see [`Wave`].)
+/// A wall's distance during a sweep: below every step (a step costs at least [`crate::UNIT`]), so no
+/// offer improves it, and unlike any source's 0.
+const WALL_MARK: u64 = 1;
+/// A blocked cell's distance during a sweep: closed like a wall, but no wall for the corner rule.
+const BLOCKED_MARK: u64 = 2;
+
+/// The plain wave: one distance per cell, closed cells marked in it ([`WALL_MARK`], [`BLOCKED_MARK`]),
+/// so that a step reads no mask byte. (Unchecked indexing: see [`Wave`].)
 struct Distances<'a> {
     d: &'a mut [u64],
 }
@@ -174,8 +193,18 @@ impl Wave for Distances<'_> {
     fn enter(&mut self, _c: usize) {}
 
     #[inline(always)]
-    fn closed(&self, _n: usize, byte: u8) -> u64 {
-        ((byte != OPEN) as u64).wrapping_neg()
+    fn closed(&self, _n: usize, _byte: u8) -> u64 {
+        0
+    }
+
+    #[inline(always)]
+    fn prefetch(&self, c: usize) {
+        prefetch(self.d, c);
+    }
+
+    #[inline(always)]
+    fn wall(&self, n: usize, _byte: u8) -> bool {
+        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
