@@ -1,6 +1,8 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
-use crate::sweep::{check_interior, get, lower, prefetch, requeue, set, Ring, Wave};
+use crate::sweep::{
+    check_interior, get, lower, marked, prefetch, requeue, set, unmarked, Ring, Wave, WALL_MARK,
+};
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
 /// The largest team [`NearestBits`] handles: one bit per source.
@@ -37,8 +39,9 @@ pub struct NearestBits {
     packed: Vec<u64>,
 }
 
-/// Phase 1's wave: the nearest distance, and the set of sources at it. (Unchecked indexing: see
-/// [`Wave`].)
+/// Phase 1's wave: the nearest distance, and the set of sources at it; closed cells are marked in the
+/// distances ([`crate::sweep::marked`]; their tie set stays empty), so that a step reads no mask byte.
+/// (Unchecked indexing: see [`Wave`].)
 struct Nearest<'a> {
     d: &'a mut [u64],
     ties: &'a mut [u64],
@@ -68,8 +71,13 @@ impl Wave for Nearest<'_> {
     }
 
     #[inline(always)]
-    fn closed(&self, _n: usize, byte: u8) -> u64 {
-        ((byte != OPEN) as u64).wrapping_neg()
+    fn closed(&self, _n: usize, _byte: u8) -> u64 {
+        0
+    }
+
+    #[inline(always)]
+    fn wall(&self, n: usize, _byte: u8) -> bool {
+        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
@@ -191,6 +199,11 @@ impl<R: Copy + PartialEq> Wave for Second<'_, R> {
     fn closed(&self, n: usize, _byte: u8) -> u64 {
         // SAFETY: as for `get`.
         ((unsafe { *self.region.get_unchecked(n) } != self.owner) as u64).wrapping_neg()
+    }
+
+    #[inline(always)]
+    fn wall(&self, n: usize, _byte: u8) -> bool {
+        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
@@ -331,7 +344,7 @@ impl NearestBits {
             self.nearest_packed(mask, sources, corner_cutting);
         } else {
             self.d1.clear();
-            self.d1.resize(len, u64::MAX);
+            self.d1.extend(mask.bytes().iter().map(|&b| marked(b)));
             self.ties.clear();
             self.ties.resize(len, 0);
             for (j, &s) in sources.iter().enumerate() {
@@ -428,7 +441,7 @@ impl NearestBits {
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
         self.d2.clear();
-        self.d2.resize(len, u64::MAX);
+        self.d2.extend(mask.bytes().iter().map(|&b| marked(b)));
         for level in &mut self.levels {
             level.clear();
         }
@@ -492,7 +505,7 @@ impl NearestBits {
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
     #[inline]
     pub fn first(&self, p: usize) -> Label {
-        if self.d1[p] == u64::MAX {
+        if self.ties[p] == 0 {
             return Label {
                 dist: Dist::UNREACHABLE,
                 source: NO_SOURCE,
@@ -518,7 +531,8 @@ impl NearestBits {
             }
         } else {
             Label {
-                dist: Dist(self.d2[p]),
+                // A closed cell's mark (below one step) is no distance.
+                dist: unmarked(self.d2[p]),
                 source: NO_SOURCE,
             }
         }

@@ -4,7 +4,9 @@
 //! [`NearestBits`]: crate::NearestBits
 
 use crate::nearest_bits::{forward, phase2_targets, queue_seeds, seed_pairs, Second};
-use crate::sweep::{check_interior, get, lower, prefetch, requeue, set, Ring, Wave};
+use crate::sweep::{
+    check_interior, get, lower, marked, prefetch, requeue, set, unmarked, Ring, Wave, WALL_MARK,
+};
 use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
 /// No source reaches the cell.
@@ -131,7 +133,9 @@ impl Sources<'_> {
     }
 }
 
-/// Phase 1's wave: the nearest distance, and the sources at it. (Unchecked indexing: see [`Wave`].)
+/// Phase 1's wave: the nearest distance, and the sources at it; closed cells are marked in the
+/// distances ([`crate::sweep::marked`]; their tie value stays [`NONE`]), so that a step reads no mask
+/// byte. (Unchecked indexing: see [`Wave`].)
 struct Nearest<'a> {
     d: &'a mut [u64],
     ties: &'a mut [u32],
@@ -162,8 +166,13 @@ impl Wave for Nearest<'_> {
     }
 
     #[inline(always)]
-    fn closed(&self, _n: usize, byte: u8) -> u64 {
-        ((byte != OPEN) as u64).wrapping_neg()
+    fn closed(&self, _n: usize, _byte: u8) -> u64 {
+        0
+    }
+
+    #[inline(always)]
+    fn wall(&self, n: usize, _byte: u8) -> bool {
+        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
@@ -212,7 +221,7 @@ impl NearestSets {
         check_interior(mask, sources);
         let len = mask.len();
         self.d1.clear();
-        self.d1.resize(len, u64::MAX);
+        self.d1.extend(mask.bytes().iter().map(|&b| marked(b)));
         self.ties.clear();
         self.ties.resize(len, NONE);
         self.table.members.clear();
@@ -268,7 +277,7 @@ impl NearestSets {
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
         self.d2.clear();
-        self.d2.resize(len, u64::MAX);
+        self.d2.extend(mask.bytes().iter().map(|&b| marked(b)));
         for level in &mut self.levels {
             level.clear();
         }
@@ -345,7 +354,8 @@ impl NearestSets {
             }
         } else {
             Label {
-                dist: Dist(self.d2[p]),
+                // A closed cell's mark (below one step) is no distance.
+                dist: unmarked(self.d2[p]),
                 source: NO_SOURCE,
             }
         }

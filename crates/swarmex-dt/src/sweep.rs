@@ -10,7 +10,7 @@
 //! counts when the wave says so. Branch mispredictions and dependency chains, not arithmetic, bound a
 //! sweep over a grid that fits in cache.
 
-use crate::{Mask, DIAG, UNIT, WALL};
+use crate::{Mask, DIAG, OPEN, UNIT, WALL};
 
 /// One kernel's rule: the distances it sweeps and how a step enters a neighbour.
 ///
@@ -143,6 +143,38 @@ impl Ring {
                 break;
             }
         }
+    }
+}
+
+/// A wall's distance during a sweep, for waves that mark closed cells in their distances: below every
+/// step (a step costs at least [`UNIT`]), so no offer improves it, and unlike any source's 0.
+pub(crate) const WALL_MARK: u64 = 1;
+/// A blocked cell's distance during such a sweep: closed like a wall, but no wall for the corner rule.
+pub(crate) const BLOCKED_MARK: u64 = 2;
+
+/// The starting distance of a cell with mask byte `byte` in a wave that marks closed cells: unreached
+/// (`u64::MAX`) where open, else [`WALL_MARK`] or [`BLOCKED_MARK`].
+#[inline]
+pub(crate) fn marked(byte: u8) -> u64 {
+    let closed = if byte == WALL {
+        WALL_MARK
+    } else {
+        BLOCKED_MARK
+    };
+    if byte == OPEN {
+        u64::MAX
+    } else {
+        closed
+    }
+}
+
+/// Returns the distance a marked wave holds, `UNREACHABLE` for a mark (below one step: no distance).
+#[inline]
+pub(crate) fn unmarked(d: u64) -> crate::Dist {
+    if d < UNIT {
+        crate::Dist::UNREACHABLE
+    } else {
+        crate::Dist(d)
     }
 }
 

@@ -1,7 +1,9 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
-use crate::sweep::{check_interior, get, lower, prefetch, requeue, Ring, Wave};
-use crate::{Dist, Mask, BLOCKED, OPEN, WALL};
+use crate::sweep::{
+    check_interior, get, lower, marked, prefetch, requeue, Ring, Wave, BLOCKED_MARK, WALL_MARK,
+};
+use crate::{Dist, Mask, BLOCKED, OPEN};
 use swarmex_grid::{Grid, Passable};
 
 /// Computes distance transforms, keeping its queue and scratch buffers between calls.
@@ -140,10 +142,7 @@ impl DistanceTransform {
         check_interior(mask, sources);
         // Closed cells hold sentinels no step improves (see `Distances`), put back to UNREACHABLE after.
         dist.clear();
-        dist.extend(mask.bytes().iter().map(|&b| {
-            let closed = if b == WALL { WALL_MARK } else { BLOCKED_MARK };
-            Dist(if b == OPEN { u64::MAX } else { closed })
-        }));
+        dist.extend(mask.bytes().iter().map(|&b| Dist(marked(b))));
         let d = Dist::as_raw_mut(dist);
         self.levels.resize_with(1, Vec::new);
         self.levels[0].clear();
@@ -166,12 +165,6 @@ impl DistanceTransform {
         }
     }
 }
-
-/// A wall's distance during a sweep: below every step (a step costs at least [`crate::UNIT`]), so no
-/// offer improves it, and unlike any source's 0.
-const WALL_MARK: u64 = 1;
-/// A blocked cell's distance during a sweep: closed like a wall, but no wall for the corner rule.
-const BLOCKED_MARK: u64 = 2;
 
 /// The plain wave: one distance per cell, closed cells marked in it ([`WALL_MARK`], [`BLOCKED_MARK`]),
 /// so that a step reads no mask byte. (Unchecked indexing: see [`Wave`].)
