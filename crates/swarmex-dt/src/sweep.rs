@@ -9,6 +9,13 @@
 //! which improves nothing, and every candidate is written to its bucket's next free slot, which only
 //! counts when the wave says so. Branch mispredictions and dependency chains, not arithmetic, bound a
 //! sweep over a grid that fits in cache.
+//!
+//! Two things keep memory from bounding the larger grids. Most waves mark closed cells in their own
+//! distance array ([`WALL_MARK`], [`BLOCKED_MARK`]: values below one step, which no offer improves), so a
+//! step touches one array instead of two and never reads the mask. And on grids over
+//! [`PREFETCH_CELLS`] the sweep prefetches the three rows around the cell [`AHEAD`] places further in
+//! the bucket: a bucket's cells lie along a wave front scattered over the grid, so each one's rows are
+//! otherwise a cache miss away.
 
 use crate::{Mask, DIAG, OPEN, UNIT, WALL};
 
