@@ -3,7 +3,7 @@
 use crate::sweep::{
     check_interior, get, lower, marked, prefetch, requeue, Ring, Wave, BLOCKED_MARK, WALL_MARK,
 };
-use crate::{Dist, Mask, BLOCKED, OPEN};
+use crate::{Dist, Mask, BLOCKED, OPEN, WALL};
 use swarmex_grid::{Grid, Passable};
 
 /// Computes distance transforms, keeping its queue and scratch buffers between calls.
@@ -75,7 +75,8 @@ impl DistanceTransform {
         corner_cutting: bool,
         dist: &mut Vec<Dist>,
     ) {
-        self.sweep(mask, sources, corner_cutting, dist, |_| false);
+        // A full sweep: marking the closed cells (two passes over the grid) pays for itself.
+        self.sweep::<true>(mask, sources, corner_cutting, dist, |_| false);
     }
 
     /// Like [`DistanceTransform::run`], but stops as soon as the wave settles cells satisfying `stop`:
@@ -92,7 +93,8 @@ impl DistanceTransform {
         found: &mut Vec<u32>,
     ) {
         found.clear();
-        self.sweep(mask, sources, corner_cutting, dist, |c| {
+        // Perhaps a short sweep: no pass over the whole grid beyond clearing it.
+        self.sweep::<false>(mask, sources, corner_cutting, dist, |c| {
             let hit = stop(c);
             if hit {
                 found.push(c as u32);
@@ -119,10 +121,10 @@ impl DistanceTransform {
     ) -> usize {
         let mut settled = 0;
         if count == 0 {
-            self.sweep(mask, sources, corner_cutting, dist, |_| true);
+            self.sweep::<false>(mask, sources, corner_cutting, dist, |_| true);
             return 0;
         }
-        self.sweep(mask, sources, corner_cutting, dist, |c| {
+        self.sweep::<false>(mask, sources, corner_cutting, dist, |c| {
             settled += target(c) as usize;
             settled >= count
         });
@@ -130,8 +132,9 @@ impl DistanceTransform {
     }
 
     /// Runs the sweep, calling `visit` with every settled cell; when it returns true the sweep stops
-    /// after the current bucket.
-    fn sweep(
+    /// after the current bucket. `MARKED`: closed cells are marked in `dist` during the sweep (see
+    /// [`Distances`]) rather than read from the mask.
+    fn sweep<const MARKED: bool>(
         &mut self,
         mask: &Mask,
         sources: &[u32],
@@ -140,9 +143,12 @@ impl DistanceTransform {
         visit: impl FnMut(usize) -> bool,
     ) {
         check_interior(mask, sources);
-        // Closed cells hold sentinels no step improves (see `Distances`), put back to UNREACHABLE after.
         dist.clear();
-        dist.extend(mask.bytes().iter().map(|&b| Dist(marked(b))));
+        if MARKED {
+            dist.extend(mask.bytes().iter().map(|&b| Dist(marked(b))));
+        } else {
+            dist.resize(mask.len(), Dist::UNREACHABLE);
+        }
         let d = Dist::as_raw_mut(dist);
         self.levels.resize_with(1, Vec::new);
         self.levels[0].clear();
@@ -152,27 +158,30 @@ impl DistanceTransform {
                 self.levels[0].push(s);
             }
         }
-        let mut wave = Distances { d };
+        let mut wave = Distances::<MARKED> { d };
         self.ring
             .sweep(mask, corner_cutting, &self.levels, &mut wave, visit);
-        for x in d.iter_mut() {
-            // WALL_MARK and BLOCKED_MARK, and nothing else, are 1 and 2.
-            *x = if x.wrapping_sub(WALL_MARK) <= BLOCKED_MARK - WALL_MARK {
-                u64::MAX
-            } else {
-                *x
-            };
+        if MARKED {
+            for x in d.iter_mut() {
+                // WALL_MARK and BLOCKED_MARK, and nothing else, are 1 and 2.
+                *x = if x.wrapping_sub(WALL_MARK) <= BLOCKED_MARK - WALL_MARK {
+                    u64::MAX
+                } else {
+                    *x
+                };
+            }
         }
     }
 }
 
-/// The plain wave: one distance per cell, closed cells marked in it ([`WALL_MARK`], [`BLOCKED_MARK`]),
-/// so that a step reads no mask byte. (Unchecked indexing: see [`Wave`].)
-struct Distances<'a> {
+/// The plain wave: one distance per cell. `MARKED`: closed cells are marked in it ([`WALL_MARK`],
+/// [`BLOCKED_MARK`]), so that a step reads no mask byte; else the mask closes them. (Unchecked indexing:
+/// see [`Wave`].)
+struct Distances<'a, const MARKED: bool> {
     d: &'a mut [u64],
 }
 
-impl Wave for Distances<'_> {
+impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
     fn len(&self) -> usize {
         self.d.len()
     }
@@ -186,8 +195,12 @@ impl Wave for Distances<'_> {
     fn enter(&mut self, _c: usize) {}
 
     #[inline(always)]
-    fn closed(&self, _n: usize, _byte: u8) -> u64 {
-        0
+    fn closed(&self, _n: usize, byte: u8) -> u64 {
+        if MARKED {
+            0
+        } else {
+            ((byte != OPEN) as u64).wrapping_neg()
+        }
     }
 
     #[inline(always)]
@@ -196,8 +209,12 @@ impl Wave for Distances<'_> {
     }
 
     #[inline(always)]
-    fn wall(&self, n: usize, _byte: u8) -> bool {
-        get(self.d, n) == WALL_MARK
+    fn wall(&self, n: usize, byte: u8) -> bool {
+        if MARKED {
+            get(self.d, n) == WALL_MARK
+        } else {
+            byte == WALL
+        }
     }
 
     #[inline(always)]
