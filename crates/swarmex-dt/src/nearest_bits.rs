@@ -269,7 +269,7 @@ pub(crate) fn queue_seeds(levels: &mut Vec<Vec<u32>>, seeded: &[u32], d2: &[u64]
     }
 }
 
-/// The phase 2 targets a run may stop at: marks in `flags` (resized to `len`, cleared) every target whose
+/// The phase 2 targets a run may stop at: marks in `flags` (cleared, one per cell) every target whose
 /// region (nonzero: a single nearest source) received a phase 2 seed, and returns how many it marked.
 /// Targets with several nearest sources need no second distance; in a region with no seed none gets
 /// one, so waiting for them would only sweep everything.
