@@ -1,7 +1,8 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
 use crate::sweep::{
-    check_interior, get, lower, marked, prefetch, requeue, set, unmarked, Ring, Wave, WALL_MARK,
+    check_interior, get, lower, mark, marked, prefetch, requeue, set, unmarked, Ring, Wave,
+    WALL_MARK,
 };
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
@@ -31,8 +32,7 @@ pub struct NearestBits {
     /// The cells phase 2's seeds reached, each once.
     seeded: Vec<u32>,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
-    target: Vec<bool>,
-    seeded_regions: Vec<bool>,
+    second: SecondTargets,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`).
     region: Vec<u8>,
     /// Phase 1's packed words for small teams on small grids (see [`Packed`]).
@@ -163,10 +163,10 @@ impl Wave for Packed<'_> {
     }
 }
 
-/// Phase 2's wave, shared with [`crate::NearestSets`]: the second distance, spreading only between cells
-/// of the same region (a cell's single nearest source plus one; 0 for none). (Unchecked indexing: see
-/// [`Wave`].)
-pub(crate) struct Second<'a, R> {
+/// Phase 2's wave, run for both kernels by [`SecondTargets`]: the second distance, spreading only
+/// between cells of the same region (a cell's single nearest source plus one; 0 for none). (Unchecked
+/// indexing: see [`Wave`].)
+struct Second<'a, R> {
     pub d: &'a mut [u64],
     pub region: &'a [R],
     /// The region of the cell being spread from.
@@ -269,37 +269,69 @@ pub(crate) fn queue_seeds(levels: &mut Vec<Vec<u32>>, seeded: &[u32], d2: &[u64]
     }
 }
 
-/// The phase 2 targets a run may stop at: marks in `flags` (cleared, one per cell) every target whose
-/// region (nonzero: a single nearest source) received a phase 2 seed, and returns how many it marked.
-/// Targets with several nearest sources need no second distance; in a region with no seed none gets
-/// one, so waiting for them would only sweep everything.
-pub(crate) fn phase2_targets<R: Copy>(
-    targets: &[u32],
-    region: &[R],
-    seeded: &[u32],
-    index: impl Fn(R) -> usize,
-    flags: &mut Vec<bool>,
-    seeded_regions: &mut Vec<bool>,
-) -> usize {
-    flags.clear();
-    flags.resize(region.len(), false);
-    seeded_regions.clear();
-    for &c in seeded {
-        let r = index(region[c as usize]);
-        if seeded_regions.len() <= r {
-            seeded_regions.resize(r + 1, false);
+/// What phase 2 keeps between runs besides its distances: the targets a run may stop at, and which
+/// regions have seeds.
+#[derive(Default)]
+pub(crate) struct SecondTargets {
+    target: Vec<bool>,
+    seeded_regions: Vec<bool>,
+}
+
+impl SecondTargets {
+    /// Runs phase 2 from the seeds in `levels` (listed in `seeded`) over `d2` and `region` (a cell's
+    /// single nearest source plus one, `index` of it as a number; 0 for none). With `targets` it stops
+    /// once every target whose region received a seed has its second distance: targets with several
+    /// nearest sources need none, and in a region with no seed none gets one, so waiting for them would
+    /// only sweep everything.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn sweep<R: Copy + PartialEq + Default>(
+        &mut self,
+        ring: &mut Ring,
+        mask: &Mask,
+        corner_cutting: bool,
+        levels: &[Vec<u32>],
+        seeded: &[u32],
+        d2: &mut [u64],
+        region: &[R],
+        index: impl Fn(R) -> usize,
+        targets: Option<&[u32]>,
+    ) {
+        let mut wanted = usize::MAX;
+        if let Some(targets) = targets {
+            let (flags, seeded_regions) = (&mut self.target, &mut self.seeded_regions);
+            flags.clear();
+            flags.resize(region.len(), false);
+            seeded_regions.clear();
+            for &c in seeded {
+                let r = index(region[c as usize]);
+                if seeded_regions.len() <= r {
+                    seeded_regions.resize(r + 1, false);
+                }
+                seeded_regions[r] = true;
+            }
+            wanted = 0;
+            for &t in targets {
+                let r = index(region[t as usize]);
+                if r != 0 && seeded_regions.get(r) == Some(&true) && !flags[t as usize] {
+                    flags[t as usize] = true;
+                    wanted += 1;
+                }
+            }
+            if wanted == 0 {
+                return;
+            }
         }
-        seeded_regions[r] = true;
+        let (target, mut got) = (&self.target, 0);
+        let mut second = Second {
+            d: d2,
+            region,
+            owner: R::default(),
+        };
+        ring.sweep(mask, corner_cutting, levels, &mut second, |c| {
+            got += (wanted != usize::MAX && target[c]) as usize;
+            got >= wanted
+        });
     }
-    let mut wanted = 0;
-    for &t in targets {
-        let r = index(region[t as usize]);
-        if r != 0 && seeded_regions.get(r) == Some(&true) && !flags[t as usize] {
-            flags[t as usize] = true;
-            wanted += 1;
-        }
-    }
-    wanted
 }
 
 impl NearestBits {
@@ -360,49 +392,28 @@ impl NearestBits {
                 .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
         }
         self.seed_second(mask, corner_cutting);
-        let wanted = match targets {
-            None => usize::MAX,
-            Some(targets) => phase2_targets(
-                targets,
-                &self.region,
-                &self.seeded,
-                |r: u8| r as usize,
-                &mut self.target,
-                &mut self.seeded_regions,
-            ),
-        };
-        if wanted == 0 {
-            return;
-        }
-        let (target, mut got) = (&self.target, 0);
-        let mut second = Second {
-            d: &mut self.d2,
-            region: &self.region,
-            owner: 0,
-        };
-        self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut second, |c| {
-                got += (wanted != usize::MAX && target[c]) as usize;
-                got >= wanted
-            });
+        self.second.sweep(
+            &mut self.ring,
+            mask,
+            corner_cutting,
+            &self.levels,
+            &self.seeded,
+            &mut self.d2,
+            &self.region,
+            |r: u8| r as usize,
+            targets,
+        );
     }
 
     /// Phase 1 for a small team on a small grid, with each cell's distance and tie set packed in one
     /// word (see [`Packed`]), then unpacked into `d1` and `ties`.
     fn nearest_packed(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
         self.packed.clear();
-        self.packed.extend(mask.bytes().iter().map(|&b| {
-            let closed = if b == WALL {
-                PACKED_WALL
-            } else {
-                PACKED_BLOCKED
-            };
-            if b == OPEN {
-                u64::MAX
-            } else {
-                closed
-            }
-        }));
+        self.packed.extend(
+            mask.bytes()
+                .iter()
+                .map(|&b| mark(b, PACKED_WALL, PACKED_BLOCKED)),
+        );
         for (j, &s) in sources.iter().enumerate() {
             self.packed[s as usize] = 1 << j;
         }

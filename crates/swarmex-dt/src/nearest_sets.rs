@@ -3,7 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{forward, phase2_targets, queue_seeds, seed_pairs, Second};
+use crate::nearest_bits::{forward, queue_seeds, seed_pairs, SecondTargets};
 use crate::sweep::{
     check_interior, get, lower, marked, prefetch, requeue, set, unmarked, Ring, Wave, WALL_MARK,
 };
@@ -38,8 +38,7 @@ pub struct NearestSets {
     /// The cells phase 2's seeds reached, each once.
     seeded: Vec<u32>,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
-    target: Vec<bool>,
-    seeded_regions: Vec<bool>,
+    second: SecondTargets,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0.
     region: Vec<u32>,
 }
@@ -244,31 +243,17 @@ impl NearestSets {
         self.ring
             .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
         self.seed_second(mask, corner_cutting);
-        let wanted = match targets {
-            None => usize::MAX,
-            Some(targets) => phase2_targets(
-                targets,
-                &self.region,
-                &self.seeded,
-                |r: u32| r as usize,
-                &mut self.target,
-                &mut self.seeded_regions,
-            ),
-        };
-        if wanted == 0 {
-            return;
-        }
-        let (target, mut got) = (&self.target, 0);
-        let mut second = Second {
-            d: &mut self.d2,
-            region: &self.region,
-            owner: 0,
-        };
-        self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut second, |c| {
-                got += (wanted != usize::MAX && target[c]) as usize;
-                got >= wanted
-            });
+        self.second.sweep(
+            &mut self.ring,
+            mask,
+            corner_cutting,
+            &self.levels,
+            &self.seeded,
+            &mut self.d2,
+            &self.region,
+            |r: u32| r as usize,
+            targets,
+        );
     }
 
     /// Phase 2's seeds: every cell with a single nearest source, one step from a reached cell whose
