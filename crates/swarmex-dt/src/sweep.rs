@@ -103,9 +103,11 @@ impl Ring {
                     // SAFETY: as for `c`.
                     let ahead = unsafe { *current.get_unchecked(i + AHEAD) };
                     let a = ahead as usize;
-                    wave.prefetch(a - stride);
-                    wave.prefetch(a);
-                    wave.prefetch(a + stride);
+                    // Each row's three cells may straddle two cache lines: fetch both ends.
+                    for row in [a - stride, a, a + stride] {
+                        wave.prefetch(row - 1);
+                        wave.prefetch(row + 1);
+                    }
                 }
                 let dc = wave.dist(c);
                 if (dc >> 32) as usize != k {
