@@ -67,7 +67,7 @@ impl DistanceTransform {
 
     /// Fills `dist` (padded layout, resized to the mask) with each cell's distance from the nearest of
     /// `sources` (padded indices). The wave enters [`OPEN`] cells only; without `corner_cutting` a diagonal
-    /// step also needs neither side cell to be a [`WALL`](crate::WALL). Sources spread whatever their byte.
+    /// step also needs neither side cell to be a [`WALL`]. Sources spread whatever their byte.
     pub fn run(
         &mut self,
         mask: &Mask,
