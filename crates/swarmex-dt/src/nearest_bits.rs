@@ -1,8 +1,8 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
 use crate::sweep::{
-    check_interior, get, lower, mark, marked, prefetch, requeue, set, unmarked, Ring, Wave,
-    WALL_MARK,
+    check_interior, fill_marked, get, lower, mark, prefetch, requeue, set, unmarked, Ring, Wave,
+    BLOCKED_MARK, WALL_MARK,
 };
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
@@ -50,6 +50,8 @@ struct Nearest<'a> {
 }
 
 impl Wave for Nearest<'_> {
+    const MARKED: bool = true;
+
     fn len(&self) -> usize {
         self.d.len().min(self.ties.len())
     }
@@ -68,16 +70,6 @@ impl Wave for Nearest<'_> {
     fn prefetch(&self, c: usize) {
         prefetch(self.d, c);
         prefetch(self.ties, c);
-    }
-
-    #[inline(always)]
-    fn closed(&self, _n: usize, _byte: u8) -> u64 {
-        0
-    }
-
-    #[inline(always)]
-    fn wall(&self, n: usize, _byte: u8) -> bool {
-        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
@@ -101,10 +93,12 @@ const TIE_MASK: u64 = (1 << TIE_BITS) - 1;
 /// most sqrt(2), so every distance is below 2^16 cells and fits the 48 bits left above the tie bits.
 const PACKED_CELLS: usize = 1 << 15;
 
-/// A wall's word in [`Packed`]: distance 0 and no source, so no step improves it or joins it.
-const PACKED_WALL: u64 = 0;
-/// A blocked cell's word in [`Packed`]: closed like a wall, but no wall for the corner rule.
-const PACKED_BLOCKED: u64 = 1 << TIE_BITS;
+/// A wall's word in [`Packed`]: the distance [`WALL_MARK`] and no source, so no step improves it or
+/// joins it.
+const PACKED_WALL: u64 = WALL_MARK << TIE_BITS;
+/// A blocked cell's word in [`Packed`]: [`BLOCKED_MARK`], closed like a wall but no wall for the corner
+/// rule.
+const PACKED_BLOCKED: u64 = BLOCKED_MARK << TIE_BITS;
 
 /// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
 /// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both (`u64::MAX`:
@@ -117,6 +111,8 @@ struct Packed<'a> {
 }
 
 impl Wave for Packed<'_> {
+    const MARKED: bool = true;
+
     fn len(&self) -> usize {
         self.p.len()
     }
@@ -129,16 +125,6 @@ impl Wave for Packed<'_> {
     #[inline(always)]
     fn enter(&mut self, c: usize) {
         self.from = get(self.p, c) & TIE_MASK;
-    }
-
-    #[inline(always)]
-    fn closed(&self, _n: usize, _byte: u8) -> u64 {
-        0
-    }
-
-    #[inline(always)]
-    fn wall(&self, n: usize, _byte: u8) -> bool {
-        get(self.p, n) == PACKED_WALL
     }
 
     #[inline(always)]
@@ -174,6 +160,9 @@ struct Second<'a, R> {
 }
 
 impl<R: Copy + PartialEq> Wave for Second<'_, R> {
+    // Walls are marked for the corner rule; a step is closed by region, not by the marks alone.
+    const MARKED: bool = true;
+
     fn len(&self) -> usize {
         self.d.len().min(self.region.len())
     }
@@ -199,11 +188,6 @@ impl<R: Copy + PartialEq> Wave for Second<'_, R> {
     fn closed(&self, n: usize, _byte: u8) -> u64 {
         // SAFETY: as for `get`.
         ((unsafe { *self.region.get_unchecked(n) } != self.owner) as u64).wrapping_neg()
-    }
-
-    #[inline(always)]
-    fn wall(&self, n: usize, _byte: u8) -> bool {
-        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
@@ -375,8 +359,7 @@ impl NearestBits {
         if sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS {
             self.nearest_packed(mask, sources, corner_cutting);
         } else {
-            self.d1.clear();
-            self.d1.extend(mask.bytes().iter().map(|&b| marked(b)));
+            fill_marked(&mut self.d1, mask);
             self.ties.clear();
             self.ties.resize(len, 0);
             for (j, &s) in sources.iter().enumerate() {
@@ -451,8 +434,7 @@ impl NearestBits {
     /// region the four forward neighbours share the cell's sources, which one test rules out.
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
-        self.d2.clear();
-        self.d2.extend(mask.bytes().iter().map(|&b| marked(b)));
+        fill_marked(&mut self.d2, mask);
         for level in &mut self.levels {
             level.clear();
         }

@@ -5,7 +5,7 @@
 
 use crate::nearest_bits::{forward, queue_seeds, seed_pairs, SecondTargets};
 use crate::sweep::{
-    check_interior, get, lower, marked, prefetch, requeue, set, unmarked, Ring, Wave, WALL_MARK,
+    check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Wave,
 };
 use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
@@ -144,6 +144,8 @@ struct Nearest<'a> {
 }
 
 impl Wave for Nearest<'_> {
+    const MARKED: bool = true;
+
     fn len(&self) -> usize {
         self.d.len().min(self.ties.len())
     }
@@ -162,16 +164,6 @@ impl Wave for Nearest<'_> {
     fn prefetch(&self, c: usize) {
         prefetch(self.d, c);
         prefetch(self.ties, c);
-    }
-
-    #[inline(always)]
-    fn closed(&self, _n: usize, _byte: u8) -> u64 {
-        0
-    }
-
-    #[inline(always)]
-    fn wall(&self, n: usize, _byte: u8) -> bool {
-        get(self.d, n) == WALL_MARK
     }
 
     #[inline(always)]
@@ -219,8 +211,7 @@ impl NearestSets {
         assert!(sources.len() < SET as usize, "fewer than 2^31 sources");
         check_interior(mask, sources);
         let len = mask.len();
-        self.d1.clear();
-        self.d1.extend(mask.bytes().iter().map(|&b| marked(b)));
+        fill_marked(&mut self.d1, mask);
         self.ties.clear();
         self.ties.resize(len, NONE);
         self.table.members.clear();
@@ -261,8 +252,7 @@ impl NearestSets {
     /// joins the sweep at that whole distance.
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
-        self.d2.clear();
-        self.d2.extend(mask.bytes().iter().map(|&b| marked(b)));
+        fill_marked(&mut self.d2, mask);
         for level in &mut self.levels {
             level.clear();
         }

@@ -30,14 +30,29 @@ pub(crate) trait Wave {
     fn dist(&self, c: usize) -> u64;
     /// Prepares to spread from cell `c`, which the sweep has just settled.
     fn enter(&mut self, c: usize);
+    /// Whether the wave marks closed cells in its distances ([`WALL_MARK`], [`BLOCKED_MARK`], set up
+    /// with [`fill_marked`]): then no step improves them, and the sweep never reads the mask.
+    const MARKED: bool = false;
     /// Returns all ones when the wave from the entered cell may not step into cell `n`, whose mask byte
-    /// is `byte`; zero when it may.
-    fn closed(&self, n: usize, byte: u8) -> u64;
-    /// Returns true when cell `n`, whose mask byte is `byte`, is a wall for the corner rule. A wave
-    /// that keeps walls apart in its own array says so from there, and the sweep never reads the mask.
+    /// is `byte`; zero when it may. By default: never for a marked wave (its marks refuse every
+    /// offer), else unless the cell is [`OPEN`].
     #[inline(always)]
-    fn wall(&self, _n: usize, byte: u8) -> bool {
-        byte == WALL
+    fn closed(&self, _n: usize, byte: u8) -> u64 {
+        if Self::MARKED {
+            0
+        } else {
+            ((byte != OPEN) as u64).wrapping_neg()
+        }
+    }
+    /// Returns true when cell `n`, whose mask byte is `byte`, is a wall for the corner rule: from its
+    /// mark in a marked wave, else from the mask.
+    #[inline(always)]
+    fn wall(&self, n: usize, byte: u8) -> bool {
+        if Self::MARKED {
+            self.dist(n) == WALL_MARK
+        } else {
+            byte == WALL
+        }
     }
     /// Hints that the cells around `c` will be read soon.
     #[inline(always)]
@@ -178,6 +193,12 @@ pub(crate) fn mark(byte: u8, wall: u64, blocked: u64) -> u64 {
     } else {
         closed
     }
+}
+
+/// Fills `v` with the starting distances of a marked wave over `mask` (see [`marked`]).
+pub(crate) fn fill_marked(v: &mut Vec<u64>, mask: &Mask) {
+    v.clear();
+    v.extend(mask.bytes().iter().map(|&b| marked(b)));
 }
 
 /// Returns the distance a marked wave holds, `UNREACHABLE` for a mark (below one step: no distance).

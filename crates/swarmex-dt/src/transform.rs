@@ -3,7 +3,7 @@
 use crate::sweep::{
     check_interior, get, lower, marked, prefetch, requeue, Ring, Wave, BLOCKED_MARK, WALL_MARK,
 };
-use crate::{Dist, Mask, BLOCKED, OPEN, WALL};
+use crate::{Dist, Mask, BLOCKED, OPEN};
 use swarmex_grid::{Grid, Passable};
 
 /// Computes distance transforms, keeping its queue and scratch buffers between calls.
@@ -67,7 +67,7 @@ impl DistanceTransform {
 
     /// Fills `dist` (padded layout, resized to the mask) with each cell's distance from the nearest of
     /// `sources` (padded indices). The wave enters [`OPEN`] cells only; without `corner_cutting` a diagonal
-    /// step also needs neither side cell to be a [`WALL`]. Sources spread whatever their byte.
+    /// step also needs neither side cell to be a [`WALL`](crate::WALL). Sources spread whatever their byte.
     pub fn run(
         &mut self,
         mask: &Mask,
@@ -182,6 +182,8 @@ struct Distances<'a, const MARKED: bool> {
 }
 
 impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
+    const MARKED: bool = MARKED;
+
     fn len(&self) -> usize {
         self.d.len()
     }
@@ -195,26 +197,8 @@ impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
     fn enter(&mut self, _c: usize) {}
 
     #[inline(always)]
-    fn closed(&self, _n: usize, byte: u8) -> u64 {
-        if MARKED {
-            0
-        } else {
-            ((byte != OPEN) as u64).wrapping_neg()
-        }
-    }
-
-    #[inline(always)]
     fn prefetch(&self, c: usize) {
         prefetch(self.d, c);
-    }
-
-    #[inline(always)]
-    fn wall(&self, n: usize, byte: u8) -> bool {
-        if MARKED {
-            get(self.d, n) == WALL_MARK
-        } else {
-            byte == WALL
-        }
     }
 
     #[inline(always)]
