@@ -1,8 +1,8 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
 use crate::sweep::{
-    check_interior, fill_marked, get, lower, mark, prefetch, requeue, set, unmarked, Ring, Wave,
-    BLOCKED_MARK, WALL_MARK,
+    check_interior, fill_marked, get, lower, mark, prefetch, requeue, set, unmarked, Ring, Visit,
+    Wave, BLOCKED_MARK, WALL_MARK,
 };
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
@@ -242,78 +242,114 @@ pub(crate) fn seed_pairs<T: Copy>(
     }
 }
 
-/// Puts every seeded cell in the level of its whole second distance, where it joins phase 2's sweep.
-pub(crate) fn queue_seeds(levels: &mut Vec<Vec<u32>>, seeded: &[u32], d2: &[u64]) {
-    for &c in seeded {
-        let level = (d2[c as usize] >> 32) as usize;
-        if levels.len() <= level {
-            levels.resize_with(level + 1, Vec::new);
-        }
-        levels[level].push(c);
-    }
-}
-
-/// What phase 2 keeps between runs besides its distances: the targets a run may stop at, and which
-/// regions have seeds.
+/// What phase 2 keeps between runs besides its distances: the targets a run may stop at, and how many
+/// of them each region still waits for.
 #[derive(Default)]
 pub(crate) struct SecondTargets {
     target: Vec<bool>,
-    seeded_regions: Vec<bool>,
+    /// By region number: how many targets are still without their second distance (`u32::MAX` for a
+    /// run without targets, which never stops early).
+    remaining: Vec<u32>,
+    /// By region number: whether phase 2 queued a seed there.
+    has_seed: Vec<bool>,
 }
 
 impl SecondTargets {
-    /// Runs phase 2 from the seeds in `levels` (listed in `seeded`) over `d2` and `region` (a cell's
-    /// single nearest source plus one, `index` of it as a number; 0 for none). With `targets` it stops
-    /// once every target whose region received a seed has its second distance: targets with several
-    /// nearest sources need none, and in a region with no seed none gets one, so waiting for them would
-    /// only sweep everything.
+    /// Runs phase 2 over `d2` and `region` (a cell's single nearest source plus one, `index` of it as a
+    /// number; 0 for none) from the cells listed in `seeded`, which already hold their seed distances,
+    /// using `levels` (cleared) for the queue.
+    ///
+    /// With `targets`, only the targets' second distances are wanted. Targets with several nearest
+    /// sources need none, and phase 2 spreads within a region only, so a region is swept only until
+    /// its last target has its distance: seeds of a region without targets are not queued, a region's
+    /// cells stop spreading once its targets are done, and the run stops when every region is done.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn sweep<R: Copy + PartialEq + Default>(
         &mut self,
         ring: &mut Ring,
         mask: &Mask,
         corner_cutting: bool,
-        levels: &[Vec<u32>],
+        levels: &mut Vec<Vec<u32>>,
         seeded: &[u32],
         d2: &mut [u64],
         region: &[R],
         index: impl Fn(R) -> usize,
         targets: Option<&[u32]>,
     ) {
-        let mut wanted = usize::MAX;
-        if let Some(targets) = targets {
-            let (flags, seeded_regions) = (&mut self.target, &mut self.seeded_regions);
-            flags.clear();
-            flags.resize(region.len(), false);
-            seeded_regions.clear();
-            for &c in seeded {
-                let r = index(region[c as usize]);
-                if seeded_regions.len() <= r {
-                    seeded_regions.resize(r + 1, false);
+        for level in levels.iter_mut() {
+            level.clear();
+        }
+        let (flags, remaining, has_seed) =
+            (&mut self.target, &mut self.remaining, &mut self.has_seed);
+        flags.clear();
+        remaining.clear();
+        has_seed.clear();
+        let mut wanted = 0usize;
+        match targets {
+            Some(targets) => {
+                flags.resize(region.len(), false);
+                for &t in targets {
+                    let r = index(region[t as usize]);
+                    if r != 0 && !flags[t as usize] {
+                        flags[t as usize] = true;
+                        if remaining.len() <= r {
+                            remaining.resize(r + 1, 0);
+                        }
+                        remaining[r] += 1;
+                        wanted += 1;
+                    }
                 }
-                seeded_regions[r] = true;
             }
-            wanted = 0;
-            for &t in targets {
-                let r = index(region[t as usize]);
-                if r != 0 && seeded_regions.get(r) == Some(&true) && !flags[t as usize] {
-                    flags[t as usize] = true;
-                    wanted += 1;
+            None => wanted = usize::MAX,
+        }
+        let waits = |remaining: &[u32], r: usize| {
+            wanted == usize::MAX || remaining.get(r).is_some_and(|&k| k > 0)
+        };
+        for &c in seeded {
+            let r = index(region[c as usize]);
+            if waits(remaining, r) {
+                if has_seed.len() <= r {
+                    has_seed.resize(r + 1, false);
                 }
-            }
-            if wanted == 0 {
-                return;
+                has_seed[r] = true;
+                let level = (d2[c as usize] >> 32) as usize;
+                if levels.len() <= level {
+                    levels.resize_with(level + 1, Vec::new);
+                }
+                levels[level].push(c);
             }
         }
-        let (target, mut got) = (&self.target, 0);
         let mut second = Second {
             d: d2,
             region,
             owner: R::default(),
         };
+        if wanted == usize::MAX {
+            ring.sweep(mask, corner_cutting, levels, &mut second, |_| Visit::Spread);
+            return;
+        }
+        // A target whose region has no seed never gets a second distance: not waited for.
+        let mut left = (remaining.iter().zip(has_seed.iter()))
+            .filter(|(_, &seed)| seed)
+            .map(|(&k, _)| k as usize)
+            .sum::<usize>();
+        if left == 0 {
+            return;
+        }
         ring.sweep(mask, corner_cutting, levels, &mut second, |c| {
-            got += (wanted != usize::MAX && target[c]) as usize;
-            got >= wanted
+            let r = index(region[c]);
+            let k = &mut remaining[r];
+            if *k == 0 {
+                return Visit::Hold;
+            }
+            if flags[c] {
+                *k -= 1;
+                left -= 1;
+                if left == 0 {
+                    return Visit::Finish;
+                }
+            }
+            Visit::Spread
         });
     }
 }
@@ -372,14 +408,16 @@ impl NearestBits {
                 from: 0,
             };
             self.ring
-                .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+                .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
+                    Visit::Spread
+                });
         }
         self.seed_second(mask, corner_cutting);
         self.second.sweep(
             &mut self.ring,
             mask,
             corner_cutting,
-            &self.levels,
+            &mut self.levels,
             &self.seeded,
             &mut self.d2,
             &self.region,
@@ -405,7 +443,9 @@ impl NearestBits {
             from: 0,
         };
         self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
+                Visit::Spread
+            });
         // A cell was reached when its word has tie bits and is not all ones.
         let reached = |p: u64| (p != u64::MAX) & (p & TIE_MASK != 0);
         self.d1.clear();
@@ -492,7 +532,6 @@ impl NearestBits {
                 &mut offer,
             );
         }
-        queue_seeds(&mut self.levels, seeded, d2);
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.

@@ -3,9 +3,9 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{forward, queue_seeds, seed_pairs, SecondTargets};
+use crate::nearest_bits::{forward, seed_pairs, SecondTargets};
 use crate::sweep::{
-    check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Wave,
+    check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Visit, Wave,
 };
 use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
 
@@ -232,13 +232,15 @@ impl NearestSets {
             from: NONE,
         };
         self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| false);
+            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
+                Visit::Spread
+            });
         self.seed_second(mask, corner_cutting);
         self.second.sweep(
             &mut self.ring,
             mask,
             corner_cutting,
-            &self.levels,
+            &mut self.levels,
             &self.seeded,
             &mut self.d2,
             &self.region,
@@ -297,7 +299,6 @@ impl NearestSets {
                 );
             }
         }
-        queue_seeds(&mut self.levels, seeded, d2);
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.

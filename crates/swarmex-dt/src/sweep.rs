@@ -62,6 +62,17 @@ pub(crate) trait Wave {
     fn offer(&mut self, n: usize, cand: u64) -> bool;
 }
 
+/// What a sweep does with a cell it has just settled, as its `visit` callback decides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Visit {
+    /// Spread from the cell, and go on.
+    Spread,
+    /// Do not spread from the cell: nothing the caller wants lies beyond it.
+    Hold,
+    /// Spread from the cell, and stop after the current bucket.
+    Finish,
+}
+
 /// The three live buckets of a sweep, kept between sweeps.
 #[derive(Default)]
 pub(crate) struct Ring {
@@ -71,15 +82,15 @@ pub(crate) struct Ring {
 impl Ring {
     /// Sweeps `mask` in order of whole distance. `levels[k]` lists cells that join the sweep at bucket `k`
     /// (the sources at 0; seeds anywhere), each already holding its distance in the wave. `visit` sees
-    /// every settled cell; when it returns true the sweep stops after the current bucket. Every listed and
-    /// reached cell must be an interior cell of the padded mask.
+    /// every settled cell and says whether to spread from it and whether to stop after the current
+    /// bucket ([`Visit`]). Every listed and reached cell must be an interior cell of the padded mask.
     pub(crate) fn sweep<W: Wave>(
         &mut self,
         mask: &Mask,
         corner_cutting: bool,
         levels: &[Vec<u32>],
         wave: &mut W,
-        mut visit: impl FnMut(usize) -> bool,
+        mut visit: impl FnMut(usize) -> Visit,
     ) {
         let cells = mask.bytes();
         assert!(wave.len() >= cells.len(), "the wave covers the mask");
@@ -128,7 +139,11 @@ impl Ring {
                 if (dc >> 32) as usize != k {
                     continue; // a stale entry: the cell improved into an earlier bucket
                 }
-                stop |= visit(c);
+                match visit(c) {
+                    Visit::Spread => {}
+                    Visit::Hold => continue,
+                    Visit::Finish => stop = true,
+                }
                 wave.enter(c);
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
                 let side = |n: usize| (!wave.wall(n, byte(n))) as u64 | cut;

@@ -1,7 +1,8 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
 use crate::sweep::{
-    check_interior, get, lower, marked, prefetch, requeue, Ring, Wave, BLOCKED_MARK, WALL_MARK,
+    check_interior, get, lower, marked, prefetch, requeue, Ring, Visit, Wave, BLOCKED_MARK,
+    WALL_MARK,
 };
 use crate::{Dist, Mask, BLOCKED, OPEN};
 use swarmex_grid::{Grid, Passable};
@@ -159,8 +160,15 @@ impl DistanceTransform {
             }
         }
         let mut wave = Distances::<MARKED> { d };
+        let mut visit = visit;
         self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut wave, visit);
+            .sweep(mask, corner_cutting, &self.levels, &mut wave, |c| {
+                if visit(c) {
+                    Visit::Finish
+                } else {
+                    Visit::Spread
+                }
+            });
         if MARKED {
             for x in d.iter_mut() {
                 // WALL_MARK and BLOCKED_MARK, and nothing else, are 1 and 2.
