@@ -35,8 +35,53 @@ pub struct NearestBits {
     second: SecondTargets,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`).
     region: Vec<u8>,
-    /// Phase 1's packed words for small teams on small grids (see [`Packed`]).
+    /// Phase 1's packed words for small teams on small grids (see [`Packed`]); they replace `d1` and
+    /// `ties` when `is_packed`.
     packed: Vec<u64>,
+    is_packed: bool,
+}
+
+/// Phase 1's result as the seeding and the accessors read it: split into `d1` and `ties`, or both from
+/// the packed words (shifted and masked).
+#[derive(Clone, Copy)]
+struct Phase1<'a> {
+    d1: &'a [u64],
+    shift: u32,
+    ties: &'a [u64],
+    tie_mask: u64,
+}
+
+impl<'a> Phase1<'a> {
+    /// Reads the `packed` words when `is_packed`, else the split `d1` and `ties`.
+    fn new(is_packed: bool, packed: &'a [u64], d1: &'a [u64], ties: &'a [u64]) -> Self {
+        if is_packed {
+            Phase1 {
+                d1: packed,
+                shift: TIE_BITS,
+                ties: packed,
+                tie_mask: TIE_MASK,
+            }
+        } else {
+            Phase1 {
+                d1,
+                shift: 0,
+                ties,
+                tie_mask: u64::MAX,
+            }
+        }
+    }
+
+    /// The raw nearest distance of padded cell `p`, meaningful where its tie set is not empty.
+    #[inline(always)]
+    fn d1(&self, p: usize) -> u64 {
+        self.d1[p] >> self.shift
+    }
+
+    /// The set of sources nearest to padded cell `p`: empty where no source reaches it.
+    #[inline(always)]
+    fn ties(&self, p: usize) -> u64 {
+        self.ties[p] & self.tie_mask
+    }
 }
 
 /// Phase 1's wave: the nearest distance, and the set of sources at it; closed cells are marked in the
@@ -93,6 +138,8 @@ const TIE_MASK: u64 = (1 << TIE_BITS) - 1;
 /// most sqrt(2), so every distance is below 2^16 cells and fits the 48 bits left above the tie bits.
 const PACKED_CELLS: usize = 1 << 15;
 
+/// An unreached cell's word in [`Packed`]: the largest distance and no source.
+const PACKED_UNREACHED: u64 = u64::MAX << TIE_BITS;
 /// A wall's word in [`Packed`]: the distance [`WALL_MARK`] and no source, so no step improves it or
 /// joins it.
 const PACKED_WALL: u64 = WALL_MARK << TIE_BITS;
@@ -101,9 +148,10 @@ const PACKED_WALL: u64 = WALL_MARK << TIE_BITS;
 const PACKED_BLOCKED: u64 = BLOCKED_MARK << TIE_BITS;
 
 /// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
-/// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both (`u64::MAX`:
-/// unreached); closed cells are marked in it ([`PACKED_WALL`], [`PACKED_BLOCKED`]), so that a step
-/// reads no mask byte. (Unchecked indexing: see [`Wave`].)
+/// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both
+/// ([`PACKED_UNREACHED`] until a source reaches it); closed cells are marked in it ([`PACKED_WALL`],
+/// [`PACKED_BLOCKED`]), so that a step reads no mask byte. A word's tie set is empty exactly where no
+/// source reached it. (Unchecked indexing: see [`Wave`].)
 struct Packed<'a> {
     p: &'a mut [u64],
     /// The tie set of the cell being spread from.
@@ -130,7 +178,8 @@ impl Wave for Packed<'_> {
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
         let word = get(self.p, n);
-        // An unreached cell reads as 2^48 - 1, above every distance of a packed grid.
+        // An unreached cell reads as 2^48 - 1, above every distance of a packed grid (and a closed
+        // step's u64::MAX improves and equals nothing).
         let old = word >> TIE_BITS;
         let better = cand < old;
         let equal = cand == old;
@@ -213,22 +262,23 @@ pub(crate) fn forward(stride: usize) -> [Forward; 4] {
 
 /// Phase 2's seeding at cell `c`: across every legal step to a forward neighbour whose nearest sources
 /// differ from `c`'s, offers each cell the other's nearest distance plus the step.
+/// `ties` and `d1` give a cell's nearest sources and distance.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn seed_pairs<T: Copy>(
     c: usize,
     forward: &[Forward; 4],
     cells: &[u8],
-    ties: &[T],
-    d1: &[u64],
+    ties: impl Fn(usize) -> T,
+    d1: impl Fn(usize) -> u64,
     corner_cutting: bool,
     differs: &impl Fn(T, T) -> bool,
     offer: &mut impl FnMut(usize, T, u64),
 ) {
-    let tc = ties[c];
+    let tc = ties(c);
     for &(off, cost, a, b) in forward {
         let n = c + off;
-        let tn = ties[n];
+        let tn = ties(n);
         if !differs(tc, tn) {
             continue;
         }
@@ -236,8 +286,8 @@ pub(crate) fn seed_pairs<T: Copy>(
             || corner_cutting
             || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
         if legal {
-            offer(c, tc, d1[n] + cost);
-            offer(n, tn, d1[c] + cost);
+            offer(c, tc, d1(n) + cost);
+            offer(n, tn, d1(c) + cost);
         }
     }
 }
@@ -392,7 +442,8 @@ impl NearestBits {
             level.clear();
         }
         self.levels[0].extend_from_slice(sources);
-        if sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS {
+        self.is_packed = sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS;
+        if self.is_packed {
             self.nearest_packed(mask, sources, corner_cutting);
         } else {
             fill_marked(&mut self.d1, mask);
@@ -427,13 +478,13 @@ impl NearestBits {
     }
 
     /// Phase 1 for a small team on a small grid, with each cell's distance and tie set packed in one
-    /// word (see [`Packed`]), then unpacked into `d1` and `ties`.
+    /// word (see [`Packed`]).
     fn nearest_packed(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
         self.packed.clear();
         self.packed.extend(
             mask.bytes()
                 .iter()
-                .map(|&b| mark(b, PACKED_WALL, PACKED_BLOCKED)),
+                .map(|&b| mark(b, PACKED_UNREACHED, PACKED_WALL, PACKED_BLOCKED)),
         );
         for (j, &s) in sources.iter().enumerate() {
             self.packed[s as usize] = 1 << j;
@@ -446,24 +497,12 @@ impl NearestBits {
             .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
                 Visit::Spread
             });
-        // A cell was reached when its word has tie bits and is not all ones.
-        let reached = |p: u64| (p != u64::MAX) & (p & TIE_MASK != 0);
-        self.d1.clear();
-        self.d1.extend(self.packed.iter().map(
-            |&p| {
-                if reached(p) {
-                    p >> TIE_BITS
-                } else {
-                    u64::MAX
-                }
-            },
-        ));
-        self.ties.clear();
-        self.ties.extend(
-            self.packed
-                .iter()
-                .map(|&p| if reached(p) { p & TIE_MASK } else { 0 }),
-        );
+    }
+
+    /// Phase 1's result, from the packed words or the split arrays.
+    #[inline]
+    fn phase1(&self) -> Phase1<'_> {
+        Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties)
     }
 
     /// Phase 2's seeds: every cell with a single nearest source, one step from a cell whose nearest
@@ -483,8 +522,10 @@ impl NearestBits {
         self.region.resize(len, 0);
         let cells = mask.bytes();
         let stride = mask.stride();
-        let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
+        let phase1 = Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties);
+        let (d2, seeded) = (&mut self.d2, &mut self.seeded);
         let region = &mut self.region;
+        let (ties, tie_mask) = (phase1.ties, phase1.tie_mask);
         let forward = forward(stride);
         // Offers `cand` to cell `c` when it is open with a single nearest source.
         let mut offer = |c: usize, t: u64, cand: u64| {
@@ -498,6 +539,7 @@ impl NearestBits {
         // A pair differs when both cells are reached and their nearest sources are not the same.
         let differs = |a: u64, b: u64| (a != b) & (b != 0);
         for ((r, &byte), &t) in region.iter_mut().zip(cells).zip(ties.iter()) {
+            let t = t & tie_mask;
             let single = (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
             *r = if single {
                 t.trailing_zeros() as u8 + 1
@@ -516,6 +558,13 @@ impl NearestBits {
             .zip(window(2 * stride))
             .zip(window(2 * stride + 1));
         for (i, ((((&tc, &te), &tsw), &ts), &tse)) in rows.enumerate() {
+            let (tc, te, tsw, ts, tse) = (
+                tc & tie_mask,
+                te & tie_mask,
+                tsw & tie_mask,
+                ts & tie_mask,
+                tse & tie_mask,
+            );
             let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
             if !any | (tc == 0) {
                 continue;
@@ -525,8 +574,8 @@ impl NearestBits {
                 c,
                 &forward,
                 cells,
-                ties,
-                d1,
+                |p| phase1.ties(p),
+                |p| phase1.d1(p),
                 corner_cutting,
                 &differs,
                 &mut offer,
@@ -537,15 +586,17 @@ impl NearestBits {
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
     #[inline]
     pub fn first(&self, p: usize) -> Label {
-        if self.ties[p] == 0 {
+        let phase1 = self.phase1();
+        let t = phase1.ties(p);
+        if t == 0 {
             return Label {
                 dist: Dist::UNREACHABLE,
                 source: NO_SOURCE,
             };
         }
         Label {
-            dist: Dist(self.d1[p]),
-            source: self.ties[p].trailing_zeros(),
+            dist: Dist(phase1.d1(p)),
+            source: t.trailing_zeros(),
         }
     }
 
@@ -554,11 +605,12 @@ impl NearestBits {
     /// is not tracked: [`NO_SOURCE`]).
     #[inline]
     pub fn second(&self, p: usize) -> Label {
-        let t = self.ties[p];
+        let phase1 = self.phase1();
+        let t = phase1.ties(p);
         if t & t.wrapping_sub(1) != 0 {
             let rest = t & (t - 1);
             Label {
-                dist: Dist(self.d1[p]),
+                dist: Dist(phase1.d1(p)),
                 source: rest.trailing_zeros(),
             }
         } else {
@@ -572,7 +624,7 @@ impl NearestBits {
 
     /// Calls `f` with every source tied with the nearest distance at padded cell `p` beyond the first two.
     pub fn for_each_extra_tie(&self, p: usize, mut f: impl FnMut(u32)) {
-        let mut t = self.ties[p];
+        let mut t = self.phase1().ties(p);
         t &= t.wrapping_sub(1);
         t &= t.wrapping_sub(1);
         while t != 0 {
@@ -585,8 +637,9 @@ impl NearestBits {
     /// `UNREACHABLE`: exact along every shortest path from `j` to a cell where it is nearest.
     #[inline]
     pub fn dist_from(&self, p: usize, j: u32) -> Dist {
-        if self.ties[p] >> j & 1 == 1 {
-            Dist(self.d1[p])
+        let phase1 = self.phase1();
+        if phase1.ties(p) >> j & 1 == 1 {
+            Dist(phase1.d1(p))
         } else {
             Dist::UNREACHABLE
         }

@@ -195,16 +195,16 @@ pub(crate) const BLOCKED_MARK: u64 = 2;
 /// (`u64::MAX`) where open, else [`WALL_MARK`] or [`BLOCKED_MARK`].
 #[inline]
 pub(crate) fn marked(byte: u8) -> u64 {
-    mark(byte, WALL_MARK, BLOCKED_MARK)
+    mark(byte, u64::MAX, WALL_MARK, BLOCKED_MARK)
 }
 
 /// The starting value of a cell with mask byte `byte` in a wave that marks closed cells with `wall` and
-/// `blocked`: `u64::MAX` (unreached) where open.
+/// `blocked`, and unreached open cells with `open`.
 #[inline]
-pub(crate) fn mark(byte: u8, wall: u64, blocked: u64) -> u64 {
+pub(crate) fn mark(byte: u8, open: u64, wall: u64, blocked: u64) -> u64 {
     let closed = if byte == WALL { wall } else { blocked };
     if byte == OPEN {
-        u64::MAX
+        open
     } else {
         closed
     }
