@@ -273,7 +273,8 @@ pub(crate) fn lower(d: &mut [u64], n: usize, cand: u64) -> u64 {
 /// entry).
 #[inline(always)]
 pub(crate) fn requeue(old: u64, cand: u64) -> bool {
-    (cand < old) & (cand >> 32 != old >> 32)
+    // Improving into another whole distance is improving the whole distance: one compare.
+    cand >> 32 < old >> 32
 }
 
 /// Panics unless every cell of `sources` is an interior cell of the padded mask: the sweep reads the eight
