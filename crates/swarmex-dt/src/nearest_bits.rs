@@ -39,6 +39,8 @@ pub struct NearestBits {
     /// `ties` when `is_packed`.
     packed: Vec<u64>,
     is_packed: bool,
+    /// The packed tie sets alone, for phase 2's seeding scan.
+    ties16: Vec<u16>,
 }
 
 /// Phase 1's result as the seeding and the accessors read it: split into `d1` and `ties`, or both from
@@ -292,6 +294,32 @@ pub(crate) fn seed_pairs<T: Copy>(
     }
 }
 
+/// Calls `seed` with every cell `c` of `stride..len - stride - 1` (the cells with four forward
+/// neighbours in a padded mask of `ties.len()` cells) whose tie value is not `T::default()` (unreached)
+/// and `differs` from that of a forward neighbour: the cells phase 2's seeding must look at. The tests
+/// run over the four forward neighbours as parallel slices, which the compiler vectorises.
+pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
+    ties: &[T],
+    stride: usize,
+    differs: impl Fn(T, T) -> bool,
+    mut seed: impl FnMut(usize),
+) {
+    let count = ties.len() - 2 * stride - 1;
+    let window = |from: usize| &ties[from..from + count];
+    let rows = window(stride)
+        .iter()
+        .zip(window(stride + 1))
+        .zip(window(2 * stride - 1))
+        .zip(window(2 * stride))
+        .zip(window(2 * stride + 1));
+    for (i, ((((&tc, &te), &tsw), &ts), &tse)) in rows.enumerate() {
+        let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
+        if any & (tc != T::default()) {
+            seed(stride + i);
+        }
+    }
+}
+
 /// What phase 2 keeps between runs besides its distances: the targets a run may stop at, and how many
 /// of them each region still waits for.
 #[derive(Default)]
@@ -525,7 +553,7 @@ impl NearestBits {
         let phase1 = Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties);
         let (d2, seeded) = (&mut self.d2, &mut self.seeded);
         let region = &mut self.region;
-        let (ties, tie_mask) = (phase1.ties, phase1.tie_mask);
+        let (ties, tie_mask) = (&phase1.ties[..len], phase1.tie_mask);
         let forward = forward(stride);
         // Offers `cand` to cell `c` when it is open with a single nearest source.
         let mut offer = |c: usize, t: u64, cand: u64| {
@@ -547,29 +575,7 @@ impl NearestBits {
                 0
             };
         }
-        // The cells `stride..len - stride - 1` (every cell with four forward neighbours in the mask),
-        // with those neighbours, as parallel slices.
-        let count = len - 2 * stride - 1;
-        let window = |from: usize| &ties[from..from + count];
-        let rows = window(stride)
-            .iter()
-            .zip(window(stride + 1))
-            .zip(window(2 * stride - 1))
-            .zip(window(2 * stride))
-            .zip(window(2 * stride + 1));
-        for (i, ((((&tc, &te), &tsw), &ts), &tse)) in rows.enumerate() {
-            let (tc, te, tsw, ts, tse) = (
-                tc & tie_mask,
-                te & tie_mask,
-                tsw & tie_mask,
-                ts & tie_mask,
-                tse & tie_mask,
-            );
-            let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
-            if !any | (tc == 0) {
-                continue;
-            }
-            let c = stride + i;
+        let mut seed = |c: usize| {
             seed_pairs(
                 c,
                 &forward,
@@ -579,7 +585,15 @@ impl NearestBits {
                 corner_cutting,
                 &differs,
                 &mut offer,
-            );
+            )
+        };
+        if self.is_packed {
+            // Sixteen tie bits: the scan compares eight cells per instruction.
+            self.ties16.clear();
+            self.ties16.extend(ties[..len].iter().map(|&t| t as u16));
+            scan_boundary(&self.ties16, stride, |a, b| (a != b) & (b != 0), &mut seed);
+        } else {
+            scan_boundary(ties, stride, differs, &mut seed);
         }
     }
 
