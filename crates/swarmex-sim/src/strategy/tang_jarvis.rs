@@ -339,28 +339,26 @@ impl TangJarvis {
 /// cell (a gap as large, a smaller S), and the cell chosen, by either selection, has a known free
 /// predecessor: the robot's own cell, or a cell it sensed.
 fn frontier(known: &Grid<Knowledge>, mask: &Mask, free: &mut Vec<u8>, targets: &mut Vec<u32>) {
-    let (w, stride) = (known.width(), mask.stride());
+    let (w, stride, len) = (known.width(), mask.stride(), mask.len());
+    // Two halves: the known free cells in the padded layout, then each cell's "a known free cell lies
+    // in my row of three", so that a cell's 3 x 3 neighbourhood is three bytes.
     free.clear();
-    free.resize(mask.len(), 0);
+    free.resize(2 * len, 0);
+    let (free, near) = free.split_at_mut(len);
     for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
         let start = (y + 1) * stride + 1;
         for (f, k) in free[start..start + w].iter_mut().zip(row) {
             *f = (*k == Knowledge::Free) as u8;
         }
     }
+    for (i, n) in near[1..len - 1].iter_mut().enumerate() {
+        *n = free[i] | free[i + 1] | free[i + 2];
+    }
     targets.clear();
     for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
         for (x, k) in row.iter().enumerate() {
-            if !k.is_unknown() {
-                continue;
-            }
             let p = (y + 1) * stride + x + 1;
-            let near = free[p - stride - 1..=p - stride + 1]
-                .iter()
-                .chain(&free[p - 1..=p + 1])
-                .chain(&free[p + stride - 1..=p + stride + 1])
-                .any(|&f| f != 0);
-            if near {
+            if k.is_unknown() && near[p - stride] | near[p] | near[p + stride] != 0 {
                 targets.push(p as u32);
             }
         }
