@@ -178,6 +178,12 @@ impl Wave for Packed<'_> {
     }
 
     #[inline(always)]
+    fn wall(&self, n: usize, _byte: u8) -> bool {
+        // A wall's word never changes: no offer improves or equals its mark.
+        get(self.p, n) == PACKED_WALL
+    }
+
+    #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
         let word = get(self.p, n);
         // An unreached cell reads as 2^48 - 1, above every distance of a packed grid (and a closed
