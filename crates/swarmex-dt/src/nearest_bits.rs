@@ -41,6 +41,8 @@ pub struct NearestBits {
     is_packed: bool,
     /// The packed tie sets alone, for phase 2's seeding scan.
     ties16: Vec<u16>,
+    /// The seeding scan's flags (see [`scan_boundary`]).
+    flags: Vec<u8>,
 }
 
 /// Phase 1's result as the seeding and the accessors read it: split into `d1` and `ties`, or both from
@@ -302,15 +304,20 @@ pub(crate) fn seed_pairs<T: Copy>(
 
 /// Calls `seed` with every cell `c` of `stride..len - stride - 1` (the cells with four forward
 /// neighbours in a padded mask of `ties.len()` cells) whose tie value is not `T::default()` (unreached)
-/// and `differs` from that of a forward neighbour: the cells phase 2's seeding must look at. The tests
-/// run over the four forward neighbours as parallel slices, which the compiler vectorises.
+/// and `differs` from that of a forward neighbour: the cells phase 2's seeding must look at, in
+/// ascending order. The tests run over the four forward neighbours as parallel slices into one flag
+/// per cell (`flags` is scratch), which the compiler vectorises; the few flagged cells are then found
+/// eight flags at a time.
 pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
     ties: &[T],
     stride: usize,
     differs: impl Fn(T, T) -> bool,
+    flags: &mut Vec<u8>,
     mut seed: impl FnMut(usize),
 ) {
     let count = ties.len() - 2 * stride - 1;
+    flags.clear();
+    flags.resize(count.next_multiple_of(8), 0);
     let window = |from: usize| &ties[from..from + count];
     let rows = window(stride)
         .iter()
@@ -318,10 +325,16 @@ pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
         .zip(window(2 * stride - 1))
         .zip(window(2 * stride))
         .zip(window(2 * stride + 1));
-    for (i, ((((&tc, &te), &tsw), &ts), &tse)) in rows.enumerate() {
+    for (f, ((((&tc, &te), &tsw), &ts), &tse)) in flags.iter_mut().zip(rows) {
         let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
-        if any & (tc != T::default()) {
+        *f = (any & (tc != T::default())) as u8;
+    }
+    for (chunk, eight) in flags.chunks_exact(8).enumerate() {
+        let mut bits = u64::from_le_bytes(eight.try_into().expect("eight flags"));
+        while bits != 0 {
+            let i = chunk * 8 + bits.trailing_zeros() as usize / 8;
             seed(stride + i);
+            bits &= bits - 1;
         }
     }
 }
@@ -597,9 +610,10 @@ impl NearestBits {
             // Sixteen tie bits: the scan compares eight cells per instruction.
             self.ties16.clear();
             self.ties16.extend(ties[..len].iter().map(|&t| t as u16));
-            scan_boundary(&self.ties16, stride, |a, b| (a != b) & (b != 0), &mut seed);
+            let differs = |a: u16, b: u16| (a != b) & (b != 0);
+            scan_boundary(&self.ties16, stride, differs, &mut self.flags, &mut seed);
         } else {
-            scan_boundary(ties, stride, differs, &mut seed);
+            scan_boundary(ties, stride, differs, &mut self.flags, &mut seed);
         }
     }
 
