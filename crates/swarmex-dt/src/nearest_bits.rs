@@ -33,8 +33,10 @@ pub struct NearestBits {
     seeded: Vec<u32>,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
-    /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`).
+    /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`); for packed
+    /// teams `region16` instead, the single source's bit, or 0.
     region: Vec<u8>,
+    region16: Vec<u16>,
     /// Phase 1's packed words for small teams on small grids (see [`Packed`]); they replace `d1` and
     /// `ties` when `is_packed`.
     packed: Vec<u64>,
@@ -209,8 +211,8 @@ impl Wave for Packed<'_> {
 }
 
 /// Phase 2's wave, run for both kernels by [`SecondTargets`]: the second distance, spreading only
-/// between cells of the same region (a cell's single nearest source plus one; 0 for none). (Unchecked
-/// indexing: see [`Wave`].)
+/// between cells of the same region (a value naming a cell's single nearest source; 0 for none).
+/// (Unchecked indexing: see [`Wave`].)
 struct Second<'a, R> {
     pub d: &'a mut [u64],
     pub region: &'a [R],
@@ -352,9 +354,9 @@ pub(crate) struct SecondTargets {
 }
 
 impl SecondTargets {
-    /// Runs phase 2 over `d2` and `region` (a cell's single nearest source plus one, `index` of it as a
-    /// number; 0 for none) from the cells listed in `seeded`, which already hold their seed distances,
-    /// using `levels` (cleared) for the queue.
+    /// Runs phase 2 over `d2` and `region` (a value naming a cell's single nearest source, whose
+    /// number from 1 is `index` of it; 0 for none) from the cells listed in `seeded`, which already
+    /// hold their seed distances, using `levels` (cleared) for the queue.
     ///
     /// With `targets`, only the targets' second distances are wanted. Targets with several nearest
     /// sources need none, and phase 2 spreads within a region only, so a region is swept only until
@@ -511,17 +513,37 @@ impl NearestBits {
                 });
         }
         self.seed_second(mask, corner_cutting);
-        self.second.sweep(
-            &mut self.ring,
-            mask,
-            corner_cutting,
-            &mut self.levels,
-            &self.seeded,
-            &mut self.d2,
-            &self.region,
-            |r: u8| r as usize,
-            targets,
-        );
+        let (ring, levels, seeded, d2) =
+            (&mut self.ring, &mut self.levels, &self.seeded, &mut self.d2);
+        if self.is_packed {
+            // A region is its source's bit: its number is the bit's position plus one.
+            let index = |r: u16| (16 - r.leading_zeros()) as usize;
+            let region = &self.region16;
+            self.second.sweep(
+                ring,
+                mask,
+                corner_cutting,
+                levels,
+                seeded,
+                d2,
+                region,
+                index,
+                targets,
+            );
+        } else {
+            let region = &self.region;
+            self.second.sweep(
+                ring,
+                mask,
+                corner_cutting,
+                levels,
+                seeded,
+                d2,
+                region,
+                |r: u8| r as usize,
+                targets,
+            );
+        }
     }
 
     /// Phase 1 for a small team on a small grid, with each cell's distance and tie set packed in one
@@ -565,13 +587,10 @@ impl NearestBits {
             level.clear();
         }
         self.seeded.clear();
-        self.region.clear();
-        self.region.resize(len, 0);
         let cells = mask.bytes();
         let stride = mask.stride();
         let phase1 = Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties);
         let (d2, seeded) = (&mut self.d2, &mut self.seeded);
-        let region = &mut self.region;
         let (ties, tie_mask) = (&phase1.ties[..len], phase1.tie_mask);
         let forward = forward(stride);
         // Offers `cand` to cell `c` when it is open with a single nearest source.
@@ -585,15 +604,7 @@ impl NearestBits {
         };
         // A pair differs when both cells are reached and their nearest sources are not the same.
         let differs = |a: u64, b: u64| (a != b) & (b != 0);
-        for ((r, &byte), &t) in region.iter_mut().zip(cells).zip(ties.iter()) {
-            let t = t & tie_mask;
-            let single = (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
-            *r = if single {
-                t.trailing_zeros() as u8 + 1
-            } else {
-                0
-            };
-        }
+        let single = |byte: u8, t: u64| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
         let mut seed = |c: usize| {
             seed_pairs(
                 c,
@@ -607,12 +618,31 @@ impl NearestBits {
             )
         };
         if self.is_packed {
-            // Sixteen tie bits: the scan compares eight cells per instruction.
+            // Sixteen tie bits, a region named by its source's bit: both passes and the scan run
+            // eight cells per instruction.
             self.ties16.clear();
-            self.ties16.extend(ties[..len].iter().map(|&t| t as u16));
+            self.ties16.extend(ties.iter().map(|&t| t as u16));
+            self.region16.clear();
+            self.region16
+                .extend(cells.iter().zip(&self.ties16).map(|(&b, &t)| {
+                    if single(b, t as u64) {
+                        t
+                    } else {
+                        0
+                    }
+                }));
             let differs = |a: u16, b: u16| (a != b) & (b != 0);
             scan_boundary(&self.ties16, stride, differs, &mut self.flags, &mut seed);
         } else {
+            self.region.clear();
+            self.region.extend(cells.iter().zip(ties).map(|(&b, &t)| {
+                let t = t & tie_mask;
+                if single(b, t) {
+                    t.trailing_zeros() as u8 + 1
+                } else {
+                    0
+                }
+            }));
             scan_boundary(ties, stride, differs, &mut self.flags, &mut seed);
         }
     }
