@@ -345,9 +345,10 @@ pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
 /// of them each region still waits for.
 #[derive(Default)]
 pub(crate) struct SecondTargets {
+    /// By cell: whether it is a target that waits for its second distance.
     target: Vec<bool>,
-    /// By region number: how many targets are still without their second distance (`u32::MAX` for a
-    /// run without targets, which never stops early).
+    /// By region number: how many targets are still without their second distance (empty for a run
+    /// without targets, which sweeps everything).
     remaining: Vec<u32>,
     /// By region number: whether phase 2 queued a seed there.
     has_seed: Vec<bool>,
