@@ -19,7 +19,19 @@ pub struct Mask {
     width: usize,
     height: usize,
     cells: Vec<u8>,
+    /// By padded cell: which diagonal moves from it the corner rule allows ([`Mask::corners`]).
+    corners: Vec<u8>,
 }
+
+/// The bits of [`Mask::corners`]: the diagonal move to the north-west, north-east, south-west and
+/// south-east neighbour passes no wall corner.
+pub const NW: u8 = 1;
+/// See [`NW`].
+pub const NE: u8 = 2;
+/// See [`NW`].
+pub const SW: u8 = 4;
+/// See [`NW`].
+pub const SE: u8 = 8;
 
 impl Mask {
     /// Returns an empty mask; [`Mask::build`] gives it a grid.
@@ -41,6 +53,30 @@ impl Mask {
                 *m = if cell.is_passable() { OPEN } else { WALL };
             }
         }
+        self.corners.clear();
+        self.corners.resize(self.cells.len(), 0);
+        for y in 1..=h {
+            for p in y * stride + 1..y * stride + 1 + w {
+                self.corners[p] = self.corner_bits(p);
+            }
+        }
+    }
+
+    /// The corner rule's verdict on the four diagonal moves from interior cell `p`.
+    fn corner_bits(&self, p: usize) -> u8 {
+        let stride = self.stride();
+        let open = |q: usize| self.cells[q] != WALL;
+        let (n, s) = (open(p - stride), open(p + stride));
+        let (w, e) = (open(p - 1), open(p + 1));
+        let bit = |ok: bool, bit: u8| if ok { bit } else { 0 };
+        bit(n & w, NW) | bit(n & e, NE) | bit(s & w, SW) | bit(s & e, SE)
+    }
+
+    /// Returns, for padded cell `p`, which diagonal moves from it pass no wall corner ([`NW`], [`NE`],
+    /// [`SW`], [`SE`]); 0 on the border.
+    #[inline]
+    pub fn corners(&self) -> &[u8] {
+        &self.corners
     }
 
     /// Returns the width of the original grid.
@@ -89,10 +125,21 @@ impl Mask {
         self.cells[p]
     }
 
-    /// Sets the byte of padded cell `p`.
+    /// Sets the byte of padded cell `p` (keeping [`Mask::corners`] up to date).
     #[inline]
     pub fn set(&mut self, p: usize, value: u8) {
+        let was_wall = self.cells[p] == WALL;
         self.cells[p] = value;
+        if was_wall != (value == WALL) {
+            // The cell is a side of its four orthogonal neighbours' diagonal moves.
+            let stride = self.stride();
+            for q in [p.wrapping_sub(stride), p.wrapping_sub(1), p + 1, p + stride] {
+                let (x, y) = (q % stride, q / stride);
+                if (1..=self.width).contains(&x) && (1..=self.height).contains(&y) {
+                    self.corners[q] = self.corner_bits(q);
+                }
+            }
+        }
     }
 
     /// Returns all bytes, border included.
@@ -120,5 +167,29 @@ mod tests {
         assert_eq!(m.get(m.padded(0)), OPEN);
         assert_eq!(m.get(0), WALL);
         assert_eq!(m.get(19), WALL);
+    }
+
+    #[test]
+    fn corners_follow_the_walls() {
+        let g = ascii::parse("...\n.#.\n...\n").unwrap();
+        let mut m = Mask::new();
+        m.build(&g);
+        let at = |x: usize, y: usize| m.padded(y * 3 + x);
+        // The middle wall blocks every diagonal that passes its corner, and the border the rest; a
+        // move onto the wall itself is the wave's business, not the corner rule's.
+        assert_eq!(m.corners()[at(0, 0)], SE);
+        assert_eq!(m.corners()[at(1, 0)], 0);
+        assert_eq!(m.corners()[at(0, 1)], 0);
+        let mut open = Mask::new();
+        open.build(&ascii::parse("...\n...\n...\n").unwrap());
+        assert_eq!(open.corners()[at(1, 1)], NW | NE | SW | SE);
+        assert_eq!(open.corners()[at(0, 0)], SE);
+        // Setting and clearing a wall updates its neighbours; a blocked cell is no wall.
+        open.set(at(1, 0), WALL);
+        assert_eq!(open.corners()[at(1, 1)], SW | SE);
+        assert_eq!(open.corners()[at(0, 0)], 0);
+        open.set(at(1, 0), BLOCKED);
+        assert_eq!(open.corners()[at(1, 1)], NW | NE | SW | SE);
+        assert_eq!(open.corners()[at(0, 0)], SE);
     }
 }

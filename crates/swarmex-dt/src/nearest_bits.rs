@@ -2,7 +2,7 @@
 
 use crate::sweep::{
     check_interior, fill_marked, get, lower, mark, prefetch, requeue, set, unmarked, Ring, Visit,
-    Wave, BLOCKED_MARK, WALL_MARK,
+    Wave, CLOSED_MARK,
 };
 use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
 
@@ -146,17 +146,14 @@ const PACKED_CELLS: usize = 1 << 15;
 
 /// An unreached cell's word in [`Packed`]: the largest distance and no source.
 const PACKED_UNREACHED: u64 = u64::MAX << TIE_BITS;
-/// A wall's word in [`Packed`]: the distance [`WALL_MARK`] and no source, so no step improves it or
-/// joins it.
-const PACKED_WALL: u64 = WALL_MARK << TIE_BITS;
-/// A blocked cell's word in [`Packed`]: [`BLOCKED_MARK`], closed like a wall but no wall for the corner
-/// rule.
-const PACKED_BLOCKED: u64 = BLOCKED_MARK << TIE_BITS;
+/// A closed cell's word in [`Packed`]: the distance [`CLOSED_MARK`] and no source, so no step improves
+/// it or joins it.
+const PACKED_CLOSED: u64 = CLOSED_MARK << TIE_BITS;
 
 /// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
 /// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both
-/// ([`PACKED_UNREACHED`] until a source reaches it); closed cells are marked in it ([`PACKED_WALL`],
-/// [`PACKED_BLOCKED`]), so that a step reads no mask byte. A word's tie set is empty exactly where no
+/// ([`PACKED_UNREACHED`] until a source reaches it); closed cells are marked in it
+/// ([`PACKED_CLOSED`]), so that a step reads no mask byte. A word's tie set is empty exactly where no
 /// source reached it. (Unchecked indexing: see [`Wave`].)
 struct Packed<'a> {
     p: &'a mut [u64],
@@ -179,12 +176,6 @@ impl Wave for Packed<'_> {
     #[inline(always)]
     fn enter(&mut self, c: usize) {
         self.from = get(self.p, c) & TIE_MASK;
-    }
-
-    #[inline(always)]
-    fn wall(&self, n: usize, _byte: u8) -> bool {
-        // A wall's word never changes: no offer improves or equals its mark.
-        get(self.p, n) == PACKED_WALL
     }
 
     #[inline(always)]
@@ -221,8 +212,7 @@ struct Second<'a, R> {
 }
 
 impl<R: Copy + PartialEq> Wave for Second<'_, R> {
-    // Walls are marked for the corner rule; a step is closed by region, not by the marks alone.
-    const MARKED: bool = true;
+    // Closed by region: walls and blocked cells belong to none.
 
     fn len(&self) -> usize {
         self.d.len().min(self.region.len())
@@ -554,7 +544,7 @@ impl NearestBits {
         self.packed.extend(
             mask.bytes()
                 .iter()
-                .map(|&b| mark(b, PACKED_UNREACHED, PACKED_WALL, PACKED_BLOCKED)),
+                .map(|&b| mark(b, PACKED_UNREACHED, PACKED_CLOSED)),
         );
         for (j, &s) in sources.iter().enumerate() {
             self.packed[s as usize] = 1 << j;

@@ -10,14 +10,18 @@
 //! counts when the wave says so. Branch mispredictions and dependency chains, not arithmetic, bound a
 //! sweep over a grid that fits in cache.
 //!
+//! The corner rule comes from one byte per cell that the mask keeps ([`Mask::corners`]: which diagonal
+//! moves pass no wall corner), not from four side tests per settled cell.
+//!
 //! Two things keep memory from bounding the larger grids. Most waves mark closed cells in their own
-//! distance array ([`WALL_MARK`], [`BLOCKED_MARK`]: values below one step, which no offer improves), so a
-//! step touches one array instead of two and never reads the mask. And on grids over
+//! distance array ([`CLOSED_MARK`]: a value below one step, which no offer improves), so a step
+//! touches one array instead of two and never reads the mask's bytes. And on grids over
 //! [`PREFETCH_CELLS`] the sweep prefetches the three rows around the cell [`AHEAD`] places further in
 //! the bucket: a bucket's cells lie along a wave front scattered over the grid, so each one's rows are
 //! otherwise a cache miss away.
 
-use crate::{Mask, DIAG, OPEN, UNIT, WALL};
+use crate::mask::{NE, NW, SE, SW};
+use crate::{Mask, DIAG, OPEN, UNIT};
 
 /// One kernel's rule: the distances it sweeps and how a step enters a neighbour.
 ///
@@ -30,8 +34,8 @@ pub(crate) trait Wave {
     fn dist(&self, c: usize) -> u64;
     /// Prepares to spread from cell `c`, which the sweep has just settled.
     fn enter(&mut self, c: usize);
-    /// Whether the wave marks closed cells in its distances ([`WALL_MARK`], [`BLOCKED_MARK`], set up
-    /// with [`fill_marked`]): then no step improves them, and the sweep never reads the mask.
+    /// Whether the wave marks closed cells in its distances ([`CLOSED_MARK`], set up with
+    /// [`fill_marked`]): then no step improves them, and the sweep never reads the mask's bytes.
     const MARKED: bool = false;
     /// Returns all ones when the wave from the entered cell may not step into cell `n`, whose mask byte
     /// is `byte`; zero when it may. By default: never for a marked wave (its marks refuse every
@@ -42,16 +46,6 @@ pub(crate) trait Wave {
             0
         } else {
             ((byte != OPEN) as u64).wrapping_neg()
-        }
-    }
-    /// Returns true when cell `n`, whose mask byte is `byte`, is a wall for the corner rule: from its
-    /// mark in a marked wave, else from the mask.
-    #[inline(always)]
-    fn wall(&self, n: usize, byte: u8) -> bool {
-        if Self::MARKED {
-            self.dist(n) == WALL_MARK
-        } else {
-            byte == WALL
         }
     }
     /// Hints that the cells around `c` will be read soon.
@@ -108,8 +102,9 @@ impl Ring {
             }
         }
         let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
-        // Ones when corner cutting is allowed, so that the side test always passes.
-        let cut = corner_cutting as u64;
+        // All four bits when corner cutting is allowed, so that every diagonal passes.
+        let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
+        let corners = mask.corners();
         // Grids this small stay in the nearest caches, where prefetching only costs.
         let fetch = cells.len() > PREFETCH_CELLS;
         let mut k = 0usize;
@@ -146,8 +141,8 @@ impl Ring {
                 }
                 wave.enter(c);
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                let side = |n: usize| (!wave.wall(n, byte(n))) as u64 | cut;
-                let (sn, sw, se, ss) = (side(north), side(west), side(east), side(south));
+                // SAFETY: as for `byte`.
+                let allowed = (unsafe { *corners.get_unchecked(c) } | cut) as u64;
                 let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
                     let cand = cand | wave.closed(n, byte(n));
                     // SAFETY: `bucket` has room for every cell once and one slot more (sized above).
@@ -163,12 +158,13 @@ impl Ring {
                 } else {
                     (&mut *later, &mut n_later)
                 };
-                for (n, ok) in [
-                    (north - 1, sn & sw),
-                    (north + 1, sn & se),
-                    (south - 1, ss & sw),
-                    (south + 1, ss & se),
+                for (n, bit) in [
+                    (north - 1, NW),
+                    (north + 1, NE),
+                    (south - 1, SW),
+                    (south + 1, SE),
                 ] {
+                    let ok = (allowed >> bit.trailing_zeros()) & 1;
                     step(n, diag | (ok ^ 1).wrapping_neg(), bucket, len);
                 }
             }
@@ -185,24 +181,21 @@ impl Ring {
     }
 }
 
-/// A wall's distance during a sweep, for waves that mark closed cells in their distances: below every
-/// step (a step costs at least [`UNIT`]), so no offer improves it, and unlike any source's 0.
-pub(crate) const WALL_MARK: u64 = 1;
-/// A blocked cell's distance during such a sweep: closed like a wall, but no wall for the corner rule.
-pub(crate) const BLOCKED_MARK: u64 = 2;
+/// A closed cell's distance during a sweep, for waves that mark closed cells in their distances: below
+/// every step (a step costs at least [`UNIT`]), so no offer improves it, and unlike any source's 0.
+pub(crate) const CLOSED_MARK: u64 = 1;
 
 /// The starting distance of a cell with mask byte `byte` in a wave that marks closed cells: unreached
-/// (`u64::MAX`) where open, else [`WALL_MARK`] or [`BLOCKED_MARK`].
+/// (`u64::MAX`) where open, else [`CLOSED_MARK`].
 #[inline]
 pub(crate) fn marked(byte: u8) -> u64 {
-    mark(byte, u64::MAX, WALL_MARK, BLOCKED_MARK)
+    mark(byte, u64::MAX, CLOSED_MARK)
 }
 
-/// The starting value of a cell with mask byte `byte` in a wave that marks closed cells with `wall` and
-/// `blocked`, and unreached open cells with `open`.
+/// The starting value of a cell with mask byte `byte` in a wave that marks closed cells with `closed`,
+/// and unreached open cells with `open`.
 #[inline]
-pub(crate) fn mark(byte: u8, open: u64, wall: u64, blocked: u64) -> u64 {
-    let closed = if byte == WALL { wall } else { blocked };
+pub(crate) fn mark(byte: u8, open: u64, closed: u64) -> u64 {
     if byte == OPEN {
         open
     } else {

@@ -1,8 +1,7 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
 use crate::sweep::{
-    check_interior, get, lower, marked, prefetch, requeue, Ring, Visit, Wave, BLOCKED_MARK,
-    WALL_MARK,
+    check_interior, get, lower, marked, prefetch, requeue, Ring, Visit, Wave, CLOSED_MARK,
 };
 use crate::{Dist, Mask, BLOCKED, OPEN};
 use swarmex_grid::{Grid, Passable};
@@ -171,19 +170,14 @@ impl DistanceTransform {
             });
         if MARKED {
             for x in d.iter_mut() {
-                // WALL_MARK and BLOCKED_MARK, and nothing else, are 1 and 2.
-                *x = if x.wrapping_sub(WALL_MARK) <= BLOCKED_MARK - WALL_MARK {
-                    u64::MAX
-                } else {
-                    *x
-                };
+                *x = if *x == CLOSED_MARK { u64::MAX } else { *x };
             }
         }
     }
 }
 
-/// The plain wave: one distance per cell. `MARKED`: closed cells are marked in it ([`WALL_MARK`],
-/// [`BLOCKED_MARK`]), so that a step reads no mask byte; else the mask closes them. (Unchecked indexing:
+/// The plain wave: one distance per cell. `MARKED`: closed cells are marked in it ([`CLOSED_MARK`]), so
+/// that a step reads no mask byte; else the mask closes them. (Unchecked indexing:
 /// see [`Wave`].)
 struct Distances<'a, const MARKED: bool> {
     d: &'a mut [u64],
