@@ -53,27 +53,32 @@ impl Mask {
                 *m = if cell.is_passable() { OPEN } else { WALL };
             }
         }
+        // Each interior cell's four sides, as parallel slices, which the compiler vectorises.
         self.corners.clear();
         self.corners.resize(self.cells.len(), 0);
-        for y in 1..=h {
-            for p in y * stride + 1..y * stride + 1 + w {
-                self.corners[p] = self.corner_bits(p);
+        if w > 0 && h > 0 {
+            let (first, count) = (stride + 1, (h - 1) * stride + w);
+            let side = |from: usize| &self.cells[from..from + count];
+            let (north, west) = (side(first - stride), side(first - 1));
+            let (east, south) = (side(first + 1), side(first + stride));
+            let out = &mut self.corners[first..first + count];
+            for i in 0..count {
+                let open = |side: &[u8]| side[i] != WALL;
+                out[i] = corner_bits(open(north), open(west), open(east), open(south));
             }
+            // (The border cells in that range get none: their north and south are border walls.)
         }
     }
 
     /// The corner rule's verdict on the four diagonal moves from interior cell `p`.
-    fn corner_bits(&self, p: usize) -> u8 {
+    fn corners_at(&self, p: usize) -> u8 {
         let stride = self.stride();
         let open = |q: usize| self.cells[q] != WALL;
-        let (n, s) = (open(p - stride), open(p + stride));
-        let (w, e) = (open(p - 1), open(p + 1));
-        let bit = |ok: bool, bit: u8| if ok { bit } else { 0 };
-        bit(n & w, NW) | bit(n & e, NE) | bit(s & w, SW) | bit(s & e, SE)
+        corner_bits(open(p - stride), open(p - 1), open(p + 1), open(p + stride))
     }
 
-    /// Returns, for padded cell `p`, which diagonal moves from it pass no wall corner ([`NW`], [`NE`],
-    /// [`SW`], [`SE`]); 0 on the border.
+    /// Returns, by padded cell, which diagonal moves from it pass no wall corner (bits [`NW`], [`NE`],
+    /// [`SW`], [`SE`]; none on the border).
     #[inline]
     pub fn corners(&self) -> &[u8] {
         &self.corners
@@ -136,7 +141,7 @@ impl Mask {
             for q in [p.wrapping_sub(stride), p.wrapping_sub(1), p + 1, p + stride] {
                 let (x, y) = (q % stride, q / stride);
                 if (1..=self.width).contains(&x) && (1..=self.height).contains(&y) {
-                    self.corners[q] = self.corner_bits(q);
+                    self.corners[q] = self.corners_at(q);
                 }
             }
         }
@@ -146,6 +151,14 @@ impl Mask {
     pub fn bytes(&self) -> &[u8] {
         &self.cells
     }
+}
+
+/// The diagonal moves that pass no wall corner, from whether the cell's north, west, east and south
+/// sides are walls.
+#[inline]
+fn corner_bits(n: bool, w: bool, e: bool, s: bool) -> u8 {
+    let bit = |ok: bool, bit: u8| if ok { bit } else { 0 };
+    bit(n & w, NW) | bit(n & e, NE) | bit(s & w, SW) | bit(s & e, SE)
 }
 
 #[cfg(test)]
@@ -191,5 +204,35 @@ mod tests {
         open.set(at(1, 0), BLOCKED);
         assert_eq!(open.corners()[at(1, 1)], NW | NE | SW | SE);
         assert_eq!(open.corners()[at(0, 0)], SE);
+    }
+
+    #[test]
+    fn built_corners_equal_the_rule_cell_by_cell() {
+        let mut seed = 7u32;
+        for (w, h) in [(1, 1), (1, 5), (5, 1), (2, 3), (7, 6), (13, 9)] {
+            let text: String = (0..h)
+                .map(|_| {
+                    let row: String = (0..w)
+                        .map(|_| {
+                            seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                            if (seed >> 16) % 3 == 0 {
+                                '#'
+                            } else {
+                                '.'
+                            }
+                        })
+                        .collect();
+                    row + "\n"
+                })
+                .collect();
+            let mut m = Mask::new();
+            m.build(&ascii::parse(&text).unwrap());
+            for p in 0..m.len() {
+                let (x, y) = (p % m.stride(), p / m.stride());
+                let interior = (1..=w).contains(&x) && (1..=h).contains(&y);
+                let want = if interior { m.corners_at(p) } else { 0 };
+                assert_eq!(m.corners()[p], want, "{w}x{h}, cell {p}");
+            }
+        }
     }
 }
