@@ -39,7 +39,7 @@ mod nearest_sets;
 mod sweep;
 mod transform;
 
-pub use mask::{Mask, BLOCKED, OPEN, WALL};
+pub use mask::{Mask, BLOCKED, NE, NW, OPEN, SE, SW, WALL};
 pub use nearest::{Label, NearestTwo, NO_SOURCE};
 pub use nearest_bits::{NearestBits, MAX_SOURCES};
 pub use nearest_sets::NearestSets;
