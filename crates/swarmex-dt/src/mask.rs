@@ -154,7 +154,7 @@ impl Mask {
 }
 
 /// The diagonal moves that pass no wall corner, from whether the cell's north, west, east and south
-/// sides are walls.
+/// neighbours are free of walls.
 #[inline]
 fn corner_bits(n: bool, w: bool, e: bool, s: bool) -> u8 {
     let bit = |ok: bool, bit: u8| if ok { bit } else { 0 };

@@ -105,6 +105,7 @@ impl Ring {
         // All four bits when corner cutting is allowed, so that every diagonal passes.
         let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
         let corners = mask.corners();
+        assert_eq!(corners.len(), cells.len(), "the mask's corner bits cover it");
         // Grids this small stay in the nearest caches, where prefetching only costs.
         let fetch = cells.len() > PREFETCH_CELLS;
         let mut k = 0usize;
@@ -141,7 +142,7 @@ impl Ring {
                 }
                 wave.enter(c);
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                // SAFETY: as for `byte`.
+                // SAFETY: as for `byte` (the corner bits have one byte per cell, checked above).
                 let allowed = (unsafe { *corners.get_unchecked(c) } | cut) as u64;
                 let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
                     let cand = cand | wave.closed(n, byte(n));
