@@ -1,6 +1,7 @@
 //! The DT's view of a grid: one byte per cell, with a one-cell wall border so that no neighbour lookup
 //! needs a bounds check.
 
+use std::cell::{Cell, Ref, RefCell};
 use swarmex_grid::{Grid, Passable};
 
 /// A cell the wave may enter.
@@ -19,8 +20,10 @@ pub struct Mask {
     width: usize,
     height: usize,
     cells: Vec<u8>,
-    /// By padded cell: which diagonal moves from it the corner rule allows ([`Mask::corners`]).
-    corners: Vec<u8>,
+    /// By padded cell: which diagonal moves from it the corner rule allows ([`Mask::corners`]),
+    /// computed when first asked for after a build (`corners_valid`).
+    corners: RefCell<Vec<u8>>,
+    corners_valid: Cell<bool>,
 }
 
 /// The bits of [`Mask::corners`]: the diagonal move to the north-west, north-east, south-west and
@@ -53,21 +56,7 @@ impl Mask {
                 *m = if cell.is_passable() { OPEN } else { WALL };
             }
         }
-        // Each interior cell's four sides, as parallel slices, which the compiler vectorises.
-        self.corners.clear();
-        self.corners.resize(self.cells.len(), 0);
-        if w > 0 && h > 0 {
-            let (first, count) = (stride + 1, (h - 1) * stride + w);
-            let side = |from: usize| &self.cells[from..from + count];
-            let (north, west) = (side(first - stride), side(first - 1));
-            let (east, south) = (side(first + 1), side(first + stride));
-            let out = &mut self.corners[first..first + count];
-            for i in 0..count {
-                let open = |side: &[u8]| side[i] != WALL;
-                out[i] = corner_bits(open(north), open(west), open(east), open(south));
-            }
-            // (The border cells in that range get none: their north and south are border walls.)
-        }
+        self.corners_valid.set(false);
     }
 
     /// The corner rule's verdict on the four diagonal moves from interior cell `p`.
@@ -78,10 +67,31 @@ impl Mask {
     }
 
     /// Returns, by padded cell, which diagonal moves from it pass no wall corner (bits [`NW`], [`NE`],
-    /// [`SW`], [`SE`]; none on the border).
-    #[inline]
-    pub fn corners(&self) -> &[u8] {
-        &self.corners
+    /// [`SW`], [`SE`]; none on the border). The first call after [`Mask::build`] computes them, in
+    /// one pass over the mask: a sweep that covers the grid asks for them, a short one does not.
+    pub fn corners(&self) -> Ref<'_, [u8]> {
+        if !self.corners_valid.get() {
+            let (w, h, stride) = (self.width, self.height, self.stride());
+            let mut corners = self.corners.borrow_mut();
+            corners.clear();
+            corners.resize(self.cells.len(), 0);
+            if w > 0 && h > 0 {
+                // Each interior cell's four sides, as parallel slices, which the compiler
+                // vectorises (the border cells in that range get none: their north and south are
+                // border walls).
+                let (first, count) = (stride + 1, (h - 1) * stride + w);
+                let side = |from: usize| &self.cells[from..from + count];
+                let (north, west) = (side(first - stride), side(first - 1));
+                let (east, south) = (side(first + 1), side(first + stride));
+                let out = &mut corners[first..first + count];
+                for i in 0..count {
+                    let open = |side: &[u8]| side[i] != WALL;
+                    out[i] = corner_bits(open(north), open(west), open(east), open(south));
+                }
+            }
+            self.corners_valid.set(true);
+        }
+        Ref::map(self.corners.borrow(), |c| c.as_slice())
     }
 
     /// Returns the width of the original grid.
@@ -135,13 +145,14 @@ impl Mask {
     pub fn set(&mut self, p: usize, value: u8) {
         let was_wall = self.cells[p] == WALL;
         self.cells[p] = value;
-        if was_wall != (value == WALL) {
+        if was_wall != (value == WALL) && self.corners_valid.get() {
             // The cell is a side of its four orthogonal neighbours' diagonal moves.
             let stride = self.stride();
             for q in [p.wrapping_sub(stride), p.wrapping_sub(1), p + 1, p + stride] {
                 let (x, y) = (q % stride, q / stride);
                 if (1..=self.width).contains(&x) && (1..=self.height).contains(&y) {
-                    self.corners[q] = self.corners_at(q);
+                    let bits = self.corners_at(q);
+                    self.corners.get_mut()[q] = bits;
                 }
             }
         }
@@ -155,8 +166,8 @@ impl Mask {
 
 /// The diagonal moves that pass no wall corner, from whether the cell's north, west, east and south
 /// neighbours are free of walls.
-#[inline]
-fn corner_bits(n: bool, w: bool, e: bool, s: bool) -> u8 {
+#[inline(always)]
+pub(crate) fn corner_bits(n: bool, w: bool, e: bool, s: bool) -> u8 {
     let bit = |ok: bool, bit: u8| if ok { bit } else { 0 };
     bit(n & w, NW) | bit(n & e, NE) | bit(s & w, SW) | bit(s & e, SE)
 }
@@ -200,6 +211,11 @@ mod tests {
         // Setting and clearing a wall updates its neighbours; a blocked cell is no wall.
         open.set(at(1, 0), WALL);
         assert_eq!(open.corners()[at(1, 1)], SW | SE);
+        // Before the first request the bits are computed from the bytes as they are then.
+        let mut late = Mask::new();
+        late.build(&ascii::parse("...\n...\n...\n").unwrap());
+        late.set(at(1, 0), WALL);
+        assert_eq!(*late.corners(), *open.corners());
         assert_eq!(open.corners()[at(0, 0)], 0);
         open.set(at(1, 0), BLOCKED);
         assert_eq!(open.corners()[at(1, 1)], NW | NE | SW | SE);

@@ -10,8 +10,10 @@
 //! counts when the wave says so. Branch mispredictions and dependency chains, not arithmetic, bound a
 //! sweep over a grid that fits in cache.
 //!
-//! The corner rule comes from one byte per cell that the mask keeps ([`Mask::corners`]: which diagonal
-//! moves pass no wall corner), not from four side tests per settled cell.
+//! A sweep that covers the grid reads the corner rule from one byte per cell that the mask keeps
+//! ([`Mask::corners`]: which diagonal moves pass no wall corner) instead of testing four sides per
+//! settled cell; one that may stop after a few cells tests the sides and spares the pass that
+//! computes those bytes ([`Wave::CORNER_BITS`]).
 //!
 //! Two things keep memory from bounding the larger grids. Most waves mark closed cells in their own
 //! distance array ([`CLOSED_MARK`]: a value below one step, which no offer improves), so a step
@@ -20,8 +22,8 @@
 //! the bucket: a bucket's cells lie along a wave front scattered over the grid, so each one's rows are
 //! otherwise a cache miss away.
 
-use crate::mask::{NE, NW, SE, SW};
-use crate::{Mask, DIAG, OPEN, UNIT};
+use crate::mask::{corner_bits, NE, NW, SE, SW};
+use crate::{Mask, DIAG, OPEN, UNIT, WALL};
 
 /// One kernel's rule: the distances it sweeps and how a step enters a neighbour.
 ///
@@ -48,6 +50,10 @@ pub(crate) trait Wave {
             ((byte != OPEN) as u64).wrapping_neg()
         }
     }
+    /// Whether the sweep reads the corner rule from the mask's corner bits ([`Mask::corners`]: one
+    /// pass over the grid to compute, then one byte per settled cell) rather than testing four sides
+    /// per settled cell: by default yes, for sweeps that cover the grid.
+    const CORNER_BITS: bool = true;
     /// Hints that the cells around `c` will be read soon.
     #[inline(always)]
     fn prefetch(&self, _c: usize) {}
@@ -104,8 +110,13 @@ impl Ring {
         let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
         // All four bits when corner cutting is allowed, so that every diagonal passes.
         let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
-        let corners = mask.corners();
-        assert_eq!(corners.len(), cells.len(), "the mask's corner bits cover it");
+        let corner_bits_of_mask = W::CORNER_BITS.then(|| mask.corners());
+        let corners: &[u8] = corner_bits_of_mask.as_deref().unwrap_or(cells);
+        assert_eq!(
+            corners.len(),
+            cells.len(),
+            "the mask's corner bits cover it"
+        );
         // Grids this small stay in the nearest caches, where prefetching only costs.
         let fetch = cells.len() > PREFETCH_CELLS;
         let mut k = 0usize;
@@ -130,6 +141,9 @@ impl Ring {
                         wave.prefetch(row - 1);
                         wave.prefetch(row + 1);
                     }
+                    if W::CORNER_BITS {
+                        prefetch(corners, a);
+                    }
                 }
                 let dc = wave.dist(c);
                 if (dc >> 32) as usize != k {
@@ -142,8 +156,14 @@ impl Ring {
                 }
                 wave.enter(c);
                 let (north, west, east, south) = (c - stride, c - 1, c + 1, c + stride);
-                // SAFETY: as for `byte` (the corner bits have one byte per cell, checked above).
-                let allowed = (unsafe { *corners.get_unchecked(c) } | cut) as u64;
+                let allowed = if W::CORNER_BITS {
+                    // SAFETY: as for `byte` (the corner bits have one byte per cell, checked above).
+                    unsafe { *corners.get_unchecked(c) }
+                } else {
+                    let open = |n: usize| byte(n) != WALL;
+                    corner_bits(open(north), open(west), open(east), open(south))
+                };
+                let allowed = (allowed | cut) as u64;
                 let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
                     let cand = cand | wave.closed(n, byte(n));
                     // SAFETY: `bucket` has room for every cell once and one slot more (sized above).

@@ -185,6 +185,8 @@ struct Distances<'a, const MARKED: bool> {
 
 impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
     const MARKED: bool = MARKED;
+    // The unmarked form serves the sweeps that may stop after a few cells.
+    const CORNER_BITS: bool = MARKED;
 
     fn len(&self) -> usize {
         self.d.len()
