@@ -331,6 +331,46 @@ pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
     }
 }
 
+/// A value naming a cell's phase 2 region: its single nearest source, or none (the default value).
+pub(crate) trait Region: Copy + PartialEq + Default {
+    /// The region's number from 1 (0 for none), for per-region bookkeeping.
+    fn number(self) -> usize;
+}
+
+/// A source's number plus one.
+impl Region for u8 {
+    fn number(self) -> usize {
+        self as usize
+    }
+}
+
+/// A packed team's source bit.
+impl Region for u16 {
+    fn number(self) -> usize {
+        (16 - self.leading_zeros()) as usize
+    }
+}
+
+/// A source's number plus one, for teams of any size.
+impl Region for u32 {
+    fn number(self) -> usize {
+        self as usize
+    }
+}
+
+/// What one run of phase 2 works on, besides the regions: the queue, the mask, the seeds (listed in
+/// `seeded`, already holding their distances in `d2`) and the targets, if any.
+pub(crate) struct SecondRun<'a> {
+    pub ring: &'a mut Ring,
+    pub mask: &'a Mask,
+    pub corner_cutting: bool,
+    /// The queue's levels, cleared and refilled with the seeds.
+    pub levels: &'a mut Vec<Vec<u32>>,
+    pub seeded: &'a [u32],
+    pub d2: &'a mut [u64],
+    pub targets: Option<&'a [u32]>,
+}
+
 /// What phase 2 keeps between runs besides its distances: the targets a run may stop at, and how many
 /// of them each region still waits for.
 #[derive(Default)]
@@ -345,27 +385,22 @@ pub(crate) struct SecondTargets {
 }
 
 impl SecondTargets {
-    /// Runs phase 2 over `d2` and `region` (a value naming a cell's single nearest source, whose
-    /// number from 1 is `index` of it; 0 for none) from the cells listed in `seeded`, which already
-    /// hold their seed distances, using `levels` (cleared) for the queue.
+    /// Runs phase 2 (`run`) over `region` (each cell's [`Region`]).
     ///
-    /// With `targets`, only the targets' second distances are wanted. Targets with several nearest
+    /// With targets, only the targets' second distances are wanted. Targets with several nearest
     /// sources need none, and phase 2 spreads within a region only, so a region is swept only until
     /// its last target has its distance: seeds of a region without targets are not queued, a region's
     /// cells stop spreading once its targets are done, and the run stops when every region is done.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn sweep<R: Copy + PartialEq + Default>(
-        &mut self,
-        ring: &mut Ring,
-        mask: &Mask,
-        corner_cutting: bool,
-        levels: &mut Vec<Vec<u32>>,
-        seeded: &[u32],
-        d2: &mut [u64],
-        region: &[R],
-        index: impl Fn(R) -> usize,
-        targets: Option<&[u32]>,
-    ) {
+    pub(crate) fn sweep<R: Region>(&mut self, run: SecondRun<'_>, region: &[R]) {
+        let SecondRun {
+            ring,
+            mask,
+            corner_cutting,
+            levels,
+            seeded,
+            d2,
+            targets,
+        } = run;
         for level in levels.iter_mut() {
             level.clear();
         }
@@ -379,7 +414,7 @@ impl SecondTargets {
             Some(targets) => {
                 flags.resize(region.len(), false);
                 for &t in targets {
-                    let r = index(region[t as usize]);
+                    let r = region[t as usize].number();
                     if r != 0 && !flags[t as usize] {
                         flags[t as usize] = true;
                         if remaining.len() <= r {
@@ -396,7 +431,7 @@ impl SecondTargets {
             wanted == usize::MAX || remaining.get(r).is_some_and(|&k| k > 0)
         };
         for &c in seeded {
-            let r = index(region[c as usize]);
+            let r = region[c as usize].number();
             if waits(remaining, r) {
                 if has_seed.len() <= r {
                     has_seed.resize(r + 1, false);
@@ -427,7 +462,7 @@ impl SecondTargets {
             return;
         }
         ring.sweep(mask, corner_cutting, levels, &mut second, |c| {
-            let r = index(region[c]);
+            let r = region[c].number();
             let k = &mut remaining[r];
             if *k == 0 {
                 return Visit::Hold;
@@ -504,36 +539,19 @@ impl NearestBits {
                 });
         }
         self.seed_second(mask, corner_cutting);
-        let (ring, levels, seeded, d2) =
-            (&mut self.ring, &mut self.levels, &self.seeded, &mut self.d2);
+        let run = SecondRun {
+            ring: &mut self.ring,
+            mask,
+            corner_cutting,
+            levels: &mut self.levels,
+            seeded: &self.seeded,
+            d2: &mut self.d2,
+            targets,
+        };
         if self.is_packed {
-            // A region is its source's bit: its number is the bit's position plus one.
-            let index = |r: u16| (16 - r.leading_zeros()) as usize;
-            let region = &self.region16;
-            self.second.sweep(
-                ring,
-                mask,
-                corner_cutting,
-                levels,
-                seeded,
-                d2,
-                region,
-                index,
-                targets,
-            );
+            self.second.sweep(run, &self.region16);
         } else {
-            let region = &self.region;
-            self.second.sweep(
-                ring,
-                mask,
-                corner_cutting,
-                levels,
-                seeded,
-                d2,
-                region,
-                |r: u8| r as usize,
-                targets,
-            );
+            self.second.sweep(run, &self.region);
         }
     }
 

@@ -3,7 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{forward, seed_pairs, SecondTargets};
+use crate::nearest_bits::{forward, seed_pairs, SecondRun, SecondTargets};
 use crate::sweep::{
     check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Visit, Wave,
 };
@@ -236,17 +236,16 @@ impl NearestSets {
                 Visit::Spread
             });
         self.seed_second(mask, corner_cutting);
-        self.second.sweep(
-            &mut self.ring,
+        let run = SecondRun {
+            ring: &mut self.ring,
             mask,
             corner_cutting,
-            &mut self.levels,
-            &self.seeded,
-            &mut self.d2,
-            &self.region,
-            |r: u32| r as usize,
+            levels: &mut self.levels,
+            seeded: &self.seeded,
+            d2: &mut self.d2,
             targets,
-        );
+        };
+        self.second.sweep(run, &self.region);
     }
 
     /// Phase 2's seeds: every cell with a single nearest source, one step from a reached cell whose
