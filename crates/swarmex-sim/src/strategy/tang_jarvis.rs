@@ -155,14 +155,11 @@ impl TangJarvis {
                 if n <= MAX_SOURCES {
                     self.bits
                         .run_for(mask, robots, view.corner_cutting, targets);
+                    collect(targets, &self.bits, &mut self.entries);
                 } else {
                     self.sets
                         .run_for(mask, robots, view.corner_cutting, targets);
-                }
-                if n <= MAX_SOURCES {
-                    collect(&self.targets, &self.bits, &mut self.entries);
-                } else {
-                    collect(&self.targets, &self.sets, &mut self.entries);
+                    collect(targets, &self.sets, &mut self.entries);
                 }
             }
             Kernel::PerRobot => {
