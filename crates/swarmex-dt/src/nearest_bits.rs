@@ -201,21 +201,24 @@ impl Wave for Packed<'_> {
     }
 }
 
-/// Phase 2's wave, run for both kernels by [`SecondTargets`]: the second distance, spreading only
-/// between cells of the same region (a value naming a cell's single nearest source; 0 for none).
+/// Phase 2's wave, run for both kernels by [`SecondTargets`]: the second distance, closed cells marked
+/// in it ([`fill_second`]: every cell outside a region, so also tied and unreached ones).
+///
+/// The wave steps across region borders as freely as within a region, and that changes nothing: a
+/// cell `c` next to a cell `n` of another region was seeded from `n` with `d1(n)` plus the step (the
+/// seeding looks at every such pair), and the wave can only offer it `d2(n)` plus the step, which is no
+/// smaller, since every distance the wave holds is the length of some path from a source and so is at
+/// least `d1`. So no step across a border improves anything, and a step reads no region.
 /// (Unchecked indexing: see [`Wave`].)
-struct Second<'a, R> {
+struct Second<'a> {
     pub d: &'a mut [u64],
-    pub region: &'a [R],
-    /// The region of the cell being spread from.
-    pub owner: R,
 }
 
-impl<R: Copy + PartialEq> Wave for Second<'_, R> {
-    // Closed by region: walls and blocked cells belong to none.
+impl Wave for Second<'_> {
+    const MARKED: bool = true;
 
     fn len(&self) -> usize {
-        self.d.len().min(self.region.len())
+        self.d.len()
     }
 
     #[inline(always)]
@@ -224,27 +227,31 @@ impl<R: Copy + PartialEq> Wave for Second<'_, R> {
     }
 
     #[inline(always)]
-    fn enter(&mut self, c: usize) {
-        // SAFETY: as for `get`.
-        self.owner = unsafe { *self.region.get_unchecked(c) };
-    }
+    fn enter(&mut self, _c: usize) {}
 
     #[inline(always)]
     fn prefetch(&self, c: usize) {
         prefetch(self.d, c);
-        prefetch(self.region, c);
-    }
-
-    #[inline(always)]
-    fn closed(&self, n: usize, _byte: u8) -> u64 {
-        // SAFETY: as for `get`.
-        ((unsafe { *self.region.get_unchecked(n) } != self.owner) as u64).wrapping_neg()
     }
 
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
         requeue(lower(self.d, n, cand), cand)
     }
+}
+
+/// Fills `d2` with phase 2's starting distances over `region` (each cell's [`Region`]): unreached
+/// (`u64::MAX`) in a region, else [`CLOSED_MARK`], so that the wave never enters a cell outside the
+/// regions (see [`Second`]).
+pub(crate) fn fill_second<R: Region>(d2: &mut Vec<u64>, region: &[R]) {
+    d2.clear();
+    d2.extend(region.iter().map(|&r| {
+        if r == R::default() {
+            CLOSED_MARK
+        } else {
+            u64::MAX
+        }
+    }));
 }
 
 /// A forward neighbour of a cell, for phase 2's seeding: (offset, step cost, offsets of the two side
@@ -444,11 +451,7 @@ impl SecondTargets {
                 levels[level].push(c);
             }
         }
-        let mut second = Second {
-            d: d2,
-            region,
-            owner: R::default(),
-        };
+        let mut second = Second { d: d2 };
         if wanted == usize::MAX {
             ring.sweep(mask, corner_cutting, levels, &mut second, |_| Visit::Spread);
             return;
@@ -591,7 +594,6 @@ impl NearestBits {
     /// region the four forward neighbours share the cell's sources, which one test rules out.
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
-        fill_marked(&mut self.d2, mask);
         for level in &mut self.levels {
             level.clear();
         }
@@ -599,8 +601,37 @@ impl NearestBits {
         let cells = mask.bytes();
         let stride = mask.stride();
         let phase1 = Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties);
-        let (d2, seeded) = (&mut self.d2, &mut self.seeded);
         let (ties, tie_mask) = (&phase1.ties[..len], phase1.tie_mask);
+        // The regions, then phase 2's starting distances from them.
+        let single = |byte: u8, t: u64| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
+        if self.is_packed {
+            // Sixteen tie bits, a region named by its source's bit: the passes and the scan below
+            // run eight cells per instruction.
+            self.ties16.clear();
+            self.ties16.extend(ties.iter().map(|&t| t as u16));
+            self.region16.clear();
+            self.region16
+                .extend(cells.iter().zip(&self.ties16).map(|(&b, &t)| {
+                    if single(b, t as u64) {
+                        t
+                    } else {
+                        0
+                    }
+                }));
+            fill_second(&mut self.d2, &self.region16);
+        } else {
+            self.region.clear();
+            self.region.extend(cells.iter().zip(ties).map(|(&b, &t)| {
+                let t = t & tie_mask;
+                if single(b, t) {
+                    t.trailing_zeros() as u8 + 1
+                } else {
+                    0
+                }
+            }));
+            fill_second(&mut self.d2, &self.region);
+        }
+        let (d2, seeded) = (&mut self.d2, &mut self.seeded);
         let forward = forward(stride);
         // Offers `cand` to cell `c` when it is open with a single nearest source.
         let mut offer = |c: usize, t: u64, cand: u64| {
@@ -613,7 +644,6 @@ impl NearestBits {
         };
         // A pair differs when both cells are reached and their nearest sources are not the same.
         let differs = |a: u64, b: u64| (a != b) & (b != 0);
-        let single = |byte: u8, t: u64| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
         let mut seed = |c: usize| {
             seed_pairs(
                 c,
@@ -627,31 +657,9 @@ impl NearestBits {
             )
         };
         if self.is_packed {
-            // Sixteen tie bits, a region named by its source's bit: both passes and the scan run
-            // eight cells per instruction.
-            self.ties16.clear();
-            self.ties16.extend(ties.iter().map(|&t| t as u16));
-            self.region16.clear();
-            self.region16
-                .extend(cells.iter().zip(&self.ties16).map(|(&b, &t)| {
-                    if single(b, t as u64) {
-                        t
-                    } else {
-                        0
-                    }
-                }));
             let differs = |a: u16, b: u16| (a != b) & (b != 0);
             scan_boundary(&self.ties16, stride, differs, &mut self.flags, &mut seed);
         } else {
-            self.region.clear();
-            self.region.extend(cells.iter().zip(ties).map(|(&b, &t)| {
-                let t = t & tie_mask;
-                if single(b, t) {
-                    t.trailing_zeros() as u8 + 1
-                } else {
-                    0
-                }
-            }));
             scan_boundary(ties, stride, differs, &mut self.flags, &mut seed);
         }
     }

@@ -3,7 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{forward, seed_pairs, SecondRun, SecondTargets};
+use crate::nearest_bits::{fill_second, forward, seed_pairs, SecondRun, SecondTargets};
 use crate::sweep::{
     check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Visit, Wave,
 };
@@ -253,7 +253,6 @@ impl NearestSets {
     /// joins the sweep at that whole distance.
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
         let len = mask.len();
-        fill_marked(&mut self.d2, mask);
         for level in &mut self.levels {
             level.clear();
         }
@@ -270,6 +269,7 @@ impl NearestSets {
                     0
                 }
             }));
+        fill_second(&mut self.d2, &self.region);
         let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
         let forward = forward(stride);
         let mut offer = |c: usize, t: u32, cand: u64| {
