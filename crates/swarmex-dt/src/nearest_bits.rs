@@ -269,9 +269,48 @@ pub(crate) fn forward(stride: usize) -> [Forward; 4] {
     ]
 }
 
+/// Phase 2's seeds as the seeding finds them: each region cell's first `d2`, and the cells that got
+/// one, each listed once.
+pub(crate) struct Seeds<'a> {
+    d2: &'a mut [u64],
+    seeded: &'a mut Vec<u32>,
+    count: usize,
+}
+
+impl<'a> Seeds<'a> {
+    /// Starts seeding `d2` (as [`fill_second`] leaves it), listing the seeded cells into `seeded`.
+    pub(crate) fn new(d2: &'a mut [u64], seeded: &'a mut Vec<u32>) -> Self {
+        seeded.clear();
+        // One slot per cell, and one more for the slot written by an offer that lists nothing.
+        seeded.resize(d2.len() + 1, 0);
+        Seeds {
+            d2,
+            seeded,
+            count: 0,
+        }
+    }
+
+    /// Lowers cell `c`'s seed to `cand` (`u64::MAX`: no seed), listing `c` the first time it gets
+    /// one. Without a branch: a region cell starts unreached and any other cell marked, which no seed
+    /// lowers, so "first seed" is "lowered from unreached".
+    #[inline(always)]
+    fn offer(&mut self, c: usize, cand: u64) {
+        let old = self.d2[c];
+        self.seeded[self.count] = c as u32;
+        self.count += ((old == u64::MAX) & (cand != u64::MAX)) as usize;
+        self.d2[c] = old.min(cand);
+    }
+
+    /// Ends the seeding: the list holds exactly the seeded cells.
+    pub(crate) fn finish(self) {
+        self.seeded.truncate(self.count);
+    }
+}
+
 /// Phase 2's seeding at cell `c`: across every legal step to a forward neighbour whose nearest sources
-/// differ from `c`'s, offers each cell the other's nearest distance plus the step.
-/// `ties` and `d1` give a cell's nearest sources and distance.
+/// differ from `c`'s, offers each cell the other's nearest distance plus the step. `ties` and `d1` give
+/// a cell's nearest sources and distance (any value where no source reaches it: `differs` is false
+/// there). Branch-free but for the corner rule's test.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn seed_pairs<T: Copy>(
@@ -282,22 +321,18 @@ pub(crate) fn seed_pairs<T: Copy>(
     d1: impl Fn(usize) -> u64,
     corner_cutting: bool,
     differs: &impl Fn(T, T) -> bool,
-    offer: &mut impl FnMut(usize, T, u64),
+    seeds: &mut Seeds<'_>,
 ) {
-    let tc = ties(c);
+    let (tc, dc) = (ties(c), d1(c));
     for &(off, cost, a, b) in forward {
         let n = c + off;
-        let tn = ties(n);
-        if !differs(tc, tn) {
-            continue;
-        }
         let legal = cost == UNIT
             || corner_cutting
-            || (cells[c.wrapping_add(a)] != WALL && cells[c.wrapping_add(b)] != WALL);
-        if legal {
-            offer(c, tc, d1(n) + cost);
-            offer(n, tn, d1(c) + cost);
-        }
+            || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL);
+        // All ones where no seed crosses this pair.
+        let none = (!(legal & differs(tc, ties(n))) as u64).wrapping_neg();
+        seeds.offer(c, d1(n).saturating_add(cost) | none);
+        seeds.offer(n, dc.saturating_add(cost) | none);
     }
 }
 
@@ -631,17 +666,8 @@ impl NearestBits {
             }));
             fill_second(&mut self.d2, &self.region);
         }
-        let (d2, seeded) = (&mut self.d2, &mut self.seeded);
+        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
         let forward = forward(stride);
-        // Offers `cand` to cell `c` when it is open with a single nearest source.
-        let mut offer = |c: usize, t: u64, cand: u64| {
-            if cells[c] == OPEN && t & (t - 1) == 0 {
-                if d2[c] == u64::MAX {
-                    seeded.push(c as u32);
-                }
-                d2[c] = d2[c].min(cand);
-            }
-        };
         // A pair differs when both cells are reached and their nearest sources are not the same.
         let differs = |a: u64, b: u64| (a != b) & (b != 0);
         let mut seed = |c: usize| {
@@ -653,7 +679,7 @@ impl NearestBits {
                 |p| phase1.d1(p),
                 corner_cutting,
                 &differs,
-                &mut offer,
+                &mut seeds,
             )
         };
         if self.is_packed {
@@ -662,6 +688,7 @@ impl NearestBits {
         } else {
             scan_boundary(ties, stride, differs, &mut self.flags, &mut seed);
         }
+        seeds.finish();
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.

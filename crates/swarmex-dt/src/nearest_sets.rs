@@ -3,7 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{fill_second, forward, seed_pairs, SecondRun, SecondTargets};
+use crate::nearest_bits::{fill_second, forward, seed_pairs, SecondRun, SecondTargets, Seeds};
 use crate::sweep::{
     check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Visit, Wave,
 };
@@ -270,16 +270,9 @@ impl NearestSets {
                 }
             }));
         fill_second(&mut self.d2, &self.region);
-        let (d1, ties, d2, seeded) = (&self.d1, &self.ties, &mut self.d2, &mut self.seeded);
+        let (d1, ties) = (&self.d1, &self.ties);
+        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
         let forward = forward(stride);
-        let mut offer = |c: usize, t: u32, cand: u64| {
-            if cells[c] == OPEN && single(t) {
-                if d2[c] == u64::MAX {
-                    seeded.push(c as u32);
-                }
-                d2[c] = d2[c].min(cand);
-            }
-        };
         // A pair differs when both cells are reached and their nearest sources are not the same (two
         // list values may hold the same sources, but a seed is only ever given to a single-source cell,
         // which differs from any list).
@@ -294,10 +287,11 @@ impl NearestSets {
                     |p| d1[p],
                     corner_cutting,
                     &differs,
-                    &mut offer,
+                    &mut seeds,
                 );
             }
         }
+        seeds.finish();
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
