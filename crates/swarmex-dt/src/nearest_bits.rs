@@ -363,14 +363,7 @@ pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
         let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
         *f = (any & (tc != T::default())) as u8;
     }
-    for (chunk, eight) in flags.chunks_exact(8).enumerate() {
-        let mut bits = u64::from_le_bytes(eight.try_into().expect("eight flags"));
-        while bits != 0 {
-            let i = chunk * 8 + bits.trailing_zeros() as usize / 8;
-            seed(stride + i);
-            bits &= bits - 1;
-        }
-    }
+    crate::for_each_flagged(flags, |i| seed(stride + i));
 }
 
 /// A value naming a cell's phase 2 region: its single nearest source, or none (the default value).

@@ -111,10 +111,10 @@ pub struct TangJarvis {
     fallback_field: Vec<Dist>,
     found: Vec<u32>,
     path: Vec<u32>,
-    /// The unknown cells the two-label kernel's choice is made among, and the known free cells they are
-    /// found from.
+    /// The unknown cells the two-label kernel's choice is made among, and the scratch planes they are
+    /// found with (see `frontier`).
     targets: Vec<u32>,
-    free: Vec<u8>,
+    frontier_scratch: Vec<u8>,
 }
 
 impl TangJarvis {
@@ -135,7 +135,7 @@ impl TangJarvis {
             found: Vec::new(),
             path: Vec::new(),
             targets: Vec::new(),
-            free: Vec::new(),
+            frontier_scratch: Vec::new(),
         }
     }
 
@@ -150,7 +150,12 @@ impl TangJarvis {
             Kernel::TwoLabel => {
                 // Only the unknown cells next to known free ones can be chosen (see `frontier`), so
                 // only they need their second distance.
-                frontier(view.known, &self.mask, &mut self.free, &mut self.targets);
+                frontier(
+                    view.known,
+                    &self.mask,
+                    &mut self.frontier_scratch,
+                    &mut self.targets,
+                );
                 let (mask, robots, targets) = (&self.mask, &self.robots, &self.targets);
                 if n <= MAX_SOURCES {
                     self.bits
@@ -328,38 +333,49 @@ impl TangJarvis {
 }
 
 /// Lists into `targets` (padded indices, ascending) the unknown cells of `known` with a known free
-/// 8-neighbour, using `free` as scratch.
+/// 8-neighbour, using `scratch` for its planes.
 ///
 /// The planner's choice is always one of these. Along a shortest path from robot i to a cell where i is
 /// nearest, i stays nearest and the gap O - S never grows: a step c' -> c gives S(c) = S(c') + step and
 /// O(c) <= O(c') + step. So the first unknown cell on such a path is a candidate at least as good as the
 /// cell (a gap as large, a smaller S), and the cell chosen, by either selection, has a known free
 /// predecessor: the robot's own cell, or a cell it sensed.
-fn frontier(known: &Grid<Knowledge>, mask: &Mask, free: &mut Vec<u8>, targets: &mut Vec<u32>) {
+fn frontier(known: &Grid<Knowledge>, mask: &Mask, scratch: &mut Vec<u8>, targets: &mut Vec<u32>) {
     let (w, stride, len) = (known.width(), mask.stride(), mask.len());
-    // Two halves: the known free cells in the padded layout, then each cell's "a known free cell lies
-    // in my row of three", so that a cell's 3 x 3 neighbourhood is three bytes.
-    free.clear();
-    free.resize(2 * len, 0);
-    let (free, near) = free.split_at_mut(len);
+    targets.clear();
+    if len < 2 * stride + 2 {
+        return;
+    }
+    // Four planes in the padded layout: the known free cells, each cell's "a known free cell lies in
+    // my row of three" (so that a 3 x 3 neighbourhood is three bytes), the unknown cells, and the
+    // flags. Each is one pass over parallel slices, which the compiler vectorises; the few flagged
+    // cells are then found eight at a time.
+    scratch.clear();
+    scratch.resize(4 * len, 0);
+    let (free, rest) = scratch.split_at_mut(len);
+    let (near, rest) = rest.split_at_mut(len);
+    let (unknown, flags) = rest.split_at_mut(len);
     for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
         let start = (y + 1) * stride + 1;
-        for (f, k) in free[start..start + w].iter_mut().zip(row) {
+        let cells = free[start..start + w]
+            .iter_mut()
+            .zip(&mut unknown[start..start + w]);
+        for ((f, u), k) in cells.zip(row) {
             *f = (*k == Knowledge::Free) as u8;
+            *u = (*k == Knowledge::Unknown) as u8;
         }
     }
     for (i, n) in near[1..len - 1].iter_mut().enumerate() {
         *n = free[i] | free[i + 1] | free[i + 2];
     }
-    targets.clear();
-    for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
-        for (x, k) in row.iter().enumerate() {
-            let p = (y + 1) * stride + x + 1;
-            if k.is_unknown() && near[p - stride] | near[p] | near[p + stride] != 0 {
-                targets.push(p as u32);
-            }
-        }
+    let count = len - 2 * stride;
+    let rows = (near[..count].iter().zip(&near[stride..stride + count]))
+        .zip(&near[2 * stride..])
+        .zip(&unknown[stride..stride + count]);
+    for (flag, (((&above, &here), &below), &u)) in flags.iter_mut().zip(rows) {
+        *flag = u & (above | here | below);
     }
+    swarmex_dt::for_each_flagged(&flags[..count], |i| targets.push((stride + i) as u32));
 }
 
 /// Lists every reachable cell of `targets` with its nearest two robot distances from a two-label kernel
