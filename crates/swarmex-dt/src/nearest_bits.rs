@@ -4,7 +4,7 @@ use crate::sweep::{
     check_interior, fill_marked, get, lower, mark, prefetch, requeue, set, unmarked, Ring, Visit,
     Wave, CLOSED_MARK,
 };
-use crate::{Dist, Label, Mask, DIAG, NO_SOURCE, OPEN, UNIT, WALL};
+use crate::{Dist, Label, Mask, DIAG, NE, NO_SOURCE, NW, OPEN, SE, SW, UNIT, WALL};
 
 /// The largest team [`NearestBits`] handles: one bit per source.
 pub const MAX_SOURCES: usize = 64;
@@ -14,7 +14,9 @@ pub const MAX_SOURCES: usize = 64;
 ///
 /// 1. A multi-source sweep gives every cell its nearest distance `d1` and the *set* `T` of the sources at
 ///    that distance, as a bit set: `T(c)` is the union of `T(p)` over the predecessors `p` on shortest
-///    paths, because a source nearest at `c` is nearest at every cell of its shortest path to `c`.
+///    paths, because a source nearest at `c` is nearest at every cell of its shortest path to `c`. For
+///    up to 16 sources on small grids the sweep keeps only the lowest source of each set, and the few
+///    cells where sources tie get their whole set afterwards (see `Packed` and `Ties`).
 /// 2. For a cell with one nearest source `a`, the nearest other source's distance `d2` is the shortest
 ///    path that reaches `c` either in one step from a cell whose nearest sources are not just `{a}` (at
 ///    `d1` of that cell plus the step), or through cells whose only nearest source is `a` (at their `d2`
@@ -45,10 +47,14 @@ pub struct NearestBits {
     ties16: Vec<u16>,
     /// The seeding scan's flags (see [`scan_boundary`]).
     flags: Vec<u8>,
+    /// By cell: whether packed phase 1 queued it to complete its tie set (see [`Ties`]); and the
+    /// cells it queued, where several sources tie.
+    impure: Vec<u8>,
+    tied: Vec<u32>,
 }
 
-/// Phase 1's result as the seeding and the accessors read it: split into `d1` and `ties`, or both from
-/// the packed words (shifted and masked).
+/// Phase 1's result as the accessors read it: split into `d1` and `ties`, or both from the packed
+/// words (shifted and masked).
 #[derive(Clone, Copy)]
 struct Phase1<'a> {
     d1: &'a [u64],
@@ -151,13 +157,17 @@ const PACKED_UNREACHED: u64 = u64::MAX << TIE_BITS;
 const PACKED_CLOSED: u64 = CLOSED_MARK << TIE_BITS;
 
 /// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
-/// past [`TIE_BITS`] and its tie set below, so that one load and one store serve both
+/// past [`TIE_BITS`] and a source bit below, so that one load and one store serve both
 /// ([`PACKED_UNREACHED`] until a source reaches it); closed cells are marked in it
-/// ([`PACKED_CLOSED`]), so that a step reads no mask byte. A word's tie set is empty exactly where no
-/// source reached it. (Unchecked indexing: see [`Wave`].)
+/// ([`PACKED_CLOSED`]), so that a step reads no mask byte.
+///
+/// An offer is a plain `min` of words: it keeps, of the sources at the nearest distance, only the
+/// lowest-numbered one (the lowest bit), so a cell ends with the nearest distance and the lowest of its
+/// nearest sources. [`Ties`] then gives the cells where sources tie their whole set. A word's source
+/// bits are empty exactly where no source reached it. (Unchecked indexing: see [`Wave`].)
 struct Packed<'a> {
     p: &'a mut [u64],
-    /// The tie set of the cell being spread from.
+    /// The source bit of the cell being spread from.
     from: u64,
 }
 
@@ -181,23 +191,59 @@ impl Wave for Packed<'_> {
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
         let word = get(self.p, n);
-        // An unreached cell reads as 2^48 - 1, above every distance of a packed grid (and a closed
-        // step's u64::MAX improves and equals nothing).
-        let old = word >> TIE_BITS;
-        let better = cand < old;
-        let equal = cand == old;
-        // Better: the origin's distance and sources replace the cell's; equal: its sources join them.
-        let replaced = (cand << TIE_BITS) | self.from;
-        let joined = word | self.from;
-        let new = if better {
-            replaced
-        } else if equal {
-            joined
-        } else {
-            word
-        };
-        set(self.p, n, new);
-        requeue(old, cand)
+        // A closed step's u64::MAX shifts to a word above every other (an unreached cell's included),
+        // and a closed cell's mark is below every offer.
+        set(self.p, n, word.min((cand << TIE_BITS) | self.from));
+        requeue(word >> TIE_BITS, cand)
+    }
+}
+
+/// The second half of packed phase 1: spreads tie sets forward along shortest paths from the cells
+/// where [`Packed`] kept one of several nearest sources. A cell's set is its own bit and the sets of its
+/// predecessors (the neighbours one step shorter on a shortest path). So the cells whose set is more
+/// than their own bit are the ones with a predecessor of another bit, found at the borders between
+/// bits, and the successors of such cells; in order of distance, each of them adds its set to its
+/// successors', which makes every set whole before its cell spreads it. (Unchecked indexing: see
+/// [`Wave`].)
+struct Ties<'a> {
+    p: &'a mut [u64],
+    /// By cell: queued already.
+    queued: &'a mut [u8],
+    /// The tie set of the cell being spread from.
+    from: u64,
+}
+
+impl Wave for Ties<'_> {
+    const MARKED: bool = true;
+
+    fn len(&self) -> usize {
+        self.p.len().min(self.queued.len())
+    }
+
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.p, c) >> TIE_BITS
+    }
+
+    #[inline(always)]
+    fn enter(&mut self, c: usize) {
+        self.from = get(self.p, c) & TIE_MASK;
+    }
+
+    #[inline(always)]
+    fn offer(&mut self, n: usize, cand: u64) -> bool {
+        let word = get(self.p, n);
+        // A successor: the step is on a shortest path to it (a closed step's u64::MAX is no
+        // distance, and a mark is below every step).
+        let successor = cand == word >> TIE_BITS;
+        set(
+            self.p,
+            n,
+            word | (self.from & (successor as u64).wrapping_neg()),
+        );
+        let first = successor & (get(self.queued, n) == 0);
+        set(self.queued, n, get(self.queued, n) | successor as u8);
+        first
     }
 }
 
@@ -266,6 +312,21 @@ pub(crate) fn forward(stride: usize) -> [Forward; 4] {
         (stride - 1, DIAG, stride, usize::MAX),
         (stride, UNIT, 0, 0),
         (stride + 1, DIAG, stride, 1),
+    ]
+}
+
+/// The eight neighbours of interior cell `c` of a mask with `stride`, each with the step's cost and
+/// whether the corner rule allows it, given the cell's corner bits `allowed` ([`Mask::corners`]).
+fn neighbours(c: usize, stride: usize, allowed: u8) -> [(usize, u64, bool); 8] {
+    [
+        (c - stride, UNIT, true),
+        (c - 1, UNIT, true),
+        (c + 1, UNIT, true),
+        (c + stride, UNIT, true),
+        (c - stride - 1, DIAG, allowed & NW != 0),
+        (c - stride + 1, DIAG, allowed & NE != 0),
+        (c + stride - 1, DIAG, allowed & SW != 0),
+        (c + stride + 1, DIAG, allowed & SE != 0),
     ]
 }
 
@@ -551,6 +612,7 @@ impl NearestBits {
         self.is_packed = sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS;
         if self.is_packed {
             self.nearest_packed(mask, sources, corner_cutting);
+            self.seed_packed(mask, corner_cutting);
         } else {
             fill_marked(&mut self.d1, mask);
             self.ties.clear();
@@ -568,8 +630,8 @@ impl NearestBits {
                 .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
                     Visit::Spread
                 });
+            self.seed_second(mask, corner_cutting);
         }
-        self.seed_second(mask, corner_cutting);
         let run = SecondRun {
             ring: &mut self.ring,
             mask,
@@ -608,6 +670,116 @@ impl NearestBits {
             });
     }
 
+    /// The second half of packed phase 1 and phase 2's seeds, from one look at the borders between the
+    /// source bits [`Packed`] kept: at each such pair of neighbours the sources differ, so each cell is
+    /// offered the other's distance plus the step as a seed; and where one cell is the other's
+    /// predecessor, the other gets the predecessor's bit and is queued to spread its set (see
+    /// [`Ties`]). The few cells where sources tie then leave phase 2 (they need no second distance),
+    /// and seed their neighbours, whose sets differ from theirs.
+    fn seed_packed(&mut self, mask: &Mask, corner_cutting: bool) {
+        let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
+        // The bits `Packed` kept: sixteen per cell, so that the scan runs eight cells per instruction.
+        self.ties16.clear();
+        self.ties16.extend(self.packed.iter().map(|&w| w as u16));
+        // Phase 2's starting distances (see `fill_second`), as if every reached open cell had a single
+        // nearest source; the cells where several tie are closed below.
+        self.d2.clear();
+        self.d2
+            .extend(cells.iter().zip(&self.ties16).map(|(&b, &t)| {
+                if b == OPEN && t != 0 {
+                    u64::MAX
+                } else {
+                    CLOSED_MARK
+                }
+            }));
+        self.impure.clear();
+        self.impure.resize(len, 0);
+        for level in &mut self.levels {
+            level.clear();
+        }
+        let (bits, packed, queued, levels) = (
+            &self.ties16,
+            &mut self.packed,
+            &mut self.impure,
+            &mut self.levels,
+        );
+        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
+        let forward = forward(stride);
+        let differs = |a: u16, b: u16| (a != b) & (b != 0);
+        scan_boundary(bits, stride, differs, &mut self.flags, |c| {
+            for &(off, cost, a, b) in &forward {
+                let n = c + off;
+                let legal = cost == UNIT
+                    || corner_cutting
+                    || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL);
+                if !legal || !differs(bits[c], bits[n]) {
+                    continue;
+                }
+                let (dc, dn) = (packed[c] >> TIE_BITS, packed[n] >> TIE_BITS);
+                seeds.offer(c, dn + cost);
+                seeds.offer(n, dc + cost);
+                for (to, d_to, from, d_from) in [(c, dc, n, dn), (n, dn, c, dc)] {
+                    if d_from + cost == d_to {
+                        packed[to] |= bits[from] as u64;
+                        if queued[to] == 0 {
+                            queued[to] = 1;
+                            let level = (d_to >> 32) as usize;
+                            if levels.len() <= level {
+                                levels.resize_with(level + 1, Vec::new);
+                            }
+                            levels[level].push(to as u32);
+                        }
+                    }
+                }
+            }
+        });
+        seeds.finish();
+        self.tied.clear();
+        if levels.iter().any(|level| !level.is_empty()) {
+            let mut ties = Ties {
+                p: packed,
+                queued,
+                from: 0,
+            };
+            let tied = &mut self.tied;
+            self.ring
+                .sweep(mask, corner_cutting, levels, &mut ties, |c| {
+                    tied.push(c as u32);
+                    Visit::Spread
+                });
+        }
+        let d2 = &mut self.d2;
+        for &x in &self.tied {
+            let x = x as usize;
+            self.ties16[x] = self.packed[x] as u16;
+            d2[x] = CLOSED_MARK;
+        }
+        let corners = mask.corners();
+        let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
+        for &x in &self.tied {
+            let x = x as usize;
+            let (dx, allowed) = (self.packed[x] >> TIE_BITS, corners[x] | cut);
+            for (y, cost, legal) in neighbours(x, stride, allowed) {
+                // Open, reached, with a single nearest source (so not this cell's set): a seed.
+                if legal && d2[y] != CLOSED_MARK {
+                    if d2[y] == u64::MAX {
+                        self.seeded.push(y as u32);
+                    }
+                    d2[y] = d2[y].min(dx + cost);
+                }
+            }
+        }
+        self.seeded.retain(|&c| d2[c as usize] != CLOSED_MARK);
+        let single = |byte: u8, t: u16| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
+        self.region16.clear();
+        self.region16.extend(
+            cells
+                .iter()
+                .zip(&self.ties16)
+                .map(|(&b, &t)| if single(b, t) { t } else { 0 }),
+        );
+    }
+
     /// Phase 1's result, from the packed words or the split arrays.
     #[inline]
     fn phase1(&self) -> Phase1<'_> {
@@ -621,66 +793,39 @@ impl NearestBits {
     /// Each pair of neighbours is looked at once, from its upper-left cell, and seeds both ways; inside a
     /// region the four forward neighbours share the cell's sources, which one test rules out.
     fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
-        let len = mask.len();
         for level in &mut self.levels {
             level.clear();
         }
-        self.seeded.clear();
         let cells = mask.bytes();
         let stride = mask.stride();
-        let phase1 = Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties);
-        let (ties, tie_mask) = (&phase1.ties[..len], phase1.tie_mask);
+        let (d1, ties) = (&self.d1, &self.ties);
         // The regions, then phase 2's starting distances from them.
         let single = |byte: u8, t: u64| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
-        if self.is_packed {
-            // Sixteen tie bits, a region named by its source's bit: the passes and the scan below
-            // run eight cells per instruction.
-            self.ties16.clear();
-            self.ties16.extend(ties.iter().map(|&t| t as u16));
-            self.region16.clear();
-            self.region16
-                .extend(cells.iter().zip(&self.ties16).map(|(&b, &t)| {
-                    if single(b, t as u64) {
-                        t
-                    } else {
-                        0
-                    }
-                }));
-            fill_second(&mut self.d2, &self.region16);
-        } else {
-            self.region.clear();
-            self.region.extend(cells.iter().zip(ties).map(|(&b, &t)| {
-                let t = t & tie_mask;
-                if single(b, t) {
-                    t.trailing_zeros() as u8 + 1
-                } else {
-                    0
-                }
-            }));
-            fill_second(&mut self.d2, &self.region);
-        }
+        self.region.clear();
+        self.region.extend(cells.iter().zip(ties).map(|(&b, &t)| {
+            if single(b, t) {
+                t.trailing_zeros() as u8 + 1
+            } else {
+                0
+            }
+        }));
+        fill_second(&mut self.d2, &self.region);
         let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
         let forward = forward(stride);
         // A pair differs when both cells are reached and their nearest sources are not the same.
         let differs = |a: u64, b: u64| (a != b) & (b != 0);
-        let mut seed = |c: usize| {
+        scan_boundary(ties, stride, differs, &mut self.flags, |c| {
             seed_pairs(
                 c,
                 &forward,
                 cells,
-                |p| phase1.ties(p),
-                |p| phase1.d1(p),
+                |p| ties[p],
+                |p| d1[p],
                 corner_cutting,
                 &differs,
                 &mut seeds,
             )
-        };
-        if self.is_packed {
-            let differs = |a: u16, b: u16| (a != b) & (b != 0);
-            scan_boundary(&self.ties16, stride, differs, &mut self.flags, &mut seed);
-        } else {
-            scan_boundary(ties, stride, differs, &mut self.flags, &mut seed);
-        }
+        });
         seeds.finish();
     }
 
