@@ -1,8 +1,8 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
 use crate::sweep::{
-    check_interior, fill_marked, get, lower, mark, prefetch, requeue, set, unmarked, Ring, Visit,
-    Wave, CLOSED_MARK,
+    check_interior, choose, fill_from, fill_marked, get, lower, mark, prefetch, requeue, set,
+    unmarked, Ring, Visit, Wave, CLOSED_MARK,
 };
 use crate::{Dist, Label, Mask, DIAG, NE, NO_SOURCE, NW, OPEN, SE, SW, UNIT, WALL};
 
@@ -651,12 +651,9 @@ impl NearestBits {
     /// Phase 1 for a small team on a small grid, with each cell's distance and tie set packed in one
     /// word (see [`Packed`]).
     fn nearest_packed(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
-        self.packed.clear();
-        self.packed.extend(
-            mask.bytes()
-                .iter()
-                .map(|&b| mark(b, PACKED_UNREACHED, PACKED_CLOSED)),
-        );
+        fill_from(&mut self.packed, mask.bytes(), |&b| {
+            mark(b, PACKED_UNREACHED, PACKED_CLOSED)
+        });
         for (j, &s) in sources.iter().enumerate() {
             self.packed[s as usize] = 1 << j;
         }
@@ -684,14 +681,10 @@ impl NearestBits {
         // Phase 2's starting distances (see `fill_second`), as if every reached open cell had a single
         // nearest source; the cells where several tie are closed below.
         self.d2.clear();
-        self.d2
-            .extend(cells.iter().zip(&self.ties16).map(|(&b, &t)| {
-                if b == OPEN && t != 0 {
-                    u64::MAX
-                } else {
-                    CLOSED_MARK
-                }
-            }));
+        self.d2.resize(len, 0);
+        for (d, (&b, &t)) in self.d2.iter_mut().zip(cells.iter().zip(&self.ties16)) {
+            *d = choose((b == OPEN) & (t != 0), u64::MAX, CLOSED_MARK);
+        }
         self.impure.clear();
         self.impure.resize(len, 0);
         for level in &mut self.levels {

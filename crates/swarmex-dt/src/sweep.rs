@@ -217,17 +217,31 @@ pub(crate) fn marked(byte: u8) -> u64 {
 /// and unreached open cells with `open`.
 #[inline]
 pub(crate) fn mark(byte: u8, open: u64, closed: u64) -> u64 {
-    if byte == OPEN {
-        open
-    } else {
-        closed
-    }
+    // Branch-free, so that a fill of many cells vectorises.
+    choose(byte == OPEN, open, closed)
+}
+
+/// Returns `a` when `yes`, else `b`, without a branch (a mask of all ones or none), so that loops
+/// over many cells vectorise.
+#[inline(always)]
+pub(crate) fn choose(yes: bool, a: u64, b: u64) -> u64 {
+    b ^ ((a ^ b) & (yes as u64).wrapping_neg())
 }
 
 /// Fills `v` with the starting distances of a marked wave over `mask` (see [`marked`]).
 pub(crate) fn fill_marked(v: &mut Vec<u64>, mask: &Mask) {
+    fill_from(v, mask.bytes(), |&b| marked(b));
+}
+
+/// Sets `v` to `f` of each item of `from`, in a loop over a slice of the right length (which
+/// vectorises where `f` does).
+#[inline(always)]
+pub(crate) fn fill_from<T, U: Copy + Default>(v: &mut Vec<U>, from: &[T], f: impl Fn(&T) -> U) {
     v.clear();
-    v.extend(mask.bytes().iter().map(|&b| marked(b)));
+    v.resize(from.len(), U::default());
+    for (out, x) in v.iter_mut().zip(from) {
+        *out = f(x);
+    }
 }
 
 /// Returns the distance a marked wave holds, `UNREACHABLE` for a mark (below one step: no distance).
