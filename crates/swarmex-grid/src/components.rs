@@ -1,8 +1,8 @@
-use crate::{step, Grid, Passable, NEIGHBOURS};
+use crate::{moves, Grid, Passable};
 
 /// The connected regions of passable cells under the 8-connected move rule.
 ///
-/// Two passable cells are connected when a sequence of allowed moves ([`step`]) leads from one to the other;
+/// Two passable cells are connected when a sequence of allowed moves ([`crate::step`]) leads from one to the other;
 /// the relation is symmetric because a diagonal move checks the same two side cells in both directions.
 #[derive(Clone, Debug)]
 pub struct Components {
@@ -29,12 +29,10 @@ impl Components {
             stack.push(seed);
             while let Some(c) = stack.pop() {
                 size += 1;
-                for &(dx, dy) in &NEIGHBOURS {
-                    if let Some(n) = step(grid, c, dx, dy, corner_cutting) {
-                        if labels[n].is_none() {
-                            labels[n] = Some(label);
-                            stack.push(n);
-                        }
+                for n in moves(grid, c, corner_cutting).into_iter().flatten() {
+                    if labels[n].is_none() {
+                        labels[n] = Some(label);
+                        stack.push(n);
                     }
                 }
             }

@@ -281,10 +281,50 @@ pub fn step<T: Passable>(
     Some(to)
 }
 
+/// Returns, for each of the eight [`NEIGHBOURS`] of cell `from` in order, the cell a legal move there
+/// reaches (as [`step`] would), or `None`: [`step`] for all eight at the cost of one division.
+pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corner_cutting: bool) -> [Option<usize>; 8] {
+    let w = grid.width();
+    let (x, y) = (from % w, from / w);
+    let (west, east, north, south) = (x > 0, x + 1 < w, y > 0, y + 1 < grid.height());
+    let open = |inside: bool, i: usize| inside && grid.cells[i].is_passable();
+    let n = open(north, from.wrapping_sub(w));
+    let wst = open(west, from.wrapping_sub(1));
+    let e = open(east, from + 1);
+    let s = open(south, from + w);
+    let diagonal = |inside: bool, i: usize, a: bool, b: bool| {
+        (open(inside, i) && (corner_cutting || (a && b))).then_some(i)
+    };
+    [
+        n.then_some(from.wrapping_sub(w)),
+        wst.then_some(from.wrapping_sub(1)),
+        e.then_some(from + 1),
+        s.then_some(from + w),
+        diagonal(north && west, from.wrapping_sub(w + 1), n, wst),
+        diagonal(north && east, from.wrapping_sub(w).wrapping_add(1), n, e),
+        diagonal(south && west, (from + w).wrapping_sub(1), s, wst),
+        diagonal(south && east, from + w + 1, s, e),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::ascii;
+
+    #[test]
+    fn moves_are_the_eight_steps() {
+        let g = ascii::parse("..#.\n.#..\n....\n").unwrap();
+        for corner_cutting in [false, true] {
+            for from in 0..g.len() {
+                let expected: Vec<Option<usize>> = NEIGHBOURS
+                    .iter()
+                    .map(|&(dx, dy)| step(&g, from, dx, dy, corner_cutting))
+                    .collect();
+                assert_eq!(moves(&g, from, corner_cutting).to_vec(), expected, "{from}");
+            }
+        }
+    }
 
     #[test]
     fn index_and_xy_round_trip() {

@@ -22,4 +22,4 @@ mod components;
 mod grid;
 
 pub use components::Components;
-pub use grid::{step, CellChar, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
+pub use grid::{moves, step, CellChar, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};

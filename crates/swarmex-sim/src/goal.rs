@@ -1,6 +1,6 @@
 //! What must be known for an exploration to be complete (SPEC 8).
 
-use swarmex_grid::{step, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
+use swarmex_grid::{moves, step, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
 
 /// The cells an exploration must know: R, the free cells reachable from the starts, and B, the obstacles
 /// sharing an edge with a cell of R. Tracks how many of them are still unknown.
@@ -30,8 +30,9 @@ impl Goal {
         }
         let mut border = Vec::new();
         while let Some(c) = stack.pop() {
-            for &(dx, dy) in &NEIGHBOURS {
-                if let Some(n) = step(truth, c, dx, dy, corner_cutting) {
+            let reach = moves(truth, c, corner_cutting);
+            for (&n, &(dx, dy)) in reach.iter().zip(&NEIGHBOURS) {
+                if let Some(n) = n {
                     if !member[n] {
                         member[n] = true;
                         stack.push(n);

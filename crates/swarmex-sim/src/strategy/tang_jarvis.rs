@@ -326,7 +326,11 @@ impl TangJarvis {
     #[inline]
     fn self_dist(&self, i: usize, p: usize) -> Dist {
         match self.params.kernel {
-            Kernel::TwoLabel => self.labels().dist_from(p, i as u32),
+            // Direct calls: a path walk asks for eight neighbours per step.
+            Kernel::TwoLabel if self.robots.len() <= MAX_SOURCES => {
+                self.bits.dist_from(p, i as u32)
+            }
+            Kernel::TwoLabel => self.sets.dist_from(p, i as u32),
             Kernel::PerRobot => self.self_maps[i][p],
         }
     }
