@@ -50,12 +50,14 @@ impl Mask {
         let stride = w + 2;
         self.cells.clear();
         self.cells.resize(stride * (h + 2), WALL);
-        for (y, row) in grid.cells().chunks(w.max(1)).enumerate().take(h) {
-            let base = (y + 1) * stride + 1;
-            for (m, cell) in self.cells[base..base + w].iter_mut().zip(row) {
-                *m = if cell.is_passable() { OPEN } else { WALL };
+        swarmex_grid::with_wide_vectors(|| {
+            for (y, row) in grid.cells().chunks(w.max(1)).enumerate().take(h) {
+                let base = (y + 1) * stride + 1;
+                for (m, cell) in self.cells[base..base + w].iter_mut().zip(row) {
+                    *m = if cell.is_passable() { OPEN } else { WALL };
+                }
             }
-        }
+        });
         self.corners_valid.set(false);
     }
 
@@ -84,10 +86,12 @@ impl Mask {
                 let (north, west) = (side(first - stride), side(first - 1));
                 let (east, south) = (side(first + 1), side(first + stride));
                 let out = &mut corners[first..first + count];
-                for i in 0..count {
-                    let open = |side: &[u8]| side[i] != WALL;
-                    out[i] = corner_bits(open(north), open(west), open(east), open(south));
-                }
+                swarmex_grid::with_wide_vectors(|| {
+                    for i in 0..count {
+                        let open = |side: &[u8]| side[i] != WALL;
+                        out[i] = corner_bits(open(north), open(west), open(east), open(south));
+                    }
+                });
             }
             self.corners_valid.set(true);
         }

@@ -2,7 +2,7 @@
 
 use crate::sweep::{
     check_interior, choose, fill_from, fill_marked, get, lower, mark, prefetch, requeue, set,
-    unmarked, Ring, Visit, Wave, CLOSED_MARK,
+    unmarked, with_wide_vectors, Ring, Visit, Wave, CLOSED_MARK,
 };
 use crate::{Dist, Label, Mask, DIAG, NE, NO_SOURCE, NW, OPEN, SE, SW, UNIT, WALL};
 
@@ -420,10 +420,12 @@ pub(crate) fn scan_boundary<T: Copy + PartialEq + Default>(
         .zip(window(2 * stride - 1))
         .zip(window(2 * stride))
         .zip(window(2 * stride + 1));
-    for (f, ((((&tc, &te), &tsw), &ts), &tse)) in flags.iter_mut().zip(rows) {
-        let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
-        *f = (any & (tc != T::default())) as u8;
-    }
+    with_wide_vectors(|| {
+        for (f, ((((&tc, &te), &tsw), &ts), &tse)) in flags.iter_mut().zip(rows) {
+            let any = differs(tc, te) | differs(tc, tsw) | differs(tc, ts) | differs(tc, tse);
+            *f = (any & (tc != T::default())) as u8;
+        }
+    });
     crate::for_each_flagged(flags, |i| seed(stride + i));
 }
 
@@ -676,15 +678,16 @@ impl NearestBits {
     fn seed_packed(&mut self, mask: &Mask, corner_cutting: bool) {
         let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
         // The bits `Packed` kept: sixteen per cell, so that the scan runs eight cells per instruction.
-        self.ties16.clear();
-        self.ties16.extend(self.packed.iter().map(|&w| w as u16));
+        fill_from(&mut self.ties16, &self.packed, |&w| w as u16);
         // Phase 2's starting distances (see `fill_second`), as if every reached open cell had a single
         // nearest source; the cells where several tie are closed below.
         self.d2.clear();
         self.d2.resize(len, 0);
-        for (d, (&b, &t)) in self.d2.iter_mut().zip(cells.iter().zip(&self.ties16)) {
-            *d = choose((b == OPEN) & (t != 0), u64::MAX, CLOSED_MARK);
-        }
+        with_wide_vectors(|| {
+            for (d, (&b, &t)) in self.d2.iter_mut().zip(cells.iter().zip(&self.ties16)) {
+                *d = choose((b == OPEN) & (t != 0), u64::MAX, CLOSED_MARK);
+            }
+        });
         self.impure.clear();
         self.impure.resize(len, 0);
         for level in &mut self.levels {
@@ -765,12 +768,13 @@ impl NearestBits {
         self.seeded.retain(|&c| d2[c as usize] != CLOSED_MARK);
         let single = |byte: u8, t: u16| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
         self.region16.clear();
-        self.region16.extend(
-            cells
-                .iter()
-                .zip(&self.ties16)
-                .map(|(&b, &t)| if single(b, t) { t } else { 0 }),
-        );
+        self.region16.resize(len, 0);
+        with_wide_vectors(|| {
+            let regions = self.region16.iter_mut().zip(cells.iter().zip(&self.ties16));
+            for (r, (&b, &t)) in regions {
+                *r = if single(b, t) { t } else { 0 };
+            }
+        });
     }
 
     /// Phase 1's result, from the packed words or the split arrays.

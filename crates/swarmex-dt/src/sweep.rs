@@ -24,6 +24,7 @@
 
 use crate::mask::{corner_bits, NE, NW, SE, SW};
 use crate::{Mask, DIAG, OPEN, UNIT, WALL};
+pub(crate) use swarmex_grid::with_wide_vectors;
 
 /// One kernel's rule: the distances it sweeps and how a step enters a neighbour.
 ///
@@ -239,9 +240,11 @@ pub(crate) fn fill_marked(v: &mut Vec<u64>, mask: &Mask) {
 pub(crate) fn fill_from<T, U: Copy + Default>(v: &mut Vec<U>, from: &[T], f: impl Fn(&T) -> U) {
     v.clear();
     v.resize(from.len(), U::default());
-    for (out, x) in v.iter_mut().zip(from) {
-        *out = f(x);
-    }
+    with_wide_vectors(|| {
+        for (out, x) in v.iter_mut().zip(from) {
+            *out = f(x);
+        }
+    });
 }
 
 /// Returns the distance a marked wave holds, `UNREACHABLE` for a mark (below one step: no distance).

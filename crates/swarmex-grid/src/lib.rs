@@ -23,3 +23,22 @@ mod grid;
 
 pub use components::Components;
 pub use grid::{moves, step, CellChar, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
+
+/// Runs `f` compiled for AVX2 where the processor has it (checked once, then cached), else as it is:
+/// for passes that fill, narrow or compare every cell of a grid, which then run on vectors twice as
+/// wide. The result is the same either way; what `f` calls must be inlined into it to benefit.
+#[inline(always)]
+pub fn with_wide_vectors<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        unsafe fn wide<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            return unsafe { wide(f) };
+        }
+    }
+    f()
+}

@@ -27,7 +27,7 @@ use rand::RngCore;
 use swarmex_dt::{
     Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, MAX_SOURCES, OPEN,
 };
-use swarmex_grid::{Grid, Knowledge};
+use swarmex_grid::{with_wide_vectors, Grid, Knowledge};
 
 /// The parameters of the Tang-Jarvis planner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -369,16 +369,18 @@ fn frontier(known: &Grid<Knowledge>, mask: &Mask, scratch: &mut Vec<u8>, targets
             *u = (*k == Knowledge::Unknown) as u8;
         }
     }
-    for (i, n) in near[1..len - 1].iter_mut().enumerate() {
-        *n = free[i] | free[i + 1] | free[i + 2];
-    }
     let count = len - 2 * stride;
-    let rows = (near[..count].iter().zip(&near[stride..stride + count]))
-        .zip(&near[2 * stride..])
-        .zip(&unknown[stride..stride + count]);
-    for (flag, (((&above, &here), &below), &u)) in flags.iter_mut().zip(rows) {
-        *flag = u & (above | here | below);
-    }
+    with_wide_vectors(|| {
+        for (i, n) in near[1..len - 1].iter_mut().enumerate() {
+            *n = free[i] | free[i + 1] | free[i + 2];
+        }
+        let rows = (near[..count].iter().zip(&near[stride..stride + count]))
+            .zip(&near[2 * stride..])
+            .zip(&unknown[stride..stride + count]);
+        for (flag, (((&above, &here), &below), &u)) in flags.iter_mut().zip(rows) {
+            *flag = u & (above | here | below);
+        }
+    });
     swarmex_dt::for_each_flagged(&flags[..count], |i| targets.push((stride + i) as u32));
 }
 
