@@ -283,6 +283,7 @@ pub fn step<T: Passable>(
 
 /// Returns, for each of the eight [`NEIGHBOURS`] of cell `from` in order, the cell a legal move there
 /// reaches (as [`step`] would), or `None`: [`step`] for all eight at the cost of one division.
+#[inline]
 pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corner_cutting: bool) -> [Option<usize>; 8] {
     let w = grid.width();
     let (x, y) = (from % w, from / w);
