@@ -606,7 +606,10 @@ impl NearestBits {
         );
         check_interior(mask, sources);
         let len = mask.len();
-        self.levels.resize_with(1, Vec::new);
+        // Emptied, not dropped: phase 2 fills the later levels again, into the same allocations.
+        if self.levels.is_empty() {
+            self.levels.push(Vec::new());
+        }
         for level in &mut self.levels {
             level.clear();
         }

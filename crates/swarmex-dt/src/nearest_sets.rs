@@ -216,7 +216,10 @@ impl NearestSets {
         self.ties.resize(len, NONE);
         self.table.members.clear();
         self.table.lists.clear();
-        self.levels.resize_with(1, Vec::new);
+        // Emptied, not dropped: phase 2 fills the later levels again, into the same allocations.
+        if self.levels.is_empty() {
+            self.levels.push(Vec::new());
+        }
         for level in &mut self.levels {
             level.clear();
         }
