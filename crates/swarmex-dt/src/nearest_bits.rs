@@ -371,7 +371,7 @@ impl<'a> Seeds<'a> {
 /// Phase 2's seeding at cell `c`: across every legal step to a forward neighbour whose nearest sources
 /// differ from `c`'s, offers each cell the other's nearest distance plus the step. `ties` and `d1` give
 /// a cell's nearest sources and distance (any value where no source reaches it: `differs` is false
-/// there). Branch-free but for the corner rule's test.
+/// there). Branch-free past the test that the sources differ.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn seed_pairs<T: Copy>(
@@ -387,11 +387,16 @@ pub(crate) fn seed_pairs<T: Copy>(
     let (tc, dc) = (ties(c), d1(c));
     for &(off, cost, a, b) in forward {
         let n = c + off;
+        // Most forward neighbours of a flagged cell share its sources: skip them before touching
+        // their distances, which on large grids are a cache miss away.
+        if !differs(tc, ties(n)) {
+            continue;
+        }
         let legal = cost == UNIT
             || corner_cutting
             || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL);
-        // All ones where no seed crosses this pair.
-        let none = (!(legal & differs(tc, ties(n))) as u64).wrapping_neg();
+        // All ones where the corner rule forbids the step.
+        let none = (!legal as u64).wrapping_neg();
         seeds.offer(c, d1(n).saturating_add(cost) | none);
         seeds.offer(n, dc.saturating_add(cost) | none);
     }
