@@ -4,6 +4,7 @@ use crate::sweep::{
     check_interior, choose, fill_from, fill_marked, get, lower, mark, prefetch, requeue, set,
     unmarked, with_wide_vectors, Ring, Visit, Wave, CLOSED_MARK,
 };
+use crate::transform::Distances;
 use crate::{Dist, Label, Mask, DIAG, NE, NO_SOURCE, NW, OPEN, SE, SW, UNIT, WALL};
 
 /// The largest team [`NearestBits`] handles: one bit per source.
@@ -35,7 +36,7 @@ pub struct NearestBits {
     seeded: Vec<u32>,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
-    /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `Second`); for packed
+    /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `fill_second`); for packed
     /// teams `region16` instead, the single source's bit, or 0.
     region: Vec<u8>,
     region16: Vec<u16>,
@@ -247,48 +248,14 @@ impl Wave for Ties<'_> {
     }
 }
 
-/// Phase 2's wave, run for both kernels by [`SecondTargets`]: the second distance, closed cells marked
-/// in it ([`fill_second`]: every cell outside a region, so also tied and unreached ones).
-///
-/// The wave steps across region borders as freely as within a region, and that changes nothing: a
-/// cell `c` next to a cell `n` of another region was seeded from `n` with `d1(n)` plus the step (the
-/// seeding looks at every such pair), and the wave can only offer it `d2(n)` plus the step, which is no
-/// smaller, since every distance the wave holds is the length of some path from a source and so is at
-/// least `d1`. So no step across a border improves anything, and a step reads no region.
-/// (Unchecked indexing: see [`Wave`].)
-struct Second<'a> {
-    pub d: &'a mut [u64],
-}
-
-impl Wave for Second<'_> {
-    const MARKED: bool = true;
-
-    fn len(&self) -> usize {
-        self.d.len()
-    }
-
-    #[inline(always)]
-    fn dist(&self, c: usize) -> u64 {
-        get(self.d, c)
-    }
-
-    #[inline(always)]
-    fn enter(&mut self, _c: usize) {}
-
-    #[inline(always)]
-    fn prefetch(&self, c: usize) {
-        prefetch(self.d, c);
-    }
-
-    #[inline(always)]
-    fn offer(&mut self, n: usize, cand: u64) -> bool {
-        requeue(lower(self.d, n, cand), cand)
-    }
-}
-
 /// Fills `d2` with phase 2's starting distances over `region` (each cell's [`Region`]): unreached
-/// (`u64::MAX`) in a region, else [`CLOSED_MARK`], so that the wave never enters a cell outside the
-/// regions (see [`Second`]).
+/// (`u64::MAX`) in a region, else [`CLOSED_MARK`]. Phase 2 is then a plain marked wave
+/// ([`Distances`]): it never enters a cell outside the regions, and it steps across region borders as
+/// freely as within a region, which changes nothing. A cell `c` next to a cell `n` of another region
+/// was seeded from `n` with `d1(n)` plus the step (the seeding looks at every such pair), and the wave
+/// can only offer it `d2(n)` plus the step, which is no smaller, since every distance the wave holds
+/// is the length of some path from a source and so is at least `d1`. So no step across a border
+/// improves anything, and a step reads no region.
 pub(crate) fn fill_second<R: Region>(d2: &mut Vec<u64>, region: &[R]) {
     d2.clear();
     d2.extend(region.iter().map(|&r| {
@@ -547,7 +514,7 @@ impl SecondTargets {
                 levels[level].push(c);
             }
         }
-        let mut second = Second { d: d2 };
+        let mut second = Distances::<true> { d: d2 };
         if wanted == usize::MAX {
             ring.sweep(mask, corner_cutting, levels, &mut second, |_| Visit::Spread);
             return;

@@ -177,10 +177,10 @@ impl DistanceTransform {
 }
 
 /// The plain wave: one distance per cell. `MARKED`: closed cells are marked in it ([`CLOSED_MARK`]), so
-/// that a step reads no mask byte; else the mask closes them. (Unchecked indexing:
-/// see [`Wave`].)
-struct Distances<'a, const MARKED: bool> {
-    d: &'a mut [u64],
+/// that a step reads no mask byte; else the mask closes them. Also phase 2's wave of the two-label
+/// kernels (see [`crate::nearest_bits::fill_second`]). (Unchecked indexing: see [`Wave`].)
+pub(crate) struct Distances<'a, const MARKED: bool> {
+    pub(crate) d: &'a mut [u64],
 }
 
 impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
