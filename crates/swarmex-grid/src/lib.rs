@@ -24,9 +24,10 @@ mod grid;
 pub use components::Components;
 pub use grid::{moves, step, CellChar, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
 
-/// Runs `f` compiled for AVX2 where the processor has it (checked once, then cached), else as it is:
-/// for passes that fill, narrow or compare every cell of a grid, which then run on vectors twice as
-/// wide. The result is the same either way; what `f` calls must be inlined into it to benefit.
+/// Runs `f` compiled with AVX2 enabled where the processor has it (checked once, then cached), else
+/// as it is: for the passes that fill, narrow or compare every cell of a grid. The result is the same
+/// either way (the same integer code); `f` itself is inlined into the AVX2 copy, and what it calls
+/// benefits only where that is inlined too.
 #[inline(always)]
 pub fn with_wide_vectors<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
