@@ -115,6 +115,8 @@ pub struct TangJarvis {
     /// found with (see `frontier`).
     targets: Vec<u32>,
     frontier_scratch: Vec<u8>,
+    /// The robots tied at an entry, while `select` looks at it.
+    tied: Vec<usize>,
 }
 
 impl TangJarvis {
@@ -136,6 +138,7 @@ impl TangJarvis {
             path: Vec::new(),
             targets: Vec::new(),
             frontier_scratch: Vec::new(),
+            tied: Vec::new(),
         }
     }
 
@@ -245,7 +248,7 @@ impl TangJarvis {
         self.choice.clear();
         self.choice.resize(n, None);
         let entries = std::mem::take(&mut self.entries);
-        let mut tied = Vec::new();
+        let mut tied = std::mem::take(&mut self.tied);
         match self.params.selection {
             Selection::NearestOwn => {
                 for e in &entries {
@@ -319,6 +322,7 @@ impl TangJarvis {
             }
         }
         self.entries = entries;
+        self.tied = tied;
     }
 
     /// Robot i's Self-Map value at padded cell p, wherever the kernel keeps it (always along shortest
