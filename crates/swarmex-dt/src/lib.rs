@@ -218,6 +218,7 @@ pub fn for_each_flagged(flags: &[u8], mut f: impl FnMut(usize)) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use swarmex_grid::{ascii, Grid, Terrain};
 
     #[test]
     fn for_each_flagged_lists_every_nonzero_byte_in_order() {
@@ -229,7 +230,6 @@ mod tests {
             assert_eq!(seen, expected, "{len} flags");
         }
     }
-    use swarmex_grid::{ascii, Grid, Terrain};
 
     #[test]
     fn diag_is_sqrt2_rounded() {

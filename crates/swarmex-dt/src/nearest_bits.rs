@@ -1,7 +1,7 @@
 //! The two-label transform for teams of at most 64 sources, in two single-label sweeps.
 
 use crate::sweep::{
-    check_interior, choose, fill_from, fill_marked, get, lower, mark, prefetch, requeue, set,
+    check_interior, choose, fill_from, fill_marked, get, join, lower, mark, prefetch, requeue, set,
     unmarked, with_wide_vectors, Ring, Visit, Wave, CLOSED_MARK,
 };
 use crate::transform::Distances;
@@ -257,14 +257,9 @@ impl Wave for Ties<'_> {
 /// is the length of some path from a source and so is at least `d1`. So no step across a border
 /// improves anything, and a step reads no region.
 pub(crate) fn fill_second<R: Region>(d2: &mut Vec<u64>, region: &[R]) {
-    d2.clear();
-    d2.extend(region.iter().map(|&r| {
-        if r == R::default() {
-            CLOSED_MARK
-        } else {
-            u64::MAX
-        }
-    }));
+    fill_from(d2, region, |&r| {
+        choose(r != R::default(), u64::MAX, CLOSED_MARK)
+    });
 }
 
 /// A forward neighbour of a cell, for phase 2's seeding: (offset, step cost, offsets of the two side
@@ -280,6 +275,15 @@ pub(crate) fn forward(stride: usize) -> [Forward; 4] {
         (stride, UNIT, 0, 0),
         (stride + 1, DIAG, stride, 1),
     ]
+}
+
+/// Whether the corner rule lets cell `c` of the mask bytes `cells` step to a forward neighbour whose
+/// step costs `cost` and whose side cells lie `a` and `b` away (see [`Forward`]).
+#[inline(always)]
+fn passes(cells: &[u8], c: usize, (cost, a, b): (u64, usize, usize), corner_cutting: bool) -> bool {
+    cost == UNIT
+        || corner_cutting
+        || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL)
 }
 
 /// The eight neighbours of interior cell `c` of a mask with `stride`, each with the step's cost and
@@ -329,9 +333,16 @@ impl<'a> Seeds<'a> {
         self.d2[c] = old.min(cand);
     }
 
-    /// Ends the seeding: the list holds exactly the seeded cells.
+    /// Closes cell `c` to phase 2 (marks it), whether or not it was seeded: no seed lowers it after.
+    fn close(&mut self, c: usize) {
+        self.d2[c] = CLOSED_MARK;
+    }
+
+    /// Ends the seeding: the list holds exactly the seeded cells that are still open.
     pub(crate) fn finish(self) {
         self.seeded.truncate(self.count);
+        let d2 = &*self.d2;
+        self.seeded.retain(|&c| d2[c as usize] != CLOSED_MARK);
     }
 }
 
@@ -359,11 +370,8 @@ pub(crate) fn seed_pairs<T: Copy>(
         if !differs(tc, ties(n)) {
             continue;
         }
-        let legal = cost == UNIT
-            || corner_cutting
-            || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL);
         // All ones where the corner rule forbids the step.
-        let none = (!legal as u64).wrapping_neg();
+        let none = (!passes(cells, c, (cost, a, b), corner_cutting) as u64).wrapping_neg();
         seeds.offer(c, d1(n).saturating_add(cost) | none);
         seeds.offer(n, dc.saturating_add(cost) | none);
     }
@@ -507,11 +515,7 @@ impl SecondTargets {
                     has_seed.resize(r + 1, false);
                 }
                 has_seed[r] = true;
-                let level = (d2[c as usize] >> 32) as usize;
-                if levels.len() <= level {
-                    levels.resize_with(level + 1, Vec::new);
-                }
-                levels[level].push(c);
+                join(levels, c as usize, d2[c as usize]);
             }
         }
         let mut second = Distances::<true> { d: d2 };
@@ -680,10 +684,7 @@ impl NearestBits {
         scan_boundary(bits, stride, differs, &mut self.flags, |c| {
             for &(off, cost, a, b) in &forward {
                 let n = c + off;
-                let legal = cost == UNIT
-                    || corner_cutting
-                    || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL);
-                if !legal || !differs(bits[c], bits[n]) {
+                if !passes(cells, c, (cost, a, b), corner_cutting) || !differs(bits[c], bits[n]) {
                     continue;
                 }
                 let (dc, dn) = (packed[c] >> TIE_BITS, packed[n] >> TIE_BITS);
@@ -694,17 +695,12 @@ impl NearestBits {
                         packed[to] |= bits[from] as u64;
                         if queued[to] == 0 {
                             queued[to] = 1;
-                            let level = (d_to >> 32) as usize;
-                            if levels.len() <= level {
-                                levels.resize_with(level + 1, Vec::new);
-                            }
-                            levels[level].push(to as u32);
+                            join(levels, to, d_to);
                         }
                     }
                 }
             }
         });
-        seeds.finish();
         self.tied.clear();
         if levels.iter().any(|level| !level.is_empty()) {
             let mut ties = Ties {
@@ -719,28 +715,22 @@ impl NearestBits {
                     Visit::Spread
                 });
         }
-        let d2 = &mut self.d2;
         for &x in &self.tied {
             let x = x as usize;
             self.ties16[x] = self.packed[x] as u16;
-            d2[x] = CLOSED_MARK;
+            seeds.close(x);
         }
+        // Every neighbour still open has a single nearest source, so not the tied cell's set: a seed.
         let corners = mask.corners();
         let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
         for &x in &self.tied {
             let x = x as usize;
             let (dx, allowed) = (self.packed[x] >> TIE_BITS, corners[x] | cut);
             for (y, cost, legal) in neighbours(x, stride, allowed) {
-                // Open, reached, with a single nearest source (so not this cell's set): a seed.
-                if legal && d2[y] != CLOSED_MARK {
-                    if d2[y] == u64::MAX {
-                        self.seeded.push(y as u32);
-                    }
-                    d2[y] = d2[y].min(dx + cost);
-                }
+                seeds.offer(y, (dx + cost) | (!legal as u64).wrapping_neg());
             }
         }
-        self.seeded.retain(|&c| d2[c as usize] != CLOSED_MARK);
+        seeds.finish();
         let single = |byte: u8, t: u16| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
         self.region16.clear();
         self.region16.resize(len, 0);

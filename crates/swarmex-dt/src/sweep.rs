@@ -203,6 +203,16 @@ impl Ring {
     }
 }
 
+/// Lists cell `c`, which holds the raw distance `dist`, to join a sweep at its whole distance
+/// (`levels` as [`Ring::sweep`] takes them), adding levels as needed.
+pub(crate) fn join(levels: &mut Vec<Vec<u32>>, c: usize, dist: u64) {
+    let level = (dist >> 32) as usize;
+    if levels.len() <= level {
+        levels.resize_with(level + 1, Vec::new);
+    }
+    levels[level].push(c as u32);
+}
+
 /// A closed cell's distance during a sweep, for waves that mark closed cells in their distances: below
 /// every step (a step costs at least [`UNIT`]), so no offer improves it, and unlike any source's 0.
 pub(crate) const CLOSED_MARK: u64 = 1;
