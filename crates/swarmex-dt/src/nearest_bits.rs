@@ -15,9 +15,10 @@ pub const MAX_SOURCES: usize = 64;
 ///
 /// 1. A multi-source sweep gives every cell its nearest distance `d1` and the *set* `T` of the sources at
 ///    that distance, as a bit set: `T(c)` is the union of `T(p)` over the predecessors `p` on shortest
-///    paths, because a source nearest at `c` is nearest at every cell of its shortest path to `c`. For
-///    up to 16 sources on small grids the sweep keeps only the lowest source of each set, and the few
-///    cells where sources tie get their whole set afterwards (see `Packed` and `Ties`).
+///    paths, because a source nearest at `c` is nearest at every cell of its shortest path to `c`. The
+///    sweep keeps only one source of each set, and the few cells where sources tie get their whole set
+///    afterwards (see `Ties`): for up to 16 sources on small grids in one word per cell with the
+///    distance (`Packed`), else beside it (`First`).
 /// 2. For a cell with one nearest source `a`, the nearest other source's distance `d2` is the shortest
 ///    path that reaches `c` either in one step from a cell whose nearest sources are not just `{a}` (at
 ///    `d1` of that cell plus the step), or through cells whose only nearest source is `a` (at their `d2`
@@ -26,32 +27,24 @@ pub const MAX_SOURCES: usize = 64;
 /// Each source's wave is kept out of other sources' cells: mark them `BLOCKED` in the mask.
 #[derive(Default)]
 pub struct NearestBits {
+    /// Phase 1 for other teams and grids: the nearest distances, the source each cell kept (its number
+    /// plus one; see [`First`]) and, once complete, the tie sets as bit sets.
     d1: Vec<u64>,
+    kept: Vec<u8>,
     ties: Vec<u64>,
-    d2: Vec<u64>,
     ring: Ring,
     /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
-    /// The cells phase 2's seeds reached, each once.
-    seeded: Vec<u32>,
+    /// Phase 2's distances and seeds, and the tie completion's buffers.
+    seeding: Seeding,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
-    /// Phase 2's regions: a cell's single nearest source plus one, or 0 (see `fill_second`); for packed
-    /// teams `region16` instead, the single source's bit, or 0.
-    region: Vec<u8>,
-    region16: Vec<u16>,
     /// Phase 1's packed words for small teams on small grids (see [`Packed`]); they replace `d1` and
     /// `ties` when `is_packed`.
     packed: Vec<u64>,
     is_packed: bool,
-    /// The packed tie sets alone, for phase 2's seeding scan.
-    ties16: Vec<u16>,
-    /// The seeding scan's flags (see [`scan_boundary`]).
-    flags: Vec<u8>,
-    /// By cell: whether packed phase 1 queued it to complete its tie set (see [`Ties`]); and the
-    /// cells it queued, where several sources tie.
-    impure: Vec<u8>,
-    tied: Vec<u32>,
+    /// The source bit each packed cell kept, for phase 2's seeding scan and then as its region.
+    kept16: Vec<u16>,
 }
 
 /// Phase 1's result as the accessors read it: split into `d1` and `ties`, or both from the packed
@@ -97,21 +90,23 @@ impl<'a> Phase1<'a> {
     }
 }
 
-/// Phase 1's wave: the nearest distance, and the set of sources at it; closed cells are marked in the
-/// distances ([`crate::sweep::marked`]; their tie set stays empty), so that a step reads no mask byte.
-/// (Unchecked indexing: see [`Wave`].)
-struct Nearest<'a> {
-    d: &'a mut [u64],
-    ties: &'a mut [u64],
-    /// The tie set of the cell being spread from.
-    from: u64,
+/// Phase 1's wave for the teams and grids [`Packed`] does not take: the nearest distance in `d` (closed
+/// cells marked, see [`crate::sweep::marked`]) and in `kept` one of the sources at that distance (a
+/// [`Kept`] value; the default where no source reached the cell), the first to arrive. As with
+/// `Packed`, [`Ties`] then gives the cells where sources tie their whole set; any one nearest source
+/// kept per cell will do for that. (Unchecked indexing: see [`Wave`].)
+pub(crate) struct First<'a, T> {
+    pub d: &'a mut [u64],
+    pub kept: &'a mut [T],
+    /// The source kept by the cell being spread from.
+    pub from: T,
 }
 
-impl Wave for Nearest<'_> {
+impl<T: Copy> Wave for First<'_, T> {
     const MARKED: bool = true;
 
     fn len(&self) -> usize {
-        self.d.len().min(self.ties.len())
+        self.d.len().min(self.kept.len())
     }
 
     #[inline(always)]
@@ -121,24 +116,23 @@ impl Wave for Nearest<'_> {
 
     #[inline(always)]
     fn enter(&mut self, c: usize) {
-        self.from = get(self.ties, c);
+        self.from = get(self.kept, c);
     }
 
     #[inline(always)]
-    fn prefetch(&self, c: usize) {
-        prefetch(self.d, c);
-        prefetch(self.ties, c);
+    fn prefetch(&self, west: usize) {
+        // Both ends of the distances (see `Distances`), the middle of the kept sources (narrow enough
+        // to share one cache line nearly always).
+        prefetch(self.d, west);
+        prefetch(self.d, west + 2);
+        prefetch(self.kept, west + 1);
     }
 
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
         let old = lower(self.d, n, cand);
-        let better = cand < old;
-        let equal = (cand == old) & (cand != u64::MAX);
-        // Better: the sources of the origin replace the cell's; equal: they join them.
-        let keep = (!better as u64).wrapping_neg();
-        let add = ((better | equal) as u64).wrapping_neg();
-        set(self.ties, n, (get(self.ties, n) & keep) | (self.from & add));
+        let kept = get(self.kept, n);
+        set(self.kept, n, if cand < old { self.from } else { kept });
         requeue(old, cand)
     }
 }
@@ -199,52 +193,241 @@ impl Wave for Packed<'_> {
     }
 }
 
-/// The second half of packed phase 1: spreads tie sets forward along shortest paths from the cells
-/// where [`Packed`] kept one of several nearest sources. A cell's set is its own bit and the sets of its
-/// predecessors (the neighbours one step shorter on a shortest path). So the cells whose set is more
-/// than their own bit are the ones with a predecessor of another bit, found at the borders between
-/// bits, and the successors of such cells; in order of distance, each of them adds its set to its
-/// successors', which makes every set whole before its cell spreads it. (Unchecked indexing: see
+/// Where phase 1 left each cell's distance and tie set, for [`Ties`] to complete the sets.
+trait TieStore {
+    /// Returns the length of the arrays.
+    fn len(&self) -> usize;
+    /// Returns the raw nearest distance of cell `c` (a mark below one step where closed).
+    fn dist(&self, c: usize) -> u64;
+    /// Returns the tie set of cell `c`, one bit per source.
+    fn set(&self, c: usize) -> u64;
+    /// Adds the sources `bits` to the tie set of cell `c`.
+    fn add(&mut self, c: usize, bits: u64);
+}
+
+/// [`Packed`]'s words: the tie set in the bits below the distance. (Unchecked indexing: see [`Wave`].)
+struct InWords<'a>(&'a mut [u64]);
+
+impl TieStore for InWords<'_> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.0, c) >> TIE_BITS
+    }
+    #[inline(always)]
+    fn set(&self, c: usize) -> u64 {
+        get(self.0, c) & TIE_MASK
+    }
+    #[inline(always)]
+    fn add(&mut self, c: usize, bits: u64) {
+        set(self.0, c, get(self.0, c) | bits);
+    }
+}
+
+/// [`First`]'s distances, with the tie sets in an array of their own. (Unchecked indexing: see
 /// [`Wave`].)
-struct Ties<'a> {
-    p: &'a mut [u64],
+struct Split<'a> {
+    d1: &'a [u64],
+    ties: &'a mut [u64],
+}
+
+impl TieStore for Split<'_> {
+    fn len(&self) -> usize {
+        self.d1.len().min(self.ties.len())
+    }
+    #[inline(always)]
+    fn dist(&self, c: usize) -> u64 {
+        get(self.d1, c)
+    }
+    #[inline(always)]
+    fn set(&self, c: usize) -> u64 {
+        get(self.ties, c)
+    }
+    #[inline(always)]
+    fn add(&mut self, c: usize, bits: u64) {
+        set(self.ties, c, get(self.ties, c) | bits);
+    }
+}
+
+/// The second half of phase 1: spreads tie sets forward along shortest paths from the cells where
+/// phase 1 kept one of several nearest sources. A cell's set is its own source and the sets of its
+/// predecessors (the neighbours one step shorter on a shortest path). So the cells whose set is more
+/// than their kept source are the ones with a predecessor that kept another, found at the borders
+/// between kept sources, and the successors of such cells; in order of distance, each of them adds its
+/// set to its successors', which makes every set whole before its cell spreads it. (Along a shortest
+/// path from a source the kept source must change somewhere, at such a border, whichever source each
+/// cell kept.) (Unchecked indexing: see [`Wave`].)
+struct Ties<'a, S> {
+    store: &'a mut S,
     /// By cell: queued already.
     queued: &'a mut [u8],
     /// The tie set of the cell being spread from.
     from: u64,
 }
 
-impl Wave for Ties<'_> {
+impl<S: TieStore> Wave for Ties<'_, S> {
     const MARKED: bool = true;
 
     fn len(&self) -> usize {
-        self.p.len().min(self.queued.len())
+        self.store.len().min(self.queued.len())
     }
 
     #[inline(always)]
     fn dist(&self, c: usize) -> u64 {
-        get(self.p, c) >> TIE_BITS
+        self.store.dist(c)
     }
 
     #[inline(always)]
     fn enter(&mut self, c: usize) {
-        self.from = get(self.p, c) & TIE_MASK;
+        self.from = self.store.set(c);
     }
 
     #[inline(always)]
     fn offer(&mut self, n: usize, cand: u64) -> bool {
-        let word = get(self.p, n);
         // A successor: the step is on a shortest path to it (a closed step's u64::MAX is no
-        // distance, and a mark is below every step).
-        let successor = cand == word >> TIE_BITS;
-        set(
-            self.p,
-            n,
-            word | (self.from & (successor as u64).wrapping_neg()),
-        );
+        // distance, whatever an unreached cell holds, and a mark is below every step).
+        let successor = (cand == self.store.dist(n)) & (cand != u64::MAX);
+        self.store
+            .add(n, self.from & (successor as u64).wrapping_neg());
         let first = successor & (get(self.queued, n) == 0);
         set(self.queued, n, get(self.queued, n) | successor as u8);
         first
+    }
+}
+
+/// A cell's kept source as phase 1 leaves it: a source bit (`u16`, packed teams) or a source number plus
+/// one (`u8`); the default where no source reached the cell. Once tied cells and sources are cleared,
+/// the same values are phase 2's regions.
+trait Kept: Region {
+    /// The source as a bit set: empty for the default.
+    fn bit(self) -> u64;
+}
+
+impl Kept for u16 {
+    #[inline(always)]
+    fn bit(self) -> u64 {
+        self as u64
+    }
+}
+
+impl Kept for u8 {
+    #[inline(always)]
+    fn bit(self) -> u64 {
+        (1u64 << (self.wrapping_sub(1) & 63)) & ((self != 0) as u64).wrapping_neg()
+    }
+}
+
+/// The buffers of phase 1's tie completion and phase 2's seeding, and phase 2's distances.
+#[derive(Default)]
+struct Seeding {
+    d2: Vec<u64>,
+    /// The cells phase 2's seeds reached, each once: the first `seeds` of `seeded`.
+    seeded: Vec<u32>,
+    seeds: usize,
+    /// The seeding scan's flags (see [`scan_boundary`]).
+    flags: Vec<u8>,
+    /// By cell: whether the tie completion queued it (all clear between runs); and the cells it
+    /// queued, where sources tie.
+    queued: Vec<u8>,
+    tied: Vec<u32>,
+}
+
+impl Seeding {
+    /// The second half of phase 1 and phase 2's seeds, from one look at the borders between the
+    /// sources phase 1 kept (`kept`, with distances and tie sets in `store`): at each such pair of
+    /// neighbours the sources differ, so each cell is offered the other's distance plus the step as a
+    /// seed; and where one cell is the other's predecessor, the other gets the predecessor's source and
+    /// is queued to spread its set (see [`Ties`]). The few cells where sources tie then leave phase 2
+    /// (they need no second distance), and seed their neighbours, whose sets differ from theirs. Leaves
+    /// in `kept` phase 2's regions: the kept source of cells with a single nearest source that are not
+    /// sources themselves, else the default.
+    #[allow(clippy::too_many_arguments)]
+    fn complete<S: TieStore, T: Kept>(
+        &mut self,
+        ring: &mut Ring,
+        levels: &mut Vec<Vec<u32>>,
+        mask: &Mask,
+        corner_cutting: bool,
+        sources: &[u32],
+        store: &mut S,
+        kept: &mut [T],
+    ) {
+        let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
+        // Phase 2's starting distances (see `fill_second`), as if every reached open cell had a single
+        // nearest source; the cells where several tie are closed below.
+        // (Every item is overwritten: a resize to the same length writes nothing.)
+        self.d2.resize(len, 0);
+        with_wide_vectors(|| {
+            for (d, (&b, &t)) in self.d2.iter_mut().zip(cells.iter().zip(kept.iter())) {
+                *d = choose((b == OPEN) & (t != T::default()), u64::MAX, CLOSED_MARK);
+            }
+        });
+        // All clear between runs: the tie sweep below clears what it set.
+        if self.queued.len() != len {
+            self.queued.clear();
+            self.queued.resize(len, 0);
+        }
+        for level in levels.iter_mut() {
+            level.clear();
+        }
+        let queued = &mut self.queued;
+        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
+        let forward = forward(stride);
+        let differs = |a: T, b: T| (a != b) & (b != T::default());
+        scan_boundary(kept, stride, differs, &mut self.flags, |c| {
+            for &(off, cost, a, b) in &forward {
+                let n = c + off;
+                if !passes(cells, c, (cost, a, b), corner_cutting) || !differs(kept[c], kept[n]) {
+                    continue;
+                }
+                let (dc, dn) = (store.dist(c), store.dist(n));
+                seeds.offer(c, dn + cost);
+                seeds.offer(n, dc + cost);
+                for (to, d_to, from, d_from) in [(c, dc, n, dn), (n, dn, c, dc)] {
+                    if d_from + cost == d_to {
+                        store.add(to, kept[from].bit());
+                        if queued[to] == 0 {
+                            queued[to] = 1;
+                            join(levels, to, d_to);
+                        }
+                    }
+                }
+            }
+        });
+        self.tied.clear();
+        if levels.iter().any(|level| !level.is_empty()) {
+            let mut ties = Ties {
+                store: &mut *store,
+                queued,
+                from: 0,
+            };
+            let tied = &mut self.tied;
+            ring.sweep(mask, corner_cutting, levels, &mut ties, |c| {
+                tied.push(c as u32);
+                Visit::Spread
+            });
+        }
+        for &x in &self.tied {
+            kept[x as usize] = T::default();
+            self.queued[x as usize] = 0;
+            seeds.close(x as usize);
+        }
+        // Every neighbour still open has a single nearest source, so not the tied cell's set: a seed.
+        let corners = mask.corners();
+        let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
+        for &x in &self.tied {
+            let x = x as usize;
+            let (dx, allowed) = (store.dist(x), corners[x] | cut);
+            for (y, cost, legal) in neighbours(x, stride, allowed) {
+                seeds.offer(y, (dx + cost) | (!legal as u64).wrapping_neg());
+            }
+        }
+        self.seeds = seeds.finish();
+        for &s in sources {
+            kept[s as usize] = T::default();
+        }
     }
 }
 
@@ -310,11 +493,14 @@ pub(crate) struct Seeds<'a> {
 }
 
 impl<'a> Seeds<'a> {
-    /// Starts seeding `d2` (as [`fill_second`] leaves it), listing the seeded cells into `seeded`.
+    /// Starts seeding `d2` (as [`fill_second`] leaves it), listing the seeded cells at the start of
+    /// `seeded`, which keeps its length (see [`Seeds::finish`]).
     pub(crate) fn new(d2: &'a mut [u64], seeded: &'a mut Vec<u32>) -> Self {
-        seeded.clear();
-        // One slot per cell, and one more for the slot written by an offer that lists nothing.
-        seeded.resize(d2.len() + 1, 0);
+        // One slot per cell, and one more for the slot written by an offer that lists nothing; what
+        // the slots held before is overwritten before it is read.
+        if seeded.len() < d2.len() + 1 {
+            seeded.resize(d2.len() + 1, 0);
+        }
         Seeds {
             d2,
             seeded,
@@ -338,11 +524,17 @@ impl<'a> Seeds<'a> {
         self.d2[c] = CLOSED_MARK;
     }
 
-    /// Ends the seeding: the list holds exactly the seeded cells that are still open.
-    pub(crate) fn finish(self) {
-        self.seeded.truncate(self.count);
-        let d2 = &*self.d2;
-        self.seeded.retain(|&c| d2[c as usize] != CLOSED_MARK);
+    /// Ends the seeding and returns how many cells the list starts with: exactly the seeded cells that
+    /// are still open. (The rest of the list is scratch, kept so that the next seeding need not clear
+    /// it.)
+    pub(crate) fn finish(self) -> usize {
+        let mut open = 0;
+        for i in 0..self.count {
+            let c = self.seeded[i];
+            self.seeded[open] = c;
+            open += (self.d2[c as usize] != CLOSED_MARK) as usize;
+        }
+        open
     }
 }
 
@@ -593,39 +785,64 @@ impl NearestBits {
         self.is_packed = sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS;
         if self.is_packed {
             self.nearest_packed(mask, sources, corner_cutting);
-            self.seed_packed(mask, corner_cutting);
+            // The bits `Packed` kept: sixteen per cell, so that the seeding scan runs eight cells per
+            // instruction.
+            fill_from(&mut self.kept16, &self.packed, |&w| w as u16);
+            let mut store = InWords(&mut self.packed);
+            self.seeding.complete(
+                &mut self.ring,
+                &mut self.levels,
+                mask,
+                corner_cutting,
+                sources,
+                &mut store,
+                &mut self.kept16,
+            );
         } else {
             fill_marked(&mut self.d1, mask);
-            self.ties.clear();
-            self.ties.resize(len, 0);
+            self.kept.clear();
+            self.kept.resize(len, 0);
             for (j, &s) in sources.iter().enumerate() {
                 self.d1[s as usize] = 0;
-                self.ties[s as usize] = 1 << j;
+                self.kept[s as usize] = j as u8 + 1;
             }
-            let mut nearest = Nearest {
+            let mut first = First {
                 d: &mut self.d1,
-                ties: &mut self.ties,
+                kept: &mut self.kept,
                 from: 0,
             };
             self.ring
-                .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
+                .sweep(mask, corner_cutting, &self.levels, &mut first, |_| {
                     Visit::Spread
                 });
-            self.seed_second(mask, corner_cutting);
+            fill_from(&mut self.ties, &self.kept, |&k| k.bit());
+            let mut store = Split {
+                d1: &self.d1,
+                ties: &mut self.ties,
+            };
+            self.seeding.complete(
+                &mut self.ring,
+                &mut self.levels,
+                mask,
+                corner_cutting,
+                sources,
+                &mut store,
+                &mut self.kept,
+            );
         }
         let run = SecondRun {
             ring: &mut self.ring,
             mask,
             corner_cutting,
             levels: &mut self.levels,
-            seeded: &self.seeded,
-            d2: &mut self.d2,
+            seeded: &self.seeding.seeded[..self.seeding.seeds],
+            d2: &mut self.seeding.d2,
             targets,
         };
         if self.is_packed {
-            self.second.sweep(run, &self.region16);
+            self.second.sweep(run, &self.kept16);
         } else {
-            self.second.sweep(run, &self.region);
+            self.second.sweep(run, &self.kept);
         }
     }
 
@@ -648,147 +865,10 @@ impl NearestBits {
             });
     }
 
-    /// The second half of packed phase 1 and phase 2's seeds, from one look at the borders between the
-    /// source bits [`Packed`] kept: at each such pair of neighbours the sources differ, so each cell is
-    /// offered the other's distance plus the step as a seed; and where one cell is the other's
-    /// predecessor, the other gets the predecessor's bit and is queued to spread its set (see
-    /// [`Ties`]). The few cells where sources tie then leave phase 2 (they need no second distance),
-    /// and seed their neighbours, whose sets differ from theirs.
-    fn seed_packed(&mut self, mask: &Mask, corner_cutting: bool) {
-        let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
-        // The bits `Packed` kept: sixteen per cell, so that the scan runs eight cells per instruction.
-        fill_from(&mut self.ties16, &self.packed, |&w| w as u16);
-        // Phase 2's starting distances (see `fill_second`), as if every reached open cell had a single
-        // nearest source; the cells where several tie are closed below.
-        self.d2.clear();
-        self.d2.resize(len, 0);
-        with_wide_vectors(|| {
-            for (d, (&b, &t)) in self.d2.iter_mut().zip(cells.iter().zip(&self.ties16)) {
-                *d = choose((b == OPEN) & (t != 0), u64::MAX, CLOSED_MARK);
-            }
-        });
-        self.impure.clear();
-        self.impure.resize(len, 0);
-        for level in &mut self.levels {
-            level.clear();
-        }
-        let (bits, packed, queued, levels) = (
-            &self.ties16,
-            &mut self.packed,
-            &mut self.impure,
-            &mut self.levels,
-        );
-        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
-        let forward = forward(stride);
-        let differs = |a: u16, b: u16| (a != b) & (b != 0);
-        scan_boundary(bits, stride, differs, &mut self.flags, |c| {
-            for &(off, cost, a, b) in &forward {
-                let n = c + off;
-                if !passes(cells, c, (cost, a, b), corner_cutting) || !differs(bits[c], bits[n]) {
-                    continue;
-                }
-                let (dc, dn) = (packed[c] >> TIE_BITS, packed[n] >> TIE_BITS);
-                seeds.offer(c, dn + cost);
-                seeds.offer(n, dc + cost);
-                for (to, d_to, from, d_from) in [(c, dc, n, dn), (n, dn, c, dc)] {
-                    if d_from + cost == d_to {
-                        packed[to] |= bits[from] as u64;
-                        if queued[to] == 0 {
-                            queued[to] = 1;
-                            join(levels, to, d_to);
-                        }
-                    }
-                }
-            }
-        });
-        self.tied.clear();
-        if levels.iter().any(|level| !level.is_empty()) {
-            let mut ties = Ties {
-                p: packed,
-                queued,
-                from: 0,
-            };
-            let tied = &mut self.tied;
-            self.ring
-                .sweep(mask, corner_cutting, levels, &mut ties, |c| {
-                    tied.push(c as u32);
-                    Visit::Spread
-                });
-        }
-        for &x in &self.tied {
-            let x = x as usize;
-            self.ties16[x] = self.packed[x] as u16;
-            seeds.close(x);
-        }
-        // Every neighbour still open has a single nearest source, so not the tied cell's set: a seed.
-        let corners = mask.corners();
-        let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
-        for &x in &self.tied {
-            let x = x as usize;
-            let (dx, allowed) = (self.packed[x] >> TIE_BITS, corners[x] | cut);
-            for (y, cost, legal) in neighbours(x, stride, allowed) {
-                seeds.offer(y, (dx + cost) | (!legal as u64).wrapping_neg());
-            }
-        }
-        seeds.finish();
-        let single = |byte: u8, t: u16| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
-        self.region16.clear();
-        self.region16.resize(len, 0);
-        with_wide_vectors(|| {
-            let regions = self.region16.iter_mut().zip(cells.iter().zip(&self.ties16));
-            for (r, (&b, &t)) in regions {
-                *r = if single(b, t) { t } else { 0 };
-            }
-        });
-    }
-
     /// Phase 1's result, from the packed words or the split arrays.
     #[inline]
     fn phase1(&self) -> Phase1<'_> {
         Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties)
-    }
-
-    /// Phase 2's seeds: every cell with a single nearest source, one step from a cell whose nearest
-    /// sources are not exactly that one, gets the shortest such step as its first `d2`, and joins the
-    /// sweep at that whole distance.
-    ///
-    /// Each pair of neighbours is looked at once, from its upper-left cell, and seeds both ways; inside a
-    /// region the four forward neighbours share the cell's sources, which one test rules out.
-    fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
-        for level in &mut self.levels {
-            level.clear();
-        }
-        let cells = mask.bytes();
-        let stride = mask.stride();
-        let (d1, ties) = (&self.d1, &self.ties);
-        // The regions, then phase 2's starting distances from them.
-        let single = |byte: u8, t: u64| (byte == OPEN) & (t != 0) & (t & t.wrapping_sub(1) == 0);
-        self.region.clear();
-        self.region.extend(cells.iter().zip(ties).map(|(&b, &t)| {
-            if single(b, t) {
-                t.trailing_zeros() as u8 + 1
-            } else {
-                0
-            }
-        }));
-        fill_second(&mut self.d2, &self.region);
-        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
-        let forward = forward(stride);
-        // A pair differs when both cells are reached and their nearest sources are not the same.
-        let differs = |a: u64, b: u64| (a != b) & (b != 0);
-        scan_boundary(ties, stride, differs, &mut self.flags, |c| {
-            seed_pairs(
-                c,
-                &forward,
-                cells,
-                |p| ties[p],
-                |p| d1[p],
-                corner_cutting,
-                &differs,
-                &mut seeds,
-            )
-        });
-        seeds.finish();
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
@@ -824,7 +904,7 @@ impl NearestBits {
         } else {
             Label {
                 // A closed cell's mark (below one step) is no distance.
-                dist: unmarked(self.d2[p]),
+                dist: unmarked(self.seeding.d2[p]),
                 source: NO_SOURCE,
             }
         }

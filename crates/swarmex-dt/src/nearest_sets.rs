@@ -35,8 +35,9 @@ pub struct NearestSets {
     ring: Ring,
     /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
-    /// The cells phase 2's seeds reached, each once.
+    /// The cells phase 2's seeds reached, each once: the first `seeds` of `seeded`.
     seeded: Vec<u32>,
+    seeds: usize,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
     /// Phase 2's regions: a cell's single nearest source plus one, or 0.
@@ -161,9 +162,11 @@ impl Wave for Nearest<'_> {
     }
 
     #[inline(always)]
-    fn prefetch(&self, c: usize) {
-        prefetch(self.d, c);
-        prefetch(self.ties, c);
+    fn prefetch(&self, west: usize) {
+        for c in [west, west + 2] {
+            prefetch(self.d, c);
+            prefetch(self.ties, c);
+        }
     }
 
     #[inline(always)]
@@ -244,7 +247,7 @@ impl NearestSets {
             mask,
             corner_cutting,
             levels: &mut self.levels,
-            seeded: &self.seeded,
+            seeded: &self.seeded[..self.seeds],
             d2: &mut self.d2,
             targets,
         };
@@ -259,7 +262,6 @@ impl NearestSets {
         for level in &mut self.levels {
             level.clear();
         }
-        self.seeded.clear();
         let cells = mask.bytes();
         let stride = mask.stride();
         let single = |t: u32| t < SET;
@@ -294,7 +296,7 @@ impl NearestSets {
                 );
             }
         }
-        seeds.finish();
+        self.seeds = seeds.finish();
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.

@@ -55,9 +55,9 @@ pub(crate) trait Wave {
     /// pass over the grid to compute, then one byte per settled cell) rather than testing four sides
     /// per settled cell: by default yes, for sweeps that cover the grid.
     const CORNER_BITS: bool = true;
-    /// Hints that the cells around `c` will be read soon.
+    /// Hints that the three cells of a row from `west` on will be read soon.
     #[inline(always)]
-    fn prefetch(&self, _c: usize) {}
+    fn prefetch(&self, _west: usize) {}
     /// Offers cell `n` the distance `cand` (`u64::MAX` for a closed step); returns true when `n` must be
     /// queued: its distance improved into a whole distance it was not queued at.
     fn offer(&mut self, n: usize, cand: u64) -> bool;
@@ -137,10 +137,8 @@ impl Ring {
                     // SAFETY: as for `c`.
                     let ahead = unsafe { *current.get_unchecked(i + AHEAD) };
                     let a = ahead as usize;
-                    // Each row's three cells may straddle two cache lines: fetch both ends.
                     for row in [a - stride, a, a + stride] {
                         wave.prefetch(row - 1);
-                        wave.prefetch(row + 1);
                     }
                     if W::CORNER_BITS {
                         prefetch(corners, a);
@@ -248,8 +246,12 @@ pub(crate) fn fill_marked(v: &mut Vec<u64>, mask: &Mask) {
 /// vectorises where `f` does).
 #[inline(always)]
 pub(crate) fn fill_from<T, U: Copy + Default>(v: &mut Vec<U>, from: &[T], f: impl Fn(&T) -> U) {
-    v.clear();
-    v.resize(from.len(), U::default());
+    // Every item is overwritten: only a change of length needs the vector cleared first (a resize to
+    // the same length writes nothing).
+    if v.len() != from.len() {
+        v.clear();
+        v.resize(from.len(), U::default());
+    }
     with_wide_vectors(|| {
         for (out, x) in v.iter_mut().zip(from) {
             *out = f(x);

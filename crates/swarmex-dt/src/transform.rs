@@ -201,8 +201,10 @@ impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
     fn enter(&mut self, _c: usize) {}
 
     #[inline(always)]
-    fn prefetch(&self, c: usize) {
-        prefetch(self.d, c);
+    fn prefetch(&self, west: usize) {
+        // Three cells of eight bytes may straddle two cache lines: fetch both ends.
+        prefetch(self.d, west);
+        prefetch(self.d, west + 2);
     }
 
     #[inline(always)]
