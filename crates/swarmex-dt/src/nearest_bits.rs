@@ -194,21 +194,25 @@ impl Wave for Packed<'_> {
 }
 
 /// Where phase 1 left each cell's distance and tie set, for [`Ties`] to complete the sets.
-trait TieStore {
+pub(crate) trait TieStore {
+    /// A set of sources: bits, or a tie value of [`crate::NearestSets`].
+    type Set: Copy + Default;
     /// Returns the length of the arrays.
     fn len(&self) -> usize;
     /// Returns the raw nearest distance of cell `c` (a mark below one step where closed).
     fn dist(&self, c: usize) -> u64;
-    /// Returns the tie set of cell `c`, one bit per source.
-    fn set(&self, c: usize) -> u64;
-    /// Adds the sources `bits` to the tie set of cell `c`.
-    fn add(&mut self, c: usize, bits: u64);
+    /// Returns the tie set of reached cell `c`.
+    fn set(&self, c: usize) -> Self::Set;
+    /// Adds the sources `s` to the tie set of cell `c` where `yes` (which only a reached cell gets);
+    /// changes nothing where not.
+    fn add_where(&mut self, c: usize, s: Self::Set, yes: bool);
 }
 
 /// [`Packed`]'s words: the tie set in the bits below the distance. (Unchecked indexing: see [`Wave`].)
 struct InWords<'a>(&'a mut [u64]);
 
 impl TieStore for InWords<'_> {
+    type Set = u64;
     fn len(&self) -> usize {
         self.0.len()
     }
@@ -221,8 +225,12 @@ impl TieStore for InWords<'_> {
         get(self.0, c) & TIE_MASK
     }
     #[inline(always)]
-    fn add(&mut self, c: usize, bits: u64) {
-        set(self.0, c, get(self.0, c) | bits);
+    fn add_where(&mut self, c: usize, bits: u64, yes: bool) {
+        set(
+            self.0,
+            c,
+            get(self.0, c) | (bits & (yes as u64).wrapping_neg()),
+        );
     }
 }
 
@@ -234,6 +242,7 @@ struct Split<'a> {
 }
 
 impl TieStore for Split<'_> {
+    type Set = u64;
     fn len(&self) -> usize {
         self.d1.len().min(self.ties.len())
     }
@@ -246,8 +255,12 @@ impl TieStore for Split<'_> {
         get(self.ties, c)
     }
     #[inline(always)]
-    fn add(&mut self, c: usize, bits: u64) {
-        set(self.ties, c, get(self.ties, c) | bits);
+    fn add_where(&mut self, c: usize, bits: u64, yes: bool) {
+        set(
+            self.ties,
+            c,
+            get(self.ties, c) | (bits & (yes as u64).wrapping_neg()),
+        );
     }
 }
 
@@ -259,12 +272,12 @@ impl TieStore for Split<'_> {
 /// set to its successors', which makes every set whole before its cell spreads it. (Along a shortest
 /// path from a source the kept source must change somewhere, at such a border, whichever source each
 /// cell kept.) (Unchecked indexing: see [`Wave`].)
-struct Ties<'a, S> {
+struct Ties<'a, S: TieStore> {
     store: &'a mut S,
     /// By cell: queued already.
     queued: &'a mut [u8],
     /// The tie set of the cell being spread from.
-    from: u64,
+    from: S::Set,
 }
 
 impl<S: TieStore> Wave for Ties<'_, S> {
@@ -289,8 +302,7 @@ impl<S: TieStore> Wave for Ties<'_, S> {
         // A successor: the step is on a shortest path to it (a closed step's u64::MAX is no
         // distance, whatever an unreached cell holds, and a mark is below every step).
         let successor = (cand == self.store.dist(n)) & (cand != u64::MAX);
-        self.store
-            .add(n, self.from & (successor as u64).wrapping_neg());
+        self.store.add_where(n, self.from, successor);
         let first = successor & (get(self.queued, n) == 0);
         set(self.queued, n, get(self.queued, n) | successor as u8);
         first
@@ -298,34 +310,34 @@ impl<S: TieStore> Wave for Ties<'_, S> {
 }
 
 /// A cell's kept source as phase 1 leaves it: a source bit (`u16`, packed teams) or a source number plus
-/// one (`u8`); the default where no source reached the cell. Once tied cells and sources are cleared,
-/// the same values are phase 2's regions.
-trait Kept: Region {
-    /// The source as a bit set: empty for the default.
-    fn bit(self) -> u64;
+/// one (`u8`, `u32`); the default where no source reached the cell. Once tied cells and sources are
+/// cleared, the same values are phase 2's regions.
+pub(crate) trait Kept<S>: Region {
+    /// The source as a set of the tie store's kind: for the default, an empty bit set.
+    fn as_set(self) -> S;
 }
 
-impl Kept for u16 {
+impl Kept<u64> for u16 {
     #[inline(always)]
-    fn bit(self) -> u64 {
+    fn as_set(self) -> u64 {
         self as u64
     }
 }
 
-impl Kept for u8 {
+impl Kept<u64> for u8 {
     #[inline(always)]
-    fn bit(self) -> u64 {
+    fn as_set(self) -> u64 {
         (1u64 << (self.wrapping_sub(1) & 63)) & ((self != 0) as u64).wrapping_neg()
     }
 }
 
 /// The buffers of phase 1's tie completion and phase 2's seeding, and phase 2's distances.
 #[derive(Default)]
-struct Seeding {
-    d2: Vec<u64>,
+pub(crate) struct Seeding {
+    pub d2: Vec<u64>,
     /// The cells phase 2's seeds reached, each once: the first `seeds` of `seeded`.
-    seeded: Vec<u32>,
-    seeds: usize,
+    pub seeded: Vec<u32>,
+    pub seeds: usize,
     /// The seeding scan's flags (see [`scan_boundary`]).
     flags: Vec<u8>,
     /// By cell: whether the tie completion queued it (all clear between runs); and the cells it
@@ -344,7 +356,7 @@ impl Seeding {
     /// in `kept` phase 2's regions: the kept source of cells with a single nearest source that are not
     /// sources themselves, else the default.
     #[allow(clippy::too_many_arguments)]
-    fn complete<S: TieStore, T: Kept>(
+    pub(crate) fn complete<S: TieStore, T: Kept<S::Set>>(
         &mut self,
         ring: &mut Ring,
         levels: &mut Vec<Vec<u32>>,
@@ -355,8 +367,15 @@ impl Seeding {
         kept: &mut [T],
     ) {
         let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
-        // Phase 2's starting distances (see `fill_second`), as if every reached open cell had a single
-        // nearest source; the cells where several tie are closed below.
+        // Phase 2's starting distances: unreached (`u64::MAX`) in a region, as if every reached open
+        // cell had a single nearest source (the cells where several tie are closed below), else
+        // `CLOSED_MARK`. Phase 2 is then a plain marked wave (`Distances`): it never enters a cell
+        // outside the regions, and it steps across region borders as freely as within a region,
+        // which changes nothing. A cell `c` next to a cell `n` of another region is seeded from `n`
+        // with `d1(n)` plus the step (below, at every such pair), and the wave can only offer it
+        // `d2(n)` plus the step, which is no smaller, since every distance the wave holds is the
+        // length of some path from a source and so is at least `d1`. So no step across a border
+        // improves anything, and a step reads no region.
         // (Every item is overwritten: a resize to the same length writes nothing.)
         self.d2.resize(len, 0);
         with_wide_vectors(|| {
@@ -387,7 +406,7 @@ impl Seeding {
                 seeds.offer(n, dc + cost);
                 for (to, d_to, from, d_from) in [(c, dc, n, dn), (n, dn, c, dc)] {
                     if d_from + cost == d_to {
-                        store.add(to, kept[from].bit());
+                        store.add_where(to, kept[from].as_set(), true);
                         if queued[to] == 0 {
                             queued[to] = 1;
                             join(levels, to, d_to);
@@ -401,7 +420,7 @@ impl Seeding {
             let mut ties = Ties {
                 store: &mut *store,
                 queued,
-                from: 0,
+                from: S::Set::default(),
             };
             let tied = &mut self.tied;
             ring.sweep(mask, corner_cutting, levels, &mut ties, |c| {
@@ -429,20 +448,6 @@ impl Seeding {
             kept[s as usize] = T::default();
         }
     }
-}
-
-/// Fills `d2` with phase 2's starting distances over `region` (each cell's [`Region`]): unreached
-/// (`u64::MAX`) in a region, else [`CLOSED_MARK`]. Phase 2 is then a plain marked wave
-/// ([`Distances`]): it never enters a cell outside the regions, and it steps across region borders as
-/// freely as within a region, which changes nothing. A cell `c` next to a cell `n` of another region
-/// was seeded from `n` with `d1(n)` plus the step (the seeding looks at every such pair), and the wave
-/// can only offer it `d2(n)` plus the step, which is no smaller, since every distance the wave holds
-/// is the length of some path from a source and so is at least `d1`. So no step across a border
-/// improves anything, and a step reads no region.
-pub(crate) fn fill_second<R: Region>(d2: &mut Vec<u64>, region: &[R]) {
-    fill_from(d2, region, |&r| {
-        choose(r != R::default(), u64::MAX, CLOSED_MARK)
-    });
 }
 
 /// A forward neighbour of a cell, for phase 2's seeding: (offset, step cost, offsets of the two side
@@ -493,7 +498,7 @@ pub(crate) struct Seeds<'a> {
 }
 
 impl<'a> Seeds<'a> {
-    /// Starts seeding `d2` (as [`fill_second`] leaves it), listing the seeded cells at the start of
+    /// Starts seeding `d2` (unreached in the regions, marked elsewhere), listing the seeded cells at the start of
     /// `seeded`, which keeps its length (see [`Seeds::finish`]).
     pub(crate) fn new(d2: &'a mut [u64], seeded: &'a mut Vec<u32>) -> Self {
         // One slot per cell, and one more for the slot written by an offer that lists nothing; what
@@ -535,37 +540,6 @@ impl<'a> Seeds<'a> {
             open += (self.d2[c as usize] != CLOSED_MARK) as usize;
         }
         open
-    }
-}
-
-/// Phase 2's seeding at cell `c`: across every legal step to a forward neighbour whose nearest sources
-/// differ from `c`'s, offers each cell the other's nearest distance plus the step. `ties` and `d1` give
-/// a cell's nearest sources and distance (any value where no source reaches it: `differs` is false
-/// there). Branch-free past the test that the sources differ.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub(crate) fn seed_pairs<T: Copy>(
-    c: usize,
-    forward: &[Forward; 4],
-    cells: &[u8],
-    ties: impl Fn(usize) -> T,
-    d1: impl Fn(usize) -> u64,
-    corner_cutting: bool,
-    differs: &impl Fn(T, T) -> bool,
-    seeds: &mut Seeds<'_>,
-) {
-    let (tc, dc) = (ties(c), d1(c));
-    for &(off, cost, a, b) in forward {
-        let n = c + off;
-        // Most forward neighbours of a flagged cell share its sources: skip them before touching
-        // their distances, which on large grids are a cache miss away.
-        if !differs(tc, ties(n)) {
-            continue;
-        }
-        // All ones where the corner rule forbids the step.
-        let none = (!passes(cells, c, (cost, a, b), corner_cutting) as u64).wrapping_neg();
-        seeds.offer(c, d1(n).saturating_add(cost) | none);
-        seeds.offer(n, dc.saturating_add(cost) | none);
     }
 }
 
@@ -815,7 +789,7 @@ impl NearestBits {
                 .sweep(mask, corner_cutting, &self.levels, &mut first, |_| {
                     Visit::Spread
                 });
-            fill_from(&mut self.ties, &self.kept, |&k| k.bit());
+            fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
             let mut store = Split {
                 d1: &self.d1,
                 ties: &mut self.ties,

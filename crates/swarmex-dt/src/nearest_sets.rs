@@ -3,11 +3,9 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{fill_second, forward, seed_pairs, SecondRun, SecondTargets, Seeds};
-use crate::sweep::{
-    check_interior, fill_marked, get, lower, prefetch, requeue, set, unmarked, Ring, Visit, Wave,
-};
-use crate::{Dist, Label, Mask, NO_SOURCE, OPEN};
+use crate::nearest_bits::{First, Kept, SecondRun, SecondTargets, Seeding, TieStore};
+use crate::sweep::{check_interior, fill_from, fill_marked, get, set, unmarked, Ring, Visit};
+use crate::{Dist, Label, Mask, NO_SOURCE};
 
 /// No source reaches the cell.
 const NONE: u32 = u32::MAX;
@@ -17,10 +15,10 @@ const SET: u32 = 1 << 31;
 /// What [`crate::NearestTwo`] computes, for any number of sources, in the two sweeps of
 /// [`crate::NearestBits`]:
 ///
-/// 1. A multi-source sweep gives every cell its nearest distance `d1` and the set `T` of the sources at
-///    it. Most cells have one nearest source, kept as its number; a cell where several tie (along the
-///    bisectors) names a sorted list in a table, made when two waves meet it at equal distance. `T(c)` is
-///    final when `c` is settled, since every predecessor on a shortest path was settled before it.
+/// 1. A multi-source sweep gives every cell its nearest distance `d1` and one of the sources at it; the
+///    cells where several tie (along the bisectors) then get their whole set `T`, as in `NearestBits`.
+///    Most cells have one nearest source, kept as its number; a cell where several tie names a sorted
+///    list in a table, made by a union where a tie set grows.
 /// 2. For a cell with a single nearest source `a`, the nearest other source's distance `d2`: a second
 ///    sweep seeded, at every pair of neighbours whose nearest sources differ, with one step from the
 ///    other cell's `d1`, and spreading only through cells whose single nearest source is `a`.
@@ -28,20 +26,19 @@ const SET: u32 = 1 << 31;
 /// Each source's wave is kept out of other sources' cells: mark them `BLOCKED` in the mask.
 #[derive(Default)]
 pub struct NearestSets {
+    /// Phase 1: the nearest distances, the source each cell kept (its number plus one, 0 for none;
+    /// then phase 2's regions), and the whole tie values.
     d1: Vec<u64>,
+    kept: Vec<u32>,
     ties: Vec<u32>,
-    d2: Vec<u64>,
     table: Table,
     ring: Ring,
     /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
-    /// The cells phase 2's seeds reached, each once: the first `seeds` of `seeded`.
-    seeded: Vec<u32>,
-    seeds: usize,
+    /// Phase 2's distances and seeds, and the tie completion's buffers.
+    seeding: Seeding,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
-    /// Phase 2's regions: a cell's single nearest source plus one, or 0.
-    region: Vec<u32>,
 }
 
 /// The tie lists: sorted source numbers, stored end to end.
@@ -133,54 +130,45 @@ impl Sources<'_> {
     }
 }
 
-/// Phase 1's wave: the nearest distance, and the sources at it; closed cells are marked in the
-/// distances ([`crate::sweep::marked`]; their tie value stays [`NONE`]), so that a step reads no mask
-/// byte. (Unchecked indexing: see [`Wave`].)
-struct Nearest<'a> {
-    d: &'a mut [u64],
+/// Phase 1's distances with the tie values, for the tie completion: a cell's set grows by a union in
+/// the table, only where sources tie. (Unchecked indexing: see `Wave` in `sweep.rs`.)
+struct Lists<'a> {
+    d1: &'a [u64],
     ties: &'a mut [u32],
     table: &'a mut Table,
-    /// The tie value of the cell being spread from.
-    from: u32,
 }
 
-impl Wave for Nearest<'_> {
-    const MARKED: bool = true;
+impl TieStore for Lists<'_> {
+    type Set = u32;
 
     fn len(&self) -> usize {
-        self.d.len().min(self.ties.len())
+        self.d1.len().min(self.ties.len())
     }
 
     #[inline(always)]
     fn dist(&self, c: usize) -> u64 {
-        get(self.d, c)
+        get(self.d1, c)
     }
 
     #[inline(always)]
-    fn enter(&mut self, c: usize) {
-        self.from = get(self.ties, c);
+    fn set(&self, c: usize) -> u32 {
+        get(self.ties, c)
     }
 
     #[inline(always)]
-    fn prefetch(&self, west: usize) {
-        for c in [west, west + 2] {
-            prefetch(self.d, c);
-            prefetch(self.ties, c);
+    fn add_where(&mut self, c: usize, s: u32, yes: bool) {
+        let t = get(self.ties, c);
+        if yes && t != s {
+            set(self.ties, c, self.table.union(t, s));
         }
     }
+}
 
+/// A source number plus one: as a set, the tie value of that source alone ([`NONE`] for none).
+impl Kept<u32> for u32 {
     #[inline(always)]
-    fn offer(&mut self, n: usize, cand: u64) -> bool {
-        let old = lower(self.d, n, cand);
-        let t = get(self.ties, n);
-        // Better: the origin's sources replace the cell's (a select, not a branch).
-        set(self.ties, n, if cand < old { self.from } else { t });
-        if cand == old && cand != u64::MAX && t != self.from {
-            // Two waves meet at equal distance: rare, off the bisectors.
-            let u = self.table.union(t, self.from);
-            set(self.ties, n, u);
-        }
-        requeue(old, cand)
+    fn as_set(self) -> u32 {
+        self.wrapping_sub(1)
     }
 }
 
@@ -215,8 +203,8 @@ impl NearestSets {
         check_interior(mask, sources);
         let len = mask.len();
         fill_marked(&mut self.d1, mask);
-        self.ties.clear();
-        self.ties.resize(len, NONE);
+        self.kept.clear();
+        self.kept.resize(len, 0);
         self.table.members.clear();
         self.table.lists.clear();
         // Emptied, not dropped: phase 2 fills the later levels again, into the same allocations.
@@ -228,75 +216,43 @@ impl NearestSets {
         }
         for (j, &s) in sources.iter().enumerate() {
             self.d1[s as usize] = 0;
-            self.ties[s as usize] = j as u32;
+            self.kept[s as usize] = j as u32 + 1;
             self.levels[0].push(s);
         }
-        let mut nearest = Nearest {
+        let mut first = First {
             d: &mut self.d1,
-            ties: &mut self.ties,
-            table: &mut self.table,
-            from: NONE,
+            kept: &mut self.kept,
+            from: 0,
         };
         self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
+            .sweep(mask, corner_cutting, &self.levels, &mut first, |_| {
                 Visit::Spread
             });
-        self.seed_second(mask, corner_cutting);
+        fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
+        let mut store = Lists {
+            d1: &self.d1,
+            ties: &mut self.ties,
+            table: &mut self.table,
+        };
+        self.seeding.complete(
+            &mut self.ring,
+            &mut self.levels,
+            mask,
+            corner_cutting,
+            sources,
+            &mut store,
+            &mut self.kept,
+        );
         let run = SecondRun {
             ring: &mut self.ring,
             mask,
             corner_cutting,
             levels: &mut self.levels,
-            seeded: &self.seeded[..self.seeds],
-            d2: &mut self.d2,
+            seeded: &self.seeding.seeded[..self.seeding.seeds],
+            d2: &mut self.seeding.d2,
             targets,
         };
-        self.second.sweep(run, &self.region);
-    }
-
-    /// Phase 2's seeds: every cell with a single nearest source, one step from a reached cell whose
-    /// nearest sources are not exactly that one, gets the shortest such step as its first `d2`, and
-    /// joins the sweep at that whole distance.
-    fn seed_second(&mut self, mask: &Mask, corner_cutting: bool) {
-        let len = mask.len();
-        for level in &mut self.levels {
-            level.clear();
-        }
-        let cells = mask.bytes();
-        let stride = mask.stride();
-        let single = |t: u32| t < SET;
-        self.region.clear();
-        self.region
-            .extend(cells.iter().zip(&self.ties).map(|(&b, &t)| {
-                if b == OPEN && single(t) {
-                    t + 1
-                } else {
-                    0
-                }
-            }));
-        fill_second(&mut self.d2, &self.region);
-        let (d1, ties) = (&self.d1, &self.ties);
-        let mut seeds = Seeds::new(&mut self.d2, &mut self.seeded);
-        let forward = forward(stride);
-        // A pair differs when both cells are reached and their nearest sources are not the same (two
-        // list values may hold the same sources, but a seed is only ever given to a single-source cell,
-        // which differs from any list).
-        let differs = |a: u32, b: u32| (a != b) & (a != NONE) & (b != NONE);
-        for c in stride..len - stride - 1 {
-            if ties[c] != NONE {
-                seed_pairs(
-                    c,
-                    &forward,
-                    cells,
-                    |p| ties[p],
-                    |p| d1[p],
-                    corner_cutting,
-                    &differs,
-                    &mut seeds,
-                );
-            }
-        }
-        self.seeds = seeds.finish();
+        self.second.sweep(run, &self.kept);
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
@@ -329,7 +285,7 @@ impl NearestSets {
         } else {
             Label {
                 // A closed cell's mark (below one step) is no distance.
-                dist: unmarked(self.d2[p]),
+                dist: unmarked(self.seeding.d2[p]),
                 source: NO_SOURCE,
             }
         }

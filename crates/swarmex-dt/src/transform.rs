@@ -178,7 +178,7 @@ impl DistanceTransform {
 
 /// The plain wave: one distance per cell. `MARKED`: closed cells are marked in it ([`CLOSED_MARK`]), so
 /// that a step reads no mask byte; else the mask closes them. Also phase 2's wave of the two-label
-/// kernels (see [`crate::nearest_bits::fill_second`]). (Unchecked indexing: see [`Wave`].)
+/// kernels (see `Seeding::complete` in `nearest_bits.rs`). (Unchecked indexing: see [`Wave`].)
 pub(crate) struct Distances<'a, const MARKED: bool> {
     pub(crate) d: &'a mut [u64],
 }
