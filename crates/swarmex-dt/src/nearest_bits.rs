@@ -27,11 +27,21 @@ pub const MAX_SOURCES: usize = 64;
 /// Each source's wave is kept out of other sources' cells: mark them `BLOCKED` in the mask.
 #[derive(Default)]
 pub struct NearestBits {
-    /// Phase 1 for other teams and grids: the nearest distances, the source each cell kept (its number
-    /// plus one; see [`First`]) and, once complete, the tie sets as bit sets.
+    /// Phase 1: the nearest distances, shifted up by `shift` bits where a source shares their words
+    /// (see [`Packed`]).
     d1: Vec<u64>,
+    shift: u32,
+    /// Whether the words hold the tie sets too (small teams on small grids, `shift` source bits);
+    /// else the source each cell kept (its number plus one, then phase 2's regions) is in `kept`,
+    /// and the tie sets, once complete, are in `ties`.
+    in_words: bool,
     kept: Vec<u8>,
     ties: Vec<u64>,
+    /// The source bit each cell kept where `in_words`, for phase 2's seeding scan and then as its
+    /// region.
+    kept16: Vec<u16>,
+    /// Whether phase 1 may pack words (see [`NearestBits::packing`]).
+    no_packing: bool,
     ring: Ring,
     /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
@@ -39,12 +49,6 @@ pub struct NearestBits {
     seeding: Seeding,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
-    /// Phase 1's packed words for small teams on small grids (see [`Packed`]); they replace `d1` and
-    /// `ties` when `is_packed`.
-    packed: Vec<u64>,
-    is_packed: bool,
-    /// The source bit each packed cell kept, for phase 2's seeding scan and then as its region.
-    kept16: Vec<u16>,
 }
 
 /// Phase 1's result as the accessors read it: split into `d1` and `ties`, or both from the packed
@@ -58,19 +62,20 @@ struct Phase1<'a> {
 }
 
 impl<'a> Phase1<'a> {
-    /// Reads the `packed` words when `is_packed`, else the split `d1` and `ties`.
-    fn new(is_packed: bool, packed: &'a [u64], d1: &'a [u64], ties: &'a [u64]) -> Self {
-        if is_packed {
+    /// Reads distances from `d1` (shifted by `shift`), and tie sets from the same words when
+    /// `in_words`, else from `ties`.
+    fn new(in_words: bool, shift: u32, d1: &'a [u64], ties: &'a [u64]) -> Self {
+        if in_words {
             Phase1 {
-                d1: packed,
-                shift: TIE_BITS,
-                ties: packed,
-                tie_mask: TIE_MASK,
+                d1,
+                shift,
+                ties: d1,
+                tie_mask: low_bits(shift),
             }
         } else {
             Phase1 {
                 d1,
-                shift: 0,
+                shift,
                 ties,
                 tie_mask: u64::MAX,
             }
@@ -137,36 +142,42 @@ impl<T: Copy> Wave for First<'_, T> {
     }
 }
 
-/// The largest team phase 1 packs: one tie bit per source in the low bits of the distance word.
+/// The largest team phase 1 packs as bits: one tie bit per source in the low bits of the distance word.
 const PACKED_SOURCES: usize = 16;
 const TIE_BITS: u32 = 16;
-const TIE_MASK: u64 = (1 << TIE_BITS) - 1;
-/// The largest padded grid phase 1 packs: a shortest path crosses each cell at most once at a cost of at
-/// most sqrt(2), so every distance is below 2^16 cells and fits the 48 bits left above the tie bits.
-const PACKED_CELLS: usize = 1 << 15;
+const TIE_MASK: u64 = low_bits(TIE_BITS);
+/// The payload bits of phase 1's words for larger teams: a source number below 64.
+const INDEX_BITS: u32 = 6;
 
-/// An unreached cell's word in [`Packed`]: the largest distance and no source.
-const PACKED_UNREACHED: u64 = u64::MAX << TIE_BITS;
-/// A closed cell's word in [`Packed`]: the distance [`CLOSED_MARK`] and no source, so no step improves
-/// it or joins it.
-const PACKED_CLOSED: u64 = CLOSED_MARK << TIE_BITS;
+/// Returns a mask of the `bits` lowest bits.
+const fn low_bits(bits: u32) -> u64 {
+    (1 << bits) - 1
+}
 
-/// Phase 1's wave for small teams on small grids: each cell's word holds its raw distance shifted up
-/// past [`TIE_BITS`] and a source bit below, so that one load and one store serve both
-/// ([`PACKED_UNREACHED`] until a source reaches it); closed cells are marked in it
-/// ([`PACKED_CLOSED`]), so that a step reads no mask byte.
+/// Whether phase 1's words, with `payload` bits below the distance, hold every distance on a padded
+/// grid of `len` cells: a shortest path crosses each cell at most once, at a cost of at most sqrt(2)
+/// each, so every distance, and every offer (one step more), is below `(len + 1) * DIAG`.
+pub(crate) fn fits(len: usize, payload: u32) -> bool {
+    (len as u128 + 1) * (DIAG as u128) < 1u128 << (64 - payload)
+}
+
+/// Phase 1's wave where each cell's distance and one of its nearest sources fit one word (see
+/// [`fits`]): the raw distance shifted up past `SHIFT` payload bits, and the source below (a bit, or a
+/// number), so that one load and one store serve both. An unreached cell holds the largest distance
+/// and payload 0, and a closed cell is marked ([`CLOSED_MARK`] above payload 0), so that a step reads
+/// no mask byte (see [`packed_sweep`]).
 ///
-/// An offer is a plain `min` of words: it keeps, of the sources at the nearest distance, only the
-/// lowest-numbered one (the lowest bit), so a cell ends with the nearest distance and the lowest of its
-/// nearest sources. [`Ties`] then gives the cells where sources tie their whole set. A word's source
-/// bits are empty exactly where no source reached it. (Unchecked indexing: see [`Wave`].)
-struct Packed<'a> {
+/// An offer is a plain `min` of words: it keeps, of the sources at the nearest distance, only the one
+/// with the lowest payload (the lowest-numbered), so a cell ends with the nearest distance and the
+/// lowest of its nearest sources. [`Ties`] then gives the cells where sources tie their whole set.
+/// (Unchecked indexing: see [`Wave`].)
+struct Packed<'a, const SHIFT: u32> {
     p: &'a mut [u64],
-    /// The source bit of the cell being spread from.
+    /// The payload of the cell being spread from.
     from: u64,
 }
 
-impl Wave for Packed<'_> {
+impl<const SHIFT: u32> Wave for Packed<'_, SHIFT> {
     const MARKED: bool = true;
 
     fn len(&self) -> usize {
@@ -175,12 +186,18 @@ impl Wave for Packed<'_> {
 
     #[inline(always)]
     fn dist(&self, c: usize) -> u64 {
-        get(self.p, c) >> TIE_BITS
+        get(self.p, c) >> SHIFT
     }
 
     #[inline(always)]
     fn enter(&mut self, c: usize) {
-        self.from = get(self.p, c) & TIE_MASK;
+        self.from = get(self.p, c) & low_bits(SHIFT);
+    }
+
+    #[inline(always)]
+    fn prefetch(&self, west: usize) {
+        prefetch(self.p, west);
+        prefetch(self.p, west + 2);
     }
 
     #[inline(always)]
@@ -188,9 +205,68 @@ impl Wave for Packed<'_> {
         let word = get(self.p, n);
         // A closed step's u64::MAX shifts to a word above every other (an unreached cell's included),
         // and a closed cell's mark is below every offer.
-        set(self.p, n, word.min((cand << TIE_BITS) | self.from));
-        requeue(word >> TIE_BITS, cand)
+        set(self.p, n, word.min((cand << SHIFT) | self.from));
+        requeue(word >> SHIFT, cand)
     }
+}
+
+/// Runs phase 1 as [`Packed`] words with `SHIFT` payload bits into `words` (which must [`fits`] the
+/// mask), source `j` carrying `payload(j)`, from the sources listed in `levels[0]`.
+pub(crate) fn packed_sweep<const SHIFT: u32>(
+    ring: &mut Ring,
+    levels: &[Vec<u32>],
+    mask: &Mask,
+    corner_cutting: bool,
+    sources: &[u32],
+    words: &mut Vec<u64>,
+    payload: impl Fn(usize) -> u64,
+) {
+    debug_assert!(fits(mask.len(), SHIFT));
+    fill_from(words, mask.bytes(), |&b| {
+        mark(b, u64::MAX << SHIFT, CLOSED_MARK << SHIFT)
+    });
+    for (j, &s) in sources.iter().enumerate() {
+        words[s as usize] = payload(j);
+    }
+    let mut wave = Packed::<SHIFT> { p: words, from: 0 };
+    ring.sweep(mask, corner_cutting, levels, &mut wave, |_| Visit::Spread);
+}
+
+/// The kept source of a [`Packed`] word whose payload is a source number: that number plus one where
+/// a source reached the cell, else 0 (as [`First`] leaves it).
+#[inline(always)]
+pub(crate) fn kept_number<const SHIFT: u32>(word: u64) -> u64 {
+    let d = word >> SHIFT;
+    let reached = (d != CLOSED_MARK) & (d != u64::MAX >> SHIFT);
+    choose(reached, (word & low_bits(SHIFT)) + 1, 0)
+}
+
+/// Runs phase 1 as [`First`] into `d1` and `kept`, source `j` kept as `label(j)`, from the sources
+/// listed in `levels[0]`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn first_sweep<T: Copy + Default>(
+    ring: &mut Ring,
+    levels: &[Vec<u32>],
+    mask: &Mask,
+    corner_cutting: bool,
+    sources: &[u32],
+    d1: &mut Vec<u64>,
+    kept: &mut Vec<T>,
+    label: impl Fn(usize) -> T,
+) {
+    fill_marked(d1, mask);
+    kept.clear();
+    kept.resize(mask.len(), T::default());
+    for (j, &s) in sources.iter().enumerate() {
+        d1[s as usize] = 0;
+        kept[s as usize] = label(j);
+    }
+    let mut wave = First {
+        d: d1,
+        kept,
+        from: T::default(),
+    };
+    ring.sweep(mask, corner_cutting, levels, &mut wave, |_| Visit::Spread);
 }
 
 /// Where phase 1 left each cell's distance and tie set, for [`Ties`] to complete the sets.
@@ -208,7 +284,8 @@ pub(crate) trait TieStore {
     fn add_where(&mut self, c: usize, s: Self::Set, yes: bool);
 }
 
-/// [`Packed`]'s words: the tie set in the bits below the distance. (Unchecked indexing: see [`Wave`].)
+/// [`Packed`]'s words with source bits: the tie set in the bits below the distance. (Unchecked indexing:
+/// see [`Wave`].)
 struct InWords<'a>(&'a mut [u64]);
 
 impl TieStore for InWords<'_> {
@@ -234,10 +311,11 @@ impl TieStore for InWords<'_> {
     }
 }
 
-/// [`First`]'s distances, with the tie sets in an array of their own. (Unchecked indexing: see
-/// [`Wave`].)
+/// Phase 1's distances (shifted up by `shift` bits: see [`Packed`]), with the tie sets in an array of
+/// their own. (Unchecked indexing: see [`Wave`].)
 struct Split<'a> {
     d1: &'a [u64],
+    shift: u32,
     ties: &'a mut [u64],
 }
 
@@ -248,7 +326,7 @@ impl TieStore for Split<'_> {
     }
     #[inline(always)]
     fn dist(&self, c: usize) -> u64 {
-        get(self.d1, c)
+        get(self.d1, c) >> self.shift
     }
     #[inline(always)]
     fn set(&self, c: usize) -> u64 {
@@ -721,6 +799,15 @@ impl NearestBits {
         Self::default()
     }
 
+    /// Returns the kernel with phase 1's packed words allowed (the default) or not. The labels are
+    /// the same either way: without packing, phase 1 keeps each cell's distance and source in two
+    /// arrays, as it must on grids too large for one word, which tests and comparisons can then reach
+    /// on small grids.
+    pub fn packing(mut self, allowed: bool) -> Self {
+        self.no_packing = !allowed;
+        self
+    }
+
     /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, at most
     /// [`MAX_SOURCES`]), moving as [`crate::DistanceTransform::run`] does.
     pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
@@ -756,16 +843,26 @@ impl NearestBits {
             level.clear();
         }
         self.levels[0].extend_from_slice(sources);
-        self.is_packed = sources.len() <= PACKED_SOURCES && len <= PACKED_CELLS;
-        if self.is_packed {
-            self.nearest_packed(mask, sources, corner_cutting);
-            // The bits `Packed` kept: sixteen per cell, so that the seeding scan runs eight cells per
-            // instruction.
-            fill_from(&mut self.kept16, &self.packed, |&w| w as u16);
-            let mut store = InWords(&mut self.packed);
+        let pack = |payload| !self.no_packing && fits(len, payload);
+        self.in_words = sources.len() <= PACKED_SOURCES && pack(TIE_BITS);
+        let (ring, levels) = (&mut self.ring, &mut self.levels);
+        if self.in_words {
+            self.shift = TIE_BITS;
+            packed_sweep::<TIE_BITS>(
+                ring,
+                levels,
+                mask,
+                corner_cutting,
+                sources,
+                &mut self.d1,
+                |j| 1 << j,
+            );
+            // Sixteen bits per cell, so that the seeding scan runs eight cells per instruction.
+            fill_from(&mut self.kept16, &self.d1, |&w| w as u16);
+            let mut store = InWords(&mut self.d1);
             self.seeding.complete(
-                &mut self.ring,
-                &mut self.levels,
+                ring,
+                levels,
                 mask,
                 corner_cutting,
                 sources,
@@ -773,30 +870,42 @@ impl NearestBits {
                 &mut self.kept16,
             );
         } else {
-            fill_marked(&mut self.d1, mask);
-            self.kept.clear();
-            self.kept.resize(len, 0);
-            for (j, &s) in sources.iter().enumerate() {
-                self.d1[s as usize] = 0;
-                self.kept[s as usize] = j as u8 + 1;
-            }
-            let mut first = First {
-                d: &mut self.d1,
-                kept: &mut self.kept,
-                from: 0,
-            };
-            self.ring
-                .sweep(mask, corner_cutting, &self.levels, &mut first, |_| {
-                    Visit::Spread
+            if pack(INDEX_BITS) {
+                self.shift = INDEX_BITS;
+                packed_sweep::<INDEX_BITS>(
+                    ring,
+                    levels,
+                    mask,
+                    corner_cutting,
+                    sources,
+                    &mut self.d1,
+                    |j| j as u64,
+                );
+                fill_from(&mut self.kept, &self.d1, |&w| {
+                    kept_number::<INDEX_BITS>(w) as u8
                 });
+            } else {
+                self.shift = 0;
+                first_sweep(
+                    ring,
+                    levels,
+                    mask,
+                    corner_cutting,
+                    sources,
+                    &mut self.d1,
+                    &mut self.kept,
+                    |j| j as u8 + 1,
+                );
+            }
             fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
             let mut store = Split {
                 d1: &self.d1,
+                shift: self.shift,
                 ties: &mut self.ties,
             };
             self.seeding.complete(
-                &mut self.ring,
-                &mut self.levels,
+                ring,
+                levels,
                 mask,
                 corner_cutting,
                 sources,
@@ -813,36 +922,17 @@ impl NearestBits {
             d2: &mut self.seeding.d2,
             targets,
         };
-        if self.is_packed {
+        if self.in_words {
             self.second.sweep(run, &self.kept16);
         } else {
             self.second.sweep(run, &self.kept);
         }
     }
 
-    /// Phase 1 for a small team on a small grid, with each cell's distance and tie set packed in one
-    /// word (see [`Packed`]).
-    fn nearest_packed(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
-        fill_from(&mut self.packed, mask.bytes(), |&b| {
-            mark(b, PACKED_UNREACHED, PACKED_CLOSED)
-        });
-        for (j, &s) in sources.iter().enumerate() {
-            self.packed[s as usize] = 1 << j;
-        }
-        let mut nearest = Packed {
-            p: &mut self.packed,
-            from: 0,
-        };
-        self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut nearest, |_| {
-                Visit::Spread
-            });
-    }
-
     /// Phase 1's result, from the packed words or the split arrays.
     #[inline]
     fn phase1(&self) -> Phase1<'_> {
-        Phase1::new(self.is_packed, &self.packed, &self.d1, &self.ties)
+        Phase1::new(self.in_words, self.shift, &self.d1, &self.ties)
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.

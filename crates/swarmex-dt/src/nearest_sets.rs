@@ -3,8 +3,10 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{First, Kept, SecondRun, SecondTargets, Seeding, TieStore};
-use crate::sweep::{check_interior, fill_from, fill_marked, get, set, unmarked, Ring, Visit};
+use crate::nearest_bits::{
+    first_sweep, fits, kept_number, packed_sweep, Kept, SecondRun, SecondTargets, Seeding, TieStore,
+};
+use crate::sweep::{check_interior, fill_from, get, set, unmarked, Ring};
 use crate::{Dist, Label, Mask, NO_SOURCE};
 
 /// No source reaches the cell.
@@ -26,9 +28,11 @@ const SET: u32 = 1 << 31;
 /// Each source's wave is kept out of other sources' cells: mark them `BLOCKED` in the mask.
 #[derive(Default)]
 pub struct NearestSets {
-    /// Phase 1: the nearest distances, the source each cell kept (its number plus one, 0 for none;
-    /// then phase 2's regions), and the whole tie values.
+    /// Phase 1: the nearest distances (shifted up by `shift` bits where a source number shares their
+    /// words: see `Packed` in `nearest_bits.rs`), the source each cell kept (its number plus one, 0
+    /// for none; then phase 2's regions), and the whole tie values.
     d1: Vec<u64>,
+    shift: u32,
     kept: Vec<u32>,
     ties: Vec<u32>,
     table: Table,
@@ -39,7 +43,12 @@ pub struct NearestSets {
     seeding: Seeding,
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     second: SecondTargets,
+    /// Whether phase 1 may pack words (see [`NearestSets::packing`]).
+    no_packing: bool,
 }
+
+/// The payload bits of phase 1's words: a source number below 2048 (larger teams are not packed).
+const INDEX_BITS: u32 = 11;
 
 /// The tie lists: sorted source numbers, stored end to end.
 #[derive(Default)]
@@ -134,6 +143,7 @@ impl Sources<'_> {
 /// the table, only where sources tie. (Unchecked indexing: see `Wave` in `sweep.rs`.)
 struct Lists<'a> {
     d1: &'a [u64],
+    shift: u32,
     ties: &'a mut [u32],
     table: &'a mut Table,
 }
@@ -147,7 +157,7 @@ impl TieStore for Lists<'_> {
 
     #[inline(always)]
     fn dist(&self, c: usize) -> u64 {
-        get(self.d1, c)
+        get(self.d1, c) >> self.shift
     }
 
     #[inline(always)]
@@ -178,6 +188,13 @@ impl NearestSets {
         Self::default()
     }
 
+    /// Returns the kernel with phase 1's packed words allowed (the default) or not: the same as
+    /// [`crate::NearestBits::packing`].
+    pub fn packing(mut self, allowed: bool) -> Self {
+        self.no_packing = !allowed;
+        self
+    }
+
     /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, fewer
     /// than 2^31), moving as [`crate::DistanceTransform::run`] does.
     pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
@@ -202,9 +219,6 @@ impl NearestSets {
         assert!(sources.len() < SET as usize, "fewer than 2^31 sources");
         check_interior(mask, sources);
         let len = mask.len();
-        fill_marked(&mut self.d1, mask);
-        self.kept.clear();
-        self.kept.resize(len, 0);
         self.table.members.clear();
         self.table.lists.clear();
         // Emptied, not dropped: phase 2 fills the later levels again, into the same allocations.
@@ -214,29 +228,46 @@ impl NearestSets {
         for level in &mut self.levels {
             level.clear();
         }
-        for (j, &s) in sources.iter().enumerate() {
-            self.d1[s as usize] = 0;
-            self.kept[s as usize] = j as u32 + 1;
-            self.levels[0].push(s);
-        }
-        let mut first = First {
-            d: &mut self.d1,
-            kept: &mut self.kept,
-            from: 0,
-        };
-        self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut first, |_| {
-                Visit::Spread
+        self.levels[0].extend_from_slice(sources);
+        let (ring, levels) = (&mut self.ring, &mut self.levels);
+        let pack = !self.no_packing && sources.len() <= 1 << INDEX_BITS && fits(len, INDEX_BITS);
+        if pack {
+            self.shift = INDEX_BITS;
+            packed_sweep::<INDEX_BITS>(
+                ring,
+                levels,
+                mask,
+                corner_cutting,
+                sources,
+                &mut self.d1,
+                |j| j as u64,
+            );
+            fill_from(&mut self.kept, &self.d1, |&w| {
+                kept_number::<INDEX_BITS>(w) as u32
             });
+        } else {
+            self.shift = 0;
+            first_sweep(
+                ring,
+                levels,
+                mask,
+                corner_cutting,
+                sources,
+                &mut self.d1,
+                &mut self.kept,
+                |j| j as u32 + 1,
+            );
+        }
         fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
         let mut store = Lists {
             d1: &self.d1,
+            shift: self.shift,
             ties: &mut self.ties,
             table: &mut self.table,
         };
         self.seeding.complete(
-            &mut self.ring,
-            &mut self.levels,
+            ring,
+            levels,
             mask,
             corner_cutting,
             sources,
@@ -266,7 +297,7 @@ impl NearestSets {
             };
         }
         Label {
-            dist: Dist(self.d1[p]),
+            dist: Dist(self.d1[p] >> self.shift),
             source: self.table.sources(t).get(0),
         }
     }
@@ -279,7 +310,7 @@ impl NearestSets {
         let t = self.ties[p];
         if t != NONE && t >= SET {
             Label {
-                dist: Dist(self.d1[p]),
+                dist: Dist(self.d1[p] >> self.shift),
                 source: self.table.sources(t).get(1),
             }
         } else {
@@ -308,7 +339,7 @@ impl NearestSets {
     pub fn dist_from(&self, p: usize, j: u32) -> Dist {
         let t = self.ties[p];
         if t != NONE && self.table.sources(t).contains(j) {
-            Dist(self.d1[p])
+            Dist(self.d1[p] >> self.shift)
         } else {
             Dist::UNREACHABLE
         }

@@ -191,7 +191,8 @@ proptest! {
     #[test]
     fn two_label_kernels_equal_one_dt_per_source(
         grid in knowledge_grid(),
-        // Up to 16 sources the bit-set kernel packs distance and ties in one word; beyond, it does not.
+        // Up to 16 sources the bit-set kernel packs distance and ties in one word; beyond, distance and
+        // one source (and without packing, as on grids too large for one word, neither).
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..30),
         corner_cutting in any::<bool>(),
         ties in any::<bool>(),
@@ -202,12 +203,14 @@ proptest! {
         let mut two = NearestTwo::new();
         two.run(&mask, &sources, corner_cutting);
         check_labels(&two, &grid, &mask, &per_source)?;
-        let mut bits = NearestBits::new();
-        bits.run(&mask, &sources, corner_cutting);
-        check_labels(&bits, &grid, &mask, &per_source)?;
-        let mut sets = NearestSets::new();
-        sets.run(&mask, &sources, corner_cutting);
-        check_labels(&sets, &grid, &mask, &per_source)?;
+        for packing in [true, false] {
+            let mut bits = NearestBits::new().packing(packing);
+            bits.run(&mask, &sources, corner_cutting);
+            check_labels(&bits, &grid, &mask, &per_source)?;
+            let mut sets = NearestSets::new().packing(packing);
+            sets.run(&mask, &sources, corner_cutting);
+            check_labels(&sets, &grid, &mask, &per_source)?;
+        }
     }
 
     /// A sweep that stops once it has covered a set of targets is exact on them and on every cell
@@ -261,13 +264,15 @@ proptest! {
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
         let cells: Vec<usize> = targets.iter().map(|t| t.index(grid.len())).collect();
         let padded: Vec<u32> = cells.iter().map(|&c| mask.padded(c) as u32).collect();
-        let mut sets = NearestSets::new();
-        sets.run_for(&mask, &sources, corner_cutting, &padded);
-        check_labels_at(&sets, &grid, &mask, &per_source, &cells)?;
-        if sources.len() <= 64 {
-            let mut bits = NearestBits::new();
-            bits.run_for(&mask, &sources, corner_cutting, &padded);
-            check_labels_at(&bits, &grid, &mask, &per_source, &cells)?;
+        for packing in [true, false] {
+            let mut sets = NearestSets::new().packing(packing);
+            sets.run_for(&mask, &sources, corner_cutting, &padded);
+            check_labels_at(&sets, &grid, &mask, &per_source, &cells)?;
+            if sources.len() <= 64 {
+                let mut bits = NearestBits::new().packing(packing);
+                bits.run_for(&mask, &sources, corner_cutting, &padded);
+                check_labels_at(&bits, &grid, &mask, &per_source, &cells)?;
+            }
         }
     }
 
@@ -281,9 +286,11 @@ proptest! {
     ) {
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
-        let mut sets = NearestSets::new();
-        sets.run(&mask, &sources, corner_cutting);
-        check_labels(&sets, &grid, &mask, &per_source)?;
+        for packing in [true, false] {
+            let mut sets = NearestSets::new().packing(packing);
+            sets.run(&mask, &sources, corner_cutting);
+            check_labels(&sets, &grid, &mask, &per_source)?;
+        }
         let mut two = NearestTwo::new();
         two.run(&mask, &sources, corner_cutting);
         check_labels(&two, &grid, &mask, &per_source)?;
