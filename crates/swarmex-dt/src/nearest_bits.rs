@@ -17,8 +17,9 @@ pub const MAX_SOURCES: usize = 64;
 ///    that distance, as a bit set: `T(c)` is the union of `T(p)` over the predecessors `p` on shortest
 ///    paths, because a source nearest at `c` is nearest at every cell of its shortest path to `c`. The
 ///    sweep keeps only one source of each set, and the few cells where sources tie get their whole set
-///    afterwards (see `Ties`): for up to 16 sources on small grids in one word per cell with the
-///    distance (`Packed`), else beside it (`First`).
+///    afterwards (see `Ties`). It keeps that source in one word per cell with the distance where they
+///    fit (`Packed`: as a bit for up to 16 sources on small grids, else as a number), else beside it
+///    (`First`).
 /// 2. For a cell with one nearest source `a`, the nearest other source's distance `d2` is the shortest
 ///    path that reaches `c` either in one step from a cell whose nearest sources are not just `{a}` (at
 ///    `d1` of that cell plus the step), or through cells whose only nearest source is `a` (at their `d2`
@@ -51,8 +52,8 @@ pub struct NearestBits {
     second: SecondTargets,
 }
 
-/// Phase 1's result as the accessors read it: split into `d1` and `ties`, or both from the packed
-/// words (shifted and masked).
+/// Phase 1's result as the accessors read it: the distances from `d1` (shifted), the tie sets from
+/// `ties` or from the same words (masked).
 #[derive(Clone, Copy)]
 struct Phase1<'a> {
     d1: &'a [u64],
@@ -165,7 +166,7 @@ pub(crate) fn fits(len: usize, payload: u32) -> bool {
 /// [`fits`]): the raw distance shifted up past `SHIFT` payload bits, and the source below (a bit, or a
 /// number), so that one load and one store serve both. An unreached cell holds the largest distance
 /// and payload 0, and a closed cell is marked ([`CLOSED_MARK`] above payload 0), so that a step reads
-/// no mask byte (see [`packed_sweep`]).
+/// no mask byte (see [`Phase1Run::packed`]).
 ///
 /// An offer is a plain `min` of words: it keeps, of the sources at the nearest distance, only the one
 /// with the lowest payload (the lowest-numbered), so a cell ends with the nearest distance and the
@@ -210,63 +211,79 @@ impl<const SHIFT: u32> Wave for Packed<'_, SHIFT> {
     }
 }
 
-/// Runs phase 1 as [`Packed`] words with `SHIFT` payload bits into `words` (which must [`fits`] the
-/// mask), source `j` carrying `payload(j)`, from the sources listed in `levels[0]`.
-pub(crate) fn packed_sweep<const SHIFT: u32>(
-    ring: &mut Ring,
-    levels: &[Vec<u32>],
-    mask: &Mask,
-    corner_cutting: bool,
-    sources: &[u32],
-    words: &mut Vec<u64>,
-    payload: impl Fn(usize) -> u64,
-) {
-    debug_assert!(fits(mask.len(), SHIFT));
-    fill_from(words, mask.bytes(), |&b| {
-        mark(b, u64::MAX << SHIFT, CLOSED_MARK << SHIFT)
-    });
-    for (j, &s) in sources.iter().enumerate() {
-        words[s as usize] = payload(j);
-    }
-    let mut wave = Packed::<SHIFT> { p: words, from: 0 };
-    ring.sweep(mask, corner_cutting, levels, &mut wave, |_| Visit::Spread);
+/// What phase 1 and its tie completion run on: the queue and its levels (with the sources listed in
+/// `levels[0]`), the mask, the corner rule and the sources.
+pub(crate) struct Phase1Run<'a> {
+    pub ring: &'a mut Ring,
+    pub levels: &'a mut Vec<Vec<u32>>,
+    pub mask: &'a Mask,
+    pub corner_cutting: bool,
+    pub sources: &'a [u32],
 }
 
-/// The kept source of a [`Packed`] word whose payload is a source number: that number plus one where
-/// a source reached the cell, else 0 (as [`First`] leaves it).
-#[inline(always)]
-pub(crate) fn kept_number<const SHIFT: u32>(word: u64) -> u64 {
-    let d = word >> SHIFT;
-    let reached = (d != CLOSED_MARK) & (d != u64::MAX >> SHIFT);
-    choose(reached, (word & low_bits(SHIFT)) + 1, 0)
-}
-
-/// Runs phase 1 as [`First`] into `d1` and `kept`, source `j` kept as `label(j)`, from the sources
-/// listed in `levels[0]`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn first_sweep<T: Copy + Default>(
-    ring: &mut Ring,
-    levels: &[Vec<u32>],
-    mask: &Mask,
-    corner_cutting: bool,
-    sources: &[u32],
-    d1: &mut Vec<u64>,
-    kept: &mut Vec<T>,
-    label: impl Fn(usize) -> T,
-) {
-    fill_marked(d1, mask);
-    kept.clear();
-    kept.resize(mask.len(), T::default());
-    for (j, &s) in sources.iter().enumerate() {
-        d1[s as usize] = 0;
-        kept[s as usize] = label(j);
+impl Phase1Run<'_> {
+    /// Sweeps [`Packed`] words with `SHIFT` payload bits into `words` (which must [`fits`] the mask),
+    /// source `j` carrying `payload(j)`.
+    pub(crate) fn packed<const SHIFT: u32>(
+        &mut self,
+        words: &mut Vec<u64>,
+        payload: impl Fn(usize) -> u64,
+    ) {
+        debug_assert!(fits(self.mask.len(), SHIFT));
+        fill_from(words, self.mask.bytes(), |&b| {
+            mark(b, u64::MAX << SHIFT, CLOSED_MARK << SHIFT)
+        });
+        for (j, &s) in self.sources.iter().enumerate() {
+            words[s as usize] = payload(j);
+        }
+        let mut wave = Packed::<SHIFT> { p: words, from: 0 };
+        self.sweep(&mut wave);
     }
-    let mut wave = First {
-        d: d1,
-        kept,
-        from: T::default(),
-    };
-    ring.sweep(mask, corner_cutting, levels, &mut wave, |_| Visit::Spread);
+
+    /// Sweeps [`Packed`] words whose payload is a source number (`SHIFT` bits), and lists each
+    /// cell's kept source in `kept`, as [`First`] does: `as_kept` of the number plus one, or of 0
+    /// where no source reached the cell.
+    pub(crate) fn numbered<const SHIFT: u32, T: Copy + Default>(
+        &mut self,
+        words: &mut Vec<u64>,
+        kept: &mut Vec<T>,
+        as_kept: impl Fn(u64) -> T,
+    ) {
+        self.packed::<SHIFT>(words, |j| j as u64);
+        fill_from(kept, words, |&w| {
+            let d = w >> SHIFT;
+            let reached = (d != CLOSED_MARK) & (d != u64::MAX >> SHIFT);
+            as_kept(choose(reached, (w & low_bits(SHIFT)) + 1, 0))
+        });
+    }
+
+    /// Sweeps [`First`] into `d1` and `kept`, source `j` kept as `label(j)`.
+    pub(crate) fn first<T: Copy + Default>(
+        &mut self,
+        d1: &mut Vec<u64>,
+        kept: &mut Vec<T>,
+        label: impl Fn(usize) -> T,
+    ) {
+        fill_marked(d1, self.mask);
+        kept.clear();
+        kept.resize(self.mask.len(), T::default());
+        for (j, &s) in self.sources.iter().enumerate() {
+            d1[s as usize] = 0;
+            kept[s as usize] = label(j);
+        }
+        let mut wave = First {
+            d: d1,
+            kept,
+            from: T::default(),
+        };
+        self.sweep(&mut wave);
+    }
+
+    fn sweep(&mut self, wave: &mut impl Wave) {
+        let (mask, corner_cutting) = (self.mask, self.corner_cutting);
+        self.ring
+            .sweep(mask, corner_cutting, self.levels, wave, |_| Visit::Spread);
+    }
 }
 
 /// Where phase 1 left each cell's distance and tie set, for [`Ties`] to complete the sets.
@@ -387,9 +404,9 @@ impl<S: TieStore> Wave for Ties<'_, S> {
     }
 }
 
-/// A cell's kept source as phase 1 leaves it: a source bit (`u16`, packed teams) or a source number plus
-/// one (`u8`, `u32`); the default where no source reached the cell. Once tied cells and sources are
-/// cleared, the same values are phase 2's regions.
+/// A cell's kept source as phase 1 leaves it: a source bit (`u16`, where the words hold the tie sets)
+/// or a source number plus one (`u8`, `u32`); the default where no source reached the cell. Once tied
+/// cells and sources are cleared, the same values are phase 2's regions.
 pub(crate) trait Kept<S>: Region {
     /// The source as a set of the tie store's kind: for the default, an empty bit set.
     fn as_set(self) -> S;
@@ -433,17 +450,13 @@ impl Seeding {
     /// (they need no second distance), and seed their neighbours, whose sets differ from theirs. Leaves
     /// in `kept` phase 2's regions: the kept source of cells with a single nearest source that are not
     /// sources themselves, else the default.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn complete<S: TieStore, T: Kept<S::Set>>(
         &mut self,
-        ring: &mut Ring,
-        levels: &mut Vec<Vec<u32>>,
-        mask: &Mask,
-        corner_cutting: bool,
-        sources: &[u32],
+        run: &mut Phase1Run<'_>,
         store: &mut S,
         kept: &mut [T],
     ) {
+        let (mask, corner_cutting, levels) = (run.mask, run.corner_cutting, &mut *run.levels);
         let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
         // Phase 2's starting distances: unreached (`u64::MAX`) in a region, as if every reached open
         // cell had a single nearest source (the cells where several tie are closed below), else
@@ -501,10 +514,11 @@ impl Seeding {
                 from: S::Set::default(),
             };
             let tied = &mut self.tied;
-            ring.sweep(mask, corner_cutting, levels, &mut ties, |c| {
-                tied.push(c as u32);
-                Visit::Spread
-            });
+            run.ring
+                .sweep(mask, corner_cutting, levels, &mut ties, |c| {
+                    tied.push(c as u32);
+                    Visit::Spread
+                });
         }
         for &x in &self.tied {
             kept[x as usize] = T::default();
@@ -522,7 +536,7 @@ impl Seeding {
             }
         }
         self.seeds = seeds.finish();
-        for &s in sources {
+        for &s in run.sources {
             kept[s as usize] = T::default();
         }
     }
@@ -666,7 +680,7 @@ impl Region for u8 {
     }
 }
 
-/// A packed team's source bit.
+/// A source bit, where phase 1's words hold the tie sets.
 impl Region for u16 {
     fn number(self) -> usize {
         (16 - self.leading_zeros()) as usize
@@ -845,57 +859,28 @@ impl NearestBits {
         self.levels[0].extend_from_slice(sources);
         let pack = |payload| !self.no_packing && fits(len, payload);
         self.in_words = sources.len() <= PACKED_SOURCES && pack(TIE_BITS);
-        let (ring, levels) = (&mut self.ring, &mut self.levels);
+        let mut run = Phase1Run {
+            ring: &mut self.ring,
+            levels: &mut self.levels,
+            mask,
+            corner_cutting,
+            sources,
+        };
         if self.in_words {
             self.shift = TIE_BITS;
-            packed_sweep::<TIE_BITS>(
-                ring,
-                levels,
-                mask,
-                corner_cutting,
-                sources,
-                &mut self.d1,
-                |j| 1 << j,
-            );
+            run.packed::<TIE_BITS>(&mut self.d1, |j| 1 << j);
             // Sixteen bits per cell, so that the seeding scan runs eight cells per instruction.
             fill_from(&mut self.kept16, &self.d1, |&w| w as u16);
             let mut store = InWords(&mut self.d1);
-            self.seeding.complete(
-                ring,
-                levels,
-                mask,
-                corner_cutting,
-                sources,
-                &mut store,
-                &mut self.kept16,
-            );
+            self.seeding
+                .complete(&mut run, &mut store, &mut self.kept16);
         } else {
             if pack(INDEX_BITS) {
                 self.shift = INDEX_BITS;
-                packed_sweep::<INDEX_BITS>(
-                    ring,
-                    levels,
-                    mask,
-                    corner_cutting,
-                    sources,
-                    &mut self.d1,
-                    |j| j as u64,
-                );
-                fill_from(&mut self.kept, &self.d1, |&w| {
-                    kept_number::<INDEX_BITS>(w) as u8
-                });
+                run.numbered::<INDEX_BITS, u8>(&mut self.d1, &mut self.kept, |k| k as u8);
             } else {
                 self.shift = 0;
-                first_sweep(
-                    ring,
-                    levels,
-                    mask,
-                    corner_cutting,
-                    sources,
-                    &mut self.d1,
-                    &mut self.kept,
-                    |j| j as u8 + 1,
-                );
+                run.first(&mut self.d1, &mut self.kept, |j| j as u8 + 1);
             }
             fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
             let mut store = Split {
@@ -903,15 +888,7 @@ impl NearestBits {
                 shift: self.shift,
                 ties: &mut self.ties,
             };
-            self.seeding.complete(
-                ring,
-                levels,
-                mask,
-                corner_cutting,
-                sources,
-                &mut store,
-                &mut self.kept,
-            );
+            self.seeding.complete(&mut run, &mut store, &mut self.kept);
         }
         let run = SecondRun {
             ring: &mut self.ring,
@@ -929,7 +906,7 @@ impl NearestBits {
         }
     }
 
-    /// Phase 1's result, from the packed words or the split arrays.
+    /// Phase 1's result, from the words and, unless they hold them, the tie sets.
     #[inline]
     fn phase1(&self) -> Phase1<'_> {
         Phase1::new(self.in_words, self.shift, &self.d1, &self.ties)

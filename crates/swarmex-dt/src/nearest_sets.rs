@@ -3,9 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{
-    first_sweep, fits, kept_number, packed_sweep, Kept, SecondRun, SecondTargets, Seeding, TieStore,
-};
+use crate::nearest_bits::{fits, Kept, Phase1Run, SecondRun, SecondTargets, Seeding, TieStore};
 use crate::sweep::{check_interior, fill_from, get, set, unmarked, Ring};
 use crate::{Dist, Label, Mask, NO_SOURCE};
 
@@ -47,7 +45,9 @@ pub struct NearestSets {
     no_packing: bool,
 }
 
-/// The payload bits of phase 1's words: a source number below 2048 (larger teams are not packed).
+/// The payload bits of phase 1's words: a source number below 256 (words that fit grids of about 12
+/// million cells), else below 2048 (about 1.5 million); larger teams are not packed.
+const SMALL_INDEX_BITS: u32 = 8;
 const INDEX_BITS: u32 = 11;
 
 /// The tie lists: sorted source numbers, stored end to end.
@@ -229,35 +229,29 @@ impl NearestSets {
             level.clear();
         }
         self.levels[0].extend_from_slice(sources);
-        let (ring, levels) = (&mut self.ring, &mut self.levels);
-        let pack = !self.no_packing && sources.len() <= 1 << INDEX_BITS && fits(len, INDEX_BITS);
-        if pack {
-            self.shift = INDEX_BITS;
-            packed_sweep::<INDEX_BITS>(
-                ring,
-                levels,
-                mask,
-                corner_cutting,
-                sources,
-                &mut self.d1,
-                |j| j as u64,
-            );
-            fill_from(&mut self.kept, &self.d1, |&w| {
-                kept_number::<INDEX_BITS>(w) as u32
-            });
+        let mut run = Phase1Run {
+            ring: &mut self.ring,
+            levels: &mut self.levels,
+            mask,
+            corner_cutting,
+            sources,
+        };
+        // The fewest payload bits that number the team, so that the words fit the largest grids.
+        let bits = if sources.len() <= 1 << SMALL_INDEX_BITS {
+            SMALL_INDEX_BITS
         } else {
-            self.shift = 0;
-            first_sweep(
-                ring,
-                levels,
-                mask,
-                corner_cutting,
-                sources,
-                &mut self.d1,
-                &mut self.kept,
-                |j| j as u32 + 1,
-            );
-        }
+            INDEX_BITS
+        };
+        self.shift = if self.no_packing || sources.len() > 1 << bits || !fits(len, bits) {
+            run.first(&mut self.d1, &mut self.kept, |j| j as u32 + 1);
+            0
+        } else if bits == SMALL_INDEX_BITS {
+            run.numbered::<SMALL_INDEX_BITS, u32>(&mut self.d1, &mut self.kept, |k| k as u32);
+            bits
+        } else {
+            run.numbered::<INDEX_BITS, u32>(&mut self.d1, &mut self.kept, |k| k as u32);
+            bits
+        };
         fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
         let mut store = Lists {
             d1: &self.d1,
@@ -265,15 +259,7 @@ impl NearestSets {
             ties: &mut self.ties,
             table: &mut self.table,
         };
-        self.seeding.complete(
-            ring,
-            levels,
-            mask,
-            corner_cutting,
-            sources,
-            &mut store,
-            &mut self.kept,
-        );
+        self.seeding.complete(&mut run, &mut store, &mut self.kept);
         let run = SecondRun {
             ring: &mut self.ring,
             mask,
