@@ -211,6 +211,15 @@ impl<const SHIFT: u32> Wave for Packed<'_, SHIFT> {
     }
 }
 
+/// The kept source of a [`Packed`] word whose payload is a source number: that number plus one where
+/// a source reached the cell, else 0.
+#[inline(always)]
+fn kept_number<const SHIFT: u32>(word: u64) -> u64 {
+    let d = word >> SHIFT;
+    let reached = (d != CLOSED_MARK) & (d != u64::MAX >> SHIFT);
+    choose(reached, (word & low_bits(SHIFT)) + 1, 0)
+}
+
 /// What phase 1 and its tie completion run on: the queue and its levels (with the sources listed in
 /// `levels[0]`), the mask, the corner rule and the sources.
 pub(crate) struct Phase1Run<'a> {
@@ -241,8 +250,7 @@ impl Phase1Run<'_> {
     }
 
     /// Sweeps [`Packed`] words whose payload is a source number (`SHIFT` bits), and lists each
-    /// cell's kept source in `kept`, as [`First`] does: `as_kept` of the number plus one, or of 0
-    /// where no source reached the cell.
+    /// cell's kept source in `kept`, as [`First`] does: `as_kept` of [`kept_number`].
     pub(crate) fn numbered<const SHIFT: u32, T: Copy + Default>(
         &mut self,
         words: &mut Vec<u64>,
@@ -250,11 +258,7 @@ impl Phase1Run<'_> {
         as_kept: impl Fn(u64) -> T,
     ) {
         self.packed::<SHIFT>(words, |j| j as u64);
-        fill_from(kept, words, |&w| {
-            let d = w >> SHIFT;
-            let reached = (d != CLOSED_MARK) & (d != u64::MAX >> SHIFT);
-            as_kept(choose(reached, (w & low_bits(SHIFT)) + 1, 0))
-        });
+        fill_from(kept, words, |&w| as_kept(kept_number::<SHIFT>(w)));
     }
 
     /// Sweeps [`First`] into `d1` and `kept`, source `j` kept as `label(j)`.
@@ -972,5 +976,37 @@ impl NearestBits {
         } else {
             Dist::UNREACHABLE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn words_fit_the_grids_their_payload_leaves_room_for() {
+        // Sixteen source bits: every grid the study and the tests use, and up to 46,000 cells.
+        assert!(fits(52 * 52, TIE_BITS));
+        assert!(fits(1 << 15, TIE_BITS));
+        assert!(!fits(1 << 16, TIE_BITS));
+        // A six-bit source number: tens of millions of cells.
+        assert!(fits(1 << 25, INDEX_BITS));
+        assert!(!fits(1 << 26, INDEX_BITS));
+        // The bound is exact: the largest distance of a grid that fits, one step more, still has
+        // room above the payload, and the unreached word stays above it.
+        let len = (1usize << 25) - 1;
+        let largest = (len as u64 + 1) * DIAG;
+        assert!(largest << INDEX_BITS >> INDEX_BITS == largest);
+        assert!(largest < u64::MAX >> INDEX_BITS);
+    }
+
+    #[test]
+    fn a_number_kept_in_a_word_is_one_more_than_its_source_where_reached() {
+        let word = |dist: u64, j: u64| (dist << INDEX_BITS) | j;
+        let kept = kept_number::<INDEX_BITS>;
+        assert_eq!(kept(word(0, 0)), 1, "a source's own cell");
+        assert_eq!(kept(word(3 * UNIT + DIAG, 63)), 64);
+        assert_eq!(kept(u64::MAX << INDEX_BITS), 0, "unreached");
+        assert_eq!(kept(CLOSED_MARK << INDEX_BITS), 0, "closed");
     }
 }

@@ -102,6 +102,34 @@ fn large_open_grid_matches_octile_distance() {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4))]
+
+    /// On a grid too large for words with sixteen source bits, small teams take the words that
+    /// number their sources; and both kernels, packed or not, still equal one DT per source.
+    #[test]
+    fn large_grids_give_the_same_labels(
+        walls in proptest::collection::vec(any::<proptest::sample::Index>(), 6000),
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 2..40),
+        corner_cutting in any::<bool>(),
+    ) {
+        let mut grid = Grid::new(250, 250, Knowledge::Unknown);
+        for w in &walls {
+            let len = grid.len();
+            grid[w.index(len)] = Knowledge::Obstacle;
+        }
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
+        for packing in [true, false] {
+            let mut bits = NearestBits::new().packing(packing);
+            bits.run(&mask, &sources, corner_cutting);
+            check_labels(&bits, &grid, &mask, &per_source)?;
+            let mut sets = NearestSets::new().packing(packing);
+            sets.run(&mask, &sources, corner_cutting);
+            check_labels(&sets, &grid, &mask, &per_source)?;
+        }
+    }
+}
+
 /// Checks a two-label kernel's labels on every cell against one DT per source.
 fn check_labels(
     labels: &dyn NearestLabels,
