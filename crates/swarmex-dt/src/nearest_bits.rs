@@ -230,7 +230,32 @@ pub(crate) struct Phase1Run<'a> {
     pub sources: &'a [u32],
 }
 
-impl Phase1Run<'_> {
+impl<'a> Phase1Run<'a> {
+    /// Returns a run from `sources` with the queue's levels emptied (not dropped: phase 2 fills the
+    /// later levels again, into the same allocations) and the sources listed at level 0.
+    pub(crate) fn new(
+        ring: &'a mut Ring,
+        levels: &'a mut Vec<Vec<u32>>,
+        mask: &'a Mask,
+        corner_cutting: bool,
+        sources: &'a [u32],
+    ) -> Self {
+        if levels.is_empty() {
+            levels.push(Vec::new());
+        }
+        for level in levels.iter_mut() {
+            level.clear();
+        }
+        levels[0].extend_from_slice(sources);
+        Phase1Run {
+            ring,
+            levels,
+            mask,
+            corner_cutting,
+            sources,
+        }
+    }
+
     /// Sweeps [`Packed`] words with `SHIFT` payload bits into `words` (which must [`fits`] the mask),
     /// source `j` carrying `payload(j)`.
     pub(crate) fn packed<const SHIFT: u32>(
@@ -333,33 +358,39 @@ impl TieStore for InWords<'_> {
 }
 
 /// Phase 1's distances (shifted up by `shift` bits: see [`Packed`]), with the tie sets in an array of
-/// their own. (Unchecked indexing: see [`Wave`].)
-struct Split<'a> {
-    d1: &'a [u64],
-    shift: u32,
-    ties: &'a mut [u64],
+/// their own, which `union` grows: bit sets, or the tie values of [`crate::NearestSets`]. (Unchecked
+/// indexing: see [`Wave`].)
+pub(crate) struct Beside<'a, T, U> {
+    pub d1: &'a [u64],
+    pub shift: u32,
+    pub ties: &'a mut [T],
+    pub union: U,
 }
 
-impl TieStore for Split<'_> {
-    type Set = u64;
+impl<T: Copy + Default + PartialEq, U: FnMut(T, T) -> T> TieStore for Beside<'_, T, U> {
+    type Set = T;
+
     fn len(&self) -> usize {
         self.d1.len().min(self.ties.len())
     }
+
     #[inline(always)]
     fn dist(&self, c: usize) -> u64 {
         get(self.d1, c) >> self.shift
     }
+
     #[inline(always)]
-    fn set(&self, c: usize) -> u64 {
+    fn set(&self, c: usize) -> T {
         get(self.ties, c)
     }
+
     #[inline(always)]
-    fn add_where(&mut self, c: usize, bits: u64, yes: bool) {
-        set(
-            self.ties,
-            c,
-            get(self.ties, c) | (bits & (yes as u64).wrapping_neg()),
-        );
+    fn add_where(&mut self, c: usize, s: T, yes: bool) {
+        let t = get(self.ties, c);
+        // Only where sources tie: a few cells.
+        if yes && t != s {
+            set(self.ties, c, (self.union)(t, s));
+        }
     }
 }
 
@@ -853,23 +884,15 @@ impl NearestBits {
         );
         check_interior(mask, sources);
         let len = mask.len();
-        // Emptied, not dropped: phase 2 fills the later levels again, into the same allocations.
-        if self.levels.is_empty() {
-            self.levels.push(Vec::new());
-        }
-        for level in &mut self.levels {
-            level.clear();
-        }
-        self.levels[0].extend_from_slice(sources);
         let pack = |payload| !self.no_packing && fits(len, payload);
         self.in_words = sources.len() <= PACKED_SOURCES && pack(TIE_BITS);
-        let mut run = Phase1Run {
-            ring: &mut self.ring,
-            levels: &mut self.levels,
+        let mut run = Phase1Run::new(
+            &mut self.ring,
+            &mut self.levels,
             mask,
             corner_cutting,
             sources,
-        };
+        );
         if self.in_words {
             self.shift = TIE_BITS;
             run.packed::<TIE_BITS>(&mut self.d1, |j| 1 << j);
@@ -887,10 +910,11 @@ impl NearestBits {
                 run.first(&mut self.d1, &mut self.kept, |j| j as u8 + 1);
             }
             fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
-            let mut store = Split {
+            let mut store = Beside {
                 d1: &self.d1,
                 shift: self.shift,
                 ties: &mut self.ties,
+                union: |a, b| a | b,
             };
             self.seeding.complete(&mut run, &mut store, &mut self.kept);
         }

@@ -3,8 +3,8 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{fits, Kept, Phase1Run, SecondRun, SecondTargets, Seeding, TieStore};
-use crate::sweep::{check_interior, fill_from, get, set, unmarked, Ring};
+use crate::nearest_bits::{fits, Beside, Kept, Phase1Run, SecondRun, SecondTargets, Seeding};
+use crate::sweep::{check_interior, fill_from, unmarked, Ring};
 use crate::{Dist, Label, Mask, NO_SOURCE};
 
 /// No source reaches the cell.
@@ -139,41 +139,6 @@ impl Sources<'_> {
     }
 }
 
-/// Phase 1's distances with the tie values, for the tie completion: a cell's set grows by a union in
-/// the table, only where sources tie. (Unchecked indexing: see `Wave` in `sweep.rs`.)
-struct Lists<'a> {
-    d1: &'a [u64],
-    shift: u32,
-    ties: &'a mut [u32],
-    table: &'a mut Table,
-}
-
-impl TieStore for Lists<'_> {
-    type Set = u32;
-
-    fn len(&self) -> usize {
-        self.d1.len().min(self.ties.len())
-    }
-
-    #[inline(always)]
-    fn dist(&self, c: usize) -> u64 {
-        get(self.d1, c) >> self.shift
-    }
-
-    #[inline(always)]
-    fn set(&self, c: usize) -> u32 {
-        get(self.ties, c)
-    }
-
-    #[inline(always)]
-    fn add_where(&mut self, c: usize, s: u32, yes: bool) {
-        let t = get(self.ties, c);
-        if yes && t != s {
-            set(self.ties, c, self.table.union(t, s));
-        }
-    }
-}
-
 /// A source number plus one: as a set, the tie value of that source alone ([`NONE`] for none).
 impl Kept<u32> for u32 {
     #[inline(always)]
@@ -221,21 +186,13 @@ impl NearestSets {
         let len = mask.len();
         self.table.members.clear();
         self.table.lists.clear();
-        // Emptied, not dropped: phase 2 fills the later levels again, into the same allocations.
-        if self.levels.is_empty() {
-            self.levels.push(Vec::new());
-        }
-        for level in &mut self.levels {
-            level.clear();
-        }
-        self.levels[0].extend_from_slice(sources);
-        let mut run = Phase1Run {
-            ring: &mut self.ring,
-            levels: &mut self.levels,
+        let mut run = Phase1Run::new(
+            &mut self.ring,
+            &mut self.levels,
             mask,
             corner_cutting,
             sources,
-        };
+        );
         // The fewest payload bits that number the team, so that the words fit the largest grids.
         let bits = if sources.len() <= 1 << SMALL_INDEX_BITS {
             SMALL_INDEX_BITS
@@ -253,11 +210,13 @@ impl NearestSets {
             bits
         };
         fill_from(&mut self.ties, &self.kept, |&k| k.as_set());
-        let mut store = Lists {
+        // A tie set grows by a union in the table, only where sources tie.
+        let table = &mut self.table;
+        let mut store = Beside {
             d1: &self.d1,
             shift: self.shift,
             ties: &mut self.ties,
-            table: &mut self.table,
+            union: |a, b| table.union(a, b),
         };
         self.seeding.complete(&mut run, &mut store, &mut self.kept);
         let run = SecondRun {

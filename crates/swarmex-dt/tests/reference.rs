@@ -119,15 +119,28 @@ proptest! {
             grid[w.index(len)] = Knowledge::Obstacle;
         }
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
-        for packing in [true, false] {
-            let mut bits = NearestBits::new().packing(packing);
-            bits.run(&mask, &sources, corner_cutting);
-            check_labels(&bits, &grid, &mask, &per_source)?;
-            let mut sets = NearestSets::new().packing(packing);
-            sets.run(&mask, &sources, corner_cutting);
-            check_labels(&sets, &grid, &mask, &per_source)?;
-        }
+        check_bits_and_sets(&grid, &mask, &sources, corner_cutting, &per_source)?;
     }
+}
+
+/// Checks both single-label-sweep kernels, with and without packed words, on every cell against one DT
+/// per source.
+fn check_bits_and_sets(
+    grid: &Grid<Knowledge>,
+    mask: &Mask,
+    sources: &[u32],
+    corner_cutting: bool,
+    per_source: &[Vec<Dist>],
+) -> Result<(), TestCaseError> {
+    for packing in [true, false] {
+        let mut bits = NearestBits::new().packing(packing);
+        bits.run(mask, sources, corner_cutting);
+        check_labels(&bits, grid, mask, per_source)?;
+        let mut sets = NearestSets::new().packing(packing);
+        sets.run(mask, sources, corner_cutting);
+        check_labels(&sets, grid, mask, per_source)?;
+    }
+    Ok(())
 }
 
 /// Checks a two-label kernel's labels on every cell against one DT per source.
@@ -231,14 +244,7 @@ proptest! {
         let mut two = NearestTwo::new();
         two.run(&mask, &sources, corner_cutting);
         check_labels(&two, &grid, &mask, &per_source)?;
-        for packing in [true, false] {
-            let mut bits = NearestBits::new().packing(packing);
-            bits.run(&mask, &sources, corner_cutting);
-            check_labels(&bits, &grid, &mask, &per_source)?;
-            let mut sets = NearestSets::new().packing(packing);
-            sets.run(&mask, &sources, corner_cutting);
-            check_labels(&sets, &grid, &mask, &per_source)?;
-        }
+        check_bits_and_sets(&grid, &mask, &sources, corner_cutting, &per_source)?;
     }
 
     /// A sweep that stops once it has covered a set of targets is exact on them and on every cell
