@@ -263,7 +263,10 @@ impl<'a> Phase1Run<'a> {
         words: &mut Vec<u64>,
         payload: impl Fn(usize) -> u64,
     ) {
-        debug_assert!(fits(self.mask.len(), SHIFT));
+        assert!(
+            fits(self.mask.len(), SHIFT),
+            "the words hold every distance"
+        );
         fill_from(words, self.mask.bytes(), |&b| {
             mark(b, u64::MAX << SHIFT, CLOSED_MARK << SHIFT)
         });
