@@ -19,13 +19,16 @@
 //!
 //! The two-label kernel also looks only at the unknown cells next to known free ones: the gap never
 //! grows along a robot's shortest paths, so a robot's choice always lies there (see `frontier`). The
-//! per-robot reference looks at every unknown cell, so the two agreeing checks that too.
+//! per-robot reference looks at every unknown cell, so the two agreeing checks that too. With
+//! `nearest-own` it computes no second distances at all: every such cell of a robot's region is a
+//! candidate, and only the nearest counts.
 
 use super::{team_mask, walk_down, Plan, Strategy, TeamView};
 use crate::config::{Config, Criterion, Kernel, Selection};
 use rand::RngCore;
 use swarmex_dt::{
-    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, MAX_SOURCES, OPEN,
+    Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, MAX_SOURCES, NO_SOURCE,
+    OPEN,
 };
 use swarmex_grid::{with_wide_vectors, Grid, Knowledge};
 
@@ -59,18 +62,20 @@ type Gap = u64;
 const INFINITE: Gap = u64::MAX;
 
 /// One reachable unknown cell: its nearest robot distance `d1` (from robot `who`, the first of any tied
-/// robots) and the nearest other robot's `d2` (equal to `d1` on a tie).
+/// robots), whether several robots are that near, and the nearest other robot's `d2` (equal to `d1` on
+/// a tie; only `max-gap` reads it, and the two-label kernel computes it only for that selection).
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     cell: u32,
     who: u32,
+    tied: bool,
     d1: Dist,
     d2: Dist,
 }
 
 impl Entry {
     fn tied(&self) -> bool {
-        self.d1 == self.d2
+        self.tied
     }
 
     /// The gap of the nearest robot, for an untied cell.
@@ -160,13 +165,20 @@ impl TangJarvis {
                     &mut self.targets,
                 );
                 let (mask, robots, targets) = (&self.mask, &self.robots, &self.targets);
+                // Only the gaps need second distances: with `nearest-own`, every frontier cell of a
+                // robot's region (where its S is the smallest, so O >= S) is a candidate, and the
+                // nearest wins, so the kernel's phase 2 has nothing to do.
+                let second_for: &[u32] = match self.params.selection {
+                    Selection::MaxGap => targets,
+                    Selection::NearestOwn => &[],
+                };
                 if n <= MAX_SOURCES {
                     self.bits
-                        .run_for(mask, robots, view.corner_cutting, targets);
+                        .run_for(mask, robots, view.corner_cutting, second_for);
                     collect(targets, &self.bits, &mut self.entries);
                 } else {
                     self.sets
-                        .run_for(mask, robots, view.corner_cutting, targets);
+                        .run_for(mask, robots, view.corner_cutting, second_for);
                     collect(targets, &self.sets, &mut self.entries);
                 }
             }
@@ -203,6 +215,7 @@ impl TangJarvis {
                             self.entries.push(Entry {
                                 cell: p as u32,
                                 who,
+                                tied: d1 == d2,
                                 d1,
                                 d2,
                             });
@@ -398,6 +411,8 @@ fn collect<K: NearestLabels>(targets: &[u32], labels: &K, entries: &mut Vec<Entr
             entries.push(Entry {
                 cell: p as u32,
                 who: f.source,
+                // A second source is named only where it ties with the first.
+                tied: s.source != NO_SOURCE,
                 d1: f.dist,
                 d2: s.dist,
             });
