@@ -2,14 +2,16 @@
 //!
 //! - `dt_random`: the single-source DT on random grids (20% known obstacles, the rest unknown), through the
 //!   `Grid` API (mask build and copy-out included);
-//! - `team`: the Self-Map minima of a team of robots on a 50 x 50 random grid, by one DT per robot, by the
-//!   two-label sweep and by the two-sweep bit-set kernel, in the same run.
+//! - `team_50x50`: the Self-Map minima of a team of robots on a 50 x 50 random grid, by one DT per robot,
+//!   by the two-label sweep and by the two-sweep bit-set kernel, in the same run;
+//! - `team_1024x1024`: the two-sweep kernels on a 1024 x 1024 random grid, with phase 1's packed words
+//!   and without (the layout of grids too large for them), in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use swarmex_dt::{Dist, DistanceTransform, Mask, NearestBits, NearestTwo, BLOCKED};
+use swarmex_dt::{Dist, DistanceTransform, Mask, NearestBits, NearestSets, NearestTwo, BLOCKED};
 use swarmex_grid::{Components, Grid, Knowledge};
 
 /// A grid with 20% known obstacles, the rest unknown, with the cells outside its largest connected region
@@ -57,6 +59,19 @@ fn bench_dt(c: &mut Criterion) {
     group.finish();
 }
 
+/// Blocks `robots` random open cells of `mask` (as the planner blocks robots' cells) and returns them.
+fn place(mask: &mut Mask, cells: usize, robots: usize, rng: &mut ChaCha8Rng) -> Vec<u32> {
+    let mut sources: Vec<u32> = Vec::new();
+    while sources.len() < robots {
+        let p = mask.padded(rng.random_range(0..cells));
+        if mask.get(p) == swarmex_dt::OPEN {
+            mask.set(p, BLOCKED);
+            sources.push(p as u32);
+        }
+    }
+    sources
+}
+
 fn bench_team(c: &mut Criterion) {
     let mut group = c.benchmark_group("team_50x50");
     let grid = random_grid(50);
@@ -64,14 +79,7 @@ fn bench_team(c: &mut Criterion) {
     mask.build(&grid);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for robots in [1usize, 4, 10] {
-        let mut sources: Vec<u32> = Vec::new();
-        while sources.len() < robots {
-            let p = mask.padded(rng.random_range(0..grid.len()));
-            if mask.get(p) == swarmex_dt::OPEN {
-                mask.set(p, BLOCKED);
-                sources.push(p as u32);
-            }
-        }
+        let sources = place(&mut mask, grid.len(), robots, &mut rng);
         group.throughput(Throughput::Elements(grid.len() as u64));
         let mut dt = DistanceTransform::new();
         let mut fields = vec![Vec::new(); robots];
@@ -104,5 +112,43 @@ fn bench_team(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_dt, bench_team);
+fn bench_large_team(c: &mut Criterion) {
+    let mut group = c.benchmark_group("team_1024x1024");
+    group.sample_size(10);
+    let grid = random_grid(1024);
+    let mut mask = Mask::new();
+    mask.build(&grid);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    group.throughput(Throughput::Elements(grid.len() as u64));
+    for robots in [4usize, 64] {
+        let sources = place(&mut mask, grid.len(), robots, &mut rng);
+        for packing in [true, false] {
+            let mut bits = NearestBits::new().packing(packing);
+            let layout = if packing { "packed" } else { "unpacked" };
+            group.bench_function(format!("bits-{layout}/{robots}"), |b| {
+                b.iter(|| {
+                    bits.run(&mask, &sources, false);
+                    black_box(bits.first(0))
+                })
+            });
+        }
+        for &s in &sources {
+            mask.set(s as usize, swarmex_dt::OPEN);
+        }
+    }
+    let sources = place(&mut mask, grid.len(), 256, &mut rng);
+    for packing in [true, false] {
+        let mut sets = NearestSets::new().packing(packing);
+        let layout = if packing { "packed" } else { "unpacked" };
+        group.bench_function(format!("sets-{layout}/256"), |b| {
+            b.iter(|| {
+                sets.run(&mask, &sources, false);
+                black_box(sets.first(0))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_dt, bench_team, bench_large_team);
 criterion_main!(benches);
