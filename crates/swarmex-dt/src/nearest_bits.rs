@@ -446,7 +446,8 @@ impl<S: TieStore> Wave for Ties<'_, S> {
 /// or a source number plus one (`u8`, `u32`); the default where no source reached the cell. Once tied
 /// cells and sources are cleared, the same values are phase 2's regions.
 pub(crate) trait Kept<S>: Region {
-    /// The source as a set of the tie store's kind: for the default, an empty bit set.
+    /// The source as a set of the tie store's kind; for the default, no source (an empty bit set, or
+    /// `NearestSets`' value for no source).
     fn as_set(self) -> S;
 }
 
