@@ -48,7 +48,9 @@ pub use nearest_sets::NearestSets;
 pub trait NearestLabels {
     /// The nearest source (the lowest-numbered where several tie) and its distance.
     fn first(&self, p: usize) -> Label;
-    /// The second-nearest distance: the nearest again where sources tie, with a second tied source.
+    /// The second-nearest distance: the nearest again where sources tie, with a second tied source;
+    /// elsewhere the nearest other source's, with that source where the kernel keeps it
+    /// ([`NO_SOURCE`] where not: [`NearestBits`] and [`NearestSets`] never keep it).
     fn second(&self, p: usize) -> Label;
     /// Calls `f` with every source tied with the nearest distance beyond the first two.
     fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32));

@@ -411,8 +411,10 @@ fn collect<K: NearestLabels>(targets: &[u32], labels: &K, entries: &mut Vec<Entr
             entries.push(Entry {
                 cell: p as u32,
                 who: f.source,
-                // A second source is named only where it ties with the first.
-                tied: s.source != NO_SOURCE,
+                // A tie is a second source at the nearest distance. (The bit-set and list kernels
+                // name no second source elsewhere, so this holds even where `run_for` gave no
+                // second distance.)
+                tied: s.source != NO_SOURCE && s.dist == f.dist,
                 d1: f.dist,
                 d2: s.dist,
             });
