@@ -629,8 +629,8 @@ pub(crate) struct Seeds<'a> {
 }
 
 impl<'a> Seeds<'a> {
-    /// Starts seeding `d2` (unreached in the regions, marked elsewhere), listing the seeded cells at the start of
-    /// `seeded`, which keeps its length (see [`Seeds::finish`]).
+    /// Starts seeding `d2` (unreached in the regions, marked elsewhere), listing the seeded cells at
+    /// the start of `seeded`, which keeps its length (see [`Seeds::finish`]).
     pub(crate) fn new(d2: &'a mut [u64], seeded: &'a mut Vec<u32>) -> Self {
         // One slot per cell, and one more for the slot written by an offer that lists nothing; what
         // the slots held before is overwritten before it is read.
