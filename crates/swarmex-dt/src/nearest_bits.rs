@@ -166,7 +166,7 @@ pub(crate) fn fits(len: usize, payload: u32) -> bool {
 /// [`fits`]): the raw distance shifted up past `SHIFT` payload bits, and the source below (a bit, or a
 /// number), so that one load and one store serve both. An unreached cell holds the largest distance
 /// and payload 0, and a closed cell is marked ([`CLOSED_MARK`] above payload 0), so that a step reads
-/// no mask byte (see [`Phase1Run::packed`]).
+/// no mask byte (see [`Sweeps::packed`]).
 ///
 /// An offer is a plain `min` of words: it keeps, of the sources at the nearest distance, only the one
 /// with the lowest payload (the lowest-numbered), so a cell ends with the nearest distance and the
@@ -220,9 +220,9 @@ fn kept_number<const SHIFT: u32>(word: u64) -> u64 {
     choose(reached, (word & low_bits(SHIFT)) + 1, 0)
 }
 
-/// What phase 1 and its tie completion run on: the queue and its levels (with the sources listed in
-/// `levels[0]`), the mask, the corner rule and the sources.
-pub(crate) struct Phase1Run<'a> {
+/// What one run of a kernel's sweeps works on: the queue and its levels (with the sources listed in
+/// `levels[0]` for phase 1), the mask, the corner rule and the sources.
+pub(crate) struct Sweeps<'a> {
     pub ring: &'a mut Ring,
     pub levels: &'a mut Vec<Vec<u32>>,
     pub mask: &'a Mask,
@@ -230,7 +230,7 @@ pub(crate) struct Phase1Run<'a> {
     pub sources: &'a [u32],
 }
 
-impl<'a> Phase1Run<'a> {
+impl<'a> Sweeps<'a> {
     /// Returns a run from `sources` with the queue's levels emptied (not dropped: phase 2 fills the
     /// later levels again, into the same allocations) and the sources listed at level 0.
     pub(crate) fn new(
@@ -247,7 +247,7 @@ impl<'a> Phase1Run<'a> {
             level.clear();
         }
         levels[0].extend_from_slice(sources);
-        Phase1Run {
+        Sweeps {
             ring,
             levels,
             mask,
@@ -470,8 +470,8 @@ impl Kept<u64> for u8 {
 pub(crate) struct Seeding {
     pub d2: Vec<u64>,
     /// The cells phase 2's seeds reached, each once: the first `seeds` of `seeded`.
-    pub seeded: Vec<u32>,
-    pub seeds: usize,
+    seeded: Vec<u32>,
+    seeds: usize,
     /// The seeding scan's flags (see [`scan_boundary`]).
     flags: Vec<u8>,
     /// By cell: whether the tie completion queued it (all clear between runs); and the cells it
@@ -491,7 +491,7 @@ impl Seeding {
     /// sources themselves, else the default.
     pub(crate) fn complete<S: TieStore, T: Kept<S::Set>>(
         &mut self,
-        run: &mut Phase1Run<'_>,
+        run: &mut Sweeps<'_>,
         store: &mut S,
         kept: &mut [T],
     ) {
@@ -578,6 +578,27 @@ impl Seeding {
         for &s in run.sources {
             kept[s as usize] = T::default();
         }
+    }
+
+    /// Runs phase 2 over `region` (each cell's [`Region`]) from the seeds [`Seeding::complete`] left,
+    /// with `second`'s stops when there are `targets` (see [`SecondTargets::sweep`]).
+    pub(crate) fn sweep_second<R: Region>(
+        &mut self,
+        run: Sweeps<'_>,
+        second: &mut SecondTargets,
+        region: &[R],
+        targets: Option<&[u32]>,
+    ) {
+        let run = SecondRun {
+            ring: run.ring,
+            mask: run.mask,
+            corner_cutting: run.corner_cutting,
+            levels: run.levels,
+            seeded: &self.seeded[..self.seeds],
+            d2: &mut self.d2,
+            targets,
+        };
+        second.sweep(run, region);
     }
 }
 
@@ -735,7 +756,7 @@ impl Region for u32 {
 
 /// What one run of phase 2 works on, besides the regions: the queue, the mask, the seeds (listed in
 /// `seeded`, already holding their distances in `d2`) and the targets, if any.
-pub(crate) struct SecondRun<'a> {
+struct SecondRun<'a> {
     pub ring: &'a mut Ring,
     pub mask: &'a Mask,
     pub corner_cutting: bool,
@@ -766,7 +787,7 @@ impl SecondTargets {
     /// sources need none, and phase 2 spreads within a region only, so a region is swept only until
     /// its last target has its distance: seeds of a region without targets are not queued, a region's
     /// cells stop spreading once its targets are done, and the run stops when every region is done.
-    pub(crate) fn sweep<R: Region>(&mut self, run: SecondRun<'_>, region: &[R]) {
+    fn sweep<R: Region>(&mut self, run: SecondRun<'_>, region: &[R]) {
         let SecondRun {
             ring,
             mask,
@@ -890,7 +911,7 @@ impl NearestBits {
         let len = mask.len();
         let pack = |payload| !self.no_packing && fits(len, payload);
         self.in_words = sources.len() <= PACKED_SOURCES && pack(TIE_BITS);
-        let mut run = Phase1Run::new(
+        let mut run = Sweeps::new(
             &mut self.ring,
             &mut self.levels,
             mask,
@@ -922,19 +943,12 @@ impl NearestBits {
             };
             self.seeding.complete(&mut run, &mut store, &mut self.kept);
         }
-        let run = SecondRun {
-            ring: &mut self.ring,
-            mask,
-            corner_cutting,
-            levels: &mut self.levels,
-            seeded: &self.seeding.seeded[..self.seeding.seeds],
-            d2: &mut self.seeding.d2,
-            targets,
-        };
         if self.in_words {
-            self.second.sweep(run, &self.kept16);
+            self.seeding
+                .sweep_second(run, &mut self.second, &self.kept16, targets);
         } else {
-            self.second.sweep(run, &self.kept);
+            self.seeding
+                .sweep_second(run, &mut self.second, &self.kept, targets);
         }
     }
 

@@ -3,7 +3,7 @@
 //!
 //! [`NearestBits`]: crate::NearestBits
 
-use crate::nearest_bits::{fits, Beside, Kept, Phase1Run, SecondRun, SecondTargets, Seeding};
+use crate::nearest_bits::{fits, Beside, Kept, SecondTargets, Seeding, Sweeps};
 use crate::sweep::{check_interior, fill_from, unmarked, Ring};
 use crate::{Dist, Label, Mask, NO_SOURCE};
 
@@ -186,7 +186,7 @@ impl NearestSets {
         let len = mask.len();
         self.table.members.clear();
         self.table.lists.clear();
-        let mut run = Phase1Run::new(
+        let mut run = Sweeps::new(
             &mut self.ring,
             &mut self.levels,
             mask,
@@ -219,16 +219,8 @@ impl NearestSets {
             union: |a, b| table.union(a, b),
         };
         self.seeding.complete(&mut run, &mut store, &mut self.kept);
-        let run = SecondRun {
-            ring: &mut self.ring,
-            mask,
-            corner_cutting,
-            levels: &mut self.levels,
-            seeded: &self.seeding.seeded[..self.seeding.seeds],
-            d2: &mut self.seeding.d2,
-            targets,
-        };
-        self.second.sweep(run, &self.kept);
+        self.seeding
+            .sweep_second(run, &mut self.second, &self.kept, targets);
     }
 
     /// Returns the nearest source of padded cell `p` (the lowest-numbered one on a tie) and its distance.
