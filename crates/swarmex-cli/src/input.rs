@@ -6,7 +6,7 @@ use std::path::Path;
 use swarmex_grid::{Grid, Terrain};
 use swarmex_lab::runner::RunMap;
 use swarmex_maps::{Map, MapCell, ReadOptions, Water};
-use swarmex_sim::envs::PaperEnv;
+use swarmex_sim::envs::NamedMap;
 use swarmex_sim::{Config, WaterRule};
 
 /// An error in what the user gave (a file, a flag, a value): exit code 2.
@@ -80,7 +80,7 @@ impl MapArgs {
     pub fn apply(&self, config: &mut Config, map: Option<&Path>) -> Result<()> {
         if let Some(path) = map {
             let mut name = path.to_string_lossy().into_owned();
-            if name.parse::<PaperEnv>().is_ok() {
+            if names_a_generator(&name) {
                 name = format!("./{name}");
             }
             config.map = name;
@@ -90,11 +90,38 @@ impl MapArgs {
     }
 }
 
+/// Whether a name would be read as a shipped or generated map rather than a file.
+fn names_a_generator(name: &str) -> bool {
+    !matches!(NamedMap::parse(name), Ok(None))
+}
+
+/// Checks a shipped map's name or a recipe, for `--env`.
+fn parse_env(name: &str) -> Result<String, String> {
+    match NamedMap::parse(name) {
+        Ok(Some(map)) => Ok(map.name()),
+        Ok(None) => Err(format!(
+            "expected a shipped map ({}) or a recipe such as maze?seed=3&corridor=2; for a map file use --map",
+            shipped_names()
+        )),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// The names of the shipped maps, for messages.
+pub fn shipped_names() -> String {
+    swarmex_sim::envs::BUILTIN_MAPS
+        .iter()
+        .map(|m| m.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The map of a run: a paper environment or a map file, and how the file is resampled.
 #[derive(clap::Args, Debug, Default)]
 pub struct MapChoice {
-    /// A built-in environment of the paper [default: random].
-    #[arg(long, value_parser = ["maze", "random", "empty", "chamber"], conflicts_with = "map")]
+    /// A shipped map (maze, random, empty, chamber, maze-loops, chamber-tree, random-2026) or a generated
+    /// one, e.g. `maze?seed=3&corridor=2` [default: random].
+    #[arg(long, value_name = "NAME", value_parser = parse_env, conflicts_with = "map")]
     pub env: Option<String>,
     /// A map file: MovingAI `.map`, ROS map_server `.yaml`, a `.pgm`/`.png` image, or ASCII `.txt`.
     #[arg(long, value_name = "FILE")]
@@ -195,19 +222,34 @@ pub fn map_key(config: &Config) -> String {
 /// swarmex reads, relative paths from `base`), resampled as the configuration says.
 pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
     let name = config.map.as_str();
-    let map = if let Ok(env) = name.parse::<PaperEnv>() {
-        Map::new(env.shipped().map(|t| match t {
+    let joined = base.join(name);
+    let path = joined.as_path();
+    let named = match NamedMap::parse(name) {
+        // A file whose name looks like a recipe is still read as the file.
+        Err(_) if path.exists() => None,
+        named => named.map_err(|e| bad(format!("map {name:?}: {e}")))?,
+    };
+    let map = if let Some(named) = named {
+        let grid = named
+            .grid()
+            .map_err(|e| bad(format!("map {name:?}: {e}")))?;
+        Map::new(grid.map(|t| match t {
             Terrain::Free => MapCell::Free,
             Terrain::Obstacle => MapCell::Obstacle,
         }))
     } else {
-        let joined = base.join(name);
-        let path = joined.as_path();
         if !path.exists() && !name.contains(['/', '.', '\\']) {
-            return Err(bad(format!(
-                "map {name:?} is neither a built-in environment (maze, random, empty, chamber) nor an \
-                 existing file"
-            )));
+            let why = match name.split_once('?') {
+                Some((env, _)) => format!(
+                    "{env:?} is no environment (maze, random, empty or chamber) to generate from, and no \
+                     such file exists"
+                ),
+                None => format!(
+                    "it is neither a shipped map ({}) nor an existing file",
+                    shipped_names()
+                ),
+            };
+            return Err(bad(format!("map {name:?}: {why}")));
         }
         swarmex_maps::read(path, &read_options(config)).map_err(bad)?
     };

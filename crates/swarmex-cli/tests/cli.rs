@@ -245,10 +245,7 @@ fn bad_maps_are_rejected_with_their_place() {
         ],
         "do not fit the start cluster",
     );
-    rejects(
-        &["run", "--set", "map=office"],
-        "neither a built-in environment",
-    );
+    rejects(&["run", "--set", "map=office"], "neither a shipped map");
 }
 
 #[test]

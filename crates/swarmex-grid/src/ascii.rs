@@ -1,7 +1,8 @@
 //! The plain ASCII map format: one line per row, `#` for an obstacle, `.` for a free cell.
 //!
 //! Every row must have the same length. Lines may end in LF or CRLF; blank lines at the end of the file are
-//! ignored, anywhere else they are a ragged row.
+//! ignored, anywhere else they are a ragged row. Lines that start with `;` before the first row are
+//! comments (swarmex's generated maps say there what made them); errors still count them as lines.
 
 use crate::{CellChar, Grid, Terrain};
 use thiserror::Error;
@@ -60,6 +61,8 @@ pub fn parse_with<T>(
         .split('\n')
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .collect();
+    let comments = lines.iter().take_while(|l| l.starts_with(';')).count();
+    lines.drain(..comments);
     while lines.last().is_some_and(|l| l.is_empty()) {
         lines.pop();
     }
@@ -72,7 +75,7 @@ pub fn parse_with<T>(
         let mut found = 0;
         for (col, ch) in line.chars().enumerate() {
             cells.push(decode(ch).ok_or(AsciiError::BadChar {
-                line: row + 1,
+                line: comments + row + 1,
                 column: col + 1,
                 found: ch,
                 expected,
@@ -81,13 +84,21 @@ pub fn parse_with<T>(
         }
         if found != width {
             return Err(AsciiError::Ragged {
-                line: row + 1,
+                line: comments + row + 1,
                 expected: width,
                 found,
             });
         }
     }
     Ok(Grid::from_vec(width, lines.len(), cells).expect("every row has `width` cells"))
+}
+
+/// Returns the comment lines at the start of an ASCII map, without their `;` and surrounding spaces.
+pub fn comments(text: &str) -> Vec<&str> {
+    text.lines()
+        .take_while(|l| l.starts_with(';'))
+        .map(|l| l[1..].trim())
+        .collect()
 }
 
 /// Writes a grid in the ASCII format, each row ending in LF. `parse(&to_string(g)) == g` for ground truth.
@@ -141,6 +152,21 @@ mod tests {
                 expected: "'#' (obstacle) or '.' (free)",
             })
         );
+        let commented = parse("; made by hand\n;\n###\n#x#\n").unwrap_err();
+        assert!(matches!(
+            commented,
+            AsciiError::BadChar {
+                line: 4,
+                column: 2,
+                ..
+            }
+        ));
+        assert_eq!(parse("; a\n#.\n").unwrap(), parse("#.\n").unwrap());
+        assert_eq!(
+            comments("; one\n;two \n#\n; not a comment\n"),
+            ["one", "two"]
+        );
+        assert_eq!(parse("; only a comment\n"), Err(AsciiError::Empty));
         let msg = parse("#@").unwrap_err().to_string();
         assert!(msg.contains("line 1, column 2"), "{msg}");
     }

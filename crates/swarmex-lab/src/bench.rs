@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 use swarmex_dt::{Dist, DistanceTransform, Mask, OPEN};
 use swarmex_grid::{Components, Grid, Knowledge, Terrain};
-use swarmex_sim::envs::PaperEnv;
+use swarmex_sim::envs::Recipe;
 use swarmex_sim::{
     rng_for, strategy, Config, Kernel, Plan, Report, SimError, Simulation, StartMode, Stream,
     TeamView,
@@ -43,8 +43,17 @@ impl GridKind {
 /// Returns a `side` x `side` ground truth of `kind`, seeded.
 pub fn bench_grid(kind: GridKind, side: usize) -> Grid<Terrain> {
     match kind {
-        GridKind::Empty => PaperEnv::Empty.generate(side, side, 1),
-        GridKind::Maze => PaperEnv::Maze.generate(side, side, 1),
+        // The maze the DT figures were first measured on: swarmex's first Maze (`maze-loops`).
+        GridKind::Empty | GridKind::Maze => {
+            let shape = match kind {
+                GridKind::Maze => "maze?seed=1&corridor=1-3&loops=0.08",
+                _ => "empty?seed=1",
+            };
+            format!("{shape}&width={side}&height={side}")
+                .parse::<Recipe>()
+                .and_then(|r| r.generate())
+                .expect("the bench grids fit every bench size")
+        }
         GridKind::Random => {
             let mut rng = ChaCha8Rng::seed_from_u64(7);
             let mut g = Grid::new(side, side, Terrain::Free);

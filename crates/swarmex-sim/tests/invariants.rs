@@ -319,7 +319,7 @@ fn kernels_agree_on_whole_runs_of_large_teams() {
             kernel: swarmex_sim::Kernel::PerRobot,
             ..two.clone()
         };
-        let map = env.generate(90, 90, 4);
+        let map = env.generate(90, 90, 4).unwrap();
         let a = Simulation::new(map.clone(), &two).unwrap().run();
         let mut b = Simulation::new(map, &per).unwrap().run();
         b.config.kernel = a.config.kernel;
