@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! name = "sensor-range"
-//! maps = ["random", "maps/office.txt"]   # built-in environments or files (relative to this file)
+//! maps = ["random", "maps/office.txt"]   # shipped or generated maps, or files (relative to this file)
 //! robots = [1, 2, 4, 8]                  # or a single number
 //! trials = 50
 //! seed = 1                               # the base seed every run's seeds derive from
@@ -12,8 +12,14 @@
 //! sensor_range = [3, 5, 8]
 //! criterion = "energy"
 //! ```
+//!
+//! A map is a name, as `map = "..."` takes it (a shipped map, a recipe such as `"maze?seed=3&corridor=2"`,
+//! or a file), or a table of generated maps: `{ env = "maze", corridor = [2, 3], instances = 10 }` stands
+//! for one recipe per combination of its values (any generator key, one value or a list) and per seed
+//! from 1 to `instances` (or the seeds `seed` lists), seeds varying fastest.
 
 use serde::{Deserialize, Serialize};
+use swarmex_sim::envs::{NamedMap, PaperEnv, Recipe};
 use swarmex_sim::{Config, ConfigError, StrategyKind};
 use thiserror::Error;
 
@@ -41,6 +47,14 @@ pub enum ExperimentError {
         key: &'static str,
         /// The repeated value.
         value: String,
+    },
+    /// A map name or table that names no map.
+    #[error("maps, entry {entry}: {message}")]
+    Map {
+        /// The entry's position in `maps`, from 1.
+        entry: usize,
+        /// What is wrong.
+        message: String,
     },
     /// Strategies given twice, at the top level and in `[config]`.
     #[error("strategies are given twice: set either `strategies` at the top level or `strategy` in [config]")]
@@ -78,7 +92,7 @@ struct File {
     name: Option<String>,
     description: Option<String>,
     #[serde(default = "default_maps")]
-    maps: Vec<String>,
+    maps: Vec<MapEntry>,
     #[serde(default = "default_robots")]
     robots: OneOrMany,
     #[serde(default = "default_trials")]
@@ -97,8 +111,127 @@ enum OneOrMany {
     Many(Vec<usize>),
 }
 
-fn default_maps() -> Vec<String> {
-    vec!["random".into()]
+/// One entry of `maps`: a name, or a table of generated maps.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum MapEntry {
+    Name(String),
+    Generated(toml::Table),
+}
+
+fn default_maps() -> Vec<MapEntry> {
+    vec![MapEntry::Name("random".into())]
+}
+
+/// Returns the names an entry of `maps` stands for: a shipped or generated map's canonical name, a file's
+/// path as written, or every recipe of a table.
+fn expand_map(entry: usize, map: MapEntry) -> Result<Vec<String>, ExperimentError> {
+    let fail = |message: String| ExperimentError::Map { entry, message };
+    let table = match map {
+        MapEntry::Name(name) => {
+            return match NamedMap::parse(&name) {
+                Ok(Some(named)) => Ok(vec![named.name()]),
+                Ok(None) => Ok(vec![name]),
+                Err(e) => Err(fail(format!("{name:?}: {e}"))),
+            }
+        }
+        MapEntry::Generated(table) => table,
+    };
+    let env: PaperEnv = match table.get("env") {
+        Some(toml::Value::String(name)) => name.parse().map_err(fail)?,
+        Some(other) => {
+            return Err(fail(format!(
+                "env = {other}: expected maze, random, empty or chamber"
+            )))
+        }
+        None => return Err(fail(
+            "a table of generated maps needs env = \"maze\", \"random\", \"empty\" or \"chamber\""
+                .into(),
+        )),
+    };
+    let mut seeds: Option<Vec<String>> = None;
+    let mut lists: Vec<(&'static str, Vec<String>)> = Vec::new();
+    for (key, value) in &table {
+        let values: Vec<&toml::Value> = match value {
+            toml::Value::Array(items) if items.is_empty() => {
+                return Err(fail(format!("{key} has no values")))
+            }
+            toml::Value::Array(items) => items.iter().collect(),
+            one => vec![one],
+        };
+        let texts = values
+            .iter()
+            .map(|v| match v {
+                toml::Value::String(s) => Ok(s.clone()),
+                toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::Boolean(_) => {
+                    Ok(v.to_string())
+                }
+                other => Err(fail(format!(
+                    "{key} = {other}: expected a value or a list of values"
+                ))),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        match key.as_str() {
+            "env" => {}
+            "instances" => {
+                let count = match value {
+                    toml::Value::Integer(n) if *n >= 1 => *n as u64,
+                    other => {
+                        return Err(fail(format!(
+                            "instances = {other}: expected a whole number, 1 or more"
+                        )))
+                    }
+                };
+                if seeds.is_some() {
+                    return Err(fail("give either instances or seed, not both".into()));
+                }
+                seeds = Some((1..=count).map(|s| s.to_string()).collect());
+            }
+            "seed" => {
+                if seeds.is_some() {
+                    return Err(fail("give either instances or seed, not both".into()));
+                }
+                seeds = Some(texts);
+            }
+            other => {
+                let Some(doc) = env.keys().find(|k| k.key == other) else {
+                    let keys: Vec<&str> = env.keys().map(|k| k.key).collect();
+                    return Err(fail(format!(
+                        "{env} has no key {other:?}; its keys are {}, and a table also takes env and instances",
+                        keys.join(", ")
+                    )));
+                };
+                lists.push((doc.key, texts));
+            }
+        }
+    }
+    // Keys in the generator's order, the seed last so that it varies fastest.
+    let order: Vec<&str> = env.keys().map(|k| k.key).collect();
+    lists.sort_by_key(|(k, _)| order.iter().position(|o| o == k));
+    lists.push((
+        "seed",
+        seeds.unwrap_or_else(|| vec![swarmex_sim::envs::DEFAULT_SEED.to_string()]),
+    ));
+    let mut recipes = vec![Recipe::new(env)];
+    for (key, values) in &lists {
+        let mut next = Vec::with_capacity(recipes.len() * values.len());
+        for recipe in &recipes {
+            for value in values {
+                let mut r = recipe.clone();
+                r.set(key, value).map_err(|e| fail(e.to_string()))?;
+                next.push(r);
+            }
+        }
+        recipes = next;
+    }
+    recipes
+        .into_iter()
+        .map(|r| {
+            r.check()
+                .map(|()| r.to_string())
+                .map_err(|e| fail(format!("{r}: {e}")))
+        })
+        .collect()
 }
 fn default_robots() -> OneOrMany {
     OneOrMany::One(4)
@@ -123,7 +256,8 @@ pub struct Experiment {
     pub name: String,
     /// What the experiment is for.
     pub description: String,
-    /// Maps by name, as written (built-in names or file paths).
+    /// Maps by name: shipped and generated maps by their canonical names (tables expanded), files as
+    /// written.
     pub maps: Vec<String>,
     /// Team sizes.
     pub robots: Vec<usize>,
@@ -203,6 +337,10 @@ impl Experiment {
         if file.maps.is_empty() {
             return Err(ExperimentError::Empty("maps"));
         }
+        let mut maps = Vec::new();
+        for (i, entry) in file.maps.into_iter().enumerate() {
+            maps.extend(expand_map(i + 1, entry)?);
+        }
         if robots.is_empty() {
             return Err(ExperimentError::Empty("robots"));
         }
@@ -235,7 +373,7 @@ impl Experiment {
                 None => Ok(()),
             }
         }
-        once("maps", &file.maps)?;
+        once("maps", &maps)?;
         once("robots", &robots)?;
         once(key, &strategies)?;
         let mut base = Config::default();
@@ -283,7 +421,7 @@ impl Experiment {
         Ok(Experiment {
             name: file.name.unwrap_or_else(|| "experiment".into()),
             description: file.description.unwrap_or_default(),
-            maps: file.maps,
+            maps,
             robots,
             trials: file.trials,
             seed: file.seed,
@@ -528,6 +666,56 @@ mod tests {
             Experiment::from_toml(&e.identity()).unwrap().identity(),
             e.identity()
         );
+    }
+
+    #[test]
+    fn tables_of_generated_maps_expand_into_recipes() {
+        let e = Experiment::from_toml(
+            "maps = ['maze?corridor=3&seed=2', { env = 'chamber', doorway = [2, 3], instances = 2 }, 'maze-loops', 'maps/x.txt']",
+        )
+        .unwrap();
+        assert_eq!(
+            e.maps,
+            [
+                "maze?seed=2&corridor=3",
+                "chamber?seed=1&doorway=2",
+                "chamber?seed=2&doorway=2",
+                "chamber?seed=1&doorway=3",
+                "chamber?seed=2&doorway=3",
+                "maze-loops",
+                "maps/x.txt"
+            ]
+        );
+        let tables = Experiment::from_toml(
+            "[[maps]]\nenv = 'random'\ndensity = ['10%', 0.2]\nseed = [7]\n[[maps]]\nenv = 'empty'\n",
+        )
+        .unwrap();
+        assert_eq!(
+            tables.maps,
+            [
+                "random?seed=7&density=0.1",
+                "random?seed=7&density=0.2",
+                "empty?seed=2003"
+            ]
+        );
+        let err = |t: &str| Experiment::from_toml(t).unwrap_err().to_string();
+        assert!(err("maps = [{ env = 'maze', corridor = 0 }]")
+            .starts_with("maps, entry 1: corridor = \"0\": expected a width"));
+        assert!(err("maps = ['empty', { corridor = 2 }]")
+            .contains("entry 2: a table of generated maps needs env"));
+        assert!(
+            err("maps = [{ env = 'maze', doorway = 2 }]").contains("maze has no key \"doorway\"")
+        );
+        assert!(err("maps = [{ env = 'maze', instances = 2, seed = [1] }]")
+            .contains("either instances or seed"));
+        assert!(err("maps = [{ env = 'maze', instances = 0 }]").contains("instances = 0"));
+        assert!(err("maps = [{ env = 'maze', corridor = [] }]").contains("corridor has no values"));
+        assert!(err("maps = [{ env = 'office' }]").contains("unknown environment \"office\""));
+        assert!(err("maps = ['maze?seed=1', { env = 'maze', seed = 1 }]")
+            .contains("maps: maze?seed=1 is listed twice"));
+        assert!(err("maps = ['maze?corridor=0']")
+            .contains("maps, entry 1: \"maze?corridor=0\": corridor"));
+        assert!(err("maps = [{ env = 'maze', corridor = 40 }]").contains("at most 23 wide"));
     }
 
     #[test]

@@ -4,10 +4,14 @@
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`summary`]: means, confidence intervals and efficiencies;
+//! - [`paper`]: the paper's statements of SPEC 10, judged on a study's figures;
+//! - [`families`]: the spread over instances of generated maps, and the shape of a parameter's effect;
 //! - [`bench`](mod@bench): the workloads of `swarmex bench`.
 
 pub mod bench;
 pub mod experiment;
+pub mod families;
+pub mod paper;
 pub mod record;
 pub mod runner;
 pub mod store;

@@ -19,7 +19,18 @@ pub struct Series {
     pub points: Vec<(f64, f64, f64)>,
 }
 
-/// One panel: axes, lines, an optional horizontal reference line.
+/// A shaded band between two curves, such as the 5th-95th percentile range of a family of maps.
+#[derive(Clone, Debug)]
+pub struct Band {
+    /// The legend entry.
+    pub label: String,
+    /// Its colour index into [`crate::PALETTE`] (drawn light).
+    pub colour: usize,
+    /// `(x, low, high)`, in increasing x.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// One panel: axes, lines, bands, an optional horizontal reference line.
 #[derive(Clone, Debug)]
 pub struct Chart {
     /// The title above the panel.
@@ -30,6 +41,8 @@ pub struct Chart {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
+    /// Shaded bands, drawn beneath the lines.
+    pub bands: Vec<Band>,
     /// A dashed grey line at this height, labelled, e.g. 100%.
     pub reference: Option<(f64, String)>,
     /// Where the panel shows its legend, if it does (panels that share lines may leave it to one).
@@ -103,6 +116,12 @@ fn draw<DB: DrawingBackend>(
             .series
             .iter()
             .flat_map(|s| s.points.iter().map(|p| p.0))
+            .chain(
+                chart
+                    .bands
+                    .iter()
+                    .flat_map(|b| b.points.iter().map(|p| p.0)),
+            )
             .filter(|&x| !chart.log_x || x > 0.0);
         let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(x), b.max(x))
@@ -137,6 +156,12 @@ fn draw<DB: DrawingBackend>(
                         .iter()
                         .flat_map(|p| [p.1 - nan0(p.2), p.1 + nan0(p.2)])
                 })
+                .chain(
+                    chart
+                        .bands
+                        .iter()
+                        .flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2])),
+                )
                 .chain(chart.reference.iter().map(|r| r.0));
             let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
                 (a.min(y), b.max(y))
@@ -244,6 +269,27 @@ where
         .label(label.clone())
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], grey.stroke_width(1)));
     }
+    for b in &chart.bands {
+        let c = colour(b.colour);
+        let outline: Vec<(f64, f64)> = b
+            .points
+            .iter()
+            .filter(|p| p.0 > view.x_floor)
+            .map(|p| (p.0, p.2.max(floor)))
+            .chain(
+                b.points
+                    .iter()
+                    .rev()
+                    .filter(|p| p.0 > view.x_floor)
+                    .map(|p| (p.0, p.1.max(floor))),
+            )
+            .collect();
+        ctx.draw_series(std::iter::once(Polygon::new(outline, c.mix(0.18).filled())))?
+            .label(b.label.clone())
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.mix(0.18).filled())
+            });
+    }
     for s in &chart.series {
         let c = colour(s.colour);
         let style = c.stroke_width(2);
@@ -331,11 +377,33 @@ mod tests {
                     points: vec![(1.0, 100.0, f64::NAN), (2.0, 104.0, 2.0), (4.0, 99.0, 2.5)],
                 },
             ],
+            bands: vec![],
             reference: Some((100.0, "100%".into())),
             legend: Some(Corner::LowerLeft),
             log_x: false,
             log_y: false,
         }]
+    }
+
+    #[test]
+    fn bands_are_shaded_beneath_the_lines() {
+        let mut chart = sample().remove(0);
+        chart.bands.push(Band {
+            label: "5th-95th percentile".into(),
+            colour: 2,
+            points: vec![(1.0, 100.0, 100.0), (2.0, 60.0, 140.0), (4.0, 60.0, 140.0)],
+        });
+        let img = png(std::slice::from_ref(&chart), 1, 640, 400);
+        // The band is the palette colour mixed with white; it widens the y axis to 60-140.
+        let image::Rgb([r, g, b]) = crate::robot_colour(2);
+        let light = |c: u8| (255.0 - 0.18 * (255.0 - c as f64)).round() as i32;
+        let near = |p: &image::Rgb<u8>| {
+            (p.0[0] as i32 - light(r)).abs() <= 2
+                && (p.0[1] as i32 - light(g)).abs() <= 2
+                && (p.0[2] as i32 - light(b)).abs() <= 2
+        };
+        assert!(img.pixels().filter(|p| near(p)).count() > 5000);
+        assert!(svg(&[chart], 1, 640, 400).contains("5th-95th percentile"));
     }
 
     #[test]

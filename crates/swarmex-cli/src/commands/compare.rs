@@ -91,8 +91,8 @@ pub fn run(mut args: Args) -> Result<()> {
     }
     let started = std::time::Instant::now();
     let (dir, records) = study::run(&mut experiment, Path::new(""), &args.run)?;
-    let rows = study::write_outputs(&dir, &experiment, &records)?;
-    study::print_summary(&experiment, &rows);
+    let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
+    study::print_summary(&experiment, &summaries);
     println!(
         "\ncompare took {:.1} s; written to {}: runs.csv, summary.csv, summary.md, compare.md, \
          compare-*.svg/png, efficiency-*.svg/png",

@@ -37,8 +37,8 @@ pub fn run(args: Args) -> Result<()> {
         Err(_) => write_atomic(&out.join(IDENTITY_FILE), identity.as_bytes())?,
     }
     store::write_sorted(&out, &experiment, &records).map_err(anyhow::Error::new)?;
-    let rows = study::write_outputs(&out, &experiment, &records)?;
-    study::print_summary(&experiment, &rows);
+    let summaries = study::write_outputs(&out, &experiment, &records, &[])?;
+    study::print_summary(&experiment, &summaries);
     println!(
         "\nmerged {} runs from {} folders into {}",
         records.len(),

@@ -35,8 +35,8 @@ pub fn run(args: Args) -> Result<()> {
         .map(PathBuf::from)
         .unwrap_or_default();
     let (dir, records) = study::run(&mut experiment, &base, &args.run)?;
-    let rows = study::write_outputs(&dir, &experiment, &records)?;
-    study::print_summary(&experiment, &rows);
+    let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
+    study::print_summary(&experiment, &summaries);
     println!("\nwritten to {}", dir.display());
     Ok(())
 }

@@ -1,255 +1,205 @@
-//! What `reproduce`, `sweep` and `merge` share: running an experiment into a results folder, and writing
-//! its summaries and charts.
+//! The charts of a results folder: efficiency against team size (with the spread of a family of maps
+//! as a band), coverage against steps, and the comparison of strategies.
 
-use crate::input::{bad, load_map, map_key};
-use crate::output::write_atomic;
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::collections::hash_map::Entry;
-use std::collections::{HashMap, HashSet};
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::time::Instant;
-use swarmex_lab::store;
-use swarmex_lab::{
-    runner, summarise, Experiment, RunKey, RunRecord, RunSpec, Store, StoreError, SummaryRow,
-};
-use swarmex_render::charts::{self, Chart, Corner, Series};
-use swarmex_sim::StageTimes;
+use std::collections::HashSet;
+use std::path::Path;
+use swarmex_lab::families::{Family, SpreadRow};
+use swarmex_lab::{Experiment, RunRecord, SummaryRow};
+use swarmex_render::charts::{self, Band, Chart, Corner, Series};
+use swarmex_sim::envs::NamedMap;
 
-/// Options of every command that runs an experiment.
-#[derive(clap::Args)]
-pub struct RunArgs {
-    /// The results folder [default: results/<experiment name>].
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Worker threads [default: one per core]. Results do not depend on it.
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=1024))]
-    pub threads: Option<u32>,
-    /// Run only the K-th of N disjoint parts of the run set, e.g. --shard 2/8 (then `swarmex merge`).
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-    pub shard: Option<(usize, usize)>,
-    /// Set an option of every run, e.g. `--set sensor_range=7` (repeatable; not for swept keys). It is
-    /// part of the experiment's identity, so give such a variant its own --out folder.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+use crate::output::write_atomic;
+
+/// The lines of one efficiency chart for one (strategy, swept values) group: time and energy efficiency
+/// per team size, and where the chart has a family behind it, the 5th-95th percentile bands of its
+/// instances.
+struct Lines {
+    label: String,
+    time: Points,
+    energy: Points,
+    bands: Option<Bands>,
 }
 
-impl RunArgs {
-    /// Applies the `--set` overrides to an experiment.
-    pub fn apply(&self, experiment: &mut Experiment) -> Result<()> {
-        for pair in &self.set {
-            let (key, value) = pair
-                .split_once('=')
-                .ok_or_else(|| bad(format!("--set {pair}: expected KEY=VALUE")))?;
-            experiment
-                .set(key.trim(), value.trim())
-                .map_err(|e| bad(format!("--set {pair}: {e}")))?;
-        }
-        Ok(())
+/// A chart's points: `(x, y, half-width of the interval)`, or `(x, low, high)` for a band.
+type Points = Vec<(f64, f64, f64)>;
+
+/// A family's 5th-95th percentile bands of time and energy efficiency.
+struct Bands {
+    time: Points,
+    energy: Points,
+}
+
+/// The bands of a family's spread rows of one group, in percent.
+fn bands_of(spread: &[&SpreadRow]) -> Bands {
+    let band = |f: fn(&SpreadRow) -> Option<swarmex_lab::families::Spread>| {
+        spread
+            .iter()
+            .filter_map(|r| f(r).map(|s| (r.robots as f64, 100.0 * s.p5, 100.0 * s.p95)))
+            .collect()
+    };
+    Bands {
+        time: band(|r| r.time),
+        energy: band(|r| r.energy),
     }
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let err = || format!("expected K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
-    let (k, n) = s.split_once('/').ok_or_else(err)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| err())?,
-        n.trim().parse().map_err(|_| err())?,
-    );
-    if k == 0 || n == 0 || k > n {
-        return Err(err());
-    }
-    Ok((k, n))
-}
-
-/// Store errors are about the user's folders (exit 2), except plain I/O failures (exit 1).
-fn store_error(e: StoreError) -> anyhow::Error {
-    match e {
-        StoreError::Io { .. } => anyhow::Error::new(e),
-        other => bad(other),
+/// Returns the family whose spread rows give a shipped map's chart its band: the family of the shipped
+/// map's recipe (its recipe without the seed).
+fn family_of_shipped(map: &str) -> Option<String> {
+    match NamedMap::parse(map) {
+        Ok(Some(NamedMap::Builtin(b))) => Some(b.recipe().family()),
+        _ => None,
     }
 }
 
-/// Runs what `experiment` still lacks in its results folder, then rewrites runs.csv sorted and writes the
-/// summaries and charts. `base` is the folder that relative map paths are relative to.
-pub fn run(
-    experiment: &mut Experiment,
-    base: &Path,
-    args: &RunArgs,
-) -> Result<(PathBuf, Vec<RunRecord>)> {
-    args.apply(experiment)?;
-    let experiment = &*experiment;
-    // Each distinct map (a file and how it is read) is loaded once, before the results folder is
-    // touched, so that a bad map leaves nothing behind.
-    let mut index: HashMap<String, usize> = HashMap::new();
-    let mut maps = Vec::new();
-    for spec in &experiment.runs() {
-        let key = map_key(&spec.config);
-        if let Entry::Vacant(slot) = index.entry(key) {
-            slot.insert(maps.len());
-            maps.push(load_map(&spec.config, base)?.run_map());
-        }
-    }
-    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("results").join(&experiment.name));
-    let (store, existing) = Store::open(&dir, experiment).map_err(store_error)?;
-    let done: HashSet<_> = existing.iter().map(RunRecord::key).collect();
-    let mut runs = experiment.runs();
-    if let Some((k, n)) = args.shard {
-        runs = swarmex_lab::shard(runs, k, n);
-    }
-    let total = runs.len();
-    runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
-    eprintln!(
-        "{}: {} runs{}, {} already in {}, {} to go",
-        experiment.name,
-        total,
-        args.shard
-            .map(|(k, n)| format!(" in shard {k}/{n}"))
-            .unwrap_or_default(),
-        total - runs.len(),
-        dir.display(),
-        runs.len()
-    );
-    let threads = args
-        .threads
-        .map(|t| t as usize)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let bar = ProgressBar::new(runs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
-            .expect("a valid template"),
-    );
-    let store = Mutex::new(store);
-    let fresh = Mutex::new(Vec::with_capacity(runs.len()));
-    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
-    let times = Mutex::new(StageTimes::default());
-    let started = Instant::now();
-    let result = runner::execute(
-        experiment,
-        &maps,
-        map_of,
-        &runs,
-        threads,
-        |record, spent| {
-            *times.lock().expect("no panics") += spent;
-            if let Err(e) = store
-                .lock()
-                .expect("no panics while holding the lock")
-                .append(&record)
-            {
-                failure.lock().expect("no panics").get_or_insert(e);
-            }
-            fresh.lock().expect("no panics").push(record);
-            bar.inc(1);
-        },
-    );
-    bar.finish_and_clear();
-    let seconds = started.elapsed().as_secs_f64();
-    result.map_err(bad)?;
-    if let Some(e) = failure.into_inner().expect("no panics") {
-        return Err(store_error(e));
-    }
-    let mut records = existing;
-    records.extend(fresh.into_inner().expect("no panics"));
-    store::write_sorted(&dir, experiment, &records).map_err(store_error)?;
-    if !runs.is_empty() {
-        let spent = times.into_inner().expect("no panics");
-        eprintln!(
-            "ran {} runs in {seconds:.2} s on {threads} threads: {:.2} ms per run; {}",
-            runs.len(),
-            1e3 * spent.total().as_secs_f64() / runs.len() as f64,
-            spent.shares()
-        );
-    }
-    Ok((dir, records))
-}
-
-/// Writes summary.csv, summary.md and the efficiency charts into `dir`, and returns the summary rows.
-pub fn write_outputs(
+/// Writes `efficiency-<map>.svg/png` for every map that belongs to no family of several instances, and
+/// `efficiency-<family>.svg/png` for each such family (the mean of its instance means, the 5th-95th
+/// percentile as a band), then `efficiency.svg/png` with all of them. A shipped map's chart gets the band
+/// of its own family where `spread` (this experiment's or another's) holds it.
+pub fn write_efficiency(
     dir: &Path,
     experiment: &Experiment,
-    records: &[RunRecord],
-) -> Result<Vec<SummaryRow>> {
-    let rows = summarise(experiment, records);
-    let write = |name: &str, bytes: &[u8]| write_atomic(&dir.join(name), bytes);
-    write(
-        "summary.csv",
-        swarmex_lab::summary::to_csv(experiment, &rows).as_bytes(),
-    )?;
-    let md = format!(
-        "# {}\n\n{}\n{}",
-        experiment.name,
-        experiment.description,
-        swarmex_lab::summary::to_markdown(experiment, &rows)
-    );
-    write("summary.md", md.as_bytes())?;
+    rows: &[SummaryRow],
+    families: &[&Family],
+    spread: &[&SpreadRow],
+    grouped: &HashSet<String>,
+) -> Result<()> {
+    let mut subjects: Vec<(String, Vec<Lines>)> = Vec::new();
+    for map in experiment.maps.iter().filter(|m| !grouped.contains(*m)) {
+        let family = family_of_shipped(map);
+        let lines = groups_of(rows, map)
+            .into_iter()
+            .map(|(label, points)| {
+                let behind: Vec<&SpreadRow> = spread
+                    .iter()
+                    .copied()
+                    .filter(|s| {
+                        Some(&s.family) == family.as_ref()
+                            && s.strategy == points[0].strategy
+                            && s.values == points[0].values
+                    })
+                    .collect();
+                Lines {
+                    label,
+                    time: points
+                        .iter()
+                        .filter_map(|r| pct(r.robots, r.time_efficiency))
+                        .collect(),
+                    energy: points
+                        .iter()
+                        .filter_map(|r| pct(r.robots, r.energy_efficiency))
+                        .collect(),
+                    bands: (!behind.is_empty()).then(|| bands_of(&behind)),
+                }
+            })
+            .collect();
+        subjects.push((map.clone(), lines));
+    }
+    for family in families {
+        let mut lines: Vec<Lines> = Vec::new();
+        let distinct_strategies = experiment.strategies.len() > 1;
+        for s in spread.iter().filter(|s| s.family == family.name) {
+            let mut parts = Vec::new();
+            if distinct_strategies {
+                parts.push(s.strategy.clone());
+            }
+            parts.extend(s.values.iter().cloned());
+            let label = parts.join(" ");
+            if lines.iter().any(|l| l.label == label) {
+                continue;
+            }
+            let of_group: Vec<&SpreadRow> = spread
+                .iter()
+                .copied()
+                .filter(|r| {
+                    r.family == family.name && r.strategy == s.strategy && r.values == s.values
+                })
+                .collect();
+            let mean = |f: fn(&SpreadRow) -> Option<swarmex_lab::families::Spread>| {
+                of_group
+                    .iter()
+                    .filter_map(|r| f(r).map(|x| (r.robots as f64, 100.0 * x.mean, f64::NAN)))
+                    .collect()
+            };
+            lines.push(Lines {
+                label,
+                time: mean(|r| r.time),
+                energy: mean(|r| r.energy),
+                bands: Some(bands_of(&of_group)),
+            });
+        }
+        let instances = family.maps.len();
+        subjects.push((format!("{} ({instances} instances)", family.name), lines));
+    }
     let mut combined_time = Vec::new();
     let mut combined_energy = Vec::new();
-    for (m, map) in experiment.maps.iter().enumerate() {
+    for (m, (subject, lines)) in subjects.iter().enumerate() {
         let mut series = Vec::new();
-        let groups = groups_of(&rows, map);
-        for (g, (label, points)) in groups.iter().enumerate() {
-            let suffix = if label.is_empty() {
+        let mut bands = Vec::new();
+        for (g, l) in lines.iter().enumerate() {
+            let suffix = if l.label.is_empty() {
                 String::new()
             } else {
-                format!(" {label}")
+                format!(" {}", l.label)
             };
-            let time: Vec<_> = points
-                .iter()
-                .filter_map(|r| pct(r.robots, r.time_efficiency))
-                .collect();
-            let energy: Vec<_> = points
-                .iter()
-                .filter_map(|r| pct(r.robots, r.energy_efficiency))
-                .collect();
             let colour = 2 * g;
             series.push(Series {
                 label: format!("time{suffix}"),
                 colour,
                 dashed: false,
-                points: time.clone(),
+                points: l.time.clone(),
             });
             series.push(Series {
                 label: format!("energy{suffix}"),
                 colour: colour + 1,
                 dashed: true,
-                points: energy.clone(),
+                points: l.energy.clone(),
             });
-            let tag = if groups.len() > 1 {
-                format!("{map}{suffix}")
+            if let Some(b) = &l.bands {
+                bands.push(Band {
+                    label: format!("time{suffix}, family 5th-95th pct."),
+                    colour,
+                    points: b.time.clone(),
+                });
+                bands.push(Band {
+                    label: format!("energy{suffix}, family 5th-95th pct."),
+                    colour: colour + 1,
+                    points: b.energy.clone(),
+                });
+            }
+            let tag = if lines.len() > 1 {
+                format!("{subject}{suffix}")
             } else {
-                map.clone()
+                subject.clone()
             };
-            let c = m * groups.len() + g;
+            let c = m * lines.len() + g;
             combined_time.push(Series {
                 label: tag.clone(),
                 colour: c,
                 dashed: false,
-                points: time,
+                points: l.time.clone(),
             });
             combined_energy.push(Series {
                 label: tag,
                 colour: c,
                 dashed: false,
-                points: energy,
+                points: l.energy.clone(),
             });
         }
         let chart = Chart {
-            title: format!("Efficiency in {map}"),
+            title: format!("Efficiency in {subject}"),
             x_label: "robots".into(),
             y_label: "efficiency (%)".into(),
             series,
+            bands,
             reference: Some((100.0, "100%".into())),
             legend: Some(Corner::LowerLeft),
             log_x: false,
             log_y: false,
         };
-        let stem = file_stem(map);
+        let name = subject.split(" (").next().unwrap_or(subject);
+        let stem = file_stem(name);
         write_chart(dir, &format!("efficiency-{stem}"), &[chart], 1, (720, 480))?;
     }
     let panel = |title: &str, series: Vec<Series>| Chart {
@@ -257,6 +207,7 @@ pub fn write_outputs(
         x_label: "robots".into(),
         y_label: "efficiency (%)".into(),
         series,
+        bands: vec![],
         reference: Some((100.0, "100%".into())),
         legend: Some(Corner::LowerLeft),
         log_x: false,
@@ -266,22 +217,22 @@ pub fn write_outputs(
         panel("Time efficiency", combined_time),
         panel("Energy efficiency", combined_energy),
     ];
-    write_chart(dir, "efficiency", &both, 2, (1280, 480))?;
-    if experiment.strategies.len() > 1 {
-        write_comparison(dir, experiment, &rows)?;
-    }
-    write_coverage(dir, experiment, records)?;
-    Ok(rows)
+    write_chart(dir, "efficiency", &both, 2, (1280, 480))
 }
 
 /// Writes `coverage-<map>.svg/png`: the mean known fraction of R and B against steps. With one strategy,
 /// one panel with a line per team size (and swept values); with several, a panel per team size with a
 /// line per strategy, on a log step axis since their times differ by orders of magnitude.
-fn write_coverage(dir: &Path, experiment: &Experiment, records: &[RunRecord]) -> Result<()> {
+pub fn write_coverage(
+    dir: &Path,
+    experiment: &Experiment,
+    records: &[RunRecord],
+    grouped: &HashSet<String>,
+) -> Result<()> {
     use swarmex_lab::summary::coverage_curves;
     let compare = experiment.strategies.len() > 1;
     let curves = coverage_curves(experiment, records, 240, compare);
-    for map in &experiment.maps {
+    for map in experiment.maps.iter().filter(|m| !grouped.contains(*m)) {
         let here: Vec<_> = curves.iter().filter(|c| c.environment == *map).collect();
         if here.is_empty() {
             continue;
@@ -328,6 +279,7 @@ fn write_coverage(dir: &Path, experiment: &Experiment, records: &[RunRecord]) ->
             x_label: if compare { "steps (log)" } else { "steps" }.into(),
             y_label: "known (% of R ∪ B)".into(),
             series,
+            bands: vec![],
             reference: None,
             legend: legend.then_some(Corner::LowerRight),
             log_x: compare,
@@ -373,7 +325,7 @@ fn write_coverage(dir: &Path, experiment: &Experiment, records: &[RunRecord]) ->
 }
 
 /// Writes `panels` (`columns` to a row, `size` pixels in all) as `<stem>.svg` and `<stem>.png` in `dir`.
-fn write_chart(
+pub fn write_chart(
     dir: &Path,
     stem: &str,
     panels: &[Chart],
@@ -389,7 +341,12 @@ fn write_chart(
 
 /// Writes `compare.md` and, per map, `compare-<map>.svg/png`: each measure against team size, one line per
 /// strategy (and swept values), a strategy keeping its colour in every chart.
-fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result<()> {
+pub fn write_comparison(
+    dir: &Path,
+    experiment: &Experiment,
+    rows: &[SummaryRow],
+    grouped: &HashSet<String>,
+) -> Result<()> {
     use swarmex_lab::summary::{compare_markdown, group_label, METRICS};
     let md = format!(
         "# {}\n\n{}\n{}",
@@ -398,7 +355,7 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
         compare_markdown(experiment, rows)
     );
     write_atomic(&dir.join("compare.md"), md.as_bytes())?;
-    for map in &experiment.maps {
+    for map in experiment.maps.iter().filter(|m| !grouped.contains(*m)) {
         let here: Vec<&SummaryRow> = rows.iter().filter(|r| r.environment == *map).collect();
         let mut labels: Vec<(String, &str)> = Vec::new();
         for r in &here {
@@ -432,6 +389,7 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
                             .collect(),
                     })
                     .collect(),
+                bands: vec![],
                 reference: m.percent_of_lone_robot.then(|| (100.0, "100%".into())),
                 // Efficiency lines start at 100% and fall: their lower left is free for the legend.
                 legend: (k == legend_panel).then_some(Corner::LowerLeft),
@@ -447,7 +405,7 @@ fn write_comparison(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) ->
 
 /// A line's colour: when the lines are one per strategy, the strategy's place among all strategies, so
 /// that it looks the same in every chart; else the line's own place.
-fn colour_of(strategy: &str, line: usize, one_per_strategy: bool) -> usize {
+pub fn colour_of(strategy: &str, line: usize, one_per_strategy: bool) -> usize {
     let place = swarmex_sim::StrategyKind::ALL
         .iter()
         .position(|k| k.name() == strategy);
@@ -458,7 +416,7 @@ fn colour_of(strategy: &str, line: usize, one_per_strategy: bool) -> usize {
 }
 
 /// The summary rows of one map, split by (strategy, swept values), each with a label.
-fn groups_of<'a>(rows: &'a [SummaryRow], map: &str) -> Vec<(String, Vec<&'a SummaryRow>)> {
+pub fn groups_of<'a>(rows: &'a [SummaryRow], map: &str) -> Vec<(String, Vec<&'a SummaryRow>)> {
     let mut groups: Vec<(String, Vec<&SummaryRow>)> = Vec::new();
     let distinct_strategies = rows
         .iter()
@@ -481,15 +439,24 @@ fn groups_of<'a>(rows: &'a [SummaryRow], map: &str) -> Vec<(String, Vec<&'a Summ
     groups
 }
 
-fn pct(robots: usize, e: Option<swarmex_lab::summary::Estimate>) -> Option<(f64, f64, f64)> {
+pub fn pct(robots: usize, e: Option<swarmex_lab::summary::Estimate>) -> Option<(f64, f64, f64)> {
     e.map(|e| (robots as f64, 100.0 * e.mean, 100.0 * e.ci95))
 }
 
-/// A name usable in a file name: the file stem of a map path, or the built-in name.
-fn file_stem(map: &str) -> String {
-    let stem = Path::new(map)
-        .file_stem()
-        .map_or(map.into(), |s| s.to_string_lossy().into_owned());
+/// A name usable in a file name: a shipped map's or a recipe's name (`maze?seed=1&loops=0.1` becomes
+/// `maze_seed_1_loops_0_1`), or the file stem of a map path.
+pub fn file_stem(map: &str) -> String {
+    let generated = map
+        .split('?')
+        .next()
+        .is_some_and(|e| e.parse::<swarmex_sim::envs::PaperEnv>().is_ok());
+    let stem = if generated || NamedMap::parse(map).is_ok_and(|m| m.is_some()) {
+        map.to_string()
+    } else {
+        Path::new(map)
+            .file_stem()
+            .map_or(map.into(), |s| s.to_string_lossy().into_owned())
+    };
     stem.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
@@ -499,17 +466,4 @@ fn file_stem(map: &str) -> String {
             }
         })
         .collect()
-}
-
-/// Prints the summary on standard output: the comparison tables when the experiment has several
-/// strategies, else one table per group.
-pub fn print_summary(experiment: &Experiment, rows: &[SummaryRow]) {
-    if experiment.strategies.len() > 1 {
-        print!(
-            "{}",
-            swarmex_lab::summary::compare_markdown(experiment, rows)
-        );
-    } else {
-        print!("{}", swarmex_lab::summary::to_markdown(experiment, rows));
-    }
 }

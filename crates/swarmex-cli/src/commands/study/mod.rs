@@ -1,0 +1,262 @@
+//! What `reproduce`, `sweep` and `merge` share: running an experiment into a results folder, and writing
+//! its summaries and charts (`charts`), and for families of generated maps the spread over instances and
+//! the shape charts (`families`).
+
+mod charts;
+#[path = "families.rs"]
+mod family_outputs;
+
+use crate::input::{bad, load_map, map_key};
+use crate::output::write_atomic;
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::hash_map::Entry;
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+use swarmex_lab::families::{self, Family, SpreadRow};
+use swarmex_lab::store;
+use swarmex_lab::{
+    runner, summarise, Experiment, RunKey, RunRecord, RunSpec, Store, StoreError, SummaryRow,
+};
+use swarmex_sim::StageTimes;
+
+/// Options of every command that runs an experiment.
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// The results folder [default: results/<experiment name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: one per core]. Results do not depend on it.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Run only the K-th of N disjoint parts of the run set, e.g. --shard 2/8 (then `swarmex merge`).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<(usize, usize)>,
+    /// Set an option of every run, e.g. `--set sensor_range=7` (repeatable; not for swept keys). It is
+    /// part of the experiment's identity, so give such a variant its own --out folder.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl RunArgs {
+    /// Applies the `--set` overrides to an experiment.
+    pub fn apply(&self, experiment: &mut Experiment) -> Result<()> {
+        for pair in &self.set {
+            let (key, value) = pair
+                .split_once('=')
+                .ok_or_else(|| bad(format!("--set {pair}: expected KEY=VALUE")))?;
+            experiment
+                .set(key.trim(), value.trim())
+                .map_err(|e| bad(format!("--set {pair}: {e}")))?;
+        }
+        Ok(())
+    }
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let err = || format!("expected K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
+    let (k, n) = s.split_once('/').ok_or_else(err)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| err())?,
+        n.trim().parse().map_err(|_| err())?,
+    );
+    if k == 0 || n == 0 || k > n {
+        return Err(err());
+    }
+    Ok((k, n))
+}
+
+/// Store errors are about the user's folders (exit 2), except plain I/O failures (exit 1).
+fn store_error(e: StoreError) -> anyhow::Error {
+    match e {
+        StoreError::Io { .. } => anyhow::Error::new(e),
+        other => bad(other),
+    }
+}
+
+/// Runs what `experiment` still lacks in its results folder, then rewrites runs.csv sorted and writes the
+/// summaries and charts. `base` is the folder that relative map paths are relative to.
+pub fn run(
+    experiment: &mut Experiment,
+    base: &Path,
+    args: &RunArgs,
+) -> Result<(PathBuf, Vec<RunRecord>)> {
+    args.apply(experiment)?;
+    let experiment = &*experiment;
+    // Each distinct map (a file and how it is read) is loaded once, before the results folder is
+    // touched, so that a bad map leaves nothing behind.
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut maps = Vec::new();
+    for spec in &experiment.runs() {
+        let key = map_key(&spec.config);
+        if let Entry::Vacant(slot) = index.entry(key) {
+            slot.insert(maps.len());
+            maps.push(load_map(&spec.config, base)?.run_map());
+        }
+    }
+    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("results").join(&experiment.name));
+    let (store, existing) = Store::open(&dir, experiment).map_err(store_error)?;
+    let done: HashSet<_> = existing.iter().map(RunRecord::key).collect();
+    let mut runs = experiment.runs();
+    if let Some((k, n)) = args.shard {
+        runs = swarmex_lab::shard(runs, k, n);
+    }
+    let total = runs.len();
+    runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
+    eprintln!(
+        "{}: {} runs{}, {} already in {}, {} to go",
+        experiment.name,
+        total,
+        args.shard
+            .map(|(k, n)| format!(" in shard {k}/{n}"))
+            .unwrap_or_default(),
+        total - runs.len(),
+        dir.display(),
+        runs.len()
+    );
+    let threads = args
+        .threads
+        .map(|t| t as usize)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let bar = ProgressBar::new(runs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
+            .expect("a valid template"),
+    );
+    let store = Mutex::new(store);
+    let fresh = Mutex::new(Vec::with_capacity(runs.len()));
+    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    let times = Mutex::new(StageTimes::default());
+    let started = Instant::now();
+    let result = runner::execute(
+        experiment,
+        &maps,
+        map_of,
+        &runs,
+        threads,
+        |record, spent| {
+            *times.lock().expect("no panics") += spent;
+            if let Err(e) = store
+                .lock()
+                .expect("no panics while holding the lock")
+                .append(&record)
+            {
+                failure.lock().expect("no panics").get_or_insert(e);
+            }
+            fresh.lock().expect("no panics").push(record);
+            bar.inc(1);
+        },
+    );
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    result.map_err(bad)?;
+    if let Some(e) = failure.into_inner().expect("no panics") {
+        return Err(store_error(e));
+    }
+    let mut records = existing;
+    records.extend(fresh.into_inner().expect("no panics"));
+    store::write_sorted(&dir, experiment, &records).map_err(store_error)?;
+    if !runs.is_empty() {
+        let spent = times.into_inner().expect("no panics");
+        eprintln!(
+            "ran {} runs in {seconds:.2} s on {threads} threads: {:.2} ms per run; {}",
+            runs.len(),
+            1e3 * spent.total().as_secs_f64() / runs.len() as f64,
+            spent.shares()
+        );
+    }
+    Ok((dir, records))
+}
+
+/// What an experiment's summaries hold: a row per map, group and team size, and the spread over the
+/// instances of each family of generated maps.
+pub struct Summaries {
+    /// The summary rows.
+    pub rows: Vec<SummaryRow>,
+    /// The families' spread rows (one instance per family counts too).
+    pub spread: Vec<SpreadRow>,
+    /// The families of several instances, whose maps are reported as one.
+    pub families: Vec<Family>,
+}
+
+/// Writes summary.csv, summary.md, the efficiency, comparison and coverage charts, and for families of
+/// generated maps the spread over instances and the shape charts, into `dir`. `beside` is the spread of
+/// another experiment's families, whose bands the charts of this experiment's shipped maps show.
+pub fn write_outputs(
+    dir: &Path,
+    experiment: &Experiment,
+    records: &[RunRecord],
+    beside: &[SpreadRow],
+) -> Result<Summaries> {
+    let rows = summarise(experiment, records);
+    let write = |name: &str, bytes: &[u8]| write_atomic(&dir.join(name), bytes);
+    write(
+        "summary.csv",
+        swarmex_lab::summary::to_csv(experiment, &rows).as_bytes(),
+    )?;
+    let md = format!(
+        "# {}\n\n{}\n{}",
+        experiment.name,
+        experiment.description,
+        swarmex_lab::summary::to_markdown(experiment, &rows)
+    );
+    write("summary.md", md.as_bytes())?;
+    let all = families::families(&experiment.maps);
+    let spread = families::spread(&all, &rows);
+    let several: Vec<Family> = all.iter().filter(|f| f.maps.len() >= 2).cloned().collect();
+    let grouped: HashSet<String> = several.iter().flat_map(|f| f.maps.clone()).collect();
+    let bands: Vec<&SpreadRow> = spread.iter().chain(beside).collect();
+    let several_refs: Vec<&Family> = several.iter().collect();
+    charts::write_efficiency(dir, experiment, &rows, &several_refs, &bands, &grouped)?;
+    if experiment.strategies.len() > 1 {
+        charts::write_comparison(dir, experiment, &rows, &grouped)?;
+    }
+    charts::write_coverage(dir, experiment, records, &grouped)?;
+    family_outputs::write(dir, &all, &spread)?;
+    Ok(Summaries {
+        rows,
+        spread,
+        families: several,
+    })
+}
+
+/// Prints the summary on standard output: the comparison tables when the experiment has several
+/// strategies, else one table per group; the maps of a family of several instances are printed as the
+/// family's spread instead (each instance's table is in summary.md).
+pub fn print_summary(experiment: &Experiment, summaries: &Summaries) {
+    let grouped: HashSet<&String> = summaries.families.iter().flat_map(|f| &f.maps).collect();
+    let rows: Vec<SummaryRow> = summaries
+        .rows
+        .iter()
+        .filter(|r| !grouped.contains(&r.environment))
+        .cloned()
+        .collect();
+    if !rows.is_empty() {
+        if experiment.strategies.len() > 1 {
+            print!(
+                "{}",
+                swarmex_lab::summary::compare_markdown(experiment, &rows)
+            );
+        } else {
+            print!("{}", swarmex_lab::summary::to_markdown(experiment, &rows));
+        }
+    }
+    let spread: Vec<SpreadRow> = summaries
+        .spread
+        .iter()
+        .filter(|r| summaries.families.iter().any(|f| f.name == r.family))
+        .cloned()
+        .collect();
+    if !spread.is_empty() {
+        print!(
+            "\n## Spread over instances\n{}",
+            families::spread_markdown(&spread)
+        );
+    }
+}
