@@ -49,6 +49,8 @@ pub struct Chart {
     pub legend: Option<Corner>,
     /// A logarithmic x axis. Points at x <= 0 are left out.
     pub log_x: bool,
+    /// The y axis' range, where several panels should share one; `None` fits the data.
+    pub y_range: Option<(f64, f64)>,
     /// A logarithmic y axis, for measures that span orders of magnitude (steps of a random walk beside
     /// a planner's). Values at or below zero are left out, and intervals cut at the axis.
     pub log_y: bool,
@@ -129,10 +131,14 @@ fn draw<DB: DrawingBackend>(
         let (x0, x1) = match (x0.is_finite(), chart.log_x) {
             (false, false) => (0.0, 1.0),
             (false, true) => (1.0, 10.0),
-            (true, false) => (x0 - 0.5, x1 + 0.5),
+            // Whole numbers (team sizes, widths) get half a unit each side; fractions a share of the span.
+            (true, false) if whole_x(chart) || x1 == x0 => (x0 - 0.5, x1 + 0.5),
+            (true, false) => (x0 - 0.08 * (x1 - x0), x1 + 0.08 * (x1 - x0)),
             (true, true) => (x0 / 1.2, x1 * 1.2),
         };
-        let (y0, y1) = if chart.log_y {
+        let (y0, y1) = if let Some(range) = chart.y_range {
+            range
+        } else if chart.log_y {
             let positive = chart
                 .series
                 .iter()
@@ -247,8 +253,8 @@ where
         .x_labels(12)
         .x_label_formatter(&|&x| {
             if (x - x.round()).abs() < 1e-9 {
-                format!("{x:.0}")
-            } else if chart.log_x {
+                format!("{:.0}", x + 0.0)
+            } else if chart.log_x || !whole_x(chart) {
                 number(x)
             } else {
                 String::new()
@@ -337,6 +343,15 @@ where
     Ok(())
 }
 
+/// Whether every x value of the chart is a whole number.
+fn whole_x(chart: &Chart) -> bool {
+    chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .all(|x| (x - x.round()).abs() < 1e-9)
+}
+
 /// An axis label: whole numbers without decimals, others with one.
 fn number(y: f64) -> String {
     if (y - y.round()).abs() < 1e-9 || y.abs() >= 100.0 {
@@ -381,6 +396,7 @@ mod tests {
             reference: Some((100.0, "100%".into())),
             legend: Some(Corner::LowerLeft),
             log_x: false,
+            y_range: None,
             log_y: false,
         }]
     }

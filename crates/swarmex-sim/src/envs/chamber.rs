@@ -24,36 +24,42 @@ pub(crate) const KEYS: [KeyDoc; 6] = [
         default: "3",
         accepts: "1 or more",
         meaning: "rows of rooms (grid layout)",
+        share: false,
     },
     KeyDoc {
         key: "columns",
         default: "3",
         accepts: "1 or more",
         meaning: "rooms per row (grid layout)",
+        share: false,
     },
     KeyDoc {
         key: "doorway",
         default: "3",
         accepts: "1 or more, as the walls allow",
         meaning: "doorway width in cells",
+        share: false,
     },
     KeyDoc {
         key: "doors",
         default: "1",
         accepts: "1 or more, as the walls allow",
         meaning: "doorways in each wall between two rooms (grid layout)",
+        share: false,
     },
     KeyDoc {
         key: "corridor",
         default: "0",
         accepts: "0 (none) or a width",
         meaning: "a corridor this wide between every two rows of rooms (grid layout)",
+        share: false,
     },
     KeyDoc {
         key: "layout",
         default: "grid",
         accepts: "grid or tree",
         meaning: "a grid of rooms, or the recursive division of swarmex's first Chamber",
+        share: false,
     },
 ];
 

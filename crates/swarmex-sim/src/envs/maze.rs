@@ -21,18 +21,21 @@ pub(crate) const KEYS: [KeyDoc; 3] = [
         default: "2-3",
         accepts: "a width W, or a range LO-HI to draw each lane's width from",
         meaning: "corridor width in cells",
+        share: false,
     },
     KeyDoc {
         key: "wall",
         default: "1",
         accepts: "1 or more",
         meaning: "wall thickness in cells",
+        share: false,
     },
     KeyDoc {
         key: "loops",
         default: "0",
         accepts: "0 to 1, or 0% to 100%",
         meaning: "share of the walls left closed by the spanning tree that are opened (0: a tree, no loops)",
+        share: true,
     },
 ];
 

@@ -78,6 +78,8 @@ pub struct KeyDoc {
     pub accepts: &'static str,
     /// What it sets.
     pub meaning: &'static str,
+    /// Whether its value is a share (0 to 1, or a percentage).
+    pub share: bool,
 }
 
 /// One of the paper's environments: a family of maps, each made by its generator.

@@ -20,6 +20,7 @@ pub(crate) const KEYS: [KeyDoc; 2] = [
         default: "0.2",
         accepts: "0 to 0.5, or 0% to 50%",
         meaning: "share of the interior (inside the border) that is obstacle",
+        share: true,
     },
     KeyDoc {
         key: "blocks",
@@ -27,6 +28,7 @@ pub(crate) const KEYS: [KeyDoc; 2] = [
         accepts: "shapes WxH separated by commas",
         meaning:
             "the block shapes, drawn uniformly from the list (repeat one to draw it more often)",
+        share: false,
     },
 ];
 

@@ -25,18 +25,21 @@ pub(crate) const COMMON_KEYS: [KeyDoc; 3] = [
         default: "2003",
         accepts: "a whole number",
         meaning: "the seed of every random choice of the generator",
+        share: false,
     },
     KeyDoc {
         key: "width",
         default: "50",
         accepts: "3 to 4096",
         meaning: "width in cells, the border wall included",
+        share: false,
     },
     KeyDoc {
         key: "height",
         default: "50",
         accepts: "3 to 4096",
         meaning: "height in cells, the border wall included",
+        share: false,
     },
 ];
 

@@ -196,6 +196,7 @@ pub fn write_efficiency(
             reference: Some((100.0, "100%".into())),
             legend: Some(Corner::LowerLeft),
             log_x: false,
+            y_range: None,
             log_y: false,
         };
         let name = subject.split(" (").next().unwrap_or(subject);
@@ -211,6 +212,7 @@ pub fn write_efficiency(
         reference: Some((100.0, "100%".into())),
         legend: Some(Corner::LowerLeft),
         log_x: false,
+        y_range: None,
         log_y: false,
     };
     let both = [
@@ -283,6 +285,7 @@ pub fn write_coverage(
             reference: None,
             legend: legend.then_some(Corner::LowerRight),
             log_x: compare,
+            y_range: None,
             log_y: false,
         };
         let (panels, columns, size) = if compare {
@@ -394,6 +397,7 @@ pub fn write_comparison(
                 // Efficiency lines start at 100% and fall: their lower left is free for the legend.
                 legend: (k == legend_panel).then_some(Corner::LowerLeft),
                 log_x: false,
+                y_range: None,
                 log_y: m.log_scale,
             })
             .collect();

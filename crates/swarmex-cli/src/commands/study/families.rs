@@ -55,8 +55,36 @@ pub fn write(dir: &Path, families: &[Family], spread: &[SpreadRow]) -> Result<()
 fn write_shape(dir: &Path, panels: &[&ShapePanel]) -> Result<()> {
     let first = panels[0];
     let several_strategies = panels.iter().any(|p| p.strategy != first.strategy);
+    // Shares (loops, density) read better in percent.
+    let share = first
+        .env
+        .keys()
+        .find(|k| k.key == first.param)
+        .is_some_and(|k| k.share);
+    let (scale, x_label) = if share {
+        (100.0, format!("{} (%)", first.param))
+    } else {
+        (1.0, first.param.to_string())
+    };
     let mut charts = Vec::new();
     for measure in ["time", "energy"] {
+        // One y range for every panel of a measure, so that panels compare at a glance.
+        let ys: Vec<f64> = panels
+            .iter()
+            .flat_map(|p| &p.lines)
+            .filter(|line| line.robots > 1)
+            .flat_map(|line| &line.points)
+            .filter_map(|p| if measure == "time" { p.time } else { p.energy })
+            .map(|s| 100.0 * s.mean)
+            .chain([100.0])
+            .collect();
+        let (lo, hi) = ys
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| {
+                (a.min(y), b.max(y))
+            });
+        let pad = ((hi - lo) * 0.08).max(1.0);
+        let y_range = Some(((lo - pad).max(0.0), hi + pad));
         for (i, p) in panels.iter().enumerate() {
             let mut context = Vec::new();
             if several_strategies {
@@ -70,7 +98,7 @@ fn write_shape(dir: &Path, panels: &[&ShapePanel]) -> Result<()> {
             } else {
                 format!(", {}", context.join(" "))
             };
-            let series = p
+            let series: Vec<Series> = p
                 .lines
                 .iter()
                 .filter(|line| line.robots > 1)
@@ -84,20 +112,31 @@ fn write_shape(dir: &Path, panels: &[&ShapePanel]) -> Result<()> {
                         .iter()
                         .filter_map(|p| {
                             let s = if measure == "time" { p.time } else { p.energy };
-                            s.map(|s| (p.value, 100.0 * s.mean, f64::NAN))
+                            s.map(|s| (scale * p.value, 100.0 * s.mean, f64::NAN))
                         })
                         .collect(),
                 })
                 .collect();
+            // The legend goes where the lines are not: lower right when they rise, lower left when they fall.
+            let rise: f64 = series
+                .iter()
+                .filter_map(|s: &Series| Some(s.points.last()?.1 - s.points.first()?.1))
+                .sum();
+            let corner = if rise > 0.0 {
+                Corner::LowerRight
+            } else {
+                Corner::LowerLeft
+            };
             charts.push(Chart {
                 title: format!("{} {measure} efficiency{context}", first.env),
-                x_label: first.param.into(),
+                x_label: x_label.clone(),
                 y_label: format!("{measure} efficiency (%)"),
                 series,
                 bands: vec![],
                 reference: Some((100.0, "100%".into())),
-                legend: (i == 0).then_some(Corner::LowerLeft),
+                legend: (i == 0).then_some(corner),
                 log_x: false,
+                y_range,
                 log_y: false,
             });
         }
