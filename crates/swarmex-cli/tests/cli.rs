@@ -192,12 +192,114 @@ fn plan_prints_targets_and_next_steps() {
 #[test]
 fn generate_reproduces_the_shipped_maps() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    for env in ["maze", "random", "empty", "chamber"] {
-        let out = swarmex(&["generate", env]);
-        assert!(out.status.success());
-        let shipped = std::fs::read_to_string(root.join(format!("maps/paper/{env}.txt"))).unwrap();
-        assert_eq!(stdout(&out), shipped, "{env}");
+    for name in [
+        "maze",
+        "random",
+        "empty",
+        "chamber",
+        "maze-loops",
+        "chamber-tree",
+        "random-2026",
+    ] {
+        let shipped = std::fs::read_to_string(root.join(format!("maps/paper/{name}.txt"))).unwrap();
+        assert_eq!(ok(&["generate", name]), shipped, "{name}");
+        // The file's own header gives the command that writes it.
+        let command = shipped
+            .lines()
+            .nth(1)
+            .unwrap()
+            .strip_prefix("; made by: swarmex ")
+            .unwrap();
+        let args: Vec<&str> = command.split(' ').collect();
+        assert_eq!(ok(&args), shipped, "{command}");
     }
+    // A seed and keys change the shipped map's recipe; a recipe names the same map.
+    let five = ok(&["generate", "maze", "--seed", "5", "--set", "corridor=2"]);
+    assert!(
+        five.starts_with("; swarmex map: maze?seed=5&corridor=2\n"),
+        "{five}"
+    );
+    assert_eq!(ok(&["generate", "maze?corridor=2&seed=5"]), five);
+    let small = ok(&[
+        "generate", "chamber", "--width", "30", "--height", "20", "--set", "rows=2",
+    ]);
+    assert_eq!(small.lines().count(), 2 + 20);
+    assert!(small.lines().nth(2).unwrap().len() == 30);
+    let help = ok(&["generate", "--help"]);
+    assert!(
+        help.contains("doorway") && help.contains("density") && help.contains("loops"),
+        "{help}"
+    );
+}
+
+#[test]
+fn generated_maps_run_and_bad_generator_input_is_refused() {
+    let json = ok(&[
+        "run",
+        "--env",
+        "chamber?seed=3&doors=2",
+        "--robots",
+        "3",
+        "--json",
+    ]);
+    let v: Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["complete"], true);
+    assert_eq!(v["config"]["map"], "chamber?seed=3&doors=2");
+    ok(&[
+        "run",
+        "--set",
+        "map=maze?seed=2&corridor=3",
+        "--robots",
+        "2",
+    ]);
+    rejects(
+        &["generate", "maze", "--set", "corridor=0"],
+        "corridor = \"0\": expected a width from 1 to 4094",
+    );
+    rejects(
+        &["generate", "maze", "--width", "2"],
+        "--width 2: width = \"2\": expected a whole number from 3 to 4096",
+    );
+    rejects(
+        &["generate", "maze", "--width", "6"],
+        "corridor = \"2-3\": expected corridors that fit twice across a 6 x 50 map",
+    );
+    rejects(
+        &["generate", "chamber", "--set", "doorway=20"],
+        "at most doorway = 13",
+    );
+    rejects(
+        &["generate", "chamber", "--set", "doorways=2"],
+        "chamber has no key \"doorways\"",
+    );
+    rejects(
+        &["generate", "random", "--set", "density=100%"],
+        "expected a share from 0 to 0.5",
+    );
+    rejects(
+        &["generate", "random", "--set", "density"],
+        "--set density: expected KEY=VALUE",
+    );
+    rejects(
+        &["generate", "office"],
+        "\"office\": expected maze, random, empty or chamber",
+    );
+    rejects(
+        &["generate", "maze?corridor=9&corridor=2"],
+        "corridor is given twice",
+    );
+    rejects(
+        &["run", "--env", "maze?wall=0"],
+        "wall = \"0\": expected a whole number from 1",
+    );
+    rejects(
+        &["run", "--set", "map=chamber?rows=0"],
+        "map \"chamber?rows=0\": rows = \"0\"",
+    );
+    rejects(
+        &["run", "--set", "map=office?rooms=2"],
+        "\"office\" is no environment",
+    );
 }
 
 #[test]

@@ -205,18 +205,101 @@ fn shards_merge_into_the_whole() {
 }
 
 #[test]
-fn reproduce_compares_with_the_paper() {
+fn reproduce_judges_the_papers_statements_and_the_spread_over_instances() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("paper");
-    let text = ok(&["reproduce", "--trials", "1", "--out", out.to_str().unwrap()]);
+    let o = out.to_str().unwrap();
+    let text = ok(&["reproduce", "--trials", "2", "--out", o]);
     assert!(
-        text.contains("| Random, 4 robots, time efficiency | 95% |"),
+        text.contains("| statement | paper | swarmex | holds |"),
         "{text}"
     );
-    assert_eq!(read(&out.join("runs.csv")).lines().count(), 1 + 40);
+    assert!(
+        text.contains("| Random, 4 robots, time efficiency | 95% (within 3 points) | "),
+        "{text}"
+    );
+    // Every statement of SPEC 10 is judged: a verdict in its last column.
+    let judged = text
+        .lines()
+        .filter(|l| l.ends_with("| yes |") || l.ends_with("| **no** |") || l.ends_with("| n/a |"))
+        .count();
+    assert_eq!(judged, 8, "{text}");
+    assert_eq!(read(&out.join("runs.csv")).lines().count(), 1 + 80);
+    assert!(read(&out.join("reference.md")).contains("Maze, 5-10 robots, energy efficiency"));
     for env in ["maze", "random", "empty", "chamber"] {
         assert!(out.join(format!("efficiency-{env}.svg")).exists());
     }
+    assert!(!read(&out.join("efficiency-maze.svg")).contains("5th-95th"));
+    // With instances: the instance study beside it, a count per statement, bands on the shipped charts.
+    let text = ok(&[
+        "reproduce",
+        "--trials",
+        "2",
+        "--instances",
+        "2",
+        "--instance-trials",
+        "2",
+        "--out",
+        o,
+    ]);
+    assert!(
+        text.contains("| holds | holds in instances (of 2) |"),
+        "{text}"
+    );
+    assert!(text.contains("#### maze (family `maze`)"), "{text}");
+    let runs = read(&out.join("instances").join("runs.csv"));
+    assert_eq!(runs.lines().count(), 1 + 4 * 2 * 10 * 2);
+    assert!(runs.contains("\nmaze?seed=2,tang-jarvis,"), "{runs}");
+    assert!(read(&out.join("instances").join("instances.md")).contains("### chamber · tang-jarvis"));
+    assert!(read(&out.join("instances.md")).contains("| robots | time, shipped | time, family |"));
+    assert!(read(&out.join("efficiency-maze.svg")).contains("5th-95th"));
+    assert!(out.join("instances").join("efficiency-maze.svg").exists());
+    assert!(!out
+        .join("instances")
+        .join("efficiency-maze_seed_1.svg")
+        .exists());
+}
+
+#[test]
+fn sweeps_take_tables_of_generated_maps_and_chart_their_parameters() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(
+        tmp.path(),
+        "name = 'shape'\nrobots = [1, 2]\ntrials = 2\n\
+         maps = [{ env = 'chamber', doorway = [2, 3], instances = 2 }, 'maze?corridor=3&seed=4']\n",
+    );
+    let out = tmp.path().join("out");
+    let text = ok(&["sweep", &exp, "--out", out.to_str().unwrap()]);
+    assert!(
+        text.contains("### chamber?doorway=2 · tang-jarvis"),
+        "{text}"
+    );
+    assert!(
+        text.contains("### maze?seed=4&corridor=3 · tang-jarvis"),
+        "{text}"
+    );
+    let runs = read(&out.join("runs.csv"));
+    for map in [
+        "chamber?seed=1&doorway=2",
+        "chamber?seed=2&doorway=3",
+        "maze?seed=4&corridor=3",
+    ] {
+        assert!(runs.contains(&format!("\n{map},")), "{map}");
+    }
+    assert!(
+        read(&out.join("instances.csv")).contains("\"chamber?doorway=3\",tang-jarvis,\"\",2,2,")
+    );
+    let shape = read(&out.join("shape-chamber-doorway.svg"));
+    assert!(shape.contains("chamber energy efficiency") && shape.contains("2 robots"));
+    assert!(out.join("efficiency-chamber_doorway_2.png").exists());
+    assert!(out.join("efficiency-maze_seed_4_corridor_3.png").exists());
+    rejects(
+        &[
+            "sweep",
+            &experiment(tmp.path(), "maps = [{ env = 'maze', corridor = [2, 0] }]\n"),
+        ],
+        "maps, entry 1: corridor = \"0\": expected a width from 1",
+    );
 }
 
 #[test]
