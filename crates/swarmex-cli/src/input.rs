@@ -75,7 +75,7 @@ pub struct MapArgs {
 }
 
 impl MapArgs {
-    /// Applies `--map` (a file, named so that it is never taken for a built-in environment) and the
+    /// Applies `--map` (a file, named so that it is never taken for a shipped or generated map) and the
     /// resampling flags to a configuration.
     pub fn apply(&self, config: &mut Config, map: Option<&Path>) -> Result<()> {
         if let Some(path) = map {
@@ -218,7 +218,7 @@ pub fn map_key(config: &Config) -> String {
     )
 }
 
-/// Loads the map a configuration names (a built-in environment, or a map file in any format
+/// Loads the map a configuration names (a shipped or generated map, or a map file in any format
 /// swarmex reads, relative paths from `base`), resampled as the configuration says.
 pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
     let name = config.map.as_str();

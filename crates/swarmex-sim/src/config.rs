@@ -225,8 +225,9 @@ impl<'de> Deserialize<'de> for Length {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
-    /// The map: a built-in environment (`maze`, `random`, `empty`, `chamber`) or a file path
-    /// (prefix `./` to load a file named like a built-in). Default `random`.
+    /// The map: a shipped map ([`crate::envs::BUILTIN_MAPS`]), a generated one named by its recipe
+    /// (`maze?seed=3&corridor=2`, [`crate::envs::Recipe`]), or a file path (prefix `./` to load a file
+    /// named like one of those). Default `random`.
     pub map: String,
     /// Number of robots. Default 4.
     pub robots: usize,
@@ -594,7 +595,7 @@ impl Config {
             !self.map.is_empty(),
             "map",
             "\"\"",
-            "a built-in name or a file path",
+            "a shipped map, a recipe or a file path",
         )?;
         Ok(())
     }

@@ -10,7 +10,7 @@ use swarmex_sim::StrategyKind;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Maps, comma-separated: built-in environments or map files [default: maze,random,empty,chamber].
+    /// Maps, comma-separated: shipped maps, recipes or map files [default: maze,random,empty,chamber].
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     maps: Vec<String>,
     /// Strategies, comma-separated [default: all of them].

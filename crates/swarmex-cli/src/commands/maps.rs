@@ -23,7 +23,7 @@ enum MapsCommand {
 
 #[derive(clap::Args)]
 struct ShowArgs {
-    /// The map: a built-in environment or a file (.map, .yaml, .pgm, .png, .txt).
+    /// The map: a shipped map, a recipe (`maze?seed=3`) or a file (.map, .yaml, .pgm, .png, .txt).
     #[arg(value_name = "MAP")]
     map: String,
     #[command(flatten)]
@@ -80,8 +80,8 @@ fn show(args: ShowArgs) -> Result<()> {
     if args.png.is_some() {
         check_picture(w, h, args.cell_px.unwrap_or(1))?;
     }
-    let format =
-        Format::from_extension(Path::new(&args.map)).map_or("built-in environment", Format::name);
+    let format = Format::from_extension(Path::new(&args.map))
+        .map_or("shipped or generated map", Format::name);
     print!("{}: {format}, {w} x {h} cells", args.map);
     if let Some(r) = map.resolution {
         print!(
