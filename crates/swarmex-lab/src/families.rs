@@ -85,6 +85,20 @@ impl Spread {
     }
 }
 
+impl Spread {
+    /// The spread of an efficiency in percent, `mean (p5-p95)`, or nothing for none.
+    pub fn percent(spread: Option<Spread>) -> String {
+        spread.map_or(String::new(), |s| {
+            format!(
+                "{:.1} ({:.1}-{:.1})",
+                100.0 * s.mean,
+                100.0 * s.p5,
+                100.0 * s.p95
+            )
+        })
+    }
+}
+
 /// The `q` quantile of sorted values, interpolating linearly between order statistics (R's type 7).
 pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     let h = (sorted.len() - 1) as f64 * q;
@@ -155,15 +169,7 @@ pub fn spread(families: &[Family], rows: &[SummaryRow]) -> Vec<SpreadRow> {
 pub fn spread_markdown(rows: &[SpreadRow]) -> String {
     let mut out = String::new();
     let mut last: Option<(&str, &str, &[String])> = None;
-    let show = |s: Option<Spread>| match s {
-        Some(s) => format!(
-            "{:.1} ({:.1}-{:.1})",
-            100.0 * s.mean,
-            100.0 * s.p5,
-            100.0 * s.p95
-        ),
-        None => String::new(),
-    };
+    let show = Spread::percent;
     for r in rows {
         let key = (r.family.as_str(), r.strategy.as_str(), r.values.as_slice());
         if last != Some(key) {

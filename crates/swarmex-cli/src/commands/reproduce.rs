@@ -173,15 +173,7 @@ fn spread_table(rows: &[SummaryRow], spread: &[SpreadRow]) -> String {
         "### The shipped maps inside their families\n\nThe shipped instance's mean (200 trials) beside the \
          family's: the mean of its instances' means and their 5th-95th percentile, in percent.\n",
     );
-    let show = |s: Option<Spread>| match s {
-        Some(s) => format!(
-            "{:.1} ({:.1}-{:.1})",
-            100.0 * s.mean,
-            100.0 * s.p5,
-            100.0 * s.p95
-        ),
-        None => String::new(),
-    };
+    let show = Spread::percent;
     let mean = |e: Option<swarmex_lab::summary::Estimate>| {
         e.map_or(String::new(), |e| format!("{:.1}", 100.0 * e.mean))
     };
