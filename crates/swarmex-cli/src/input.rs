@@ -138,6 +138,11 @@ impl MapChoice {
     }
 }
 
+/// The strategy names, for `--strategy`'s help and checks.
+pub fn strategy_parser() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(swarmex_sim::StrategyKind::ALL.map(|k| k.name()))
+}
+
 /// The largest picture drawn cell by cell, in pixels (64 Mi: 192 MiB of RGB).
 pub const MAX_PICTURE_PIXELS: u64 = 64 << 20;
 
@@ -245,8 +250,12 @@ pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
                      such file exists"
                 ),
                 None => format!(
-                    "it is neither a shipped map ({}) nor an existing file",
-                    shipped_names()
+                    "it is neither a shipped map ({}) nor an existing file{}",
+                    shipped_names(),
+                    swarmex_sim::suggest::hint(
+                        name,
+                        swarmex_sim::envs::BUILTIN_MAPS.iter().map(|m| m.name)
+                    )
                 ),
             };
             return Err(bad(format!("map {name:?}: {why}")));

@@ -39,7 +39,19 @@ enum Command {
     Generate(commands::generate::Args),
 }
 
+/// Lets a closed pipe end the process quietly, as it does any Unix filter: `swarmex maps show --full
+/// FILE | head` stops when `head` has what it wants, with no error. Rust ignores SIGPIPE, which would
+/// turn every later write to standard output into a panic.
+fn quiet_on_closed_pipes() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to the default before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_on_closed_pipes();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),

@@ -26,9 +26,10 @@ use thiserror::Error;
 /// Why an experiment file is not acceptable.
 #[derive(Debug, Error)]
 pub enum ExperimentError {
-    /// The TOML does not parse or does not fit (the message names line and key).
+    /// The TOML does not parse or does not fit (the message names line and key, and for a mistyped key
+    /// the closest one).
     #[error("{0}")]
-    Toml(#[from] toml::de::Error),
+    Toml(String),
     /// A list that the run set is a product of is empty.
     #[error("empty sweep: `{0}` has no values, so there is nothing to run")]
     Empty(&'static str),
@@ -65,6 +66,18 @@ pub enum ExperimentError {
         /// The key found in `[config]`.
         key: String,
         /// Where it belongs.
+        top: &'static str,
+    },
+    /// An override (`--set`) of a key that is part of the run set, not an option of every run.
+    #[error(
+        "{key} is part of the run set, not an option of every run: it is the experiment's `{top}` (the \
+         top level of an experiment file); `compare` takes --robots and --maps, and `reproduce` runs the \
+         paper's set"
+    )]
+    RunSetKey {
+        /// The key given.
+        key: String,
+        /// The experiment's field that holds it.
         top: &'static str,
     },
     /// An override of a key the experiment sweeps over.
@@ -302,7 +315,23 @@ const TOP_LEVEL: [(&str, &str); 4] = [
 impl Experiment {
     /// Reads and checks an experiment file.
     pub fn from_toml(text: &str) -> Result<Experiment, ExperimentError> {
-        let mut file: File = toml::from_str(text)?;
+        const FIELDS: [&str; 8] = [
+            "name",
+            "description",
+            "maps",
+            "robots",
+            "trials",
+            "seed",
+            "strategies",
+            "config",
+        ];
+        let mut file: File =
+            toml::from_str(text).map_err(|e| {
+                match swarmex_sim::config::toml_error(&e, &FIELDS) {
+                    ConfigError::Toml(message) => ExperimentError::Toml(message),
+                    other => ExperimentError::Toml(other.to_string()),
+                }
+            })?;
         let (names, key) = match (file.strategies.take(), file.config.remove("strategy")) {
             (Some(_), Some(_)) => return Err(ExperimentError::StrategiesTwice),
             (Some(names), None) => (names, "strategies"),
@@ -436,7 +465,7 @@ impl Experiment {
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ExperimentError> {
         let strategy = ("strategy", "strategies");
         if let Some(&(_, top)) = TOP_LEVEL.iter().chain([&strategy]).find(|(k, _)| *k == key) {
-            return Err(ExperimentError::TopLevelKey {
+            return Err(ExperimentError::RunSetKey {
                 key: key.into(),
                 top,
             });
@@ -735,7 +764,7 @@ mod tests {
         let mut e = a.clone();
         assert!(matches!(
             e.set("strategy", "minpos"),
-            Err(ExperimentError::TopLevelKey { .. })
+            Err(ExperimentError::RunSetKey { .. })
         ));
     }
 
@@ -752,7 +781,7 @@ mod tests {
         ));
         assert!(matches!(
             e.set("robots", "4"),
-            Err(ExperimentError::TopLevelKey { .. })
+            Err(ExperimentError::RunSetKey { .. })
         ));
         assert!(matches!(
             e.set("stay_cost", "-1"),
@@ -806,6 +835,7 @@ mod tests {
         assert!(err("[config]\nsensor_range = [3, 'far']").contains("value 1 of the list"));
         assert!(err("[config]\nsensor_range = []").contains("no values"));
         assert!(err("mapz = ['x']").contains("unknown field `mapz`"));
+        assert!(err("mapz = ['x']").contains("(did you mean \"maps\"?)"));
         assert!(err("robots = [0]").contains("robots"));
         assert!(err("trials = 'many'").contains("line 1"));
         assert!(err("maps = ['maze', 'empty', 'maze']").contains("maps: maze is listed twice"));

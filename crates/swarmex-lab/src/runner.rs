@@ -2,6 +2,9 @@
 
 use crate::experiment::{Experiment, RunSpec};
 use crate::record::RunRecord;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use swarmex_grid::{Grid, Terrain};
 use swarmex_sim::{SimError, Simulation, StageTimes};
@@ -31,7 +34,8 @@ pub struct RunMap {
 }
 
 /// Runs `runs` (of `experiment`) on `threads` threads, run `r` on `maps[map_of(r)]`, and hands each
-/// finished run's record, with the wall time of its pipeline stages, to `done`, in the order they finish.
+/// finished run's record, with the wall time of its pipeline stages, to `done`, in the order they finish
+/// (runs start in a fixed shuffled order).
 /// Each run is a pure function of its spec, so results do not depend on the thread count. Stops at the
 /// first run that cannot start.
 pub fn execute(
@@ -46,8 +50,13 @@ pub fn execute(
         .num_threads(threads)
         .build()
         .expect("a thread pool");
+    // A fixed shuffle of the run set: every map and team size is met early, so that the time per run
+    // seen so far foretells the rest (the run set itself is ordered by map and team size). Results do not
+    // depend on the order.
+    let mut order: Vec<&RunSpec> = runs.iter().collect();
+    order.shuffle(&mut ChaCha8Rng::seed_from_u64(0x0053_5741_524d_4558));
     pool.install(|| {
-        runs.par_iter().with_max_len(1).try_for_each(|spec| {
+        order.par_iter().with_max_len(1).try_for_each(|&spec| {
             let failed = |source: SimError| RunError {
                 map: experiment.maps[spec.map].clone(),
                 robots: spec.robots,

@@ -37,6 +37,17 @@ pub enum StoreError {
         /// The folder.
         dir: PathBuf,
     },
+    /// A folder given to `merge` holds another experiment than the first one given.
+    #[error(
+        "{dir} holds results of a different experiment than {first} (their {IDENTITY_FILE} differ): \
+         merge takes the folders of one experiment, such as its shards"
+    )]
+    NotMergeable {
+        /// The folder.
+        dir: PathBuf,
+        /// The first folder given, whose experiment is merged.
+        first: PathBuf,
+    },
     /// A results folder without its identity file.
     #[error("{dir} is not a results folder: it has no {IDENTITY_FILE}")]
     NotResults {
@@ -357,7 +368,10 @@ pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>
             }
         })?;
         if !experiment.same_as(&identity) {
-            return Err(StoreError::Different { dir: dir.clone() });
+            return Err(StoreError::NotMergeable {
+                dir: dir.clone(),
+                first: dirs[0].clone(),
+            });
         }
         let mut records = read_runs(&dir.join(RUNS_FILE), experiment, false)?;
         let coverage_path = dir.join(COVERAGE_FILE);

@@ -85,6 +85,18 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Grid<MapCell>, Probl
         }
         None => return Err(Problem::line(4, "the file ends before the `map` line")),
     }
+    // Every cell is a byte of the file: a header larger than the file is refused before anything is
+    // allocated for it.
+    if width.saturating_mul(height) > bytes.len() as u64 {
+        return Err(Problem::line(
+            2,
+            format!(
+                "the header says {width} x {height} = {} cells, but the whole file is {} bytes",
+                width.saturating_mul(height),
+                bytes.len()
+            ),
+        ));
+    }
     let (width, height) = (width as usize, height as usize);
     let rows = &lines[4..];
     let mut cells = Vec::with_capacity(width * height);
@@ -209,6 +221,34 @@ mod tests {
             err("type octile\nheight 1\nwidth 1\nmop\n.\n").place,
             Place::Line(4)
         );
+    }
+
+    #[test]
+    fn a_header_larger_than_the_file_is_refused_before_allocating() {
+        let huge = ReadOptions {
+            max_cells: u64::MAX,
+            ..ReadOptions::default()
+        };
+        let e = parse(
+            b"type octile\nheight 100000\nwidth 100000\nmap\n....\n",
+            &huge,
+        )
+        .unwrap_err();
+        assert_eq!(e.place, Place::Line(2));
+        assert!(
+            e.message
+                .contains("10000000000 cells, but the whole file is"),
+            "{}",
+            e.message
+        );
+        let e = parse(
+            b"type octile\nheight 18446744073709551615\nwidth 9\nmap\n",
+            &huge,
+        )
+        .unwrap_err();
+        assert!(e.message.contains("but the whole file is"), "{}", e.message);
+        let e = crate::pgm::parse(b"P5\n100000 100000\n65535\n\0\0", &huge).unwrap_err();
+        assert!(e.message.contains("only 3 bytes follow"), "{}", e.message);
     }
 
     #[test]

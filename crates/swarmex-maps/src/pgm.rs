@@ -99,6 +99,19 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Raster, Problem> {
         ));
     }
     check_size(width, height, options, Place::Line(size_line))?;
+    // Every sample takes at least a byte of the file (two for 16-bit binary samples): a header larger
+    // than the file is refused before anything is allocated for it.
+    let least = if !plain && maxval > 255 { 2 } else { 1 };
+    let rest = bytes.len().saturating_sub(header.at) as u64;
+    if width.saturating_mul(height).saturating_mul(least) > rest {
+        return Err(Problem::line(
+            size_line,
+            format!(
+                "the header says {width} x {height} pixels, but only {rest} bytes follow it: the file is \
+                 truncated or its header wrong"
+            ),
+        ));
+    }
     let (width, height) = (width as usize, height as usize);
     let count = width * height;
     let mut samples = Vec::with_capacity(count);

@@ -191,20 +191,28 @@ fn draw<DB: DrawingBackend>(
             floor,
             x_floor: if chart.log_x { 0.0 } else { f64::NEG_INFINITY },
         };
+        // Log axes get their own ticks: plotters' own give one label, or none, on a range within a decade.
+        let log = |a: f64, b: f64| {
+            let (major, light) = log_ticks(a, b);
+            (a..b)
+                .log_scale()
+                .with_key_points(major)
+                .with_light_points(light)
+        };
         match (chart.log_x, chart.log_y) {
             (false, false) => plot(builder.build_cartesian_2d(x0..x1, y0..y1)?, chart, view)?,
             (false, true) => plot(
-                builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())?,
+                builder.build_cartesian_2d(x0..x1, log(y0, y1))?,
                 chart,
                 view,
             )?,
             (true, false) => plot(
-                builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?,
+                builder.build_cartesian_2d(log(x0, x1), y0..y1)?,
                 chart,
                 view,
             )?,
             (true, true) => plot(
-                builder.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?,
+                builder.build_cartesian_2d(log(x0, x1), log(y0, y1))?,
                 chart,
                 view,
             )?,
@@ -343,6 +351,36 @@ where
     Ok(())
 }
 
+/// The labelled ticks of a log axis from `lo` to `hi` (both positive): 1, 2 and 5 times each power of
+/// ten in range, or every whole multiple when that gives fewer than three; and the light grid lines at
+/// every whole multiple.
+fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut every = Vec::new();
+    let mut decade = 10f64.powf(lo.log10().floor());
+    while decade <= hi {
+        for m in 1..=9 {
+            let v = decade * m as f64;
+            if v >= lo && v <= hi {
+                every.push(v);
+            }
+        }
+        decade *= 10.0;
+    }
+    let major: Vec<f64> = every
+        .iter()
+        .copied()
+        .filter(|v| {
+            let m = (v / 10f64.powf(v.log10().floor())).round();
+            m == 1.0 || m == 2.0 || m == 5.0
+        })
+        .collect();
+    if major.len() >= 3 {
+        (major, every)
+    } else {
+        (every.clone(), every)
+    }
+}
+
 /// Whether every x value of the chart is a whole number.
 fn whole_x(chart: &Chart) -> bool {
     chart
@@ -428,6 +466,29 @@ mod tests {
         assert!(text.starts_with("<svg"), "{}", &text[..40]);
         assert!(text.contains("Efficiency in Random"));
         assert!(text.contains(">energy<") || text.contains("energy"));
+    }
+
+    #[test]
+    fn log_axes_label_at_least_three_ticks() {
+        assert_eq!(
+            log_ticks(60.0, 4000.0).0,
+            [100.0, 200.0, 500.0, 1000.0, 2000.0]
+        );
+        assert_eq!(
+            log_ticks(60.0, 300.0).0,
+            [60.0, 70.0, 80.0, 90.0, 100.0, 200.0, 300.0]
+        );
+        assert_eq!(log_ticks(1.0, 1e4).0.len(), 13);
+        // A narrow panel of steps still shows labels on its axis.
+        let mut chart = sample().remove(0);
+        chart.log_y = true;
+        chart.reference = None;
+        chart.series[0].points = vec![(1.0, 70.0, f64::NAN), (2.0, 160.0, f64::NAN)];
+        chart.series[1].points = vec![(1.0, 80.0, f64::NAN), (2.0, 140.0, f64::NAN)];
+        let text = svg(std::slice::from_ref(&chart), 1, 640, 400);
+        for label in ["\n50\n", "\n100\n", "\n200\n"] {
+            assert!(text.contains(label), "{label} on the axis");
+        }
     }
 
     #[test]

@@ -106,7 +106,8 @@ impl std::str::FromStr for StrategyKind {
             .ok_or_else(|| {
                 let names: Vec<&str> = StrategyKind::ALL.iter().map(|k| k.name()).collect();
                 format!(
-                    "unknown strategy {s:?}; the strategies are: {}",
+                    "unknown strategy {s:?}{}; the strategies are: {}",
+                    crate::suggest::hint(s.trim(), names.iter().copied()),
                     names.join(", ")
                 )
             })
@@ -395,14 +396,15 @@ pub const KEYS: &[&str] = &[
 /// Why a configuration is not acceptable.
 #[derive(Debug, Error)]
 pub enum ConfigError {
-    /// The TOML text does not parse or does not fit the struct (the message gives line and column).
+    /// The TOML text does not parse or does not fit the struct (the message gives line and column, and
+    /// for a mistyped key the closest one).
     #[error("{0}")]
-    Toml(#[from] toml::de::Error),
+    Toml(String),
     /// A `KEY=VALUE` override is not of that form.
     #[error("expected KEY=VALUE, got {0:?}")]
     NotKeyValue(String),
     /// An override names a key that does not exist.
-    #[error("unknown key {key:?}; the keys are: {}", KEYS.join(", "))]
+    #[error("unknown key {key:?}{}; the keys are: {}", crate::suggest::hint(key, KEYS.iter().copied()), KEYS.join(", "))]
     UnknownKey {
         /// The key given.
         key: String,
@@ -429,10 +431,26 @@ pub enum ConfigError {
     },
 }
 
+/// A TOML error's message, with the closest of `keys` when it is about an unknown field.
+pub fn toml_error(e: &toml::de::Error, keys: &[&str]) -> ConfigError {
+    let message = e.to_string();
+    let hint = e
+        .message()
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split('`').next())
+        .map(|field| crate::suggest::hint(field, keys.iter().copied()))
+        .unwrap_or_default();
+    if hint.is_empty() {
+        ConfigError::Toml(message)
+    } else {
+        ConfigError::Toml(format!("{}{hint}", message.trim_end()))
+    }
+}
+
 impl Config {
     /// Reads a configuration from TOML text; absent keys keep their defaults, unknown keys are an error.
     pub fn from_toml(text: &str) -> Result<Config, ConfigError> {
-        let config: Config = toml::from_str(text)?;
+        let config: Config = toml::from_str(text).map_err(|e| toml_error(&e, KEYS))?;
         config.validate()?;
         Ok(config)
     }
@@ -701,6 +719,15 @@ mod tests {
             .to_string();
         assert!(e.contains("line 2"), "{e}");
         assert!(e.contains("sensor_rang"), "{e}");
+        assert!(e.contains("(did you mean \"sensor_range\"?)"), "{e}");
+        let mut c = Config::default();
+        let e = c.set_pair("sensor_rnage=4").unwrap_err().to_string();
+        assert!(
+            e.starts_with(
+                "unknown key \"sensor_rnage\" (did you mean \"sensor_range\"?); the keys are"
+            ),
+            "{e}"
+        );
         let e = Config::from_toml("criterion = \"fast\"\n")
             .unwrap_err()
             .to_string();

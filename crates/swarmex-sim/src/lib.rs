@@ -22,6 +22,7 @@ mod sim;
 pub mod snapshot;
 pub mod start;
 pub mod strategy;
+pub mod suggest;
 mod world;
 
 pub use config::{

@@ -1,13 +1,16 @@
-//! `swarmex figures`: the paper's figures 2-9 for any map and moment of a Tang-Jarvis run.
+//! `swarmex figures`: the paper's figures 2-9 for any map and moment of a run: the run drawn with its
+//! strategy (Tang-Jarvis unless `--strategy` says otherwise), the planner's maps always Tang-Jarvis's.
 
-use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
-use crate::output::write_png;
+use crate::input::{
+    apply_flag, bad, check_picture, load_map, strategy_parser, ConfigArgs, LoadedMap, MapChoice,
+};
+use crate::output::{check_folder_writable, write_png};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use swarmex_grid::{Grid, Knowledge};
 use swarmex_render::figures::{self, robot_label, Label, Legend};
 use swarmex_sim::strategy::{self, explain};
-use swarmex_sim::{rng_for, Plan, Simulation, StrategyKind, Stream, TeamView};
+use swarmex_sim::{rng_for, Config, Plan, Simulation, StrategyKind, Stream, TeamView};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -19,6 +22,10 @@ pub struct Args {
     /// Seed of every random choice [default: 0].
     #[arg(long, allow_hyphen_values = true)]
     seed: Option<String>,
+    /// The strategy that runs [default: tang-jarvis]. The Self-Map, Others-Map, candidates and gaps are
+    /// Tang-Jarvis's at that moment, with the target Tang-Jarvis would pick.
+    #[arg(long, value_name = "NAME", value_parser = strategy_parser())]
+    strategy: Option<String>,
     /// The moment drawn: after this many steps (the paper's figure 3 is after 5).
     #[arg(long, default_value_t = 5)]
     at: u64,
@@ -37,13 +44,8 @@ pub fn run(args: Args) -> Result<()> {
     args.map.apply(&mut config)?;
     apply_flag(&mut config, "robots", "robots", Some(args.robots.clone()))?;
     apply_flag(&mut config, "seed", "seed", args.seed.clone())?;
-    if config.strategy != StrategyKind::TangJarvis {
-        return Err(bad(format!(
-            "strategy = {}: the figures show the Tang-Jarvis planner's maps; use `swarmex run --png` \
-             to draw another strategy's run",
-            config.strategy
-        )));
-    }
+    apply_flag(&mut config, "strategy", "strategy", args.strategy.clone())?;
+    check_folder_writable(&args.out)?;
     let loaded = load_map(&config, Path::new(""))?;
     let config = config
         .in_cells(loaded.map.resolution)
@@ -116,7 +118,10 @@ pub fn run(args: Args) -> Result<()> {
     ));
     let img = figures::frame(
         &raster,
-        &format!("Trajectories: {n} robots on {map}, {outcome}"),
+        &format!(
+            "Trajectories: {n} robots ({}) on {map}, {outcome}",
+            config.strategy
+        ),
         &Legend::Keys(keys),
         &labels,
     );
@@ -136,14 +141,24 @@ pub fn run(args: Args) -> Result<()> {
     save("snapshot.png", &img)?;
     written.push("snapshot.png".to_string());
 
-    // Figures 4-9, per robot, with the target the planner picks at this moment.
+    // Figures 4-9, per robot, with the target the Tang-Jarvis planner picks at this moment (whatever
+    // strategy ran).
     let view = TeamView {
         known: &known,
         positions: &positions,
         corner_cutting: config.corner_cutting,
     };
+    let paper = Config {
+        strategy: StrategyKind::TangJarvis,
+        ..config.clone()
+    };
+    let would = if config.strategy == StrategyKind::TangJarvis {
+        "target"
+    } else {
+        "Tang-Jarvis would head for"
+    };
     let mut plans = vec![Plan::default(); n];
-    strategy::from_config(&config).plan(
+    strategy::from_config(&paper).plan(
         &view,
         &mut rng_for(config.seed, Stream::Strategy),
         &mut plans,
@@ -195,7 +210,11 @@ pub fn run(args: Args) -> Result<()> {
                     px,
                     &match plan.target {
                         Some(t) => {
-                            format!("O - S for robot {x}: target ({}, {})", t % width, t / width)
+                            format!(
+                                "O - S for robot {x}: {would} ({}, {})",
+                                t % width,
+                                t / width
+                            )
                         }
                         None => format!("O - S for robot {x}: no candidate, it stays"),
                     },

@@ -1,7 +1,7 @@
 //! `swarmex generate`: a map of one of the paper's environments, made by its seeded generator.
 
 use crate::input::{bad, shipped_names};
-use crate::output::write_atomic;
+use crate::output::{check_writable, write_atomic};
 use anyhow::Result;
 use std::io::Write;
 use std::path::PathBuf;
@@ -98,6 +98,9 @@ fn recipe(args: &Args) -> Result<Recipe> {
 
 pub fn run(args: Args) -> Result<()> {
     let recipe = recipe(&args)?;
+    if let Some(path) = &args.output {
+        check_writable(path)?;
+    }
     let grid = recipe
         .generate()
         .map_err(|e| bad(format!("{recipe}: {e}")))?;

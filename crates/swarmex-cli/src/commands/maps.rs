@@ -1,7 +1,7 @@
 //! `swarmex maps`: look at a map file, and convert it between formats.
 
 use crate::input::{bad, check_picture, load_map, ConfigArgs, LoadedMap, MapArgs};
-use crate::output::write_atomic;
+use crate::output::{check_writable, write_atomic};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 use swarmex_grid::{ascii, Grid};
@@ -74,6 +74,9 @@ fn percent(part: usize, whole: usize) -> f64 {
 }
 
 fn show(args: ShowArgs) -> Result<()> {
+    if let Some(path) = &args.png {
+        check_writable(path)?;
+    }
     let loaded = load(&args.map, &args.resample, &args.config)?;
     let map = &loaded.map;
     let (w, h) = (map.cells.width(), map.cells.height());
@@ -155,6 +158,7 @@ fn convert(args: ConvertArgs) -> Result<()> {
             args.output.display()
         ))
     })?;
+    check_writable(&args.output)?;
     let loaded = load(&args.input, &args.resample, &args.config)?;
     let encoded = encode(&loaded.map, format, &args.output);
     // The image first, so that a YAML never names an image that is not there.

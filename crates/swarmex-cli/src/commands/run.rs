@@ -1,13 +1,15 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
-use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
-use crate::output::{write_atomic, write_png};
+use crate::input::{
+    apply_flag, bad, check_picture, load_map, strategy_parser, ConfigArgs, LoadedMap, MapChoice,
+};
+use crate::output::{check_writable, write_atomic, write_png};
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swarmex_render::animation::{Animation, AnimationOptions};
-use swarmex_sim::{Report, Simulation};
+use swarmex_sim::{Report, Simulation, StrategyKind};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -19,6 +21,9 @@ pub struct Args {
     /// Seed of every random choice [default: 0].
     #[arg(long, allow_hyphen_values = true)]
     seed: Option<String>,
+    /// The exploration strategy (see the README's Strategies) [default: tang-jarvis].
+    #[arg(long, value_name = "NAME", value_parser = strategy_parser())]
+    strategy: Option<String>,
     /// What a robot with no candidate does [default: energy].
     #[arg(long, value_parser = ["energy", "time"])]
     criterion: Option<String>,
@@ -77,11 +82,15 @@ pub fn run(args: Args) -> Result<()> {
     args.map.apply(&mut config)?;
     apply_flag(&mut config, "robots", "robots", args.robots)?;
     apply_flag(&mut config, "seed", "seed", args.seed)?;
+    apply_flag(&mut config, "strategy", "strategy", args.strategy)?;
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
     apply_flag(&mut config, "selection", "selection", args.selection)?;
     apply_flag(&mut config, "kernel", "kernel", args.kernel)?;
     apply_flag(&mut config, "max-steps", "max_steps", args.max_steps)?;
 
+    for path in [&args.png, &args.gif].into_iter().flatten() {
+        check_writable(path)?;
+    }
     let loaded = load_map(&config, Path::new(""))?;
     let (width, height) = (loaded.truth.width(), loaded.truth.height());
     let config = config
@@ -192,13 +201,21 @@ pub fn run(args: Args) -> Result<()> {
 
 fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
     let c = &r.config;
+    // Criterion and selection are the Tang-Jarvis planner's own options.
+    let options = match c.strategy {
+        StrategyKind::TangJarvis => format!(
+            " (criterion {}, selection {})",
+            serde_plain(&c.criterion),
+            serde_plain(&c.selection)
+        ),
+        _ => String::new(),
+    };
     println!(
-        "swarmex run: {} robots on {} ({width}x{height}), seed {}, criterion {}, selection {}",
+        "swarmex run: {} robots on {} ({width}x{height}), seed {}, strategy {}{options}",
         r.robots.len(),
         c.map,
         c.seed,
-        serde_plain(&c.criterion),
-        serde_plain(&c.selection),
+        c.strategy,
     );
     match r.reason {
         None => println!("complete after {} steps", r.steps),

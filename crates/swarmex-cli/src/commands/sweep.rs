@@ -34,7 +34,7 @@ pub fn run(args: Args) -> Result<()> {
         .parent()
         .map(PathBuf::from)
         .unwrap_or_default();
-    let (dir, records) = study::run(&mut experiment, &base, &args.run)?;
+    let (dir, records) = study::run(&mut experiment, &base, Some(&args.experiment), &args.run)?;
     let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
     println!("\nwritten to {}", dir.display());

@@ -35,10 +35,13 @@ use thiserror::Error;
 #[derive(Clone, Debug, PartialEq, Error)]
 pub enum GenError {
     /// A name that is no environment.
-    #[error("unknown environment {0:?}; expected maze, random, empty or chamber")]
-    UnknownEnv(String),
+    #[error("unknown environment {name:?}{}; expected maze, random, empty or chamber", crate::suggest::hint(name, ["maze", "random", "empty", "chamber"]))]
+    UnknownEnv {
+        /// The name given.
+        name: String,
+    },
     /// A key the environment's generator does not take.
-    #[error("{env} has no key {key:?}; its keys are {keys}")]
+    #[error("{env} has no key {key:?}{}; its keys are {keys}", crate::suggest::hint(key, keys.split(", ")))]
     UnknownKey {
         /// The environment.
         env: &'static str,

@@ -269,9 +269,9 @@ impl FromStr for Recipe {
     /// Reads `ENV?key=value&...`, or a bare `ENV` (its defaults); checks every value and the fit.
     fn from_str(text: &str) -> Result<Recipe, GenError> {
         let (name, query) = text.split_once('?').unwrap_or((text, ""));
-        let env: PaperEnv = name
-            .parse()
-            .map_err(|_| GenError::UnknownEnv(name.to_string()))?;
+        let env: PaperEnv = name.parse().map_err(|_| GenError::UnknownEnv {
+            name: name.to_string(),
+        })?;
         let mut recipe = Recipe::new(env);
         let mut seen: Vec<&str> = Vec::new();
         for pair in query.split('&').filter(|p| !p.is_empty()) {

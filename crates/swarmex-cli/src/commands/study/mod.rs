@@ -22,6 +22,81 @@ use swarmex_lab::{
 };
 use swarmex_sim::StageTimes;
 
+/// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
+/// (runs done, elapsed, an estimate of what is left), for logs of batch jobs. Runs are executed in an
+/// order that mixes maps and team sizes (see `runner::execute`), so the estimate holds from the start.
+struct Progress {
+    bar: Option<ProgressBar>,
+    name: String,
+    total: usize,
+    started: Instant,
+    state: Mutex<(usize, Instant)>,
+}
+
+impl Progress {
+    const EVERY: std::time::Duration = std::time::Duration::from_secs(10);
+
+    fn new(name: &str, total: usize) -> Progress {
+        use std::io::IsTerminal;
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(total as u64);
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+                )
+                .expect("a valid template"),
+            );
+            bar
+        });
+        let now = Instant::now();
+        Progress {
+            bar,
+            name: name.into(),
+            total,
+            started: now,
+            state: Mutex::new((0, now)),
+        }
+    }
+
+    fn one_done(&self) {
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+            return;
+        }
+        let mut state = self.state.lock().expect("no panics while holding the lock");
+        state.0 += 1;
+        if state.1.elapsed() >= Self::EVERY && state.0 < self.total {
+            state.1 = Instant::now();
+            let elapsed = self.started.elapsed().as_secs_f64();
+            let left = elapsed / state.0 as f64 * (self.total - state.0) as f64;
+            eprintln!(
+                "{}: {}/{} runs, {} elapsed, about {} left",
+                self.name,
+                state.0,
+                self.total,
+                clock(elapsed),
+                clock(left)
+            );
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Seconds as `1m05s` or `42s`.
+fn clock(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    if s >= 60 {
+        format!("{}m{:02}s", s / 60, s % 60)
+    } else {
+        format!("{s}s")
+    }
+}
+
 /// Options of every command that runs an experiment.
 #[derive(clap::Args)]
 pub struct RunArgs {
@@ -77,10 +152,12 @@ fn store_error(e: StoreError) -> anyhow::Error {
 }
 
 /// Runs what `experiment` still lacks in its results folder, then rewrites runs.csv sorted and writes the
-/// summaries and charts. `base` is the folder that relative map paths are relative to.
+/// summaries and charts. `base` is the folder that relative map paths are relative to, and `file` the
+/// experiment file, which errors about its maps name.
 pub fn run(
     experiment: &mut Experiment,
     base: &Path,
+    file: Option<&Path>,
     args: &RunArgs,
 ) -> Result<(PathBuf, Vec<RunRecord>)> {
     args.apply(experiment)?;
@@ -93,7 +170,11 @@ pub fn run(
         let key = map_key(&spec.config);
         if let Entry::Vacant(slot) = index.entry(key) {
             slot.insert(maps.len());
-            maps.push(load_map(&spec.config, base)?.run_map());
+            let loaded = load_map(&spec.config, base).map_err(|e| match file {
+                Some(f) => bad(format!("experiment file {}: {e:#}", f.display())),
+                None => e,
+            })?;
+            maps.push(loaded.run_map());
         }
     }
     let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
@@ -124,11 +205,7 @@ pub fn run(
         .threads
         .map(|t| t as usize)
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let bar = ProgressBar::new(runs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
-            .expect("a valid template"),
-    );
+    let progress = Progress::new(&experiment.name, runs.len());
     let store = Mutex::new(store);
     let fresh = Mutex::new(Vec::with_capacity(runs.len()));
     let failure: Mutex<Option<StoreError>> = Mutex::new(None);
@@ -150,10 +227,10 @@ pub fn run(
                 failure.lock().expect("no panics").get_or_insert(e);
             }
             fresh.lock().expect("no panics").push(record);
-            bar.inc(1);
+            progress.one_done();
         },
     );
-    bar.finish_and_clear();
+    progress.finish();
     let seconds = started.elapsed().as_secs_f64();
     result.map_err(bad)?;
     if let Some(e) = failure.into_inner().expect("no panics") {

@@ -1,6 +1,6 @@
 //! Golden runs: whole runs with default options (and a few named variants), compared with the reports
-//! recorded in `tests/golden/runs.txt`. A default run's report is a contract: when an issue changes it on
-//! purpose, record the new reports with `SWARMEX_BLESS=1 cargo test -p swarmex-sim --test golden` and say
+//! recorded in `tests/sim/golden/runs.txt`. A default run's report is a contract: when an issue changes it on
+//! purpose, record the new reports with `SWARMEX_BLESS=1 cargo test -p swarmex-sim --test sim golden` and say
 //! so in the change.
 
 use swarmex_sim::envs::BUILTIN_MAPS;
@@ -61,14 +61,14 @@ fn runs() -> Vec<String> {
 
 #[test]
 fn default_runs_give_their_recorded_reports() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/runs.txt");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sim/golden/runs.txt");
     let now = runs();
     if std::env::var_os("SWARMEX_BLESS").is_some() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, now.join("\n") + "\n").unwrap();
         return;
     }
-    let recorded = std::fs::read_to_string(&path).expect("tests/golden/runs.txt is recorded");
+    let recorded = std::fs::read_to_string(&path).expect("tests/sim/golden/runs.txt is recorded");
     let recorded: Vec<&str> = recorded.lines().collect();
     let changed: Vec<String> = now
         .iter()

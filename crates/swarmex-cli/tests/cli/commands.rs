@@ -1,8 +1,6 @@
 //! The `swarmex` binary end to end: outputs, determinism, and the handling of bad input.
 
-mod common;
-
-use common::{ok, rejects, stderr, stdout, swarmex, write};
+use crate::common::{ok, rejects, stderr, stdout, swarmex, write};
 use serde_json::Value;
 use std::path::Path;
 
@@ -558,9 +556,27 @@ fn figures_draws_every_picture_of_a_moment() {
         &["figures", "--env", "empty", "--at", "100000", "--out", o],
         "--at 100000: the run ended after",
     );
+    // Another strategy runs; the planner's maps stay Tang-Jarvis's at that moment.
+    let minpos = dir.path().join("minpos");
+    let text = ok(&[
+        "figures",
+        "--env",
+        "random",
+        "--strategy",
+        "minpos",
+        "--robots",
+        "2",
+        "--out",
+        minpos.to_str().unwrap(),
+    ]);
+    assert!(
+        text.starts_with("10 figures of 2 robots on random"),
+        "{text}"
+    );
+    assert!(minpos.join("gap-B.png").exists());
     rejects(
-        &["figures", "--set", "strategy=minpos", "--out", o],
-        "the figures show the Tang-Jarvis planner's maps",
+        &["figures", "--strategy", "frontier-magic", "--out", o],
+        "invalid value 'frontier-magic' for '--strategy <NAME>'",
     );
     rejects(
         &["figures", "--map", "/nonexistent.map", "--out", o],

@@ -1,9 +1,7 @@
 //! Real maps end to end: every shipped map is explored completely, `maps show` and `maps convert` work,
 //! and bad map files are refused with their place named and exit code 2.
 
-mod common;
-
-use common::{ok, read, rejects, write};
+use crate::common::{ok, read, rejects, write};
 use std::path::{Path, PathBuf};
 
 fn real(name: &str) -> String {

@@ -1,7 +1,5 @@
 //! Helpers shared by the end-to-end tests: run the binary, check its answers.
 
-#![allow(dead_code)]
-
 use std::path::Path;
 use std::process::{Command, Output};
 

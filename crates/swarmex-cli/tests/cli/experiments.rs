@@ -1,9 +1,7 @@
 //! `swarmex sweep`, `reproduce` and `merge` end to end: outputs, determinism across thread counts,
 //! resuming, crash repair, shards, and bad input.
 
-mod common;
-
-use common::{ok, read, rejects, swarmex};
+use crate::common::{ok, read, rejects, swarmex};
 use std::path::Path;
 
 const SMALL: &str =
@@ -11,7 +9,7 @@ const SMALL: &str =
                      [config]\nsensor_range = [4, 6]\n";
 
 fn experiment(dir: &Path, text: &str) -> String {
-    common::write(dir, "exp.toml", text)
+    crate::common::write(dir, "exp.toml", text)
 }
 
 #[test]
@@ -306,7 +304,7 @@ fn sweeps_take_tables_of_generated_maps_and_chart_their_parameters() {
 fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let write = |name: &str, text: &str| common::write(d, name, text);
+    let write = |name: &str, text: &str| crate::common::write(d, name, text);
     rejects(&["sweep", &write("a.toml", "maps = ['empty'\n")], "a.toml");
     rejects(
         &["sweep", &write("b.toml", "mapz = ['empty']\n")],
@@ -370,7 +368,7 @@ fn bad_experiments_are_rejected_and_nothing_is_overwritten() {
     ok(&["sweep", &other, "--out", elsewhere.to_str().unwrap()]);
     rejects(
         &["merge", out.to_str().unwrap(), elsewhere.to_str().unwrap()],
-        "different experiment",
+        "merge takes the folders of one experiment",
     );
     rejects(
         &["merge", d.to_str().unwrap()],
@@ -434,7 +432,7 @@ fn compare_tabulates_strategies_against_team_sizes_and_resumes() {
     }
     // The same command again has nothing to do and gives the same tables.
     let again = swarmex(&args);
-    assert!(common::stderr(&again).contains("0 to go"));
+    assert!(crate::common::stderr(&again).contains("0 to go"));
     assert_eq!(read(&out.join("compare.md")), md);
     assert_eq!(read(&out.join("runs.csv")), runs);
 }
