@@ -65,6 +65,19 @@ pub struct Map {
     pub origin: Option<[f64; 3]>,
 }
 
+/// A rectangle of cells: its top-left cell and its size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Extent {
+    /// The left column.
+    pub x: usize,
+    /// The top row.
+    pub y: usize,
+    /// Columns.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+}
+
 /// How many cells of each kind a map has.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Counts {
@@ -105,6 +118,36 @@ impl Map {
             MapCell::Free => Terrain::Free,
             MapCell::Obstacle | MapCell::Unknown => Terrain::Obstacle,
         })
+    }
+
+    /// Returns the part of the map that it knows (its free and obstacle cells) as a rectangle `margin`
+    /// cells larger on each side, within the map; the whole map when it knows no cell. Scans are often a
+    /// small known island in a large unknown canvas, and pictures are drawn of this part.
+    pub fn extent(&self, margin: usize) -> Extent {
+        let (w, h) = (self.cells.width(), self.cells.height());
+        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+        for (i, c) in self.cells.cells().iter().enumerate() {
+            if *c != MapCell::Unknown {
+                let (x, y) = (i % w, i / w);
+                (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+            }
+        }
+        if x0 == usize::MAX {
+            return Extent {
+                x: 0,
+                y: 0,
+                width: w,
+                height: h,
+            };
+        }
+        let (x0, y0) = (x0.saturating_sub(margin), y0.saturating_sub(margin));
+        let (x1, y1) = ((x1 + margin).min(w - 1), (y1 + margin).min(h - 1));
+        Extent {
+            x: x0,
+            y: y0,
+            width: x1 - x0 + 1,
+            height: y1 - y0 + 1,
+        }
     }
 
     /// Returns the sizes of the connected free components (8-connected, no corner cutting), largest
@@ -507,4 +550,43 @@ pub fn encode(map: &Map, format: Format, path: &Path) -> Encoded {
         }
     };
     Encoded { main, image }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_extent_is_the_known_part_with_a_margin() {
+        let text = "????????\n????????\n??#..???\n??...???\n????????\n";
+        let cells = ascii::parse_with(
+            text,
+            |c| match c {
+                '.' => Some(MapCell::Free),
+                '#' => Some(MapCell::Obstacle),
+                '?' => Some(MapCell::Unknown),
+                _ => None,
+            },
+            "map cells",
+        )
+        .unwrap();
+        let map = Map::new(cells);
+        let e = |margin| {
+            let e = map.extent(margin);
+            (e.x, e.y, e.width, e.height)
+        };
+        assert_eq!(e(0), (2, 2, 3, 2));
+        assert_eq!(e(1), (1, 1, 5, 4));
+        assert_eq!(e(9), (0, 0, 8, 5), "clamped to the map");
+        let unknown = Map::new(Grid::new(4, 3, MapCell::Unknown));
+        assert_eq!(
+            unknown.extent(2),
+            Extent {
+                x: 0,
+                y: 0,
+                width: 4,
+                height: 3
+            }
+        );
+    }
 }

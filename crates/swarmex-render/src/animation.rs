@@ -167,7 +167,7 @@ impl Animation {
             trails: self.trails.clone(),
             known_share,
         };
-        if step % self.every == 0 {
+        if step.is_multiple_of(self.every) {
             let frame = self.frame(&moment);
             self.bytes += frame.buffer.len();
             self.frames.push((step, frame));

@@ -483,9 +483,18 @@ impl Config {
             value: shown.into(),
             reason,
         };
-        let updated: Config = table
-            .try_into()
-            .map_err(|e: toml::de::Error| bad(e.message().trim().to_string()))?;
+        let updated: Config = table.try_into().map_err(|e: toml::de::Error| {
+            let message = e.message().trim().to_string();
+            // serde names the values of an enumeration: suggest the closest to a mistyped one.
+            let hint = message
+                .split_once(", expected one of ")
+                .map(|(_, names)| {
+                    let names: Vec<&str> = names.split(", ").map(|n| n.trim_matches('`')).collect();
+                    crate::suggest::hint(shown.trim(), names)
+                })
+                .unwrap_or_default();
+            bad(format!("{message}{hint}"))
+        })?;
         updated.validate()?;
         *self = updated;
         Ok(())

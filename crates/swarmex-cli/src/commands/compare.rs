@@ -94,10 +94,10 @@ pub fn run(mut args: Args) -> Result<()> {
     let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
     println!(
-        "\ncompare took {:.1} s; written to {}: runs.csv, summary.csv, summary.md, compare.md, \
-         compare-*.svg/png, efficiency-*.svg/png",
+        "\ncompare took {:.1} s; written to {}: {}",
         started.elapsed().as_secs_f64(),
-        dir.display()
+        dir.display(),
+        study::outputs(&dir)?
     );
     Ok(())
 }

@@ -5,7 +5,7 @@ use crate::output::{check_writable, write_atomic};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
 use swarmex_grid::{ascii, Grid};
-use swarmex_maps::{encode, Format, Map};
+use swarmex_maps::{encode, Extent, Format, Map};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -36,9 +36,12 @@ struct ShowArgs {
     /// Also draw the map into this PNG file (free white, obstacles black, unknown grey).
     #[arg(long, value_name = "FILE")]
     png: Option<PathBuf>,
-    /// Pixels per cell in the PNG [default: 1].
+    /// Pixels per cell in the PNG [default: about 500 px on the longer side].
     #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
     cell_px: Option<u32>,
+    /// Draw the whole canvas in the PNG, not only the part the map knows (with a margin of 2 cells).
+    #[arg(long)]
+    no_crop: bool,
 }
 
 #[derive(clap::Args)]
@@ -80,8 +83,12 @@ fn show(args: ShowArgs) -> Result<()> {
     let loaded = load(&args.map, &args.resample, &args.config)?;
     let map = &loaded.map;
     let (w, h) = (map.cells.width(), map.cells.height());
+    let extent = crop(map, args.no_crop);
+    let px = args
+        .cell_px
+        .unwrap_or_else(|| swarmex_render::default_cell_px(extent.width, extent.height));
     if args.png.is_some() {
-        check_picture(w, h, args.cell_px.unwrap_or(1))?;
+        check_picture(extent.width, extent.height, px)?;
     }
     let format = Format::from_extension(Path::new(&args.map))
         .map_or("shipped or generated map", Format::name);
@@ -131,42 +138,86 @@ fn show(args: ShowArgs) -> Result<()> {
         print!("{}", ascii::to_string(&map.downsample(k).cells));
     }
     if let Some(path) = &args.png {
-        let px = args.cell_px.unwrap_or(1) as usize;
-        write_atomic(path, &picture(map, px))?;
-        println!("picture: {}", path.display());
+        write_atomic(path, &picture(map, extent, px as usize))?;
+        let whole = (extent.width, extent.height) == (w, h);
+        println!(
+            "picture: {} ({} x {} px{})",
+            path.display(),
+            extent.width * px as usize,
+            extent.height * px as usize,
+            if whole {
+                String::new()
+            } else {
+                format!(
+                    ", the known part: {} x {} cells from ({}, {})",
+                    extent.width, extent.height, extent.x, extent.y
+                )
+            }
+        );
     }
     Ok(())
 }
 
-/// The map as a grey PNG (map_saver's levels), each cell `px` pixels square.
-fn picture(map: &Map, px: usize) -> Vec<u8> {
+/// The part of a map its pictures show: what it knows, with a margin of 2 cells, or all of it.
+pub fn crop(map: &Map, whole: bool) -> Extent {
+    if whole {
+        Extent {
+            x: 0,
+            y: 0,
+            width: map.cells.width(),
+            height: map.cells.height(),
+        }
+    } else {
+        map.extent(2)
+    }
+}
+
+/// The `extent` of a map as a grey PNG (map_saver's levels), each cell `px` pixels square.
+fn picture(map: &Map, extent: Extent, px: usize) -> Vec<u8> {
     let grey = swarmex_maps::ros::trinary_pixels(&map.cells);
-    let (w, h) = (grey.width(), grey.height());
-    let mut big = Grid::new(w * px, h * px, 0u8);
-    for y in 0..h * px {
-        for x in 0..w * px {
-            big[y * w * px + x] = grey[(y / px) * w + x / px];
+    let w = grey.width();
+    let (ew, eh) = (extent.width, extent.height);
+    let mut big = Grid::new(ew * px, eh * px, 0u8);
+    for y in 0..eh * px {
+        for x in 0..ew * px {
+            big[y * ew * px + x] = grey[(extent.y + y / px) * w + extent.x + x / px];
         }
     }
     swarmex_maps::png::write_grey(&big)
 }
 
-fn convert(args: ConvertArgs) -> Result<()> {
-    let format = Format::from_extension(&args.output).ok_or_else(|| {
+/// The format a map file is written in, by its extension; checks that it can be written.
+pub fn output_format(path: &Path) -> Result<Format> {
+    let format = Format::from_extension(path).ok_or_else(|| {
         bad(format!(
             "{}: cannot tell the format from the extension: expected .map, .yaml, .pgm, .png or .txt",
-            args.output.display()
+            path.display()
         ))
     })?;
-    check_writable(&args.output)?;
+    check_writable(path)?;
+    Ok(format)
+}
+
+/// Writes a map file in `format`, a ROS YAML's image first, so that a YAML never names an image that
+/// is not there. Returns the image's path, if the format has one.
+pub fn write_map(map: &Map, format: Format, path: &Path) -> Result<Option<PathBuf>> {
+    let encoded = encode(map, format, path);
+    let image = match &encoded.image {
+        Some((name, bytes)) => {
+            let image = path.with_file_name(name);
+            write_atomic(&image, bytes)?;
+            Some(image)
+        }
+        None => None,
+    };
+    write_atomic(path, &encoded.main)?;
+    Ok(image)
+}
+
+fn convert(args: ConvertArgs) -> Result<()> {
+    let format = output_format(&args.output)?;
     let loaded = load(&args.input, &args.resample, &args.config)?;
-    let encoded = encode(&loaded.map, format, &args.output);
-    // The image first, so that a YAML never names an image that is not there.
-    if let Some((name, bytes)) = &encoded.image {
-        let image = args.output.with_file_name(name);
-        write_atomic(&image, bytes)?;
-    }
-    write_atomic(&args.output, &encoded.main)?;
+    let image = write_map(&loaded.map, format, &args.output)?;
     let (w, h) = (loaded.map.cells.width(), loaded.map.cells.height());
     let c = loaded.map.counts();
     println!(
@@ -177,8 +228,8 @@ fn convert(args: ConvertArgs) -> Result<()> {
         c.obstacle,
         c.unknown
     );
-    if let Some((name, _)) = &encoded.image {
-        println!("wrote {}", args.output.with_file_name(name).display());
+    if let Some(image) = image {
+        println!("wrote {}", image.display());
     }
     if format == Format::MovingAi && c.unknown > 0 {
         println!(

@@ -7,6 +7,7 @@ use anyhow::Result;
 use std::path::Path;
 use swarmex_lab::families::{Spread, SpreadRow};
 use swarmex_lab::paper::STATEMENTS;
+use swarmex_lab::summary::Estimate;
 use swarmex_lab::{Experiment, SummaryRow, PAPER_EXPERIMENT};
 use swarmex_sim::envs::PaperEnv;
 
@@ -43,22 +44,17 @@ pub fn run(mut args: Args) -> Result<()> {
     study::print_summary(&experiment, &summaries);
     let table = reference_table(&summaries.rows, instances.as_ref());
     println!("\n{table}");
-    let mut written =
-        "runs.csv, summary.csv, summary.md, reference.md, efficiency-*.svg/png".to_string();
+    write_atomic(&dir.join("reference.md"), table.as_bytes())?;
     write_atomic(
-        &dir.join("reference.md"),
-        format!("# SPEC 10, judged\n\n{table}").as_bytes(),
+        &dir.join("efficiency.md"),
+        efficiency_table(&summaries.rows).as_bytes(),
     )?;
     if let Some(i) = &instances {
         let spread = spread_table(&summaries.rows, &i.spread);
         println!("{spread}");
         write_atomic(&dir.join("instances.md"), spread.as_bytes())?;
-        written.push_str(&format!(
-            ", instances.md, and the instance study in {}",
-            dir.join("instances").display()
-        ));
     }
-    println!("\nwritten to {}: {written}", dir.display());
+    println!("\nwritten to {}: {}", dir.display(), study::outputs(&dir)?);
     Ok(())
 }
 
@@ -167,35 +163,86 @@ fn reference_table(rows: &[SummaryRow], instances: Option<&Instances>) -> String
     out
 }
 
-/// Per environment and team size: the shipped instance's efficiencies beside its family's spread.
+/// Per measure, a table with a line per team size (2 and more) and, per environment, the shipped
+/// instance's mean beside its family's spread.
 fn spread_table(rows: &[SummaryRow], spread: &[SpreadRow]) -> String {
     let mut out = String::from(
-        "### The shipped maps inside their families\n\nThe shipped instance's mean (200 trials) beside the \
-         family's: the mean of its instances' means and their 5th-95th percentile, in percent.\n",
+        "### The shipped maps inside their families\n\nThe shipped instance's mean (its trials) beside its \
+         family's: the mean of the instances' means and, in brackets, their 5th-95th percentile, in percent.\n",
     );
-    let show = Spread::percent;
-    let mean = |e: Option<swarmex_lab::summary::Estimate>| {
-        e.map_or(String::new(), |e| format!("{:.1}", 100.0 * e.mean))
-    };
-    for env in PaperEnv::ALL {
-        let family = env.builtin().recipe().family();
-        out.push_str(&format!(
-            "\n#### {env} (family `{family}`)\n\n| robots | time, shipped | time, family | energy, shipped | \
-             energy, family |\n|---:|---:|---:|---:|---:|\n"
-        ));
-        for r in rows.iter().filter(|r| r.environment == env.name()) {
-            let f = spread
-                .iter()
-                .find(|s| s.family == family && s.robots == r.robots && s.values == r.values);
-            out.push_str(&format!(
-                "| {} | {} | {} | {} | {} |\n",
-                r.robots,
-                mean(r.time_efficiency),
-                show(f.and_then(|f| f.time)),
-                mean(r.energy_efficiency),
-                show(f.and_then(|f| f.energy)),
+    let mean = |e: Option<Estimate>| e.map_or(String::new(), |e| format!("{:.1}", 100.0 * e.mean));
+    type Pick = fn(&SummaryRow) -> Option<Estimate>;
+    type PickSpread = fn(&SpreadRow) -> Option<Spread>;
+    let measures: [(&str, Pick, PickSpread); 2] = [
+        ("Energy", |r| r.energy_efficiency, |s| s.energy),
+        ("Time", |r| r.time_efficiency, |s| s.time),
+    ];
+    for (name, of_row, of_spread) in measures {
+        out.push_str(&format!("\n#### {name} efficiency\n\n| robots |"));
+        for env in PaperEnv::ALL {
+            out.push_str(&format!(" {env} shipped | {env} family |"));
+        }
+        out.push_str("\n|---:|");
+        out.push_str(&"---:|---:|".repeat(PaperEnv::ALL.len()));
+        out.push('\n');
+        for n in team_sizes(rows).into_iter().filter(|&n| n > 1) {
+            out.push_str(&format!("| {n} |"));
+            for env in PaperEnv::ALL {
+                let family = env.builtin().recipe().family();
+                let f = spread
+                    .iter()
+                    .find(|s| s.family == family && s.robots == n && s.values.is_empty());
+                out.push_str(&format!(
+                    " {} | {} |",
+                    mean(shipped(rows, env, n).and_then(of_row)),
+                    Spread::percent(f.and_then(of_spread))
+                ));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// The team sizes of the rows, in increasing order.
+fn team_sizes(rows: &[SummaryRow]) -> Vec<usize> {
+    let mut sizes: Vec<usize> = rows.iter().map(|r| r.robots).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    sizes
+}
+
+/// The summary row of a shipped map at a team size.
+fn shipped(rows: &[SummaryRow], env: PaperEnv, robots: usize) -> Option<&SummaryRow> {
+    rows.iter()
+        .find(|r| r.environment == env.name() && r.robots == robots && r.values.is_empty())
+}
+
+/// The efficiencies of the shipped maps in percent: a line per team size, time then energy per
+/// environment.
+fn efficiency_table(rows: &[SummaryRow]) -> String {
+    let mut out = String::from("| robots |");
+    for measure in ["time", "energy"] {
+        for env in PaperEnv::ALL {
+            out.push_str(&format!(" {env} {measure} |"));
+        }
+    }
+    out.push_str("\n|---:|");
+    out.push_str(&"---:|".repeat(2 * PaperEnv::ALL.len()));
+    out.push('\n');
+    let cell =
+        |e: Option<Estimate>| e.map_or(" |".to_string(), |e| format!(" {:.0}% |", 100.0 * e.mean));
+    for n in team_sizes(rows) {
+        out.push_str(&format!("| {n} |"));
+        for env in PaperEnv::ALL {
+            out.push_str(&cell(shipped(rows, env, n).and_then(|r| r.time_efficiency)));
+        }
+        for env in PaperEnv::ALL {
+            out.push_str(&cell(
+                shipped(rows, env, n).and_then(|r| r.energy_efficiency),
             ));
         }
+        out.push('\n');
     }
     out
 }

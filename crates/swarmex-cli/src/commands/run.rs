@@ -8,6 +8,8 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use swarmex_grid::{Grid, Knowledge};
+use swarmex_maps::{Extent, Map, MapCell};
 use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_sim::{Report, Simulation, StrategyKind};
 
@@ -49,6 +51,14 @@ pub struct Args {
     /// 700 / the longer side, from 1 to 10, for the GIF].
     #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
     cell_px: Option<u32>,
+    /// Draw the whole canvas in the PNG, not only the part the map knows (with a margin of 2 cells).
+    #[arg(long)]
+    no_crop: bool,
+    /// Save the shared map at the end (what the robots know; cells never sensed unknown) as a map file,
+    /// in the format of its extension (.yaml with its .pgm, .pgm, .png, .txt; .map has no unknown
+    /// cells); with --max-steps, a partly explored map to plan on (`swarmex plan --map`).
+    #[arg(long, value_name = "FILE")]
+    save_map: Option<PathBuf>,
     /// Animate the run into this GIF file: what is known, each robot with its target and recent trail.
     /// Large maps are drawn at most 800 px on a side, and frames are thinned to keep it under 20 MB.
     #[arg(long, value_name = "FILE")]
@@ -91,16 +101,22 @@ pub fn run(args: Args) -> Result<()> {
     for path in [&args.png, &args.gif].into_iter().flatten() {
         check_writable(path)?;
     }
+    let save_format = match &args.save_map {
+        Some(path) => Some(super::maps::output_format(path)?),
+        None => None,
+    };
     let loaded = load_map(&config, Path::new(""))?;
     let (width, height) = (loaded.truth.width(), loaded.truth.height());
     let config = config
         .in_cells(loaded.map.resolution)
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let extent = super::maps::crop(&loaded.map, args.no_crop);
+    let (map_resolution, map_origin) = (loaded.map.resolution, loaded.map.origin);
     let px = args
         .cell_px
-        .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
+        .unwrap_or_else(|| swarmex_render::default_cell_px(extent.width, extent.height));
     if args.png.is_some() {
-        check_picture(width, height, px)?;
+        check_picture(extent.width, extent.height, px)?;
     }
     let started = Instant::now();
     let LoadedMap {
@@ -154,8 +170,37 @@ pub fn run(args: Args) -> Result<()> {
 
     if let Some(path) = &args.png {
         let world = sim.world();
-        let img = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
+        // Only the part the map knows is drawn: the grids cut to it, the trails' cells renumbered.
+        let cut = |i: usize| {
+            let (x, y) = (i % width, i / width);
+            (y - extent.y) * extent.width + (x - extent.x)
+        };
+        let trails: Vec<Vec<usize>> = trails
+            .iter()
+            .map(|t| t.iter().map(|&i| cut(i)).collect())
+            .collect();
+        let img = swarmex_render::trajectories(
+            &within(&world.truth, extent),
+            &within(&world.known, extent),
+            &trails,
+            px,
+        );
         write_png(path, &img)?;
+    }
+    let mut saved = None;
+    if let (Some(path), Some(format)) = (&args.save_map, save_format) {
+        let known = sim.world().known.map(|k| match k {
+            Knowledge::Unknown => MapCell::Unknown,
+            Knowledge::Free => MapCell::Free,
+            Knowledge::Obstacle => MapCell::Obstacle,
+        });
+        let map = Map {
+            cells: known,
+            resolution: map_resolution,
+            origin: map_origin,
+        };
+        super::maps::write_map(&map, format, path)?;
+        saved = Some(path.display().to_string());
     }
     let mut gif_note = None;
     if let (Some(path), Some(a)) = (&args.gif, animation) {
@@ -194,6 +239,9 @@ pub fn run(args: Args) -> Result<()> {
         }
         if let Some(note) = gif_note {
             println!("{note}");
+        }
+        if let Some(path) = saved {
+            println!("shared map: {path}");
         }
     }
     Ok(())
@@ -246,6 +294,15 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
             robot.energy
         );
     }
+}
+
+/// The cells of `grid` inside `extent`, as a grid of their own.
+fn within<T: Clone>(grid: &Grid<T>, extent: Extent) -> Grid<T> {
+    let cells = (extent.y..extent.y + extent.height)
+        .flat_map(|y| (extent.x..extent.x + extent.width).map(move |x| (x, y)))
+        .map(|(x, y)| grid[grid.index(x, y)].clone())
+        .collect();
+    Grid::from_vec(extent.width, extent.height, cells).expect("the extent lies within the grid")
 }
 
 /// The serde name of a unit enum value, e.g. `max-gap`.

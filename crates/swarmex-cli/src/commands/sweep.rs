@@ -37,6 +37,6 @@ pub fn run(args: Args) -> Result<()> {
     let (dir, records) = study::run(&mut experiment, &base, Some(&args.experiment), &args.run)?;
     let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
-    println!("\nwritten to {}", dir.display());
+    println!("\nwritten to {}: {}", dir.display(), study::outputs(&dir)?);
     Ok(())
 }

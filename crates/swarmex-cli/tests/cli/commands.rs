@@ -504,7 +504,10 @@ fn run_animates_into_a_gif() {
         "run", "--env", "random", "--robots", "4", "--gif", p, "--every", "5", "--fps", "4",
     ]);
     let frames = gif_frames(&path);
-    assert_eq!(frames.len(), steps / 5 + 1 + usize::from(steps % 5 != 0));
+    assert_eq!(
+        frames.len(),
+        steps / 5 + 1 + usize::from(!steps.is_multiple_of(5))
+    );
     assert_eq!(frames[0].0, 25);
     assert!(
         text.contains(&format!(
@@ -637,4 +640,242 @@ fn bench_prints_its_tables() {
         "--quick skips the whole run"
     );
     rejects(&["bench", "--robots", "0"], "--robots 0");
+}
+
+#[test]
+fn unwritable_outputs_fail_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let nowhere = dir.path().join("missing-dir");
+    // A run of 200,000 steps would take long: the check comes first, so this returns at once.
+    let started = std::time::Instant::now();
+    for args in [
+        vec![
+            "run",
+            "--env",
+            "maze",
+            "--robots",
+            "1",
+            "--max-steps",
+            "200000",
+            "--gif",
+        ],
+        vec!["run", "--env", "maze", "--robots", "1", "--save-map"],
+        vec!["maps", "show", "maze", "--png"],
+        vec!["generate", "maze", "-o"],
+    ] {
+        let target = nowhere.join("x.png");
+        let mut args = args.clone();
+        args.push(target.to_str().unwrap());
+        let out = swarmex(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(
+            stderr(&out).contains("cannot write"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+        assert!(stdout(&out).is_empty(), "{args:?}: nothing ran");
+    }
+    assert!(started.elapsed().as_secs() < 30);
+    let out = swarmex(&[
+        "figures",
+        "--out",
+        dir.path().join("f").join("x").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "figures creates its folders: {}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::io::{BufRead, BufReader};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for args in [
+        vec!["maps", "show", "--full"],
+        vec!["generate", "maze", "--width", "2000", "--height", "2000"],
+    ] {
+        let mut args: Vec<String> = args.into_iter().map(String::from).collect();
+        if args[0] == "maps" {
+            args.push(
+                root.join("maps/real/den520d.map")
+                    .to_string_lossy()
+                    .into_owned(),
+            );
+        }
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_swarmex"))
+            .args(&args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+        assert!(lines.next().is_some() && lines.next().is_some());
+        drop(lines);
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args:?}: {err}"
+        );
+        #[cfg(unix)]
+        {
+            use std::os::unix::process::ExitStatusExt;
+            assert!(
+                out.status.success() || out.status.signal() == Some(libc_sigpipe()),
+                "{args:?}: {:?}",
+                out.status
+            );
+        }
+    }
+}
+
+/// SIGPIPE's number on Linux and the BSDs.
+#[cfg(unix)]
+fn libc_sigpipe() -> i32 {
+    13
+}
+
+#[test]
+fn run_names_its_strategy_and_crops_its_picture() {
+    let text = ok(&["run", "--strategy", "minpos", "--robots", "3"]);
+    let header = text.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "swarmex run: 3 robots on random (50x50), seed 0, strategy minpos"
+    );
+    let tj = ok(&["run", "--robots", "3"]);
+    assert!(tj.starts_with("swarmex run: 3 robots on random (50x50), seed 0, strategy tang-jarvis (criterion energy, selection max-gap)"), "{tj}");
+    rejects(
+        &["run", "--strategy", "minpoz"],
+        "invalid value 'minpoz' for '--strategy <NAME>'",
+    );
+    // A scan is a known island in an unknown canvas: the picture shows the island, readable.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = tempfile::tempdir().unwrap();
+    let map = root.join("maps/real/tb3_sandbox.yaml");
+    let map = map.to_str().unwrap();
+    let png = dir.path().join("tb3.png");
+    let full = dir.path().join("full.png");
+    let p = png.to_str().unwrap();
+    let f = full.to_str().unwrap();
+    let run = [
+        "run",
+        "--map",
+        map,
+        "--cell-size",
+        "0.2",
+        "--robots",
+        "2",
+        "--cell-px",
+        "5",
+    ];
+    ok(&[&run[..], &["--png", p]].concat());
+    ok(&[&run[..], &["--png", f, "--no-crop"]].concat());
+    let (cropped, whole) = (image::open(&png).unwrap(), image::open(&full).unwrap());
+    // 96 x 96 cells in all; the known island is about 30 x 28 of them.
+    assert_eq!((whole.width(), whole.height()), (480, 480));
+    assert!(
+        cropped.width() < 200 && cropped.height() < 200,
+        "{}x{}",
+        cropped.width(),
+        cropped.height()
+    );
+    ok(&[
+        "run",
+        "--map",
+        map,
+        "--cell-size",
+        "0.2",
+        "--robots",
+        "2",
+        "--png",
+        p,
+    ]);
+    let readable = image::open(&png).unwrap();
+    assert!(
+        readable.width().max(readable.height()) >= 450,
+        "{}x{}",
+        readable.width(),
+        readable.height()
+    );
+    // maps show draws readably by default too: about 500 px on the longer side of the known part.
+    ok(&["maps", "show", map, "--cell-size", "0.2", "--png", p]);
+    let shown = image::open(&png).unwrap();
+    assert!(
+        shown.width().max(shown.height()) >= 450,
+        "{}x{}",
+        shown.width(),
+        shown.height()
+    );
+}
+
+#[test]
+fn mistyped_names_get_a_suggestion_and_their_place() {
+    rejects(
+        &["run", "--set", "sensor_rnage=4"],
+        "unknown key \"sensor_rnage\" (did you mean \"sensor_range\"?)",
+    );
+    rejects(&["run", "--set", "map=mze"], "(did you mean \"maze\"?)");
+    rejects(
+        &["run", "--set", "strategy=minpoz"],
+        "(did you mean \"minpos\"?)",
+    );
+    rejects(
+        &["generate", "chamber", "--set", "door=2"],
+        "(did you mean \"doors\"?)",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write(dir.path(), "typo.toml", "maps = ['mze']\n");
+    rejects(
+        &["sweep", &exp],
+        &format!("experiment file {exp}: map \"mze\""),
+    );
+    let cfg = write(dir.path(), "c.toml", "sensor_rang = 4\n");
+    rejects(
+        &["run", "--config", &cfg],
+        "(did you mean \"sensor_range\"?)",
+    );
+    rejects(
+        &["reproduce", "--set", "robots=3"],
+        "robots is part of the run set, not an option of every run",
+    );
+}
+
+#[test]
+fn a_map_header_larger_than_its_file_is_refused_without_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(
+        dir.path(),
+        "huge.map",
+        "type octile\nheight 100000\nwidth 100000\nmap\n....\n",
+    );
+    rejects(
+        &["run", "--map", &map, "--set", "max_cells=20000000000"],
+        "line 2: the header says 100000 x 100000 = 10000000000 cells, but the whole file is",
+    );
+}
+
+#[test]
+fn the_example_partial_map_is_what_its_recorded_command_writes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("maps/examples/README.md")).unwrap();
+    let command = readme
+        .split('`')
+        .find(|s| s.starts_with("swarmex run") && s.contains("partial.yaml"))
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("partial.yaml");
+    let mut args: Vec<&str> = command.split_whitespace().skip(1).collect();
+    let at = args.iter().position(|a| *a == "--save-map").unwrap();
+    args[at + 1] = out.to_str().unwrap();
+    ok(&args);
+    for name in ["partial.yaml", "partial.pgm"] {
+        assert_eq!(
+            std::fs::read(dir.path().join(name)).unwrap(),
+            std::fs::read(root.join("maps/examples").join(name)).unwrap(),
+            "{name}"
+        );
+    }
 }

@@ -244,12 +244,16 @@ fn reproduce_judges_the_papers_statements_and_the_spread_over_instances() {
         text.contains("| holds | holds in instances (of 2) |"),
         "{text}"
     );
-    assert!(text.contains("#### maze (family `maze`)"), "{text}");
+    assert!(
+        text.contains("| robots | maze shipped | maze family | random shipped |"),
+        "{text}"
+    );
+    assert!(read(&out.join("efficiency.md")).starts_with("| robots | maze time |"));
     let runs = read(&out.join("instances").join("runs.csv"));
     assert_eq!(runs.lines().count(), 1 + 4 * 2 * 10 * 2);
     assert!(runs.contains("\nmaze?seed=2,tang-jarvis,"), "{runs}");
     assert!(read(&out.join("instances").join("instances.md")).contains("### chamber · tang-jarvis"));
-    assert!(read(&out.join("instances.md")).contains("| robots | time, shipped | time, family |"));
+    assert!(read(&out.join("instances.md")).contains("#### Energy efficiency"));
     assert!(read(&out.join("efficiency-maze.svg")).contains("5th-95th"));
     assert!(out.join("instances").join("efficiency-maze.svg").exists());
     assert!(!out
@@ -520,5 +524,42 @@ fn a_killed_sweep_resumes_to_the_same_result() {
     assert_eq!(
         read(&killed.join("coverage.csv")),
         read(&fresh.join("coverage.csv"))
+    );
+}
+
+#[test]
+fn progress_prints_lines_when_not_on_a_terminal() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = experiment(
+        tmp.path(),
+        "name = 'p'\nmaps = ['empty']\nrobots = [1, 2]\ntrials = 3\n",
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarmex"))
+        .args([
+            "sweep",
+            &exp,
+            "--out",
+            tmp.path().join("o").to_str().unwrap(),
+        ])
+        .env("SWARMEX_PROGRESS_SECONDS", "0")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("p: ") && l.contains(" left"))
+        .collect();
+    assert_eq!(lines.len(), 5, "a line per run but the last: {err}");
+    assert!(
+        lines[0].starts_with("p: 1/6 runs, ") && lines[0].contains(" elapsed, about "),
+        "{err}"
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("coverage.csv")
+            && text.contains("experiment.toml")
+            && text.contains("runs.csv"),
+        "{text}"
     );
 }

@@ -8,7 +8,7 @@ mod family_outputs;
 
 use crate::input::{bad, load_map, map_key};
 use crate::output::write_atomic;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
@@ -23,19 +23,19 @@ use swarmex_lab::{
 use swarmex_sim::StageTimes;
 
 /// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
-/// (runs done, elapsed, an estimate of what is left), for logs of batch jobs. Runs are executed in an
-/// order that mixes maps and team sizes (see `runner::execute`), so the estimate holds from the start.
+/// (`SWARMEX_PROGRESS_SECONDS` sets another interval) with the runs done, the time elapsed and an estimate
+/// of what is left, for the logs of batch jobs. Runs are executed in an order that mixes maps and team
+/// sizes (see `runner::execute`), so the estimate holds from the start.
 struct Progress {
     bar: Option<ProgressBar>,
     name: String,
     total: usize,
+    every: std::time::Duration,
     started: Instant,
     state: Mutex<(usize, Instant)>,
 }
 
 impl Progress {
-    const EVERY: std::time::Duration = std::time::Duration::from_secs(10);
-
     fn new(name: &str, total: usize) -> Progress {
         use std::io::IsTerminal;
         let bar = std::io::stderr().is_terminal().then(|| {
@@ -49,10 +49,16 @@ impl Progress {
             bar
         });
         let now = Instant::now();
+        let seconds = std::env::var("SWARMEX_PROGRESS_SECONDS")
+            .ok()
+            .and_then(|s| s.parse::<f64>().ok())
+            .filter(|s| s.is_finite() && *s >= 0.0)
+            .unwrap_or(10.0);
         Progress {
             bar,
             name: name.into(),
             total,
+            every: std::time::Duration::from_secs_f64(seconds),
             started: now,
             state: Mutex::new((0, now)),
         }
@@ -65,7 +71,7 @@ impl Progress {
         }
         let mut state = self.state.lock().expect("no panics while holding the lock");
         state.0 += 1;
-        if state.1.elapsed() >= Self::EVERY && state.0 < self.total {
+        if state.1.elapsed() >= self.every && state.0 < self.total {
             state.1 = Instant::now();
             let elapsed = self.started.elapsed().as_secs_f64();
             let left = elapsed / state.0 as f64 * (self.total - state.0) as f64;
@@ -301,6 +307,54 @@ pub fn write_outputs(
         spread,
         families: several,
     })
+}
+
+/// Names the files of a results folder, charts by pattern (`efficiency-*.svg/png (5)`), folders with a
+/// slash (`instances/`).
+pub fn outputs(dir: &Path) -> Result<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot list {}", dir.display()))?
+        .filter_map(|e| e.ok())
+        .map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if e.path().is_dir() {
+                format!("{name}/")
+            } else {
+                name
+            }
+        })
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    let mut files: Vec<String> = Vec::new();
+    let mut charts: Vec<(String, usize)> = Vec::new();
+    for name in names {
+        let Some(stem) = name
+            .strip_suffix(".svg")
+            .or_else(|| name.strip_suffix(".png"))
+        else {
+            files.push(name);
+            continue;
+        };
+        let kind = stem.split_once('-').map_or(stem, |(kind, _)| kind);
+        let pattern = if kind == stem {
+            format!("{kind}.svg/png")
+        } else {
+            format!("{kind}-*.svg/png")
+        };
+        match charts.iter_mut().find(|(p, _)| *p == pattern) {
+            Some((_, count)) => *count += 1,
+            None => charts.push((pattern, 1)),
+        }
+    }
+    for (pattern, count) in charts {
+        if pattern.contains('*') {
+            files.push(format!("{pattern} ({})", count.div_ceil(2)));
+        } else {
+            files.push(pattern);
+        }
+    }
+    Ok(files.join(", "))
 }
 
 /// Prints the summary on standard output: the comparison tables when the experiment has several

@@ -1,0 +1,226 @@
+//! The README's example outputs, checked so that they cannot go stale:
+//!
+//! - `<!-- output: ARGS -->` before a fenced block: `swarmex ARGS` prints the block (a line `...` skips
+//!   the rest of the output; times in seconds are masked);
+//! - `<!-- from: FILE -->` ... `<!-- end -->`: the lines between are FILE (in `docs/results/`), or with
+//!   `<!-- from: FILE: HEADING -->` the first table after the heading that starts with HEADING in it;
+//! - `<!-- each line runs -->` before a fenced block: each of its commands runs and succeeds;
+//! - the files in `docs/results/` are what swarmex computes today: the first trial of each study, rerun,
+//!   gives exactly the rows recorded beside them (`runs-trial0.csv`).
+
+use crate::common::{ok, read};
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn readme() -> String {
+    read(&root().join("README.md"))
+}
+
+/// A line with its times in seconds masked: `0.015 s` becomes `<t> s`.
+fn mask(line: &str) -> String {
+    let words: Vec<&str> = line.split(' ').collect();
+    words
+        .iter()
+        .enumerate()
+        .map(|(i, w)| {
+            let next_is_s = words
+                .get(i + 1)
+                .is_some_and(|n| n.trim_end_matches([',', ';', ')']) == "s");
+            if next_is_s && w.parse::<f64>().is_ok() {
+                "<t>".to_string()
+            } else {
+                w.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The fenced block that starts after line `at`.
+fn block_after(lines: &[&str], at: usize) -> Vec<String> {
+    let start = (at..lines.len())
+        .find(|&i| lines[i].starts_with("```"))
+        .expect("a fenced block follows the marker");
+    let end = (start + 1..lines.len())
+        .find(|&i| lines[i].starts_with("```"))
+        .expect("the fenced block ends");
+    lines[start + 1..end]
+        .iter()
+        .map(|l| l.to_string())
+        .collect()
+}
+
+#[test]
+fn the_readme_shows_what_the_commands_print() {
+    let text = readme();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut checked = 0;
+    for (i, line) in lines.iter().enumerate() {
+        let Some(args) = line
+            .strip_prefix("<!-- output: swarmex ")
+            .and_then(|l| l.strip_suffix(" -->"))
+        else {
+            continue;
+        };
+        let args: Vec<&str> = args.split_whitespace().collect();
+        let out = ok(&args);
+        let printed: Vec<&str> = out.lines().collect();
+        let shown = block_after(&lines, i);
+        for (k, want) in shown.iter().enumerate() {
+            if want.trim() == "..." {
+                break;
+            }
+            let got = printed.get(k).unwrap_or(&"<nothing>");
+            assert_eq!(
+                mask(got),
+                mask(want),
+                "README line {}: swarmex {}",
+                i + 1,
+                args.join(" ")
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 2, "{checked} outputs checked");
+}
+
+#[test]
+fn the_plan_example_answers_as_the_readme_says() {
+    let text = readme();
+    let at = text.find("### `swarmex plan`").expect("the plan section");
+    let lines: Vec<&str> = text[at..].lines().collect();
+    let blocks: Vec<usize> = (0..lines.len())
+        .filter(|&i| lines[i] == "```json")
+        .collect();
+    let snapshot = block_after(&lines, blocks[0]).join("\n");
+    let answer = block_after(&lines, blocks[1]).join("\n");
+    let dir = tempfile::tempdir().unwrap();
+    let path = crate::common::write(dir.path(), "snap.json", &snapshot);
+    assert_eq!(ok(&["plan", &path]).trim(), answer.trim());
+}
+
+/// The first markdown table after the heading (`#`s, then `HEADING...`) in `text`.
+fn table_after(text: &str, heading: &str) -> String {
+    let at = text
+        .lines()
+        .position(|l| {
+            l.starts_with('#') && l.trim_start_matches('#').trim_start().starts_with(heading)
+        })
+        .unwrap_or_else(|| panic!("no heading {heading:?}"));
+    text.lines()
+        .skip(at)
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_readme_tables_are_the_recorded_results() {
+    let text = readme();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut checked = 0;
+    for (i, line) in lines.iter().enumerate() {
+        let Some(source) = line
+            .strip_prefix("<!-- from: ")
+            .and_then(|l| l.strip_suffix(" -->"))
+        else {
+            continue;
+        };
+        let end = (i + 1..lines.len())
+            .find(|&k| lines[k] == "<!-- end -->")
+            .expect("every block ends with <!-- end -->");
+        let shown = lines[i + 1..end].join("\n");
+        let (file, heading) = match source.split_once(": ") {
+            Some((file, heading)) => (file, Some(heading)),
+            None => (source, None),
+        };
+        let recorded = read(&root().join(file));
+        let want = match heading {
+            Some(h) => table_after(&recorded, h),
+            None => recorded.trim_end().to_string(),
+        };
+        assert_eq!(shown.trim(), want.trim(), "README line {}: {source}", i + 1);
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} tables checked");
+}
+
+#[test]
+fn the_recorded_results_are_what_swarmex_computes_today() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = root().join("docs/results");
+    let paper = tmp.path().join("paper");
+    ok(&[
+        "reproduce",
+        "--trials",
+        "1",
+        "--out",
+        paper.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        read(&paper.join("runs.csv")),
+        read(&results.join("paper/runs-trial0.csv")),
+        "the study's first trial differs from docs/results/paper: rerun the study and update the README"
+    );
+    let compare = tmp.path().join("compare");
+    let strategies = "tang-jarvis,nearest-frontier,minpos,burgard,hungarian,voronoi-frontier";
+    ok(&[
+        "compare",
+        "--trials",
+        "1",
+        "--maps",
+        "maze,random",
+        "--strategies",
+        strategies,
+        "--out",
+        compare.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        read(&compare.join("runs.csv")),
+        read(&results.join("compare/runs-trial0.csv")),
+        "the comparison's first trial differs from docs/results/compare: rerun it and update the README"
+    );
+}
+
+#[test]
+fn the_readmes_example_commands_run() {
+    // Run from a folder of their own, where `maps/` is the repository's: files they write land there.
+    let tmp = tempfile::tempdir().unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(root().join("maps"), tmp.path().join("maps")).unwrap();
+    #[cfg(not(unix))]
+    return;
+    let text = readme();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut ran = 0;
+    for (i, _) in lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| **l == "<!-- each line runs -->")
+    {
+        for command in block_after(&lines, i) {
+            let command = command.split(" # ").next().unwrap_or_default().trim();
+            let args: Vec<&str> = command.split_whitespace().skip(1).collect();
+            if args.is_empty() {
+                continue;
+            }
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarmex"))
+                .args(&args)
+                .current_dir(tmp.path())
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "README line {}: {command}: {}",
+                i + 1,
+                String::from_utf8_lossy(&out.stderr)
+            );
+            ran += 1;
+        }
+    }
+    assert!(ran >= 5, "{ran} commands ran");
+}
