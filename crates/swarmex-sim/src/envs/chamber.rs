@@ -118,7 +118,7 @@ const TREE_ROOM: usize = 6;
 
 impl ChamberParams {
     pub(crate) fn set(&mut self, key: &str, value: &str) -> Result<(), GenError> {
-        let most = super::recipe::MAX_SIDE;
+        let most = super::values::MAX_SIDE;
         match key {
             "rows" => self.rows = whole(key, value, 1, most)?,
             "columns" => self.columns = whole(key, value, 1, most)?,

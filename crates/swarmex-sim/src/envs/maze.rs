@@ -69,7 +69,7 @@ struct Lane {
 
 impl MazeParams {
     pub(crate) fn set(&mut self, key: &str, value: &str) -> Result<(), GenError> {
-        let most = super::recipe::MAX_SIDE - 2;
+        let most = super::values::MAX_SIDE - 2;
         match key {
             "corridor" => self.corridor = Widths::parse(key, value, most)?,
             "wall" => self.wall = super::values::whole(key, value, 1, most)?,

@@ -23,8 +23,8 @@ mod values;
 pub use chamber::{ChamberLayout, ChamberParams};
 pub use maze::MazeParams;
 pub use random::RandomParams;
-pub use recipe::{Params, Recipe, DEFAULT_SEED, MAX_SIDE, PAPER_SIDE};
-pub use values::{Shape, Widths};
+pub use recipe::{Params, Recipe, DEFAULT_SEED, PAPER_SIDE};
+pub use values::{Shape, Widths, MAX_SIDE};
 
 use std::fmt;
 use std::str::FromStr;

@@ -57,7 +57,7 @@ impl RandomParams {
     pub(crate) fn set(&mut self, key: &str, value: &str) -> Result<(), GenError> {
         match key {
             "density" => self.density = share(key, value, MAX_DENSITY)?,
-            "blocks" => self.blocks = shapes(key, value, super::recipe::MAX_SIDE - 2)?,
+            "blocks" => self.blocks = shapes(key, value, super::values::MAX_SIDE - 2)?,
             _ => unreachable!("only the random map's keys reach it"),
         }
         Ok(())

@@ -3,7 +3,7 @@
 use super::chamber::ChamberParams;
 use super::maze::MazeParams;
 use super::random::RandomParams;
-use super::values::{bad, whole};
+use super::values::{bad, whole, MAX_SIDE};
 use super::{GenError, KeyDoc, PaperEnv};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -15,8 +15,6 @@ use swarmex_grid::{Grid, Terrain};
 pub const DEFAULT_SEED: u64 = 2003;
 /// The side of the paper's maps, and of a recipe that names no size.
 pub const PAPER_SIDE: usize = 50;
-/// The longest side a generator makes.
-pub const MAX_SIDE: usize = 4096;
 
 /// The keys every generator takes.
 pub(crate) const COMMON_KEYS: [KeyDoc; 3] = [

@@ -6,6 +6,9 @@
 use super::GenError;
 use std::fmt;
 
+/// The longest side a generator makes.
+pub const MAX_SIDE: usize = 4096;
+
 /// Returns the error for `key = value`, expecting `expected`.
 pub(crate) fn bad(key: &str, value: &str, expected: impl fmt::Display) -> GenError {
     GenError::BadValue {
