@@ -11,7 +11,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use swarmex_dt::{Dist, DistanceTransform, Mask, NearestBits, NearestSets, NearestTwo, BLOCKED};
+use swarmex_dt::{Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, BLOCKED};
 use swarmex_grid::{Components, Grid, Knowledge};
 
 /// A grid with 20% known obstacles, the rest unknown, with the cells outside its largest connected region
@@ -89,13 +89,6 @@ fn bench_team(c: &mut Criterion) {
                     dt.run(&mask, &[s], false, f);
                 }
                 black_box(fields[0][0])
-            })
-        });
-        let mut two = NearestTwo::new();
-        group.bench_function(format!("two-label/{robots}"), |b| {
-            b.iter(|| {
-                two.run(&mask, &sources, false);
-                black_box(two.first(0))
             })
         });
         let mut bits = NearestBits::new();

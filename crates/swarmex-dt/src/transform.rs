@@ -216,7 +216,7 @@ impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use swarmex_grid::{ascii, Knowledge};
+    use swarmex_grid::{ascii, Knowledge, Terrain};
 
     #[test]
     fn run_until_stops_at_the_nearest_matches() {
@@ -249,5 +249,41 @@ mod tests {
         dt.run_until(&mask, &[src], false, &mut dist, |_| false, &mut found);
         assert!(found.is_empty());
         assert_eq!(dist[mask.padded(9)], Dist::cells(6, 0));
+    }
+
+    #[test]
+    fn blocked_cells_are_walls_but_not_corners() {
+        let g = ascii::parse("...\n...\n...\n").unwrap();
+        let mut dt = DistanceTransform::new();
+        let mut out = g.same_size(Dist::ZERO);
+        // Block the centre: (0,0) -> (2,2) must go round it, but (0,0) -> (1,0) -> (2,1) may pass diagonally
+        // beside the blocked centre.
+        dt.compute(&g, &[0], &[4], false, &mut out);
+        assert_eq!(out[4], Dist::UNREACHABLE);
+        assert_eq!(out[g.index(2, 1)], Dist::cells(1, 1));
+        assert_eq!(out[g.index(2, 2)], Dist::cells(2, 1));
+        // The next call forgets the blocked cell.
+        dt.compute(&g, &[0], &[], false, &mut out);
+        assert_eq!(out[g.index(2, 2)], Dist::cells(0, 2));
+    }
+
+    #[test]
+    fn multi_source_takes_the_nearest() {
+        let g = Grid::new(7, 1, Terrain::Free);
+        let mut dt = DistanceTransform::new();
+        let mut out = g.same_size(Dist::ZERO);
+        dt.compute(&g, &[0, 6], &[], false, &mut out);
+        let got: Vec<_> = out.cells().iter().map(|d| d.floor_cells()).collect();
+        assert_eq!(got, vec![0, 1, 2, 3, 2, 1, 0]);
+        assert_eq!(format!("{out:?}"), "Grid 7x1\n0123210\n");
+    }
+
+    #[test]
+    fn a_source_on_a_wall_still_spreads() {
+        let g = ascii::parse("#..\n").unwrap();
+        let mut dt = DistanceTransform::new();
+        let mut out = g.same_size(Dist::ZERO);
+        dt.compute(&g, &[0], &[0], false, &mut out);
+        assert_eq!(out[2], Dist::cells(2, 0));
     }
 }

@@ -5,8 +5,7 @@ use proptest::test_runner::TestCaseError;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use swarmex_dt::{
-    step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, NearestTwo,
-    BLOCKED,
+    step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, BLOCKED,
 };
 use swarmex_grid::{step, Grid, Knowledge, Passable, NEIGHBOURS};
 
@@ -241,9 +240,6 @@ proptest! {
         // Optionally an obstacle-free grid, where ties between sources are everywhere.
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
-        let mut two = NearestTwo::new();
-        two.run(&mask, &sources, corner_cutting);
-        check_labels(&two, &grid, &mask, &per_source)?;
         check_bits_and_sets(&grid, &mask, &sources, corner_cutting, &per_source)?;
     }
 
@@ -325,8 +321,5 @@ proptest! {
             sets.run(&mask, &sources, corner_cutting);
             check_labels(&sets, &grid, &mask, &per_source)?;
         }
-        let mut two = NearestTwo::new();
-        two.run(&mask, &sources, corner_cutting);
-        check_labels(&two, &grid, &mask, &per_source)?;
     }
 }
