@@ -197,14 +197,14 @@ impl LoadedMap {
 /// Returns how a configuration says map files are read.
 pub fn read_options(config: &Config) -> ReadOptions {
     ReadOptions {
-        max_cells: config.max_cells,
-        water: match config.water {
+        max_cells: config.reading.max_cells,
+        water: match config.reading.water {
             WaterRule::Obstacle => Water::Obstacle,
             WaterRule::Free => Water::Free,
         },
-        occupied_thresh: config.occupied_thresh,
-        free_thresh: config.free_thresh,
-        negate: config.negate,
+        occupied_thresh: config.reading.occupied_thresh,
+        free_thresh: config.reading.free_thresh,
+        negate: config.reading.negate,
     }
 }
 
@@ -213,13 +213,13 @@ pub fn map_key(config: &Config) -> String {
     format!(
         "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{}",
         config.map,
-        config.downsample,
-        config.cell_size,
-        config.water,
-        config.occupied_thresh,
-        config.free_thresh,
-        config.negate,
-        config.max_cells
+        config.reading.downsample,
+        config.reading.cell_size,
+        config.reading.water,
+        config.reading.occupied_thresh,
+        config.reading.free_thresh,
+        config.reading.negate,
+        config.reading.max_cells
     )
 }
 
@@ -262,8 +262,8 @@ pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
         }
         swarmex_maps::read(path, &read_options(config)).map_err(bad)?
     };
-    let factor = match config.cell_size {
-        None => config.downsample as usize,
+    let factor = match config.reading.cell_size {
+        None => config.reading.downsample as usize,
         Some(size) => {
             let Some(resolution) = map.resolution else {
                 return Err(bad(format!(

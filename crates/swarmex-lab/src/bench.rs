@@ -9,6 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 use swarmex_dt::{Dist, DistanceTransform, Mask, OPEN};
 use swarmex_grid::{Components, Grid, Knowledge, Terrain};
+use swarmex_sim::config::{StartConfig, TangJarvisConfig};
 use swarmex_sim::envs::Recipe;
 use swarmex_sim::{
     rng_for, strategy, Config, Kernel, Plan, Report, SimError, Simulation, StartMode, Stream,
@@ -167,12 +168,19 @@ pub fn den520d_x4() -> Grid<Terrain> {
 /// The configuration of the planner benchmarks: `robots` Tang-Jarvis robots placed uniformly at random
 /// (seed 1) over the largest free region, with `kernel`.
 pub fn team_config(robots: usize, kernel: Kernel) -> Config {
+    let defaults = Config::default();
     Config {
         robots,
-        kernel,
-        start: StartMode::Uniform,
+        tang_jarvis: TangJarvisConfig {
+            kernel,
+            ..defaults.tang_jarvis
+        },
+        start: StartConfig {
+            mode: StartMode::Uniform,
+            ..defaults.start.clone()
+        },
         seed: 1,
-        ..Config::default()
+        ..defaults
     }
 }
 
@@ -185,13 +193,13 @@ pub fn time_plan(
     kernel: Kernel,
     reps: u32,
 ) -> Result<(Duration, usize), SimError> {
-    let config = team_config(robots, kernel);
-    let sim = Simulation::new(truth.clone(), &config)?;
+    let config = team_config(robots, kernel).resolve(truth.len(), None)?;
+    let sim = Simulation::from_settings(truth.clone(), &config)?;
     let w = sim.world();
     let view = TeamView {
         known: &w.known,
         positions: &w.positions,
-        corner_cutting: config.corner_cutting,
+        corner_cutting: config.motion.corner_cutting,
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); robots];

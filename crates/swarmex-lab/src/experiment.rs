@@ -671,15 +671,15 @@ mod tests {
         )
         .unwrap();
         assert_eq!(e.sweeps.len(), 2, "starts is one value, not a sweep");
-        assert_eq!(e.base.starts, vec![[1, 1], [2, 2]]);
+        assert_eq!(e.base.start.starts, vec![[1, 1], [2, 2]]);
         assert_eq!(e.run_count(), 2 * 2 * 3);
         // Sweeps go in key order (selection, sensor_range), the last fastest, then robots, then trials.
         let runs = e.runs();
         assert_eq!(e.sweeps[0].key, "selection");
         let at = |i: usize| {
             (
-                runs[i].config.selection,
-                runs[i].config.sensor_range.cells().unwrap(),
+                runs[i].config.tang_jarvis.selection,
+                runs[i].config.sensor.range.cells().unwrap(),
                 runs[i].trial,
             )
         };
@@ -773,7 +773,7 @@ mod tests {
         let mut e = Experiment::from_toml("[config]\nsensor_range = [3, 5]\n").unwrap();
         let before = e.identity();
         e.set("stay_cost", "0.5").unwrap();
-        assert_eq!(e.base.stay_cost, 0.5);
+        assert_eq!(e.base.motion.stay_cost, 0.5);
         assert_ne!(e.identity(), before);
         assert!(matches!(
             e.set("sensor_range", "4"),

@@ -108,7 +108,7 @@ impl RunRecord {
             robots: spec.robots,
             trial: spec.trial,
             seed: spec.config.seed,
-            start_seed: spec.config.start_seed(),
+            start_seed: spec.config.start_seed.unwrap_or(spec.config.seed),
             complete: report.complete,
             reason: report.reason.unwrap_or("").to_string(),
             steps: report.steps,

@@ -64,11 +64,12 @@ pub fn execute(
                 source: Box::new(source),
             };
             let map = &maps[map_of(spec)];
-            let config = spec
+            let settings = spec
                 .config
-                .in_cells(map.resolution)
+                .resolve(map.truth.len(), map.resolution)
                 .map_err(|e| failed(e.into()))?;
-            let mut sim = Simulation::new(map.truth.clone(), &config).map_err(failed)?;
+            let mut sim =
+                Simulation::from_settings(map.truth.clone(), &settings).map_err(failed)?;
             let report = sim.run();
             done(RunRecord::new(experiment, spec, &report), sim.stage_times());
             Ok(())

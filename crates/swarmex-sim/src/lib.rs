@@ -22,12 +22,15 @@ mod sim;
 pub mod snapshot;
 pub mod start;
 pub mod strategy;
+mod streams;
 pub mod suggest;
 mod world;
 
 pub use config::{
-    Config, ConfigError, Criterion, Kernel, Length, Selection, StartMode, StrategyKind, WaterRule,
+    Cells, Config, ConfigError, Criterion, Kernel, Length, RunConfig, Selection, StartMode,
+    StrategyKind, TangJarvisConfig, WaterRule,
 };
-pub use sim::{rng_for, End, Report, RobotReport, SimError, Simulation, StageTimes, Stream};
-pub use strategy::{Plan, Strategy, TangJarvis, TangJarvisParams, TeamView};
+pub use sim::{End, Report, RobotReport, SimError, Simulation, StageTimes};
+pub use strategy::{Plan, Strategy, TangJarvis, TeamView};
+pub use streams::{rng_for, Stream};
 pub use world::{Coverage, RobotStats, World};

@@ -1,38 +1,17 @@
 //! The simulation: a [`World`], a [`Strategy`], and the step pipeline that advances them.
 
-use crate::config::Config;
+use crate::config::{Config, RunConfig};
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
 use crate::sensor::Sensor;
 use crate::start::{self, StartError};
 use crate::strategy::{self, Plan, Strategy, TeamView};
+use crate::streams::{rng_for, Stream};
 use crate::world::{Coverage, RobotStats, World};
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::time::{Duration, Instant};
 use swarmex_grid::{Grid, Knowledge, Terrain};
-
-/// The independent random streams of a run, all derived from its seed.
-#[derive(Clone, Copy, Debug)]
-#[repr(u64)]
-pub enum Stream {
-    /// Start placement; its first draw is the cluster centre.
-    Start = 0,
-    /// Congestion choices and the conflict order.
-    Motion = 1,
-    /// The strategy's own random choices.
-    Strategy = 2,
-    /// Which cells of the start cluster the robots take.
-    Placement = 3,
-}
-
-/// Returns the random stream `stream` of the run seeded with `seed`.
-pub fn rng_for(seed: u64, stream: Stream) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(stream as u64);
-    rng
-}
 
 /// How a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -116,7 +95,7 @@ pub struct Report {
     /// Each robot, robot 0 first.
     pub robots: Vec<RobotReport>,
     /// Every configuration value used, map-dependent defaults filled in.
-    pub config: Config,
+    pub config: RunConfig,
 }
 
 /// The step pipeline's scratch: buffers reused across steps, no world state.
@@ -139,7 +118,7 @@ struct Pipeline {
 /// [`Simulation::step`] runs SPEC 7's stages in order: plan, resolve, move, charge, sense, check.
 pub struct Simulation {
     world: World,
-    config: Config,
+    config: RunConfig,
     strategy: Box<dyn Strategy>,
     pipeline: Pipeline,
     motion_rng: ChaCha8Rng,
@@ -195,29 +174,34 @@ impl StageTimes {
 
 impl Simulation {
     /// Places the robots on `truth` as `config` says, senses once (time 0), and returns the simulation
-    /// ready for its first step, with the strategy `config` names.
+    /// ready for its first step, with the strategy `config` names. Lengths must be in cells (`truth` has
+    /// no resolution): for a map with one, resolve the configuration first ([`Config::resolve`]) and use
+    /// [`Simulation::from_settings`].
     pub fn new(truth: Grid<Terrain>, config: &Config) -> Result<Self, SimError> {
-        let config = &config.in_cells(None)?;
-        let strategy = strategy::from_config(config);
-        Self::with_strategy(truth, config, strategy)
+        let settings = config.resolve(truth.len(), None)?;
+        Self::from_settings(truth, &settings)
     }
 
-    /// Like [`Simulation::new`], with a strategy of the caller's.
+    /// Like [`Simulation::new`], from a run's settings.
+    pub fn from_settings(truth: Grid<Terrain>, settings: &RunConfig) -> Result<Self, SimError> {
+        let strategy = strategy::from_config(settings);
+        Self::with_strategy(truth, settings, strategy)
+    }
+
+    /// Like [`Simulation::from_settings`], with a strategy of the caller's.
     pub fn with_strategy(
         truth: Grid<Terrain>,
-        config: &Config,
+        config: &RunConfig,
         strategy: Box<dyn Strategy>,
     ) -> Result<Self, SimError> {
-        config.validate()?;
-        // Lengths in metres must have been converted with the map's resolution; this map has none.
-        let config = &config.in_cells(None)?;
         let starts = start::place(&truth, config)?;
         let n = starts.len();
         let mut known = truth.same_size(Knowledge::Unknown);
         for &s in &starts {
             known[s] = Knowledge::Free;
         }
-        let goal = Goal::new(&truth, &known, &starts, config.corner_cutting);
+        let motion = &config.motion;
+        let goal = Goal::new(&truth, &known, &starts, motion.corner_cutting);
         let cells = truth.len();
         let world = World {
             truth,
@@ -237,18 +221,12 @@ impl Simulation {
             coverage: Coverage::new(cells),
         };
         let pipeline = Pipeline {
-            sensor: Sensor::new(
-                config
-                    .sensor_range
-                    .cells()
-                    .expect("converted to cells above"),
-                config.line_of_sight,
-            ),
+            sensor: Sensor::new(config.sensor.range.0, config.sensor.line_of_sight),
             resolver: Resolver::new(),
             rules: MotionRules {
-                congestion: config.congestion,
-                congestion_distance: config.congestion_distance,
-                corner_cutting: config.corner_cutting,
+                congestion: motion.congestion,
+                congestion_distance: motion.congestion_distance,
+                corner_cutting: motion.corner_cutting,
             },
             plans: vec![Plan::default(); n],
             cursor: vec![0; n],
@@ -259,13 +237,13 @@ impl Simulation {
         };
         let mut sim = Simulation {
             world,
-            config: config.resolved(cells),
+            config: config.clone(),
             strategy,
             pipeline,
             motion_rng: rng_for(config.seed, Stream::Motion),
             strategy_rng: rng_for(config.seed, Stream::Strategy),
-            max_steps: config.max_steps_for(cells),
-            stall_steps: config.stall_steps_for(cells),
+            max_steps: config.max_steps(),
+            stall_steps: config.stall_steps(),
             end: None,
             times: StageTimes::default(),
         };
@@ -280,8 +258,9 @@ impl Simulation {
         &self.world
     }
 
-    /// Returns the configuration in use, map-dependent defaults filled in.
-    pub fn config(&self) -> &Config {
+    /// Returns the run's settings: the configuration with its lengths in cells and the map-dependent
+    /// defaults filled in.
+    pub fn config(&self) -> &RunConfig {
         &self.config
     }
 
@@ -307,7 +286,7 @@ impl Simulation {
             w,
             &mut *self.strategy,
             &mut self.strategy_rng,
-            self.config.replan_every,
+            self.config.schedule.replan_every,
         );
         let t1 = Instant::now();
         p.resolve(w, &mut self.motion_rng);
@@ -353,7 +332,7 @@ impl Simulation {
     /// Returns the report of the run so far.
     pub fn report(&self) -> Report {
         let w = &self.world;
-        let (mc, sc) = (self.config.move_cost, self.config.stay_cost);
+        let (mc, sc) = (self.config.motion.move_cost, self.config.motion.stay_cost);
         let robots: Vec<RobotReport> = w
             .robots
             .iter()

@@ -1,7 +1,7 @@
 //! Start placement (SPEC 9): cluster, uniform or fixed.
 
-use crate::config::{Config, StartMode};
-use crate::sim::{rng_for, Stream};
+use crate::config::{RunConfig, StartMode};
+use crate::streams::{rng_for, Stream};
 use rand::seq::SliceRandom;
 use rand::Rng;
 use swarmex_grid::{Components, Grid, Terrain};
@@ -10,9 +10,6 @@ use thiserror::Error;
 /// Why robots cannot be placed.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum StartError {
-    /// `cluster_radius` is in metres, not yet converted to cells with the map's resolution.
-    #[error("cluster_radius = {0} is in metres: convert it with Config::in_cells first")]
-    InMetres(String),
     /// The map has no free cell at all.
     #[error("the map has no free cell to start on")]
     NoFreeCell,
@@ -68,23 +65,20 @@ pub enum StartError {
 /// runs of one trial with different robot counts share their centre unless the cluster is too small for
 /// the larger team (SPEC 9's common random numbers). The robots then take distinct random cells of the
 /// cluster, drawn so that the first k robots stand on the same cells whatever the team size.
-pub fn place(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, StartError> {
+pub fn place(truth: &Grid<Terrain>, config: &RunConfig) -> Result<Vec<usize>, StartError> {
     let n = config.robots;
-    if config.start == StartMode::Fixed {
+    if config.start.mode == StartMode::Fixed {
         return fixed(truth, config);
     }
-    let components = Components::new(truth, config.corner_cutting);
+    let components = Components::new(truth, config.motion.corner_cutting);
     let largest = components.largest().ok_or(StartError::NoFreeCell)?;
     let region = components.cells_of(largest);
     let mut placement = rng_for(config.start_seed(), Stream::Placement);
-    let mut pool = match config.start {
+    let mut pool = match config.start.mode {
         StartMode::Cluster => {
             let mut order = region.clone();
             order.shuffle(&mut rng_for(config.start_seed(), Stream::Start));
-            let radius = config
-                .cluster_radius
-                .cells()
-                .ok_or_else(|| StartError::InMetres(config.cluster_radius.to_string()))?;
+            let radius = config.start.cluster_radius.0;
             let r2 = radius * radius + 1e-9;
             let cluster = |centre: usize| -> Vec<usize> {
                 let (cx, cy) = truth.xy(centre);
@@ -144,16 +138,17 @@ pub fn place(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, Start
     Ok(pool)
 }
 
-fn fixed(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, StartError> {
-    if config.starts.len() != config.robots {
+fn fixed(truth: &Grid<Terrain>, config: &RunConfig) -> Result<Vec<usize>, StartError> {
+    let starts = &config.start.starts;
+    if starts.len() != config.robots {
         return Err(StartError::FixedCount {
-            given: config.starts.len(),
+            given: starts.len(),
             robots: config.robots,
         });
     }
-    let components = Components::new(truth, config.corner_cutting);
-    let mut cells: Vec<usize> = Vec::with_capacity(config.starts.len());
-    for (index, &[x, y]) in config.starts.iter().enumerate() {
+    let components = Components::new(truth, config.motion.corner_cutting);
+    let mut cells: Vec<usize> = Vec::with_capacity(starts.len());
+    for (index, &[x, y]) in starts.iter().enumerate() {
         let bad = |reason| StartError::FixedCell {
             index,
             cell: [x, y],
@@ -182,18 +177,23 @@ fn fixed(truth: &Grid<Terrain>, config: &Config) -> Result<Vec<usize>, StartErro
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::{Config, StartConfig};
     use swarmex_grid::ascii;
 
     fn open(side: usize) -> Grid<Terrain> {
         Grid::new(side, side, Terrain::Free)
     }
 
-    fn cluster(robots: usize, seed: u64) -> Config {
-        Config {
+    fn cluster(robots: usize, seed: u64) -> RunConfig {
+        run(Config {
             robots,
             seed,
             ..Config::default()
-        }
+        })
+    }
+
+    fn run(config: Config) -> RunConfig {
+        config.resolve(100, None).unwrap()
     }
 
     #[test]
@@ -216,7 +216,7 @@ mod tests {
             }
         }
         // start_seed decides, not seed.
-        let shared = Config {
+        let shared = RunConfig {
             start_seed: Some(3),
             ..cluster(10, 99)
         };
@@ -252,7 +252,7 @@ mod tests {
         );
         let walls = ascii::parse("###\n###\n").unwrap();
         assert_eq!(
-            place(&walls, &Config::default()).unwrap_err(),
+            place(&walls, &run(Config::default())).unwrap_err(),
             StartError::NoFreeCell
         );
     }
@@ -260,11 +260,16 @@ mod tests {
     #[test]
     fn fixed_starts_are_checked() {
         let truth = ascii::parse("..#..\n..#..\n").unwrap();
-        let with = |starts: Vec<[usize; 2]>| Config {
-            robots: starts.len(),
-            start: StartMode::Fixed,
-            starts,
-            ..Config::default()
+        let with = |starts: Vec<[usize; 2]>| {
+            run(Config {
+                robots: starts.len(),
+                start: StartConfig {
+                    mode: StartMode::Fixed,
+                    starts,
+                    ..StartConfig::default()
+                },
+                ..Config::default()
+            })
         };
         assert_eq!(place(&truth, &with(vec![[0, 0], [1, 1]])), Ok(vec![0, 6]));
         let reason = |starts| match place(&truth, &with(starts)) {

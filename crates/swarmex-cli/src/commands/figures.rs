@@ -48,7 +48,7 @@ pub fn run(args: Args) -> Result<()> {
     check_folder_writable(&args.out)?;
     let loaded = load_map(&config, Path::new(""))?;
     let config = config
-        .in_cells(loaded.map.resolution)
+        .resolve(loaded.truth.len(), loaded.map.resolution)
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let LoadedMap { truth, .. } = loaded;
     let (width, height) = (truth.width(), truth.height());
@@ -56,8 +56,8 @@ pub fn run(args: Args) -> Result<()> {
         .cell_px
         .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
     check_picture(width, height, px)?;
-    let mut sim =
-        Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let mut sim = Simulation::from_settings(truth, &config)
+        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let n = sim.world().positions.len();
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut moment: Option<(Grid<Knowledge>, Vec<usize>)> = None;
@@ -146,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
     let view = TeamView {
         known: &known,
         positions: &positions,
-        corner_cutting: config.corner_cutting,
+        corner_cutting: config.motion.corner_cutting,
     };
     let paper = Config {
         strategy: StrategyKind::TangJarvis,

@@ -59,24 +59,28 @@ pub fn run(args: Args) -> Result<()> {
     apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
     apply_flag(&mut config, "selection", "selection", args.selection)?;
     apply_flag(&mut config, "kernel", "kernel", args.kernel)?;
-    let (known, positions) = match &args.snapshot {
+    let (known, positions, resolution) = match &args.snapshot {
         Some(path) => {
             let text = read_text(path, "snapshot")?;
             let snapshot: Snapshot = serde_json::from_str(&text)
                 .map_err(|e| bad(format!("snapshot {}: {e}", path.display())))?;
-            snapshot
+            let (known, positions) = snapshot
                 .to_map()
-                .map_err(|e| bad(format!("snapshot {}: {e}", path.display())))?
+                .map_err(|e| bad(format!("snapshot {}: {e}", path.display())))?;
+            (known, positions, None)
         }
         None => {
             args.resample.apply(&mut config, args.map.as_deref())?;
             knowledge_from_map(&config, &args.robot)?
         }
     };
+    let config = config
+        .resolve(known.len(), resolution)
+        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let view = TeamView {
         known: &known,
         positions: &positions,
-        corner_cutting: config.corner_cutting,
+        corner_cutting: config.motion.corner_cutting,
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); positions.len()];
@@ -109,7 +113,7 @@ pub fn run(args: Args) -> Result<()> {
 fn knowledge_from_map(
     config: &swarmex_sim::Config,
     robots: &[String],
-) -> Result<(Grid<Knowledge>, Vec<usize>)> {
+) -> Result<(Grid<Knowledge>, Vec<usize>, Option<f64>)> {
     let loaded = load_map(config, Path::new(""))?;
     let known = loaded.map.cells.map(|c| match c {
         MapCell::Free => Knowledge::Free,
@@ -139,5 +143,5 @@ fn knowledge_from_map(
         }
         positions.push(at);
     }
-    Ok((known, positions))
+    Ok((known, positions, loaded.map.resolution))
 }

@@ -108,7 +108,7 @@ pub fn run(args: Args) -> Result<()> {
     let loaded = load_map(&config, Path::new(""))?;
     let (width, height) = (loaded.truth.width(), loaded.truth.height());
     let config = config
-        .in_cells(loaded.map.resolution)
+        .resolve(loaded.truth.len(), loaded.map.resolution)
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let extent = super::maps::crop(&loaded.map, args.no_crop);
     let (map_resolution, map_origin) = (loaded.map.resolution, loaded.map.origin);
@@ -125,8 +125,8 @@ pub fn run(args: Args) -> Result<()> {
         factor,
         ..
     } = loaded;
-    let mut sim =
-        Simulation::new(truth, &config).map_err(|e| bad(format!("map {}: {e}", config.map)))?;
+    let mut sim = Simulation::from_settings(truth, &config)
+        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
     let mut coverage = Vec::new();
     let mut animation = args.gif.as_ref().map(|_| {
@@ -253,8 +253,8 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
     let options = match c.strategy {
         StrategyKind::TangJarvis => format!(
             " (criterion {}, selection {})",
-            serde_plain(&c.criterion),
-            serde_plain(&c.selection)
+            serde_plain(&c.tang_jarvis.criterion),
+            serde_plain(&c.tang_jarvis.selection)
         ),
         _ => String::new(),
     };

@@ -20,10 +20,10 @@ pub use minpos::MinPos;
 pub use nearest_frontier::NearestFrontier;
 pub use potential_field::{PotentialField, PotentialFieldParams};
 pub use random_walk::RandomWalk;
-pub use tang_jarvis::{explain, Explanation, TangJarvis, TangJarvisParams};
+pub use tang_jarvis::{explain, Explanation, TangJarvis};
 pub use voronoi::VoronoiFrontier;
 
-use crate::config::{Config, StrategyKind};
+use crate::config::{RunConfig, StrategyKind};
 use rand::RngCore;
 use swarmex_dt::{Dist, Mask, DIAG, UNIT, WALL};
 use swarmex_grid::{Grid, Knowledge, NEIGHBOURS};
@@ -78,27 +78,27 @@ pub trait Strategy: Send {
     fn plan(&mut self, view: &TeamView<'_>, rng: &mut dyn RngCore, plans: &mut [Plan]);
 }
 
-/// Returns the strategy a configuration names, with that configuration's parameters.
-pub fn from_config(config: &Config) -> Box<dyn Strategy> {
-    let min = config.min_frontier_size;
+/// Returns the strategy a run's settings name, with their parameters.
+pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
+    let params = &config.strategies;
+    let min = params.min_frontier_size;
+    let pf = &params.potential_field;
     match config.strategy {
-        StrategyKind::TangJarvis => {
-            Box::new(TangJarvis::new(TangJarvisParams::from_config(config)))
-        }
+        StrategyKind::TangJarvis => Box::new(TangJarvis::new(config.tang_jarvis)),
         StrategyKind::NearestFrontier => Box::new(NearestFrontier::new(min)),
         StrategyKind::Minpos => Box::new(MinPos::new(min)),
         StrategyKind::Burgard => Box::new(Burgard::new(
-            config.burgard_beta,
-            config.sensor_range.cells().unwrap_or(0.0),
+            params.burgard_beta,
+            config.sensor.range.0,
             min,
         )),
         StrategyKind::Hungarian => Box::new(Hungarian::new(min)),
         StrategyKind::VoronoiFrontier => Box::new(VoronoiFrontier::new(min)),
         StrategyKind::PotentialField => Box::new(PotentialField::new(PotentialFieldParams {
-            range: config.pf_range.cells().unwrap_or(0.0),
-            obstacle_gain: config.pf_obstacle_gain,
-            robot_gain: config.pf_robot_gain,
-            memory: config.pf_memory,
+            range: pf.range.0,
+            obstacle_gain: pf.obstacle_gain,
+            robot_gain: pf.robot_gain,
+            memory: pf.memory,
             min_frontier_size: min,
         })),
         StrategyKind::RandomWalk => Box::new(RandomWalk::default()),

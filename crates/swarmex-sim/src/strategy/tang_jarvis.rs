@@ -24,38 +24,13 @@
 //! candidate, and only the nearest counts.
 
 use super::{team_mask, walk_down, Plan, Strategy, TeamView};
-use crate::config::{Config, Criterion, Kernel, Selection};
+use crate::config::{Criterion, Kernel, Selection, TangJarvisConfig};
 use rand::RngCore;
 use swarmex_dt::{
     Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, MAX_SOURCES, NO_SOURCE,
     OPEN,
 };
 use swarmex_grid::{with_wide_vectors, Grid, Knowledge};
-
-/// The parameters of the Tang-Jarvis planner.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TangJarvisParams {
-    /// What a robot with no candidate does.
-    pub criterion: Criterion,
-    /// Which candidate it takes.
-    pub selection: Selection,
-    /// Gaps within this many cells are tied.
-    pub tie_epsilon: f64,
-    /// How the Self-Map minima are computed.
-    pub kernel: Kernel,
-}
-
-impl TangJarvisParams {
-    /// Returns the planner parameters of a configuration.
-    pub fn from_config(config: &Config) -> Self {
-        TangJarvisParams {
-            criterion: config.criterion,
-            selection: config.selection,
-            tie_epsilon: config.tie_epsilon,
-            kernel: config.kernel,
-        }
-    }
-}
 
 /// A gap O - S in [`Dist`] units; `INFINITE` when no other robot reaches the cell.
 type Gap = u64;
@@ -103,7 +78,7 @@ fn better(dist: Dist, cell: u32, so_far: Option<Choice>) -> bool {
 
 /// The Tang-Jarvis planner, with its kernels and scratch buffers kept between steps.
 pub struct TangJarvis {
-    params: TangJarvisParams,
+    params: TangJarvisConfig,
     mask: Mask,
     robots: Vec<u32>,
     dt: DistanceTransform,
@@ -126,7 +101,7 @@ pub struct TangJarvis {
 
 impl TangJarvis {
     /// Returns a planner with the given parameters.
-    pub fn new(params: TangJarvisParams) -> Self {
+    pub fn new(params: TangJarvisConfig) -> Self {
         TangJarvis {
             params,
             mask: Mask::new(),

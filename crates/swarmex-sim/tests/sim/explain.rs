@@ -16,13 +16,13 @@ fn the_planner_takes_the_largest_gap_that_explain_finds() {
                 ..Config::default()
             };
             let mut sim = Simulation::new(env.shipped(), &config).unwrap();
-            let mut planner = strategy::from_config(&config);
+            let mut planner = strategy::from_config(sim.config());
             for _ in 0..40 {
                 let w = sim.world();
                 let view = TeamView {
                     known: &w.known,
                     positions: &w.positions,
-                    corner_cutting: config.corner_cutting,
+                    corner_cutting: config.motion.corner_cutting,
                 };
                 let mut plans = vec![Plan::default(); robots];
                 planner.plan(&view, &mut rng_for(0, Stream::Strategy), &mut plans);

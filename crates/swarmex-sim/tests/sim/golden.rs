@@ -4,7 +4,7 @@
 //! so in the change.
 
 use swarmex_sim::envs::BUILTIN_MAPS;
-use swarmex_sim::{Config, Criterion, Selection, Simulation, StrategyKind};
+use swarmex_sim::{Config, Simulation, StrategyKind};
 
 /// FNV-1a over the report's JSON, configuration left out (a new option must not change a run's figures).
 fn fingerprint(report: &swarmex_sim::Report) -> String {
@@ -45,15 +45,11 @@ fn runs() -> Vec<String> {
         };
         run(format!("random 4 {}", kind.name()), "random", config);
     }
-    let time = Config {
-        criterion: Criterion::Time,
-        ..Config::default()
-    };
+    let time = crate::config(&[("criterion", "time")]);
     run("maze 4 criterion=time".into(), "maze", time);
     let nearest = Config {
-        selection: Selection::NearestOwn,
         robots: 7,
-        ..Config::default()
+        ..crate::config(&[("selection", "nearest-own")])
     };
     run("chamber 7 selection=nearest-own".into(), "chamber", nearest);
     out

@@ -1,9 +1,10 @@
 //! Every step of many seeded runs, on all four paper environments, keeps the model's invariants.
 
+use crate::config;
 use swarmex_grid::{Knowledge, Terrain};
 use swarmex_sim::envs::PaperEnv;
 use swarmex_sim::goal::unknown_reachable;
-use swarmex_sim::{Config, Criterion, End, Selection, Simulation, World};
+use swarmex_sim::{Config, End, Simulation, World};
 
 /// Checks one step's transition from `before` to `after`.
 fn check_step(before: &World, after: &World, config: &Config) {
@@ -19,7 +20,7 @@ fn check_step(before: &World, after: &World, config: &Config) {
             fx.abs_diff(tx) <= 1 && fy.abs_diff(ty) <= 1,
             "robot {i} jumped"
         );
-        if fx != tx && fy != ty && !config.corner_cutting {
+        if fx != tx && fy != ty && !config.motion.corner_cutting {
             assert_eq!(
                 truth[truth.index(tx, fy)],
                 Terrain::Free,
@@ -82,7 +83,7 @@ fn check_state(w: &World, config: &Config) {
     // SPEC 8's two forms of the end condition agree.
     assert_eq!(
         w.goal.is_complete(),
-        !unknown_reachable(&w.known, &w.positions, config.corner_cutting),
+        !unknown_reachable(&w.known, &w.positions, config.motion.corner_cutting),
         "end conditions disagree at step {}",
         w.steps
     );
@@ -102,7 +103,8 @@ fn run_checked(env: PaperEnv, config: &Config) -> swarmex_sim::Report {
         report.moves + report.stays,
         report.steps * report.robots.len() as u64
     );
-    let energy = report.moves as f64 * config.move_cost + report.stays as f64 * config.stay_cost;
+    let energy = report.moves as f64 * config.motion.move_cost
+        + report.stays as f64 * config.motion.stay_cost;
     assert!((report.energy - energy).abs() < 1e-6 * energy.max(1.0));
     let c = &sim.world().coverage;
     let sensed = c
@@ -158,29 +160,11 @@ fn paper_settings_on_every_environment() {
 #[test]
 fn other_options_keep_the_invariants() {
     let variants = [
-        Config {
-            congestion: false,
-            ..Config::default()
-        },
-        Config {
-            corner_cutting: true,
-            ..Config::default()
-        },
-        Config {
-            criterion: Criterion::Time,
-            selection: Selection::NearestOwn,
-            ..Config::default()
-        },
-        Config {
-            replan_every: 4,
-            congestion_distance: 2,
-            ..Config::default()
-        },
-        Config {
-            line_of_sight: false,
-            sensor_range: swarmex_sim::Length::Cells(2.5),
-            ..Config::default()
-        },
+        config(&[("congestion", "false")]),
+        config(&[("corner_cutting", "true")]),
+        config(&[("criterion", "time"), ("selection", "nearest-own")]),
+        config(&[("replan_every", "4"), ("congestion_distance", "2")]),
+        config(&[("line_of_sight", "false"), ("sensor_range", "2.5")]),
     ];
     for (k, base) in variants.into_iter().enumerate() {
         for env in PaperEnv::ALL {
@@ -236,8 +220,7 @@ fn same_seed_same_run() {
 fn end_conditions_max_steps_and_stall() {
     let config = Config {
         robots: 3,
-        max_steps: Some(10),
-        ..Config::default()
+        ..crate::config(&[("max_steps", "10")])
     };
     let report = Simulation::new(PaperEnv::Maze.shipped(), &config)
         .unwrap()
@@ -251,8 +234,7 @@ fn end_conditions_max_steps_and_stall() {
     let boxed = swarmex_grid::ascii::parse("#####\n#...#\n#####\n").unwrap();
     let config = Config {
         robots: 3,
-        stall_steps: Some(7),
-        ..Config::default()
+        ..crate::config(&[("stall_steps", "7")])
     };
     let mut sim = Simulation::new(boxed, &config).unwrap();
     let report = sim.run();
@@ -270,11 +252,12 @@ fn stall_ends_a_run_where_nobody_can_move() {
     let truth = swarmex_grid::ascii::parse("#######\n#.....#\n#######\n").unwrap();
     let config = Config {
         robots: 2,
-        start: swarmex_sim::StartMode::Fixed,
-        starts: vec![[1, 1], [2, 1]],
-        sensor_range: swarmex_sim::Length::Cells(0.0),
-        stall_steps: Some(5),
-        ..Config::default()
+        ..crate::config(&[
+            ("start", "fixed"),
+            ("starts", "[[1, 1], [2, 1]]"),
+            ("sensor_range", "0"),
+            ("stall_steps", "5"),
+        ])
     };
     let report = Simulation::new(truth, &config).unwrap().run();
     assert!(!report.complete);
@@ -285,20 +268,17 @@ fn stall_ends_a_run_where_nobody_can_move() {
 fn kernels_agree_on_whole_runs() {
     for env in PaperEnv::ALL {
         for (robots, seed) in [(1, 7), (3, 8), (9, 9)] {
-            for criterion in [Criterion::Energy, Criterion::Time] {
+            for criterion in ["energy", "time"] {
                 let two = Config {
                     robots,
                     seed,
-                    criterion,
-                    ..Config::default()
+                    ..crate::config(&[("criterion", criterion)])
                 };
-                let per = Config {
-                    kernel: swarmex_sim::Kernel::PerRobot,
-                    ..two.clone()
-                };
+                let mut per = two.clone();
+                per.tang_jarvis.kernel = swarmex_sim::Kernel::PerRobot;
                 let a = Simulation::new(env.shipped(), &two).unwrap().run();
                 let mut b = Simulation::new(env.shipped(), &per).unwrap().run();
-                b.config.kernel = a.config.kernel;
+                b.config.tang_jarvis.kernel = a.config.tang_jarvis.kernel;
                 assert_eq!(a, b, "{env}, {robots} robots, seed {seed}");
             }
         }
@@ -311,18 +291,15 @@ fn kernels_agree_on_whole_runs_of_large_teams() {
     for (env, robots) in [(PaperEnv::Random, 80), (PaperEnv::Empty, 100)] {
         let two = Config {
             robots,
-            start: swarmex_sim::StartMode::Uniform,
             seed: 5,
-            ..Config::default()
+            ..crate::config(&[("start", "uniform")])
         };
-        let per = Config {
-            kernel: swarmex_sim::Kernel::PerRobot,
-            ..two.clone()
-        };
+        let mut per = two.clone();
+        per.tang_jarvis.kernel = swarmex_sim::Kernel::PerRobot;
         let map = env.generate(90, 90, 4).unwrap();
         let a = Simulation::new(map.clone(), &two).unwrap().run();
         let mut b = Simulation::new(map, &per).unwrap().run();
-        b.config.kernel = a.config.kernel;
+        b.config.tang_jarvis.kernel = a.config.tang_jarvis.kernel;
         assert!(a.complete, "{env}: {:?}", a.reason);
         assert_eq!(a, b, "{env}, {robots} robots");
     }

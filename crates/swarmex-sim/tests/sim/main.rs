@@ -8,3 +8,12 @@ mod golden;
 mod invariants;
 mod planner;
 mod strategies;
+
+/// The default configuration with each `(key, value)` set as `--set KEY=VALUE` sets it.
+pub fn config(pairs: &[(&str, &str)]) -> swarmex_sim::Config {
+    let mut config = swarmex_sim::Config::default();
+    for (key, value) in pairs {
+        config.set(key, value).unwrap();
+    }
+    config
+}

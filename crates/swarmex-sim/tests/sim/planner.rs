@@ -6,11 +6,11 @@ use swarmex_dt::{step_cost, Dist, DistanceTransform};
 use swarmex_grid::{step, Grid, Knowledge, NEIGHBOURS};
 use swarmex_sim::snapshot::Snapshot;
 use swarmex_sim::{
-    Criterion, Kernel, Plan, Selection, Strategy, TangJarvis, TangJarvisParams, TeamView,
+    Criterion, Kernel, Plan, Selection, Strategy, TangJarvis, TangJarvisConfig, TeamView,
 };
 
-fn params(criterion: Criterion, selection: Selection) -> TangJarvisParams {
-    TangJarvisParams {
+fn params(criterion: Criterion, selection: Selection) -> TangJarvisConfig {
+    TangJarvisConfig {
         criterion,
         selection,
         tie_epsilon: 1e-9,
@@ -20,7 +20,7 @@ fn params(criterion: Criterion, selection: Selection) -> TangJarvisParams {
 
 /// Plans one moment drawn as rows of `#`, `.`, `?` and robot letters (`A` is robot 0, `B` robot 1, ...,
 /// each on a known free cell) and returns, per robot, (target, next, fallback) as coordinates.
-fn plan(rows: &[&str], p: TangJarvisParams) -> Vec<(Option<[usize; 2]>, [usize; 2], bool)> {
+fn plan(rows: &[&str], p: TangJarvisConfig) -> Vec<(Option<[usize; 2]>, [usize; 2], bool)> {
     let mut robots: Vec<(char, [i64; 2])> = Vec::new();
     for (y, row) in rows.iter().enumerate() {
         for (x, ch) in row.chars().enumerate() {
@@ -43,7 +43,7 @@ fn plan(rows: &[&str], p: TangJarvisParams) -> Vec<(Option<[usize; 2]>, [usize; 
     };
     let (known, positions) = snapshot.to_map().unwrap();
     let plans = plan_map(&known, &positions, p);
-    let reference_kernel = TangJarvisParams {
+    let reference_kernel = TangJarvisConfig {
         kernel: Kernel::PerRobot,
         ..p
     };
@@ -63,7 +63,7 @@ fn plan(rows: &[&str], p: TangJarvisParams) -> Vec<(Option<[usize; 2]>, [usize; 
         .collect()
 }
 
-fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisParams) -> Vec<Plan> {
+fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -> Vec<Plan> {
     let view = TeamView {
         known,
         positions,
@@ -160,7 +160,7 @@ fn paths_go_round_known_walls_and_never_cut_corners() {
 fn reference(
     known: &Grid<Knowledge>,
     positions: &[usize],
-    p: TangJarvisParams,
+    p: TangJarvisConfig,
 ) -> Vec<(Option<usize>, usize, bool)> {
     let n = positions.len();
     let mut dt = DistanceTransform::new();
@@ -282,7 +282,7 @@ proptest! {
         wide_ties in any::<bool>(),
         per_robot in any::<bool>(),
     ) {
-        let p = TangJarvisParams {
+        let p = TangJarvisConfig {
             criterion: if time { Criterion::Time } else { Criterion::Energy },
             selection: if nearest { Selection::NearestOwn } else { Selection::MaxGap },
             tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
@@ -327,7 +327,7 @@ fn large_teams_use_the_general_two_label_kernel_and_agree() {
         }
         for selection in [Selection::MaxGap, Selection::NearestOwn] {
             let p = params(Criterion::Time, selection);
-            let reference = TangJarvisParams {
+            let reference = TangJarvisConfig {
                 kernel: Kernel::PerRobot,
                 ..p
             };

@@ -72,10 +72,8 @@ fn potential_field_explores_open_rooms_and_is_caught_in_clutter() {
     }
     // ...but in the maze and the chambers the robots end in local minima, or circle, until max_steps.
     for env in [PaperEnv::Maze, PaperEnv::Chamber] {
-        let c = Config {
-            max_steps: Some(5000),
-            ..config(StrategyKind::PotentialField, 3)
-        };
+        let mut c = config(StrategyKind::PotentialField, 3);
+        c.schedule.max_steps = Some(5000);
         let r = Simulation::new(env.shipped(), &c).unwrap().run();
         assert!(!r.complete, "{env:?} explored: update the module's docs");
     }
@@ -93,7 +91,10 @@ fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option
         positions: &positions,
         corner_cutting: false,
     };
-    let mut planner = strategy::from_config(&config(kind, robots.len()));
+    let settings = config(kind, robots.len())
+        .resolve(known.len(), None)
+        .unwrap();
+    let mut planner = strategy::from_config(&settings);
     let mut plans = vec![Plan::default(); positions.len()];
     planner.plan(&view, &mut rng_for(0, Stream::Strategy), &mut plans);
     for (plan, &p) in plans.iter().zip(&positions) {

@@ -1,0 +1,130 @@
+//! The named values of the configuration: strategies, criteria, selections, kernels, start modes.
+
+use serde::{Deserialize, Serialize};
+
+/// What a robot does when no unknown cell is nearer to it than to every other robot (SPEC 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Criterion {
+    /// Conserve energy: stay in place (the paper's setting for all its results).
+    Energy,
+    /// Finish sooner: head for the nearest reachable unknown cell anyway.
+    Time,
+}
+
+/// Which of a robot's candidate cells the Tang-Jarvis planner picks (SPEC 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Selection {
+    /// The candidate with the largest O - S, the paper's objective.
+    MaxGap,
+    /// The nearest candidate, the other reading of the paper's "move to the closest one".
+    NearestOwn,
+}
+
+/// How robots are placed at the start (SPEC 9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartMode {
+    /// Within `cluster_radius` of a random centre in the largest free component.
+    Cluster,
+    /// Anywhere in the largest free component.
+    Uniform,
+    /// At the cells listed in `starts`.
+    Fixed,
+}
+
+/// The exploration strategy that plans the robots' moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StrategyKind {
+    /// Tang & Jarvis 2003: Self-Map and Others-Map distance transforms.
+    TangJarvis,
+    /// Yamauchi 1998: every robot to its nearest frontier cell, uncoordinated.
+    NearestFrontier,
+    /// Bautin et al. 2012: the frontier where the robot ranks best among its teammates.
+    Minpos,
+    /// Burgard et al. 2005: greedy assignment with utility reduced around assigned targets.
+    Burgard,
+    /// Optimal assignment of robots to frontier clusters (Kuhn-Munkres).
+    Hungarian,
+    /// nav2d's multi-wavefront planner: the nearest frontier in the robot's own region.
+    VoronoiFrontier,
+    /// Howard et al. 2002: repulsion from obstacles and robots, attraction to the nearest frontier.
+    PotentialField,
+    /// A seeded random legal move each step: the lower bound.
+    RandomWalk,
+}
+
+impl StrategyKind {
+    /// Every strategy, in the order `compare` lists them.
+    pub const ALL: [StrategyKind; 8] = [
+        StrategyKind::TangJarvis,
+        StrategyKind::NearestFrontier,
+        StrategyKind::Minpos,
+        StrategyKind::Burgard,
+        StrategyKind::Hungarian,
+        StrategyKind::VoronoiFrontier,
+        StrategyKind::PotentialField,
+        StrategyKind::RandomWalk,
+    ];
+
+    /// Returns the strategy's command-line name (`tang-jarvis`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            StrategyKind::TangJarvis => "tang-jarvis",
+            StrategyKind::NearestFrontier => "nearest-frontier",
+            StrategyKind::Minpos => "minpos",
+            StrategyKind::Burgard => "burgard",
+            StrategyKind::Hungarian => "hungarian",
+            StrategyKind::VoronoiFrontier => "voronoi-frontier",
+            StrategyKind::PotentialField => "potential-field",
+            StrategyKind::RandomWalk => "random-walk",
+        }
+    }
+}
+
+impl std::fmt::Display for StrategyKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for StrategyKind {
+    type Err = String;
+
+    /// Reads a command-line name; the error lists every name.
+    fn from_str(s: &str) -> Result<Self, String> {
+        StrategyKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s.trim())
+            .ok_or_else(|| {
+                let names: Vec<&str> = StrategyKind::ALL.iter().map(|k| k.name()).collect();
+                format!(
+                    "unknown strategy {s:?}{}; the strategies are: {}",
+                    crate::suggest::hint(s.trim(), names.iter().copied()),
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+/// How the Tang-Jarvis planner computes each cell's nearest robots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kernel {
+    /// One two-label sweep for the whole team, O(N) per step.
+    TwoLabel,
+    /// One Self-Map per robot, O(nN) per step: the direct reading, kept as the reference.
+    PerRobot,
+}
+
+/// What ground robots make of MovingAI's water cells (`W`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WaterRule {
+    /// Water is an obstacle (the benchmark's rule for ground units).
+    Obstacle,
+    /// Water is free.
+    Free,
+}

@@ -1,0 +1,665 @@
+//! The configuration of a run: every option of the model, with its documented default, in sections.
+//!
+//! A run is fully determined by its map and its [`Config`]. Layers apply in order: defaults, a TOML file
+//! ([`Config::from_toml`]), then `KEY=VALUE` overrides ([`Config::set`]). Every key is a flat name
+//! (`sensor_range`, `stay_cost`, ...) whatever section holds it ([`KEYS`]).
+//!
+//! Lengths may be given in metres on maps with a resolution. [`Config::resolve`] turns a configuration
+//! and its map into the run's settings ([`RunConfig`]): every length in [`Cells`] and every default that
+//! depends on the map filled in. The simulator and the strategies take only that form, which each run
+//! also records.
+//!
+//! ```
+//! use swarmex_sim::Config;
+//! let mut config = Config::default();
+//! config.set("sensor_range", "\"2m\"").unwrap();
+//! let run = config.resolve(2500, Some(0.25)).unwrap();
+//! assert_eq!(run.sensor.range.0, 8.0);
+//! assert!(config.resolve(2500, None).unwrap_err().to_string().contains("sensor_range"));
+//! ```
+
+mod kinds;
+mod length;
+
+pub use kinds::{Criterion, Kernel, Selection, StartMode, StrategyKind, WaterRule};
+pub use length::{Cells, Length, LengthIn};
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Every option of a run, lengths of type `L`: [`Length`] as given ([`Config`]), or [`Cells`] once
+/// resolved ([`RunConfig`]). Field docs give the defaults; `Config::default()` holds them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+pub struct Config<L = Length> {
+    /// The map: a shipped map ([`crate::envs::BUILTIN_MAPS`]), a generated one named by its recipe
+    /// (`maze?seed=3&corridor=2`, [`crate::envs::Recipe`]), or a file path (prefix `./` to load a file
+    /// named like one of those). Default `random`.
+    pub map: String,
+    /// Number of robots. Default 4.
+    pub robots: usize,
+    /// Base seed of every random choice (start placement, congestion, conflict order). Default 0.
+    pub seed: u64,
+    /// Seed of the start placement alone, so that runs with different seeds can share their starts.
+    /// Default (absent): `seed`.
+    pub start_seed: Option<u64>,
+    /// The exploration strategy: `tang-jarvis`, `nearest-frontier`, `minpos`, `burgard`, `hungarian`,
+    /// `voronoi-frontier`, `potential-field` or `random-walk`. Default `tang-jarvis`.
+    pub strategy: StrategyKind,
+    /// The competitor strategies' parameters.
+    #[serde(flatten)]
+    pub strategies: StrategyParams<L>,
+    /// The range sensor (SPEC 3).
+    #[serde(flatten)]
+    pub sensor: SensorConfig<L>,
+    /// Moves, their costs, and congestion (SPEC 4 and 6).
+    #[serde(flatten)]
+    pub motion: MotionConfig,
+    /// The Tang-Jarvis planner's options (SPEC 5).
+    #[serde(flatten)]
+    pub tang_jarvis: TangJarvisConfig,
+    /// How often robots plan, and when a run ends incomplete.
+    #[serde(flatten)]
+    pub schedule: ScheduleConfig,
+    /// Where the robots start (SPEC 9).
+    #[serde(flatten)]
+    pub start: StartConfig<L>,
+    /// How a map file is read and resampled.
+    #[serde(flatten)]
+    pub reading: MapReading,
+}
+
+/// A run's settings: a configuration with every length in cells and the defaults that depend on the map
+/// filled in ([`Config::resolve`]). What the simulator and the strategies take, and what a run records.
+pub type RunConfig = Config<Cells>;
+
+/// The parameters of the competitor strategies.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+pub struct StrategyParams<L = Length> {
+    /// Frontier strategies: the smallest cluster of frontier cells that counts. Default 1.
+    pub min_frontier_size: usize,
+    /// `burgard`: the weight of path cost against utility. Default 1.0.
+    pub burgard_beta: f64,
+    /// `potential-field`'s parameters.
+    #[serde(flatten)]
+    pub potential_field: PotentialFieldConfig<L>,
+}
+
+/// The parameters of the `potential-field` strategy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+pub struct PotentialFieldConfig<L = Length> {
+    /// How far obstacles and robots repel (Euclidean): cells, or metres with a unit. Default 3 (cells).
+    #[serde(rename = "pf_range")]
+    pub range: L,
+    /// The repulsion gain of a known obstacle cell, in units of the frontier's attraction. Default 1.0.
+    #[serde(rename = "pf_obstacle_gain")]
+    pub obstacle_gain: f64,
+    /// The repulsion gain of another robot, in units of the attraction. Default 1.0.
+    #[serde(rename = "pf_robot_gain")]
+    pub robot_gain: f64,
+    /// How many of its last cells a robot avoids stepping back onto. Default 8.
+    #[serde(rename = "pf_memory")]
+    pub memory: usize,
+}
+
+/// The range sensor (SPEC 3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+pub struct SensorConfig<L = Length> {
+    /// Range between cell centres: cells, or metres with a unit (`"1.5m"`) on a map with a resolution.
+    /// Default 5 (cells).
+    #[serde(rename = "sensor_range")]
+    pub range: L,
+    /// Whether ground-truth obstacles block the sensor (Bresenham line). Default true.
+    pub line_of_sight: bool,
+}
+
+/// Moves, their costs, and congestion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MotionConfig {
+    /// Whether a diagonal move may pass an obstacle at its corner. Default false (the MovingAI rule).
+    pub corner_cutting: bool,
+    /// Energy a robot pays for a step in which it moves (diagonal or not). Default 1.0.
+    pub move_cost: f64,
+    /// Energy a robot pays for a step in which it stays. Default 0.3.
+    pub stay_cost: f64,
+    /// Whether robots that are too close disperse one at a time (SPEC 6). Default true.
+    pub congestion: bool,
+    /// Chebyshev distance at or below which two robots are too close. Default 1.
+    pub congestion_distance: u32,
+}
+
+/// The Tang-Jarvis planner's options.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TangJarvisConfig {
+    /// What a robot with no candidate does: `energy` (stay) or `time` (nearest unknown). Default `energy`.
+    pub criterion: Criterion,
+    /// Which candidate the planner takes: `max-gap` or `nearest-own`. Default `max-gap`.
+    pub selection: Selection,
+    /// Two O - S gaps within this many cells of each other are a tie. Default 1e-9.
+    pub tie_epsilon: f64,
+    /// How the planner computes each cell's nearest robots: `two-label` or `per-robot` (same results).
+    /// Default `two-label`.
+    pub kernel: Kernel,
+}
+
+/// How often robots plan, and when a run ends incomplete.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ScheduleConfig {
+    /// Robots re-plan every this many steps and follow their last path in between. Default 1.
+    pub replan_every: u32,
+    /// The run ends incomplete after this many steps. Default (absent) 20 * W * H.
+    pub max_steps: Option<u64>,
+    /// The run ends incomplete when no robot moved for this many steps. Default (absent) 2 * W * H.
+    pub stall_steps: Option<u64>,
+}
+
+/// Where the robots start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+pub struct StartConfig<L = Length> {
+    /// Start placement: `cluster`, `uniform` or `fixed`. Default `cluster`.
+    #[serde(rename = "start")]
+    pub mode: StartMode,
+    /// Radius (Euclidean) of the start cluster around its centre: cells, or metres with a unit.
+    /// Default 3 (cells).
+    pub cluster_radius: L,
+    /// The start cells `[x, y]` for `start = "fixed"`, one per robot. Default empty.
+    pub starts: Vec<[usize; 2]>,
+}
+
+/// How a map file is read and resampled.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MapReading {
+    /// Make every `downsample` x `downsample` block of map pixels one cell (an obstacle if any pixel is
+    /// one, else unknown-in-the-map if any is, else free). Default 1 (the map as it is).
+    pub downsample: u32,
+    /// Instead of `downsample`: the size of a cell in metres, on a map with a resolution; the factor is
+    /// cell_size / resolution, rounded. Default (absent): none.
+    pub cell_size: Option<f64>,
+    /// MovingAI water (`W`): `obstacle` or `free`. Default `obstacle`.
+    pub water: WaterRule,
+    /// Occupied threshold for map images, overriding the YAML's. Default (absent): the YAML's, or
+    /// map_server's 0.65 for a bare image.
+    pub occupied_thresh: Option<f64>,
+    /// Free threshold for map images, overriding the YAML's. Default (absent): the YAML's, or 0.196.
+    pub free_thresh: Option<f64>,
+    /// Whether dark pixels are free in map images, overriding the YAML's. Default (absent): the
+    /// YAML's, or false.
+    pub negate: Option<bool>,
+    /// Refuse maps of more cells than this (checked before the map is read into memory).
+    /// Default 67108864 (64 Mi).
+    pub max_cells: u64,
+}
+
+impl<L: LengthIn> Default for Config<L> {
+    fn default() -> Self {
+        Config {
+            map: "random".into(),
+            robots: 4,
+            seed: 0,
+            start_seed: None,
+            strategy: StrategyKind::TangJarvis,
+            strategies: StrategyParams::default(),
+            sensor: SensorConfig::default(),
+            motion: MotionConfig::default(),
+            tang_jarvis: TangJarvisConfig::default(),
+            schedule: ScheduleConfig::default(),
+            start: StartConfig::default(),
+            reading: MapReading::default(),
+        }
+    }
+}
+
+impl<L: LengthIn> Default for StrategyParams<L> {
+    fn default() -> Self {
+        StrategyParams {
+            min_frontier_size: 1,
+            burgard_beta: 1.0,
+            potential_field: PotentialFieldConfig::default(),
+        }
+    }
+}
+
+impl<L: LengthIn> Default for PotentialFieldConfig<L> {
+    fn default() -> Self {
+        PotentialFieldConfig {
+            range: L::cells(3.0),
+            obstacle_gain: 1.0,
+            robot_gain: 1.0,
+            memory: 8,
+        }
+    }
+}
+
+impl<L: LengthIn> Default for SensorConfig<L> {
+    fn default() -> Self {
+        SensorConfig {
+            range: L::cells(5.0),
+            line_of_sight: true,
+        }
+    }
+}
+
+impl Default for MotionConfig {
+    fn default() -> Self {
+        MotionConfig {
+            corner_cutting: false,
+            move_cost: 1.0,
+            stay_cost: 0.3,
+            congestion: true,
+            congestion_distance: 1,
+        }
+    }
+}
+
+impl Default for TangJarvisConfig {
+    fn default() -> Self {
+        TangJarvisConfig {
+            criterion: Criterion::Energy,
+            selection: Selection::MaxGap,
+            tie_epsilon: 1e-9,
+            kernel: Kernel::TwoLabel,
+        }
+    }
+}
+
+impl Default for ScheduleConfig {
+    fn default() -> Self {
+        ScheduleConfig {
+            replan_every: 1,
+            max_steps: None,
+            stall_steps: None,
+        }
+    }
+}
+
+impl<L: LengthIn> Default for StartConfig<L> {
+    fn default() -> Self {
+        StartConfig {
+            mode: StartMode::Cluster,
+            cluster_radius: L::cells(3.0),
+            starts: Vec::new(),
+        }
+    }
+}
+
+impl Default for MapReading {
+    fn default() -> Self {
+        MapReading {
+            downsample: 1,
+            cell_size: None,
+            water: WaterRule::Obstacle,
+            occupied_thresh: None,
+            free_thresh: None,
+            negate: None,
+            max_cells: 64 << 20,
+        }
+    }
+}
+
+/// The keys a configuration accepts, in the order a configuration writes them.
+pub const KEYS: &[&str] = &[
+    "map",
+    "robots",
+    "seed",
+    "start_seed",
+    "strategy",
+    "min_frontier_size",
+    "burgard_beta",
+    "pf_range",
+    "pf_obstacle_gain",
+    "pf_robot_gain",
+    "pf_memory",
+    "sensor_range",
+    "line_of_sight",
+    "corner_cutting",
+    "move_cost",
+    "stay_cost",
+    "congestion",
+    "congestion_distance",
+    "criterion",
+    "selection",
+    "tie_epsilon",
+    "kernel",
+    "replan_every",
+    "max_steps",
+    "stall_steps",
+    "start",
+    "cluster_radius",
+    "starts",
+    "downsample",
+    "cell_size",
+    "water",
+    "occupied_thresh",
+    "free_thresh",
+    "negate",
+    "max_cells",
+];
+
+/// Why a configuration is not acceptable.
+#[derive(Debug, Error)]
+pub enum ConfigError {
+    /// The TOML text does not parse (the message gives line and column, and for a mistyped key the
+    /// closest one).
+    #[error("{0}")]
+    Toml(String),
+    /// A key of a TOML file, with what is wrong with it.
+    #[error("line {line}: {error}")]
+    AtLine {
+        /// The line of the key, from 1.
+        line: usize,
+        /// What is wrong.
+        error: Box<ConfigError>,
+    },
+    /// A `KEY=VALUE` override is not of that form.
+    #[error("expected KEY=VALUE, got {0:?}")]
+    NotKeyValue(String),
+    /// An override names a key that does not exist.
+    #[error("unknown key {key:?}{}; the keys are: {}", crate::suggest::hint(key, KEYS.iter().copied()), KEYS.join(", "))]
+    UnknownKey {
+        /// The key given.
+        key: String,
+    },
+    /// An override's value does not fit its key.
+    #[error("{key} = {value}: {reason}")]
+    BadValue {
+        /// The key given.
+        key: String,
+        /// The value given.
+        value: String,
+        /// What was expected.
+        reason: String,
+    },
+    /// A value is out of its range.
+    #[error("{key} = {value}: expected {expected}")]
+    OutOfRange {
+        /// The offending key.
+        key: &'static str,
+        /// The value, as written.
+        value: String,
+        /// The accepted range.
+        expected: &'static str,
+    },
+}
+
+/// A TOML error's message, with the closest of `keys` when it is about an unknown field.
+pub fn toml_error(e: &toml::de::Error, keys: &[&str]) -> ConfigError {
+    let message = e.to_string();
+    let hint = e
+        .message()
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split('`').next())
+        .map(|field| crate::suggest::hint(field, keys.iter().copied()))
+        .unwrap_or_default();
+    if hint.is_empty() {
+        ConfigError::Toml(message)
+    } else {
+        ConfigError::Toml(format!("{}{hint}", message.trim_end()))
+    }
+}
+
+/// The line (from 1) where `key` is set in TOML `text`, or 1 when it cannot be told.
+fn line_of(text: &str, key: &str) -> usize {
+    text.lines()
+        .position(|l| {
+            l.trim_start()
+                .strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+        })
+        .map_or(1, |i| i + 1)
+}
+
+impl Config {
+    /// Reads a configuration from TOML text; absent keys keep their defaults, unknown keys and bad
+    /// values are an error naming their line.
+    pub fn from_toml(text: &str) -> Result<Config, ConfigError> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(&e, KEYS))?;
+        let mut config = Config::default();
+        for (key, value) in table {
+            let shown = value.to_string();
+            config
+                .set_value(&key, value, &shown)
+                .map_err(|error| ConfigError::AtLine {
+                    line: line_of(text, &key),
+                    error: Box::new(error),
+                })?;
+        }
+        Ok(config)
+    }
+
+    /// Applies one `KEY=VALUE` override. VALUE is read as a TOML value (`5`, `true`, `[[1, 2]]`, `"x"`);
+    /// anything that is not valid TOML is taken as a plain string, so `criterion=time` works unquoted.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ConfigError> {
+        let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(value.into()));
+        self.set_value(key, parsed, value)
+    }
+
+    /// Sets `key` to a TOML value, checked like every other value; `shown` is how the value is named in an
+    /// error. A rejected value leaves the configuration unchanged.
+    pub fn set_value(
+        &mut self,
+        key: &str,
+        value: toml::Value,
+        shown: &str,
+    ) -> Result<(), ConfigError> {
+        if !KEYS.contains(&key) {
+            return Err(ConfigError::UnknownKey { key: key.into() });
+        }
+        let mut table = toml::Table::try_from(&*self).expect("a Config always serialises");
+        table.insert(key.into(), value);
+        let bad = |reason: String| ConfigError::BadValue {
+            key: key.into(),
+            value: shown.into(),
+            reason,
+        };
+        let updated: Config = table.try_into().map_err(|e: toml::de::Error| {
+            let message = e.message().trim().to_string();
+            // serde names the values of an enumeration: suggest the closest to a mistyped one.
+            let hint = message
+                .split_once(", expected one of ")
+                .map(|(_, names)| {
+                    let names: Vec<&str> = names.split(", ").map(|n| n.trim_matches('`')).collect();
+                    crate::suggest::hint(shown.trim(), names)
+                })
+                .unwrap_or_default();
+            bad(format!("{message}{hint}"))
+        })?;
+        updated.validate()?;
+        *self = updated;
+        Ok(())
+    }
+
+    /// Applies a `KEY=VALUE` string, as given to `--set`.
+    pub fn set_pair(&mut self, pair: &str) -> Result<(), ConfigError> {
+        let (key, value) = pair
+            .split_once('=')
+            .ok_or_else(|| ConfigError::NotKeyValue(pair.into()))?;
+        self.set(key.trim(), value.trim())
+    }
+
+    /// Checks every value against its range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        fn check(
+            ok: bool,
+            key: &'static str,
+            value: impl ToString,
+            expected: &'static str,
+        ) -> Result<(), ConfigError> {
+            if ok {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange {
+                    key,
+                    value: value.to_string(),
+                    expected,
+                })
+            }
+        }
+        let finite_nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        let pf = &self.strategies.potential_field;
+        let (motion, reading) = (&self.motion, &self.reading);
+        check(self.robots >= 1, "robots", self.robots, "at least 1")?;
+        check(
+            self.robots <= 1 << 24,
+            "robots",
+            self.robots,
+            "at most 16777216",
+        )?;
+        for (key, length) in [
+            ("sensor_range", self.sensor.range),
+            ("pf_range", pf.range),
+            ("cluster_radius", self.start.cluster_radius),
+        ] {
+            check(
+                finite_nonneg(length.value()),
+                key,
+                length,
+                "a finite length >= 0",
+            )?;
+        }
+        for (key, number) in [
+            ("pf_obstacle_gain", pf.obstacle_gain),
+            ("pf_robot_gain", pf.robot_gain),
+            ("move_cost", motion.move_cost),
+            ("stay_cost", motion.stay_cost),
+            ("tie_epsilon", self.tang_jarvis.tie_epsilon),
+        ] {
+            check(finite_nonneg(number), key, number, "a finite number >= 0")?;
+        }
+        check(
+            reading.downsample >= 1,
+            "downsample",
+            reading.downsample,
+            "at least 1",
+        )?;
+        if let Some(size) = reading.cell_size {
+            check(
+                size.is_finite() && size > 0.0,
+                "cell_size",
+                size,
+                "metres, a number > 0",
+            )?;
+            check(
+                reading.downsample == 1,
+                "downsample",
+                reading.downsample,
+                "1 when cell_size is given (give one of the two)",
+            )?;
+        }
+        for (key, t) in [
+            ("occupied_thresh", reading.occupied_thresh),
+            ("free_thresh", reading.free_thresh),
+        ] {
+            if let Some(t) = t {
+                check((0.0..=1.0).contains(&t), key, t, "a number in [0, 1]")?;
+            }
+        }
+        check(
+            reading.max_cells >= 1,
+            "max_cells",
+            reading.max_cells,
+            "at least 1",
+        )?;
+        let schedule = &self.schedule;
+        check(
+            schedule.replan_every >= 1,
+            "replan_every",
+            schedule.replan_every,
+            "at least 1",
+        )?;
+        check(schedule.max_steps != Some(0), "max_steps", 0, "at least 1")?;
+        check(
+            schedule.stall_steps != Some(0),
+            "stall_steps",
+            0,
+            "at least 1",
+        )?;
+        check(
+            !self.map.is_empty(),
+            "map",
+            "\"\"",
+            "a shipped map, a recipe or a file path",
+        )?;
+        Ok(())
+    }
+
+    /// Returns the run's settings on a map of `cells` cells with `resolution` metres per cell: every
+    /// length in cells (an error names the key of a length in metres on a map without a resolution),
+    /// and the step and stall limits and the start seed filled in.
+    pub fn resolve(&self, cells: usize, resolution: Option<f64>) -> Result<RunConfig, ConfigError> {
+        self.validate()?;
+        let convert = |key: &'static str, l: Length| {
+            l.in_cells(resolution).ok_or(ConfigError::OutOfRange {
+                key,
+                value: l.to_string(),
+                expected: "a number of cells: this map has no resolution, so metres mean nothing",
+            })
+        };
+        let pf = &self.strategies.potential_field;
+        let schedule = &self.schedule;
+        Ok(RunConfig {
+            map: self.map.clone(),
+            robots: self.robots,
+            seed: self.seed,
+            start_seed: Some(self.start_seed.unwrap_or(self.seed)),
+            strategy: self.strategy,
+            strategies: StrategyParams {
+                min_frontier_size: self.strategies.min_frontier_size,
+                burgard_beta: self.strategies.burgard_beta,
+                potential_field: PotentialFieldConfig {
+                    range: convert("pf_range", pf.range)?,
+                    obstacle_gain: pf.obstacle_gain,
+                    robot_gain: pf.robot_gain,
+                    memory: pf.memory,
+                },
+            },
+            sensor: SensorConfig {
+                range: convert("sensor_range", self.sensor.range)?,
+                line_of_sight: self.sensor.line_of_sight,
+            },
+            motion: self.motion.clone(),
+            tang_jarvis: self.tang_jarvis,
+            schedule: ScheduleConfig {
+                replan_every: schedule.replan_every,
+                max_steps: Some(schedule.max_steps.unwrap_or(20 * cells as u64)),
+                stall_steps: Some(schedule.stall_steps.unwrap_or(2 * cells as u64)),
+            },
+            start: StartConfig {
+                mode: self.start.mode,
+                cluster_radius: convert("cluster_radius", self.start.cluster_radius)?,
+                starts: self.start.starts.clone(),
+            },
+            reading: self.reading.clone(),
+        })
+    }
+}
+
+impl RunConfig {
+    /// The seed of the start placement.
+    pub fn start_seed(&self) -> u64 {
+        self.start_seed.unwrap_or(self.seed)
+    }
+
+    /// The step at which the run ends incomplete.
+    pub fn max_steps(&self) -> u64 {
+        self.schedule.max_steps.unwrap_or(u64::MAX)
+    }
+
+    /// How many steps without a move end the run incomplete.
+    pub fn stall_steps(&self) -> u64 {
+        self.schedule.stall_steps.unwrap_or(u64::MAX)
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,166 @@
+use super::*;
+
+#[test]
+fn strategy_names_round_trip_through_serde_and_from_str() {
+    for kind in StrategyKind::ALL {
+        let via_serde: StrategyKind = toml::Value::String(kind.name().into()).try_into().unwrap();
+        assert_eq!(via_serde, kind);
+        assert_eq!(kind.name().parse::<StrategyKind>(), Ok(kind));
+    }
+    let err = "frontier".parse::<StrategyKind>().unwrap_err();
+    assert!(
+        err.contains("\"frontier\"") && err.contains("potential-field"),
+        "{err}"
+    );
+}
+
+#[test]
+fn keys_match_the_sections_in_order() {
+    // Every optional key set, so that each appears in what a configuration writes.
+    let mut full = Config::default().resolve(100, None).unwrap();
+    full.reading = MapReading {
+        cell_size: Some(0.5),
+        occupied_thresh: Some(0.6),
+        free_thresh: Some(0.2),
+        negate: Some(true),
+        ..full.reading
+    };
+    let json = serde_json::to_value(&full).unwrap();
+    let names: Vec<&str> = json
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let mut sorted = KEYS.to_vec();
+    sorted.sort();
+    assert_eq!(names, sorted, "serde_json writes a map's keys sorted");
+    // The order a run's JSON shows them in is the declaration order, flat.
+    let text = serde_json::to_string(&full).unwrap();
+    let positions: Vec<usize> = KEYS
+        .iter()
+        .map(|k| text.find(&format!("\"{k}\":")).unwrap())
+        .collect();
+    assert!(positions.windows(2).all(|w| w[0] < w[1]), "{text}");
+    let table = toml::Table::try_from(&full).unwrap();
+    assert_eq!(table.len(), KEYS.len());
+}
+
+#[test]
+fn toml_layers_over_defaults() {
+    let c = Config::from_toml("robots = 7\ncriterion = \"time\"\nstarts = [[1, 2]]\n").unwrap();
+    assert_eq!(c.robots, 7);
+    assert_eq!(c.tang_jarvis.criterion, Criterion::Time);
+    assert_eq!(c.start.starts, vec![[1, 2]]);
+    assert_eq!(c.motion.stay_cost, 0.3);
+}
+
+#[test]
+fn toml_errors_name_the_line_and_key() {
+    let e = Config::from_toml("robots = 3\nsensor_rang = 4\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("line 2: unknown key \"sensor_rang\""), "{e}");
+    assert!(e.contains("(did you mean \"sensor_range\"?)"), "{e}");
+    let mut c = Config::default();
+    let e = c.set_pair("sensor_rnage=4").unwrap_err().to_string();
+    assert!(
+        e.starts_with(
+            "unknown key \"sensor_rnage\" (did you mean \"sensor_range\"?); the keys are"
+        ),
+        "{e}"
+    );
+    let e = Config::from_toml("robots = 3\n\ncriterion = \"fast\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("line 3: criterion = \"fast\": unknown variant `fast`"),
+        "{e}"
+    );
+    let e = Config::from_toml("sensor_range = \"far\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("line 1: sensor_range = \"far\""), "{e}");
+    let e = Config::from_toml("robots = \n").unwrap_err().to_string();
+    assert!(e.contains("line 1"), "a syntax error keeps its place: {e}");
+}
+
+#[test]
+fn set_parses_toml_values_and_bare_words() {
+    let mut c = Config::default();
+    c.set_pair("sensor_range=7.5").unwrap();
+    c.set_pair("criterion=time").unwrap();
+    c.set_pair("line_of_sight=false").unwrap();
+    c.set_pair("max_steps=100").unwrap();
+    c.set_pair("starts=[[3,4],[5,6]]").unwrap();
+    c.set_pair("map=maps/x.txt").unwrap();
+    c.set_pair("pf_range=\"2m\"").unwrap();
+    assert_eq!(c.sensor.range, Length::Cells(7.5));
+    assert_eq!(c.tang_jarvis.criterion, Criterion::Time);
+    assert!(!c.sensor.line_of_sight);
+    assert_eq!(c.schedule.max_steps, Some(100));
+    assert_eq!(c.start.starts, vec![[3, 4], [5, 6]]);
+    assert_eq!(c.map, "maps/x.txt");
+    assert_eq!(c.strategies.potential_field.range, Length::Metres(2.0));
+    // Integers are accepted where floats are expected.
+    c.set_pair("move_cost=2").unwrap();
+    assert_eq!(c.motion.move_cost, 2.0);
+}
+
+#[test]
+fn set_rejects_what_does_not_fit() {
+    let mut c = Config::default();
+    let before = c.clone();
+    assert!(matches!(
+        c.set_pair("robots"),
+        Err(ConfigError::NotKeyValue(_))
+    ));
+    assert!(matches!(
+        c.set_pair("robot=3"),
+        Err(ConfigError::UnknownKey { .. })
+    ));
+    let e = c.set_pair("criterion=fast").unwrap_err().to_string();
+    assert!(e.contains("criterion = fast"), "{e}");
+    assert!(e.contains("energy"), "{e}");
+    assert!(matches!(
+        c.set_pair("robots=0"),
+        Err(ConfigError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        c.set_pair("robots=-2"),
+        Err(ConfigError::BadValue { .. })
+    ));
+    assert!(matches!(
+        c.set_pair("stay_cost=-1"),
+        Err(ConfigError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        c.set_pair("replan_every=0"),
+        Err(ConfigError::OutOfRange { .. })
+    ));
+    assert_eq!(c, before, "a rejected override leaves the config unchanged");
+}
+
+#[test]
+fn resolving_puts_every_length_in_cells_and_fills_the_limits() {
+    let mut c = Config::default();
+    c.set_pair("sensor_range=\"1m\"").unwrap();
+    c.set_pair("cluster_radius=\"0.5m\"").unwrap();
+    c.set_pair("seed=9").unwrap();
+    let run = c.resolve(400, Some(0.25)).unwrap();
+    assert_eq!(run.sensor.range, Cells(4.0));
+    assert_eq!(run.start.cluster_radius, Cells(2.0));
+    assert_eq!(run.strategies.potential_field.range, Cells(3.0));
+    assert_eq!(
+        (run.max_steps(), run.stall_steps(), run.start_seed()),
+        (8000, 800, 9)
+    );
+    let e = c.resolve(400, None).unwrap_err().to_string();
+    assert!(
+        e.starts_with("sensor_range = 1m: expected a number of cells"),
+        "{e}"
+    );
+    // A resolved configuration writes as the configuration it came from, lengths as numbers.
+    let cells: Config = toml::Table::try_from(&run).unwrap().try_into().unwrap();
+    assert_eq!(cells.sensor.range, Length::Cells(4.0));
+}
