@@ -20,9 +20,14 @@
 
 mod kinds;
 mod length;
+mod sections;
 
 pub use kinds::{Criterion, Kernel, Selection, StartMode, StrategyKind, WaterRule};
 pub use length::{Cells, Length, LengthIn};
+pub use sections::{
+    MapReading, MotionConfig, PotentialFieldConfig, ScheduleConfig, SensorConfig, StartConfig,
+    StrategyParams, TangJarvisConfig,
+};
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -73,131 +78,6 @@ pub struct Config<L = Length> {
 /// filled in ([`Config::resolve`]). What the simulator and the strategies take, and what a run records.
 pub type RunConfig = Config<Cells>;
 
-/// The parameters of the competitor strategies.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
-pub struct StrategyParams<L = Length> {
-    /// Frontier strategies: the smallest cluster of frontier cells that counts. Default 1.
-    pub min_frontier_size: usize,
-    /// `burgard`: the weight of path cost against utility. Default 1.0.
-    pub burgard_beta: f64,
-    /// `potential-field`'s parameters.
-    #[serde(flatten)]
-    pub potential_field: PotentialFieldConfig<L>,
-}
-
-/// The parameters of the `potential-field` strategy.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
-pub struct PotentialFieldConfig<L = Length> {
-    /// How far obstacles and robots repel (Euclidean): cells, or metres with a unit. Default 3 (cells).
-    #[serde(rename = "pf_range")]
-    pub range: L,
-    /// The repulsion gain of a known obstacle cell, in units of the frontier's attraction. Default 1.0.
-    #[serde(rename = "pf_obstacle_gain")]
-    pub obstacle_gain: f64,
-    /// The repulsion gain of another robot, in units of the attraction. Default 1.0.
-    #[serde(rename = "pf_robot_gain")]
-    pub robot_gain: f64,
-    /// How many of its last cells a robot avoids stepping back onto. Default 8.
-    #[serde(rename = "pf_memory")]
-    pub memory: usize,
-}
-
-/// The range sensor (SPEC 3).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
-pub struct SensorConfig<L = Length> {
-    /// Range between cell centres: cells, or metres with a unit (`"1.5m"`) on a map with a resolution.
-    /// Default 5 (cells).
-    #[serde(rename = "sensor_range")]
-    pub range: L,
-    /// Whether ground-truth obstacles block the sensor (Bresenham line). Default true.
-    pub line_of_sight: bool,
-}
-
-/// Moves, their costs, and congestion.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct MotionConfig {
-    /// Whether a diagonal move may pass an obstacle at its corner. Default false (the MovingAI rule).
-    pub corner_cutting: bool,
-    /// Energy a robot pays for a step in which it moves (diagonal or not). Default 1.0.
-    pub move_cost: f64,
-    /// Energy a robot pays for a step in which it stays. Default 0.3.
-    pub stay_cost: f64,
-    /// Whether robots that are too close disperse one at a time (SPEC 6). Default true.
-    pub congestion: bool,
-    /// Chebyshev distance at or below which two robots are too close. Default 1.
-    pub congestion_distance: u32,
-}
-
-/// The Tang-Jarvis planner's options.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct TangJarvisConfig {
-    /// What a robot with no candidate does: `energy` (stay) or `time` (nearest unknown). Default `energy`.
-    pub criterion: Criterion,
-    /// Which candidate the planner takes: `max-gap` or `nearest-own`. Default `max-gap`.
-    pub selection: Selection,
-    /// Two O - S gaps within this many cells of each other are a tie. Default 1e-9.
-    pub tie_epsilon: f64,
-    /// How the planner computes each cell's nearest robots: `two-label` or `per-robot` (same results).
-    /// Default `two-label`.
-    pub kernel: Kernel,
-}
-
-/// How often robots plan, and when a run ends incomplete.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct ScheduleConfig {
-    /// Robots re-plan every this many steps and follow their last path in between. Default 1.
-    pub replan_every: u32,
-    /// The run ends incomplete after this many steps. Default (absent) 20 * W * H.
-    pub max_steps: Option<u64>,
-    /// The run ends incomplete when no robot moved for this many steps. Default (absent) 2 * W * H.
-    pub stall_steps: Option<u64>,
-}
-
-/// Where the robots start.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
-pub struct StartConfig<L = Length> {
-    /// Start placement: `cluster`, `uniform` or `fixed`. Default `cluster`.
-    #[serde(rename = "start")]
-    pub mode: StartMode,
-    /// Radius (Euclidean) of the start cluster around its centre: cells, or metres with a unit.
-    /// Default 3 (cells).
-    pub cluster_radius: L,
-    /// The start cells `[x, y]` for `start = "fixed"`, one per robot. Default empty.
-    pub starts: Vec<[usize; 2]>,
-}
-
-/// How a map file is read and resampled.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct MapReading {
-    /// Make every `downsample` x `downsample` block of map pixels one cell (an obstacle if any pixel is
-    /// one, else unknown-in-the-map if any is, else free). Default 1 (the map as it is).
-    pub downsample: u32,
-    /// Instead of `downsample`: the size of a cell in metres, on a map with a resolution; the factor is
-    /// cell_size / resolution, rounded. Default (absent): none.
-    pub cell_size: Option<f64>,
-    /// MovingAI water (`W`): `obstacle` or `free`. Default `obstacle`.
-    pub water: WaterRule,
-    /// Occupied threshold for map images, overriding the YAML's. Default (absent): the YAML's, or
-    /// map_server's 0.65 for a bare image.
-    pub occupied_thresh: Option<f64>,
-    /// Free threshold for map images, overriding the YAML's. Default (absent): the YAML's, or 0.196.
-    pub free_thresh: Option<f64>,
-    /// Whether dark pixels are free in map images, overriding the YAML's. Default (absent): the
-    /// YAML's, or false.
-    pub negate: Option<bool>,
-    /// Refuse maps of more cells than this (checked before the map is read into memory).
-    /// Default 67108864 (64 Mi).
-    pub max_cells: u64,
-}
-
 impl<L: LengthIn> Default for Config<L> {
     fn default() -> Self {
         Config {
@@ -213,93 +93,6 @@ impl<L: LengthIn> Default for Config<L> {
             schedule: ScheduleConfig::default(),
             start: StartConfig::default(),
             reading: MapReading::default(),
-        }
-    }
-}
-
-impl<L: LengthIn> Default for StrategyParams<L> {
-    fn default() -> Self {
-        StrategyParams {
-            min_frontier_size: 1,
-            burgard_beta: 1.0,
-            potential_field: PotentialFieldConfig::default(),
-        }
-    }
-}
-
-impl<L: LengthIn> Default for PotentialFieldConfig<L> {
-    fn default() -> Self {
-        PotentialFieldConfig {
-            range: L::cells(3.0),
-            obstacle_gain: 1.0,
-            robot_gain: 1.0,
-            memory: 8,
-        }
-    }
-}
-
-impl<L: LengthIn> Default for SensorConfig<L> {
-    fn default() -> Self {
-        SensorConfig {
-            range: L::cells(5.0),
-            line_of_sight: true,
-        }
-    }
-}
-
-impl Default for MotionConfig {
-    fn default() -> Self {
-        MotionConfig {
-            corner_cutting: false,
-            move_cost: 1.0,
-            stay_cost: 0.3,
-            congestion: true,
-            congestion_distance: 1,
-        }
-    }
-}
-
-impl Default for TangJarvisConfig {
-    fn default() -> Self {
-        TangJarvisConfig {
-            criterion: Criterion::Energy,
-            selection: Selection::MaxGap,
-            tie_epsilon: 1e-9,
-            kernel: Kernel::TwoLabel,
-        }
-    }
-}
-
-impl Default for ScheduleConfig {
-    fn default() -> Self {
-        ScheduleConfig {
-            replan_every: 1,
-            max_steps: None,
-            stall_steps: None,
-        }
-    }
-}
-
-impl<L: LengthIn> Default for StartConfig<L> {
-    fn default() -> Self {
-        StartConfig {
-            mode: StartMode::Cluster,
-            cluster_radius: L::cells(3.0),
-            starts: Vec::new(),
-        }
-    }
-}
-
-impl Default for MapReading {
-    fn default() -> Self {
-        MapReading {
-            downsample: 1,
-            cell_size: None,
-            water: WaterRule::Obstacle,
-            occupied_thresh: None,
-            free_thresh: None,
-            negate: None,
-            max_cells: 64 << 20,
         }
     }
 }
