@@ -44,5 +44,6 @@ pub use flagged::for_each_flagged;
 pub use mask::{Mask, BLOCKED, NE, NW, OPEN, SE, SW, WALL};
 pub use transform::DistanceTransform;
 pub use two_label::{
-    Label, NearestBits, NearestLabels, NearestSets, TwoLabel, MAX_SOURCES, NO_SOURCE,
+    BitSets, Label, NearestBits, NearestLabels, NearestSets, TieLists, TieSets, TwoLabel,
+    MAX_SOURCES, NO_SOURCE,
 };

@@ -93,7 +93,6 @@ pub type NearestSets = TwoLabel<TieLists>;
 pub const MAX_SOURCES: usize = <BitSets as Layout>::MAX_SOURCES;
 
 /// The two-label kernel over a layout of tie sets `S`, with its buffers kept between runs.
-#[derive(Default)]
 pub struct TwoLabel<S: TieSets> {
     /// Phase 1's distances and tie sets, in the layout's arrays.
     sets: S,
@@ -108,13 +107,27 @@ pub struct TwoLabel<S: TieSets> {
     packing: bool,
 }
 
+impl<S: TieSets> Default for TwoLabel<S> {
+    /// A kernel with empty buffers, packing allowed.
+    fn default() -> Self {
+        TwoLabel {
+            sets: S::default(),
+            second: SecondDistances::default(),
+            counts: TargetCounts::default(),
+            ring: Ring::default(),
+            levels: Vec::new(),
+            packing: true,
+        }
+    }
+}
+
 impl<S: TieSets> TwoLabel<S> {
+    /// The largest team this kernel takes.
+    pub const MAX_SOURCES: usize = <S as Layout>::MAX_SOURCES;
+
     /// Returns a kernel with empty buffers.
     pub fn new() -> Self {
-        TwoLabel {
-            packing: true,
-            ..Self::default()
-        }
+        Self::default()
     }
 
     /// Returns the kernel with phase 1's packed words allowed (the default) or not. The labels are the

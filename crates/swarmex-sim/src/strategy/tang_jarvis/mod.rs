@@ -1,0 +1,168 @@
+//! The Tang-Jarvis planner (Tang & Jarvis 2003, section 5; SPEC 5).
+//!
+//! For robot i, the Self-Map S is the DT from i with every other robot's cell blocked, and the Others-Map O
+//! the DT from all the other robots at once with i's cell blocked. Its candidates are the unknown cells c
+//! with S(c) > 0, O(c) >= S(c) and O(c) > 0, where O(c) counts as +infinity when no other robot can reach
+//! c. It heads for the candidate with the largest O - S (or, with `nearest-own`, the nearest candidate),
+//! walking down S.
+//!
+//! The multi-source Others-Map never needs its own DT: a shortest path from the nearest other robot never
+//! passes through a further robot (that robot would be nearer), so O_i(c) = min over j != i of S_j(c).
+//! The candidates of i are then exactly the cells where S_i is the smallest of all Self-Maps, ties
+//! included, and the gap there is the second smallest minus the smallest. A plan is three stages:
+//!
+//! 1. the survey (`survey.rs`): each unknown cell's nearest robots and their two smallest distances, by
+//!    the kernel the configuration names, chosen once: [`Kernel::TwoLabel`](crate::config::Kernel::TwoLabel) (the default; the whole team
+//!    at once, O(N) per step whatever its size, looking only at the unknown cells next to known free ones)
+//!    or [`Kernel::PerRobot`](crate::config::Kernel::PerRobot) (one Self-Map per robot, the reference the other must equal);
+//! 2. the choice (`select.rs`): SPEC 5's candidates and selection;
+//! 3. the paths: each robot walks down its Self-Map to its target; with no candidate it stays, or with
+//!    `criterion = "time"` heads for its nearest unknown cell.
+//!
+//! `explain` computes one robot's S, O and candidates the literal way, one plain DT each: the figures
+//! draw it, and the tests hold the kernels against it.
+
+mod explain;
+mod select;
+mod survey;
+
+pub use explain::{explain, Explanation};
+
+use super::{team_mask, walk_down, Plan, Strategy, TeamView};
+use crate::config::{Criterion, Selection, TangJarvisConfig};
+use rand::RngCore;
+use select::{choose, Choice, Choosing};
+use survey::{survey_for, Entry, Moment, Survey};
+use swarmex_dt::{Dist, DistanceTransform, Mask, OPEN};
+
+/// The Tang-Jarvis planner, with its kernel and scratch buffers kept between steps.
+pub struct TangJarvis {
+    params: TangJarvisConfig,
+    mask: Mask,
+    robots: Vec<u32>,
+    /// The kernel, chosen at the first plan for the team's size (again should a larger team come).
+    survey: Option<Box<dyn Survey>>,
+    entries: Vec<Entry>,
+    choice: Vec<Option<Choice>>,
+    choosing: Choosing,
+    /// The nearest unknown cell's sweep (a lone robot, and the time criterion), and its field.
+    dt: DistanceTransform,
+    fallback_field: Vec<Dist>,
+    found: Vec<u32>,
+    path: Vec<u32>,
+}
+
+impl TangJarvis {
+    /// Returns a planner with the given parameters.
+    pub fn new(params: TangJarvisConfig) -> Self {
+        TangJarvis {
+            params,
+            mask: Mask::new(),
+            robots: Vec::new(),
+            survey: None,
+            entries: Vec::new(),
+            choice: Vec::new(),
+            choosing: Choosing::default(),
+            dt: DistanceTransform::new(),
+            fallback_field: Vec::new(),
+            found: Vec::new(),
+            path: Vec::new(),
+        }
+    }
+
+    /// The time criterion's fallback: finds robot i's nearest reachable unknown cell (smallest S, then
+    /// smallest index) into `found[0]`, with its Self-Map so far in `fallback_field`. Returns false when
+    /// no unknown cell is reachable.
+    fn nearest_unknown(&mut self, view: &TeamView<'_>, i: usize) -> bool {
+        let (mask, known) = (&self.mask, view.known);
+        let unknown = |p: usize| mask.get(p) == OPEN && known[mask.unpadded(p)].is_unknown();
+        self.dt.run_until(
+            mask,
+            &[self.robots[i]],
+            view.corner_cutting,
+            &mut self.fallback_field,
+            unknown,
+            &mut self.found,
+        );
+        self.found.sort_unstable();
+        !self.found.is_empty()
+    }
+}
+
+impl Strategy for TangJarvis {
+    fn name(&self) -> &'static str {
+        "tang-jarvis"
+    }
+
+    fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
+        team_mask(view, &mut self.mask, &mut self.robots);
+        let n = self.robots.len();
+        // A lone robot owns every cell it can reach (O = +infinity), so all its gaps tie at infinity and
+        // both selections take the nearest reachable unknown cell, smallest S then smallest index: a sweep
+        // that stops at the first unknown cell it settles gives exactly that, without the survey.
+        let lone = n == 1;
+        if !lone && self.survey.as_ref().is_none_or(|s| s.capacity() < n) {
+            self.survey = Some(survey_for(self.params.kernel, n));
+        }
+        let moment = Moment {
+            known: view.known,
+            mask: &self.mask,
+            robots: &self.robots,
+            corner_cutting: view.corner_cutting,
+        };
+        if let (false, Some(survey)) = (lone, self.survey.as_deref_mut()) {
+            let gaps = self.params.selection == Selection::MaxGap;
+            survey.survey(&moment, gaps, &mut self.entries);
+            choose(
+                &self.entries,
+                survey,
+                self.params.selection,
+                self.params.tie_epsilon,
+                n,
+                &mut self.choosing,
+                &mut self.choice,
+            );
+        }
+        let mut path = std::mem::take(&mut self.path);
+        for (i, plan) in plans.iter_mut().enumerate().take(n) {
+            let from = self.robots[i] as usize;
+            let choice = if lone { None } else { self.choice[i] };
+            let goal = if let (Some(choice), Some(survey)) = (choice, self.survey.as_deref()) {
+                let goal = choice.cell as usize;
+                let moment = Moment {
+                    known: view.known,
+                    mask: &self.mask,
+                    robots: &self.robots,
+                    corner_cutting: view.corner_cutting,
+                };
+                survey.path(&moment, i, from, goal, &mut path);
+                plan.fallback = false;
+                goal
+            } else if (lone || self.params.criterion == Criterion::Time)
+                && self.nearest_unknown(view, i)
+            {
+                // Alone, this is the candidate; otherwise the time criterion's fallback.
+                let goal = self.found[0] as usize;
+                let field = &self.fallback_field;
+                walk_down(
+                    &self.mask,
+                    |p| field[p],
+                    from,
+                    goal,
+                    view.corner_cutting,
+                    &mut path,
+                );
+                plan.fallback = !lone;
+                goal
+            } else {
+                plan.stay(true);
+                continue;
+            };
+            plan.target = Some(self.mask.unpadded(goal));
+            plan.path.clear();
+            plan.path
+                .extend(path.iter().map(|&p| self.mask.unpadded(p as usize)));
+        }
+        self.path = path;
+    }
+}
