@@ -11,8 +11,10 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
-use swarmex_dt::{Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, BLOCKED};
-use swarmex_grid::{Components, Grid, Knowledge};
+use swarmex_dt::{
+    Dist, DistanceTransform, Field, Mask, NearestBits, NearestLabels, NearestSets, Node,
+};
+use swarmex_grid::{Components, Corners, Grid, Knowledge};
 
 /// A grid with 20% known obstacles, the rest unknown, with the cells outside its largest connected region
 /// walled in, so that every source reaches every open cell.
@@ -24,7 +26,7 @@ fn random_grid(side: usize) -> Grid<Knowledge> {
             *c = Knowledge::Obstacle;
         }
     }
-    let components = Components::new(&g, false);
+    let components = Components::new(&g, Corners::Round);
     let main = components.largest();
     for i in 0..g.len() {
         if components.label(i) != main {
@@ -51,7 +53,7 @@ fn bench_dt(c: &mut Criterion) {
         group.throughput(Throughput::Elements(grid.len() as u64));
         group.bench_function(format!("{side}x{side}"), |b| {
             b.iter(|| {
-                dt.compute(black_box(&grid), &[source], &[], false, &mut out);
+                dt.compute(black_box(&grid), &[source], &[], Corners::Round, &mut out);
                 black_box(out[0])
             })
         });
@@ -60,13 +62,12 @@ fn bench_dt(c: &mut Criterion) {
 }
 
 /// Blocks `robots` random open cells of `mask` (as the planner blocks robots' cells) and returns them.
-fn place(mask: &mut Mask, cells: usize, robots: usize, rng: &mut ChaCha8Rng) -> Vec<u32> {
-    let mut sources: Vec<u32> = Vec::new();
+fn place(mask: &mut Mask, cells: usize, robots: usize, rng: &mut ChaCha8Rng) -> Vec<Node> {
+    let mut sources = Vec::new();
     while sources.len() < robots {
-        let p = mask.padded(rng.random_range(0..cells));
-        if mask.get(p) == swarmex_dt::OPEN {
-            mask.set(p, BLOCKED);
-            sources.push(p as u32);
+        let cell = rng.random_range(0..cells);
+        if mask.is_open(mask.node(cell)) {
+            sources.push(mask.block(cell));
         }
     }
     sources
@@ -76,31 +77,29 @@ fn bench_team(c: &mut Criterion) {
     let mut group = c.benchmark_group("team_50x50");
     let grid = random_grid(50);
     let mut mask = Mask::new();
-    mask.build(&grid);
+    mask.build(&grid, Corners::Round);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for robots in [1usize, 4, 10] {
         let sources = place(&mut mask, grid.len(), robots, &mut rng);
         group.throughput(Throughput::Elements(grid.len() as u64));
         let mut dt = DistanceTransform::new();
-        let mut fields = vec![Vec::new(); robots];
+        let mut fields = vec![Field::new(); robots];
         group.bench_function(format!("per-robot/{robots}"), |b| {
             b.iter(|| {
                 for (f, &s) in fields.iter_mut().zip(&sources) {
-                    dt.run(&mask, &[s], false, f);
+                    dt.run(&mask, &[s], f);
                 }
-                black_box(fields[0][0])
+                black_box(fields[0][sources[0]])
             })
         });
         let mut bits = NearestBits::new();
         group.bench_function(format!("two-label-bits/{robots}"), |b| {
             b.iter(|| {
-                bits.run(&mask, &sources, false);
-                black_box(bits.first(0))
+                bits.run(&mask, &sources);
+                black_box(bits.first(sources[0]))
             })
         });
-        for &s in &sources {
-            mask.set(s as usize, swarmex_dt::OPEN);
-        }
+        mask.build(&grid, Corners::Round);
     }
     group.finish();
 }
@@ -110,7 +109,7 @@ fn bench_large_team(c: &mut Criterion) {
     group.sample_size(10);
     let grid = random_grid(1024);
     let mut mask = Mask::new();
-    mask.build(&grid);
+    mask.build(&grid, Corners::Round);
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     group.throughput(Throughput::Elements(grid.len() as u64));
     for robots in [4usize, 64] {
@@ -120,14 +119,12 @@ fn bench_large_team(c: &mut Criterion) {
             let layout = if packing { "packed" } else { "unpacked" };
             group.bench_function(format!("bits-{layout}/{robots}"), |b| {
                 b.iter(|| {
-                    bits.run(&mask, &sources, false);
-                    black_box(bits.first(0))
+                    bits.run(&mask, &sources);
+                    black_box(bits.first(sources[0]))
                 })
             });
         }
-        for &s in &sources {
-            mask.set(s as usize, swarmex_dt::OPEN);
-        }
+        mask.build(&grid, Corners::Round);
     }
     let sources = place(&mut mask, grid.len(), 256, &mut rng);
     for packing in [true, false] {
@@ -135,8 +132,8 @@ fn bench_large_team(c: &mut Criterion) {
         let layout = if packing { "packed" } else { "unpacked" };
         group.bench_function(format!("sets-{layout}/256"), |b| {
             b.iter(|| {
-                sets.run(&mask, &sources, false);
-                black_box(sets.first(0))
+                sets.run(&mask, &sources);
+                black_box(sets.first(sources[0]))
             })
         });
     }

@@ -3,7 +3,7 @@
 /// Calls `f` with the index of every nonzero byte of `flags`, in ascending order, looking at eight
 /// bytes at a time: for passes that first compute a flag per cell over parallel slices (which the
 /// compiler vectorises) and then visit the few flagged cells.
-pub fn for_each_flagged(flags: &[u8], mut f: impl FnMut(usize)) {
+pub(crate) fn for_each_flagged(flags: &[u8], mut f: impl FnMut(usize)) {
     let mut eights = flags.chunks_exact(8);
     for (chunk, eight) in eights.by_ref().enumerate() {
         let mut bits = u64::from_le_bytes(eight.try_into().expect("eight flags"));

@@ -21,11 +21,11 @@
 //!
 //! ```
 //! use swarmex_dt::{Dist, DistanceTransform};
-//! use swarmex_grid::ascii;
+//! use swarmex_grid::{ascii, Corners};
 //! let grid = ascii::parse("....\n.##.\n....\n").unwrap();
 //! let mut dt = DistanceTransform::new();
 //! let mut field = grid.same_size(Dist::UNREACHABLE);
-//! dt.compute(&grid, &[0], &[], false, &mut field);
+//! dt.compute(&grid, &[0], &[], Corners::Round, &mut field);
 //! assert_eq!(field[grid.index(3, 0)], Dist::cells(3, 0));
 //! // Round the wall: no diagonal may cut the wall's corner, so (0,0) -> (2,2) takes 4 orthogonal steps.
 //! assert_eq!(field[grid.index(2, 2)], Dist::cells(4, 0));
@@ -33,15 +33,22 @@
 //! ```
 
 mod dist;
+mod edge;
 mod flagged;
 mod mask;
+mod node;
+mod path;
 mod sweep;
 mod transform;
 pub mod two_label;
 
 pub use dist::{step_cost, Dist, DIAG, UNIT};
-pub use flagged::for_each_flagged;
-pub use mask::{Mask, BLOCKED, NE, NW, OPEN, SE, SW, WALL};
+pub use edge::UnknownEdge;
+pub(crate) use flagged::for_each_flagged;
+pub use mask::Mask;
+pub(crate) use mask::{NE, NW, OPEN, SE, SW, WALL};
+pub use node::{Field, Node};
+pub use path::path_down;
 pub use transform::DistanceTransform;
 pub use two_label::{
     BitSets, Label, NearestBits, NearestLabels, NearestSets, TieLists, TieSets, TwoLabel,

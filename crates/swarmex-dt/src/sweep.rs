@@ -88,7 +88,6 @@ impl Ring {
     pub(crate) fn sweep<W: Wave>(
         &mut self,
         mask: &Mask,
-        corner_cutting: bool,
         levels: &[Vec<u32>],
         wave: &mut W,
         mut visit: impl FnMut(usize) -> Visit,
@@ -110,8 +109,12 @@ impl Ring {
         }
         let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
         // All four bits when corner cutting is allowed, so that every diagonal passes.
-        let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
-        let corner_bits_of_mask = W::CORNER_BITS.then(|| mask.corners());
+        let cut = if mask.corners().may_cut() {
+            NW | NE | SW | SE
+        } else {
+            0
+        };
+        let corner_bits_of_mask = W::CORNER_BITS.then(|| mask.diagonals());
         let corners: &[u8] = corner_bits_of_mask.as_deref().unwrap_or(cells);
         assert_eq!(
             corners.len(),
@@ -328,7 +331,9 @@ pub(crate) fn check_interior(mask: &Mask, sources: &[u32]) {
         let (x, y) = (s as usize % stride, s as usize / stride);
         assert!(
             (1..=mask.width()).contains(&x) && (1..=mask.height()).contains(&y),
-            "source {s} is not an interior cell of the padded mask"
+            "node {s} is not a cell of the {}x{} mask",
+            mask.width(),
+            mask.height()
         );
     }
 }

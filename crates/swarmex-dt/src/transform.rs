@@ -3,8 +3,8 @@
 use crate::sweep::{
     check_interior, get, lower, marked, prefetch, requeue, Ring, Visit, Wave, CLOSED_MARK,
 };
-use crate::{Dist, Mask, BLOCKED, OPEN};
-use swarmex_grid::{Grid, Passable};
+use crate::{Dist, Field, Mask, Node};
+use swarmex_grid::{Corners, Grid, Passable};
 
 /// Computes distance transforms, keeping its queue and scratch buffers between calls.
 ///
@@ -14,8 +14,8 @@ pub struct DistanceTransform {
     ring: Ring,
     levels: Vec<Vec<u32>>,
     mask: Mask,
-    padded: Vec<Dist>,
-    sources: Vec<u32>,
+    field: Field,
+    sources: Vec<Node>,
 }
 
 impl DistanceTransform {
@@ -27,7 +27,7 @@ impl DistanceTransform {
     /// Fills `out` with each cell's distance from the nearest cell of `sources`.
     ///
     /// A cell is passable when `grid` says so ([`Passable`]) and it is not listed in `blocked`; sources are
-    /// always passable, even if blocked or impassable. Without `corner_cutting`, a diagonal step needs both
+    /// always passable, even if blocked or impassable. Under [`Corners::Round`], a diagonal step needs both
     /// cells it passes to be passable in `grid`; `blocked` cells never count for that rule (they model
     /// robots, which the corner rule ignores). `out` is resized to the grid. Out-of-range source or blocked
     /// indices are a caller bug and panic.
@@ -36,47 +36,36 @@ impl DistanceTransform {
         grid: &Grid<T>,
         sources: &[usize],
         blocked: &[usize],
-        corner_cutting: bool,
+        corners: Corners,
         out: &mut Grid<Dist>,
     ) {
         let mut mask = std::mem::take(&mut self.mask);
-        let mut padded = std::mem::take(&mut self.padded);
-        mask.build(grid);
+        let mut field = std::mem::take(&mut self.field);
+        mask.build(grid, corners);
         for &b in blocked {
-            let p = mask.padded(b);
-            if mask.get(p) == OPEN {
-                mask.set(p, BLOCKED);
-            }
+            mask.block(b);
         }
         self.sources.clear();
-        self.sources
-            .extend(sources.iter().map(|&s| mask.padded(s) as u32));
+        self.sources.extend(sources.iter().map(|&s| mask.node(s)));
         let sources = std::mem::take(&mut self.sources);
-        self.run(&mask, &sources, corner_cutting, &mut padded);
+        self.run(&mask, &sources, &mut field);
         out.reset(grid.width(), grid.height(), Dist::UNREACHABLE);
         let stride = mask.stride();
         for y in 0..grid.height() {
-            let row = &padded[(y + 1) * stride + 1..(y + 1) * stride + 1 + grid.width()];
+            let row = &field.dist[(y + 1) * stride + 1..(y + 1) * stride + 1 + grid.width()];
             let base = y * grid.width();
             out.cells_mut()[base..base + grid.width()].copy_from_slice(row);
         }
         self.sources = sources;
         self.mask = mask;
-        self.padded = padded;
+        self.field = field;
     }
 
-    /// Fills `dist` (padded layout, resized to the mask) with each cell's distance from the nearest of
-    /// `sources` (padded indices). The wave enters [`OPEN`] cells only; without `corner_cutting` a diagonal
-    /// step also needs neither side cell to be a [`WALL`](crate::WALL). Sources spread whatever their byte.
-    pub fn run(
-        &mut self,
-        mask: &Mask,
-        sources: &[u32],
-        corner_cutting: bool,
-        dist: &mut Vec<Dist>,
-    ) {
+    /// Fills `field` with each cell's distance from the nearest of `sources`. The wave enters the mask's
+    /// open cells only ([`Mask::is_open`]), by its corner rule; sources spread whether open or not.
+    pub fn run(&mut self, mask: &Mask, sources: &[Node], field: &mut Field) {
         // A full sweep: marking the closed cells (two passes over the grid) pays for itself.
-        self.sweep::<true>(mask, sources, corner_cutting, dist, |_| false);
+        self.sweep::<true>(mask, sources, &mut field.dist, |_| false);
     }
 
     /// Like [`DistanceTransform::run`], but stops as soon as the wave settles cells satisfying `stop`:
@@ -86,23 +75,23 @@ impl DistanceTransform {
     pub fn run_until(
         &mut self,
         mask: &Mask,
-        sources: &[u32],
-        corner_cutting: bool,
-        dist: &mut Vec<Dist>,
-        stop: impl Fn(usize) -> bool,
-        found: &mut Vec<u32>,
+        sources: &[Node],
+        field: &mut Field,
+        stop: impl Fn(Node) -> bool,
+        found: &mut Vec<Node>,
     ) {
         found.clear();
         // Perhaps a short sweep: no pass over the whole grid beyond clearing it.
-        self.sweep::<false>(mask, sources, corner_cutting, dist, |c| {
-            let hit = stop(c);
+        self.sweep::<false>(mask, sources, &mut field.dist, |c| {
+            let node = Node(c as u32);
+            let hit = stop(node);
             if hit {
-                found.push(c as u32);
+                found.push(node);
             }
             hit
         });
-        if let Some(best) = found.iter().map(|&c| dist[c as usize]).min() {
-            found.retain(|&c| dist[c as usize] == best);
+        if let Some(best) = found.iter().map(|&c| field[c]).min() {
+            found.retain(|&c| field[c] == best);
         }
     }
 
@@ -113,19 +102,18 @@ impl DistanceTransform {
     pub fn run_covering(
         &mut self,
         mask: &Mask,
-        sources: &[u32],
-        corner_cutting: bool,
-        dist: &mut Vec<Dist>,
-        target: impl Fn(usize) -> bool,
+        sources: &[Node],
+        field: &mut Field,
+        target: impl Fn(Node) -> bool,
         count: usize,
     ) -> usize {
         let mut settled = 0;
         if count == 0 {
-            self.sweep::<false>(mask, sources, corner_cutting, dist, |_| true);
+            self.sweep::<false>(mask, sources, &mut field.dist, |_| true);
             return 0;
         }
-        self.sweep::<false>(mask, sources, corner_cutting, dist, |c| {
-            settled += target(c) as usize;
+        self.sweep::<false>(mask, sources, &mut field.dist, |c| {
+            settled += target(Node(c as u32)) as usize;
             settled >= count
         });
         settled
@@ -137,11 +125,11 @@ impl DistanceTransform {
     fn sweep<const MARKED: bool>(
         &mut self,
         mask: &Mask,
-        sources: &[u32],
-        corner_cutting: bool,
+        sources: &[Node],
         dist: &mut Vec<Dist>,
         visit: impl FnMut(usize) -> bool,
     ) {
+        let sources = Node::indices(sources);
         check_interior(mask, sources);
         dist.clear();
         if MARKED {
@@ -160,14 +148,13 @@ impl DistanceTransform {
         }
         let mut wave = Distances::<MARKED> { d };
         let mut visit = visit;
-        self.ring
-            .sweep(mask, corner_cutting, &self.levels, &mut wave, |c| {
-                if visit(c) {
-                    Visit::Finish
-                } else {
-                    Visit::Spread
-                }
-            });
+        self.ring.sweep(mask, &self.levels, &mut wave, |c| {
+            if visit(c) {
+                Visit::Finish
+            } else {
+                Visit::Spread
+            }
+        });
         if MARKED {
             for x in d.iter_mut() {
                 *x = if *x == CLOSED_MARK { u64::MAX } else { *x };
@@ -178,7 +165,7 @@ impl DistanceTransform {
 
 /// The plain wave: one distance per cell. `MARKED`: closed cells are marked in it ([`CLOSED_MARK`]), so
 /// that a step reads no mask byte; else the mask closes them. Also phase 2's wave of the two-label
-/// kernels (see `Seeding::complete` in `nearest_bits.rs`). (Unchecked indexing: see [`Wave`].)
+/// kernels (see `SecondDistances::complete` in `two_label/borders.rs`). (Unchecked indexing: see [`Wave`].)
 pub(crate) struct Distances<'a, const MARKED: bool> {
     pub(crate) d: &'a mut [u64],
 }
@@ -228,27 +215,21 @@ mod tests {
         k[1] = Knowledge::Unknown;
         k[5] = Knowledge::Unknown;
         let mut mask = Mask::new();
-        mask.build(&k);
+        mask.build(&k, Corners::Round);
         let mut dt = DistanceTransform::new();
-        let mut dist = Vec::new();
+        let mut field = Field::new();
         let mut found = Vec::new();
-        let src = mask.padded(3) as u32;
-        dt.run_until(
-            &mask,
-            &[src],
-            false,
-            &mut dist,
-            |c| k[mask.unpadded(c)].is_unknown(),
-            &mut found,
-        );
-        let mut cells: Vec<usize> = found.iter().map(|&c| mask.unpadded(c as usize)).collect();
+        let src = mask.node(3);
+        let unknown = |c| k[mask.cell(c)].is_unknown();
+        dt.run_until(&mask, &[src], &mut field, unknown, &mut found);
+        let mut cells: Vec<usize> = found.iter().map(|&c| mask.cell(c)).collect();
         cells.sort();
         assert_eq!(cells, vec![1, 5]);
-        assert_eq!(dist[mask.padded(5)], Dist::cells(2, 0));
+        assert_eq!(field.at(&mask, 5), Dist::cells(2, 0));
         // Nothing to find: nothing found, everything settled.
-        dt.run_until(&mask, &[src], false, &mut dist, |_| false, &mut found);
+        dt.run_until(&mask, &[src], &mut field, |_| false, &mut found);
         assert!(found.is_empty());
-        assert_eq!(dist[mask.padded(9)], Dist::cells(6, 0));
+        assert_eq!(field.at(&mask, 9), Dist::cells(6, 0));
     }
 
     #[test]
@@ -258,12 +239,12 @@ mod tests {
         let mut out = g.same_size(Dist::ZERO);
         // Block the centre: (0,0) -> (2,2) must go round it, but (0,0) -> (1,0) -> (2,1) may pass diagonally
         // beside the blocked centre.
-        dt.compute(&g, &[0], &[4], false, &mut out);
+        dt.compute(&g, &[0], &[4], Corners::Round, &mut out);
         assert_eq!(out[4], Dist::UNREACHABLE);
         assert_eq!(out[g.index(2, 1)], Dist::cells(1, 1));
         assert_eq!(out[g.index(2, 2)], Dist::cells(2, 1));
         // The next call forgets the blocked cell.
-        dt.compute(&g, &[0], &[], false, &mut out);
+        dt.compute(&g, &[0], &[], Corners::Round, &mut out);
         assert_eq!(out[g.index(2, 2)], Dist::cells(0, 2));
     }
 
@@ -272,7 +253,7 @@ mod tests {
         let g = Grid::new(7, 1, Terrain::Free);
         let mut dt = DistanceTransform::new();
         let mut out = g.same_size(Dist::ZERO);
-        dt.compute(&g, &[0, 6], &[], false, &mut out);
+        dt.compute(&g, &[0, 6], &[], Corners::Round, &mut out);
         let got: Vec<_> = out.cells().iter().map(|d| d.floor_cells()).collect();
         assert_eq!(got, vec![0, 1, 2, 3, 2, 1, 0]);
         assert_eq!(format!("{out:?}"), "Grid 7x1\n0123210\n");
@@ -283,7 +264,7 @@ mod tests {
         let g = ascii::parse("#..\n").unwrap();
         let mut dt = DistanceTransform::new();
         let mut out = g.same_size(Dist::ZERO);
-        dt.compute(&g, &[0], &[0], false, &mut out);
+        dt.compute(&g, &[0], &[0], Corners::Round, &mut out);
         assert_eq!(out[2], Dist::cells(2, 0));
     }
 }

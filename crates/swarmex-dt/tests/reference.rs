@@ -5,16 +5,16 @@ use proptest::test_runner::TestCaseError;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use swarmex_dt::{
-    step_cost, Dist, DistanceTransform, Mask, NearestBits, NearestLabels, NearestSets, BLOCKED,
+    step_cost, Dist, DistanceTransform, Field, Mask, NearestBits, NearestLabels, NearestSets, Node,
 };
-use swarmex_grid::{step, Grid, Knowledge, Passable, NEIGHBOURS};
+use swarmex_grid::{step, Corners, Grid, Knowledge, Passable, NEIGHBOURS};
 
 /// Textbook Dijkstra over the same move rule, written independently of the kernel.
 fn dijkstra<T: Passable>(
     grid: &Grid<T>,
     sources: &[usize],
     blocked: &[usize],
-    corner_cutting: bool,
+    corners: Corners,
 ) -> Vec<Dist> {
     let mut dist = vec![Dist::UNREACHABLE; grid.len()];
     let mut heap = BinaryHeap::new();
@@ -27,7 +27,7 @@ fn dijkstra<T: Passable>(
             continue;
         }
         for &(dx, dy) in &NEIGHBOURS {
-            let Some(n) = step(grid, c, dx, dy, corner_cutting) else {
+            let Some(n) = step(grid, c, dx, dy, corners) else {
                 continue;
             };
             if blocked.contains(&n) && !sources.contains(&n) {
@@ -73,14 +73,15 @@ proptest! {
         blocks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..8),
         corner_cutting in any::<bool>(),
     ) {
+        let corners = Corners::cutting(corner_cutting);
         let sources: Vec<usize> = picks.iter().map(|p| p.index(grid.len())).collect();
         let blocked: Vec<usize> = blocks.iter().map(|p| p.index(grid.len())).collect();
         let mut dt = DistanceTransform::new();
         let mut out = Grid::new(1, 1, Dist::ZERO);
         // Run twice with the same transform to check that reused buffers leave no trace.
-        dt.compute(&grid, &blocked, &sources, corner_cutting, &mut out);
-        dt.compute(&grid, &sources, &blocked, corner_cutting, &mut out);
-        let expected = dijkstra(&grid, &sources, &blocked, corner_cutting);
+        dt.compute(&grid, &blocked, &sources, corners, &mut out);
+        dt.compute(&grid, &sources, &blocked, corners, &mut out);
+        let expected = dijkstra(&grid, &sources, &blocked, corners);
         prop_assert_eq!(out.cells(), &expected[..], "{:?}", grid);
     }
 }
@@ -92,7 +93,7 @@ fn large_open_grid_matches_octile_distance() {
     let mut dt = DistanceTransform::new();
     let mut out = g.same_size(Dist::ZERO);
     let src = g.index(17, 140);
-    dt.compute(&g, &[src], &[], false, &mut out);
+    dt.compute(&g, &[src], &[], Corners::Round, &mut out);
     for i in 0..g.len() {
         let (x, y) = g.xy(i);
         let dx = x.abs_diff(17) as u64;
@@ -118,7 +119,7 @@ proptest! {
             grid[w.index(len)] = Knowledge::Obstacle;
         }
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
-        check_bits_and_sets(&grid, &mask, &sources, corner_cutting, &per_source)?;
+        check_bits_and_sets(&grid, &mask, &sources, &per_source)?;
     }
 }
 
@@ -127,16 +128,15 @@ proptest! {
 fn check_bits_and_sets(
     grid: &Grid<Knowledge>,
     mask: &Mask,
-    sources: &[u32],
-    corner_cutting: bool,
-    per_source: &[Vec<Dist>],
+    sources: &[Node],
+    per_source: &[Field],
 ) -> Result<(), TestCaseError> {
     for packing in [true, false] {
         let mut bits = NearestBits::new().packing(packing);
-        bits.run(mask, sources, corner_cutting);
+        bits.run(mask, sources);
         check_labels(&bits, grid, mask, per_source)?;
         let mut sets = NearestSets::new().packing(packing);
-        sets.run(mask, sources, corner_cutting);
+        sets.run(mask, sources);
         check_labels(&sets, grid, mask, per_source)?;
     }
     Ok(())
@@ -147,22 +147,22 @@ fn check_labels(
     labels: &dyn NearestLabels,
     grid: &Grid<Knowledge>,
     mask: &Mask,
-    per_source: &[Vec<Dist>],
+    per_source: &[Field],
 ) -> Result<(), TestCaseError> {
     let all: Vec<usize> = (0..grid.len()).collect();
     check_labels_at(labels, grid, mask, per_source, &all)
 }
 
-/// Checks a two-label kernel's labels on the cells `cells` (unpadded) against one DT per source.
+/// Checks a two-label kernel's labels on the cells `cells` against one DT per source.
 fn check_labels_at(
     labels: &dyn NearestLabels,
     grid: &Grid<Knowledge>,
     mask: &Mask,
-    per_source: &[Vec<Dist>],
+    per_source: &[Field],
     cells: &[usize],
 ) -> Result<(), TestCaseError> {
     for &i in cells {
-        let p = mask.padded(i);
+        let p = mask.node(i);
         let mut all: Vec<(Dist, u32)> = per_source
             .iter()
             .enumerate()
@@ -199,25 +199,22 @@ fn sources_and_fields(
     grid: &Grid<Knowledge>,
     picks: &[proptest::sample::Index],
     corner_cutting: bool,
-) -> (Mask, Vec<u32>, Vec<Vec<Dist>>) {
+) -> (Mask, Vec<Node>, Vec<Field>) {
     let mut mask = Mask::new();
-    mask.build(grid);
-    let mut sources: Vec<u32> = Vec::new();
+    mask.build(grid, Corners::cutting(corner_cutting));
+    let mut sources: Vec<Node> = Vec::new();
     for p in picks {
-        let s = mask.padded(p.index(grid.len())) as u32;
+        let s = mask.block(p.index(grid.len()));
         if !sources.contains(&s) {
             sources.push(s);
         }
-    }
-    for &s in &sources {
-        mask.set(s as usize, BLOCKED);
     }
     let mut dt = DistanceTransform::new();
     let per_source = sources
         .iter()
         .map(|&s| {
-            let mut d = Vec::new();
-            dt.run(&mask, &[s], corner_cutting, &mut d);
+            let mut d = Field::new();
+            dt.run(&mask, &[s], &mut d);
             d
         })
         .collect();
@@ -240,7 +237,7 @@ proptest! {
         // Optionally an obstacle-free grid, where ties between sources are everywhere.
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
-        check_bits_and_sets(&grid, &mask, &sources, corner_cutting, &per_source)?;
+        check_bits_and_sets(&grid, &mask, &sources, &per_source)?;
     }
 
     /// A sweep that stops once it has covered a set of targets is exact on them and on every cell
@@ -253,29 +250,33 @@ proptest! {
         corner_cutting in any::<bool>(),
     ) {
         let mut mask = Mask::new();
-        mask.build(&grid);
-        let s = mask.padded(source.index(grid.len())) as u32;
-        let mut is_target = vec![false; mask.len()];
+        mask.build(&grid, Corners::cutting(corner_cutting));
+        let s = mask.node(source.index(grid.len()));
+        let mut is_target = vec![false; grid.len()];
         for t in &targets {
-            is_target[mask.padded(t.index(grid.len()))] = true;
+            is_target[t.index(grid.len())] = true;
         }
         let count = is_target.iter().filter(|&&t| t).count();
         let mut dt = DistanceTransform::new();
-        let mut full = Vec::new();
-        dt.run(&mask, &[s], corner_cutting, &mut full);
-        let mut part = Vec::new();
-        let settled = dt.run_covering(&mask, &[s], corner_cutting, &mut part, |c| is_target[c], count);
-        let reachable: Vec<usize> = (0..mask.len()).filter(|&c| is_target[c] && full[c].is_reachable()).collect();
+        let mut full = Field::new();
+        dt.run(&mask, &[s], &mut full);
+        let mut part = Field::new();
+        let target = |n| is_target[mask.cell(n)];
+        let settled = dt.run_covering(&mask, &[s], &mut part, target, count);
+        let reachable: Vec<usize> = (0..grid.len())
+            .filter(|&c| is_target[c] && full.at(&mask, c).is_reachable())
+            .collect();
         if count > 0 {
             prop_assert_eq!(settled, reachable.len());
         }
-        let farthest = reachable.iter().map(|&c| full[c]).max();
-        for c in 0..mask.len() {
-            if is_target[c] {
-                prop_assert_eq!(part[c], full[c], "target {}", c);
+        let farthest = reachable.iter().map(|&c| full.at(&mask, c)).max();
+        for (c, &target) in is_target.iter().enumerate() {
+            let (whole, covered) = (full.at(&mask, c), part.at(&mask, c));
+            if target {
+                prop_assert_eq!(covered, whole, "target {}", c);
             }
-            if farthest.is_some_and(|f| full[c] < f) {
-                prop_assert_eq!(part[c], full[c], "cell {} nearer than the farthest target", c);
+            if farthest.is_some_and(|f| whole < f) {
+                prop_assert_eq!(covered, whole, "cell {} nearer than the farthest target", c);
             }
         }
     }
@@ -293,14 +294,14 @@ proptest! {
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
         let cells: Vec<usize> = targets.iter().map(|t| t.index(grid.len())).collect();
-        let padded: Vec<u32> = cells.iter().map(|&c| mask.padded(c) as u32).collect();
+        let nodes: Vec<Node> = cells.iter().map(|&c| mask.node(c)).collect();
         for packing in [true, false] {
             let mut sets = NearestSets::new().packing(packing);
-            sets.run_for(&mask, &sources, corner_cutting, &padded);
+            sets.run_for(&mask, &sources, &nodes);
             check_labels_at(&sets, &grid, &mask, &per_source, &cells)?;
             if sources.len() <= 64 {
                 let mut bits = NearestBits::new().packing(packing);
-                bits.run_for(&mask, &sources, corner_cutting, &padded);
+                bits.run_for(&mask, &sources, &nodes);
                 check_labels_at(&bits, &grid, &mask, &per_source, &cells)?;
             }
         }
@@ -318,7 +319,7 @@ proptest! {
         let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
         for packing in [true, false] {
             let mut sets = NearestSets::new().packing(packing);
-            sets.run(&mask, &sources, corner_cutting);
+            sets.run(&mask, &sources);
             check_labels(&sets, &grid, &mask, &per_source)?;
         }
     }

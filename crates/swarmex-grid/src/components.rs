@@ -1,4 +1,4 @@
-use crate::{moves, Grid, Passable};
+use crate::{moves, Corners, Grid, Passable};
 
 /// The connected regions of passable cells under the 8-connected move rule.
 ///
@@ -15,7 +15,7 @@ pub struct Components {
 impl Components {
     /// Labels the connected passable regions of `grid`. Components are numbered in the order of their
     /// smallest cell index.
-    pub fn new<T: Passable>(grid: &Grid<T>, corner_cutting: bool) -> Self {
+    pub fn new<T: Passable>(grid: &Grid<T>, corners: Corners) -> Self {
         let mut labels = vec![None; grid.len()];
         let mut sizes = Vec::new();
         let mut stack = Vec::new();
@@ -29,7 +29,7 @@ impl Components {
             stack.push(seed);
             while let Some(c) = stack.pop() {
                 size += 1;
-                for n in moves(grid, c, corner_cutting).into_iter().flatten() {
+                for n in moves(grid, c, corners).into_iter().flatten() {
                     if labels[n].is_none() {
                         labels[n] = Some(label);
                         stack.push(n);
@@ -84,9 +84,9 @@ mod tests {
     fn corner_rule_splits_diagonal_touches() {
         // The two free cells touch only at a corner between walls.
         let g = ascii::parse(".#\n#.\n").unwrap();
-        let strict = Components::new(&g, false);
+        let strict = Components::new(&g, Corners::Round);
         assert_eq!(strict.count(), 2);
-        let loose = Components::new(&g, true);
+        let loose = Components::new(&g, Corners::Cut);
         assert_eq!(loose.count(), 1);
         assert_eq!(loose.size(0), 2);
     }
@@ -94,7 +94,7 @@ mod tests {
     #[test]
     fn largest_prefers_size_then_first() {
         let g = ascii::parse("..#.\n..#.\n").unwrap();
-        let c = Components::new(&g, false);
+        let c = Components::new(&g, Corners::Round);
         assert_eq!(c.count(), 2);
         assert_eq!(c.largest(), Some(0));
         assert_eq!(c.cells_of(1), vec![3, 7]);

@@ -253,25 +253,52 @@ impl<T: CellChar> fmt::Debug for Grid<T> {
     }
 }
 
+/// The corner rule: whether a diagonal move may pass the corner of an impassable cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Corners {
+    /// A diagonal move needs both orthogonal cells it passes to be passable: paths go round corners
+    /// (the MovingAI convention, and the default).
+    #[default]
+    Round,
+    /// A diagonal move needs only its target to be passable: it may cut a corner.
+    Cut,
+}
+
+impl Corners {
+    /// Returns the rule with corner cutting allowed (`true`) or not.
+    pub fn cutting(allowed: bool) -> Self {
+        if allowed {
+            Corners::Cut
+        } else {
+            Corners::Round
+        }
+    }
+
+    /// Returns true when diagonal moves may cut corners.
+    pub fn may_cut(self) -> bool {
+        self == Corners::Cut
+    }
+}
+
 /// Returns the cell reached from `from` by the move `(dx, dy)` (one of [`NEIGHBOURS`]), or `None` when the
 /// move is not allowed.
 ///
-/// A move is allowed when the target lies inside the grid and is passable. Without `corner_cutting`, a
-/// diagonal move also needs both orthogonal cells it passes to be passable (the MovingAI convention).
-/// Outside the grid counts as impassable.
+/// A move is allowed when the target lies inside the grid and is passable; under [`Corners::Round`], a
+/// diagonal move also needs both orthogonal cells it passes to be passable. Outside the grid counts as
+/// impassable.
 #[inline]
 pub fn step<T: Passable>(
     grid: &Grid<T>,
     from: usize,
     dx: isize,
     dy: isize,
-    corner_cutting: bool,
+    corners: Corners,
 ) -> Option<usize> {
     let to = grid.offset(from, dx, dy)?;
     if !grid[to].is_passable() {
         return None;
     }
-    if dx != 0 && dy != 0 && !corner_cutting {
+    if dx != 0 && dy != 0 && corners == Corners::Round {
         let side_a = grid.offset(from, dx, 0)?;
         let side_b = grid.offset(from, 0, dy)?;
         if !grid[side_a].is_passable() || !grid[side_b].is_passable() {
@@ -284,7 +311,8 @@ pub fn step<T: Passable>(
 /// Returns, for each of the eight [`NEIGHBOURS`] of cell `from` in order, the cell a legal move there
 /// reaches (as [`step`] would), or `None`: [`step`] for all eight at the cost of one division.
 #[inline]
-pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corner_cutting: bool) -> [Option<usize>; 8] {
+pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corners: Corners) -> [Option<usize>; 8] {
+    let cut = corners.may_cut();
     let w = grid.width();
     let (x, y) = (from % w, from / w);
     let (west, east, north, south) = (x > 0, x + 1 < w, y > 0, y + 1 < grid.height());
@@ -294,7 +322,7 @@ pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corner_cutting: bool) -> 
     let e = open(east, from + 1);
     let s = open(south, from + w);
     let diagonal = |inside: bool, i: usize, a: bool, b: bool| {
-        (open(inside, i) && (corner_cutting || (a && b))).then_some(i)
+        (open(inside, i) && (cut || (a && b))).then_some(i)
     };
     [
         n.then_some(from.wrapping_sub(w)),
@@ -316,13 +344,13 @@ mod tests {
     #[test]
     fn moves_are_the_eight_steps() {
         let g = ascii::parse("..#.\n.#..\n....\n").unwrap();
-        for corner_cutting in [false, true] {
+        for corners in [Corners::Round, Corners::Cut] {
             for from in 0..g.len() {
                 let expected: Vec<Option<usize>> = NEIGHBOURS
                     .iter()
-                    .map(|&(dx, dy)| step(&g, from, dx, dy, corner_cutting))
+                    .map(|&(dx, dy)| step(&g, from, dx, dy, corners))
                     .collect();
-                assert_eq!(moves(&g, from, corner_cutting).to_vec(), expected, "{from}");
+                assert_eq!(moves(&g, from, corners).to_vec(), expected, "{from}");
             }
         }
     }
@@ -340,17 +368,20 @@ mod tests {
     }
 
     #[test]
-    fn diagonal_needs_both_sides_without_corner_cutting() {
+    fn diagonal_needs_both_sides_when_rounding_corners() {
         let g = ascii::parse("...\n.#.\n...\n").unwrap();
         let centre_top = g.index(1, 0);
         // (1,0) -> (0,1) passes (0,0) and (1,1); (1,1) is a wall.
-        assert_eq!(step(&g, centre_top, -1, 1, false), None);
-        assert_eq!(step(&g, centre_top, -1, 1, true), Some(g.index(0, 1)));
+        assert_eq!(step(&g, centre_top, -1, 1, Corners::Round), None);
+        assert_eq!(
+            step(&g, centre_top, -1, 1, Corners::Cut),
+            Some(g.index(0, 1))
+        );
         // (0,0) -> (1,0) is orthogonal and fine.
-        assert_eq!(step(&g, 0, 1, 0, false), Some(1));
+        assert_eq!(step(&g, 0, 1, 0, Corners::Round), Some(1));
         // Into the wall, or off the grid, never.
-        assert_eq!(step(&g, centre_top, 0, 1, true), None);
-        assert_eq!(step(&g, 0, -1, 0, true), None);
+        assert_eq!(step(&g, centre_top, 0, 1, Corners::Cut), None);
+        assert_eq!(step(&g, 0, -1, 0, Corners::Cut), None);
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //!   or by the cell index `y * W + x`.
 //! - [`Terrain`] is a ground-truth cell (free or obstacle), [`Knowledge`] a cell of the shared map
 //!   (unknown, free or obstacle). Both implement [`Passable`].
-//! - [`step`] applies the 8-connected motion rule, with or without corner cutting; [`Components`] labels the
+//! - [`step`] applies the 8-connected motion rule under a [`Corners`] rule; [`Components`] labels the
 //!   connected free regions under the same rule.
 //! - [`ascii`] reads and writes the plain map format (`#` obstacle, `.` free).
 //!
@@ -22,7 +22,7 @@ mod components;
 mod grid;
 
 pub use components::Components;
-pub use grid::{moves, step, CellChar, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
+pub use grid::{moves, step, CellChar, Corners, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
 
 /// Runs `f` compiled with AVX2 enabled where the processor has it (checked once, then cached), else
 /// as it is: for the passes that fill, narrow or compare every cell of a grid. The result is the same

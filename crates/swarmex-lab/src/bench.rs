@@ -7,8 +7,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
-use swarmex_dt::{Dist, DistanceTransform, Mask, OPEN};
-use swarmex_grid::{Components, Grid, Knowledge, Terrain};
+use swarmex_dt::{DistanceTransform, Field, Mask};
+use swarmex_grid::{Components, Corners, Grid, Knowledge, Terrain};
 use swarmex_sim::config::{StartConfig, TangJarvisConfig};
 use swarmex_sim::envs::Recipe;
 use swarmex_sim::{
@@ -63,7 +63,7 @@ pub fn bench_grid(kind: GridKind, side: usize) -> Grid<Terrain> {
                     *c = Terrain::Obstacle;
                 }
             }
-            let components = Components::new(&g, false);
+            let components = Components::new(&g, Corners::Round);
             let main = components.largest();
             for i in 0..g.len() {
                 if components.label(i) != main {
@@ -113,22 +113,23 @@ pub fn time_dt(truth: &Grid<Terrain>, reps: u32, budget: Duration) -> DtTiming {
         Terrain::Obstacle => Knowledge::Obstacle,
     });
     let mut mask = Mask::new();
-    mask.build(&known);
-    let source = mask.padded(central_free_cell(truth)) as u32;
+    mask.build(&known, Corners::Round);
+    let source = mask.node(central_free_cell(truth));
     let mut dt = DistanceTransform::new();
-    let mut out: Vec<Dist> = Vec::new();
-    dt.run(&mask, &[source], false, &mut out); // warm up: buffers sized, pages touched
-    let settled = out.iter().filter(|d| d.is_reachable()).count();
+    let mut out = Field::new();
+    dt.run(&mask, &[source], &mut out); // warm up: buffers sized, pages touched
+    let settled = (0..truth.len())
+        .filter(|&c| out.at(&mask, c).is_reachable())
+        .count();
     let started = Instant::now();
     let mut best = Duration::MAX;
     let mut done = 0;
     while done < reps || (started.elapsed() < budget && done < 1000) {
         let t = Instant::now();
-        dt.run(&mask, &[source], false, &mut out);
+        dt.run(&mask, &[source], &mut out);
         best = best.min(t.elapsed());
         done += 1;
     }
-    debug_assert!(mask.get(source as usize) == OPEN);
     DtTiming {
         cells: truth.len(),
         settled,
@@ -199,7 +200,7 @@ pub fn time_plan(
     let view = TeamView {
         known: &w.known,
         positions: &w.positions,
-        corner_cutting: config.motion.corner_cutting,
+        corners: config.motion.corners(),
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); robots];
@@ -256,7 +257,7 @@ mod tests {
         for kind in GridKind::ALL {
             let g = bench_grid(kind, 40);
             let t = time_dt(&g, 2, Duration::ZERO);
-            let free = Components::new(&g, false);
+            let free = Components::new(&g, Corners::Round);
             let region = free.label(central_free_cell(&g));
             let reachable = (0..g.len()).filter(|&i| free.label(i) == region).count();
             assert_eq!(t.settled, reachable, "{kind:?}");

@@ -24,7 +24,7 @@ pub mod ros;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
-use swarmex_grid::{ascii, CellChar, Components, Grid, Passable, Terrain};
+use swarmex_grid::{ascii, CellChar, Components, Corners, Grid, Passable, Terrain};
 use thiserror::Error;
 
 /// A cell of a map file.
@@ -153,7 +153,7 @@ impl Map {
     /// Returns the sizes of the connected free components (8-connected, no corner cutting), largest
     /// first.
     pub fn components(&self) -> Vec<usize> {
-        let components = Components::new(&self.cells, false);
+        let components = Components::new(&self.cells, Corners::Round);
         let mut sizes: Vec<usize> = (0..components.count() as u32)
             .map(|l| components.size(l))
             .collect();

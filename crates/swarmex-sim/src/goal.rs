@@ -1,6 +1,6 @@
 //! What must be known for an exploration to be complete (SPEC 8).
 
-use swarmex_grid::{moves, step, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
+use swarmex_grid::{moves, step, Corners, Grid, Knowledge, Passable, Terrain, NEIGHBOURS};
 
 /// The cells an exploration must know: R, the free cells reachable from the starts, and B, the obstacles
 /// sharing an edge with a cell of R. Tracks how many of them are still unknown.
@@ -18,7 +18,7 @@ impl Goal {
         truth: &Grid<Terrain>,
         known: &Grid<Knowledge>,
         starts: &[usize],
-        corner_cutting: bool,
+        corners: Corners,
     ) -> Self {
         let mut member = vec![false; truth.len()];
         let mut stack: Vec<usize> = Vec::new();
@@ -30,7 +30,7 @@ impl Goal {
         }
         let mut border = Vec::new();
         while let Some(c) = stack.pop() {
-            let reach = moves(truth, c, corner_cutting);
+            let reach = moves(truth, c, corners);
             for (&n, &(dx, dy)) in reach.iter().zip(&NEIGHBOURS) {
                 if let Some(n) = n {
                     if !member[n] {
@@ -100,7 +100,7 @@ impl Goal {
 
 /// Returns true when some unknown cell can be reached from the robots on the known map (unknown cells
 /// passable, known obstacles not, corner rule on known obstacles): SPEC 8's second form of "incomplete".
-pub fn unknown_reachable(known: &Grid<Knowledge>, robots: &[usize], corner_cutting: bool) -> bool {
+pub fn unknown_reachable(known: &Grid<Knowledge>, robots: &[usize], corners: Corners) -> bool {
     let mut seen = vec![false; known.len()];
     let mut stack: Vec<usize> = robots.to_vec();
     for &r in robots {
@@ -111,7 +111,7 @@ pub fn unknown_reachable(known: &Grid<Knowledge>, robots: &[usize], corner_cutti
             return true;
         }
         for &(dx, dy) in &NEIGHBOURS {
-            if let Some(n) = step(known, c, dx, dy, corner_cutting) {
+            if let Some(n) = step(known, c, dx, dy, corners) {
                 if !seen[n] && known[n].is_passable() {
                     seen[n] = true;
                     stack.push(n);
@@ -132,11 +132,16 @@ mod tests {
         // The free region is the left column and the middle; the obstacle at (2,0) touches R at a corner only.
         let truth = ascii::parse("..#\n...\n###\n").unwrap();
         let known = truth.same_size(Knowledge::Unknown);
-        let goal = Goal::new(&truth, &known, &[0], false);
+        let goal = Goal::new(&truth, &known, &[0], Corners::Round);
         // R: 5 free cells. B: (2,0) shares an edge with (1,0) and (2,1): in B; the bottom row: in B.
         assert_eq!(goal.total(), 9);
         let truth = ascii::parse(".#.\n#..\n").unwrap();
-        let goal = Goal::new(&truth, &truth.same_size(Knowledge::Unknown), &[0], false);
+        let goal = Goal::new(
+            &truth,
+            &truth.same_size(Knowledge::Unknown),
+            &[0],
+            Corners::Round,
+        );
         // (0,0) is boxed in by the corner rule: R = {(0,0)}, B = {(1,0), (0,1)}.
         assert_eq!(goal.total(), 3);
         assert!(!goal.contains(truth.index(2, 0)));
@@ -148,10 +153,10 @@ mod tests {
             .unwrap()
             .map(|t| Knowledge::sensed(*t));
         let mut k = known.clone();
-        assert!(!unknown_reachable(&k, &[0], false));
+        assert!(!unknown_reachable(&k, &[0], Corners::Round));
         k[4] = Knowledge::Unknown;
-        assert!(!unknown_reachable(&k, &[0], false));
+        assert!(!unknown_reachable(&k, &[0], Corners::Round));
         k[1] = Knowledge::Unknown;
-        assert!(unknown_reachable(&k, &[0], false));
+        assert!(unknown_reachable(&k, &[0], Corners::Round));
     }
 }

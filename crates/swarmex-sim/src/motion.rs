@@ -3,7 +3,7 @@
 use rand::seq::SliceRandom;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use swarmex_grid::{step, Grid, Terrain};
+use swarmex_grid::{step, Corners, Grid, Terrain};
 
 const NONE: u32 = u32::MAX;
 
@@ -14,8 +14,8 @@ pub struct MotionRules {
     pub congestion: bool,
     /// Chebyshev distance at or below which two robots are too close.
     pub congestion_distance: u32,
-    /// Whether diagonal moves may cut obstacle corners.
-    pub corner_cutting: bool,
+    /// The corner rule robots move by.
+    pub corners: Corners,
 }
 
 /// What happened to one robot's planned move this step.
@@ -85,7 +85,7 @@ impl Resolver {
         if rules.congestion && n > 1 {
             self.disperse(truth, positions, rules.congestion_distance, rng);
         }
-        self.settle(truth, positions, wanted, rules.corner_cutting, rng, next);
+        self.settle(truth, positions, wanted, rules.corners, rng, next);
         for &p in positions {
             self.occupant[p] = NONE;
         }
@@ -155,7 +155,7 @@ impl Resolver {
         truth: &Grid<Terrain>,
         positions: &[usize],
         wanted: &[usize],
-        corner_cutting: bool,
+        corners: Corners,
         rng: &mut ChaCha8Rng,
         next: &mut Vec<usize>,
     ) {
@@ -171,7 +171,7 @@ impl Resolver {
         for k in 0..n {
             let r = self.order[k] as usize;
             let (from, to) = (positions[r], wanted[r]);
-            if self.allowed[r] && self.may_enter(truth, from, to, corner_cutting) {
+            if self.allowed[r] && self.may_enter(truth, from, to, corners) {
                 self.claimed[to] = generation;
                 next[r] = to;
                 self.status[r] = Status::Moved;
@@ -183,17 +183,11 @@ impl Resolver {
     }
 
     /// Returns true when a robot at `from` may move to `to` now.
-    fn may_enter(
-        &self,
-        truth: &Grid<Terrain>,
-        from: usize,
-        to: usize,
-        corner_cutting: bool,
-    ) -> bool {
+    fn may_enter(&self, truth: &Grid<Terrain>, from: usize, to: usize, corners: Corners) -> bool {
         let (fx, fy) = truth.xy(from);
         let (tx, ty) = truth.xy(to);
         let (dx, dy) = (tx as isize - fx as isize, ty as isize - fy as isize);
-        if dx.abs() > 1 || dy.abs() > 1 || step(truth, from, dx, dy, corner_cutting) != Some(to) {
+        if dx.abs() > 1 || dy.abs() > 1 || step(truth, from, dx, dy, corners) != Some(to) {
             return false;
         }
         if self.claimed[to] == self.generation {
@@ -229,7 +223,7 @@ mod tests {
     const FREE: MotionRules = MotionRules {
         congestion: false,
         congestion_distance: 1,
-        corner_cutting: false,
+        corners: Corners::Round,
     };
 
     fn resolve(

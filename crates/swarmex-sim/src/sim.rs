@@ -201,7 +201,7 @@ impl Simulation {
             known[s] = Knowledge::Free;
         }
         let motion = &config.motion;
-        let goal = Goal::new(&truth, &known, &starts, motion.corner_cutting);
+        let goal = Goal::new(&truth, &known, &starts, motion.corners());
         let cells = truth.len();
         let world = World {
             truth,
@@ -226,7 +226,7 @@ impl Simulation {
             rules: MotionRules {
                 congestion: motion.congestion,
                 congestion_distance: motion.congestion_distance,
-                corner_cutting: motion.corner_cutting,
+                corners: motion.corners(),
             },
             plans: vec![Plan::default(); n],
             cursor: vec![0; n],
@@ -398,7 +398,7 @@ impl Pipeline {
             let view = TeamView {
                 known: &world.known,
                 positions: &world.positions,
-                corner_cutting: self.rules.corner_cutting,
+                corners: self.rules.corners,
             };
             strategy.plan(&view, rng, &mut self.plans);
             self.cursor.fill(0);

@@ -70,7 +70,7 @@ pub fn place(truth: &Grid<Terrain>, config: &RunConfig) -> Result<Vec<usize>, St
     if config.start.mode == StartMode::Fixed {
         return fixed(truth, config);
     }
-    let components = Components::new(truth, config.motion.corner_cutting);
+    let components = Components::new(truth, config.motion.corners());
     let largest = components.largest().ok_or(StartError::NoFreeCell)?;
     let region = components.cells_of(largest);
     let mut placement = rng_for(config.start_seed(), Stream::Placement);
@@ -146,7 +146,7 @@ fn fixed(truth: &Grid<Terrain>, config: &RunConfig) -> Result<Vec<usize>, StartE
             robots: config.robots,
         });
     }
-    let components = Components::new(truth, config.motion.corner_cutting);
+    let components = Components::new(truth, config.motion.corners());
     let mut cells: Vec<usize> = Vec::with_capacity(starts.len());
     for (index, &[x, y]) in starts.iter().enumerate() {
         let bad = |reason| StartError::FixedCell {

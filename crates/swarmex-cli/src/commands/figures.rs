@@ -146,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
     let view = TeamView {
         known: &known,
         positions: &positions,
-        corner_cutting: config.motion.corner_cutting,
+        corners: config.motion.corners(),
     };
     let paper = Config {
         strategy: StrategyKind::TangJarvis,

@@ -80,7 +80,7 @@ pub fn run(args: Args) -> Result<()> {
     let view = TeamView {
         known: &known,
         positions: &positions,
-        corner_cutting: config.motion.corner_cutting,
+        corners: config.motion.corners(),
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); positions.len()];

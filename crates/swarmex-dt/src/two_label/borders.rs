@@ -24,7 +24,8 @@ impl SecondDistances {
         store: &mut S,
         kept: &mut [T],
     ) {
-        let (mask, corner_cutting, levels) = (run.mask, run.corner_cutting, &mut *run.levels);
+        let (mask, levels) = (run.mask, &mut *run.levels);
+        let corner_cutting = mask.corners().may_cut();
         let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
         // Phase 2's starting distances: unreached (`u64::MAX`) in a region, as if every reached open
         // cell had a single nearest source (the cells where several tie are closed below), else
@@ -82,11 +83,10 @@ impl SecondDistances {
                 from: S::Set::default(),
             };
             let tied = &mut self.tied;
-            run.ring
-                .sweep(mask, corner_cutting, levels, &mut ties, |c| {
-                    tied.push(c as u32);
-                    Visit::Spread
-                });
+            run.ring.sweep(mask, levels, &mut ties, |c| {
+                tied.push(c as u32);
+                Visit::Spread
+            });
         }
         for &x in &self.tied {
             kept[x as usize] = T::default();
@@ -94,7 +94,7 @@ impl SecondDistances {
             seeds.close(x as usize);
         }
         // Every neighbour still open has a single nearest source, so not the tied cell's set: a seed.
-        let corners = mask.corners();
+        let corners = mask.diagonals();
         let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
         for &x in &self.tied {
             let x = x as usize;
@@ -135,7 +135,7 @@ fn passes(cells: &[u8], c: usize, (cost, a, b): (u64, usize, usize), corner_cutt
 }
 
 /// The eight neighbours of interior cell `c` of a mask with `stride`, each with the step's cost and
-/// whether the corner rule allows it, given the cell's corner bits `allowed` ([`crate::Mask::corners`]).
+/// whether the corner rule allows it, given the cell's corner bits `allowed` (`Mask::diagonals`).
 fn neighbours(c: usize, stride: usize, allowed: u8) -> [(usize, u64, bool); 8] {
     [
         (c - stride, UNIT, true),

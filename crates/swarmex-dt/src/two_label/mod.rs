@@ -18,26 +18,23 @@
 //!
 //! How a cell's tie set is kept is the kernel's type parameter ([`TieSets`]): [`BitSets`] for teams of at
 //! most 64 ([`NearestBits`]), [`TieLists`] for any size ([`NearestSets`]). Each source's wave is kept out
-//! of other sources' cells: mark them `BLOCKED` in the mask.
+//! of other sources' cells: block them in the mask ([`Mask::block`]).
 //!
 //! ```
-//! use swarmex_dt::{Dist, Mask, NearestBits, NearestLabels, BLOCKED};
-//! use swarmex_grid::ascii;
+//! use swarmex_dt::{Dist, Mask, NearestBits, NearestLabels};
+//! use swarmex_grid::{ascii, Corners};
 //! let grid = ascii::parse("#######\n#.....#\n#######\n").unwrap();
 //! let mut mask = Mask::new();
-//! mask.build(&grid);
-//! // Sources at x = 1 and x = 5 on the middle row (padded indices), each kept out of the other's cell.
-//! let (a, b) = (mask.padded(grid.index(1, 1)), mask.padded(grid.index(5, 1)));
-//! for s in [a, b] {
-//!     mask.set(s, BLOCKED);
-//! }
+//! mask.build(&grid, Corners::Round);
+//! // Sources at x = 1 and x = 5 on the middle row, each kept out of the other's cell.
+//! let (a, b) = (mask.block(grid.index(1, 1)), mask.block(grid.index(5, 1)));
 //! let mut kernel = NearestBits::new();
-//! kernel.run(&mask, &[a as u32, b as u32], false);
-//! let middle = mask.padded(grid.index(3, 1));
+//! kernel.run(&mask, &[a, b]);
+//! let middle = mask.node(grid.index(3, 1));
 //! // Both sources are two cells from the middle: a tie.
 //! assert_eq!(kernel.first(middle).dist, Dist::cells(2, 0));
 //! assert_eq!((kernel.first(middle).source, kernel.second(middle).source), (0, 1));
-//! let near_a = mask.padded(grid.index(2, 1));
+//! let near_a = mask.node(grid.index(2, 1));
 //! assert_eq!(kernel.first(near_a).source, 0);
 //! assert_eq!(kernel.second(near_a).dist, Dist::cells(3, 0));
 //! ```
@@ -52,7 +49,7 @@ mod ties;
 pub use tie_sets::{BitSets, TieLists, TieSets};
 
 use crate::sweep::{check_interior, Ring};
-use crate::{Dist, Mask};
+use crate::{Dist, Mask, Node};
 use phase1::Run;
 use phase2::{SecondDistances, TargetCounts};
 use tie_sets::sealed::Layout;
@@ -69,18 +66,18 @@ pub struct Label {
     pub source: u32,
 }
 
-/// What a two-label kernel gives per padded cell after a run.
+/// What a two-label kernel gives per node after a run.
 pub trait NearestLabels {
     /// The nearest source (the lowest-numbered where several tie) and its distance.
-    fn first(&self, p: usize) -> Label;
+    fn first(&self, node: Node) -> Label;
     /// The second-nearest distance: the nearest again where sources tie, with the second-lowest tied
     /// source; elsewhere the nearest other source's distance, whose source is not kept ([`NO_SOURCE`]).
-    fn second(&self, p: usize) -> Label;
+    fn second(&self, node: Node) -> Label;
     /// Calls `f` with every source tied with the nearest distance beyond the first two.
-    fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32));
+    fn for_each_extra_tie(&self, node: Node, f: &mut dyn FnMut(u32));
     /// Source `j`'s distance wherever `j` is a nearest source (exact along its shortest paths to such
     /// cells); elsewhere `UNREACHABLE`.
-    fn dist_from(&self, p: usize, j: u32) -> Dist;
+    fn dist_from(&self, node: Node, j: u32) -> Dist;
 }
 
 /// The two-label transform for teams of at most [`MAX_SOURCES`], tie sets as bit sets.
@@ -139,40 +136,30 @@ impl<S: TieSets> TwoLabel<S> {
         self
     }
 
-    /// Computes every cell's labels from `sources` (distinct padded indices of interior cells, at most
-    /// the layout's team), moving as [`crate::DistanceTransform::run`] does.
-    pub fn run(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool) {
-        self.sweep(mask, sources, corner_cutting, None);
+    /// Computes every cell's labels from `sources` (distinct nodes, at most the layout's team), moving
+    /// as [`crate::DistanceTransform::run`] does.
+    pub fn run(&mut self, mask: &Mask, sources: &[Node]) {
+        self.sweep(mask, sources, None);
     }
 
     /// Like [`TwoLabel::run`], but phase 2 (the second distances) stops once every cell of `targets`
     /// that needs one has it. The targets then hold exact labels, as every cell does after `run`; other
     /// cells may lack their second distance. Phase 1 covers everything reachable either way.
-    pub fn run_for(&mut self, mask: &Mask, sources: &[u32], corner_cutting: bool, targets: &[u32]) {
+    pub fn run_for(&mut self, mask: &Mask, sources: &[Node], targets: &[Node]) {
+        let targets = Node::indices(targets);
         check_interior(mask, targets);
-        self.sweep(mask, sources, corner_cutting, Some(targets));
+        self.sweep(mask, sources, Some(targets));
     }
 
-    fn sweep(
-        &mut self,
-        mask: &Mask,
-        sources: &[u32],
-        corner_cutting: bool,
-        targets: Option<&[u32]>,
-    ) {
+    fn sweep(&mut self, mask: &Mask, sources: &[Node], targets: Option<&[u32]>) {
+        let sources = Node::indices(sources);
         assert!(
             sources.len() <= S::MAX_SOURCES,
             "at most {} sources",
             S::MAX_SOURCES
         );
         check_interior(mask, sources);
-        let mut run = Run::new(
-            &mut self.ring,
-            &mut self.levels,
-            mask,
-            corner_cutting,
-            sources,
-        );
+        let mut run = Run::new(&mut self.ring, &mut self.levels, mask, sources);
         self.sets.nearest(&mut run, &mut self.second, self.packing);
         self.sets
             .sweep_second(run, &mut self.second, &mut self.counts, targets);
@@ -181,7 +168,8 @@ impl<S: TieSets> TwoLabel<S> {
 
 impl<S: TieSets> NearestLabels for TwoLabel<S> {
     #[inline]
-    fn first(&self, p: usize) -> Label {
+    fn first(&self, node: Node) -> Label {
+        let p = node.index();
         match self.sets.lowest(p) {
             Some(source) => Label {
                 dist: self.sets.d1(p),
@@ -195,7 +183,8 @@ impl<S: TieSets> NearestLabels for TwoLabel<S> {
     }
 
     #[inline]
-    fn second(&self, p: usize) -> Label {
+    fn second(&self, node: Node) -> Label {
+        let p = node.index();
         match self.sets.second_tied(p) {
             Some(source) => Label {
                 dist: self.sets.d1(p),
@@ -208,12 +197,13 @@ impl<S: TieSets> NearestLabels for TwoLabel<S> {
         }
     }
 
-    fn for_each_extra_tie(&self, p: usize, f: &mut dyn FnMut(u32)) {
-        self.sets.for_each_extra(p, f);
+    fn for_each_extra_tie(&self, node: Node, f: &mut dyn FnMut(u32)) {
+        self.sets.for_each_extra(node.index(), f);
     }
 
     #[inline]
-    fn dist_from(&self, p: usize, j: u32) -> Dist {
+    fn dist_from(&self, node: Node, j: u32) -> Dist {
+        let p = node.index();
         if self.sets.holds(p, j) {
             self.sets.d1(p)
         } else {

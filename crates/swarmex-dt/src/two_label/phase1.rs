@@ -31,7 +31,6 @@ pub struct Run<'a> {
     pub(crate) ring: &'a mut Ring,
     pub(crate) levels: &'a mut Vec<Vec<u32>>,
     pub(crate) mask: &'a Mask,
-    pub(crate) corner_cutting: bool,
     pub(crate) sources: &'a [u32],
 }
 
@@ -42,7 +41,6 @@ impl<'a> Run<'a> {
         ring: &'a mut Ring,
         levels: &'a mut Vec<Vec<u32>>,
         mask: &'a Mask,
-        corner_cutting: bool,
         sources: &'a [u32],
     ) -> Self {
         if levels.is_empty() {
@@ -56,7 +54,6 @@ impl<'a> Run<'a> {
             ring,
             levels,
             mask,
-            corner_cutting,
             sources,
         }
     }
@@ -117,9 +114,8 @@ impl<'a> Run<'a> {
     }
 
     fn sweep(&mut self, wave: &mut impl Wave) {
-        let (mask, corner_cutting) = (self.mask, self.corner_cutting);
         self.ring
-            .sweep(mask, corner_cutting, self.levels, wave, |_| Visit::Spread);
+            .sweep(self.mask, self.levels, wave, |_| Visit::Spread);
     }
 }
 

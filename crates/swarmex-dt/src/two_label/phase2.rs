@@ -83,11 +83,7 @@ impl TargetCounts {
         targets: Option<&[u32]>,
     ) {
         let Run {
-            ring,
-            mask,
-            corner_cutting,
-            levels,
-            ..
+            ring, mask, levels, ..
         } = run;
         for level in levels.iter_mut() {
             level.clear();
@@ -130,7 +126,7 @@ impl TargetCounts {
         }
         let mut second = Distances::<true> { d: d2 };
         if wanted == usize::MAX {
-            ring.sweep(mask, corner_cutting, levels, &mut second, |_| Visit::Spread);
+            ring.sweep(mask, levels, &mut second, |_| Visit::Spread);
             return;
         }
         // A target whose region has no seed never gets a second distance: not waited for.
@@ -141,7 +137,7 @@ impl TargetCounts {
         if left == 0 {
             return;
         }
-        ring.sweep(mask, corner_cutting, levels, &mut second, |c| {
+        ring.sweep(mask, levels, &mut second, |c| {
             let r = region[c].number();
             let k = &mut remaining[r];
             if *k == 0 {

@@ -3,6 +3,7 @@
 
 use super::{Criterion, Kernel, Length, LengthIn, Selection, StartMode, WaterRule};
 use serde::{Deserialize, Serialize};
+use swarmex_grid::Corners;
 
 /// The parameters of the competitor strategies.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -61,6 +62,13 @@ pub struct MotionConfig {
     pub congestion: bool,
     /// Chebyshev distance at or below which two robots are too close. Default 1.
     pub congestion_distance: u32,
+}
+
+impl MotionConfig {
+    /// The corner rule robots move by, from `corner_cutting`.
+    pub fn corners(&self) -> Corners {
+        Corners::cutting(self.corner_cutting)
+    }
 }
 
 /// The Tang-Jarvis planner's options.

@@ -11,7 +11,7 @@ use super::{GenError, KeyDoc};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
-use swarmex_grid::{Grid, Terrain};
+use swarmex_grid::{Corners, Grid, Terrain};
 
 /// The random generator's keys.
 pub(crate) const KEYS: [KeyDoc; 2] = [
@@ -204,7 +204,7 @@ pub(crate) fn still_connected(grid: &Grid<Terrain>, block: &[usize], search: &mu
                 continue;
             };
             for &(dx, dy) in &swarmex_grid::NEIGHBOURS {
-                let Some(n) = swarmex_grid::step(grid, c, dx, dy, false) else {
+                let Some(n) = swarmex_grid::step(grid, c, dx, dy, Corners::Round) else {
                     continue;
                 };
                 match search.owner(n) {

@@ -5,7 +5,7 @@ use super::*;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use swarmex_grid::Components;
+use swarmex_grid::{Components, Corners};
 
 fn obstacle(g: &Grid<Terrain>, x: usize, y: usize) -> bool {
     g[g.index(x, y)] == Terrain::Obstacle
@@ -13,7 +13,7 @@ fn obstacle(g: &Grid<Terrain>, x: usize, y: usize) -> bool {
 
 /// The free space is one region under the motion rule (no corner cutting).
 fn connected(g: &Grid<Terrain>) -> bool {
-    Components::new(g, false).count() == 1
+    Components::new(g, Corners::Round).count() == 1
 }
 
 /// The number of holes in the free space: 8-connected groups of obstacles that do not touch the border.
@@ -23,7 +23,7 @@ fn holes(g: &Grid<Terrain>) -> usize {
         Terrain::Free => Terrain::Obstacle,
         Terrain::Obstacle => Terrain::Free,
     });
-    Components::new(&inverted, true).count() - 1
+    Components::new(&inverted, Corners::Cut).count() - 1
 }
 
 fn walled(g: &Grid<Terrain>) -> bool {
@@ -310,7 +310,11 @@ fn the_local_connectivity_test_agrees_with_the_global_one() {
                 g[c] = Terrain::Obstacle;
             }
             let local = still_connected(&g, &block, &mut search);
-            assert_eq!(local, Components::new(&g, false).count() <= 1, "{g:?}");
+            assert_eq!(
+                local,
+                Components::new(&g, Corners::Round).count() <= 1,
+                "{g:?}"
+            );
             if local {
                 accepted += 1;
             } else {

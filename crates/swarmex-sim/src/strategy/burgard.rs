@@ -101,7 +101,7 @@ impl Strategy for Burgard {
         }
         for (i, plan) in plans.iter_mut().enumerate() {
             match goal[i] {
-                Some(g) => self.fields.head_for(i, g, view.corner_cutting, plan),
+                Some(g) => self.fields.head_for(i, g, plan),
                 None => plan.stay(true),
             }
         }

@@ -7,11 +7,11 @@
 //! to the nearest frontier cell (`nearest_until`), or until every frontier cell is settled
 //! (`compute_covering`), never over the unknown space beyond.
 
-use super::{team_mask, walk_down, Plan, TeamView};
-use swarmex_dt::{Dist, DistanceTransform, Mask};
+use super::{team_mask, Plan, TeamView};
+use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Mask, Node};
 use swarmex_grid::{Grid, Knowledge};
 
-/// The frontier of a shared map: its cells (unpadded indices, ascending) and their clusters.
+/// The frontier of a shared map: its cells (ascending) and their clusters.
 #[derive(Default)]
 pub(crate) struct Frontier {
     /// Frontier cells in clusters of at least the minimum size, ascending.
@@ -20,7 +20,7 @@ pub(crate) struct Frontier {
     pub cluster: Vec<usize>,
     /// The number of clusters kept.
     pub clusters: usize,
-    /// Whether each cell (unpadded index) is one of `cells`.
+    /// Whether each cell is one of `cells`.
     pub member: Vec<bool>,
     /// The map and minimum size of the last `find`, to skip the work when neither changed.
     last: Option<(Grid<Knowledge>, usize)>,
@@ -107,13 +107,12 @@ impl Frontier {
 pub(crate) struct Fields {
     /// The shared map as a mask, every robot's cell blocked.
     pub mask: Mask,
-    /// Each robot's padded cell.
-    pub robots: Vec<u32>,
-    /// Robot i's distances, by padded cell.
-    pub maps: Vec<Vec<Dist>>,
+    /// Each robot's node.
+    pub robots: Vec<Node>,
+    /// Robot i's Self-Map.
+    pub maps: Vec<Field>,
     dt: DistanceTransform,
-    found: Vec<u32>,
-    path: Vec<u32>,
+    found: Vec<Node>,
 }
 
 impl Fields {
@@ -129,70 +128,45 @@ impl Fields {
     pub fn compute_covering(&mut self, view: &TeamView<'_>, frontier: &Frontier) {
         team_mask(view, &mut self.mask, &mut self.robots);
         let n = self.robots.len();
-        self.maps.resize_with(n.max(self.maps.len()), Vec::new);
+        self.maps.resize_with(n.max(self.maps.len()), Field::new);
         let (mask, member) = (&self.mask, &frontier.member);
         for i in 0..n {
             self.dt.run_covering(
                 mask,
                 &[self.robots[i]],
-                view.corner_cutting,
                 &mut self.maps[i],
-                |p| member[mask.unpadded(p)],
+                |node| member[mask.cell(node)],
                 frontier.cells.len(),
             );
         }
     }
 
-    /// Returns robot i's nearest cell among those `target` accepts (unpadded indices), other than its
-    /// own, smallest index on a tie; its Self-Map is then exact up to that distance, enough to head for
+    /// Returns robot i's nearest cell among those `target` accepts, other than its own, smallest index
+    /// on a tie; its Self-Map is then exact up to that distance, enough to head for
     /// it. The sweep stops at the first such cells it settles, instead of covering the map. Needs
     /// [`Fields::mask_only`] first.
-    pub fn nearest_until(
-        &mut self,
-        i: usize,
-        corner_cutting: bool,
-        target: impl Fn(usize) -> bool,
-    ) -> Option<usize> {
+    pub fn nearest_until(&mut self, i: usize, target: impl Fn(usize) -> bool) -> Option<usize> {
         let n = self.robots.len();
-        self.maps.resize_with(n.max(self.maps.len()), Vec::new);
-        let (mask, from) = (&self.mask, self.robots[i] as usize);
-        let stop = |p: usize| p != from && target(mask.unpadded(p));
-        self.dt.run_until(
-            mask,
-            &[self.robots[i]],
-            corner_cutting,
-            &mut self.maps[i],
-            stop,
-            &mut self.found,
-        );
-        self.found
-            .iter()
-            .map(|&p| self.mask.unpadded(p as usize))
-            .min()
+        self.maps.resize_with(n.max(self.maps.len()), Field::new);
+        let (mask, from) = (&self.mask, self.robots[i]);
+        let stop = |node: Node| node != from && target(mask.cell(node));
+        self.dt
+            .run_until(mask, &[from], &mut self.maps[i], stop, &mut self.found);
+        self.found.iter().map(|&node| self.mask.cell(node)).min()
     }
 
-    /// Returns robot i's distance to unpadded cell `c`.
+    /// Returns robot i's distance to cell `c`.
     pub fn dist(&self, i: usize, c: usize) -> Dist {
-        self.maps[i][self.mask.padded(c)]
+        self.maps[i].at(&self.mask, c)
     }
 
-    /// Makes `plan` robot i's shortest path to unpadded cell `goal` on its Self-Map.
-    pub fn head_for(&mut self, i: usize, goal: usize, corner_cutting: bool, plan: &mut Plan) {
-        let map = &self.maps[i];
-        let from = self.robots[i] as usize;
-        walk_down(
-            &self.mask,
-            |p| map[p],
-            from,
-            self.mask.padded(goal),
-            corner_cutting,
-            &mut self.path,
-        );
+    /// Makes `plan` robot i's shortest path to cell `goal` on its Self-Map.
+    pub fn head_for(&mut self, i: usize, goal: usize, plan: &mut Plan) {
+        let (mask, map) = (&self.mask, &self.maps[i]);
+        let (from, to) = (self.robots[i], mask.node(goal));
+        path_down(mask, |node| map[node], from, to, &mut plan.path);
         plan.target = Some(goal);
         plan.fallback = false;
-        plan.path.clear();
-        plan.path
-            .extend(self.path.iter().map(|&p| self.mask.unpadded(p as usize)));
     }
 }
 

@@ -83,7 +83,7 @@ impl Strategy for Hungarian {
         for (i, plan) in plans.iter_mut().enumerate() {
             let target = goal[i].or_else(|| nearest(&self.fields, i, &self.frontier.cells));
             match target {
-                Some(g) => self.fields.head_for(i, g, view.corner_cutting, plan),
+                Some(g) => self.fields.head_for(i, g, plan),
                 None => plan.stay(true),
             }
         }

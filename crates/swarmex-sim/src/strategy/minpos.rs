@@ -60,7 +60,7 @@ impl Strategy for MinPos {
                 }
             }
             match best {
-                Some((_, _, goal)) => self.fields.head_for(i, goal, view.corner_cutting, plan),
+                Some((_, _, goal)) => self.fields.head_for(i, goal, plan),
                 None => plan.stay(true),
             }
         }

@@ -25,8 +25,8 @@ pub use voronoi::VoronoiFrontier;
 
 use crate::config::{RunConfig, StrategyKind};
 use rand::RngCore;
-use swarmex_dt::{Dist, Mask, DIAG, UNIT, WALL};
-use swarmex_grid::{Grid, Knowledge, NEIGHBOURS};
+use swarmex_dt::{Mask, Node};
+use swarmex_grid::{Corners, Grid, Knowledge};
 
 /// What a strategy sees when it plans: one shared map snapshot and every robot's cell.
 #[derive(Clone, Copy, Debug)]
@@ -35,8 +35,8 @@ pub struct TeamView<'a> {
     pub known: &'a Grid<Knowledge>,
     /// Each robot's cell index, robot 0 first.
     pub positions: &'a [usize],
-    /// Whether diagonal moves may cut obstacle corners.
-    pub corner_cutting: bool,
+    /// The corner rule robots move by.
+    pub corners: Corners,
 }
 
 /// One robot's plan: where it is heading and the path there.
@@ -106,52 +106,9 @@ pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
 }
 
 /// Builds `mask` from the view's shared map with every robot's cell blocked, and lists each robot's
-/// padded cell in `robots`, robot 0 first: the map every strategy's DTs run on.
-pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<u32>) {
-    mask.build(view.known);
+/// node in `robots`, robot 0 first: the map every strategy's DTs run on.
+pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<Node>) {
+    mask.build(view.known, view.corners);
     robots.clear();
-    for &r in view.positions {
-        let p = mask.padded(r);
-        mask.set(p, swarmex_dt::BLOCKED);
-        robots.push(p as u32);
-    }
-}
-
-/// Writes into `path` (padded indices) a shortest path from `from` to `goal` on the field `s`, excluding
-/// `from`: walking down from the goal, each cell's predecessor is the neighbour q with s(q) + step = s(cell)
-/// that the corner rule allows, the smallest index among equals.
-pub(crate) fn walk_down(
-    mask: &Mask,
-    s: impl Fn(usize) -> Dist,
-    from: usize,
-    goal: usize,
-    corner_cutting: bool,
-    path: &mut Vec<u32>,
-) {
-    path.clear();
-    let stride = mask.stride() as isize;
-    let mut cur = goal;
-    while cur != from {
-        path.push(cur as u32);
-        let here = s(cur);
-        let mut pred = None;
-        for &(dx, dy) in &NEIGHBOURS {
-            let diagonal = dx != 0 && dy != 0;
-            let at = |ox: isize, oy: isize| (cur as isize + oy * stride + ox) as usize;
-            if diagonal
-                && !corner_cutting
-                && (mask.get(at(dx, 0)) == WALL || mask.get(at(0, dy)) == WALL)
-            {
-                continue;
-            }
-            let q = at(dx, dy);
-            let dq = s(q);
-            let cost = if diagonal { DIAG } else { UNIT };
-            if dq.is_reachable() && dq.0 + cost == here.0 && pred.is_none_or(|p| q < p) {
-                pred = Some(q);
-            }
-        }
-        cur = pred.expect("a reachable cell has a predecessor on its distance field");
-    }
-    path.reverse();
+    robots.extend(view.positions.iter().map(|&r| mask.block(r)));
 }

@@ -39,11 +39,8 @@ impl Strategy for NearestFrontier {
         let member = &self.frontier.member;
         for (i, plan) in plans.iter_mut().enumerate() {
             // Only the nearest frontier cell matters: each robot's DT stops where it finds one.
-            match self
-                .fields
-                .nearest_until(i, view.corner_cutting, |c| member[c])
-            {
-                Some(goal) => self.fields.head_for(i, goal, view.corner_cutting, plan),
+            match self.fields.nearest_until(i, |c| member[c]) {
+                Some(goal) => self.fields.head_for(i, goal, plan),
                 None => plan.stay(true),
             }
         }

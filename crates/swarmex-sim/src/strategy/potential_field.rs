@@ -179,7 +179,7 @@ impl Strategy for PotentialField {
             self.moves.clear();
             if norm > 0.0 {
                 for &(dx, dy) in &NEIGHBOURS {
-                    let Some(n) = step(view.known, at, dx, dy, view.corner_cutting) else {
+                    let Some(n) = step(view.known, at, dx, dy, view.corners) else {
                         continue;
                     };
                     if view.known[n] == Knowledge::Obstacle || view.positions.contains(&n) {
@@ -224,7 +224,7 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-    use swarmex_grid::{ascii, Grid};
+    use swarmex_grid::{ascii, Corners, Grid};
 
     fn params() -> PotentialFieldParams {
         PotentialFieldParams {
@@ -251,7 +251,7 @@ mod tests {
         let view = TeamView {
             known: &known,
             positions,
-            corner_cutting: false,
+            corners: Corners::Round,
         };
         let mut plans = vec![Plan::default(); positions.len()];
         pf.plan(&view, &mut ChaCha8Rng::seed_from_u64(0), &mut plans);

@@ -23,7 +23,7 @@ impl Strategy for RandomWalk {
             let at = view.positions[i];
             self.moves.clear();
             for &(dx, dy) in &NEIGHBOURS {
-                if let Some(n) = step(view.known, at, dx, dy, view.corner_cutting) {
+                if let Some(n) = step(view.known, at, dx, dy, view.corners) {
                     if view.known[n] != Knowledge::Obstacle && !view.positions.contains(&n) {
                         self.moves.push(n);
                     }

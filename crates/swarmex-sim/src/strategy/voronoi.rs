@@ -9,9 +9,9 @@
 //! Parameter: `min_frontier_size` (default 1).
 
 use super::frontier::{Fields, Frontier};
-use super::{walk_down, Plan, Strategy, TeamView};
+use super::{Plan, Strategy, TeamView};
 use rand::RngCore;
-use swarmex_dt::{Dist, NearestBits, NearestLabels, NearestSets, MAX_SOURCES};
+use swarmex_dt::{path_down, Dist, NearestBits, NearestLabels, NearestSets, MAX_SOURCES};
 
 /// Frontier exploration in robot regions from one multi-source DT.
 pub struct VoronoiFrontier {
@@ -20,7 +20,6 @@ pub struct VoronoiFrontier {
     fields: Fields,
     bits: NearestBits,
     sets: NearestSets,
-    path: Vec<u32>,
 }
 
 impl VoronoiFrontier {
@@ -32,7 +31,6 @@ impl VoronoiFrontier {
             fields: Fields::default(),
             bits: NearestBits::new(),
             sets: NearestSets::new(),
-            path: Vec::new(),
         }
     }
 }
@@ -47,16 +45,16 @@ impl Strategy for VoronoiFrontier {
         self.fields.mask_only(view);
         let (mask, robots) = (&self.fields.mask, &self.fields.robots);
         let labels: &dyn NearestLabels = if robots.len() <= MAX_SOURCES {
-            self.bits.run(mask, robots, view.corner_cutting);
+            self.bits.run(mask, robots);
             &self.bits
         } else {
-            self.sets.run(mask, robots, view.corner_cutting);
+            self.sets.run(mask, robots);
             &self.sets
         };
         // Each robot's nearest frontier cell in its own region: (distance, cell).
         let mut goal: Vec<Option<(Dist, usize)>> = vec![None; robots.len()];
         for &f in &self.frontier.cells {
-            let label = labels.first(mask.padded(f));
+            let label = labels.first(mask.node(f));
             if !label.dist.is_reachable() || label.dist == Dist::ZERO {
                 continue;
             }
@@ -70,20 +68,10 @@ impl Strategy for VoronoiFrontier {
                 plan.stay(true);
                 continue;
             };
-            let from = robots[i] as usize;
-            walk_down(
-                mask,
-                |p| labels.dist_from(p, i as u32),
-                from,
-                mask.padded(g),
-                view.corner_cutting,
-                &mut self.path,
-            );
+            let s = |node| labels.dist_from(node, i as u32);
+            path_down(mask, s, robots[i], mask.node(g), &mut plan.path);
             plan.target = Some(g);
             plan.fallback = false;
-            plan.path.clear();
-            plan.path
-                .extend(self.path.iter().map(|&p| mask.unpadded(p as usize)));
         }
     }
 }

@@ -22,7 +22,7 @@ fn the_planner_takes_the_largest_gap_that_explain_finds() {
                 let view = TeamView {
                     known: &w.known,
                     positions: &w.positions,
-                    corner_cutting: config.motion.corner_cutting,
+                    corners: config.motion.corners(),
                 };
                 let mut plans = vec![Plan::default(); robots];
                 planner.plan(&view, &mut rng_for(0, Stream::Strategy), &mut plans);

@@ -83,7 +83,7 @@ fn check_state(w: &World, config: &Config) {
     // SPEC 8's two forms of the end condition agree.
     assert_eq!(
         w.goal.is_complete(),
-        !unknown_reachable(&w.known, &w.positions, config.motion.corner_cutting),
+        !unknown_reachable(&w.known, &w.positions, config.motion.corners()),
         "end conditions disagree at step {}",
         w.steps
     );

@@ -3,7 +3,7 @@
 use proptest::prelude::*;
 use proptest::strategy::Strategy as PropStrategy;
 use swarmex_dt::{step_cost, Dist, DistanceTransform};
-use swarmex_grid::{step, Grid, Knowledge, NEIGHBOURS};
+use swarmex_grid::{step, Corners, Grid, Knowledge, NEIGHBOURS};
 use swarmex_sim::snapshot::Snapshot;
 use swarmex_sim::{
     Criterion, Kernel, Plan, Selection, Strategy, TangJarvis, TangJarvisConfig, TeamView,
@@ -67,7 +67,7 @@ fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -
     let view = TeamView {
         known,
         positions,
-        corner_cutting: false,
+        corners: Corners::Round,
     };
     let mut plans = vec![Plan::default(); positions.len()];
     let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
@@ -169,9 +169,9 @@ fn reference(
     let mut out = Vec::new();
     for i in 0..n {
         let others: Vec<usize> = (0..n).filter(|&j| j != i).map(|j| positions[j]).collect();
-        dt.compute(known, &[positions[i]], &others, false, &mut s);
+        dt.compute(known, &[positions[i]], &others, Corners::Round, &mut s);
         if n > 1 {
-            dt.compute(known, &others, &[positions[i]], false, &mut o);
+            dt.compute(known, &others, &[positions[i]], Corners::Round, &mut o);
         } else {
             o = known.same_size(Dist::UNREACHABLE);
         }
@@ -224,7 +224,7 @@ fn reference(
                     let pred = NEIGHBOURS
                         .iter()
                         .filter_map(|&(dx, dy)| {
-                            let q = step(known, cur, dx, dy, false)?;
+                            let q = step(known, cur, dx, dy, Corners::Round)?;
                             (s[q].is_reachable() && s[q].0 + step_cost(dx, dy) == s[cur].0)
                                 .then_some(q)
                         })

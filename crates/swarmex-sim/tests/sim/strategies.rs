@@ -1,7 +1,7 @@
 //! The competitor strategies: each explores every paper environment completely, and hand-made
 //! snapshots check each one's rule.
 
-use swarmex_grid::Knowledge;
+use swarmex_grid::{Corners, Knowledge};
 use swarmex_sim::envs::PaperEnv;
 use swarmex_sim::snapshot::Snapshot;
 use swarmex_sim::{rng_for, strategy, Config, Plan, Simulation, StrategyKind, Stream, TeamView};
@@ -89,7 +89,7 @@ fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option
     let view = TeamView {
         known: &known,
         positions: &positions,
-        corner_cutting: false,
+        corners: Corners::Round,
     };
     let settings = config(kind, robots.len())
         .resolve(known.len(), None)

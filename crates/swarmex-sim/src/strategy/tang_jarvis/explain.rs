@@ -46,10 +46,10 @@ pub fn explain(view: &TeamView<'_>, i: usize) -> Explanation {
         .collect();
     let mut dt = DistanceTransform::new();
     let mut self_map = Grid::new(known.width(), known.height(), Dist::UNREACHABLE);
-    dt.compute(known, &[me], &others, view.corner_cutting, &mut self_map);
+    dt.compute(known, &[me], &others, view.corners, &mut self_map);
     let mut others_map = Grid::new(known.width(), known.height(), Dist::UNREACHABLE);
     if !others.is_empty() {
-        dt.compute(known, &others, &[me], view.corner_cutting, &mut others_map);
+        dt.compute(known, &others, &[me], view.corners, &mut others_map);
     }
     let candidates = (0..known.len())
         .filter(|&c| {

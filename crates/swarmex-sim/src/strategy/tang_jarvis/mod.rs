@@ -28,18 +28,18 @@ mod survey;
 
 pub use explain::{explain, Explanation};
 
-use super::{team_mask, walk_down, Plan, Strategy, TeamView};
+use super::{team_mask, Plan, Strategy, TeamView};
 use crate::config::{Criterion, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
 use survey::{survey_for, Entry, Moment, Survey};
-use swarmex_dt::{Dist, DistanceTransform, Mask, OPEN};
+use swarmex_dt::{path_down, DistanceTransform, Field, Mask, Node};
 
 /// The Tang-Jarvis planner, with its kernel and scratch buffers kept between steps.
 pub struct TangJarvis {
     params: TangJarvisConfig,
     mask: Mask,
-    robots: Vec<u32>,
+    robots: Vec<Node>,
     /// The kernel, chosen at the first plan for the team's size (again should a larger team come).
     survey: Option<Box<dyn Survey>>,
     entries: Vec<Entry>,
@@ -47,9 +47,8 @@ pub struct TangJarvis {
     choosing: Choosing,
     /// The nearest unknown cell's sweep (a lone robot, and the time criterion), and its field.
     dt: DistanceTransform,
-    fallback_field: Vec<Dist>,
-    found: Vec<u32>,
-    path: Vec<u32>,
+    fallback_field: Field,
+    found: Vec<Node>,
 }
 
 impl TangJarvis {
@@ -64,9 +63,8 @@ impl TangJarvis {
             choice: Vec::new(),
             choosing: Choosing::default(),
             dt: DistanceTransform::new(),
-            fallback_field: Vec::new(),
+            fallback_field: Field::new(),
             found: Vec::new(),
-            path: Vec::new(),
         }
     }
 
@@ -75,11 +73,10 @@ impl TangJarvis {
     /// no unknown cell is reachable.
     fn nearest_unknown(&mut self, view: &TeamView<'_>, i: usize) -> bool {
         let (mask, known) = (&self.mask, view.known);
-        let unknown = |p: usize| mask.get(p) == OPEN && known[mask.unpadded(p)].is_unknown();
+        let unknown = |node| mask.is_open(node) && known[mask.cell(node)].is_unknown();
         self.dt.run_until(
             mask,
             &[self.robots[i]],
-            view.corner_cutting,
             &mut self.fallback_field,
             unknown,
             &mut self.found,
@@ -108,7 +105,6 @@ impl Strategy for TangJarvis {
             known: view.known,
             mask: &self.mask,
             robots: &self.robots,
-            corner_cutting: view.corner_cutting,
         };
         if let (false, Some(survey)) = (lone, self.survey.as_deref_mut()) {
             let gaps = self.params.selection == Selection::MaxGap;
@@ -123,34 +119,28 @@ impl Strategy for TangJarvis {
                 &mut self.choice,
             );
         }
-        let mut path = std::mem::take(&mut self.path);
         for (i, plan) in plans.iter_mut().enumerate().take(n) {
-            let from = self.robots[i] as usize;
             let choice = if lone { None } else { self.choice[i] };
             let goal = if let (Some(choice), Some(survey)) = (choice, self.survey.as_deref()) {
-                let goal = choice.cell as usize;
                 let moment = Moment {
                     known: view.known,
                     mask: &self.mask,
                     robots: &self.robots,
-                    corner_cutting: view.corner_cutting,
                 };
-                survey.path(&moment, i, from, goal, &mut path);
+                survey.path(&moment, i, choice.cell, &mut plan.path);
                 plan.fallback = false;
-                goal
+                choice.cell
             } else if (lone || self.params.criterion == Criterion::Time)
                 && self.nearest_unknown(view, i)
             {
                 // Alone, this is the candidate; otherwise the time criterion's fallback.
-                let goal = self.found[0] as usize;
-                let field = &self.fallback_field;
-                walk_down(
+                let (goal, field) = (self.found[0], &self.fallback_field);
+                path_down(
                     &self.mask,
-                    |p| field[p],
-                    from,
+                    |node| field[node],
+                    self.robots[i],
                     goal,
-                    view.corner_cutting,
-                    &mut path,
+                    &mut plan.path,
                 );
                 plan.fallback = !lone;
                 goal
@@ -158,11 +148,7 @@ impl Strategy for TangJarvis {
                 plan.stay(true);
                 continue;
             };
-            plan.target = Some(self.mask.unpadded(goal));
-            plan.path.clear();
-            plan.path
-                .extend(path.iter().map(|&p| self.mask.unpadded(p as usize)));
+            plan.target = Some(self.mask.cell(goal));
         }
-        self.path = path;
     }
 }

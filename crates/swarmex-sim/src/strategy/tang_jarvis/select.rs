@@ -8,12 +8,12 @@
 
 use super::survey::{Entry, Gap, Survey, INFINITE};
 use crate::config::Selection;
-use swarmex_dt::Dist;
+use swarmex_dt::{Dist, Node};
 
 /// The best cell found so far for one robot, compared by distance then cell index.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Choice {
-    pub cell: u32,
+    pub cell: Node,
     pub dist: Dist,
 }
 
@@ -49,7 +49,7 @@ fn for_each_candidate(
 
 /// Whether `(dist, cell)` beats the choice so far: smaller distance, then smaller index.
 #[inline]
-fn better(dist: Dist, cell: u32, so_far: Option<Choice>) -> bool {
+fn better(dist: Dist, cell: Node, so_far: Option<Choice>) -> bool {
     so_far.is_none_or(|b| (dist, cell) < (b.dist, b.cell))
 }
 

@@ -3,12 +3,11 @@
 //! planner first sees its team: the two-label transform ([`TwoLabelSurvey`], bit sets or tie lists by team
 //! size) or one Self-Map per robot ([`PerRobotSurvey`], the reference).
 
-use super::super::walk_down;
 use swarmex_dt::{
-    BitSets, Dist, DistanceTransform, Mask, NearestLabels, TieLists, TieSets, TwoLabel,
-    MAX_SOURCES, NO_SOURCE,
+    path_down, BitSets, Dist, DistanceTransform, Field, Mask, NearestLabels, Node, TieLists,
+    TieSets, TwoLabel, UnknownEdge, MAX_SOURCES, NO_SOURCE,
 };
-use swarmex_grid::{with_wide_vectors, Grid, Knowledge};
+use swarmex_grid::{Grid, Knowledge};
 
 /// A gap O - S in [`Dist`] units; `INFINITE` when no other robot reaches the cell.
 pub(super) type Gap = u64;
@@ -20,7 +19,7 @@ pub(super) const INFINITE: Gap = u64::MAX;
 /// a tie; only `max-gap` reads it, and the two-label kernel computes it only for that selection).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Entry {
-    pub cell: u32,
+    pub cell: Node,
     pub who: u32,
     pub tied: bool,
     pub d1: Dist,
@@ -39,12 +38,11 @@ impl Entry {
 }
 
 /// A planning moment as the kernels see it: the shared map, the team mask (every robot's cell blocked)
-/// and the robots' padded cells.
+/// and the robots' nodes.
 pub(super) struct Moment<'a> {
     pub known: &'a Grid<Knowledge>,
     pub mask: &'a Mask,
-    pub robots: &'a [u32],
-    pub corner_cutting: bool,
+    pub robots: &'a [Node],
 }
 
 /// How the planner finds each unknown cell's nearest robots.
@@ -56,8 +54,8 @@ pub(super) trait Survey: Send {
     fn survey(&mut self, moment: &Moment<'_>, gaps: bool, entries: &mut Vec<Entry>);
     /// Calls `f` with every robot at the nearest distance of a tied entry.
     fn for_each_tied(&self, e: &Entry, f: &mut dyn FnMut(usize));
-    /// Writes into `path` a shortest path of robot `i` from `from` to `goal`, down its Self-Map.
-    fn path(&self, moment: &Moment<'_>, i: usize, from: usize, goal: usize, path: &mut Vec<u32>);
+    /// Writes into `path` the cells of a shortest path of robot `i` to `goal`, down its Self-Map.
+    fn path(&self, moment: &Moment<'_>, i: usize, goal: Node, path: &mut Vec<usize>);
 }
 
 /// Returns the kernel for a team of `robots`.
@@ -72,14 +70,18 @@ pub(super) fn survey_for(kernel: crate::config::Kernel, robots: usize) -> Box<dy
 }
 
 /// The whole team at once, O(N) per step whatever its size ([`TwoLabel`]). It looks only at the unknown
-/// cells next to known free ones (see [`unknown_edge`]), and computes second distances only where the
-/// gaps are wanted.
+/// cells next to known free ones (the [`UnknownEdge`]; see the note below), and computes second
+/// distances only where the gaps are wanted.
+///
+/// The planner's choice is always one of those cells. Along a shortest path from robot i to a cell
+/// where i is nearest, i stays nearest and the gap O - S never grows: a step c' -> c gives
+/// S(c) = S(c') + step and O(c) <= O(c') + step. So the first unknown cell on such a path is a candidate
+/// at least as good as the cell (a gap as large, a smaller S), and the cell chosen, by either selection,
+/// has a known free predecessor: the robot's own cell, or a cell it sensed.
 #[derive(Default)]
 pub(super) struct TwoLabelSurvey<S: TieSets> {
     labels: TwoLabel<S>,
-    /// The unknown edge cells, and the scratch planes they are found with.
-    edge: Vec<u32>,
-    scratch: Vec<u8>,
+    edge: UnknownEdge,
 }
 
 impl<S: TieSets + Send> Survey for TwoLabelSurvey<S> {
@@ -88,24 +90,18 @@ impl<S: TieSets + Send> Survey for TwoLabelSurvey<S> {
     }
 
     fn survey(&mut self, moment: &Moment<'_>, gaps: bool, entries: &mut Vec<Entry>) {
-        unknown_edge(moment.known, moment.mask, &mut self.scratch, &mut self.edge);
+        let edge = self.edge.find(moment.known, moment.mask);
         // Only the gaps need second distances: with `nearest-own`, every edge cell of a robot's region
         // (where its S is the smallest, so O >= S) is a candidate, and the nearest wins, so the kernel's
         // phase 2 has nothing to do.
-        let second_for: &[u32] = if gaps { &self.edge } else { &[] };
-        self.labels.run_for(
-            moment.mask,
-            moment.robots,
-            moment.corner_cutting,
-            second_for,
-        );
+        let second_for: &[Node] = if gaps { edge } else { &[] };
+        self.labels.run_for(moment.mask, moment.robots, second_for);
         entries.clear();
-        for &p in &self.edge {
-            let p = p as usize;
+        for &p in edge {
             let (f, s) = (self.labels.first(p), self.labels.second(p));
             if f.dist.is_reachable() {
                 entries.push(Entry {
-                    cell: p as u32,
+                    cell: p,
                     who: f.source,
                     // A tie is a second source at the nearest distance. (The kernels name no second
                     // source elsewhere, so this holds even where `run_for` gave no second distance.)
@@ -118,16 +114,16 @@ impl<S: TieSets + Send> Survey for TwoLabelSurvey<S> {
     }
 
     fn for_each_tied(&self, e: &Entry, f: &mut dyn FnMut(usize)) {
-        let p = e.cell as usize;
+        let p = e.cell;
         f(self.labels.first(p).source as usize);
         f(self.labels.second(p).source as usize);
         self.labels.for_each_extra_tie(p, &mut |j| f(j as usize));
     }
 
-    fn path(&self, moment: &Moment<'_>, i: usize, from: usize, goal: usize, path: &mut Vec<u32>) {
+    fn path(&self, moment: &Moment<'_>, i: usize, goal: Node, path: &mut Vec<usize>) {
         // The kernel keeps S_i exactly along i's shortest paths to the cells where it is nearest.
-        let s = |p| self.labels.dist_from(p, i as u32);
-        walk_down(moment.mask, s, from, goal, moment.corner_cutting, path);
+        let s = |node| self.labels.dist_from(node, i as u32);
+        path_down(moment.mask, s, moment.robots[i], goal, path);
     }
 }
 
@@ -136,7 +132,7 @@ impl<S: TieSets + Send> Survey for TwoLabelSurvey<S> {
 #[derive(Default)]
 pub(super) struct PerRobotSurvey {
     dt: DistanceTransform,
-    self_maps: Vec<Vec<Dist>>,
+    self_maps: Vec<Field>,
     robots: usize,
 }
 
@@ -149,51 +145,41 @@ impl Survey for PerRobotSurvey {
         let n = moment.robots.len();
         self.robots = n;
         while self.self_maps.len() < n {
-            self.self_maps.push(Vec::new());
+            self.self_maps.push(Field::new());
         }
         for (j, &r) in moment.robots.iter().enumerate() {
-            self.dt.run(
-                moment.mask,
-                &[r],
-                moment.corner_cutting,
-                &mut self.self_maps[j],
-            );
+            self.dt.run(moment.mask, &[r], &mut self.self_maps[j]);
         }
-        let (known, stride) = (moment.known, moment.mask.stride());
-        let (w, h) = (known.width(), known.height());
         entries.clear();
-        for y in 0..h {
-            for x in 0..w {
-                if !known[y * w + x].is_unknown() {
-                    continue;
+        for (c, p) in moment.mask.nodes() {
+            if !moment.known[c].is_unknown() {
+                continue;
+            }
+            let (mut d1, mut who, mut d2) = (Dist::UNREACHABLE, 0, Dist::UNREACHABLE);
+            for (j, map) in self.self_maps[..n].iter().enumerate() {
+                let d = map[p];
+                if d < d1 {
+                    d2 = d1;
+                    d1 = d;
+                    who = j as u32;
+                } else if d < d2 {
+                    d2 = d;
                 }
-                let p = (y + 1) * stride + x + 1;
-                let (mut d1, mut who, mut d2) = (Dist::UNREACHABLE, 0, Dist::UNREACHABLE);
-                for (j, map) in self.self_maps[..n].iter().enumerate() {
-                    let d = map[p];
-                    if d < d1 {
-                        d2 = d1;
-                        d1 = d;
-                        who = j as u32;
-                    } else if d < d2 {
-                        d2 = d;
-                    }
-                }
-                if d1.is_reachable() {
-                    entries.push(Entry {
-                        cell: p as u32,
-                        who,
-                        tied: d1 == d2,
-                        d1,
-                        d2,
-                    });
-                }
+            }
+            if d1.is_reachable() {
+                entries.push(Entry {
+                    cell: p,
+                    who,
+                    tied: d1 == d2,
+                    d1,
+                    d2,
+                });
             }
         }
     }
 
     fn for_each_tied(&self, e: &Entry, f: &mut dyn FnMut(usize)) {
-        let p = e.cell as usize;
+        let p = e.cell;
         for (j, map) in self.self_maps[..self.robots].iter().enumerate() {
             if map[p] == e.d1 {
                 f(j);
@@ -201,68 +187,8 @@ impl Survey for PerRobotSurvey {
         }
     }
 
-    fn path(&self, moment: &Moment<'_>, i: usize, from: usize, goal: usize, path: &mut Vec<u32>) {
+    fn path(&self, moment: &Moment<'_>, i: usize, goal: Node, path: &mut Vec<usize>) {
         let map = &self.self_maps[i];
-        walk_down(
-            moment.mask,
-            |p| map[p],
-            from,
-            goal,
-            moment.corner_cutting,
-            path,
-        );
+        path_down(moment.mask, |node| map[node], moment.robots[i], goal, path);
     }
-}
-
-/// Lists into `targets` (padded indices, ascending) the unknown cells of `known` with a known free
-/// 8-neighbour, using `scratch` for its planes.
-///
-/// The planner's choice is always one of these. Along a shortest path from robot i to a cell where i is
-/// nearest, i stays nearest and the gap O - S never grows: a step c' -> c gives S(c) = S(c') + step and
-/// O(c) <= O(c') + step. So the first unknown cell on such a path is a candidate at least as good as the
-/// cell (a gap as large, a smaller S), and the cell chosen, by either selection, has a known free
-/// predecessor: the robot's own cell, or a cell it sensed.
-fn unknown_edge(
-    known: &Grid<Knowledge>,
-    mask: &Mask,
-    scratch: &mut Vec<u8>,
-    targets: &mut Vec<u32>,
-) {
-    let (w, stride, len) = (known.width(), mask.stride(), mask.len());
-    targets.clear();
-    if len < 2 * stride + 2 {
-        return;
-    }
-    // Four planes in the padded layout: the known free cells, each cell's "a known free cell lies in
-    // my row of three" (so that a 3 x 3 neighbourhood is three bytes), the unknown cells, and the
-    // flags. Each is one pass over parallel slices, which the compiler vectorises; the few flagged
-    // cells are then found eight at a time.
-    scratch.clear();
-    scratch.resize(4 * len, 0);
-    let (free, rest) = scratch.split_at_mut(len);
-    let (near, rest) = rest.split_at_mut(len);
-    let (unknown, flags) = rest.split_at_mut(len);
-    for (y, row) in known.cells().chunks(w.max(1)).enumerate() {
-        let start = (y + 1) * stride + 1;
-        let cells = free[start..start + w]
-            .iter_mut()
-            .zip(&mut unknown[start..start + w]);
-        for ((f, u), k) in cells.zip(row) {
-            *f = (*k == Knowledge::Free) as u8;
-            *u = (*k == Knowledge::Unknown) as u8;
-        }
-    }
-    let count = len - 2 * stride;
-    with_wide_vectors(|| {
-        for (i, n) in near[1..len - 1].iter_mut().enumerate() {
-            *n = free[i] | free[i + 1] | free[i + 2];
-        }
-        let rows = (near[..count].iter().zip(&near[stride..stride + count]))
-            .zip(&near[2 * stride..])
-            .zip(&unknown[stride..stride + count]);
-        for (flag, (((&above, &here), &below), &u)) in flags.iter_mut().zip(rows) {
-            *flag = u & (above | here | below);
-        }
-    });
-    swarmex_dt::for_each_flagged(&flags[..count], |i| targets.push((stride + i) as u32));
 }
