@@ -32,6 +32,8 @@
 //! assert_eq!(field[grid.index(1, 1)], Dist::UNREACHABLE);
 //! ```
 
+#![warn(missing_docs)]
+
 mod dist;
 mod edge;
 mod flagged;

@@ -17,6 +17,8 @@
 //! assert_eq!(grid[grid.index(2, 1)], Terrain::Free);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod ascii;
 mod components;
 mod grid;

@@ -8,6 +8,8 @@
 //! - [`families`]: the spread over instances of generated maps, and the shape of a parameter's effect;
 //! - [`bench`](mod@bench): the workloads of `swarmex bench`.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 pub mod experiment;
 pub mod families;

@@ -16,6 +16,8 @@
 //! every malformed input is a [`MapError`] naming the file and the line or field. The readers never
 //! panic on any bytes (they are fuzzed).
 
+#![warn(missing_docs)]
+
 pub mod movingai;
 pub mod pgm;
 pub mod png;
@@ -418,6 +420,20 @@ pub(crate) fn check_size(
 }
 
 /// Reads the map file at `path`, in the format its extension names (or its first bytes show).
+///
+/// ```
+/// use std::path::Path;
+/// use swarmex_maps::{read, ReadOptions};
+/// let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/real/room-64-64-8.map");
+/// let map = read(&path, &ReadOptions::default()).unwrap();
+/// assert_eq!((map.cells.width(), map.cells.height()), (64, 64));
+/// // The simulator's ground truth: free cells free, the rest obstacles.
+/// let truth = map.truth();
+/// assert_eq!(truth.len(), 64 * 64);
+/// // A file that is not there, or not a map, is an error naming the file.
+/// let missing = read(Path::new("no/such.map"), &ReadOptions::default()).unwrap_err();
+/// assert!(missing.to_string().contains("no/such.map"));
+/// ```
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Map, MapError> {
     let bytes = std::fs::read(path).map_err(|source| MapError::Io {
         file: path.to_path_buf(),
@@ -438,6 +454,17 @@ pub fn read(path: &Path, options: &ReadOptions) -> Result<Map, MapError> {
 
 /// Parses a map file's bytes in a format other than ROS YAML (whose image lives in another file: see
 /// [`ros::read_yaml`]).
+///
+/// ```
+/// use swarmex_maps::{parse, Format, MapCell, Place, ReadOptions};
+/// let text = b"type octile\nheight 2\nwidth 3\nmap\n.@.\n...\n";
+/// let map = parse(text, Format::MovingAi, &ReadOptions::default()).unwrap();
+/// assert_eq!(map.cells[1], MapCell::Obstacle);
+/// assert_eq!(map.counts().free, 5);
+/// // A bad line is a problem naming it.
+/// let bad = parse(b"type octile\nheight x\n", Format::MovingAi, &ReadOptions::default());
+/// assert_eq!(bad.unwrap_err().place, Place::Line(2));
+/// ```
 pub fn parse(bytes: &[u8], format: Format, options: &ReadOptions) -> Result<Map, Problem> {
     match format {
         Format::MovingAi => movingai::parse(bytes, options).map(Map::new),

@@ -6,6 +6,8 @@
 //! DejaVu Sans so that text looks the same on every machine. The crate only builds images and SVG text;
 //! writing files is the caller's business.
 
+#![warn(missing_docs)]
+
 pub mod animation;
 pub mod charts;
 pub mod figures;

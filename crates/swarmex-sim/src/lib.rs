@@ -3,8 +3,11 @@
 //! - [`Simulation`] owns a [`World`] (plain data: ground truth, the shared map, robots, clock) and runs the
 //!   step pipeline: plan, resolve, move, charge, sense, check.
 //! - [`strategy`] holds the [`Strategy`] trait and the strategies, [`TangJarvis`] first.
-//! - [`Config`] is the one configuration struct, [`envs`] the paper's four maps, [`snapshot`] the JSON
-//!   planning moments of `swarmex plan`.
+//! - [`Config`] is a run's configuration, in sections with flat keys (TOML, JSON, `--set`);
+//!   [`Config::resolve`] makes it the run's settings ([`RunConfig`], every length in cells), which the
+//!   simulator and the strategies take.
+//! - [`envs`] holds the paper's four environments and their generators, [`snapshot`] the JSON planning
+//!   moments of `swarmex plan`.
 //!
 //! ```
 //! use swarmex_sim::{envs::PaperEnv, Config, Simulation};
@@ -12,6 +15,32 @@
 //! let report = Simulation::new(PaperEnv::Empty.shipped(), &config).unwrap().run();
 //! assert!(report.complete);
 //! ```
+//!
+//! A run step by step, on a map of one's own, with the strategy's plans and the world in between:
+//!
+//! ```
+//! use swarmex_grid::ascii;
+//! use swarmex_sim::{Config, Simulation, StartMode};
+//! let truth = ascii::parse("##########\n#........#\n#.####...#\n#........#\n##########\n").unwrap();
+//! let config = Config {
+//!     robots: 2,
+//!     start: swarmex_sim::config::StartConfig { mode: StartMode::Uniform, ..Default::default() },
+//!     ..Config::default()
+//! };
+//! let mut sim = Simulation::new(truth, &config).unwrap();
+//! let unknown = |sim: &Simulation| sim.world().known.cells().iter().filter(|k| k.is_unknown()).count();
+//! let before = unknown(&sim);
+//! while sim.step().is_none() {
+//!     // Each robot's plan of this step: its target cell and the path there.
+//!     assert_eq!(sim.plans().len(), 2);
+//! }
+//! assert!(unknown(&sim) < before);
+//! let report = sim.report();
+//! assert!(report.complete);
+//! assert_eq!(report.steps, sim.world().steps);
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod config;
 pub mod envs;

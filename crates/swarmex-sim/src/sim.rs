@@ -129,17 +129,17 @@ pub struct Simulation {
     times: StageTimes,
 }
 
-/// Wall time spent in each stage of the step pipeline, for profiling. Never part of a report: it is
-/// the only thing about a run that is not determined by its configuration.
+/// Wall time spent in each stage of the step pipeline (numbered as in SPEC 7), for profiling. Never
+/// part of a report: it is the only thing about a run that is not determined by its configuration.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageTimes {
     /// Stage 1: planning (the strategy).
     pub plan: Duration,
-    /// Stages 2-4: congestion and conflicts, moves, energy.
+    /// Stages 2 and 3: congestion and conflicts, moves, energy.
     pub motion: Duration,
-    /// Stage 5: sensing.
+    /// Stage 4: sensing and the shared map's update.
     pub sense: Duration,
-    /// The end check and bookkeeping.
+    /// Stage 5: the step counter and the end check.
     pub check: Duration,
 }
 
@@ -282,6 +282,7 @@ impl Simulation {
         let p = &mut self.pipeline;
         let w = &mut self.world;
         let t0 = Instant::now();
+        // 1. Every robot plans from the same snapshot.
         p.plan(
             w,
             &mut *self.strategy,
@@ -289,12 +290,16 @@ impl Simulation {
             self.config.schedule.replan_every,
         );
         let t1 = Instant::now();
+        // 2. Congestion and conflicts are resolved; moves are applied.
         p.resolve(w, &mut self.motion_rng);
         let moved = p.apply_moves(w);
+        // 3. Energy is charged.
         p.charge(w);
         let t2 = Instant::now();
+        // 4. The robots that moved sense (the others see what they saw); the shared map is updated.
         p.sense_movers(w);
         let t3 = Instant::now();
+        // 5. The step counter advances; the end is checked.
         w.steps += 1;
         w.idle_steps = if moved { 0 } else { w.idle_steps + 1 };
         w.note_progress();
@@ -416,7 +421,7 @@ impl Pipeline {
         );
     }
 
-    /// Stage 2: congestion and conflicts decide which wanted moves happen.
+    /// Stage 2, first half: congestion and conflicts decide which wanted moves happen.
     fn resolve(&mut self, world: &World, rng: &mut ChaCha8Rng) {
         self.resolver.resolve(
             &world.truth,
@@ -428,7 +433,7 @@ impl Pipeline {
         );
     }
 
-    /// Stage 3: moves are applied; returns true when any robot moved.
+    /// Stage 2, second half: moves are applied; returns true when any robot moved.
     fn apply_moves(&mut self, world: &mut World) -> bool {
         self.moved.clear();
         for (i, (pos, &next)) in world.positions.iter_mut().zip(&self.next).enumerate() {
@@ -442,7 +447,7 @@ impl Pipeline {
         self.moved.contains(&true)
     }
 
-    /// Stage 4: every robot pays for its step, moved or not.
+    /// Stage 3: every robot pays for its step, moved or not.
     fn charge(&self, world: &mut World) {
         for (r, &moved) in world.robots.iter_mut().zip(&self.moved) {
             if moved {
@@ -453,7 +458,7 @@ impl Pipeline {
         }
     }
 
-    /// Stage 5: the robots that moved sense; the shared map is updated. (A robot that stayed would sense
+    /// Stage 4: the robots that moved sense; the shared map is updated. (A robot that stayed would sense
     /// only what it already sensed from the same cell: the ground truth does not change.)
     fn sense_movers(&self, world: &mut World) {
         for r in 0..world.positions.len() {
