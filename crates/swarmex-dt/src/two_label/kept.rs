@@ -1,6 +1,7 @@
-//! What phase 1 keeps per cell of its nearest sources: one source, as a bit or as a number. Once the tie
-//! completion has cleared the cells where sources tie (and the sources' own cells), the same values name
-//! phase 2's regions: the cells whose single nearest source is that source.
+//! What phase 1 keeps per cell of its nearest sources: one source, as a bit or as a number, and the set
+//! of that one source (a [`BitSet`], or the lists' value). Once the tie completion has cleared the cells
+//! where sources tie (and the sources' own cells), the same values name phase 2's regions: the cells
+//! whose single nearest source is that source.
 
 /// A kept source as its bit, in the layout whose words hold the tie sets of teams of at most 16
 /// ([`super::BitSets`]): zero where no source reached the cell.
@@ -45,5 +46,24 @@ impl Region for SourceNumber<u32> {
     #[inline(always)]
     fn number(self) -> usize {
         self.0 as usize
+    }
+}
+
+/// A set of sources as bits: bit `j` for source `j`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(transparent)]
+pub(crate) struct BitSet(pub u64);
+
+impl KeptSource<BitSet> for SourceBit {
+    #[inline(always)]
+    fn as_set(self) -> BitSet {
+        BitSet(self.0 as u64)
+    }
+}
+
+impl KeptSource<BitSet> for SourceNumber<u8> {
+    #[inline(always)]
+    fn as_set(self) -> BitSet {
+        BitSet((1u64 << (self.0.wrapping_sub(1) & 63)) & ((self.0 != 0) as u64).wrapping_neg())
     }
 }

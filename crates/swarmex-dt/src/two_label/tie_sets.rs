@@ -3,7 +3,7 @@
 //! several tie, for teams of any size). Each holds phase 1's arrays in its own layout, runs phase 1 into
 //! them, and reads them back.
 
-use super::kept::{KeptSource, SourceBit, SourceNumber};
+use super::kept::{BitSet, KeptSource, SourceBit, SourceNumber};
 use super::phase1::{fits, low_bits, Run};
 use super::phase2::{SecondDistances, TargetCounts};
 use super::ties::{SetsBeside, SetsInWords};
@@ -44,25 +44,6 @@ pub(crate) mod sealed {
 }
 
 use sealed::Layout;
-
-/// A set of sources as bits: bit `j` for source `j`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-#[repr(transparent)]
-pub(crate) struct BitSet(pub u64);
-
-impl KeptSource<BitSet> for SourceBit {
-    #[inline(always)]
-    fn as_set(self) -> BitSet {
-        BitSet(self.0 as u64)
-    }
-}
-
-impl KeptSource<BitSet> for SourceNumber<u8> {
-    #[inline(always)]
-    fn as_set(self) -> BitSet {
-        BitSet((1u64 << (self.0.wrapping_sub(1) & 63)) & ((self.0 != 0) as u64).wrapping_neg())
-    }
-}
 
 /// The largest team whose tie sets share phase 1's words (a bit per source below the distance).
 const WORD_SOURCES: usize = 16;

@@ -8,7 +8,7 @@
 //! makes every set whole before its cell spreads it. (Along a shortest path from a source the kept source
 //! must change somewhere, at such a border, whichever source each cell kept.)
 
-use super::tie_sets::BitSet;
+use super::kept::BitSet;
 use crate::sweep::{get, set, Wave};
 
 /// Where phase 1 left each cell's distance and tie set, for the tie completion to grow the sets.
