@@ -200,6 +200,7 @@ pub fn time_plan(
     let view = TeamView {
         known: &w.known,
         positions: &w.positions,
+        ids: &TeamView::identity(w.positions.len()),
         corners: config.motion.corners(),
     };
     let mut planner = strategy::from_config(&config);

@@ -286,6 +286,17 @@ pub struct Experiment {
     pub sweeps: Vec<Sweep>,
 }
 
+/// The configuration keys of own maps, links and failures.
+const COMM_KEYS: [&str; 7] = [
+    "comm_range",
+    "comm_line_of_sight",
+    "comm_hops",
+    "share_positions",
+    "failures",
+    "failure_rate",
+    "failure_detection",
+];
+
 /// One run of an experiment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSpec {
@@ -522,6 +533,18 @@ impl Experiment {
     /// the name, description and number of trials. Text that is not an experiment describes none.
     pub fn same_as(&self, text: &str) -> bool {
         Experiment::from_toml(text).is_ok_and(|e| e.identity() == self.identity())
+    }
+
+    /// Returns true when some of its runs may keep own maps or fail robots (SPEC 11 and 12): the base
+    /// configuration or a sweep sets a communication or failure key. `runs.csv` and `summary.csv` then
+    /// have their columns ([`crate::record::COMM_COLUMNS`]).
+    pub fn tracks_comm(&self) -> bool {
+        self.base.comm.is_limited()
+            || self.base.failure.any()
+            || self
+                .sweeps
+                .iter()
+                .any(|s| COMM_KEYS.contains(&s.key.as_str()))
     }
 
     /// Returns the number of runs: maps x strategies x sweep values x team sizes x trials.

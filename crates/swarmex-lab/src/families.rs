@@ -403,6 +403,7 @@ mod tests {
             energy_efficiency: e(energy),
             t90: None,
             overlap: None,
+            comm: None,
         }
     }
 

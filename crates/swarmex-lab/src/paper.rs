@@ -262,6 +262,7 @@ mod tests {
                 energy_efficiency: Some(Estimate { mean, ci95 }),
                 t90: None,
                 overlap: None,
+                comm: None,
             })
             .collect()
     }

@@ -23,6 +23,100 @@ pub const COLUMNS: [&str; 16] = [
     "explored_cells",
 ];
 
+/// The columns `runs.csv` adds, after the swept options, for an experiment whose runs may keep own maps
+/// or fail robots ([`Experiment::tracks_comm`]): the number of failures and each (robot@step, spaces
+/// between), the mean links per step, the mean share of steps a robot was in contact, the smallest
+/// share of R and B a robot's own map held at the end, and the step every working robot knew them all.
+pub const COMM_COLUMNS: [&str; 6] = [
+    "failed",
+    "failures",
+    "links_per_step",
+    "contact",
+    "goal_known_min",
+    "all_know_step",
+];
+
+/// What a run of own maps or failures adds to its row ([`COMM_COLUMNS`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommColumns {
+    /// Robots that failed.
+    pub failed: usize,
+    /// Each failure as `robot@step`, separated by spaces.
+    pub failures: String,
+    /// Mean links per step (0 under the shared map).
+    pub links_per_step: f64,
+    /// Mean share of its working steps a robot was linked (1 under the shared map).
+    pub contact: f64,
+    /// The smallest share of R and B one robot's own map held at the end (the union's share under the
+    /// shared map).
+    pub goal_known_min: f64,
+    /// The step at which every working robot's map first held R and B.
+    pub all_know_step: Option<u64>,
+}
+
+impl CommColumns {
+    /// Returns the columns of a run's report.
+    pub fn of(report: &Report) -> Self {
+        let failures = report.failures.as_deref().unwrap_or_default();
+        let shared = 1.0 - report.goal_unknown as f64 / report.goal_cells.max(1) as f64;
+        let comm = report.comm.as_ref();
+        CommColumns {
+            failed: failures.len(),
+            failures: failures
+                .iter()
+                .map(|f| format!("{}@{}", f.robot, f.step))
+                .collect::<Vec<_>>()
+                .join(" "),
+            links_per_step: comm.map_or(0.0, |c| c.links_per_step),
+            contact: comm.map_or(1.0, |c| c.contact),
+            goal_known_min: report
+                .robots
+                .iter()
+                .filter(|r| r.failed.is_none())
+                .filter_map(|r| r.goal_known)
+                .reduce(f64::min)
+                .unwrap_or(shared),
+            all_know_step: match comm {
+                Some(c) => c.all_know_step,
+                None => report.complete.then_some(report.steps),
+            },
+        }
+    }
+
+    fn fields(&self) -> Vec<String> {
+        vec![
+            self.failed.to_string(),
+            self.failures.clone(),
+            self.links_per_step.to_string(),
+            self.contact.to_string(),
+            self.goal_known_min.to_string(),
+            self.all_know_step
+                .map(|s| s.to_string())
+                .unwrap_or_default(),
+        ]
+    }
+
+    fn from_fields(fields: &[&str]) -> Result<Self, String> {
+        let num = |i: usize| -> Result<f64, String> {
+            fields[i]
+                .parse()
+                .map_err(|_| format!("{}: {:?} is not a number", COMM_COLUMNS[i], fields[i]))
+        };
+        Ok(CommColumns {
+            failed: num(0)? as usize,
+            failures: fields[1].to_string(),
+            links_per_step: num(2)?,
+            contact: num(3)?,
+            goal_known_min: num(4)?,
+            all_know_step: if fields[5].is_empty() {
+                None
+            } else {
+                Some(num(5)? as u64)
+            },
+        })
+    }
+}
+
 /// One run's row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunRecord {
@@ -60,6 +154,8 @@ pub struct RunRecord {
     pub explored_cells: usize,
     /// The value of each swept option, as text, in the experiment's sweep order.
     pub values: Vec<String>,
+    /// Own maps and failures, for an experiment that tracks them.
+    pub comm: Option<CommColumns>,
     /// Coverage over time (kept in `coverage.csv`, not `runs.csv`): entry p is the first step at which
     /// p% of R and B was known, up to the highest whole percent reached; empty when not recorded.
     pub percent_steps: Vec<u64>,
@@ -120,6 +216,7 @@ impl RunRecord {
             overlap: report.overlap,
             explored_cells: report.explored_cells,
             values: key.values,
+            comm: experiment.tracks_comm().then(|| CommColumns::of(report)),
             percent_steps: report.percent_steps.clone(),
         }
     }
@@ -157,15 +254,20 @@ impl RunRecord {
             self.explored_cells.to_string(),
         ];
         out.extend(self.values.iter().cloned());
+        if let Some(c) = &self.comm {
+            out.extend(c.fields());
+        }
         out
     }
 
-    /// Reads a row from its fields, or says which field is wrong.
-    pub fn from_fields(fields: &[&str], sweeps: usize) -> Result<RunRecord, String> {
-        if fields.len() != COLUMNS.len() + sweeps {
+    /// Reads a row from its fields, or says which field is wrong; `comm` says whether the row has
+    /// [`COMM_COLUMNS`].
+    pub fn from_fields(fields: &[&str], sweeps: usize, comm: bool) -> Result<RunRecord, String> {
+        let extra = if comm { COMM_COLUMNS.len() } else { 0 };
+        if fields.len() != COLUMNS.len() + sweeps + extra {
             return Err(format!(
                 "expected {} fields, found {}",
-                COLUMNS.len() + sweeps,
+                COLUMNS.len() + sweeps + extra,
                 fields.len()
             ));
         }
@@ -202,10 +304,15 @@ impl RunRecord {
             t90: opt(13)?,
             overlap: num(fields, 14)?,
             explored_cells: num(fields, 15)?,
-            values: fields[COLUMNS.len()..]
+            values: fields[COLUMNS.len()..COLUMNS.len() + sweeps]
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
+            comm: if comm {
+                Some(CommColumns::from_fields(&fields[COLUMNS.len() + sweeps..])?)
+            } else {
+                None
+            },
             percent_steps: Vec::new(),
         })
     }
@@ -284,5 +391,11 @@ pub fn header(experiment: &Experiment) -> Vec<String> {
         .iter()
         .map(|c| c.to_string())
         .chain(experiment.sweeps.iter().map(|s| s.key.clone()))
+        .chain(
+            COMM_COLUMNS
+                .iter()
+                .filter(|_| experiment.tracks_comm())
+                .map(|c| c.to_string()),
+        )
         .collect()
 }

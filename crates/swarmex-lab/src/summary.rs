@@ -41,6 +41,25 @@ pub struct SummaryRow {
     pub t90: Option<Estimate>,
     /// Sensing overlap.
     pub overlap: Option<Estimate>,
+    /// Own maps and failures, over every run (complete or not), for an experiment that tracks them.
+    pub comm: Option<CommSummary>,
+}
+
+/// The means of the own-map and failure columns over a row's runs ([`crate::record::COMM_COLUMNS`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommSummary {
+    /// The share of runs that completed.
+    pub completion: f64,
+    /// Robots failed per run.
+    pub failed: Option<Estimate>,
+    /// Links per step.
+    pub links_per_step: Option<Estimate>,
+    /// A robot's share of steps in contact.
+    pub contact: Option<Estimate>,
+    /// The smallest share of R and B a robot's own map held at the end.
+    pub goal_known_min: Option<Estimate>,
+    /// The step every working robot knew R and B, over the runs where they came to.
+    pub all_know_step: Option<Estimate>,
 }
 
 /// The two-sided 95% quantile of Student's t with `df` degrees of freedom.
@@ -150,6 +169,23 @@ pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryR
                 energy_efficiency: ratio_estimate(&paired(&|r| r.energy, 1.0)),
                 t90: estimate(&values(&|r| r.t90.map(|t| t as f64))),
                 overlap: estimate(&values(&|r| Some(r.overlap))),
+                comm: experiment.tracks_comm().then(|| {
+                    let all = |f: &dyn Fn(&crate::record::CommColumns) -> Option<f64>| {
+                        let xs: Vec<f64> = runs
+                            .iter()
+                            .filter_map(|r| r.comm.as_ref().and_then(f))
+                            .collect();
+                        estimate(&xs)
+                    };
+                    CommSummary {
+                        completion: complete.len() as f64 / runs.len() as f64,
+                        failed: all(&|c| Some(c.failed as f64)),
+                        links_per_step: all(&|c| Some(c.links_per_step)),
+                        contact: all(&|c| Some(c.contact)),
+                        goal_known_min: all(&|c| Some(c.goal_known_min)),
+                        all_know_step: all(&|c| c.all_know_step.map(|s| s as f64)),
+                    }
+                }),
             });
             k = l;
         }
@@ -181,8 +217,15 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     }
     out.push_str(
         "robots,runs,incomplete,steps_mean,steps_ci95,energy_mean,energy_ci95,time_efficiency,\
-         time_efficiency_ci95,energy_efficiency,energy_efficiency_ci95,t90_mean,t90_ci95,overlap_mean,overlap_ci95\n",
+         time_efficiency_ci95,energy_efficiency,energy_efficiency_ci95,t90_mean,t90_ci95,overlap_mean,overlap_ci95",
     );
+    if experiment.tracks_comm() {
+        out.push_str(
+            ",completion,failed_mean,failed_ci95,links_per_step_mean,links_per_step_ci95,contact_mean,\
+             contact_ci95,goal_known_min_mean,goal_known_min_ci95,all_know_step_mean,all_know_step_ci95",
+        );
+    }
+    out.push('\n');
     for r in rows {
         let mut fields = vec![r.environment.clone(), r.strategy.clone()];
         fields.extend(r.values.iter().cloned());
@@ -200,6 +243,20 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
             let (m, c) = num(e, scale, digits);
             fields.push(m);
             fields.push(c);
+        }
+        if let Some(comm) = &r.comm {
+            fields.push(format!("{:.4}", comm.completion));
+            for (e, digits) in [
+                (comm.failed, 3),
+                (comm.links_per_step, 3),
+                (comm.contact, 4),
+                (comm.goal_known_min, 4),
+                (comm.all_know_step, 2),
+            ] {
+                let (m, c) = num(e, 1.0, digits);
+                fields.push(m);
+                fields.push(c);
+            }
         }
         let quoted: Vec<String> = fields
             .into_iter()
@@ -535,6 +592,7 @@ mod tests {
             energy_efficiency: None,
             t90: e(steps - 1.0),
             overlap: e(0.25),
+            comm: None,
         }
     }
 
@@ -588,6 +646,7 @@ mod tests {
             overlap: 0.0,
             explored_cells: 0,
             values: Vec::new(),
+            comm: None,
             percent_steps,
         };
         // Run A reaches p% at step p (complete at 100); run B stops at 50% after step 50 and stays.

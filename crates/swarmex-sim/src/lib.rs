@@ -42,10 +42,12 @@
 
 #![warn(missing_docs)]
 
+pub mod comm;
 pub mod config;
 pub mod envs;
 pub mod goal;
 pub mod motion;
+mod planning;
 pub mod sensor;
 mod sim;
 pub mod snapshot;
@@ -59,7 +61,7 @@ pub use config::{
     Cells, Config, ConfigError, Criterion, Kernel, Length, RunConfig, Selection, StartMode,
     StrategyKind, TangJarvisConfig, WaterRule,
 };
-pub use sim::{End, Report, RobotReport, SimError, Simulation, StageTimes};
+pub use sim::{CommReport, End, Report, RobotReport, SimError, Simulation, StageTimes};
 pub use strategy::{Plan, Strategy, TangJarvis, TeamView};
 pub use streams::{rng_for, Stream};
 pub use world::{Coverage, RobotStats, World};

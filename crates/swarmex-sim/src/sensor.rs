@@ -83,6 +83,20 @@ impl Sensor {
     }
 }
 
+/// Returns true when no ground-truth obstacle lies strictly between the centres of cells `a` and `b` on
+/// the sensor's Bresenham line, drawn from the smaller cell index to the larger so that the answer does
+/// not depend on the order of the two.
+pub fn clear_between(truth: &Grid<Terrain>, a: usize, b: usize) -> bool {
+    let (from, to) = (a.min(b), a.max(b));
+    let (x0, y0) = truth.xy(from);
+    let (x1, y1) = truth.xy(to);
+    let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
+    bresenham_between(dx, dy).into_iter().all(|(bx, by)| {
+        let c = truth.index((x0 as isize + bx) as usize, (y0 as isize + by) as usize);
+        truth[c] != Terrain::Obstacle
+    })
+}
+
 /// Returns the cells strictly between `(0, 0)` and `(dx, dy)` on the Bresenham line between them.
 fn bresenham_between(dx: isize, dy: isize) -> Vec<(isize, isize)> {
     let (ax, ay) = (dx.abs(), dy.abs());

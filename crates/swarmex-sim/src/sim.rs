@@ -1,12 +1,14 @@
 //! The simulation: a [`World`], a [`Strategy`], and the step pipeline that advances them.
 
-use crate::config::{Config, RunConfig};
+use crate::comm::Network;
+use crate::config::{Config, Failure, RunConfig};
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
+use crate::planning::GroupPlanner;
 use crate::sensor::Sensor;
 use crate::start::{self, StartError};
 use crate::strategy::{self, Plan, Strategy, TeamView};
-use crate::streams::{rng_for, Stream};
+use crate::streams::{failure_draw, rng_for, Stream};
 use crate::world::{Coverage, RobotStats, World};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -23,15 +25,19 @@ pub enum End {
     MaxSteps,
     /// No robot moved for `stall_steps` steps.
     Stall,
+    /// Every robot failed (SPEC 12).
+    AllFailed,
 }
 
 impl End {
-    /// Returns the reason an incomplete run stopped, as `max-steps` or `stall`; `None` when complete.
+    /// Returns the reason an incomplete run stopped, as `max-steps`, `stall` or `all-failed`; `None` when
+    /// complete.
     pub fn reason(self) -> Option<&'static str> {
         match self {
             End::Complete => None,
             End::MaxSteps => Some("max-steps"),
             End::Stall => Some("stall"),
+            End::AllFailed => Some("all-failed"),
         }
     }
 }
@@ -60,6 +66,28 @@ pub struct RobotReport {
     pub stays: u64,
     /// Energy it paid.
     pub energy: f64,
+    /// The step it failed in, when it did (only with failures).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failed: Option<u64>,
+    /// The share of the steps it worked in which it was linked to another robot (only with own maps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<f64>,
+    /// The share of R and B its own map holds at the end (only with own maps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_known: Option<f64>,
+}
+
+/// What a run with own maps adds to its [`Report`] (SPEC 11).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct CommReport {
+    /// The mean number of links at a step's exchange.
+    pub links_per_step: f64,
+    /// The number of links at each step's exchange, step 1 first.
+    pub links: Vec<u32>,
+    /// The mean over robots of the share of the steps each worked in which it was linked.
+    pub contact: f64,
+    /// The first step (0: the start) at which every working robot's own map held all of R and B.
+    pub all_know_step: Option<u64>,
 }
 
 /// The outcome of a run.
@@ -94,6 +122,12 @@ pub struct Report {
     pub percent_steps: Vec<u64>,
     /// Each robot, robot 0 first.
     pub robots: Vec<RobotReport>,
+    /// Each failure (robot, step) in the order they happened; present when the run may fail robots.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failures: Option<Vec<Failure>>,
+    /// Links and own maps; present with a finite `comm_range` or `comm_line_of_sight`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comm: Option<CommReport>,
     /// Every configuration value used, map-dependent defaults filled in.
     pub config: RunConfig,
 }
@@ -111,6 +145,10 @@ struct Pipeline {
     wanted: Vec<usize>,
     next: Vec<usize>,
     moved: Vec<bool>,
+    /// Each robot's number, for the view of the whole team in order.
+    ids: Vec<usize>,
+    /// Planning by groups, with own maps or failures.
+    groups: GroupPlanner,
 }
 
 /// A running exploration: the world, its strategy and its random streams.
@@ -125,6 +163,8 @@ pub struct Simulation {
     strategy_rng: ChaCha8Rng,
     max_steps: u64,
     stall_steps: u64,
+    /// Whether robots may fail: listed failures or a rate.
+    failing: bool,
     end: Option<End>,
     times: StageTimes,
 }
@@ -212,6 +252,7 @@ impl Simulation {
                     start,
                     moves: 0,
                     stays: 0,
+                    failed: None,
                 })
                 .collect(),
             positions: starts,
@@ -219,6 +260,11 @@ impl Simulation {
             idle_steps: 0,
             goal,
             coverage: Coverage::new(cells),
+            comm: config
+                .comm
+                .is_limited()
+                .then(|| Network::new(&config.comm, n, cells)),
+            failures: Vec::new(),
         };
         let pipeline = Pipeline {
             sensor: Sensor::new(config.sensor.range.0, config.sensor.line_of_sight),
@@ -234,6 +280,8 @@ impl Simulation {
             wanted: Vec::with_capacity(n),
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
+            ids: TeamView::identity(n),
+            groups: GroupPlanner::default(),
         };
         let mut sim = Simulation {
             world,
@@ -244,10 +292,12 @@ impl Simulation {
             strategy_rng: rng_for(config.seed, Stream::Strategy),
             max_steps: config.max_steps(),
             stall_steps: config.stall_steps(),
+            failing: config.failure.any(),
             end: None,
             times: StageTimes::default(),
         };
         sim.pipeline.sense_all(&mut sim.world);
+        sim.pipeline.exchange(&mut sim.world, 0);
         sim.world.note_progress();
         sim.end = sim.check();
         Ok(sim)
@@ -279,16 +329,15 @@ impl Simulation {
         if self.end.is_some() {
             return self.end;
         }
+        let t0 = Instant::now();
+        // 1. The robots that fail in this step stop (SPEC 12); every other robot plans.
+        if self.failing && self.fail_robots() {
+            self.end = Some(End::AllFailed);
+            return self.end;
+        }
         let p = &mut self.pipeline;
         let w = &mut self.world;
-        let t0 = Instant::now();
-        // 1. Every robot plans from the same snapshot.
-        p.plan(
-            w,
-            &mut *self.strategy,
-            &mut self.strategy_rng,
-            self.config.schedule.replan_every,
-        );
+        p.plan(w, &mut *self.strategy, &mut self.strategy_rng, &self.config);
         let t1 = Instant::now();
         // 2. Congestion and conflicts are resolved; moves are applied.
         p.resolve(w, &mut self.motion_rng);
@@ -296,8 +345,10 @@ impl Simulation {
         // 3. Energy is charged.
         p.charge(w);
         let t2 = Instant::now();
-        // 4. The robots that moved sense (the others see what they saw); the shared map is updated.
+        // 4. The robots that moved sense (the others see what they saw); the shared map is updated, and
+        //    with own maps the robots that share exchange maps and positions.
         p.sense_movers(w);
+        p.exchange(w, w.steps + 1);
         let t3 = Instant::now();
         // 5. The step counter advances; the end is checked.
         w.steps += 1;
@@ -351,9 +402,27 @@ impl Simulation {
                     moves: r.moves,
                     stays: r.stays,
                     energy: r.energy(mc, sc),
+                    failed: r.failed,
+                    contact: None,
+                    goal_known: None,
                 }
             })
             .collect();
+        let mut robots = robots;
+        let comm = w.comm.as_ref().map(|net| {
+            for (i, r) in robots.iter_mut().enumerate() {
+                let worked = net.working_steps[i];
+                r.contact = Some(share(net.contact_steps[i], worked));
+                r.goal_known = Some(net.goal_share(i, w.goal.total()));
+            }
+            let links: u64 = net.links_per_step.iter().map(|&l| u64::from(l)).sum();
+            CommReport {
+                links_per_step: share(links, net.links_per_step.len() as u64),
+                links: net.links_per_step.clone(),
+                contact: robots.iter().filter_map(|r| r.contact).sum::<f64>() / robots.len() as f64,
+                all_know_step: net.all_know,
+            }
+        });
         let end = self.end;
         Report {
             complete: end == Some(End::Complete),
@@ -370,8 +439,66 @@ impl Simulation {
             overlap: w.coverage.overlap(),
             percent_steps: w.coverage.percent_steps.clone(),
             robots,
+            failures: self.failing.then(|| w.failures.clone()),
+            comm,
             config: self.config.clone(),
         }
+    }
+
+    /// The failures at the start of the next step (SPEC 12): the robots listed for it and those the
+    /// rate fails stop for good; R and B are recomputed from the working robots (failed cells are
+    /// obstacles) and, with own maps, so is the union of their maps. Returns true when every robot has
+    /// failed.
+    fn fail_robots(&mut self) -> bool {
+        let w = &mut self.world;
+        let step = w.steps + 1;
+        let failure = &self.config.failure;
+        let mut any = false;
+        for r in 0..w.positions.len() {
+            if w.robots[r].failed.is_some() {
+                continue;
+            }
+            let listed = failure
+                .failures
+                .0
+                .iter()
+                .any(|f| f.robot == r && f.step == step);
+            let drawn = failure.failure_rate > 0.0
+                && failure_draw(self.config.seed, r, step) < failure.failure_rate;
+            if listed || drawn {
+                w.robots[r].failed = Some(step);
+                w.failures.push(Failure { robot: r, step });
+                if let (Some(net), true) = (&mut w.comm, failure.failure_detection) {
+                    net.detect_failure(r, w.positions[r], step);
+                }
+                any = true;
+            }
+        }
+        if !any {
+            return false;
+        }
+        let working = w.working();
+        if !working.contains(&true) {
+            return true;
+        }
+        if let Some(net) = &mut w.comm {
+            net.relink(&w.truth, &w.positions, &working);
+            net.union_known(&w.truth, &working, &mut w.known);
+        }
+        let mut truth = w.truth.clone();
+        let mut alive = Vec::new();
+        for (r, &pos) in w.positions.iter().enumerate() {
+            if working[r] {
+                alive.push(pos);
+            } else {
+                truth[pos] = Terrain::Obstacle;
+            }
+        }
+        w.goal = Goal::new(&truth, &w.known, &alive, self.config.motion.corners());
+        if let Some(net) = &mut w.comm {
+            net.set_goal(&w.goal, w.truth.len(), &working, w.steps);
+        }
+        false
     }
 
     /// SPEC 8: complete, or out of steps, or stalled.
@@ -389,23 +516,45 @@ impl Simulation {
     }
 }
 
+/// Returns `part / whole` (0 when `whole` is 0).
+fn share(part: u64, whole: u64) -> f64 {
+    if whole == 0 {
+        0.0
+    } else {
+        part as f64 / whole as f64
+    }
+}
+
 impl Pipeline {
-    /// Stage 1: every robot plans from the same snapshot (re-planning every `replan_every` steps), and
-    /// says which cell it wants next.
+    /// Stage 1: every robot plans (re-planning every `replan_every` steps), and says which cell it wants
+    /// next. Under the shared map with every robot working, the whole team plans from one snapshot;
+    /// otherwise by groups ([`GroupPlanner`]).
     fn plan(
         &mut self,
         world: &World,
         strategy: &mut dyn Strategy,
         rng: &mut ChaCha8Rng,
-        replan_every: u32,
+        config: &RunConfig,
     ) {
-        if self.since_plan == 0 || self.since_plan >= replan_every {
-            let view = TeamView {
-                known: &world.known,
-                positions: &world.positions,
-                corners: self.rules.corners,
-            };
-            strategy.plan(&view, rng, &mut self.plans);
+        if self.since_plan == 0 || self.since_plan >= config.schedule.replan_every {
+            if world.comm.is_none() && world.failures.is_empty() {
+                let view = TeamView {
+                    known: &world.known,
+                    positions: &world.positions,
+                    ids: &self.ids,
+                    corners: self.rules.corners,
+                };
+                strategy.plan(&view, rng, &mut self.plans);
+            } else {
+                self.groups.plan(
+                    world,
+                    config.failure.failure_detection,
+                    self.rules.corners,
+                    strategy,
+                    rng,
+                    &mut self.plans,
+                );
+            }
             self.cursor.fill(0);
             self.since_plan = 0;
         }
@@ -447,9 +596,12 @@ impl Pipeline {
         self.moved.contains(&true)
     }
 
-    /// Stage 3: every robot pays for its step, moved or not.
+    /// Stage 3: every working robot pays for its step, moved or not.
     fn charge(&self, world: &mut World) {
         for (r, &moved) in world.robots.iter_mut().zip(&self.moved) {
+            if r.failed.is_some() {
+                continue;
+            }
             if moved {
                 r.moves += 1;
             } else {
@@ -470,8 +622,29 @@ impl Pipeline {
 
     /// Every robot senses (time 0).
     fn sense_all(&self, world: &mut World) {
+        if let Some(net) = &mut world.comm {
+            // Each robot knows its own cell, as the shared map knows every start.
+            for (r, &p) in world.positions.iter().enumerate() {
+                net.sensed(r, p);
+            }
+        }
         for r in 0..world.positions.len() {
             self.sense(world, r);
+        }
+        if let Some(net) = &mut world.comm {
+            let working = vec![true; world.positions.len()];
+            net.set_goal(&world.goal, world.truth.len(), &working, 0);
+        }
+    }
+
+    /// With own maps, the exchange of `step` (SPEC 11): links, then maps and positions shared.
+    fn exchange(&self, world: &mut World, step: u64) {
+        if world.comm.is_none() {
+            return;
+        }
+        let working = world.working();
+        if let Some(net) = &mut world.comm {
+            net.exchange(&world.truth, &world.positions, &working, step);
         }
     }
 
@@ -482,6 +655,7 @@ impl Pipeline {
             positions,
             goal,
             coverage,
+            comm,
             ..
         } = world;
         self.sensor.sense(truth, known, positions[r], |c, new| {
@@ -489,6 +663,9 @@ impl Pipeline {
                 goal.record(c);
             }
             coverage.record(r, c);
+            if let Some(net) = comm {
+                net.sensed(r, c);
+            }
         });
     }
 }

@@ -1,5 +1,7 @@
 //! The state of one exploration: plain data that the step pipeline reads and updates.
 
+use crate::comm::Network;
+use crate::config::Failure;
 use crate::goal::Goal;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
@@ -10,8 +12,10 @@ pub struct RobotStats {
     pub start: usize,
     /// Steps in which it moved.
     pub moves: u64,
-    /// Steps in which it stayed, for whatever reason.
+    /// Steps in which it stayed while working, for whatever reason.
     pub stays: u64,
+    /// The step it failed in (SPEC 12), or `None` while it works.
+    pub failed: Option<u64>,
 }
 
 impl RobotStats {
@@ -26,7 +30,8 @@ impl RobotStats {
 pub struct World {
     /// What is really there.
     pub truth: Grid<Terrain>,
-    /// What the swarm knows (full communication: one map for all).
+    /// What the swarm knows: the one shared map (full communication), or with own maps the union of the
+    /// working robots' maps.
     pub known: Grid<Knowledge>,
     /// Each robot's cell, robot 0 first.
     pub positions: Vec<usize>,
@@ -40,6 +45,11 @@ pub struct World {
     pub goal: Goal,
     /// Who sensed what, and how fast the goal became known.
     pub coverage: Coverage,
+    /// The robots' own maps and records and the links between them, with a finite `comm_range`
+    /// (SPEC 11); `None` under the shared map.
+    pub comm: Option<Network>,
+    /// The failures so far, in the order they happened (SPEC 12).
+    pub failures: Vec<Failure>,
 }
 
 /// Who sensed which cells, and when the goal became half and 90% known.
@@ -119,6 +129,11 @@ impl Coverage {
 }
 
 impl World {
+    /// Returns, for each robot, whether it still works.
+    pub fn working(&self) -> Vec<bool> {
+        self.robots.iter().map(|r| r.failed.is_none()).collect()
+    }
+
     /// Returns the number of known cells (free or obstacle).
     pub fn known_cells(&self) -> usize {
         self.known

@@ -80,6 +80,7 @@ pub fn run(args: Args) -> Result<()> {
     let view = TeamView {
         known: &known,
         positions: &positions,
+        ids: &TeamView::identity(positions.len()),
         corners: config.motion.corners(),
     };
     let mut planner = strategy::from_config(&config);

@@ -128,3 +128,64 @@ pub enum WaterRule {
     /// Water is free.
     Free,
 }
+
+/// Which robots share maps and positions over the links (SPEC 11).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hops {
+    /// The robots of one connected component of the links share, as a relay network (`"multi"`).
+    Multi,
+    /// Only directly linked robots share (`1`).
+    One,
+}
+
+impl Serialize for Hops {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Hops::Multi => s.serialize_str("multi"),
+            Hops::One => s.serialize_i64(1),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Hops {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        const EXPECTED: &str = "\"multi\" or 1";
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Hops;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(EXPECTED)
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Hops, E> {
+                match v {
+                    1 => Ok(Hops::One),
+                    _ => Err(E::custom(format!("{v}: expected {EXPECTED}"))),
+                }
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Hops, E> {
+                self.visit_i64(v.min(i64::MAX as u64) as i64)
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Hops, E> {
+                Err(E::custom(format!("{v}: expected {EXPECTED}")))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Hops, E> {
+                match v.trim() {
+                    "multi" => Ok(Hops::Multi),
+                    "1" => Ok(Hops::One),
+                    other => Err(E::custom(format!("{other:?}: expected {EXPECTED}"))),
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// How far robots' positions travel (SPEC 11).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SharePositions {
+    /// Positions travel with the maps, over the links.
+    InRange,
+    /// Every robot learns every working robot's cell every step (a tracking system).
+    Global,
+}

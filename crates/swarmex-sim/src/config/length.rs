@@ -56,7 +56,8 @@ impl std::str::FromStr for Length {
 
     fn from_str(s: &str) -> Result<Self, String> {
         let t = s.trim();
-        let expected = || format!("{s:?}: expected a number of cells, or metres like \"1.5m\"");
+        let expected =
+            || format!("{s:?}: expected a number of cells, metres like \"1.5m\", or \"inf\"");
         let number = |v: &str| v.trim().parse::<f64>().map_err(|_| expected());
         if let Some(v) = t.strip_suffix("cells").or_else(|| t.strip_suffix("cell")) {
             Ok(Length::Cells(number(v)?))
@@ -119,16 +120,24 @@ impl std::fmt::Display for Cells {
 pub trait LengthIn: Copy {
     /// A length of `c` cells.
     fn cells(c: f64) -> Self;
+    /// True for an infinite length (`"inf"`, in cells or metres).
+    fn is_infinite(&self) -> bool;
 }
 
 impl LengthIn for Length {
     fn cells(c: f64) -> Self {
         Length::Cells(c)
     }
+    fn is_infinite(&self) -> bool {
+        self.value().is_infinite()
+    }
 }
 
 impl LengthIn for Cells {
     fn cells(c: f64) -> Self {
         Cells(c)
+    }
+    fn is_infinite(&self) -> bool {
+        self.0.is_infinite()
     }
 }

@@ -18,15 +18,19 @@
 //! assert!(config.resolve(2500, None).unwrap_err().to_string().contains("sensor_range"));
 //! ```
 
+mod failures;
 mod kinds;
 mod length;
 mod sections;
 
-pub use kinds::{Criterion, Kernel, Selection, StartMode, StrategyKind, WaterRule};
+pub use failures::{Failure, FailureList};
+pub use kinds::{
+    Criterion, Hops, Kernel, Selection, SharePositions, StartMode, StrategyKind, WaterRule,
+};
 pub use length::{Cells, Length, LengthIn};
 pub use sections::{
-    MapReading, MotionConfig, PotentialFieldConfig, ScheduleConfig, SensorConfig, StartConfig,
-    StrategyParams, TangJarvisConfig,
+    CommConfig, FailureConfig, MapReading, MotionConfig, PotentialFieldConfig, ScheduleConfig,
+    SensorConfig, StartConfig, StrategyParams, TangJarvisConfig,
 };
 
 use serde::{Deserialize, Serialize};
@@ -35,7 +39,13 @@ use thiserror::Error;
 /// Every option of a run, lengths of type `L`: [`Length`] as given ([`Config`]), or [`Cells`] once
 /// resolved ([`RunConfig`]). Field docs give the defaults; `Config::default()` holds them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+#[serde(
+    default,
+    bound(
+        serialize = "L: Serialize + LengthIn",
+        deserialize = "L: Deserialize<'de> + LengthIn"
+    )
+)]
 pub struct Config<L = Length> {
     /// The map: a shipped map ([`crate::envs::BUILTIN_MAPS`]), a generated one named by its recipe
     /// (`maze?seed=3&corridor=2`, [`crate::envs::Recipe`]), or a file path (prefix `./` to load a file
@@ -72,6 +82,12 @@ pub struct Config<L = Length> {
     /// How a map file is read and resampled.
     #[serde(flatten)]
     pub reading: MapReading,
+    /// Communication and own maps (SPEC 11).
+    #[serde(flatten)]
+    pub comm: CommConfig<L>,
+    /// Robot failures (SPEC 12).
+    #[serde(flatten)]
+    pub failure: FailureConfig,
 }
 
 /// A run's settings: a configuration with every length in cells and the defaults that depend on the map
@@ -93,6 +109,8 @@ impl<L: LengthIn> Default for Config<L> {
             schedule: ScheduleConfig::default(),
             start: StartConfig::default(),
             reading: MapReading::default(),
+            comm: CommConfig::default(),
+            failure: FailureConfig::default(),
         }
     }
 }
@@ -134,6 +152,13 @@ pub const KEYS: &[&str] = &[
     "free_thresh",
     "negate",
     "max_cells",
+    "comm_range",
+    "comm_line_of_sight",
+    "comm_hops",
+    "share_positions",
+    "failures",
+    "failure_rate",
+    "failure_detection",
 ];
 
 /// Why a configuration is not acceptable.
@@ -377,6 +402,44 @@ impl Config {
             0,
             "at least 1",
         )?;
+        let range = self.comm.range.value();
+        check(
+            !range.is_nan() && range >= 0.0,
+            "comm_range",
+            self.comm.range,
+            "a length >= 0 (cells, metres like \"5m\") or \"inf\"",
+        )?;
+        let rate = self.failure.failure_rate;
+        check(
+            (0.0..=1.0).contains(&rate),
+            "failure_rate",
+            rate,
+            "a probability in [0, 1]",
+        )?;
+        if let Some(f) = self
+            .failure
+            .failures
+            .0
+            .iter()
+            .find(|f| f.robot >= self.robots)
+        {
+            return Err(ConfigError::BadValue {
+                key: "failures".into(),
+                value: format!("\"{}\"", self.failure.failures),
+                reason: format!(
+                    "robot {} fails at step {}, but the team has robots 0 to {}",
+                    f.robot,
+                    f.step,
+                    self.robots - 1
+                ),
+            });
+        }
+        check(
+            !self.comm.is_limited() || self.robots <= 8192,
+            "robots",
+            self.robots,
+            "at most 8192 when robots keep their own maps (comm_range or comm_line_of_sight)",
+        )?;
         check(
             !self.map.is_empty(),
             "map",
@@ -433,6 +496,13 @@ impl Config {
                 starts: self.start.starts.clone(),
             },
             reading: self.reading.clone(),
+            comm: CommConfig {
+                range: convert("comm_range", self.comm.range)?,
+                line_of_sight: self.comm.line_of_sight,
+                hops: self.comm.hops,
+                share_positions: self.comm.share_positions,
+            },
+            failure: self.failure.clone(),
         })
     }
 }

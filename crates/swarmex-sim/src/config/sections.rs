@@ -1,9 +1,89 @@
 //! The sections of a configuration, each with its defaults. Their fields are flattened into one level of
 //! keys (see [`super::KEYS`]): a section is how the code groups options, not how users name them.
 
-use super::{Criterion, Kernel, Length, LengthIn, Selection, StartMode, WaterRule};
+use super::{
+    Criterion, FailureList, Hops, Kernel, Length, LengthIn, Selection, SharePositions, StartMode,
+    WaterRule,
+};
 use serde::{Deserialize, Serialize};
 use swarmex_grid::Corners;
+
+/// Communication and own maps (SPEC 11). Written only where they differ from the defaults, the paper's
+/// shared map, so a configuration that does not use them reads and writes as it did before they existed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    default,
+    bound(
+        serialize = "L: Serialize + LengthIn",
+        deserialize = "L: Deserialize<'de> + LengthIn"
+    )
+)]
+pub struct CommConfig<L = Length> {
+    /// Robots within this Euclidean distance of each other (cell centres) are linked: cells, metres with
+    /// a unit, or `"inf"`. Default `inf`: one shared map, the paper's model.
+    #[serde(rename = "comm_range", skip_serializing_if = "LengthIn::is_infinite")]
+    pub range: L,
+    /// Whether a ground-truth obstacle strictly between two robots' centres cuts their link. Default
+    /// false.
+    #[serde(rename = "comm_line_of_sight", skip_serializing_if = "is_false")]
+    pub line_of_sight: bool,
+    /// `"multi"` (a component of the links shares, relaying) or 1 (only direct links). Default `multi`.
+    #[serde(rename = "comm_hops", skip_serializing_if = "is_multi")]
+    pub hops: Hops,
+    /// `"in-range"` (positions travel with the maps) or `"global"` (every robot knows every working
+    /// robot's cell every step). Default `in-range`.
+    #[serde(skip_serializing_if = "is_in_range")]
+    pub share_positions: SharePositions,
+}
+
+impl<L: LengthIn> CommConfig<L> {
+    /// Returns true when the robots keep their own maps: a finite range, or line of sight asked for.
+    pub fn is_limited(&self) -> bool {
+        !self.range.is_infinite() || self.line_of_sight
+    }
+}
+
+/// Robot failures (SPEC 12). Written only where they differ from the defaults (no failures).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FailureConfig {
+    /// Failures at given steps, `"ROBOT@STEP,..."`. Default none.
+    #[serde(skip_serializing_if = "FailureList::is_empty")]
+    pub failures: FailureList,
+    /// The chance that a working robot fails in a step, from its own seeded stream. Default 0.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub failure_rate: f64,
+    /// Whether the robots sharing with a robot learn at once that it failed. Default true.
+    #[serde(skip_serializing_if = "is_true")]
+    pub failure_detection: bool,
+}
+
+impl FailureConfig {
+    /// Returns true when robots may fail in a run.
+    pub fn any(&self) -> bool {
+        !self.failures.is_empty() || self.failure_rate > 0.0
+    }
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn is_multi(h: &Hops) -> bool {
+    *h == Hops::Multi
+}
+
+fn is_in_range(s: &SharePositions) -> bool {
+    *s == SharePositions::InRange
+}
 
 /// The parameters of the competitor strategies.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -135,6 +215,27 @@ pub struct MapReading {
     /// Refuse maps of more cells than this (checked before the map is read into memory).
     /// Default 67108864 (64 Mi).
     pub max_cells: u64,
+}
+
+impl<L: LengthIn> Default for CommConfig<L> {
+    fn default() -> Self {
+        CommConfig {
+            range: L::cells(f64::INFINITY),
+            line_of_sight: false,
+            hops: Hops::Multi,
+            share_positions: SharePositions::InRange,
+        }
+    }
+}
+
+impl Default for FailureConfig {
+    fn default() -> Self {
+        FailureConfig {
+            failures: FailureList::default(),
+            failure_rate: 0.0,
+            failure_detection: true,
+        }
+    }
 }
 
 impl<L: LengthIn> Default for StrategyParams<L> {

@@ -25,6 +25,18 @@ fn keys_match_the_sections_in_order() {
         negate: Some(true),
         ..full.reading
     };
+    // The communication and failure keys are written only when they differ from their defaults.
+    full.comm = crate::config::CommConfig {
+        range: crate::Cells(5.0),
+        line_of_sight: true,
+        hops: crate::config::Hops::One,
+        share_positions: crate::config::SharePositions::Global,
+    };
+    full.failure = crate::config::FailureConfig {
+        failures: "1@3".parse().unwrap(),
+        failure_rate: 0.5,
+        failure_detection: false,
+    };
     let json = serde_json::to_value(&full).unwrap();
     let names: Vec<&str> = json
         .as_object()

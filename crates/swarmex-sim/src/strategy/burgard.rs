@@ -47,7 +47,8 @@ impl Strategy for Burgard {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.compute_covering(view, &self.frontier);
-        let n = view.positions.len();
+        // The auction is among the team; other robots known of are only obstacles.
+        let n = plans.len();
         let targets = &self.frontier.cells;
         // V_i(t): distance over the robot's largest distance to a reachable target.
         let reach = |fields: &Fields, i: usize, t: usize| {

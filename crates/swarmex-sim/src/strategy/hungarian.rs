@@ -49,7 +49,8 @@ impl Strategy for Hungarian {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.compute_covering(view, &self.frontier);
-        let (n, k) = (view.positions.len(), self.frontier.clusters);
+        // The team is assigned; other robots known of are only obstacles and sources.
+        let (n, k) = (plans.len(), self.frontier.clusters);
         self.best.clear();
         self.best.resize(n * k, None);
         for i in 0..n {

@@ -1,7 +1,9 @@
 //! Exploration strategies: the plug-ins that decide where every robot goes.
 //!
-//! A [`Strategy`] plans for the whole team at once from a [`TeamView`] (the shared map and every robot's
-//! cell), writing one [`Plan`] per robot. Decentralised strategies such as [`TangJarvis`] loop over the
+//! A [`Strategy`] plans for a team at once from a [`TeamView`] (a map and the cells of the robots on it),
+//! writing one [`Plan`] per robot of the team. Under the paper's shared map the team is every robot; with
+//! own maps (SPEC 11) it is a group that shares, and the view also holds the other robots it has records
+//! of: sources of the Others-Map and obstacles, without plans. Decentralised strategies such as [`TangJarvis`] loop over the
 //! robots; assignment and auction methods use the joint view. Each strategy owns its scratch buffers.
 
 mod burgard;
@@ -28,15 +30,30 @@ use rand::RngCore;
 use swarmex_dt::{Mask, Node};
 use swarmex_grid::{Corners, Grid, Knowledge};
 
-/// What a strategy sees when it plans: one shared map snapshot and every robot's cell.
+/// What a strategy sees when it plans: one map snapshot and the cells of the robots on it.
+///
+/// The first robots of `positions`, one for each plan the strategy is given, are the team it plans for;
+/// any after them are other robots the team knows of (at the cells it last heard of): they take part in
+/// the DTs as robots do (sources of the Others-Map, blocked cells) but get no plan. Under the shared map
+/// the team is every robot, robot 0 first, and there are no others.
 #[derive(Clone, Copy, Debug)]
 pub struct TeamView<'a> {
-    /// The shared knowledge map.
+    /// The map the team plans from: the shared map, or the group's own.
     pub known: &'a Grid<Knowledge>,
-    /// Each robot's cell index, robot 0 first.
+    /// Each robot's cell index: the team first, then the others.
     pub positions: &'a [usize],
+    /// Each robot's number in the whole team, in the same order (for strategies that remember per
+    /// robot).
+    pub ids: &'a [usize],
     /// The corner rule robots move by.
     pub corners: Corners,
+}
+
+impl TeamView<'_> {
+    /// Returns `0, 1, ..., n - 1`: the ids of a view whose robots are the whole team in order.
+    pub fn identity(n: usize) -> Vec<usize> {
+        (0..n).collect()
+    }
 }
 
 /// One robot's plan: where it is heading and the path there.
@@ -73,8 +90,9 @@ pub trait Strategy: Send {
     /// Returns the strategy's command-line name.
     fn name(&self) -> &'static str;
 
-    /// Writes one plan per robot into `plans` (which has one entry per robot of `view`). `rng` is the
-    /// strategy's own seeded stream, for strategies that make random choices.
+    /// Writes one plan per robot of the team into `plans`: `plans[i]` for the robot at
+    /// `view.positions[i]`, for i below `plans.len()` (the robots after those are others, without plans).
+    /// `rng` is the strategy's own seeded stream, for strategies that make random choices.
     fn plan(&mut self, view: &TeamView<'_>, rng: &mut dyn RngCore, plans: &mut [Plan]);
 }
 

@@ -156,11 +156,15 @@ impl Strategy for PotentialField {
             self.nearest.clear();
             self.nearest.resize(view.known.len(), usize::MAX);
         }
-        let n = view.positions.len();
-        self.history.resize_with(n, VecDeque::new);
+        let team = plans.len();
+        if let Some(&most) = view.ids[..team].iter().max() {
+            if self.history.len() <= most {
+                self.history.resize_with(most + 1, VecDeque::new);
+            }
+        }
         let memory = self.params.memory;
-        for (i, &at) in view.positions.iter().enumerate() {
-            let h = &mut self.history[i];
+        for (&id, &at) in view.ids.iter().zip(view.positions).take(team) {
+            let h = &mut self.history[id];
             if h.back() != Some(&at) {
                 h.push_back(at);
             }
@@ -194,7 +198,7 @@ impl Strategy for PotentialField {
                 }
             }
             // The last `memory` cells before the current one are avoided while a fresh move exists.
-            let h = &self.history[i];
+            let h = &self.history[view.ids[i]];
             let recent = |c: usize| h.iter().rev().skip(1).any(|&p| p == c);
             let best = |fresh: bool| {
                 self.moves
@@ -251,6 +255,7 @@ mod tests {
         let view = TeamView {
             known: &known,
             positions,
+            ids: &TeamView::identity(positions.len()),
             corners: Corners::Round,
         };
         let mut plans = vec![Plan::default(); positions.len()];

@@ -22,6 +22,7 @@ fn the_planner_takes_the_largest_gap_that_explain_finds() {
                 let view = TeamView {
                     known: &w.known,
                     positions: &w.positions,
+                    ids: &TeamView::identity(w.positions.len()),
                     corners: config.motion.corners(),
                 };
                 let mut plans = vec![Plan::default(); robots];

@@ -67,6 +67,7 @@ fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -
     let view = TeamView {
         known,
         positions,
+        ids: &TeamView::identity(positions.len()),
         corners: Corners::Round,
     };
     let mut plans = vec![Plan::default(); positions.len()];

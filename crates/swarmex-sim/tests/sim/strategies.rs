@@ -89,6 +89,7 @@ fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option
     let view = TeamView {
         known: &known,
         positions: &positions,
+        ids: &TeamView::identity(positions.len()),
         corners: Corners::Round,
     };
     let settings = config(kind, robots.len())
