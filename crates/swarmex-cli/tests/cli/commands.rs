@@ -389,6 +389,40 @@ fn bad_options_are_rejected() {
         &["run", "--set", "start=fixed", "--set", "starts=[[1,1]]"],
         "needs one cell in `starts` per robot",
     );
+    // Communication and failures: the key, the value and what is accepted.
+    for (set, needle) in [
+        ("comm_range=-1", "comm_range = -1: expected a length >= 0"),
+        ("comm_range=nan", "comm_range = NaN: expected a length >= 0"),
+        (
+            "comm_range=far",
+            "expected a number of cells, metres like \"1.5m\", or \"inf\"",
+        ),
+        (
+            "failure_rate=1.5",
+            "failure_rate = 1.5: expected a probability in [0, 1]",
+        ),
+        (
+            "failure_rate=-0.1",
+            "failure_rate = -0.1: expected a probability in [0, 1]",
+        ),
+        ("failure_rate=nan", "failure_rate = NaN"),
+        (
+            "failures=7@3",
+            "robot 7 fails at step 3, but the team has robots 0 to 3",
+        ),
+        ("failures=1@2.5", "\"1@2.5\": expected ROBOT@STEP"),
+        ("failures=1@0", "a whole step from 1"),
+        ("failures=one", "expected ROBOT@STEP"),
+        ("comm_hops=2", "comm_hops = 2: 2: expected \"multi\" or 1"),
+        ("comm_hops=all", "expected \"multi\" or 1"),
+        (
+            "share_positions=everywhere",
+            "expected `in-range` or `global`",
+        ),
+        ("comm_line_of_sight=maybe", "comm_line_of_sight"),
+    ] {
+        rejects(&["run", "--set", set], needle);
+    }
 }
 
 #[test]

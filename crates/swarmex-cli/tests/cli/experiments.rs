@@ -1,7 +1,7 @@
 //! `swarmex sweep`, `reproduce` and `merge` end to end: outputs, determinism across thread counts,
 //! resuming, crash repair, shards, and bad input.
 
-use crate::common::{ok, read, rejects, swarmex};
+use crate::common::{ok, read, rejects, swarmex, write};
 use std::path::Path;
 
 const SMALL: &str =
@@ -562,4 +562,76 @@ fn progress_prints_lines_when_not_on_a_terminal() {
             && text.contains("runs.csv"),
         "{text}"
     );
+}
+
+#[test]
+fn an_unbounded_comm_range_gives_the_paper_study_byte_for_byte() {
+    // Every robot in one component: own maps equal the shared map, so every run's outcome is the shared
+    // map's; runs.csv only gains the communication columns after the default ones.
+    let tmp = tempfile::tempdir().unwrap();
+    let (shared, limited) = (tmp.path().join("shared"), tmp.path().join("limited"));
+    ok(&[
+        "reproduce",
+        "--trials",
+        "2",
+        "--out",
+        shared.to_str().unwrap(),
+    ]);
+    ok(&[
+        "reproduce",
+        "--trials",
+        "2",
+        "--set",
+        "comm_range=1e9",
+        "--out",
+        limited.to_str().unwrap(),
+    ]);
+    let (a, b) = (
+        read(&shared.join("runs.csv")),
+        read(&limited.join("runs.csv")),
+    );
+    assert_eq!(a.lines().count(), b.lines().count());
+    let width = a.lines().next().unwrap().split(',').count();
+    assert!(b.starts_with(&format!(
+        "{},failed,failures,links_per_step,contact,goal_known_min,all_know_step",
+        a.lines().next().unwrap()
+    )));
+    for (x, y) in a.lines().zip(b.lines()).skip(1) {
+        let y: Vec<&str> = y.split(',').collect();
+        assert_eq!(x, y[..width].join(","));
+        assert_eq!(y[width..width + 2], ["0", ""], "no failures");
+    }
+}
+
+#[test]
+fn comm_sweeps_do_not_depend_on_the_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = write(
+        tmp.path(),
+        "comm.toml",
+        "maps = ['chamber', 'maze']\nrobots = [1, 4]\ntrials = 2\nstrategies = ['tang-jarvis', 'hungarian']\n\
+         [config]\ncomm_range = [0, 3, 'inf']\nshare_positions = ['in-range', 'global']\nfailure_rate = 0.005\n",
+    );
+    let run = |threads: &str| {
+        let out = tmp.path().join(format!("t{threads}"));
+        ok(&[
+            "sweep",
+            &file,
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        (read(&out.join("runs.csv")), read(&out.join("summary.csv")))
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert_eq!(one, two);
+    assert!(one.0.lines().next().unwrap().ends_with("all_know_step"));
+    assert!(one
+        .1
+        .lines()
+        .next()
+        .unwrap()
+        .contains(",completion,failed_mean,"));
+    assert_eq!(one.0.lines().count(), 1 + 2 * 2 * 3 * 2 * 2 * 2);
 }
