@@ -231,6 +231,94 @@ pub fn time_run(
     Ok((t.elapsed(), report))
 }
 
+/// What a stretch of steps cost: wall time per step, the steps taken, and the mean number of groups that
+/// planned (components of the links; 1 under the shared map).
+#[derive(Clone, Copy, Debug)]
+pub struct StepCost {
+    /// Wall time per step.
+    pub per_step: Duration,
+    /// Steps taken.
+    pub steps: u64,
+    /// Mean number of components of the links over the steps (1 under the shared map).
+    pub groups: f64,
+}
+
+/// Runs `config` on `truth` from the start for at most `max_steps` steps (or to the end) and returns
+/// the cost per step. The workload of the communication benchmarks: the same team with and without own
+/// maps.
+pub fn time_steps(
+    truth: &Grid<Terrain>,
+    config: &Config,
+    max_steps: u64,
+) -> Result<StepCost, SimError> {
+    let mut sim = Simulation::new(truth.clone(), config)?;
+    let (mut steps, mut groups) = (0u64, 0usize);
+    let t = Instant::now();
+    while steps < max_steps && sim.step().is_none() {
+        steps += 1;
+        groups += sim
+            .world()
+            .comm
+            .as_ref()
+            .map_or(1, |net| net.links.groups().len());
+    }
+    if sim.end().is_some() {
+        steps += 1;
+    }
+    let steps = steps.max(1);
+    Ok(StepCost {
+        per_step: t.elapsed() / steps as u32,
+        steps,
+        groups: groups as f64 / steps as f64,
+    })
+}
+
+/// The paper-map workload of the communication benchmark: `robots` Tang-Jarvis robots from the default
+/// cluster start, trial seeds `0..trials`, with `comm` set (`None`: the shared map), run to the end.
+/// Returns the cost per step over all the runs.
+pub fn time_comm_study(
+    truth: &Grid<Terrain>,
+    robots: usize,
+    comm: Option<&str>,
+    trials: u64,
+) -> Result<StepCost, SimError> {
+    let (mut total, mut steps, mut groups) = (Duration::ZERO, 0u64, 0.0);
+    for seed in 0..trials {
+        let mut config = Config {
+            robots,
+            seed,
+            ..Config::default()
+        };
+        if let Some(range) = comm {
+            config.set("comm_range", range).map_err(SimError::Config)?;
+        }
+        let cost = time_steps(truth, &config, u64::MAX)?;
+        total += cost.per_step * cost.steps as u32;
+        steps += cost.steps;
+        groups += cost.groups * cost.steps as f64;
+    }
+    Ok(StepCost {
+        per_step: total / steps.max(1) as u32,
+        steps,
+        groups: groups / steps.max(1) as f64,
+    })
+}
+
+/// The large workload of the communication benchmark: `robots` Tang-Jarvis robots placed uniformly on
+/// `truth` (seed 1) with `comm_range` set, for `steps` steps from the start.
+pub fn time_comm_large(
+    truth: &Grid<Terrain>,
+    robots: usize,
+    comm_range: &str,
+    steps: u64,
+) -> Result<StepCost, SimError> {
+    let mut config = team_config(robots, Kernel::TwoLabel);
+    config
+        .set("comm_range", comm_range)
+        .map_err(SimError::Config)?;
+    time_steps(truth, &config, steps)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -49,6 +49,9 @@ pub struct Chart {
     pub legend: Option<Corner>,
     /// A logarithmic x axis. Points at x <= 0 are left out.
     pub log_x: bool,
+    /// Names for x = 0, 1, ...: a category axis (an option's values, `inf` among them) spanning all
+    /// of them, whatever points the lines have.
+    pub x_ticks: Option<Vec<String>>,
     /// The y axis' range, where several panels should share one; `None` fits the data.
     pub y_range: Option<(f64, f64)>,
     /// A logarithmic y axis, for measures that span orders of magnitude (steps of a random walk beside
@@ -129,6 +132,10 @@ fn draw<DB: DrawingBackend>(
             (a.min(x), b.max(x))
         });
         let (x0, x1) = match (x0.is_finite(), chart.log_x) {
+            _ if chart.x_ticks.is_some() => {
+                let k = chart.x_ticks.as_ref().map_or(1, Vec::len).max(1);
+                (-0.5, k as f64 - 0.5)
+            }
             (false, false) => (0.0, 1.0),
             (false, true) => (1.0, 10.0),
             // Whole numbers (team sizes, widths) get half a unit each side; fractions a share of the span.
@@ -260,7 +267,14 @@ where
         .y_desc(&chart.y_label)
         .x_labels(12)
         .x_label_formatter(&|&x| {
-            if (x - x.round()).abs() < 1e-9 {
+            if let Some(ticks) = &chart.x_ticks {
+                let i = x.round();
+                if (x - i).abs() < 1e-9 && i >= 0.0 {
+                    ticks.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            } else if (x - x.round()).abs() < 1e-9 {
                 format!("{:.0}", x + 0.0)
             } else if chart.log_x || !whole_x(chart) {
                 number(x)
@@ -434,6 +448,7 @@ mod tests {
             reference: Some((100.0, "100%".into())),
             legend: Some(Corner::LowerLeft),
             log_x: false,
+            x_ticks: None,
             y_range: None,
             log_y: false,
         }]

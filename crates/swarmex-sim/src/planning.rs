@@ -6,18 +6,32 @@
 //! A group is a component of the links with relaying (`comm_hops = "multi"`): its robots hold one map
 //! and one set of records after the exchange, so it plans once. With `comm_hops = 1` each robot plans
 //! with the robots it hears directly, from its own map, and keeps its own plan.
+//!
+//! A group plans on a window of the grid: the rectangle of the cells its map knows and of the robots it
+//! plans with, grown by a margin. Outside the known cells everything is unknown, so passable, and any
+//! path between two cells of the window can be pulled into it (clamp every cell of the path to the
+//! window: steps stay steps, none grows, a diagonal step that changes is no longer diagonal, and the
+//! clamped cells land on the margin, which is unknown). Distances between cells of the window are then
+//! those of the whole grid, and every cell a strategy may head for (an unknown cell next to a known one,
+//! a frontier cell) lies in it; row-major order is kept, so ties break as on the whole grid. The
+//! potential field remembers cells from plan to plan, so it plans on the whole grid.
 
-use crate::comm::{Heard, Network};
+use crate::comm::{Bounds, Heard, Network};
 use crate::config::Hops;
 use crate::strategy::{Plan, Strategy, TeamView};
 use crate::world::World;
 use rand::RngCore;
 use swarmex_grid::{Corners, Grid, Knowledge};
 
-/// The scratch of planning by groups: one group's map, robots and plans at a time.
-#[derive(Default)]
+/// The scratch of planning by groups: one group's window, robots and plans at a time.
 pub(crate) struct GroupPlanner {
-    known: Option<Grid<Knowledge>>,
+    /// How far windows reach beyond what a group knows; `None` for the whole grid.
+    margin: Option<usize>,
+    window: Bounds,
+    known: Grid<Knowledge>,
+    /// The group's robots (the team, then the others) as global cells, and what the group knows of
+    /// the others: working (a robot) or failed (an obstacle).
+    robots: Vec<(usize, usize, Heard)>,
     positions: Vec<usize>,
     ids: Vec<usize>,
     plans: Vec<Plan>,
@@ -27,6 +41,23 @@ pub(crate) struct GroupPlanner {
 }
 
 impl GroupPlanner {
+    /// Returns a planner whose windows reach `margin` cells beyond what a group knows (at least 1), or
+    /// cover the whole grid (`None`).
+    pub fn new(margin: Option<usize>) -> Self {
+        GroupPlanner {
+            margin: margin.map(|m| m.max(1)),
+            window: Bounds::EMPTY,
+            known: Grid::new(1, 1, Knowledge::Unknown),
+            robots: Vec::new(),
+            positions: Vec::new(),
+            ids: Vec::new(),
+            plans: Vec::new(),
+            team: Vec::new(),
+            in_team: Vec::new(),
+            taken: Vec::new(),
+        }
+    }
+
     /// Writes every robot's plan into `plans`: failed robots stay, the others plan by groups.
     pub fn plan(
         &mut self,
@@ -38,29 +69,35 @@ impl GroupPlanner {
         plans: &mut [Plan],
     ) {
         let n = world.positions.len();
-        let working: Vec<bool> = world.robots.iter().map(|r| r.failed.is_none()).collect();
+        let working = world.working();
         for (plan, _) in plans.iter_mut().zip(&working).filter(|(_, &w)| !w) {
             plan.stay(false);
         }
         self.in_team.resize(n, false);
         self.taken.resize(world.truth.len(), false);
         let Some(net) = &world.comm else {
-            // One shared map: the working robots plan together.
+            // One shared map, the whole grid: the working robots plan together.
             self.team.clear();
             self.team.extend((0..n).filter(|&i| working[i]));
-            let known = self.known.get_or_insert_with(|| world.known.clone());
-            known.clone_from(&world.known);
             self.gather(world, None, detection);
-            self.run(strategy, rng, corners, plans, None);
+            let (w, h) = (world.truth.width(), world.truth.height());
+            self.window = Bounds {
+                x0: 0,
+                y0: 0,
+                x1: w - 1,
+                y1: h - 1,
+            };
+            self.known.clone_from(&world.known);
+            self.run(world, strategy, rng, corners, plans, None);
             return;
         };
         match net.hops() {
             Hops::Multi => {
                 for group in net.links.groups() {
                     self.team.clone_from(&group);
-                    self.own_map(world, net, group[0]);
                     self.gather(world, Some((net, group[0])), detection);
-                    self.run(strategy, rng, corners, plans, None);
+                    self.own_window(world, net, group[0]);
+                    self.run(world, strategy, rng, corners, plans, None);
                 }
             }
             Hops::One => {
@@ -69,34 +106,24 @@ impl GroupPlanner {
                     self.team.push(i);
                     self.team.extend(&net.links.neighbours[i]);
                     self.team.sort_unstable();
-                    self.own_map(world, net, i);
                     self.gather(world, Some((net, i)), detection);
-                    self.run(strategy, rng, corners, plans, Some(i));
+                    self.own_window(world, net, i);
+                    self.run(world, strategy, rng, corners, plans, Some(i));
                 }
             }
         }
     }
 
-    /// Makes the group's map robot `observer`'s own map.
-    fn own_map(&mut self, world: &World, net: &Network, observer: usize) {
-        let known = self
-            .known
-            .get_or_insert_with(|| world.truth.same_size(Knowledge::Unknown));
-        net.maps.expand(observer, &world.truth, known);
-    }
-
-    /// Lists the group's robots (the team, then the others it knows of) and marks the failed robots it
-    /// knows of as obstacles on its map. `records` is `None` under the shared map (everyone knows every
-    /// cell; a failure is known to all with detection, to none without).
+    /// Lists the group's robots: the team at their cells, then the others it knows of at their
+    /// recorded cells (one robot a cell; a record on a teammate's cell is stale). `records` is `None`
+    /// under the shared map, where every robot is known where it is, and a failure to all with
+    /// detection, to none without.
     fn gather(&mut self, world: &World, records: Option<(&Network, usize)>, detection: bool) {
-        let known = self.known.as_mut().expect("the group's map is made first");
-        self.positions.clear();
-        self.ids.clear();
+        self.robots.clear();
         for &i in &self.team {
             self.in_team[i] = true;
             self.taken[world.positions[i]] = true;
-            self.positions.push(world.positions[i]);
-            self.ids.push(i);
+            self.robots.push((i, world.positions[i], Heard::Working));
         }
         for k in 0..world.positions.len() {
             if self.in_team[k] {
@@ -112,38 +139,51 @@ impl GroupPlanner {
                 }
                 None => (world.positions[k], Heard::Working),
             };
-            if heard == Heard::Never || self.taken[cell] {
-                continue;
-            }
-            self.taken[cell] = true;
-            if heard == Heard::Failed {
-                known[cell] = Knowledge::Obstacle;
-            } else {
-                // A robot stands there, so the cell is free.
-                known[cell] = Knowledge::Free;
-                self.positions.push(cell);
-                self.ids.push(k);
+            if heard != Heard::Never && !self.taken[cell] {
+                self.taken[cell] = true;
+                self.robots.push((k, cell, heard));
             }
         }
-        for &i in &self.team {
-            self.in_team[i] = false;
-        }
-        for c in world.positions.iter().copied() {
-            self.taken[c] = false;
-        }
-        if let Some((net, observer)) = records {
-            for k in 0..world.positions.len() {
-                let r = net.records.get(observer, k);
-                if r.heard != Heard::Never {
-                    self.taken[r.cell] = false;
-                }
-            }
+        for &(k, cell, _) in &self.robots {
+            self.in_team[k] = false;
+            self.taken[cell] = false;
         }
     }
 
-    /// Plans the gathered group and moves its plans into `plans` (only robot `keep`'s, when given).
+    /// Makes the group's window robot `observer`'s known cells and the group's robots, grown by the
+    /// margin, and its map the observer's own map there.
+    fn own_window(&mut self, world: &World, net: &Network, observer: usize) {
+        let truth = &world.truth;
+        let mut b = net.maps.bounds(observer);
+        for &(_, cell, _) in &self.robots {
+            let (x, y) = truth.xy(cell);
+            b.include(x, y);
+        }
+        let m = self.margin.unwrap_or(usize::MAX / 2);
+        self.window = Bounds {
+            x0: b.x0.saturating_sub(m),
+            y0: b.y0.saturating_sub(m),
+            x1: b.x1.saturating_add(m).min(truth.width() - 1),
+            y1: b.y1.saturating_add(m).min(truth.height() - 1),
+        };
+        let (w, h) = self.size();
+        if self.known.width() != w || self.known.height() != h {
+            self.known = Grid::new(w, h, Knowledge::Unknown);
+        }
+        net.maps
+            .expand_window(observer, truth, self.window, &mut self.known);
+    }
+
+    fn size(&self) -> (usize, usize) {
+        let b = self.window;
+        (b.x1 - b.x0 + 1, b.y1 - b.y0 + 1)
+    }
+
+    /// Plans the gathered group in its window and moves its plans, in grid cells, into `plans` (only
+    /// robot `keep`'s, when given).
     fn run(
         &mut self,
+        world: &World,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
         corners: Corners,
@@ -154,11 +194,28 @@ impl GroupPlanner {
         if team == 0 {
             return;
         }
+        let (grid_w, (w, _)) = (world.truth.width(), self.size());
+        let (x0, y0) = (self.window.x0, self.window.y0);
+        let local = |c: usize| (c / grid_w - y0) * w + (c % grid_w - x0);
+        let global = |l: usize| (l / w + y0) * grid_w + (l % w + x0);
+        self.positions.clear();
+        self.ids.clear();
+        for &(k, cell, heard) in &self.robots {
+            let l = local(cell);
+            if heard == Heard::Failed {
+                self.known[l] = Knowledge::Obstacle;
+            } else {
+                // A robot stands there, so the cell is free.
+                self.known[l] = Knowledge::Free;
+                self.positions.push(l);
+                self.ids.push(k);
+            }
+        }
         if self.plans.len() < team {
             self.plans.resize_with(team, Plan::default);
         }
         let view = TeamView {
-            known: self.known.as_ref().expect("the group's map is made first"),
+            known: &self.known,
             positions: &self.positions,
             ids: &self.ids,
             corners,
@@ -166,7 +223,10 @@ impl GroupPlanner {
         strategy.plan(&view, rng, &mut self.plans[..team]);
         for (k, &id) in self.team.iter().enumerate() {
             if keep.is_none_or(|i| i == id) {
-                std::mem::swap(&mut plans[id], &mut self.plans[k]);
+                let plan = &mut self.plans[k];
+                plan.target = plan.target.map(global);
+                plan.path.iter_mut().for_each(|c| *c = global(*c));
+                std::mem::swap(&mut plans[id], plan);
             }
         }
     }

@@ -242,7 +242,7 @@ impl Simulation {
         }
         let motion = &config.motion;
         let goal = Goal::new(&truth, &known, &starts, motion.corners());
-        let cells = truth.len();
+        let (cells, truth_width) = (truth.len(), truth.width());
         let world = World {
             truth,
             known,
@@ -263,7 +263,7 @@ impl Simulation {
             comm: config
                 .comm
                 .is_limited()
-                .then(|| Network::new(&config.comm, n, cells)),
+                .then(|| Network::new(&config.comm, n, truth_width, cells)),
             failures: Vec::new(),
         };
         let pipeline = Pipeline {
@@ -281,7 +281,7 @@ impl Simulation {
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
             ids: TeamView::identity(n),
-            groups: GroupPlanner::default(),
+            groups: GroupPlanner::new(strategy::view_margin(config)),
         };
         let mut sim = Simulation {
             world,

@@ -23,9 +23,13 @@ pub struct Args {
     /// Team size of the whole-run benchmark (0 to skip it).
     #[arg(long, value_name = "N", default_value_t = 64)]
     run_robots: usize,
-    /// A short version: DT up to 1024 x 1024, the per-robot reference up to 64 robots, no whole run.
+    /// A short version: DT up to 1024 x 1024, the per-robot reference up to 64 robots, no whole run,
+    /// fewer trials of the communication benchmark.
     #[arg(long)]
     quick: bool,
+    /// Only the communication benchmark (own maps and links, SPEC 11).
+    #[arg(long)]
+    comm: bool,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -49,6 +53,10 @@ pub fn run(args: Args) -> Result<()> {
         },
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+
+    if args.comm {
+        return comm(args.quick);
+    }
 
     // 1. The DT alone.
     let sides: &[usize] = if args.quick {
@@ -118,7 +126,10 @@ pub fn run(args: Args) -> Result<()> {
         println!("{row}");
     }
 
-    // 3. A whole run.
+    // 3. Own maps and links.
+    comm(args.quick)?;
+
+    // 4. A whole run.
     if !args.quick && args.run_robots > 0 {
         let n = args.run_robots;
         let (t, report) = bench::time_run(&map, n, Kernel::TwoLabel)
@@ -133,6 +144,66 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The communication benchmark: on the paper's maps, a step of the same team with own maps against a
+/// step of the shared map (all in one component; and at a short range, against the number of
+/// components), then 256 robots on den520d upscaled 4x with `comm_range = 20`.
+fn comm(quick: bool) -> Result<()> {
+    use swarmex_sim::envs::PaperEnv;
+    let trials = if quick { 3 } else { 20 };
+    let robots = 8;
+    println!(
+        "\n## Own maps and links: {robots} Tang-Jarvis robots, {trials} trials to the end on each paper map\n"
+    );
+    println!(
+        "A step with own maps against a shared-map step of the same team: one component (comm_range \
+         = 1e9, target at most 1.5x), and comm_range = 5 (target at most the mean number of components \
+         x).\n"
+    );
+    println!("| map | shared | one component | ratio | comm_range = 5 | ratio | components | ratio / components |");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
+    for env in PaperEnv::ALL {
+        let truth = env.shipped();
+        let fail = |e| bad(format!("{env:?}: {e}"));
+        let shared = bench::time_comm_study(&truth, robots, None, trials).map_err(fail)?;
+        let one = bench::time_comm_study(&truth, robots, Some("1e9"), trials).map_err(fail)?;
+        let short = bench::time_comm_study(&truth, robots, Some("5"), trials).map_err(fail)?;
+        let ratio = |c: &bench::StepCost| c.per_step.as_secs_f64() / shared.per_step.as_secs_f64();
+        println!(
+            "| {} | {} | {} | {:.2}x | {} | {:.2}x | {:.2} | {:.2} |",
+            env.name(),
+            us(shared.per_step),
+            us(one.per_step),
+            ratio(&one),
+            us(short.per_step),
+            ratio(&short),
+            short.groups,
+            ratio(&short) / short.groups
+        );
+    }
+    let map = bench::den520d_x4();
+    let (n, steps) = (256, if quick { 10 } else { 50 });
+    memory::reset_peak();
+    let large = bench::time_comm_large(&map, n, "20", steps)
+        .map_err(|e| bad(format!("{n} robots: {e}")))?;
+    println!(
+        "\n{n} robots placed uniformly on den520d upscaled 4x ({}x{}), comm_range = 20, the first {} \
+         steps: {} per step, {:.1} steps/s (target at least 2), {:.1} components on average, peak \
+         memory {} (target under 1 GiB)",
+        map.width(),
+        map.height(),
+        large.steps,
+        ms(large.per_step),
+        1.0 / large.per_step.as_secs_f64(),
+        large.groups,
+        memory::peak_mib().map_or("n/a".to_string(), |m| format!("{m:.0} MiB"))
+    );
+    Ok(())
+}
+
+fn us(d: Duration) -> String {
+    format!("{:.1} us", d.as_secs_f64() * 1e6)
 }
 
 fn ms(d: Duration) -> String {

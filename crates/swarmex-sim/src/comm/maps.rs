@@ -3,21 +3,74 @@
 
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
-/// Each robot's known cells as a bit set, robot 0 first.
+/// Each robot's known cells as a bit set, robot 0 first, with the smallest rectangle holding them.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct OwnMaps {
+    width: usize,
     words: usize,
     bits: Vec<u64>,
+    bounds: Vec<Bounds>,
+}
+
+/// A rectangle of cells `x0..=x1` by `y0..=y1`, or empty.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Bounds {
+    /// The leftmost column.
+    pub x0: usize,
+    /// The top row.
+    pub y0: usize,
+    /// The rightmost column.
+    pub x1: usize,
+    /// The bottom row.
+    pub y1: usize,
+}
+
+impl Bounds {
+    /// The rectangle of no cell.
+    pub const EMPTY: Bounds = Bounds {
+        x0: usize::MAX,
+        y0: usize::MAX,
+        x1: 0,
+        y1: 0,
+    };
+
+    /// Returns true when it holds no cell.
+    pub fn is_empty(&self) -> bool {
+        self.x0 > self.x1 || self.y0 > self.y1
+    }
+
+    /// Grows it to hold cell `(x, y)`.
+    pub fn include(&mut self, x: usize, y: usize) {
+        self.x0 = self.x0.min(x);
+        self.y0 = self.y0.min(y);
+        self.x1 = self.x1.max(x);
+        self.y1 = self.y1.max(y);
+    }
+
+    /// Grows it to hold `other`.
+    pub fn union(&mut self, other: Bounds) {
+        if !other.is_empty() {
+            self.include(other.x0, other.y0);
+            self.include(other.x1, other.y1);
+        }
+    }
 }
 
 impl OwnMaps {
-    /// Returns `robots` empty maps of `cells` cells.
-    pub fn new(robots: usize, cells: usize) -> Self {
+    /// Returns `robots` empty maps of a grid `width` cells wide with `cells` cells.
+    pub fn new(robots: usize, width: usize, cells: usize) -> Self {
         let words = cells.div_ceil(64);
         OwnMaps {
+            width,
             words,
             bits: vec![0; robots * words],
+            bounds: vec![Bounds::EMPTY; robots],
         }
+    }
+
+    /// Returns the smallest rectangle holding every cell robot `r` knows.
+    pub fn bounds(&self, r: usize) -> Bounds {
+        self.bounds[r]
     }
 
     /// Returns true when robot `r` knows cell `c`.
@@ -30,7 +83,10 @@ impl OwnMaps {
         let w = &mut self.bits[r * self.words + c / 64];
         let bit = 1u64 << (c % 64);
         let new = *w & bit == 0;
-        *w |= bit;
+        if new {
+            *w |= bit;
+            self.bounds[r].include(c % self.width, c / self.width);
+        }
         new
     }
 
@@ -59,12 +115,15 @@ impl OwnMaps {
         let words = self.words;
         union.clear();
         union.resize(words, 0);
+        let mut bounds = Bounds::EMPTY;
         for &m in members {
             for (u, w) in union.iter_mut().zip(&self.bits[m * words..(m + 1) * words]) {
                 *u |= w;
             }
+            bounds.union(self.bounds[m]);
         }
         for &m in members {
+            self.bounds[m] = bounds;
             let own = &mut self.bits[m * words..(m + 1) * words];
             for (k, (o, u)) in own.iter_mut().zip(union.iter()).enumerate() {
                 let new = u & !*o;
@@ -76,9 +135,16 @@ impl OwnMaps {
         }
     }
 
-    /// Gives robot `r` the cells of `extra` (words of 64 cells) it did not know, calling `gained` as
-    /// [`OwnMaps::share`] does.
-    pub fn add(&mut self, r: usize, extra: &[u64], mut gained: impl FnMut(usize, usize, u64)) {
+    /// Gives robot `r` the cells of `extra` (words of 64 cells, held by `bounds`) it did not know,
+    /// calling `gained` as [`OwnMaps::share`] does.
+    pub fn add(
+        &mut self,
+        r: usize,
+        extra: &[u64],
+        bounds: Bounds,
+        mut gained: impl FnMut(usize, usize, u64),
+    ) {
+        self.bounds[r].union(bounds);
         let own = &mut self.bits[r * self.words..(r + 1) * self.words];
         for (k, (o, e)) in own.iter_mut().zip(extra).enumerate() {
             let new = e & !*o;
@@ -110,15 +176,44 @@ impl OwnMaps {
         }
     }
 
-    /// Writes into `union` (words of 64 cells) the cells any robot of `robots` knows.
-    pub fn union_of(&self, robots: impl Iterator<Item = usize>, union: &mut Vec<u64>) {
+    /// Writes the part `window` of robot `r`'s map into `known` (of the window's size), as
+    /// [`OwnMaps::expand`] does for the whole.
+    pub fn expand_window(
+        &self,
+        r: usize,
+        truth: &Grid<Terrain>,
+        window: Bounds,
+        known: &mut Grid<Knowledge>,
+    ) {
+        let (w, t) = (self.width, truth.cells());
+        let words = self.words(r);
+        let out = known.cells_mut();
+        let span = window.x1 - window.x0 + 1;
+        for (row, y) in (window.y0..=window.y1).enumerate() {
+            for (col, x) in (window.x0..=window.x1).enumerate() {
+                let c = y * w + x;
+                out[row * span + col] = if words[c / 64] >> (c % 64) & 1 == 1 {
+                    Knowledge::sensed(t[c])
+                } else {
+                    Knowledge::Unknown
+                };
+            }
+        }
+    }
+
+    /// Writes into `union` (words of 64 cells) the cells any robot of `robots` knows, and returns the
+    /// rectangle holding them.
+    pub fn union_of(&self, robots: impl Iterator<Item = usize>, union: &mut Vec<u64>) -> Bounds {
         union.clear();
         union.resize(self.words, 0);
+        let mut bounds = Bounds::EMPTY;
         for r in robots {
             for (u, w) in union.iter_mut().zip(self.words(r)) {
                 *u |= w;
             }
+            bounds.union(self.bounds[r]);
         }
+        bounds
     }
 }
 
@@ -137,7 +232,7 @@ mod tests {
 
     #[test]
     fn sharing_is_a_union_among_the_members_only() {
-        let mut maps = OwnMaps::new(3, 130);
+        let mut maps = OwnMaps::new(3, 10, 130);
         assert!(maps.learn(0, 3));
         assert!(!maps.learn(0, 3));
         maps.learn(1, 129);
@@ -155,5 +250,17 @@ mod tests {
         assert!(!maps.knows(2, 3));
         assert_eq!(gains, vec![(0, 2, 1), (1, 0, 1)]);
         assert_eq!(maps.count_in(0, &bit_set(130, |c| c > 100)), 1);
+        // Cells 3 and 129 of a grid 10 wide: (3, 0) and (9, 12).
+        let b = maps.bounds(1);
+        assert_eq!((b.x0, b.y0, b.x1, b.y1), (3, 0, 9, 12));
+        assert!(
+            maps.bounds(2)
+                == Bounds {
+                    x0: 0,
+                    y0: 7,
+                    x1: 0,
+                    y1: 7
+                }
+        );
     }
 }

@@ -11,7 +11,7 @@ mod maps;
 mod records;
 
 pub use links::{LinkRule, Links};
-pub use maps::{bit_set, OwnMaps};
+pub use maps::{bit_set, Bounds, OwnMaps};
 pub use records::{Heard, Record, Records};
 
 use crate::config::{Cells, CommConfig, Hops, SharePositions};
@@ -49,7 +49,7 @@ pub struct Network {
 impl Network {
     /// Returns the network of a team of `robots` on a map of `cells` cells, under `config`, before
     /// anyone has sensed.
-    pub fn new(config: &CommConfig<Cells>, robots: usize, cells: usize) -> Self {
+    pub fn new(config: &CommConfig<Cells>, robots: usize, width: usize, cells: usize) -> Self {
         Network {
             rule: LinkRule {
                 range: config.range.0,
@@ -57,7 +57,7 @@ impl Network {
             },
             hops: config.hops,
             share_positions: config.share_positions,
-            maps: OwnMaps::new(robots, cells),
+            maps: OwnMaps::new(robots, width, cells),
             records: Records::new(robots),
             links: Links::default(),
             links_per_step: Vec::new(),
@@ -134,8 +134,8 @@ impl Network {
                 before.clone_from(maps);
                 for (i, near) in links.neighbours.iter().enumerate() {
                     if !near.is_empty() {
-                        before.union_of(near.iter().copied(), union);
-                        maps.add(i, union, &mut gained);
+                        let bounds = before.union_of(near.iter().copied(), union);
+                        maps.add(i, union, bounds, &mut gained);
                     }
                 }
                 records.share_with_neighbours(&links.neighbours);

@@ -123,6 +123,17 @@ pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
     }
 }
 
+/// Returns how far beyond the cells a team knows its strategy looks, in cells, when it plans on a window
+/// of the grid (own maps and failures; see the simulator's planning by groups): 1 for the strategies
+/// that work on distance transforms and frontier cells; `None`, the whole grid, for `potential-field`,
+/// which remembers each robot's last cells from plan to plan.
+pub fn view_margin(config: &RunConfig) -> Option<usize> {
+    match config.strategy {
+        StrategyKind::PotentialField => None,
+        _ => Some(1),
+    }
+}
+
 /// Builds `mask` from the view's shared map with every robot's cell blocked, and lists each robot's
 /// node in `robots`, robot 0 first: the map every strategy's DTs run on.
 pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<Node>) {

@@ -196,6 +196,7 @@ pub fn write_efficiency(
             reference: Some((100.0, "100%".into())),
             legend: Some(Corner::LowerLeft),
             log_x: false,
+            x_ticks: None,
             y_range: None,
             log_y: false,
         };
@@ -212,6 +213,7 @@ pub fn write_efficiency(
         reference: Some((100.0, "100%".into())),
         legend: Some(Corner::LowerLeft),
         log_x: false,
+        x_ticks: None,
         y_range: None,
         log_y: false,
     };
@@ -285,6 +287,7 @@ pub fn write_coverage(
             reference: None,
             legend: legend.then_some(Corner::LowerRight),
             log_x: compare,
+            x_ticks: None,
             y_range: None,
             log_y: false,
         };
@@ -397,6 +400,7 @@ pub fn write_comparison(
                 // Efficiency lines start at 100% and fall: their lower left is free for the legend.
                 legend: (k == legend_panel).then_some(Corner::LowerLeft),
                 log_x: false,
+                x_ticks: None,
                 y_range: None,
                 log_y: m.log_scale,
             })

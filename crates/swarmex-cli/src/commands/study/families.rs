@@ -136,6 +136,7 @@ fn write_shape(dir: &Path, panels: &[&ShapePanel]) -> Result<()> {
                 reference: Some((100.0, "100%".into())),
                 legend: (i == 0).then_some(corner),
                 log_x: false,
+                x_ticks: None,
                 y_range,
                 log_y: false,
             });

@@ -5,6 +5,7 @@
 mod charts;
 #[path = "families.rs"]
 mod family_outputs;
+mod sweep_charts;
 
 use crate::input::{bad, load_map, map_key};
 use crate::output::write_atomic;
@@ -301,6 +302,7 @@ pub fn write_outputs(
         charts::write_comparison(dir, experiment, &rows, &grouped)?;
     }
     charts::write_coverage(dir, experiment, records, &grouped)?;
+    sweep_charts::write(dir, experiment, &rows)?;
     family_outputs::write(dir, &all, &spread)?;
     Ok(Summaries {
         rows,
