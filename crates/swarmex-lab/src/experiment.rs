@@ -458,6 +458,23 @@ impl Experiment {
                 (Err(e), _) => return Err(ExperimentError::Config(e)),
             }
         }
+        // Listed failures must name robots of every team, the smallest included.
+        let smallest = robots.iter().copied().min().unwrap_or(1);
+        base.check_failures(smallest)
+            .map_err(ExperimentError::Config)?;
+        for sweep in sweeps.iter().filter(|s| s.key == "failures") {
+            for (index, v) in sweep.values.iter().enumerate() {
+                let mut probe = base.clone();
+                probe
+                    .set_value(&sweep.key, v.clone(), &v.to_string())
+                    .and_then(|()| probe.check_failures(smallest))
+                    .map_err(|source| ExperimentError::SweepValue {
+                        key: sweep.key.clone(),
+                        index,
+                        source,
+                    })?;
+            }
+        }
         Ok(Experiment {
             name: file.name.unwrap_or_else(|| "experiment".into()),
             description: file.description.unwrap_or_default(),

@@ -7,7 +7,7 @@
 //! returns the GIF's bytes. Maps larger than `max_side` pixels at one pixel per cell are drawn smaller,
 //! each pixel showing the cell under its centre.
 
-use crate::{disc, robot_colour, thick_line, FREE, OBSTACLE};
+use crate::{disc, robot_colour, thick_line, Marks, FAILED, FREE, LINK, OBSTACLE};
 use image::{Rgb, RgbImage};
 use plotters::prelude::*;
 use std::collections::{HashMap, VecDeque};
@@ -85,6 +85,7 @@ struct Moment {
     targets: Vec<Option<usize>>,
     trails: Vec<VecDeque<usize>>,
     known_share: f64,
+    marks: Marks,
 }
 
 impl Animation {
@@ -98,7 +99,7 @@ impl Animation {
         let scale = wanted.min(options.max_side.max(16) as f32 / side);
         let width = ((grid_width as f32 * scale).ceil() as u32).max(1);
         let height = ((grid_height as f32 * scale).ceil() as u32).max(1) + CAPTION;
-        let mut palette = vec![UNKNOWN, FREE, OBSTACLE, Rgb([0, 0, 0])];
+        let mut palette = vec![UNKNOWN, FREE, OBSTACLE, Rgb([0, 0, 0]), LINK, FAILED];
         // Greys for the caption's anti-aliased text.
         palette.extend((1..8).map(|k| Rgb([k * 32, k * 32, k * 32])));
         for i in 0..30 {
@@ -140,8 +141,9 @@ impl Animation {
         self.every
     }
 
-    /// Notes the world after `step` steps: the shared map, each robot's cell and target, and the known
-    /// share of the cells to explore; keeps a frame when `step` falls on the stride.
+    /// Notes the world after `step` steps: the shared map, each robot's cell and target, the known
+    /// share of the cells to explore, and the links and failed robots to mark; keeps a frame when `step`
+    /// falls on the stride.
     pub fn observe(
         &mut self,
         step: u64,
@@ -149,6 +151,7 @@ impl Animation {
         positions: &[usize],
         targets: &[Option<usize>],
         known_share: f64,
+        marks: &Marks,
     ) {
         self.trails.resize_with(positions.len(), VecDeque::new);
         for (trail, &p) in self.trails.iter_mut().zip(positions) {
@@ -166,6 +169,7 @@ impl Animation {
             targets: targets.to_vec(),
             trails: self.trails.clone(),
             known_share,
+            marks: marks.clone(),
         };
         if step.is_multiple_of(self.every) {
             let frame = self.frame(&moment);
@@ -288,6 +292,8 @@ impl Animation {
                 thick_line(&mut img, centre(*pair.0), centre(*pair.1), line, colour);
             }
         }
+        m.marks
+            .draw_links(&mut img, &m.positions, centre, (0.15 * s).max(1.0));
         let half = (0.45 * s).max(3.0);
         for (i, target) in m.targets.iter().enumerate() {
             if let Some(t) = *target {
@@ -316,6 +322,7 @@ impl Animation {
             disc(&mut img, x, y, r, Rgb([0, 0, 0]));
             disc(&mut img, x, y, r - 1.0, robot_colour(i));
         }
+        m.marks.draw_failed(&mut img, &m.positions, centre, r + 1.0);
         self.caption(&mut img, m);
         img
     }
@@ -324,12 +331,18 @@ impl Animation {
     fn caption(&self, img: &mut RgbImage, m: &Moment) {
         crate::charts::register_font();
         let (w, h) = img.dimensions();
-        let text = format!(
+        let mut text = format!(
             "step {} · {:.0}% known · {} robots, squares: targets",
             m.step,
             100.0 * m.known_share,
             m.positions.len()
         );
+        if !m.marks.failed.is_empty() {
+            text += &format!(", {} failed (crossed)", m.marks.failed.len());
+        }
+        if !m.marks.links.is_empty() {
+            text += ", lines: links";
+        }
         let buffer: &mut [u8] = img.as_mut();
         let root = BitMapBackend::with_buffer(buffer, (w, h)).into_drawing_area();
         let style = ("sans-serif", 15).into_font().color(&BLACK);
@@ -381,7 +394,14 @@ mod tests {
         let mut a = Animation::new(20, 10, opts);
         assert_eq!(a.size(), (200, 100 + CAPTION));
         for step in 0..=10u64 {
-            a.observe(step, &known, &[step as usize], &[Some(15)], 0.5);
+            a.observe(
+                step,
+                &known,
+                &[step as usize],
+                &[Some(15)],
+                0.5,
+                &Marks::default(),
+            );
         }
         // Steps 0, 3, 6, 9 and the last, 10.
         let gif = a.finish().unwrap();
@@ -416,7 +436,14 @@ mod tests {
         for step in 0..400u64 {
             // Something changes every step, so that frames differ.
             k[40 + (step as usize * 7) % 1500] = Knowledge::Free;
-            a.observe(step, &k, &[(step as usize) % 40], &[None], 0.1);
+            a.observe(
+                step,
+                &k,
+                &[(step as usize) % 40],
+                &[None],
+                0.1,
+                &Marks::default(),
+            );
         }
         assert!(a.every() > 1, "frames were thinned");
         let every = a.every();
@@ -438,5 +465,25 @@ mod tests {
     fn large_maps_are_drawn_within_the_side_limit() {
         let a = Animation::new(2000, 1000, AnimationOptions::default());
         assert_eq!(a.size(), (800, 400 + CAPTION));
+    }
+
+    #[test]
+    fn frames_mark_links_and_failed_robots() {
+        let known = Grid::new(20, 10, Knowledge::Free);
+        let draw = |marks: &Marks| {
+            let mut a = Animation::new(20, 10, AnimationOptions::default());
+            a.observe(0, &known, &[22, 37], &[None, None], 0.5, marks);
+            let m = a.last.clone().unwrap();
+            a.draw(&m)
+        };
+        let count = |img: &RgbImage, c: Rgb<u8>| img.pixels().filter(|p| **p == c).count();
+        let plain = draw(&Marks::default());
+        let marked = draw(&Marks {
+            links: vec![(0, 1)],
+            failed: vec![1],
+        });
+        assert_eq!(count(&plain, LINK) + count(&plain, FAILED), 0);
+        assert!(count(&marked, LINK) > 20, "a line between the two robots");
+        assert!(count(&marked, FAILED) > 10, "a cross on robot 1");
     }
 }

@@ -283,21 +283,49 @@ fn robots(img: &mut RgbImage, positions: &[usize], w: usize, px: u32) -> Vec<Lab
 }
 
 /// Figure 3: the shared map at a moment, known free white, unknown grey, obstacles black, robots
-/// labelled A, B, C...
-pub fn snapshot(known: &Grid<Knowledge>, positions: &[usize], px: u32, title: &str) -> RgbImage {
+/// labelled A, B, C..., with `marks`' links between robots in contact and crosses on failed robots.
+pub fn snapshot(
+    known: &Grid<Knowledge>,
+    positions: &[usize],
+    marks: &crate::Marks,
+    px: u32,
+    title: &str,
+) -> RgbImage {
     let (w, h) = (known.width(), known.height());
     let mut img = cells(w, h, px, |c| match known[c] {
         Knowledge::Free => KNOWN_FREE,
         Knowledge::Unknown => UNKNOWN,
         Knowledge::Obstacle => OBSTACLE,
     });
+    let centre = |c: usize| {
+        let p = px as f32;
+        (((c % w) as f32 + 0.5) * p, ((c / w) as f32 + 0.5) * p)
+    };
+    marks.draw_links(&mut img, positions, centre, (px as f32 * 0.15).max(1.0));
     let labels = robots(&mut img, positions, w, px);
-    let keys = vec![
+    marks.draw_failed(&mut img, positions, centre, (px as f32 * 0.7).max(3.0));
+    let mut keys = vec![
         (Some(KNOWN_FREE), "known free".to_string()),
         (Some(UNKNOWN), "unknown".to_string()),
         (Some(OBSTACLE), "obstacle".to_string()),
     ];
+    if !marks.links.is_empty() {
+        keys.push((Some(crate::LINK), "link (in contact)".to_string()));
+    }
+    if !marks.failed.is_empty() {
+        keys.push((Some(crate::FAILED), "failed (crossed)".to_string()));
+    }
     frame(&img, title, &Legend::Keys(keys), &labels)
+}
+
+/// Two pictures side by side, tops aligned, on white.
+pub fn beside(left: &RgbImage, right: &RgbImage) -> RgbImage {
+    let (lw, lh) = left.dimensions();
+    let (rw, rh) = right.dimensions();
+    let mut out = RgbImage::from_pixel(lw + rw, lh.max(rh), Rgb([255, 255, 255]));
+    image::imageops::replace(&mut out, left, 0, 0);
+    image::imageops::replace(&mut out, right, i64::from(lw), 0);
+    out
 }
 
 /// Figures 4 and 5: a distance field (a Self-Map or an Others-Map) as a heat map, near dark blue to far
@@ -500,7 +528,7 @@ mod tests {
 
     #[test]
     fn the_snapshot_has_its_colours_title_and_size() {
-        let img = snapshot(&known(), &[12], 20, "Snapshot");
+        let img = snapshot(&known(), &[12], &crate::Marks::default(), 20, "Snapshot");
         assert_eq!(img.width(), (2 * MARGIN + 200).max(460));
         assert_eq!(img.height(), TITLE + 120 + MARGIN + KEY_ROW + MARGIN);
         assert_eq!(at(&img, 0, 0, 20), KNOWN_FREE);

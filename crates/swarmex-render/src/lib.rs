@@ -113,6 +113,89 @@ pub fn trajectories(
     img
 }
 
+/// The colour of a link between two robots in contact.
+pub const LINK: Rgb<u8> = Rgb([0, 160, 150]);
+/// The colour of the cross over a failed robot.
+pub const FAILED: Rgb<u8> = Rgb([200, 0, 0]);
+
+/// What a picture marks beyond the map and the robots (SPEC 11 and 12): the links between robots in
+/// contact and the robots that failed, by robot number.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Marks {
+    /// Each linked pair of robots.
+    pub links: Vec<(usize, usize)>,
+    /// The robots that failed.
+    pub failed: Vec<usize>,
+}
+
+impl Marks {
+    /// Draws a line between every linked pair, `centre` giving a robot's cell's centre in pixels: under
+    /// the robots, so draw it first.
+    pub fn draw_links(
+        &self,
+        img: &mut RgbImage,
+        positions: &[usize],
+        centre: impl Fn(usize) -> (f32, f32),
+        width: f32,
+    ) {
+        for &(a, b) in &self.links {
+            thick_line(img, centre(positions[a]), centre(positions[b]), width, LINK);
+        }
+    }
+
+    /// Draws a cross of half-size `half` over every failed robot: over the robots, so draw it last.
+    pub fn draw_failed(
+        &self,
+        img: &mut RgbImage,
+        positions: &[usize],
+        centre: impl Fn(usize) -> (f32, f32),
+        half: f32,
+    ) {
+        let width = (half * 0.35).max(1.5);
+        for &r in &self.failed {
+            let (x, y) = centre(positions[r]);
+            thick_line(
+                img,
+                (x - half, y - half),
+                (x + half, y + half),
+                width,
+                FAILED,
+            );
+            thick_line(
+                img,
+                (x - half, y + half),
+                (x + half, y - half),
+                width,
+                FAILED,
+            );
+        }
+    }
+}
+
+/// Marks the end of a [`trajectories`] picture: the links of its last moment and a cross on each
+/// failed robot, whose trail ends where it failed.
+pub fn mark_trajectories(
+    img: &mut RgbImage,
+    grid_width: usize,
+    trails: &[Vec<usize>],
+    cell_px: u32,
+    marks: &Marks,
+) {
+    let px = cell_px.max(1) as f32;
+    let ends: Vec<usize> = trails
+        .iter()
+        .map(|t| t.last().copied().unwrap_or(0))
+        .collect();
+    let centre = |c: usize| {
+        (
+            ((c % grid_width) as f32 + 0.5) * px,
+            ((c / grid_width) as f32 + 0.5) * px,
+        )
+    };
+    marks.draw_links(img, &ends, centre, (px * 0.12).max(1.0));
+    marks.draw_failed(img, &ends, centre, (px * 0.6).max(3.0));
+}
+
 /// Adds each robot's cell in `positions` to its trail in `trails` (for [`trajectories`]) when it differs
 /// from the trail's last cell.
 pub fn extend_trails(trails: &mut [Vec<usize>], positions: &[usize]) {

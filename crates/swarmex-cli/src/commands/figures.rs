@@ -32,6 +32,10 @@ pub struct Args {
     /// The folder to write into.
     #[arg(long, value_name = "DIR", default_value = "figures")]
     out: PathBuf,
+    /// Also draw this robot's own map at the moment (`view-X.png`, X its letter), beside the union of
+    /// the working robots' maps: for runs with a finite `comm_range` (robots from 0).
+    #[arg(long, value_name = "ROBOT")]
+    view: Option<usize>,
     /// Pixels per cell [default: about 500 px on the longer side].
     #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=64))]
     cell_px: Option<u32>,
@@ -60,14 +64,45 @@ pub fn run(args: Args) -> Result<()> {
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
     let n = sim.world().positions.len();
     let mut trails: Vec<Vec<usize>> = vec![Vec::new(); n];
-    let mut moment: Option<(Grid<Knowledge>, Vec<usize>)> = None;
+    if let Some(v) = args.view {
+        if v >= n {
+            return Err(bad(format!(
+                "--view {v}: the team has robots 0 to {}",
+                n.saturating_sub(1)
+            )));
+        }
+        if sim.world().comm.is_none() {
+            return Err(bad(format!(
+                "--view {v}: robots keep their own maps only with a finite comm_range (or \
+                 comm_line_of_sight); under the shared map every robot's map is the snapshot"
+            )));
+        }
+    }
+    let mut moment: Option<(Grid<Knowledge>, Vec<usize>, swarmex_render::Marks)> = None;
+    // The viewed robot's own map and its records of the others (their cells as it last heard them).
+    let mut own: Option<(Grid<Knowledge>, Vec<usize>)> = None;
     let report = sim.run_observed(|w| {
         swarmex_render::extend_trails(&mut trails, &w.positions);
         if w.steps == args.at {
-            moment = Some((w.known.clone(), w.positions.clone()));
+            moment = Some((w.known.clone(), w.positions.clone(), super::marks(w)));
+            if let (Some(v), Some(net)) = (args.view, &w.comm) {
+                let mut map = w.truth.same_size(Knowledge::Unknown);
+                net.maps.expand(v, &w.truth, &mut map);
+                let heard = (0..n)
+                    .map(|k| {
+                        let r = net.records.get(v, k);
+                        if k == v || r.heard == swarmex_sim::comm::Heard::Never {
+                            w.positions[k]
+                        } else {
+                            r.cell
+                        }
+                    })
+                    .collect();
+                own = Some((map, heard));
+            }
         }
     });
-    let Some((known, positions)) = moment else {
+    let Some((known, positions, marks)) = moment else {
         return Err(bad(format!(
             "--at {}: the run ended after {} steps; choose a moment up to {}",
             args.at, report.steps, report.steps
@@ -83,7 +118,9 @@ pub fn run(args: Args) -> Result<()> {
 
     // Figure 2: the whole run.
     let world = sim.world();
-    let raster = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
+    let mut raster = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
+    let end_marks = super::marks(world);
+    swarmex_render::mark_trajectories(&mut raster, width, &trails, px, &end_marks);
     let labels: Vec<Label> = trails
         .iter()
         .enumerate()
@@ -129,17 +166,36 @@ pub fn run(args: Args) -> Result<()> {
     written.push("trajectories.png".to_string());
 
     // Figure 3: the moment.
+    let shared = if sim.world().comm.is_some() {
+        "The union of the robots' maps"
+    } else {
+        "The shared map"
+    };
     let img = figures::snapshot(
         &known,
         &positions,
+        &marks,
         px,
-        &format!(
-            "The shared map after {} steps: {n} robots on {map}",
-            args.at
-        ),
+        &format!("{shared} after {} steps: {n} robots on {map}", args.at),
     );
     save("snapshot.png", &img)?;
     written.push("snapshot.png".to_string());
+    if let (Some(v), Some((map_v, heard))) = (args.view, &own) {
+        let x = robot_label(v);
+        let mine = figures::snapshot(
+            map_v,
+            heard,
+            &swarmex_render::Marks::default(),
+            px,
+            &format!(
+                "Robot {x}'s own map after {} steps, the others as {x} last heard",
+                args.at
+            ),
+        );
+        let name = format!("view-{x}.png");
+        save(&name, &figures::beside(&mine, &img))?;
+        written.push(name);
+    }
 
     // Figures 4-9, per robot, with the target the Tang-Jarvis planner picks at this moment (whatever
     // strategy ran).

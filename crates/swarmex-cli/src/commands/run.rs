@@ -158,6 +158,7 @@ pub fn run(args: Args) -> Result<()> {
                 &w.positions,
                 &targets,
                 w.goal.known_fraction(),
+                &super::marks(w),
             );
         }
         if sim.end().is_some() {
@@ -179,11 +180,19 @@ pub fn run(args: Args) -> Result<()> {
             .iter()
             .map(|t| t.iter().map(|&i| cut(i)).collect())
             .collect();
-        let img = swarmex_render::trajectories(
+        let mut img = swarmex_render::trajectories(
             &within(&world.truth, extent),
             &within(&world.known, extent),
             &trails,
             px,
+        );
+        // Failed robots crossed out where they stopped, and the last links.
+        swarmex_render::mark_trajectories(
+            &mut img,
+            extent.width,
+            &trails,
+            px,
+            &super::marks(world),
         );
         write_png(path, &img)?;
     }
@@ -281,9 +290,25 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
         width * height,
         seconds
     );
-    for (i, robot) in r.robots.iter().enumerate() {
+    if let Some(comm) = &r.comm {
         println!(
-            "  robot {:>2}: ({:>3},{:>3}) -> ({:>3},{:>3})  {:>5} moves  {:>5} stays  energy {:.1}",
+            "own maps: {:.2} links per step, robots in contact {:.0}% of their steps, all knew R and B {}",
+            comm.links_per_step,
+            100.0 * comm.contact,
+            comm.all_know_step
+                .map_or("never".to_string(), |s| format!("at step {s}"))
+        );
+    }
+    for (i, robot) in r.robots.iter().enumerate() {
+        let mut extra = String::new();
+        if let Some(known) = robot.goal_known {
+            extra += &format!("  its map {:.0}% of R and B", 100.0 * known);
+        }
+        if let Some(step) = robot.failed {
+            extra += &format!("  failed at step {step}");
+        }
+        println!(
+            "  robot {:>2}: ({:>3},{:>3}) -> ({:>3},{:>3})  {:>5} moves  {:>5} stays  energy {:.1}{extra}",
             i,
             robot.start[0],
             robot.start[1],

@@ -622,6 +622,57 @@ fn figures_draws_every_picture_of_a_moment() {
 }
 
 #[test]
+fn pictures_mark_links_failures_and_one_robots_own_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fig");
+    let o = out.to_str().unwrap();
+    let comm = [
+        "--env",
+        "chamber",
+        "--robots",
+        "4",
+        "--set",
+        "comm_range=6",
+        "--set",
+        "failures=1@3",
+    ];
+    let mut args = vec!["figures", "--at", "8", "--view", "0", "--out", o];
+    args.extend(comm);
+    let text = ok(&args);
+    assert!(text.contains("view-A.png"), "{text}");
+    let count = |img: &image::RgbImage, c: [u8; 3]| img.pixels().filter(|p| p.0 == c).count();
+    let red = swarmex_render::FAILED.0;
+    let snap = image::open(out.join("snapshot.png")).unwrap().to_rgb8();
+    assert!(count(&snap, red) > 10, "robot B crossed out");
+    let view = image::open(out.join("view-A.png")).unwrap().to_rgb8();
+    assert!(view.width() > 2 * 500, "two panels side by side");
+    // The run's picture crosses out the failed robot where it stopped.
+    let png = dir.path().join("run.png");
+    let mut args = vec!["run", "--png", png.to_str().unwrap()];
+    args.extend(comm);
+    let text = ok(&args);
+    assert!(text.contains("failed at step 3"), "{text}");
+    assert!(text.contains("own maps: "), "{text}");
+    assert!(count(&image::open(&png).unwrap().to_rgb8(), red) > 10);
+    rejects(
+        &["figures", "--view", "0", "--out", o],
+        "--view 0: robots keep their own maps only with a finite comm_range",
+    );
+    rejects(
+        &[
+            "figures",
+            "--view",
+            "9",
+            "--set",
+            "comm_range=3",
+            "--out",
+            o,
+        ],
+        "--view 9: the team has robots 0 to 2",
+    );
+}
+
+#[test]
 fn both_kernels_give_the_same_run_and_plan() {
     let run = |kernel: &str| {
         let text = ok(&[

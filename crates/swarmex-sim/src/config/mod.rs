@@ -416,24 +416,6 @@ impl Config {
             rate,
             "a probability in [0, 1]",
         )?;
-        if let Some(f) = self
-            .failure
-            .failures
-            .0
-            .iter()
-            .find(|f| f.robot >= self.robots)
-        {
-            return Err(ConfigError::BadValue {
-                key: "failures".into(),
-                value: format!("\"{}\"", self.failure.failures),
-                reason: format!(
-                    "robot {} fails at step {}, but the team has robots 0 to {}",
-                    f.robot,
-                    f.step,
-                    self.robots - 1
-                ),
-            });
-        }
         check(
             !self.comm.is_limited() || self.robots <= 8192,
             "robots",
@@ -449,11 +431,31 @@ impl Config {
         Ok(())
     }
 
+    /// Checks that `failures` names only robots of a team of `robots` (robot numbers from 0). A run
+    /// checks its own team when its settings are made ([`Config::resolve`]); an experiment checks its
+    /// smallest team before any run.
+    pub fn check_failures(&self, robots: usize) -> Result<(), ConfigError> {
+        match self.failure.failures.0.iter().find(|f| f.robot >= robots) {
+            Some(f) => Err(ConfigError::BadValue {
+                key: "failures".into(),
+                value: format!("\"{}\"", self.failure.failures),
+                reason: format!(
+                    "robot {} fails at step {}, but a team of {robots} has robots 0 to {}",
+                    f.robot,
+                    f.step,
+                    robots.saturating_sub(1)
+                ),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// Returns the run's settings on a map of `cells` cells with `resolution` metres per cell: every
     /// length in cells (an error names the key of a length in metres on a map without a resolution),
     /// and the step and stall limits and the start seed filled in.
     pub fn resolve(&self, cells: usize, resolution: Option<f64>) -> Result<RunConfig, ConfigError> {
         self.validate()?;
+        self.check_failures(self.robots)?;
         let convert = |key: &'static str, l: Length| {
             l.in_cells(resolution).ok_or(ConfigError::OutOfRange {
                 key,
