@@ -30,6 +30,9 @@ pub struct Args {
     /// Only the communication benchmark (own maps and links, SPEC 11).
     #[arg(long)]
     comm: bool,
+    /// Steps of the large communication workload (256 robots, comm_range = 20), from the start.
+    #[arg(long, value_name = "N", default_value_t = 50)]
+    comm_steps: u64,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -55,7 +58,7 @@ pub fn run(args: Args) -> Result<()> {
     );
 
     if args.comm {
-        return comm(args.quick);
+        return comm(args.quick, args.comm_steps);
     }
 
     // 1. The DT alone.
@@ -127,7 +130,7 @@ pub fn run(args: Args) -> Result<()> {
     }
 
     // 3. Own maps and links.
-    comm(args.quick)?;
+    comm(args.quick, args.comm_steps)?;
 
     // 4. A whole run.
     if !args.quick && args.run_robots > 0 {
@@ -149,7 +152,7 @@ pub fn run(args: Args) -> Result<()> {
 /// The communication benchmark: on the paper's maps, a step of the same team with own maps against a
 /// step of the shared map (all in one component; and at a short range, against the number of
 /// components), then 256 robots on den520d upscaled 4x with `comm_range = 20`.
-fn comm(quick: bool) -> Result<()> {
+fn comm(quick: bool, large_steps: u64) -> Result<()> {
     use swarmex_sim::envs::PaperEnv;
     let trials = if quick { 3 } else { 20 };
     let robots = 8;
@@ -183,7 +186,7 @@ fn comm(quick: bool) -> Result<()> {
         );
     }
     let map = bench::den520d_x4();
-    let (n, steps) = (256, if quick { 10 } else { 50 });
+    let (n, steps) = (256, if quick { 10 } else { large_steps.max(1) });
     memory::reset_peak();
     let large = bench::time_comm_large(&map, n, "20", steps)
         .map_err(|e| bad(format!("{n} robots: {e}")))?;

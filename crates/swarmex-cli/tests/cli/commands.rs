@@ -408,7 +408,7 @@ fn bad_options_are_rejected() {
         ("failure_rate=nan", "failure_rate = NaN"),
         (
             "failures=7@3",
-            "robot 7 fails at step 3, but the team has robots 0 to 3",
+            "robot 7 fails at step 3, but a team of 4 has robots 0 to 3",
         ),
         ("failures=1@2.5", "\"1@2.5\": expected ROBOT@STEP"),
         ("failures=1@0", "a whole step from 1"),
