@@ -231,6 +231,19 @@ impl Mask {
     }
 }
 
+/// The corner rule as two masks on a cell's corner bits ([`Mask::diagonals`], which follow
+/// [`Corners::Round`]): the diagonal moves a kernel may take are `(bits | or) & and`. Cutting corners
+/// sets all four; with no diagonal moves none is left.
+#[inline]
+pub(crate) fn diagonal_rule(corners: Corners) -> (u8, u8) {
+    let all = NW | NE | SW | SE;
+    match corners {
+        Corners::Round => (0, all),
+        Corners::Cut => (all, all),
+        Corners::NoDiagonals => (0, 0),
+    }
+}
+
 /// The diagonal moves that pass no wall corner, from whether the cell's north, west, east and south
 /// neighbours are free of walls.
 #[inline(always)]

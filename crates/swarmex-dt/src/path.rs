@@ -37,7 +37,10 @@ pub fn path_down(
 ) {
     path.clear();
     let stride = mask.stride() as isize;
-    let round = mask.corners() == Corners::Round;
+    let (round, diagonals) = (
+        mask.corners() == Corners::Round,
+        mask.corners().has_diagonals(),
+    );
     let mut cur = goal.index();
     let from = from.index();
     let at_node = |p: usize| dist(Node(p as u32));
@@ -49,6 +52,9 @@ pub fn path_down(
         for &(dx, dy) in &NEIGHBOURS {
             let diagonal = dx != 0 && dy != 0;
             let at = |ox: isize, oy: isize| (cur as isize + oy * stride + ox) as usize;
+            if diagonal && !diagonals {
+                continue;
+            }
             if diagonal && round && (mask.get(at(dx, 0)) == WALL || mask.get(at(0, dy)) == WALL) {
                 continue;
             }

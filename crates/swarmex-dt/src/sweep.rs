@@ -22,7 +22,7 @@
 //! the bucket: a bucket's cells lie along a wave front scattered over the grid, so each one's rows are
 //! otherwise a cache miss away.
 
-use crate::mask::{corner_bits, NE, NW, SE, SW};
+use crate::mask::{corner_bits, diagonal_rule, NE, NW, SE, SW};
 use crate::{Mask, DIAG, OPEN, UNIT, WALL};
 pub(crate) use swarmex_grid::with_wide_vectors;
 
@@ -108,12 +108,9 @@ impl Ring {
             }
         }
         let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
-        // All four bits when corner cutting is allowed, so that every diagonal passes.
-        let cut = if mask.corners().may_cut() {
-            NW | NE | SW | SE
-        } else {
-            0
-        };
+        // The corner rule on the corner bits: all four set when corner cutting is allowed, so that every
+        // diagonal passes; all cleared with no diagonal moves.
+        let (cut, keep) = diagonal_rule(mask.corners());
         let corner_bits_of_mask = W::CORNER_BITS.then(|| mask.diagonals());
         let corners: &[u8] = corner_bits_of_mask.as_deref().unwrap_or(cells);
         assert_eq!(
@@ -165,7 +162,7 @@ impl Ring {
                     let open = |n: usize| byte(n) != WALL;
                     corner_bits(open(north), open(west), open(east), open(south))
                 };
-                let allowed = (allowed | cut) as u64;
+                let allowed = ((allowed | cut) & keep) as u64;
                 let mut step = |n: usize, cand: u64, bucket: &mut Vec<u32>, len: &mut usize| {
                     let cand = cand | wave.closed(n, byte(n));
                     // SAFETY: `bucket` has room for every cell once and one slot more (sized above).

@@ -43,6 +43,46 @@ fn dijkstra<T: Passable>(
     dist
 }
 
+/// Any of the three move rules: round corners, cut corners, or 4-connected.
+fn corner_rule() -> impl Strategy<Value = Corners> {
+    prop_oneof![
+        Just(Corners::Round),
+        Just(Corners::Cut),
+        Just(Corners::NoDiagonals)
+    ]
+}
+
+/// A breadth-first search over the four orthogonal neighbours, sharing nothing with the move rule of
+/// the grid crate: the 4-connected reference (every step one cell).
+fn four_connected_bfs<T: Passable>(
+    grid: &Grid<T>,
+    sources: &[usize],
+    blocked: &[usize],
+) -> Vec<Dist> {
+    let (w, h) = (grid.width() as isize, grid.height() as isize);
+    let mut dist = vec![Dist::UNREACHABLE; grid.len()];
+    let mut queue = std::collections::VecDeque::new();
+    for &s in sources {
+        dist[s] = Dist::ZERO;
+        queue.push_back(s);
+    }
+    while let Some(c) = queue.pop_front() {
+        let (x, y) = ((c % grid.width()) as isize, (c / grid.width()) as isize);
+        for (nx, ny) in [(x, y - 1), (x - 1, y), (x + 1, y), (x, y + 1)] {
+            if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                continue;
+            }
+            let n = (ny * w + nx) as usize;
+            if !grid[n].is_passable() || blocked.contains(&n) || dist[n].is_reachable() {
+                continue;
+            }
+            dist[n] = Dist(dist[c].0 + swarmex_dt::UNIT);
+            queue.push_back(n);
+        }
+    }
+    dist
+}
+
 fn knowledge_grid() -> impl Strategy<Value = Grid<Knowledge>> {
     (1usize..24, 1usize..24, 0u32..60).prop_flat_map(|(w, h, wall_pct)| {
         proptest::collection::vec(0u32..100, w * h).prop_map(move |rolls| {
@@ -71,9 +111,8 @@ proptest! {
         grid in knowledge_grid(),
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..6),
         blocks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..8),
-        corner_cutting in any::<bool>(),
+        corners in corner_rule(),
     ) {
-        let corners = Corners::cutting(corner_cutting);
         let sources: Vec<usize> = picks.iter().map(|p| p.index(grid.len())).collect();
         let blocked: Vec<usize> = blocks.iter().map(|p| p.index(grid.len())).collect();
         let mut dt = DistanceTransform::new();
@@ -82,6 +121,26 @@ proptest! {
         dt.compute(&grid, &blocked, &sources, corners, &mut out);
         dt.compute(&grid, &sources, &blocked, corners, &mut out);
         let expected = dijkstra(&grid, &sources, &blocked, corners);
+        prop_assert_eq!(out.cells(), &expected[..], "{:?}", grid);
+    }
+
+    /// With no diagonal moves the DT is a breadth-first search over the four orthogonal neighbours.
+    #[test]
+    fn four_connected_equals_a_breadth_first_search(
+        grid in knowledge_grid(),
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..6),
+        blocks in proptest::collection::vec(any::<proptest::sample::Index>(), 0..8),
+    ) {
+        let sources: Vec<usize> = picks.iter().map(|p| p.index(grid.len())).collect();
+        let blocked: Vec<usize> = blocks
+            .iter()
+            .map(|p| p.index(grid.len()))
+            .filter(|b| !sources.contains(b))
+            .collect();
+        let mut dt = DistanceTransform::new();
+        let mut out = Grid::new(1, 1, Dist::ZERO);
+        dt.compute(&grid, &sources, &blocked, Corners::NoDiagonals, &mut out);
+        let expected = four_connected_bfs(&grid, &sources, &blocked);
         prop_assert_eq!(out.cells(), &expected[..], "{:?}", grid);
     }
 }
@@ -111,14 +170,14 @@ proptest! {
     fn large_grids_give_the_same_labels(
         walls in proptest::collection::vec(any::<proptest::sample::Index>(), 6000),
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 2..40),
-        corner_cutting in any::<bool>(),
+        corners in corner_rule(),
     ) {
         let mut grid = Grid::new(250, 250, Knowledge::Unknown);
         for w in &walls {
             let len = grid.len();
             grid[w.index(len)] = Knowledge::Obstacle;
         }
-        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corners);
         check_bits_and_sets(&grid, &mask, &sources, &per_source)?;
     }
 }
@@ -198,10 +257,10 @@ fn check_labels_at(
 fn sources_and_fields(
     grid: &Grid<Knowledge>,
     picks: &[proptest::sample::Index],
-    corner_cutting: bool,
+    corners: Corners,
 ) -> (Mask, Vec<Node>, Vec<Field>) {
     let mut mask = Mask::new();
-    mask.build(grid, Corners::cutting(corner_cutting));
+    mask.build(grid, corners);
     let mut sources: Vec<Node> = Vec::new();
     for p in picks {
         let s = mask.block(p.index(grid.len()));
@@ -231,12 +290,12 @@ proptest! {
         // Up to 16 sources the bit-set kernel packs distance and ties in one word; beyond, distance and
         // one source (and without packing, as on grids too large for one word, neither).
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..30),
-        corner_cutting in any::<bool>(),
+        corners in corner_rule(),
         ties in any::<bool>(),
     ) {
         // Optionally an obstacle-free grid, where ties between sources are everywhere.
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
-        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corners);
         check_bits_and_sets(&grid, &mask, &sources, &per_source)?;
     }
 
@@ -247,10 +306,10 @@ proptest! {
         grid in knowledge_grid(),
         source in any::<proptest::sample::Index>(),
         targets in proptest::collection::vec(any::<proptest::sample::Index>(), 0..6),
-        corner_cutting in any::<bool>(),
+        corners in corner_rule(),
     ) {
         let mut mask = Mask::new();
-        mask.build(&grid, Corners::cutting(corner_cutting));
+        mask.build(&grid, corners);
         let s = mask.node(source.index(grid.len()));
         let mut is_target = vec![false; grid.len()];
         for t in &targets {
@@ -288,11 +347,11 @@ proptest! {
         grid in knowledge_grid(),
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..80),
         targets in proptest::collection::vec(any::<proptest::sample::Index>(), 0..12),
-        corner_cutting in any::<bool>(),
+        corners in corner_rule(),
         ties in any::<bool>(),
     ) {
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
-        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corners);
         let cells: Vec<usize> = targets.iter().map(|t| t.index(grid.len())).collect();
         let nodes: Vec<Node> = cells.iter().map(|&c| mask.node(c)).collect();
         for packing in [true, false] {
@@ -312,11 +371,11 @@ proptest! {
     fn the_set_kernel_equals_one_dt_per_source_for_large_teams(
         grid in knowledge_grid(),
         picks in proptest::collection::vec(any::<proptest::sample::Index>(), 60..140),
-        corner_cutting in any::<bool>(),
+        corners in corner_rule(),
         ties in any::<bool>(),
     ) {
         let grid = if ties { grid.map(|_| Knowledge::Unknown) } else { grid };
-        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corner_cutting);
+        let (mask, sources, per_source) = sources_and_fields(&grid, &picks, corners);
         for packing in [true, false] {
             let mut sets = NearestSets::new().packing(packing);
             sets.run(&mask, &sources);

@@ -253,7 +253,8 @@ impl<T: CellChar> fmt::Debug for Grid<T> {
     }
 }
 
-/// The corner rule: whether a diagonal move may pass the corner of an impassable cell.
+/// The corner rule: whether a diagonal move may pass the corner of an impassable cell, or whether there
+/// are diagonal moves at all.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Corners {
     /// A diagonal move needs both orthogonal cells it passes to be passable: paths go round corners
@@ -262,6 +263,8 @@ pub enum Corners {
     Round,
     /// A diagonal move needs only its target to be passable: it may cut a corner.
     Cut,
+    /// No diagonal moves: cells are 4-connected (Explore-Bench's grid).
+    NoDiagonals,
 }
 
 impl Corners {
@@ -278,14 +281,20 @@ impl Corners {
     pub fn may_cut(self) -> bool {
         self == Corners::Cut
     }
+
+    /// Returns true when there are diagonal moves (8-connected cells), false for
+    /// [`Corners::NoDiagonals`].
+    pub fn has_diagonals(self) -> bool {
+        self != Corners::NoDiagonals
+    }
 }
 
 /// Returns the cell reached from `from` by the move `(dx, dy)` (one of [`NEIGHBOURS`]), or `None` when the
 /// move is not allowed.
 ///
 /// A move is allowed when the target lies inside the grid and is passable; under [`Corners::Round`], a
-/// diagonal move also needs both orthogonal cells it passes to be passable. Outside the grid counts as
-/// impassable.
+/// diagonal move also needs both orthogonal cells it passes to be passable; under
+/// [`Corners::NoDiagonals`] there is none. Outside the grid counts as impassable.
 #[inline]
 pub fn step<T: Passable>(
     grid: &Grid<T>,
@@ -296,6 +305,9 @@ pub fn step<T: Passable>(
 ) -> Option<usize> {
     let to = grid.offset(from, dx, dy)?;
     if !grid[to].is_passable() {
+        return None;
+    }
+    if dx != 0 && dy != 0 && !corners.has_diagonals() {
         return None;
     }
     if dx != 0 && dy != 0 && corners == Corners::Round {
@@ -312,7 +324,7 @@ pub fn step<T: Passable>(
 /// reaches (as [`step`] would), or `None`: [`step`] for all eight at the cost of one division.
 #[inline]
 pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corners: Corners) -> [Option<usize>; 8] {
-    let cut = corners.may_cut();
+    let (cut, diagonals) = (corners.may_cut(), corners.has_diagonals());
     let w = grid.width();
     let (x, y) = (from % w, from / w);
     let (west, east, north, south) = (x > 0, x + 1 < w, y > 0, y + 1 < grid.height());
@@ -322,7 +334,7 @@ pub fn moves<T: Passable>(grid: &Grid<T>, from: usize, corners: Corners) -> [Opt
     let e = open(east, from + 1);
     let s = open(south, from + w);
     let diagonal = |inside: bool, i: usize, a: bool, b: bool| {
-        (open(inside, i) && (cut || (a && b))).then_some(i)
+        (diagonals && open(inside, i) && (cut || (a && b))).then_some(i)
     };
     [
         n.then_some(from.wrapping_sub(w)),
@@ -344,7 +356,7 @@ mod tests {
     #[test]
     fn moves_are_the_eight_steps() {
         let g = ascii::parse("..#.\n.#..\n....\n").unwrap();
-        for corners in [Corners::Round, Corners::Cut] {
+        for corners in [Corners::Round, Corners::Cut, Corners::NoDiagonals] {
             for from in 0..g.len() {
                 let expected: Vec<Option<usize>> = NEIGHBOURS
                     .iter()
@@ -382,6 +394,9 @@ mod tests {
         // Into the wall, or off the grid, never.
         assert_eq!(step(&g, centre_top, 0, 1, Corners::Cut), None);
         assert_eq!(step(&g, 0, -1, 0, Corners::Cut), None);
+        // 4-connected: orthogonal moves only.
+        assert_eq!(step(&g, 0, 1, 1, Corners::NoDiagonals), None);
+        assert_eq!(step(&g, 0, 1, 0, Corners::NoDiagonals), Some(1));
     }
 
     #[test]

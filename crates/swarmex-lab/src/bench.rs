@@ -202,6 +202,8 @@ pub fn time_plan(
         positions: &w.positions,
         ids: &TeamView::identity(w.positions.len()),
         corners: config.motion.corners(),
+        robots_share_cells: config.motion.robots_share_cells,
+        own_sensing: None,
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); robots];

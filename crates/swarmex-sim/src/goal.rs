@@ -92,6 +92,14 @@ impl Goal {
         }
     }
 
+    /// Returns true when at least the share `coverage` (in (0, 1]) of R and B is known: `known >=
+    /// coverage x total`, with a relative tolerance of 1e-12 so that a share written in decimal (0.9 of
+    /// 1000 cells) means what it says whatever its binary rounding.
+    pub fn reaches(&self, coverage: f64) -> bool {
+        let known = (self.total - self.remaining) as f64;
+        known >= coverage * self.total as f64 * (1.0 - 1e-12)
+    }
+
     /// Returns true when cell `c` belongs to R or B.
     pub fn contains(&self, c: usize) -> bool {
         self.member[c]

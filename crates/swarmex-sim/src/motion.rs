@@ -16,6 +16,8 @@ pub struct MotionRules {
     pub congestion_distance: u32,
     /// The corner rule robots move by.
     pub corners: Corners,
+    /// Whether robots may stand in one cell and pass through each other: no conflicts between moves.
+    pub share_cells: bool,
 }
 
 /// What happened to one robot's planned move this step.
@@ -85,7 +87,7 @@ impl Resolver {
         if rules.congestion && n > 1 {
             self.disperse(truth, positions, rules.congestion_distance, rng);
         }
-        self.settle(truth, positions, wanted, rules.corners, rng, next);
+        self.settle(truth, positions, wanted, rules, rng, next);
         for &p in positions {
             self.occupant[p] = NONE;
         }
@@ -155,7 +157,7 @@ impl Resolver {
         truth: &Grid<Terrain>,
         positions: &[usize],
         wanted: &[usize],
-        corners: Corners,
+        rules: MotionRules,
         rng: &mut ChaCha8Rng,
         next: &mut Vec<usize>,
     ) {
@@ -171,7 +173,7 @@ impl Resolver {
         for k in 0..n {
             let r = self.order[k] as usize;
             let (from, to) = (positions[r], wanted[r]);
-            if self.allowed[r] && self.may_enter(truth, from, to, corners) {
+            if self.allowed[r] && self.may_enter(truth, from, to, rules) {
                 self.claimed[to] = generation;
                 next[r] = to;
                 self.status[r] = Status::Moved;
@@ -183,12 +185,16 @@ impl Resolver {
     }
 
     /// Returns true when a robot at `from` may move to `to` now.
-    fn may_enter(&self, truth: &Grid<Terrain>, from: usize, to: usize, corners: Corners) -> bool {
+    fn may_enter(&self, truth: &Grid<Terrain>, from: usize, to: usize, rules: MotionRules) -> bool {
+        let corners = rules.corners;
         let (fx, fy) = truth.xy(from);
         let (tx, ty) = truth.xy(to);
         let (dx, dy) = (tx as isize - fx as isize, ty as isize - fy as isize);
         if dx.abs() > 1 || dy.abs() > 1 || step(truth, from, dx, dy, corners) != Some(to) {
             return false;
+        }
+        if rules.share_cells {
+            return true;
         }
         if self.claimed[to] == self.generation {
             return false;
@@ -224,6 +230,7 @@ mod tests {
         congestion: false,
         congestion_distance: 1,
         corners: Corners::Round,
+        share_cells: false,
     };
 
     fn resolve(

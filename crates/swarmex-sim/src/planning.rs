@@ -18,10 +18,11 @@
 
 use crate::comm::{Bounds, Heard, Network};
 use crate::config::Hops;
-use crate::strategy::{Plan, Strategy, TeamView};
+use crate::motion::MotionRules;
+use crate::strategy::{OwnSensing, Plan, Strategy, TeamView};
 use crate::world::World;
 use rand::RngCore;
-use swarmex_grid::{Corners, Grid, Knowledge};
+use swarmex_grid::{Grid, Knowledge};
 
 /// The scratch of planning by groups: one group's window, robots and plans at a time.
 pub(crate) struct GroupPlanner {
@@ -63,7 +64,7 @@ impl GroupPlanner {
         &mut self,
         world: &World,
         detection: bool,
-        corners: Corners,
+        rules: MotionRules,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
         plans: &mut [Plan],
@@ -88,7 +89,7 @@ impl GroupPlanner {
                 y1: h - 1,
             };
             self.known.clone_from(&world.known);
-            self.run(world, strategy, rng, corners, plans, None);
+            self.run(world, strategy, rng, rules, plans, None);
             return;
         };
         match net.hops() {
@@ -97,7 +98,7 @@ impl GroupPlanner {
                     self.team.clone_from(&group);
                     self.gather(world, Some((net, group[0])), detection);
                     self.own_window(world, net, group[0]);
-                    self.run(world, strategy, rng, corners, plans, None);
+                    self.run(world, strategy, rng, rules, plans, None);
                 }
             }
             Hops::One => {
@@ -108,7 +109,7 @@ impl GroupPlanner {
                     self.team.sort_unstable();
                     self.gather(world, Some((net, i)), detection);
                     self.own_window(world, net, i);
-                    self.run(world, strategy, rng, corners, plans, Some(i));
+                    self.run(world, strategy, rng, rules, plans, Some(i));
                 }
             }
         }
@@ -186,7 +187,7 @@ impl GroupPlanner {
         world: &World,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
-        corners: Corners,
+        rules: MotionRules,
         plans: &mut [Plan],
         keep: Option<usize>,
     ) {
@@ -218,7 +219,14 @@ impl GroupPlanner {
             known: &self.known,
             positions: &self.positions,
             ids: &self.ids,
-            corners,
+            corners: rules.corners,
+            robots_share_cells: rules.share_cells,
+            own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
+                maps,
+                x0,
+                y0,
+                grid_width: grid_w,
+            }),
         };
         strategy.plan(&view, rng, &mut self.plans[..team]);
         for (k, &id) in self.team.iter().enumerate() {

@@ -1,5 +1,7 @@
-//! The range sensor (SPEC 3): every cell within Euclidean range whose line of sight is clear.
+//! The range sensor (SPEC 3): every cell within Euclidean range (or, as Explore-Bench scans, within
+//! Chebyshev range: a square window) whose line of sight is clear.
 
+use crate::config::SensorShape;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
 /// One cell the sensor can see, relative to the robot, with the cells its line of sight crosses.
@@ -13,7 +15,8 @@ struct Ray {
 
 /// A range sensor with precomputed rays, so sensing costs a few hundred lookups per robot.
 ///
-/// A cell is sensed when the distance between cell centres is at most the range and, with line of sight on,
+/// A cell is sensed when the distance between cell centres is at most the range (Euclidean for the disc,
+/// Chebyshev for the square: `|dx|` and `|dy|` at most the range) and, with line of sight on,
 /// no ground-truth obstacle lies strictly between the two centres on the Bresenham line from the robot to
 /// the cell. The blocking obstacle itself is sensed. Cells outside the grid are never recorded.
 #[derive(Clone, Debug)]
@@ -23,14 +26,23 @@ pub struct Sensor {
 }
 
 impl Sensor {
-    /// Returns a sensor of the given range in cells.
+    /// Returns a disc sensor of the given range in cells.
     pub fn new(range: f64, line_of_sight: bool) -> Self {
+        Self::shaped(range, line_of_sight, SensorShape::Disc)
+    }
+
+    /// Returns a sensor of the given range in cells and window shape.
+    pub fn shaped(range: f64, line_of_sight: bool, shape: SensorShape) -> Self {
         let reach = range.floor() as isize;
         let limit = range * range + 1e-9;
         let mut rays = Vec::new();
         for dy in -reach..=reach {
             for dx in -reach..=reach {
-                if ((dx * dx + dy * dy) as f64) <= limit {
+                let inside = match shape {
+                    SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= limit,
+                    SensorShape::Square => true,
+                };
+                if inside {
                     rays.push(Ray {
                         dx,
                         dy,
@@ -174,5 +186,83 @@ mod tests {
             let in_range = (x as i64 - 1).pow(2) + (y as i64 - 1).pow(2) <= 25;
             assert_eq!(!all[c].is_unknown(), in_range, "({x},{y})");
         }
+    }
+
+    /// The Bresenham line swarmex senses along (SPEC 3), written out again per target, step by step:
+    /// the cells strictly between `(x0, y0)` and `(x1, y1)`.
+    fn line_between(x0: i64, y0: i64, x1: i64, y1: i64) -> Vec<(i64, i64)> {
+        let (ax, ay) = ((x1 - x0).abs(), (y1 - y0).abs());
+        let (sx, sy) = ((x1 - x0).signum(), (y1 - y0).signum());
+        let (mut x, mut y, mut err) = (x0, y0, ax - ay);
+        let mut out = Vec::new();
+        loop {
+            let e2 = 2 * err;
+            if e2 > -ay {
+                err -= ay;
+                x += sx;
+            }
+            if e2 < ax {
+                err += ax;
+                y += sy;
+            }
+            if (x, y) == (x1, y1) {
+                return out;
+            }
+            out.push((x, y));
+        }
+    }
+
+    #[test]
+    fn the_square_sensor_sees_what_a_brute_force_ray_check_sees() {
+        let mut seed = 11u64;
+        let mut roll = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 33) as usize
+        };
+        for trial in 0..40 {
+            let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
+            let cells = (0..w * h)
+                .map(|_| {
+                    if roll() % 4 == 0 {
+                        Terrain::Obstacle
+                    } else {
+                        Terrain::Free
+                    }
+                })
+                .collect();
+            let truth = Grid::from_vec(w, h, cells).unwrap();
+            let at = roll() % truth.len();
+            let range = (roll() % 8) as f64 + 0.5 * (roll() % 2) as f64;
+            let mut known = truth.same_size(Knowledge::Unknown);
+            Sensor::shaped(range, true, SensorShape::Square).sense(
+                &truth,
+                &mut known,
+                at,
+                |_, _| {},
+            );
+            let (x0, y0) = truth.xy(at);
+            let reach = range.floor() as i64;
+            for c in 0..truth.len() {
+                let (x, y) = truth.xy(c);
+                let (dx, dy) = (x as i64 - x0 as i64, y as i64 - y0 as i64);
+                let in_window = dx.abs() <= reach && dy.abs() <= reach;
+                let clear = c == at
+                    || line_between(x0 as i64, y0 as i64, x as i64, y as i64)
+                        .iter()
+                        .all(|&(bx, by)| {
+                            truth[truth.index(bx as usize, by as usize)] == Terrain::Free
+                        });
+                assert_eq!(
+                    !known[c].is_unknown(),
+                    in_window && clear,
+                    "trial {trial}: ({x}, {y}) from ({x0}, {y0}), range {range}"
+                );
+            }
+        }
+        // The square holds the disc and its corners: (2r + 1)^2 cells.
+        assert_eq!(
+            Sensor::shaped(5.0, true, SensorShape::Square).footprint(),
+            121
+        );
     }
 }

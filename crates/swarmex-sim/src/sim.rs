@@ -1,13 +1,13 @@
 //! The simulation: a [`World`], a [`Strategy`], and the step pipeline that advances them.
 
-use crate::comm::Network;
+use crate::comm::{Network, OwnMaps};
 use crate::config::{Config, Failure, RunConfig};
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
 use crate::planning::GroupPlanner;
 use crate::sensor::Sensor;
 use crate::start::{self, StartError};
-use crate::strategy::{self, Plan, Strategy, TeamView};
+use crate::strategy::{self, OwnSensing, Plan, Strategy, TeamView};
 use crate::streams::{failure_draw, rng_for, Stream};
 use crate::world::{Coverage, RobotStats, World};
 use rand_chacha::ChaCha8Rng;
@@ -27,6 +27,8 @@ pub enum End {
     Stall,
     /// Every robot failed (SPEC 12).
     AllFailed,
+    /// `stop_coverage` of R and B is known, short of all of it: complete by that rule.
+    Coverage,
 }
 
 impl End {
@@ -34,7 +36,7 @@ impl End {
     /// complete.
     pub fn reason(self) -> Option<&'static str> {
         match self {
-            End::Complete => None,
+            End::Complete | End::Coverage => None,
             End::MaxSteps => Some("max-steps"),
             End::Stall => Some("stall"),
             End::AllFailed => Some("all-failed"),
@@ -75,6 +77,10 @@ pub struct RobotReport {
     /// The share of R and B its own map holds at the end (only with own maps).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_known: Option<f64>,
+    /// The share of R and B it sensed itself (Explore-Bench's per-robot explored ratio), where the run
+    /// keeps each robot's sensed cells ([`Coverage::keeps_own`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub explored: Option<f64>,
 }
 
 /// What a run with own maps adds to its [`Report`] (SPEC 11).
@@ -95,8 +101,12 @@ pub struct CommReport {
 pub struct Report {
     /// True when the exploration finished (SPEC 8).
     pub complete: bool,
-    /// Why an incomplete run stopped (`max-steps` or `stall`), `None` when complete.
+    /// Why an incomplete run stopped (`max-steps`, `stall` or `all-failed`), `None` when complete.
     pub reason: Option<&'static str>,
+    /// With `stop_coverage` below 1, the rule that ended the run: `coverage` (that share of R and B
+    /// known), `all-known` (all of it, in the same step), or `incomplete` (see `reason`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stop: Option<&'static str>,
     /// Steps taken: the time T of a complete run.
     pub steps: u64,
     /// Energy paid by all robots: the energy E.
@@ -117,6 +127,10 @@ pub struct Report {
     pub t90: Option<u64>,
     /// Share of the sensed cells that two or more robots sensed.
     pub overlap: f64,
+    /// The spread (population standard deviation) of the robots' `explored` shares: Explore-Bench's
+    /// balance metric, 0 when every robot sensed as much; present with them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub balance: Option<f64>,
     /// Coverage over time: entry p is the first step at which at least p% of R and B was known, for
     /// p = 0, 1, ... up to the highest whole percent reached (101 entries when complete).
     pub percent_steps: Vec<u64>,
@@ -259,7 +273,11 @@ impl Simulation {
             steps: 0,
             idle_steps: 0,
             goal,
-            coverage: Coverage::new(cells),
+            coverage: Coverage::with_own(
+                cells,
+                Coverage::keeps_own(n, cells, strategy::needs_own_sensing(config))
+                    .then(|| OwnMaps::new(n, truth_width, cells)),
+            ),
             comm: config
                 .comm
                 .is_limited()
@@ -267,12 +285,17 @@ impl Simulation {
             failures: Vec::new(),
         };
         let pipeline = Pipeline {
-            sensor: Sensor::new(config.sensor.range.0, config.sensor.line_of_sight),
+            sensor: Sensor::shaped(
+                config.sensor.range.0,
+                config.sensor.line_of_sight,
+                config.sensor.sensor_shape,
+            ),
             resolver: Resolver::new(),
             rules: MotionRules {
                 congestion: motion.congestion,
                 congestion_distance: motion.congestion_distance,
                 corners: motion.corners(),
+                share_cells: motion.robots_share_cells,
             },
             plans: vec![Plan::default(); n],
             cursor: vec![0; n],
@@ -405,10 +428,23 @@ impl Simulation {
                     failed: r.failed,
                     contact: None,
                     goal_known: None,
+                    explored: None,
                 }
             })
             .collect();
         let mut robots = robots;
+        let mut balance = None;
+        if let Some(own) = &w.coverage.own {
+            let goal = crate::comm::bit_set(w.truth.len(), |c| w.goal.contains(c));
+            let total = w.goal.total().max(1) as f64;
+            for (i, r) in robots.iter_mut().enumerate() {
+                r.explored = Some(own.count_in(i, &goal) as f64 / total);
+            }
+            let shares: Vec<f64> = robots.iter().filter_map(|r| r.explored).collect();
+            let mean = shares.iter().sum::<f64>() / shares.len() as f64;
+            let var = shares.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / shares.len() as f64;
+            balance = Some(var.sqrt());
+        }
         let comm = w.comm.as_ref().map(|net| {
             for (i, r) in robots.iter_mut().enumerate() {
                 let worked = net.working_steps[i];
@@ -425,7 +461,12 @@ impl Simulation {
         });
         let end = self.end;
         Report {
-            complete: end == Some(End::Complete),
+            complete: matches!(end, Some(End::Complete | End::Coverage)),
+            stop: (self.config.schedule.stop_coverage < 1.0).then_some(match end {
+                Some(End::Coverage) => "coverage",
+                Some(End::Complete) => "all-known",
+                _ => "incomplete",
+            }),
             reason: end.and_then(End::reason),
             steps: w.steps,
             energy: robots.iter().map(|r| r.energy).sum(),
@@ -437,6 +478,7 @@ impl Simulation {
             t50: w.coverage.t50,
             t90: w.coverage.t90,
             overlap: w.coverage.overlap(),
+            balance,
             percent_steps: w.coverage.percent_steps.clone(),
             robots,
             failures: self.failing.then(|| w.failures.clone()),
@@ -501,11 +543,13 @@ impl Simulation {
         false
     }
 
-    /// SPEC 8: complete, or out of steps, or stalled.
+    /// SPEC 8: complete (all of R and B known, or `stop_coverage` of it), or out of steps, or stalled.
     fn check(&self) -> Option<End> {
         let w = &self.world;
         if w.goal.is_complete() {
             Some(End::Complete)
+        } else if w.goal.reaches(self.config.schedule.stop_coverage) {
+            Some(End::Coverage)
         } else if w.steps >= self.max_steps {
             Some(End::MaxSteps)
         } else if w.idle_steps >= self.stall_steps {
@@ -543,13 +587,20 @@ impl Pipeline {
                     positions: &world.positions,
                     ids: &self.ids,
                     corners: self.rules.corners,
+                    robots_share_cells: self.rules.share_cells,
+                    own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
+                        maps,
+                        x0: 0,
+                        y0: 0,
+                        grid_width: world.truth.width(),
+                    }),
                 };
                 strategy.plan(&view, rng, &mut self.plans);
             } else {
                 self.groups.plan(
                     world,
                     config.failure.failure_detection,
-                    self.rules.corners,
+                    self.rules,
                     strategy,
                     rng,
                     &mut self.plans,

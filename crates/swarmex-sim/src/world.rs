@@ -1,6 +1,6 @@
 //! The state of one exploration: plain data that the step pipeline reads and updates.
 
-use crate::comm::Network;
+use crate::comm::{Network, OwnMaps};
 use crate::config::Failure;
 use crate::goal::Goal;
 use swarmex_grid::{Grid, Knowledge, Terrain};
@@ -58,6 +58,9 @@ pub struct Coverage {
     /// For each cell: [`Coverage::NOBODY`], the index of the one robot that sensed it, or
     /// [`Coverage::MANY`].
     pub sensed_by: Vec<u32>,
+    /// The cells each robot sensed itself (Explore-Bench's per-robot maps), when the run keeps them:
+    /// one bit a cell a robot ([`Coverage::keeps_own`]).
+    pub own: Option<OwnMaps>,
     /// Cells sensed by at least one robot.
     pub sensed_cells: usize,
     /// Cells sensed by two or more robots.
@@ -77,9 +80,26 @@ impl Coverage {
     /// Two or more robots have sensed the cell.
     pub const MANY: u32 = u32::MAX - 1;
 
-    /// Returns an empty record for a map of `cells` cells.
+    /// The most bits (robots x cells) a run keeps each robot's sensed cells in without being asked:
+    /// 32 MiB.
+    pub const OWN_BITS: usize = 1 << 28;
+
+    /// Returns true when a run of `robots` on `cells` cells keeps each robot's sensed cells: when
+    /// they fit in [`Coverage::OWN_BITS`], or when its strategy needs them (`needed`).
+    pub fn keeps_own(robots: usize, cells: usize, needed: bool) -> bool {
+        needed || robots.saturating_mul(cells) <= Self::OWN_BITS
+    }
+
+    /// Returns an empty record for a map of `cells` cells, without each robot's sensed cells.
     pub fn new(cells: usize) -> Self {
+        Self::with_own(cells, None)
+    }
+
+    /// Returns an empty record for a map of `cells` cells, keeping each robot's sensed cells in `own`
+    /// when given (empty maps of the same grid).
+    pub fn with_own(cells: usize, own: Option<OwnMaps>) -> Self {
         Coverage {
+            own,
             sensed_by: vec![Self::NOBODY; cells],
             sensed_cells: 0,
             shared_cells: 0,
@@ -92,6 +112,9 @@ impl Coverage {
     /// Records that robot `r` sensed cell `c`.
     #[inline]
     pub fn record(&mut self, r: usize, c: usize) {
+        if let Some(own) = &mut self.own {
+            own.learn(r, c);
+        }
         let by = &mut self.sensed_by[c];
         if *by == Self::NOBODY {
             *by = r as u32;

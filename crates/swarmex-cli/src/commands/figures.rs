@@ -204,6 +204,8 @@ pub fn run(args: Args) -> Result<()> {
         positions: &positions,
         ids: &TeamView::identity(positions.len()),
         corners: config.motion.corners(),
+        robots_share_cells: config.motion.robots_share_cells,
+        own_sensing: None,
     };
     let paper = Config {
         strategy: StrategyKind::TangJarvis,

@@ -82,6 +82,8 @@ pub fn run(args: Args) -> Result<()> {
         positions: &positions,
         ids: &TeamView::identity(positions.len()),
         corners: config.motion.corners(),
+        robots_share_cells: config.motion.robots_share_cells,
+        own_sensing: None,
     };
     let mut planner = strategy::from_config(&config);
     let mut plans = vec![Plan::default(); positions.len()];

@@ -275,6 +275,10 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
         c.strategy,
     );
     match r.reason {
+        None if r.stop == Some("coverage") => println!(
+            "complete after {} steps (stop_coverage = {} of R and B reached; {} of {} cells still unknown)",
+            r.steps, c.schedule.stop_coverage, r.goal_unknown, r.goal_cells
+        ),
         None => println!("complete after {} steps", r.steps),
         Some(reason) => println!(
             "INCOMPLETE after {} steps ({reason}): {} of {} cells to explore still unknown",

@@ -420,6 +420,26 @@ fn bad_options_are_rejected() {
             "expected `in-range` or `global`",
         ),
         ("comm_line_of_sight=maybe", "comm_line_of_sight"),
+        // Explore-Bench's options.
+        ("motion=6", "motion = 6: \"6\": expected \"8\" or \"4\""),
+        ("motion=diagonal", "expected \"8\" or \"4\""),
+        ("sensor_shape=round", "expected `disc` or `square`"),
+        (
+            "stop_coverage=0",
+            "stop_coverage = 0: expected a share of R and B in (0, 1]",
+        ),
+        ("stop_coverage=1.5", "stop_coverage = 1.5: expected a share"),
+        (
+            "mmpf_attract=0",
+            "mmpf_attract = 0: expected a finite number > 0",
+        ),
+        (
+            "mmpf_cluster_distance=0",
+            "mmpf_cluster_distance = 0: expected a whole number of cells from 1 to 1000",
+        ),
+        ("mmpf_max_iterations=0", "mmpf_max_iterations = 0"),
+        ("mmpf_revisit_penalty=-2", "mmpf_revisit_penalty = -2"),
+        ("robots_share_cells=yes", "robots_share_cells = yes"),
     ] {
         rejects(&["run", "--set", set], needle);
     }

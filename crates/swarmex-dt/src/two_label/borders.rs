@@ -6,6 +6,7 @@ use super::kept::KeptSource;
 use super::phase1::Run;
 use super::phase2::SecondDistances;
 use super::ties::{TieSpread, TieStore};
+use crate::mask::diagonal_rule;
 use crate::sweep::{choose, join, with_wide_vectors, Visit, CLOSED_MARK};
 use crate::{DIAG, NE, NW, OPEN, SE, SW, UNIT, WALL};
 
@@ -25,7 +26,7 @@ impl SecondDistances {
         kept: &mut [T],
     ) {
         let (mask, levels) = (run.mask, &mut *run.levels);
-        let corner_cutting = mask.corners().may_cut();
+        let rule = diagonal_rule(mask.corners());
         let (cells, stride, len) = (mask.bytes(), mask.stride(), mask.len());
         // Phase 2's starting distances: unreached (`u64::MAX`) in a region, as if every reached open
         // cell had a single nearest source (the cells where several tie are closed below), else
@@ -58,7 +59,7 @@ impl SecondDistances {
         scan_boundary(kept, stride, differs, &mut self.flags, |c| {
             for &(off, cost, a, b) in &forward {
                 let n = c + off;
-                if !passes(cells, c, (cost, a, b), corner_cutting) || !differs(kept[c], kept[n]) {
+                if !passes(cells, c, (cost, a, b), rule) || !differs(kept[c], kept[n]) {
                     continue;
                 }
                 let (dc, dn) = (store.dist(c), store.dist(n));
@@ -95,10 +96,10 @@ impl SecondDistances {
         }
         // Every neighbour still open has a single nearest source, so not the tied cell's set: a seed.
         let corners = mask.diagonals();
-        let cut = if corner_cutting { NW | NE | SW | SE } else { 0 };
+        let (cut, keep) = rule;
         for &x in &self.tied {
             let x = x as usize;
-            let (dx, allowed) = (store.dist(x), corners[x] | cut);
+            let (dx, allowed) = (store.dist(x), (corners[x] | cut) & keep);
             for (y, cost, legal) in neighbours(x, stride, allowed) {
                 seeds.offer(y, (dx + cost) | (!legal as u64).wrapping_neg());
             }
@@ -126,12 +127,19 @@ fn forward(stride: usize) -> [Forward; 4] {
 }
 
 /// Whether the corner rule lets cell `c` of the mask bytes `cells` step to a forward neighbour whose
-/// step costs `cost` and whose side cells lie `a` and `b` away (see [`Forward`]).
+/// step costs `cost` and whose side cells lie `a` and `b` away (see [`Forward`]), under the corner rule
+/// `(cut, keep)` ([`diagonal_rule`]).
 #[inline(always)]
-fn passes(cells: &[u8], c: usize, (cost, a, b): (u64, usize, usize), corner_cutting: bool) -> bool {
+fn passes(
+    cells: &[u8],
+    c: usize,
+    (cost, a, b): (u64, usize, usize),
+    (cut, keep): (u8, u8),
+) -> bool {
     cost == UNIT
-        || corner_cutting
-        || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL)
+        || (keep != 0
+            && (cut != 0
+                || (cells[c.wrapping_add(a)] != WALL) & (cells[c.wrapping_add(b)] != WALL)))
 }
 
 /// The eight neighbours of interior cell `c` of a mask with `stride`, each with the step's cost and

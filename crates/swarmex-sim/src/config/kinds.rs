@@ -54,11 +54,15 @@ pub enum StrategyKind {
     PotentialField,
     /// A seeded random legal move each step: the lower bound.
     RandomWalk,
+    /// Explore-Bench's multi-robot potential field: frontier clusters pull by size over path distance.
+    Mmpf,
+    /// Explore-Bench's cost method: the nearest frontier-cluster centre by 4-connected search.
+    EbenchCost,
 }
 
 impl StrategyKind {
     /// Every strategy, in the order `compare` lists them.
-    pub const ALL: [StrategyKind; 8] = [
+    pub const ALL: [StrategyKind; 10] = [
         StrategyKind::TangJarvis,
         StrategyKind::NearestFrontier,
         StrategyKind::Minpos,
@@ -67,6 +71,8 @@ impl StrategyKind {
         StrategyKind::VoronoiFrontier,
         StrategyKind::PotentialField,
         StrategyKind::RandomWalk,
+        StrategyKind::Mmpf,
+        StrategyKind::EbenchCost,
     ];
 
     /// Returns the strategy's command-line name (`tang-jarvis`, ...).
@@ -80,6 +86,8 @@ impl StrategyKind {
             StrategyKind::VoronoiFrontier => "voronoi-frontier",
             StrategyKind::PotentialField => "potential-field",
             StrategyKind::RandomWalk => "random-walk",
+            StrategyKind::Mmpf => "mmpf",
+            StrategyKind::EbenchCost => "ebench-cost",
         }
     }
 }
@@ -188,4 +196,71 @@ pub enum SharePositions {
     InRange,
     /// Every robot learns every working robot's cell every step (a tracking system).
     Global,
+}
+
+/// Which neighbours a robot may move to, and which the distance transforms and paths step between.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Connectivity {
+    /// The eight neighbours, diagonals at cost sqrt(2) (`"8"`, the default).
+    #[default]
+    Eight,
+    /// The four orthogonal neighbours (`"4"`, Explore-Bench's grid).
+    Four,
+}
+
+impl Connectivity {
+    /// Returns true for the default, 8-connected moves.
+    pub fn is_eight(&self) -> bool {
+        *self == Connectivity::Eight
+    }
+}
+
+impl Serialize for Connectivity {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(match self {
+            Connectivity::Eight => "8",
+            Connectivity::Four => "4",
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for Connectivity {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        const EXPECTED: &str = "\"8\" or \"4\"";
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Connectivity;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(EXPECTED)
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Connectivity, E> {
+                self.visit_str(&v.to_string())
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Connectivity, E> {
+                self.visit_str(&v.to_string())
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Connectivity, E> {
+                Err(E::custom(format!("{v}: expected {EXPECTED}")))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Connectivity, E> {
+                match v.trim() {
+                    "8" => Ok(Connectivity::Eight),
+                    "4" => Ok(Connectivity::Four),
+                    other => Err(E::custom(format!("{other:?}: expected {EXPECTED}"))),
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// The shape of the range sensor's window (SPEC 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SensorShape {
+    /// Every cell within Euclidean range (the default).
+    #[default]
+    Disc,
+    /// Every cell within Chebyshev range: the square window Explore-Bench scans.
+    Square,
 }

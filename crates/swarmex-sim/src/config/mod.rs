@@ -25,12 +25,13 @@ mod sections;
 
 pub use failures::{Failure, FailureList};
 pub use kinds::{
-    Criterion, Hops, Kernel, Selection, SharePositions, StartMode, StrategyKind, WaterRule,
+    Connectivity, Criterion, Hops, Kernel, Selection, SensorShape, SharePositions, StartMode,
+    StrategyKind, WaterRule,
 };
 pub use length::{Cells, Length, LengthIn};
 pub use sections::{
-    CommConfig, FailureConfig, MapReading, MotionConfig, PotentialFieldConfig, ScheduleConfig,
-    SensorConfig, StartConfig, StrategyParams, TangJarvisConfig,
+    CommConfig, FailureConfig, MapReading, MmpfConfig, MotionConfig, PotentialFieldConfig,
+    ScheduleConfig, SensorConfig, StartConfig, StrategyParams, TangJarvisConfig,
 };
 
 use serde::{Deserialize, Serialize};
@@ -59,7 +60,8 @@ pub struct Config<L = Length> {
     /// Default (absent): `seed`.
     pub start_seed: Option<u64>,
     /// The exploration strategy: `tang-jarvis`, `nearest-frontier`, `minpos`, `burgard`, `hungarian`,
-    /// `voronoi-frontier`, `potential-field` or `random-walk`. Default `tang-jarvis`.
+    /// `voronoi-frontier`, `potential-field`, `random-walk`, `mmpf` or `ebench-cost`. Default
+    /// `tang-jarvis`.
     pub strategy: StrategyKind,
     /// The competitor strategies' parameters.
     #[serde(flatten)]
@@ -128,13 +130,20 @@ pub const KEYS: &[&str] = &[
     "pf_obstacle_gain",
     "pf_robot_gain",
     "pf_memory",
+    "mmpf_cluster_distance",
+    "mmpf_attract",
+    "mmpf_revisit_penalty",
+    "mmpf_max_iterations",
     "sensor_range",
     "line_of_sight",
+    "sensor_shape",
+    "motion",
     "corner_cutting",
     "move_cost",
     "stay_cost",
     "congestion",
     "congestion_distance",
+    "robots_share_cells",
     "criterion",
     "selection",
     "tie_epsilon",
@@ -142,6 +151,7 @@ pub const KEYS: &[&str] = &[
     "replan_every",
     "max_steps",
     "stall_steps",
+    "stop_coverage",
     "start",
     "cluster_radius",
     "starts",
@@ -351,9 +361,30 @@ impl Config {
             ("move_cost", motion.move_cost),
             ("stay_cost", motion.stay_cost),
             ("tie_epsilon", self.tang_jarvis.tie_epsilon),
+            ("mmpf_attract", self.strategies.mmpf.attract),
+            ("mmpf_revisit_penalty", self.strategies.mmpf.revisit_penalty),
         ] {
             check(finite_nonneg(number), key, number, "a finite number >= 0")?;
         }
+        let mmpf = &self.strategies.mmpf;
+        check(
+            mmpf.attract > 0.0,
+            "mmpf_attract",
+            mmpf.attract,
+            "a finite number > 0",
+        )?;
+        check(
+            (1..=1000).contains(&mmpf.cluster_distance),
+            "mmpf_cluster_distance",
+            mmpf.cluster_distance,
+            "a whole number of cells from 1 to 1000",
+        )?;
+        check(
+            (1..=10_000_000).contains(&mmpf.max_iterations),
+            "mmpf_max_iterations",
+            mmpf.max_iterations,
+            "a whole number from 1 to 10000000",
+        )?;
         check(
             reading.downsample >= 1,
             "downsample",
@@ -396,6 +427,12 @@ impl Config {
             "at least 1",
         )?;
         check(schedule.max_steps != Some(0), "max_steps", 0, "at least 1")?;
+        check(
+            schedule.stop_coverage > 0.0 && schedule.stop_coverage <= 1.0,
+            "stop_coverage",
+            schedule.stop_coverage,
+            "a share of R and B in (0, 1]",
+        )?;
         check(
             schedule.stall_steps != Some(0),
             "stall_steps",
@@ -480,10 +517,12 @@ impl Config {
                     robot_gain: pf.robot_gain,
                     memory: pf.memory,
                 },
+                mmpf: self.strategies.mmpf.clone(),
             },
             sensor: SensorConfig {
                 range: convert("sensor_range", self.sensor.range)?,
                 line_of_sight: self.sensor.line_of_sight,
+                sensor_shape: self.sensor.sensor_shape,
             },
             motion: self.motion.clone(),
             tang_jarvis: self.tang_jarvis,
@@ -491,6 +530,7 @@ impl Config {
                 replan_every: schedule.replan_every,
                 max_steps: Some(schedule.max_steps.unwrap_or(20 * cells as u64)),
                 stall_steps: Some(schedule.stall_steps.unwrap_or(2 * cells as u64)),
+                stop_coverage: schedule.stop_coverage,
             },
             start: StartConfig {
                 mode: self.start.mode,

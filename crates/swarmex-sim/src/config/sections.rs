@@ -2,8 +2,8 @@
 //! keys (see [`super::KEYS`]): a section is how the code groups options, not how users name them.
 
 use super::{
-    Criterion, FailureList, Hops, Kernel, Length, LengthIn, Selection, SharePositions, StartMode,
-    WaterRule,
+    Connectivity, Criterion, FailureList, Hops, Kernel, Length, LengthIn, Selection, SensorShape,
+    SharePositions, StartMode, WaterRule,
 };
 use serde::{Deserialize, Serialize};
 use swarmex_grid::Corners;
@@ -96,6 +96,56 @@ pub struct StrategyParams<L = Length> {
     /// `potential-field`'s parameters.
     #[serde(flatten)]
     pub potential_field: PotentialFieldConfig<L>,
+    /// `mmpf`'s and `ebench-cost`'s parameters (Explore-Bench's).
+    #[serde(flatten)]
+    pub mmpf: MmpfConfig,
+}
+
+/// The parameters of Explore-Bench's planners, `mmpf` and `ebench-cost`, with its defaults. Written only
+/// where they differ from those, so configurations that do not use them read and write as before.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MmpfConfig {
+    /// Two frontier cells closer than this (Manhattan) join one cluster. Default 3.
+    #[serde(rename = "mmpf_cluster_distance", skip_serializing_if = "is_three")]
+    pub cluster_distance: u32,
+    /// The attraction gain of a cluster: its pull on a cell is `gain x size / distance`. Default 1.
+    #[serde(rename = "mmpf_attract", skip_serializing_if = "is_one")]
+    pub attract: f64,
+    /// The penalty on a cell the robot's descent has already passed, per pass, times the number of
+    /// times the descent was stuck plus one. Default 5.
+    #[serde(rename = "mmpf_revisit_penalty", skip_serializing_if = "is_five")]
+    pub revisit_penalty: f64,
+    /// The longest descent, in iterations. Default 3000.
+    #[serde(rename = "mmpf_max_iterations", skip_serializing_if = "is_3000")]
+    pub max_iterations: u32,
+}
+
+impl Default for MmpfConfig {
+    fn default() -> Self {
+        MmpfConfig {
+            cluster_distance: 3,
+            attract: 1.0,
+            revisit_penalty: 5.0,
+            max_iterations: 3000,
+        }
+    }
+}
+
+fn is_three(v: &u32) -> bool {
+    *v == 3
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
+}
+
+fn is_five(v: &f64) -> bool {
+    *v == 5.0
+}
+
+fn is_3000(v: &u32) -> bool {
+    *v == 3000
 }
 
 /// The parameters of the `potential-field` strategy.
@@ -126,12 +176,24 @@ pub struct SensorConfig<L = Length> {
     pub range: L,
     /// Whether ground-truth obstacles block the sensor (Bresenham line). Default true.
     pub line_of_sight: bool,
+    /// The window the sensor covers: `disc` (Euclidean range) or `square` (Chebyshev range,
+    /// Explore-Bench's scan). Default `disc`.
+    #[serde(skip_serializing_if = "is_disc")]
+    pub sensor_shape: SensorShape,
+}
+
+fn is_disc(s: &SensorShape) -> bool {
+    *s == SensorShape::Disc
 }
 
 /// Moves, their costs, and congestion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct MotionConfig {
+    /// `"8"`: moves, distance transforms and paths to the eight neighbours; `"4"`: to the four
+    /// orthogonal ones (Explore-Bench's grid). Default `"8"`.
+    #[serde(skip_serializing_if = "Connectivity::is_eight")]
+    pub motion: Connectivity,
     /// Whether a diagonal move may pass an obstacle at its corner. Default false (the MovingAI rule).
     pub corner_cutting: bool,
     /// Energy a robot pays for a step in which it moves (diagonal or not). Default 1.0.
@@ -142,12 +204,19 @@ pub struct MotionConfig {
     pub congestion: bool,
     /// Chebyshev distance at or below which two robots are too close. Default 1.
     pub congestion_distance: u32,
+    /// Whether robots may stand in one cell and pass through each other (Explore-Bench's robots do):
+    /// no conflicts between moves, and no robot's cell closed to the others' paths. Default false.
+    #[serde(skip_serializing_if = "is_false")]
+    pub robots_share_cells: bool,
 }
 
 impl MotionConfig {
-    /// The corner rule robots move by, from `corner_cutting`.
+    /// The corner rule robots move by, from `motion` and `corner_cutting`.
     pub fn corners(&self) -> Corners {
-        Corners::cutting(self.corner_cutting)
+        match self.motion {
+            Connectivity::Four => Corners::NoDiagonals,
+            Connectivity::Eight => Corners::cutting(self.corner_cutting),
+        }
     }
 }
 
@@ -176,6 +245,13 @@ pub struct ScheduleConfig {
     pub max_steps: Option<u64>,
     /// The run ends incomplete when no robot moved for this many steps. Default (absent) 2 * W * H.
     pub stall_steps: Option<u64>,
+    /// The run ends, complete, once this share of R and B is known. Default 1 (all of it, SPEC 8).
+    #[serde(skip_serializing_if = "is_all")]
+    pub stop_coverage: f64,
+}
+
+fn is_all(v: &f64) -> bool {
+    *v == 1.0
 }
 
 /// Where the robots start.
@@ -244,6 +320,7 @@ impl<L: LengthIn> Default for StrategyParams<L> {
             min_frontier_size: 1,
             burgard_beta: 1.0,
             potential_field: PotentialFieldConfig::default(),
+            mmpf: MmpfConfig::default(),
         }
     }
 }
@@ -264,6 +341,7 @@ impl<L: LengthIn> Default for SensorConfig<L> {
         SensorConfig {
             range: L::cells(5.0),
             line_of_sight: true,
+            sensor_shape: SensorShape::Disc,
         }
     }
 }
@@ -271,11 +349,13 @@ impl<L: LengthIn> Default for SensorConfig<L> {
 impl Default for MotionConfig {
     fn default() -> Self {
         MotionConfig {
+            motion: Connectivity::Eight,
             corner_cutting: false,
             move_cost: 1.0,
             stay_cost: 0.3,
             congestion: true,
             congestion_distance: 1,
+            robots_share_cells: false,
         }
     }
 }
@@ -297,6 +377,7 @@ impl Default for ScheduleConfig {
             replan_every: 1,
             max_steps: None,
             stall_steps: None,
+            stop_coverage: 1.0,
         }
     }
 }

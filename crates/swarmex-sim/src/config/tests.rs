@@ -37,6 +37,17 @@ fn keys_match_the_sections_in_order() {
         failure_rate: 0.5,
         failure_detection: false,
     };
+    // So are Explore-Bench's options.
+    full.strategies.mmpf = MmpfConfig {
+        cluster_distance: 4,
+        attract: 2.0,
+        revisit_penalty: 1.0,
+        max_iterations: 10,
+    };
+    full.sensor.sensor_shape = SensorShape::Square;
+    full.motion.motion = Connectivity::Four;
+    full.motion.robots_share_cells = true;
+    full.schedule.stop_coverage = 0.98;
     let json = serde_json::to_value(&full).unwrap();
     let names: Vec<&str> = json
         .as_object()

@@ -7,9 +7,12 @@
 //! robots; assignment and auction methods use the joint view. Each strategy owns its scratch buffers.
 
 mod burgard;
+mod ebench;
+mod ebench_cost;
 mod frontier;
 mod hungarian;
 mod minpos;
+mod mmpf;
 mod nearest_frontier;
 mod potential_field;
 mod random_walk;
@@ -17,14 +20,17 @@ mod tang_jarvis;
 mod voronoi;
 
 pub use burgard::Burgard;
+pub use ebench_cost::EbenchCost;
 pub use hungarian::Hungarian;
 pub use minpos::MinPos;
+pub use mmpf::Mmpf;
 pub use nearest_frontier::NearestFrontier;
 pub use potential_field::{PotentialField, PotentialFieldParams};
 pub use random_walk::RandomWalk;
 pub use tang_jarvis::{explain, Explanation, TangJarvis};
 pub use voronoi::VoronoiFrontier;
 
+use crate::comm::OwnMaps;
 use crate::config::{RunConfig, StrategyKind};
 use rand::RngCore;
 use swarmex_dt::{Mask, Node};
@@ -47,6 +53,34 @@ pub struct TeamView<'a> {
     pub ids: &'a [usize],
     /// The corner rule robots move by.
     pub corners: Corners,
+    /// Whether robots may share cells (`robots_share_cells`): then no robot's cell is closed to the
+    /// others' distance transforms and paths.
+    pub robots_share_cells: bool,
+    /// The cells each robot sensed itself, when the run keeps them (Explore-Bench's per-robot maps).
+    pub own_sensing: Option<OwnSensing<'a>>,
+}
+
+/// The cells each robot sensed itself (not those it was told of), seen through a view whose map may be
+/// a window of the grid.
+#[derive(Clone, Copy, Debug)]
+pub struct OwnSensing<'a> {
+    /// Each robot's sensed cells, in grid cells.
+    pub maps: &'a OwnMaps,
+    /// The view's column 0 in the grid.
+    pub x0: usize,
+    /// The view's row 0 in the grid.
+    pub y0: usize,
+    /// The grid's width.
+    pub grid_width: usize,
+}
+
+impl OwnSensing<'_> {
+    /// Returns true when robot `id` (its number in the whole team) sensed cell `cell` of a view
+    /// `view_width` cells wide.
+    pub fn sensed(&self, id: usize, view_width: usize, cell: usize) -> bool {
+        let (x, y) = (cell % view_width + self.x0, cell / view_width + self.y0);
+        self.maps.knows(id, y * self.grid_width + x)
+    }
 }
 
 impl TeamView<'_> {
@@ -120,24 +154,37 @@ pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
             min_frontier_size: min,
         })),
         StrategyKind::RandomWalk => Box::new(RandomWalk::default()),
+        StrategyKind::Mmpf => Box::new(Mmpf::new(params.mmpf.clone())),
+        StrategyKind::EbenchCost => Box::new(EbenchCost::new(params.mmpf.cluster_distance)),
     }
+}
+
+/// Returns true when the run's strategy plans from the cells each robot sensed itself (`mmpf`, as
+/// Explore-Bench's does), so that the run must keep them whatever their size.
+pub fn needs_own_sensing(config: &RunConfig) -> bool {
+    config.strategy == StrategyKind::Mmpf
 }
 
 /// Returns how far beyond the cells a team knows its strategy looks, in cells, when it plans on a window
 /// of the grid (own maps and failures; see the simulator's planning by groups): 1 for the strategies
 /// that work on distance transforms and frontier cells; `None`, the whole grid, for `potential-field`,
-/// which remembers each robot's last cells from plan to plan.
+/// which remembers each robot's last cells from plan to plan, and for `mmpf`, whose descent may step
+/// onto any cell.
 pub fn view_margin(config: &RunConfig) -> Option<usize> {
     match config.strategy {
-        StrategyKind::PotentialField => None,
+        StrategyKind::PotentialField | StrategyKind::Mmpf => None,
         _ => Some(1),
     }
 }
 
-/// Builds `mask` from the view's shared map with every robot's cell blocked, and lists each robot's
-/// node in `robots`, robot 0 first: the map every strategy's DTs run on.
+/// Builds `mask` from the view's shared map with every robot's cell blocked (none when robots share
+/// cells), and lists each robot's node in `robots`, robot 0 first: the map every strategy's DTs run on.
 pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<Node>) {
     mask.build(view.known, view.corners);
     robots.clear();
-    robots.extend(view.positions.iter().map(|&r| mask.block(r)));
+    if view.robots_share_cells {
+        robots.extend(view.positions.iter().map(|&r| mask.node(r)));
+    } else {
+        robots.extend(view.positions.iter().map(|&r| mask.block(r)));
+    }
 }

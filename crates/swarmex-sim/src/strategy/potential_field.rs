@@ -257,6 +257,8 @@ mod tests {
             positions,
             ids: &TeamView::identity(positions.len()),
             corners: Corners::Round,
+            robots_share_cells: false,
+            own_sensing: None,
         };
         let mut plans = vec![Plan::default(); positions.len()];
         pf.plan(&view, &mut ChaCha8Rng::seed_from_u64(0), &mut plans);

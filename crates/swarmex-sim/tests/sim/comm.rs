@@ -250,6 +250,8 @@ fn detection_decides_whether_the_others_plan_around_a_failed_robot() {
                     positions,
                     ids: &[0, 1],
                     corners,
+                    robots_share_cells: false,
+                    own_sensing: None,
                 },
                 &mut ChaCha8Rng::seed_from_u64(0),
                 &mut plans,

@@ -24,6 +24,8 @@ fn the_planner_takes_the_largest_gap_that_explain_finds() {
                     positions: &w.positions,
                     ids: &TeamView::identity(w.positions.len()),
                     corners: config.motion.corners(),
+                    robots_share_cells: config.motion.robots_share_cells,
+                    own_sensing: None,
                 };
                 let mut plans = vec![Plan::default(); robots];
                 planner.plan(&view, &mut rng_for(0, Stream::Strategy), &mut plans);

@@ -20,7 +20,12 @@ fn check_step(before: &World, after: &World, config: &Config) {
             fx.abs_diff(tx) <= 1 && fy.abs_diff(ty) <= 1,
             "robot {i} jumped"
         );
-        if fx != tx && fy != ty && !config.motion.corner_cutting {
+        let diagonal = fx != tx && fy != ty;
+        assert!(
+            !diagonal || config.motion.motion == swarmex_sim::config::Connectivity::Eight,
+            "robot {i} moved diagonally on a 4-connected grid"
+        );
+        if diagonal && !config.motion.corner_cutting {
             assert_eq!(
                 truth[truth.index(tx, fy)],
                 Terrain::Free,
@@ -32,7 +37,7 @@ fn check_step(before: &World, after: &World, config: &Config) {
                 "robot {i} cut a corner"
             );
         }
-        for j in 0..i {
+        for j in (0..i).filter(|_| !config.motion.robots_share_cells) {
             assert_ne!(to, after.positions[j], "robots {i} and {j} share a cell");
             let swapped = to == before.positions[j] && after.positions[j] == from;
             assert!(!swapped, "robots {i} and {j} swapped");
@@ -124,6 +129,18 @@ fn run_checked(env: PaperEnv, config: &Config) -> swarmex_sim::Report {
         "every known cell was sensed by someone"
     );
     assert!((0.0..=1.0).contains(&report.overlap));
+    // Each robot's own sensing: within the goal, and together every known cell.
+    if let Some(own) = &c.own {
+        for r in &report.robots {
+            assert!((0.0..=1.0).contains(&r.explored.unwrap()));
+        }
+        let w = sim.world();
+        for cell in 0..w.truth.len() {
+            let by_someone = (0..report.robots.len()).any(|r| own.knows(r, cell));
+            assert_eq!(by_someone, !w.known[cell].is_unknown(), "cell {cell}");
+        }
+        assert!(report.balance.unwrap() >= 0.0);
+    }
     if report.robots.len() == 1 {
         assert_eq!(report.overlap, 0.0);
     }
@@ -165,6 +182,13 @@ fn other_options_keep_the_invariants() {
         config(&[("criterion", "time"), ("selection", "nearest-own")]),
         config(&[("replan_every", "4"), ("congestion_distance", "2")]),
         config(&[("line_of_sight", "false"), ("sensor_range", "2.5")]),
+        config(&[("motion", "4")]),
+        config(&[("robots_share_cells", "true"), ("congestion", "false")]),
+        config(&[
+            ("sensor_shape", "square"),
+            ("motion", "4"),
+            ("strategy", "minpos"),
+        ]),
     ];
     for (k, base) in variants.into_iter().enumerate() {
         for env in PaperEnv::ALL {

@@ -69,6 +69,8 @@ fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -
         positions,
         ids: &TeamView::identity(positions.len()),
         corners: Corners::Round,
+        robots_share_cells: false,
+        own_sensing: None,
     };
     let mut plans = vec![Plan::default(); positions.len()];
     let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);

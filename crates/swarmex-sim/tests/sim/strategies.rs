@@ -91,6 +91,8 @@ fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option
         positions: &positions,
         ids: &TeamView::identity(positions.len()),
         corners: Corners::Round,
+        robots_share_cells: false,
+        own_sensing: None,
     };
     let settings = config(kind, robots.len())
         .resolve(known.len(), None)

@@ -92,7 +92,14 @@ impl Strategy for TangJarvis {
     }
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
-        team_mask(view, &mut self.mask, &mut self.robots);
+        // SPEC 5's maps close every other robot's cell, even when robots may share cells: the two-label
+        // kernels are defined so. Which cells are candidates does not change by it: a shortest path
+        // from one robot through another's cell makes the cells beyond nearer to that other robot.
+        let closed = TeamView {
+            robots_share_cells: false,
+            ..*view
+        };
+        team_mask(&closed, &mut self.mask, &mut self.robots);
         let n = self.robots.len();
         // A lone robot owns every cell it can reach (O = +infinity), so all its gaps tie at infinity and
         // both selections take the nearest reachable unknown cell, smallest S then smallest index: a sweep

@@ -1,0 +1,141 @@
+//! `ebench-cost`: Explore-Bench's cost-based planner (efc-robot/Explore-Bench, `GridEnv.py`,
+//! `get_goal_for_cost` and `step_for_cost`): every robot to the nearest frontier-cluster centre.
+//!
+//! Rule, for each robot, every step:
+//! 1. Find the frontier clusters of the map with their centres (see the `ebench` module).
+//! 2. For each cluster, its goal cell is the first known free cell of the 3 x 3 block around its centre,
+//!    in row-major order; a cluster with none is left out.
+//! 3. The robot takes the goal cell of least breadth-first distance from it over known free cells (four
+//!    neighbours), the first cluster's on a tie, and a shortest path there under the run's motion rule.
+//!    A goal on its own cell means it stays; so does a robot with no goal.
+//!
+//! Parameter: `mmpf_cluster_distance` (3), shared with `mmpf`.
+//!
+//! Where swarmex differs, and why: Explore-Bench gives a free cell its search does not reach the
+//! distance 0, so that an unreachable goal would win; here such a goal is left out. The robots move by
+//! swarmex's rules (SPEC 2, 6), as for `mmpf`.
+
+use super::ebench::{Clusters, FreeBfs};
+use super::frontier::Fields;
+use super::{Plan, Strategy, TeamView};
+use rand::RngCore;
+use swarmex_grid::{Grid, Knowledge};
+
+/// Explore-Bench's cost-based planner.
+pub struct EbenchCost {
+    cluster_distance: u32,
+    clusters: Clusters,
+    goals: Vec<usize>,
+    bfs: FreeBfs,
+    fields: Fields,
+}
+
+impl EbenchCost {
+    /// Returns the strategy, joining frontier cells closer than `cluster_distance` (Manhattan).
+    pub fn new(cluster_distance: u32) -> Self {
+        EbenchCost {
+            cluster_distance,
+            clusters: Clusters::default(),
+            goals: Vec::new(),
+            bfs: FreeBfs::default(),
+            fields: Fields::default(),
+        }
+    }
+
+    /// Lists each cluster's goal cell, in cluster order.
+    fn find_goals(&mut self, known: &Grid<Knowledge>) {
+        self.clusters.find(known, self.cluster_distance);
+        self.goals.clear();
+        for cluster in &self.clusters.clusters {
+            let (x, y) = known.xy(cluster.centre);
+            let first_free = (-1..=1)
+                .flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)))
+                .find_map(|(dx, dy)| {
+                    known
+                        .checked_index(x as isize + dx, y as isize + dy)
+                        .filter(|&c| known[c] == Knowledge::Free)
+                });
+            self.goals.extend(first_free);
+        }
+    }
+
+    /// Returns the goal of the robot at `from`: the nearest cluster goal by breadth-first distance, the
+    /// first on a tie, or `None` when it reaches none.
+    fn goal_from(&mut self, known: &Grid<Knowledge>, from: usize) -> Option<usize> {
+        self.bfs
+            .run(known, from, |c| known[c] == Knowledge::Free, |_, _| {});
+        let bfs = &self.bfs;
+        let mut best: Option<(u32, usize)> = None;
+        for &g in &self.goals {
+            if let Some(d) = bfs.distance(g) {
+                if best.is_none_or(|b| d < b.0) {
+                    best = Some((d, g));
+                }
+            }
+        }
+        best.map(|b| b.1)
+    }
+}
+
+impl Strategy for EbenchCost {
+    fn name(&self) -> &'static str {
+        "ebench-cost"
+    }
+
+    fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
+        let known = view.known;
+        self.find_goals(known);
+        self.fields.mask_only(view);
+        for (i, plan) in plans.iter_mut().enumerate() {
+            let from = view.positions[i];
+            match self.goal_from(known, from) {
+                Some(goal) if goal == from => plan.stay(false),
+                Some(goal) => match self.fields.nearest_until(i, |c| c == goal) {
+                    Some(_) => self.fields.head_for(i, goal, plan),
+                    None => plan.stay(true),
+                },
+                None => plan.stay(true),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::strategy::ebench::snapshot;
+
+    /// The map of `mmpf`'s test of a larger cluster: a cluster of one at (0, 1) and one of three, centred
+    /// on (10, 2), at the ends of a corridor.
+    fn two_ends() -> Grid<Knowledge> {
+        snapshot("###########\n?.........?\n#######...?\n#######...?\n###########\n")
+    }
+
+    #[test]
+    fn the_nearest_centre_wins_and_a_tie_goes_to_the_first_cluster() {
+        let known = two_ends();
+        let mut cost = EbenchCost::new(3);
+        cost.find_goals(&known);
+        // The large cluster is found first (it holds the last frontier cell); its goal is the first free
+        // cell around (10, 2) in row-major order, (9, 1); the small one's is (1, 1).
+        let goals: Vec<(usize, usize)> = cost.goals.iter().map(|&g| known.xy(g)).collect();
+        assert_eq!(goals, [(9, 1), (1, 1)]);
+        // From (4, 1): 3 steps left against 5 right. From (5, 1): 4 and 4, a tie: the first cluster's.
+        let at = |cost: &mut EbenchCost, x| cost.goal_from(&known, known.index(x, 1));
+        assert_eq!(at(&mut cost, 4).map(|g| known.xy(g)), Some((1, 1)));
+        assert_eq!(at(&mut cost, 5).map(|g| known.xy(g)), Some((9, 1)));
+        // Size does not matter to it: from (6, 1) the small cluster is 5 away, the large one 3.
+        assert_eq!(at(&mut cost, 6).map(|g| known.xy(g)), Some((9, 1)));
+    }
+
+    #[test]
+    fn a_goal_it_cannot_reach_is_left_out() {
+        // The right room is cut off by a wall: its cluster's goal is unreachable, so the left one wins.
+        let known = snapshot("#######\n?..#..?\n#######\n");
+        let mut cost = EbenchCost::new(3);
+        cost.find_goals(&known);
+        assert_eq!(cost.goals.len(), 2);
+        let goal = cost.goal_from(&known, known.index(2, 1));
+        assert_eq!(goal.map(|g| known.xy(g)), Some((1, 1)));
+    }
+}
