@@ -287,6 +287,14 @@ pub struct Experiment {
 }
 
 /// The configuration keys of own maps, links and failures.
+/// The keys of Explore-Bench's model options (its planners' parameters start `mmpf_`).
+const EBENCH_KEYS: [&str; 4] = [
+    "stop_coverage",
+    "motion",
+    "sensor_shape",
+    "robots_share_cells",
+];
+
 const COMM_KEYS: [&str; 7] = [
     "comm_range",
     "comm_line_of_sight",
@@ -562,6 +570,24 @@ impl Experiment {
                 .sweeps
                 .iter()
                 .any(|s| COMM_KEYS.contains(&s.key.as_str()))
+    }
+
+    /// Returns true when it uses Explore-Bench's options or planners: the base configuration sets one of
+    /// its keys, a sweep does, or a strategy is `mmpf` or `ebench-cost`. `runs.csv` and `summary.csv`
+    /// then have the columns of its per-robot metrics ([`crate::record::BALANCE_COLUMNS`]).
+    pub fn tracks_balance(&self) -> bool {
+        let b = &self.base;
+        self.strategies
+            .iter()
+            .any(|s| matches!(s, StrategyKind::Mmpf | StrategyKind::EbenchCost))
+            || b.schedule.stop_coverage < 1.0
+            || b.sensor.sensor_shape != swarmex_sim::config::SensorShape::Disc
+            || b.motion.motion != swarmex_sim::config::Connectivity::Eight
+            || b.motion.robots_share_cells
+            || self
+                .sweeps
+                .iter()
+                .any(|s| EBENCH_KEYS.contains(&s.key.as_str()) || s.key.starts_with("mmpf_"))
     }
 
     /// Returns the number of runs: maps x strategies x sweep values x team sizes x trials.

@@ -404,6 +404,7 @@ mod tests {
             t90: None,
             overlap: None,
             comm: None,
+            balance: None,
         }
     }
 

@@ -263,6 +263,7 @@ mod tests {
                 t90: None,
                 overlap: None,
                 comm: None,
+                balance: None,
             })
             .collect()
     }

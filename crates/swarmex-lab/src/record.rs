@@ -36,6 +36,54 @@ pub const COMM_COLUMNS: [&str; 6] = [
     "all_know_step",
 ];
 
+/// The columns `runs.csv` adds, after those of own maps, for an experiment that uses Explore-Bench's
+/// options or planners ([`Experiment::tracks_balance`]): the mean of the robots' explored shares (of R
+/// and B, each robot's own sensing) and their spread, Explore-Bench's balance metric.
+pub const BALANCE_COLUMNS: [&str; 2] = ["explored_mean", "explored_std"];
+
+/// What Explore-Bench's metrics add to a run's row ([`BALANCE_COLUMNS`]); empty where the run did not
+/// keep each robot's sensed cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BalanceColumns {
+    /// The mean over robots of the share of R and B each sensed itself.
+    pub explored_mean: Option<f64>,
+    /// Their population standard deviation (the report's `balance`).
+    pub explored_std: Option<f64>,
+}
+
+impl BalanceColumns {
+    /// Returns the columns of a run's report.
+    pub fn of(report: &Report) -> Self {
+        let shares: Vec<f64> = report.robots.iter().filter_map(|r| r.explored).collect();
+        BalanceColumns {
+            explored_mean: (!shares.is_empty())
+                .then(|| shares.iter().sum::<f64>() / shares.len() as f64),
+            explored_std: report.balance,
+        }
+    }
+
+    fn fields(&self) -> Vec<String> {
+        let text = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        vec![text(self.explored_mean), text(self.explored_std)]
+    }
+
+    fn from_fields(fields: &[&str]) -> Result<Self, String> {
+        let num = |i: usize| -> Result<Option<f64>, String> {
+            if fields[i].is_empty() {
+                return Ok(None);
+            }
+            fields[i]
+                .parse()
+                .map(Some)
+                .map_err(|_| format!("{}: {:?} is not a number", BALANCE_COLUMNS[i], fields[i]))
+        };
+        Ok(BalanceColumns {
+            explored_mean: num(0)?,
+            explored_std: num(1)?,
+        })
+    }
+}
+
 /// What a run of own maps or failures adds to its row ([`COMM_COLUMNS`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CommColumns {
@@ -156,6 +204,8 @@ pub struct RunRecord {
     pub values: Vec<String>,
     /// Own maps and failures, for an experiment that tracks them.
     pub comm: Option<CommColumns>,
+    /// Explore-Bench's per-robot metrics, for an experiment that tracks them.
+    pub balance: Option<BalanceColumns>,
     /// Coverage over time (kept in `coverage.csv`, not `runs.csv`): entry p is the first step at which
     /// p% of R and B was known, up to the highest whole percent reached; empty when not recorded.
     pub percent_steps: Vec<u64>,
@@ -217,6 +267,9 @@ impl RunRecord {
             explored_cells: report.explored_cells,
             values: key.values,
             comm: experiment.tracks_comm().then(|| CommColumns::of(report)),
+            balance: experiment
+                .tracks_balance()
+                .then(|| BalanceColumns::of(report)),
             percent_steps: report.percent_steps.clone(),
         }
     }
@@ -257,13 +310,22 @@ impl RunRecord {
         if let Some(c) = &self.comm {
             out.extend(c.fields());
         }
+        if let Some(b) = &self.balance {
+            out.extend(b.fields());
+        }
         out
     }
 
-    /// Reads a row from its fields, or says which field is wrong; `comm` says whether the row has
-    /// [`COMM_COLUMNS`].
-    pub fn from_fields(fields: &[&str], sweeps: usize, comm: bool) -> Result<RunRecord, String> {
-        let extra = if comm { COMM_COLUMNS.len() } else { 0 };
+    /// Reads a row from its fields, or says which field is wrong; `comm` and `balance` say whether the
+    /// row has [`COMM_COLUMNS`] and [`BALANCE_COLUMNS`].
+    pub fn from_fields(
+        fields: &[&str],
+        sweeps: usize,
+        comm: bool,
+        balance: bool,
+    ) -> Result<RunRecord, String> {
+        let comm_len = if comm { COMM_COLUMNS.len() } else { 0 };
+        let extra = comm_len + if balance { BALANCE_COLUMNS.len() } else { 0 };
         if fields.len() != COLUMNS.len() + sweeps + extra {
             return Err(format!(
                 "expected {} fields, found {}",
@@ -310,6 +372,13 @@ impl RunRecord {
                 .collect(),
             comm: if comm {
                 Some(CommColumns::from_fields(&fields[COLUMNS.len() + sweeps..])?)
+            } else {
+                None
+            },
+            balance: if balance {
+                Some(BalanceColumns::from_fields(
+                    &fields[COLUMNS.len() + sweeps + comm_len..],
+                )?)
             } else {
                 None
             },
@@ -395,6 +464,12 @@ pub fn header(experiment: &Experiment) -> Vec<String> {
             COMM_COLUMNS
                 .iter()
                 .filter(|_| experiment.tracks_comm())
+                .map(|c| c.to_string()),
+        )
+        .chain(
+            BALANCE_COLUMNS
+                .iter()
+                .filter(|_| experiment.tracks_balance())
                 .map(|c| c.to_string()),
         )
         .collect()

@@ -292,12 +292,17 @@ pub fn read_runs(
     rows.into_iter()
         .map(|(line, fields)| {
             let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
-            RunRecord::from_fields(&fields, experiment.sweeps.len(), experiment.tracks_comm())
-                .map_err(|reason| StoreError::BadRow {
-                    path: path.into(),
-                    line,
-                    reason,
-                })
+            RunRecord::from_fields(
+                &fields,
+                experiment.sweeps.len(),
+                experiment.tracks_comm(),
+                experiment.tracks_balance(),
+            )
+            .map_err(|reason| StoreError::BadRow {
+                path: path.into(),
+                line,
+                reason,
+            })
         })
         .collect()
 }

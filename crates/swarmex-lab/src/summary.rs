@@ -43,6 +43,18 @@ pub struct SummaryRow {
     pub overlap: Option<Estimate>,
     /// Own maps and failures, over every run (complete or not), for an experiment that tracks them.
     pub comm: Option<CommSummary>,
+    /// Explore-Bench's per-robot metrics, over every run, for an experiment that tracks them.
+    pub balance: Option<BalanceSummary>,
+}
+
+/// The means of Explore-Bench's per-robot metrics over a row's runs
+/// ([`crate::record::BALANCE_COLUMNS`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BalanceSummary {
+    /// The robots' mean explored share.
+    pub explored_mean: Option<Estimate>,
+    /// The spread of their explored shares (balance).
+    pub explored_std: Option<Estimate>,
 }
 
 /// The means of the own-map and failure columns over a row's runs ([`crate::record::COMM_COLUMNS`]).
@@ -186,6 +198,19 @@ pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryR
                         all_know_step: all(&|c| c.all_know_step.map(|s| s as f64)),
                     }
                 }),
+                balance: experiment.tracks_balance().then(|| {
+                    let all = |f: &dyn Fn(&crate::record::BalanceColumns) -> Option<f64>| {
+                        let xs: Vec<f64> = runs
+                            .iter()
+                            .filter_map(|r| r.balance.as_ref().and_then(f))
+                            .collect();
+                        estimate(&xs)
+                    };
+                    BalanceSummary {
+                        explored_mean: all(&|b| b.explored_mean),
+                        explored_std: all(&|b| b.explored_std),
+                    }
+                }),
             });
             k = l;
         }
@@ -225,6 +250,9 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
              contact_ci95,goal_known_min_mean,goal_known_min_ci95,all_know_step_mean,all_know_step_ci95",
         );
     }
+    if experiment.tracks_balance() {
+        out.push_str(",explored_mean,explored_mean_ci95,explored_std,explored_std_ci95");
+    }
     out.push('\n');
     for r in rows {
         let mut fields = vec![r.environment.clone(), r.strategy.clone()];
@@ -254,6 +282,13 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
                 (comm.all_know_step, 2),
             ] {
                 let (m, c) = num(e, 1.0, digits);
+                fields.push(m);
+                fields.push(c);
+            }
+        }
+        if let Some(b) = &r.balance {
+            for e in [b.explored_mean, b.explored_std] {
+                let (m, c) = num(e, 1.0, 4);
                 fields.push(m);
                 fields.push(c);
             }
@@ -593,6 +628,7 @@ mod tests {
             t90: e(steps - 1.0),
             overlap: e(0.25),
             comm: None,
+            balance: None,
         }
     }
 
@@ -647,6 +683,7 @@ mod tests {
             explored_cells: 0,
             values: Vec::new(),
             comm: None,
+            balance: None,
             percent_steps,
         };
         // Run A reaches p% at step p (complete at 100); run B stops at 50% after step 50 and stays.

@@ -14,6 +14,10 @@ pub struct Args {
     /// Override the file's number of trials.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     trials: Option<u32>,
+    /// Read the experiment's map files (those given by a relative path) from this folder instead of
+    /// the experiment file's, e.g. a checkout of maps swarmex does not ship.
+    #[arg(long, value_name = "DIR")]
+    maps_from: Option<PathBuf>,
     #[command(flatten)]
     run: RunArgs,
 }
@@ -29,11 +33,18 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(t) = args.trials {
         experiment.trials = t as usize;
     }
-    let base = args
-        .experiment
-        .parent()
-        .map(PathBuf::from)
-        .unwrap_or_default();
+    let base = match &args.maps_from {
+        Some(dir) if !dir.is_dir() => return Err(bad(format!(
+            "--maps-from {}: not a folder (give the folder that holds the experiment's map files)",
+            dir.display()
+        ))),
+        Some(dir) => dir.clone(),
+        None => args
+            .experiment
+            .parent()
+            .map(PathBuf::from)
+            .unwrap_or_default(),
+    };
     let (dir, records) = study::run(&mut experiment, &base, Some(&args.experiment), &args.run)?;
     let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
