@@ -34,10 +34,12 @@ pub fn run(args: Args) -> Result<()> {
         experiment.trials = t as usize;
     }
     let base = match &args.maps_from {
-        Some(dir) if !dir.is_dir() => return Err(bad(format!(
+        Some(dir) if !dir.is_dir() => {
+            return Err(bad(format!(
             "--maps-from {}: not a folder (give the folder that holds the experiment's map files)",
             dir.display()
-        ))),
+        )))
+        }
         Some(dir) => dir.clone(),
         None => args
             .experiment

@@ -224,3 +224,55 @@ fn the_readmes_example_commands_run() {
     }
     assert!(ran >= 5, "{ran} commands ran");
 }
+
+#[test]
+fn the_explore_bench_table_is_its_recorded_summary() {
+    // Each cell of the table: the summary's mean steps, rounded, and its incomplete runs in brackets.
+    let results = root().join("docs/results/explore-bench");
+    let summary = read(&results.join("summary.csv"));
+    let mut lines = summary.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (env, strategy, robots) = (col("environment"), col("strategy"), col("robots"));
+    let (incomplete, steps) = (col("incomplete"), col("steps_mean"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let table = read(&results.join("table.md"));
+    let mut checked = 0;
+    let mut team = "";
+    let mut strategies: Vec<String> = Vec::new();
+    for line in table.lines() {
+        if let Some(rest) = line.strip_prefix("#### ") {
+            team = rest.split(' ').next().unwrap();
+            continue;
+        }
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        if line.starts_with("| map |") {
+            strategies = cells[1..].iter().map(|s| s.to_string()).collect();
+            continue;
+        }
+        if !line.starts_with("| ")
+            || line.starts_with("| robots")
+            || cells[0] == "2"
+            || cells[0] == "4"
+        {
+            continue;
+        }
+        for (s, cell) in strategies.iter().zip(&cells[1..]) {
+            let row = rows
+                .iter()
+                .find(|r| {
+                    r[env] == format!("{}.pgm", cells[0]) && r[strategy] == s && r[robots] == team
+                })
+                .unwrap_or_else(|| panic!("{} {s} {team} in the summary", cells[0]));
+            let mean: f64 = row[steps].parse().unwrap();
+            let missing: usize = row[incomplete].parse().unwrap();
+            let mut want = format!("{mean:.0}");
+            if missing > 0 {
+                want += &format!(" ({missing})");
+            }
+            assert_eq!(cell.trim_matches('*'), want, "{} {s} {team}", cells[0]);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 12 * 6 * 2);
+}

@@ -48,11 +48,29 @@ const START_POTENTIAL: f64 = 10000.0;
 pub struct Mmpf {
     params: MmpfConfig,
     clusters: Clusters,
+    /// The map the clusters were found on, and how many times they have been found (from 1).
+    clustered: Option<Grid<Knowledge>>,
+    generation: u64,
     bfs: FreeBfs,
-    field: PotentialField,
+    /// The field of the map's free cells (views without own sensing), then one per robot number: a
+    /// field stays while the clusters and the cells it was measured on stay.
+    cache: Vec<CachedField>,
+    free: Vec<bool>,
     descent: Descent,
     fields: Fields,
 }
+
+/// A potential field with the free cells and the clusters (their generation) it was measured on.
+#[derive(Default)]
+struct CachedField {
+    free: Vec<bool>,
+    generation: u64,
+    field: PotentialField,
+}
+
+/// The most cells (robots x map cells) for which `mmpf` keeps one field a robot between plans; beyond,
+/// it measures each robot's field anew every plan.
+const CACHED_CELLS: usize = 1 << 24;
 
 /// The clusters' pull on every cell, and which cells lie one step from a centre.
 #[derive(Default)]
@@ -76,30 +94,73 @@ impl Mmpf {
         Mmpf {
             params,
             clusters: Clusters::default(),
+            clustered: None,
+            generation: 0,
             bfs: FreeBfs::default(),
-            field: PotentialField::default(),
+            cache: Vec::new(),
+            free: Vec::new(),
             descent: Descent::default(),
             fields: Fields::default(),
         }
     }
 
-    /// Fills the potential field of `known` from the clusters found, their distances over the cells
-    /// `free` accepts.
-    fn pull(&mut self, known: &Grid<Knowledge>, free: impl Fn(usize) -> bool) {
-        let field = &mut self.field;
-        field.potential.clear();
-        field.potential.resize(known.len(), 0.0);
-        field.next_to_centre.clear();
-        field.next_to_centre.resize(known.len(), false);
-        for cluster in &self.clusters.clusters {
-            let pull = self.params.attract * cluster.size as f64;
-            self.bfs.run(known, cluster.centre, &free, |c, d| {
+    /// Finds the clusters of `known` unless they are those of the last plan's map.
+    fn find_clusters(&mut self, known: &Grid<Knowledge>) {
+        if self.clustered.as_ref() != Some(known) {
+            self.clusters.find(known, self.params.cluster_distance);
+            self.clustered = Some(known.clone());
+            self.generation += 1;
+        }
+    }
+
+    /// Makes cache slot `slot` hold the field measured on the free cells in `self.free`: measured anew
+    /// when the clusters or those cells changed since it was.
+    fn refresh(&mut self, slot: usize, known: &Grid<Knowledge>) {
+        if self.cache.len() <= slot {
+            self.cache.resize_with(slot + 1, CachedField::default);
+        }
+        let cached = &mut self.cache[slot];
+        if cached.generation != self.generation || cached.free != self.free {
+            cached.generation = self.generation;
+            std::mem::swap(&mut cached.free, &mut self.free);
+            pull(
+                &mut cached.field,
+                &self.clusters,
+                &mut self.bfs,
+                self.params.attract,
+                known,
+                &cached.free,
+            );
+        }
+    }
+}
+
+/// Fills `field` with the pull of `clusters` on `known`, their distances over the cells `free` holds.
+fn pull(
+    field: &mut PotentialField,
+    clusters: &Clusters,
+    bfs: &mut FreeBfs,
+    attract: f64,
+    known: &Grid<Knowledge>,
+    free: &[bool],
+) {
+    field.potential.clear();
+    field.potential.resize(known.len(), 0.0);
+    field.next_to_centre.clear();
+    field.next_to_centre.resize(known.len(), false);
+    for cluster in &clusters.clusters {
+        let pull = attract * cluster.size as f64;
+        bfs.run(
+            known,
+            cluster.centre,
+            |c| free[c],
+            |c, d| {
                 field.potential[c] -= pull / f64::from(d);
                 if d == 1 {
                     field.next_to_centre[c] = true;
                 }
-            });
-        }
+            },
+        );
     }
 }
 
@@ -168,31 +229,41 @@ impl Strategy for Mmpf {
 
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         let known = view.known;
-        self.clusters.find(known, self.params.cluster_distance);
+        self.find_clusters(known);
         if self.clusters.clusters.is_empty() {
             for plan in plans.iter_mut() {
                 plan.stay(true);
             }
             return;
         }
-        let free_in_view = |c: usize| known[c] == Knowledge::Free;
-        if view.own_sensing.is_none() {
-            self.pull(known, free_in_view);
-        }
         self.fields.mask_only(view);
+        let keep = view.positions.len().saturating_mul(known.len()) <= CACHED_CELLS;
         for (i, plan) in plans.iter_mut().enumerate() {
             let from = view.positions[i];
             // Explore-Bench measures each robot's distances on the cells it sensed itself.
             let own = view.own_sensing.map(|own| (own, view.ids[i]));
-            let free = |c: usize| {
-                free_in_view(c) && own.is_none_or(|(own, id)| own.sensed(id, known.width(), c))
+            self.free.clear();
+            self.free
+                .extend(known.cells().iter().enumerate().map(|(c, k)| {
+                    *k == Knowledge::Free
+                        && own.is_none_or(|(own, id)| own.sensed(id, known.width(), c))
+                }));
+            let slot = match own {
+                Some((_, id)) if keep => id + 1,
+                Some(_) => {
+                    // Too many to keep: one slot, measured for each robot.
+                    if let Some(c) = self.cache.first_mut() {
+                        c.free.clear();
+                    }
+                    0
+                }
+                None => 0,
             };
-            if own.is_some() {
-                self.pull(known, free);
-            }
+            self.refresh(slot, known);
+            let cached = &self.cache[slot];
             let goal = self
                 .descent
-                .run(known, &self.field, &self.params, from, free);
+                .run(known, &cached.field, &self.params, from, |c| cached.free[c]);
             if goal == from {
                 plan.stay(false);
                 continue;
@@ -215,9 +286,11 @@ impl Strategy for Mmpf {
 pub(crate) fn goal_of(known: &Grid<Knowledge>, from: usize, params: MmpfConfig) -> usize {
     let mut m = Mmpf::new(params);
     let free = |c: usize| known[c] == Knowledge::Free;
-    m.clusters.find(known, m.params.cluster_distance);
-    m.pull(known, free);
-    m.descent.run(known, &m.field, &m.params, from, free)
+    m.find_clusters(known);
+    m.free = (0..known.len()).map(free).collect();
+    m.refresh(0, known);
+    m.descent
+        .run(known, &m.cache[0].field, &m.params, from, free)
 }
 
 #[cfg(test)]
@@ -253,11 +326,16 @@ mod tests {
         let known = snapshot("###########\n?.........?\n#######...?\n#######...?\n###########\n");
         let mut m = Mmpf::new(MmpfConfig::default());
         let free = |c: usize| known[c] == Knowledge::Free;
-        m.clusters.find(&known, 3);
-        m.pull(&known, free);
-        let goal = m
-            .descent
-            .run(&known, &m.field, &m.params, known.index(5, 1), free);
+        m.find_clusters(&known);
+        m.free = (0..known.len()).map(free).collect();
+        m.refresh(0, &known);
+        let goal = m.descent.run(
+            &known,
+            &m.cache[0].field,
+            &m.params,
+            known.index(5, 1),
+            free,
+        );
         let passed: Vec<(usize, usize)> = m.descent.path.iter().map(|&c| known.xy(c)).collect();
         assert_eq!(passed, [(5, 1), (6, 1), (7, 1), (7, 2), (8, 2), (9, 2)]);
         assert_eq!(known.xy(goal), (9, 2));
