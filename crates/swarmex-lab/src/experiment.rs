@@ -724,9 +724,14 @@ mod tests {
     }
 
     #[test]
-    fn the_comparison_runs_every_strategy() {
+    fn the_comparison_runs_every_strategy_of_the_papers_model() {
+        // Explore-Bench's planners have their own experiment, on its maps and settings.
         let e = Experiment::from_toml(crate::COMPARE_EXPERIMENT).unwrap();
-        assert_eq!(e.strategies, StrategyKind::ALL);
+        let papers: Vec<StrategyKind> = StrategyKind::ALL
+            .into_iter()
+            .filter(|s| !matches!(s, StrategyKind::Mmpf | StrategyKind::EbenchCost))
+            .collect();
+        assert_eq!(e.strategies, papers);
         assert_eq!(e.run_count(), 4 * 8 * 10 * 50);
     }
 

@@ -1,5 +1,5 @@
-//! `swarmex compare`: every strategy head to head, a sweep whose summary puts strategies against team
-//! sizes.
+//! `swarmex compare`: every strategy of the paper's model head to head (`experiments/compare.toml`), a
+//! sweep whose summary puts strategies against team sizes.
 
 use super::study::{self, RunArgs};
 use crate::input::bad;

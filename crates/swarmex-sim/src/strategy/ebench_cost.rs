@@ -7,13 +7,15 @@
 //!    in row-major order; a cluster with none is left out.
 //! 3. The robot takes the goal cell of least breadth-first distance from it over known free cells (four
 //!    neighbours), the first cluster's on a tie, and a shortest path there under the run's motion rule.
-//!    A goal on its own cell means it stays; so does a robot with no goal.
+//!    A goal the search does not reach counts as distance 0, as Explore-Bench's unvisited cells do, so it
+//!    comes first. A goal on its own cell means it stays; so does a robot with no goal, or whose goal no
+//!    path reaches.
 //!
 //! Parameter: `mmpf_cluster_distance` (3), shared with `mmpf`.
 //!
-//! Where swarmex differs, and why: Explore-Bench gives a free cell its search does not reach the
-//! distance 0, so that an unreachable goal would win; here such a goal is left out. The robots move by
-//! swarmex's rules (SPEC 2, 6), as for `mmpf`.
+//! Where swarmex differs, and why: the robots move by swarmex's rules (SPEC 2, 6), as for `mmpf`: to a
+//! goal its search does not reach, Explore-Bench's robots walk an A* path on the ground truth, swarmex's a
+//! shortest path on the known map with unknown cells passable (SPEC 4).
 
 use super::ebench::{Clusters, FreeBfs};
 use super::frontier::Fields;
@@ -59,18 +61,17 @@ impl EbenchCost {
         }
     }
 
-    /// Returns the goal of the robot at `from`: the nearest cluster goal by breadth-first distance, the
-    /// first on a tie, or `None` when it reaches none.
+    /// Returns the goal of the robot at `from`: the nearest cluster goal by breadth-first distance (0
+    /// for one the search does not reach), the first on a tie, or `None` when there is none.
     fn goal_from(&mut self, known: &Grid<Knowledge>, from: usize) -> Option<usize> {
         self.bfs
             .run(known, from, |c| known[c] == Knowledge::Free, |_, _| {});
         let bfs = &self.bfs;
         let mut best: Option<(u32, usize)> = None;
         for &g in &self.goals {
-            if let Some(d) = bfs.distance(g) {
-                if best.is_none_or(|b| d < b.0) {
-                    best = Some((d, g));
-                }
+            let d = bfs.distance(g).unwrap_or(0);
+            if best.is_none_or(|b| d < b.0) {
+                best = Some((d, g));
             }
         }
         best.map(|b| b.1)
@@ -129,13 +130,14 @@ mod tests {
     }
 
     #[test]
-    fn a_goal_it_cannot_reach_is_left_out() {
-        // The right room is cut off by a wall: its cluster's goal is unreachable, so the left one wins.
+    fn a_goal_its_search_does_not_reach_comes_first() {
+        // The right room is cut off by a wall: its cluster's goal, which the search does not reach, has
+        // Explore-Bench's distance 0 and wins over the left one, one step away.
         let known = snapshot("#######\n?..#..?\n#######\n");
         let mut cost = EbenchCost::new(3);
         cost.find_goals(&known);
         assert_eq!(cost.goals.len(), 2);
         let goal = cost.goal_from(&known, known.index(2, 1));
-        assert_eq!(goal.map(|g| known.xy(g)), Some((1, 1)));
+        assert_eq!(goal.map(|g| known.xy(g)), Some((5, 1)));
     }
 }
