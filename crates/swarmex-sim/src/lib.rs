@@ -48,6 +48,7 @@ pub mod envs;
 pub mod goal;
 pub mod motion;
 mod planning;
+mod report;
 pub mod sensor;
 mod sim;
 pub mod snapshot;
@@ -61,7 +62,8 @@ pub use config::{
     Cells, Config, ConfigError, Criterion, Kernel, Length, RunConfig, Selection, StartMode,
     StrategyKind, TangJarvisConfig, WaterRule,
 };
-pub use sim::{CommReport, End, Report, RobotReport, SimError, Simulation, StageTimes};
+pub use report::{CommReport, Report, RobotReport};
+pub use sim::{End, SimError, Simulation, StageTimes};
 pub use strategy::{Plan, Strategy, TangJarvis, TeamView};
 pub use streams::{rng_for, Stream};
 pub use world::{Coverage, RobotStats, World};
