@@ -3,11 +3,8 @@
 use anyhow::Result;
 use std::fmt;
 use std::path::Path;
-use swarmex_grid::{Grid, Terrain};
-use swarmex_lab::runner::RunMap;
-use swarmex_maps::{Map, MapCell, ReadOptions, Water};
 use swarmex_sim::envs::NamedMap;
-use swarmex_sim::{Config, WaterRule};
+use swarmex_sim::Config;
 
 /// An error in what the user gave (a file, a flag, a value): exit code 2.
 #[derive(Debug)]
@@ -107,15 +104,6 @@ fn parse_env(name: &str) -> Result<String, String> {
     }
 }
 
-/// The names of the shipped maps, for messages.
-pub fn shipped_names() -> String {
-    swarmex_sim::envs::BUILTIN_MAPS
-        .iter()
-        .map(|m| m.name)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// The map of a run: a paper environment or a map file, and how the file is resampled.
 #[derive(clap::Args, Debug, Default)]
 pub struct MapChoice {
@@ -172,40 +160,12 @@ pub fn apply_flag(config: &mut Config, flag: &str, key: &str, value: Option<Stri
     Ok(())
 }
 
-/// A map as a run takes it: read, resampled, and made ground truth.
-pub struct LoadedMap {
-    /// The map's cells after resampling (unknown-in-the-map cells kept, for `maps show`).
-    pub map: Map,
-    /// The ground truth: unknown cells of the map are obstacles.
-    pub truth: Grid<Terrain>,
-    /// How many cells the map itself marked unknown (outside the world).
-    pub unknown: usize,
-    /// The downsampling factor applied.
-    pub factor: usize,
-}
+pub use swarmex_lab::load::{shipped_names, LoadedMap};
 
-impl LoadedMap {
-    /// Returns the map as the experiment runner takes it.
-    pub fn run_map(&self) -> RunMap {
-        RunMap {
-            truth: self.truth.clone(),
-            resolution: self.map.resolution,
-        }
-    }
-}
-
-/// Returns how a configuration says map files are read.
-pub fn read_options(config: &Config) -> ReadOptions {
-    ReadOptions {
-        max_cells: config.reading.max_cells,
-        water: match config.reading.water {
-            WaterRule::Obstacle => Water::Obstacle,
-            WaterRule::Free => Water::Free,
-        },
-        occupied_thresh: config.reading.occupied_thresh,
-        free_thresh: config.reading.free_thresh,
-        negate: config.reading.negate,
-    }
+/// Loads the map a configuration names (relative paths from `base`); a map that does not load is bad
+/// input (exit 2).
+pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
+    swarmex_lab::load_map(config, base).map_err(bad)
 }
 
 /// Returns a key that is equal for two configurations exactly when they load the same map.
@@ -221,66 +181,4 @@ pub fn map_key(config: &Config) -> String {
         config.reading.negate,
         config.reading.max_cells
     )
-}
-
-/// Loads the map a configuration names (a shipped or generated map, or a map file in any format
-/// swarmex reads, relative paths from `base`), resampled as the configuration says.
-pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
-    let name = config.map.as_str();
-    let joined = base.join(name);
-    let path = joined.as_path();
-    let named = match NamedMap::parse(name) {
-        // A file whose name looks like a recipe is still read as the file.
-        Err(_) if path.exists() => None,
-        named => named.map_err(|e| bad(format!("map {name:?}: {e}")))?,
-    };
-    let map = if let Some(named) = named {
-        let grid = named
-            .grid()
-            .map_err(|e| bad(format!("map {name:?}: {e}")))?;
-        Map::new(grid.map(|t| match t {
-            Terrain::Free => MapCell::Free,
-            Terrain::Obstacle => MapCell::Obstacle,
-        }))
-    } else {
-        if !path.exists() && !name.contains(['/', '.', '\\']) {
-            let why = match name.split_once('?') {
-                Some((env, _)) => format!(
-                    "{env:?} is no environment (maze, random, empty or chamber) to generate from, and no \
-                     such file exists"
-                ),
-                None => format!(
-                    "it is neither a shipped map ({}) nor an existing file{}",
-                    shipped_names(),
-                    swarmex_sim::suggest::hint(
-                        name,
-                        swarmex_sim::envs::BUILTIN_MAPS.iter().map(|m| m.name)
-                    )
-                ),
-            };
-            return Err(bad(format!("map {name:?}: {why}")));
-        }
-        swarmex_maps::read(path, &read_options(config)).map_err(bad)?
-    };
-    let factor = match config.reading.cell_size {
-        None => config.reading.downsample as usize,
-        Some(size) => {
-            let Some(resolution) = map.resolution else {
-                return Err(bad(format!(
-                    "cell_size = {size} needs a map with a resolution (a ROS YAML map), and {name} has \
-                     none: use downsample instead"
-                )));
-            };
-            ((size / resolution).round() as usize).max(1)
-        }
-    };
-    let map = map.downsample(factor);
-    let truth = map.truth();
-    let unknown = map.counts().unknown;
-    Ok(LoadedMap {
-        map,
-        truth,
-        unknown,
-        factor,
-    })
 }

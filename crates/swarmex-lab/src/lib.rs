@@ -1,6 +1,8 @@
 //! Experiments with swarmex: sweeps over maps, strategies, option values, team sizes and trials.
 //!
 //! - [`experiment`]: experiment files and the run set they describe, with SPEC 9's seeding;
+//! - [`document`]: the JSON document of one run;
+//! - [`load`]: the map a configuration names, loaded as every front end loads it;
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`summary`]: means, confidence intervals and efficiencies;
@@ -11,8 +13,10 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod document;
 pub mod experiment;
 pub mod families;
+pub mod load;
 pub mod paper;
 pub mod record;
 pub mod runner;
@@ -20,6 +24,7 @@ pub mod store;
 pub mod summary;
 
 pub use experiment::{Experiment, ExperimentError, RunSpec};
+pub use load::{load_map, LoadError, LoadedMap};
 pub use record::{RunKey, RunRecord};
 pub use store::{Store, StoreError};
 pub use summary::{summarise, SummaryRow};

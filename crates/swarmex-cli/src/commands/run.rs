@@ -9,6 +9,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swarmex_grid::{Grid, Knowledge};
+use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_maps::{Extent, Map, MapCell};
 use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_sim::{Report, Simulation, StrategyKind};
@@ -72,21 +73,6 @@ pub struct Args {
 }
 
 /// The JSON document of a run: the report, flattened, and the map it ran on.
-#[derive(Serialize)]
-struct RunJson<'a> {
-    #[serde(flatten)]
-    report: &'a Report,
-    map: MapJson,
-    /// The known fraction of R and B after the first sensing (entry 0) and after each step.
-    coverage: &'a [f64],
-}
-
-#[derive(Serialize)]
-struct MapJson {
-    width: usize,
-    height: usize,
-}
-
 pub fn run(args: Args) -> Result<()> {
     let mut config = args.config.load()?;
     args.map.apply(&mut config)?;
@@ -226,9 +212,9 @@ pub fn run(args: Args) -> Result<()> {
     }
 
     if args.json {
-        let doc = RunJson {
+        let doc = RunDocument {
             report: &report,
-            map: MapJson { width, height },
+            map: MapSize { width, height },
             coverage: &coverage,
         };
         println!("{}", serde_json::to_string(&doc)?);
