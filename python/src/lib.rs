@@ -193,6 +193,66 @@ fn load_map_cells<'py>(
     Ok((array, loaded.map.resolution, loaded.map.origin))
 }
 
+/// An experiment from its TOML text, or from JSON text (a dict from Python) turned into TOML.
+fn experiment_of(text: &str, json: bool, named: &str) -> PyResult<swarmex_lab::Experiment> {
+    let toml_text = if json {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(value_error)?;
+        let table: toml::Value = serde_json::from_value(value)
+            .map_err(|e| value_error(format!("experiment {named}: {e}")))?;
+        toml::to_string(&table).map_err(|e| value_error(format!("experiment {named}: {e}")))?
+    } else {
+        text.to_string()
+    };
+    swarmex_lab::Experiment::from_toml(&toml_text)
+        .map_err(|e| value_error(format!("experiment file {named}: {e}")))
+}
+
+/// Runs an experiment (TOML text, or JSON text with `json`) into the results folder `out`, map files
+/// relative to `base`, resuming what the folder holds; writes `runs.csv` and `summary.csv` and returns
+/// the folder.
+#[pyfunction]
+#[pyo3(signature = (text, json, named, base, out=None, threads=None))]
+fn sweep_rows(
+    py: Python<'_>,
+    text: &str,
+    json: bool,
+    named: &str,
+    base: &str,
+    out: Option<&str>,
+    threads: Option<usize>,
+) -> PyResult<String> {
+    let experiment = experiment_of(text, json, named)?;
+    let dir = match out {
+        Some(out) => std::path::PathBuf::from(out),
+        None => Path::new("results").join(&experiment.name),
+    };
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let done = py
+        .detach(|| {
+            swarmex_lab::sweep::run(
+                &experiment,
+                Path::new(base),
+                &dir,
+                None,
+                threads,
+                |_, _| {},
+                || {},
+            )
+        })
+        .map_err(|e| match e {
+            swarmex_lab::sweep::SweepError::Map(e) => load_error(e),
+            other => value_error(other),
+        })?;
+    let rows = swarmex_lab::summarise(&experiment, &done.records);
+    std::fs::write(
+        dir.join("summary.csv"),
+        swarmex_lab::summary::to_csv(&experiment, &rows),
+    )
+    .map_err(|e| value_error(format!("{}: {e}", dir.join("summary.csv").display())))?;
+    Ok(dir.display().to_string())
+}
+
 /// Each robot's wanted move, set from Python, for a simulation stepped by actions (the learning
 /// environments): a strategy that plans exactly those moves, which then go through SPEC 6's rules.
 struct Actions {
@@ -458,6 +518,7 @@ impl Sim {
 fn _swarmex(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_json, m)?)?;
     m.add_function(wrap_pyfunction!(load_map_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_rows, m)?)?;
     m.add_class::<Sim>()?;
     Ok(())
 }

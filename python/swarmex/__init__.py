@@ -7,6 +7,7 @@ Cell codes, in every array: ``UNKNOWN = 0``, ``FREE = 1``, ``OBSTACLE = 2``. Cel
 - :func:`load_map` reads a map file; :meth:`Map.from_array` makes a map of your own grid.
 - :class:`Simulation` steps a run and shows its state (maps, robots, the planner's Self-Map and
   Others-Map).
+- :func:`sweep` runs an experiment file into its results folder, resumable, and returns its rows.
 - :mod:`swarmex.gym` and :mod:`swarmex.pettingzoo` are environments for learning.
 """
 
@@ -34,6 +35,7 @@ __all__ = [
     "SwarmexValueError",
     "load_map",
     "run",
+    "sweep",
 ]
 
 UNKNOWN = 0
@@ -246,3 +248,57 @@ class Simulation:
         for x, y in candidates:
             out[y, x] = np.inf if math.isinf(o[y, x]) else o[y, x] - s[y, x]
         return out
+
+
+def _typed(value: str) -> Any:
+    """A field of runs.csv as a Python value: int, float, bool, None (empty) or text."""
+    if value == "":
+        return None
+    if value in ("true", "false"):
+        return value == "true"
+    for kind in (int, float):
+        try:
+            return kind(value)
+        except ValueError:
+            pass
+    return value
+
+
+def sweep(
+    experiment: Union[str, Path, Dict[str, Any]],
+    threads: Optional[int] = None,
+    out: Union[None, str, Path] = None,
+    maps_from: Union[None, str, Path] = None,
+):
+    """Runs an experiment, as ``swarmex sweep`` does: a file, or its contents as a dict (the keys of an
+    experiment file: ``name``, ``maps``, ``robots``, ``trials``, ``strategies``, a ``config`` dict).
+    Results go to ``out`` (default ``results/<name>``): ``runs.csv`` and ``summary.csv``; runs already
+    there are kept, so an interrupted sweep resumes. Map files are read relative to ``maps_from``, else
+    the experiment file's folder (the current one for a dict). ``threads`` defaults to one per core;
+    results do not depend on it.
+
+    Returns the rows of ``runs.csv``: a pandas DataFrame when pandas is installed, else a list of dicts.
+    """
+    import csv
+
+    if isinstance(experiment, dict):
+        text, is_json, named, base = json.dumps(experiment), True, "(dict)", "."
+    else:
+        path = Path(experiment)
+        if not path.is_file():
+            raise SwarmexFileNotFoundError(f"experiment file {path}: no such file")
+        text, is_json, named, base = path.read_text(), False, str(path), str(path.parent)
+    if maps_from is not None:
+        if not Path(maps_from).is_dir():
+            raise SwarmexFileNotFoundError(f"maps_from {maps_from}: not a folder")
+        base = str(maps_from)
+    folder = _swarmex.sweep_rows(
+        text, is_json, named, base, None if out is None else str(out), threads
+    )
+    with open(Path(folder) / "runs.csv", newline="") as f:
+        rows = [{k: _typed(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    try:
+        import pandas
+    except ImportError:
+        return rows
+    return pandas.DataFrame(rows)

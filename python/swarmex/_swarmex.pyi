@@ -16,6 +16,15 @@ def load_map_cells(
     path: str, settings: Sequence[Tuple[str, str]]
 ) -> Tuple[npt.NDArray[np.uint8], Optional[float], Optional[Tuple[float, float, float]]]: ...
 
+def sweep_rows(
+    text: str,
+    json: bool,
+    named: str,
+    base: str,
+    out: Optional[str] = None,
+    threads: Optional[int] = None,
+) -> str: ...
+
 class Sim:
     def __init__(
         self,

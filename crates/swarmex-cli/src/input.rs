@@ -167,18 +167,3 @@ pub use swarmex_lab::load::{shipped_names, LoadedMap};
 pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap> {
     swarmex_lab::load_map(config, base).map_err(bad)
 }
-
-/// Returns a key that is equal for two configurations exactly when they load the same map.
-pub fn map_key(config: &Config) -> String {
-    format!(
-        "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{}",
-        config.map,
-        config.reading.downsample,
-        config.reading.cell_size,
-        config.reading.water,
-        config.reading.occupied_thresh,
-        config.reading.free_thresh,
-        config.reading.negate,
-        config.reading.max_cells
-    )
-}

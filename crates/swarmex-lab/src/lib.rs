@@ -5,6 +5,7 @@
 //! - [`load`]: the map a configuration names, loaded as every front end loads it;
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
+//! - [`sweep`]: running an experiment into its results folder, resumable;
 //! - [`summary`]: means, confidence intervals and efficiencies;
 //! - [`paper`]: the paper's statements of SPEC 10, judged on a study's figures;
 //! - [`families`]: the spread over instances of generated maps, and the shape of a parameter's effect;
@@ -22,6 +23,7 @@ pub mod record;
 pub mod runner;
 pub mod store;
 pub mod summary;
+pub mod sweep;
 
 pub use experiment::{Experiment, ExperimentError, RunSpec};
 pub use load::{load_map, LoadError, LoadedMap};

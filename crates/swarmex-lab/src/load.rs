@@ -147,3 +147,18 @@ pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap, LoadError> {
         factor,
     })
 }
+
+/// Returns a key that is equal for two configurations exactly when they load the same map.
+pub fn map_key(config: &Config) -> String {
+    format!(
+        "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{}",
+        config.map,
+        config.reading.downsample,
+        config.reading.cell_size,
+        config.reading.water,
+        config.reading.occupied_thresh,
+        config.reading.free_thresh,
+        config.reading.negate,
+        config.reading.max_cells
+    )
+}

@@ -7,21 +7,17 @@ mod charts;
 mod family_outputs;
 mod sweep_charts;
 
-use crate::input::{bad, load_map, map_key};
+use crate::input::bad;
 use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::collections::hash_map::Entry;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 use swarmex_lab::families::{self, Family, SpreadRow};
-use swarmex_lab::store;
-use swarmex_lab::{
-    runner, summarise, Experiment, RunKey, RunRecord, RunSpec, Store, StoreError, SummaryRow,
-};
-use swarmex_sim::StageTimes;
+use swarmex_lab::sweep::{self, SweepError};
+use swarmex_lab::{summarise, Experiment, RunRecord, StoreError, SummaryRow};
 
 /// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
 /// (`SWARMEX_PROGRESS_SECONDS` sets another interval) with the runs done, the time elapsed and an estimate
@@ -169,93 +165,64 @@ pub fn run(
 ) -> Result<(PathBuf, Vec<RunRecord>)> {
     args.apply(experiment)?;
     let experiment = &*experiment;
-    // Each distinct map (a file and how it is read) is loaded once, before the results folder is
-    // touched, so that a bad map leaves nothing behind.
-    let mut index: HashMap<String, usize> = HashMap::new();
-    let mut maps = Vec::new();
-    for spec in &experiment.runs() {
-        let key = map_key(&spec.config);
-        if let Entry::Vacant(slot) = index.entry(key) {
-            slot.insert(maps.len());
-            let loaded = load_map(&spec.config, base).map_err(|e| match file {
-                Some(f) => bad(format!("experiment file {}: {e:#}", f.display())),
-                None => e,
-            })?;
-            maps.push(loaded.run_map());
-        }
-    }
-    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(&experiment.name));
-    let (store, existing) = Store::open(&dir, experiment).map_err(store_error)?;
-    let done: HashSet<_> = existing.iter().map(RunRecord::key).collect();
-    let mut runs = experiment.runs();
-    if let Some((k, n)) = args.shard {
-        runs = swarmex_lab::shard(runs, k, n);
-    }
-    let total = runs.len();
-    runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
-    eprintln!(
-        "{}: {} runs{}, {} already in {}, {} to go",
-        experiment.name,
-        total,
-        args.shard
-            .map(|(k, n)| format!(" in shard {k}/{n}"))
-            .unwrap_or_default(),
-        total - runs.len(),
-        dir.display(),
-        runs.len()
-    );
     let threads = args
         .threads
         .map(|t| t as usize)
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let progress = Progress::new(&experiment.name, runs.len());
-    let store = Mutex::new(store);
-    let fresh = Mutex::new(Vec::with_capacity(runs.len()));
-    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
-    let times = Mutex::new(StageTimes::default());
-    let started = Instant::now();
-    let result = runner::execute(
+    let progress: OnceLock<Progress> = OnceLock::new();
+    let announce = |total: usize, existing: usize| {
+        eprintln!(
+            "{}: {} runs{}, {} already in {}, {} to go",
+            experiment.name,
+            total,
+            args.shard
+                .map(|(k, n)| format!(" in shard {k}/{n}"))
+                .unwrap_or_default(),
+            existing,
+            dir.display(),
+            total - existing
+        );
+        let _ = progress.set(Progress::new(&experiment.name, total - existing));
+    };
+    let outcome = sweep::run(
         experiment,
-        &maps,
-        map_of,
-        &runs,
+        base,
+        &dir,
+        args.shard,
         threads,
-        |record, spent| {
-            *times.lock().expect("no panics") += spent;
-            if let Err(e) = store
-                .lock()
-                .expect("no panics while holding the lock")
-                .append(&record)
-            {
-                failure.lock().expect("no panics").get_or_insert(e);
+        announce,
+        || {
+            if let Some(p) = progress.get() {
+                p.one_done();
             }
-            fresh.lock().expect("no panics").push(record);
-            progress.one_done();
         },
     );
-    progress.finish();
-    let seconds = started.elapsed().as_secs_f64();
-    result.map_err(bad)?;
-    if let Some(e) = failure.into_inner().expect("no panics") {
-        return Err(store_error(e));
+    if let Some(p) = progress.get() {
+        p.finish();
     }
-    let mut records = existing;
-    records.extend(fresh.into_inner().expect("no panics"));
-    store::write_sorted(&dir, experiment, &records).map_err(store_error)?;
-    if !runs.is_empty() {
-        let spent = times.into_inner().expect("no panics");
+    let done = outcome.map_err(|e| match e {
+        // A bad map leaves nothing behind: maps load before the folder is touched.
+        SweepError::Map(e) => match file {
+            Some(f) => bad(format!("experiment file {}: {e}", f.display())),
+            None => bad(e),
+        },
+        SweepError::Store(e) => store_error(e),
+        SweepError::Run(e) => bad(e),
+    })?;
+    if done.ran > 0 {
         eprintln!(
-            "ran {} runs in {seconds:.2} s on {threads} threads: {:.2} ms per run; {}",
-            runs.len(),
-            1e3 * spent.total().as_secs_f64() / runs.len() as f64,
-            spent.shares()
+            "ran {} runs in {:.2} s on {threads} threads: {:.2} ms per run; {}",
+            done.ran,
+            done.seconds,
+            1e3 * done.stages.total().as_secs_f64() / done.ran as f64,
+            done.stages.shares()
         );
     }
-    Ok((dir, records))
+    Ok((dir, done.records))
 }
 
 /// What an experiment's summaries hold: a row per map, group and team size, and the spread over the

@@ -1,0 +1,130 @@
+//! Running an experiment into its results folder, as every front end does (`swarmex sweep`,
+//! `reproduce`, `compare`, and Python's `sweep`): its maps loaded once each, before the folder is
+//! touched; the runs the folder lacks run in parallel, each row appended as it finishes (a killed sweep
+//! resumes); then `runs.csv` rewritten sorted.
+
+use crate::load::{load_map, map_key, LoadError};
+use crate::record::{RunKey, RunRecord};
+use crate::runner::{self, RunError, RunMap};
+use crate::store::{self, Store, StoreError};
+use crate::{Experiment, RunSpec};
+use std::collections::hash_map::Entry;
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+use std::sync::Mutex;
+use std::time::Instant;
+use swarmex_sim::StageTimes;
+use thiserror::Error;
+
+/// Why a sweep stopped.
+#[derive(Debug, Error)]
+pub enum SweepError {
+    /// A map of the experiment does not load.
+    #[error(transparent)]
+    Map(#[from] LoadError),
+    /// The results folder cannot be used or written.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A run cannot start.
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+/// What a sweep ran and found.
+#[derive(Debug)]
+pub struct Sweep {
+    /// Every row of the results folder: those it held, then those just run.
+    pub records: Vec<RunRecord>,
+    /// How many runs the experiment (or its shard) has.
+    pub total: usize,
+    /// How many of them the folder already held.
+    pub existing: usize,
+    /// How many ran now.
+    pub ran: usize,
+    /// Wall time of the runs, in seconds.
+    pub seconds: f64,
+    /// Time in each pipeline stage, over the runs that ran.
+    pub stages: StageTimes,
+}
+
+/// Loads each distinct map of `experiment` once (relative paths from `base`): the maps, and for each
+/// run the map it takes.
+pub fn load_maps(
+    experiment: &Experiment,
+    base: &Path,
+) -> Result<(Vec<RunMap>, HashMap<String, usize>), LoadError> {
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut maps = Vec::new();
+    for spec in &experiment.runs() {
+        if let Entry::Vacant(slot) = index.entry(map_key(&spec.config)) {
+            slot.insert(maps.len());
+            maps.push(load_map(&spec.config, base)?.run_map());
+        }
+    }
+    Ok((maps, index))
+}
+
+/// Runs what `experiment` (or shard `k` of `n`) still lacks in the results folder `dir` on `threads`
+/// threads, map files relative to `base`; `started(total, existing)` is told the run set before any
+/// run, `one_done()` after each. Rewrites `runs.csv` sorted at the end.
+pub fn run(
+    experiment: &Experiment,
+    base: &Path,
+    dir: &Path,
+    shard: Option<(usize, usize)>,
+    threads: usize,
+    started: impl FnOnce(usize, usize),
+    one_done: impl Fn() + Sync,
+) -> Result<Sweep, SweepError> {
+    let (maps, index) = load_maps(experiment, base)?;
+    let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
+    let (store, existing) = Store::open(dir, experiment)?;
+    let done: HashSet<_> = existing.iter().map(RunRecord::key).collect();
+    let mut runs = experiment.runs();
+    if let Some((k, n)) = shard {
+        runs = crate::shard(runs, k, n);
+    }
+    let total = runs.len();
+    runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
+    started(total, total - runs.len());
+    let store = Mutex::new(store);
+    let fresh = Mutex::new(Vec::with_capacity(runs.len()));
+    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    let stages = Mutex::new(StageTimes::default());
+    let clock = Instant::now();
+    let result = runner::execute(
+        experiment,
+        &maps,
+        map_of,
+        &runs,
+        threads.max(1),
+        |record, spent| {
+            *stages.lock().expect("no panics") += spent;
+            if let Err(e) = store
+                .lock()
+                .expect("no panics while holding the lock")
+                .append(&record)
+            {
+                failure.lock().expect("no panics").get_or_insert(e);
+            }
+            fresh.lock().expect("no panics").push(record);
+            one_done();
+        },
+    );
+    let seconds = clock.elapsed().as_secs_f64();
+    result?;
+    if let Some(e) = failure.into_inner().expect("no panics") {
+        return Err(e.into());
+    }
+    let mut records = existing;
+    records.extend(fresh.into_inner().expect("no panics"));
+    store::write_sorted(dir, experiment, &records)?;
+    Ok(Sweep {
+        records,
+        total,
+        existing: total - runs.len(),
+        ran: runs.len(),
+        seconds,
+        stages: stages.into_inner().expect("no panics"),
+    })
+}

@@ -1,0 +1,54 @@
+"""`swarmex.sweep` writes what `swarmex sweep` writes, and resumes."""
+
+import pytest
+
+import swarmex
+
+EXPERIMENT = {
+    "name": "small",
+    "maps": ["maze", "random"],
+    "robots": [1, 3],
+    "trials": 2,
+    "seed": 5,
+    "strategies": ["tang-jarvis", "minpos"],
+    "config": {"sensor_range": [4, 6]},
+}
+
+TOML = """name = "small"
+maps = ["maze", "random"]
+robots = [1, 3]
+trials = 2
+seed = 5
+strategies = ["tang-jarvis", "minpos"]
+
+[config]
+sensor_range = [4, 6]
+"""
+
+
+def test_a_sweep_from_a_dict_equals_the_command_lines_and_resumes(tmp_path, cli):
+    ours, theirs = tmp_path / "py", tmp_path / "cli"
+    rows = swarmex.sweep(EXPERIMENT, threads=2, out=ours)
+    records = rows.to_dict("records") if hasattr(rows, "to_dict") else rows
+    assert len(records) == 2 * 2 * 2 * 2 * 2
+    file = tmp_path / "small.toml"
+    file.write_text(TOML)
+    code, _, err = cli("sweep", str(file), "--out", str(theirs), "--threads", "1")
+    assert code == 0, err
+    assert (ours / "runs.csv").read_text() == (theirs / "runs.csv").read_text()
+    assert (ours / "summary.csv").read_text() == (theirs / "summary.csv").read_text()
+    first = records[0]
+    assert isinstance(first["steps"], int) and isinstance(first["complete"], bool)
+    # A second call finds every run in the folder and returns the same rows.
+    again = swarmex.sweep(file, out=ours)
+    again = again.to_dict("records") if hasattr(again, "to_dict") else again
+    assert again == records
+
+
+def test_bad_experiments_raise(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        swarmex.sweep(tmp_path / "none.toml")
+    with pytest.raises(ValueError, match="trials"):
+        swarmex.sweep({**EXPERIMENT, "trials": "many"}, out=tmp_path / "x")
+    with pytest.raises(ValueError, match="strategies"):
+        swarmex.sweep({**EXPERIMENT, "strategies": ["nobody"]}, out=tmp_path / "y")
