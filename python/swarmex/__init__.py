@@ -170,7 +170,9 @@ class Simulation:
     ) -> None:
         """``map`` a shipped map or recipe name (or ``env=``), a map file, or a :class:`Map`;
         ``options`` any configuration key."""
-        if isinstance(map, str) and env is None and not Path(map).exists():
+        # A name that is no file and does not look like a path is a shipped map or a recipe.
+        looks_like_path = isinstance(map, str) and any(c in map for c in "/.\\")
+        if isinstance(map, str) and env is None and not Path(map).exists() and not looks_like_path:
             env, map = map, None
         opts = dict(options)
         opts.update(robots=robots, seed=seed, strategy=strategy)

@@ -46,3 +46,7 @@ def test_missing_and_bad_maps_raise(tmp_path):
         swarmex.Map.from_array(np.zeros(5))
     with pytest.raises(ValueError, match="env"):
         swarmex.run(env="nowhere")
+    with pytest.raises(FileNotFoundError, match="none.map"):
+        swarmex.Simulation(str(tmp_path / "none.map"))
+    with pytest.raises(ValueError, match="maze"):
+        swarmex.Simulation("mazes")
