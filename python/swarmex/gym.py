@@ -18,7 +18,7 @@ from typing import Any, Dict, Optional
 import gymnasium as gym
 import numpy as np
 
-from . import OBSTACLE, Simulation
+from ._team import TeamRun, window
 
 
 class ExplorationEnv(gym.Env):
@@ -38,53 +38,42 @@ class ExplorationEnv(gym.Env):
         **options: Any,
     ) -> None:
         super().__init__()
-        self._map, self._robots, self._view = map, robots, view
+        self._team = TeamRun(map, robots, max_steps, options)
+        self._robots, self._view = robots, view
         self._known_reward, self._energy_cost = known_reward, energy_cost
-        self._max_steps, self._options = max_steps, options
-        probe = Simulation(map, robots=robots, seed=0, _actions=True, **options)
-        self._h, self._w = probe.truth.shape
         if robots == 1:
             self.action_space = gym.spaces.Discrete(9)
         else:
             self.action_space = gym.spaces.MultiDiscrete([9] * robots)
-        shape = (self._h, self._w) if view is None else (robots, 2 * view + 1, 2 * view + 1)
+        h, w = self._team.height, self._team.width
+        shape = (h, w) if view is None else (robots, 2 * view + 1, 2 * view + 1)
         self.observation_space = gym.spaces.Dict(
             {
                 "map": gym.spaces.Box(0, 2, shape=shape, dtype=np.uint8),
-                "positions": gym.spaces.Box(
-                    0, max(self._w, self._h) - 1, shape=(robots, 2), dtype=np.int64
-                ),
+                "positions": gym.spaces.Box(0, max(w, h) - 1, shape=(robots, 2), dtype=np.int64),
             }
         )
-        self._sim: Optional[Simulation] = None
+
+    @property
+    def _sim(self):
+        return self._team.sim
 
     def _observe(self) -> Dict[str, np.ndarray]:
-        known = self._sim.knowledge
-        positions = self._sim.positions
+        known, positions = self._sim.knowledge, self._sim.positions
         if self._view is None:
             grid = known
         else:
-            r = self._view
-            padded = np.pad(known, r, constant_values=OBSTACLE)
-            grid = np.stack([padded[y : y + 2 * r + 1, x : x + 2 * r + 1] for x, y in positions])
+            grid = np.stack([window(known, self._view, x, y) for x, y in positions])
         return {"map": grid.astype(np.uint8), "positions": positions}
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
         super().reset(seed=seed)
-        run_seed = int(self.np_random.integers(0, 2**31)) if seed is None else seed
-        self._sim = Simulation(
-            self._map, robots=self._robots, seed=run_seed, _actions=True, **self._options
-        )
-        self._known = self._sim._sim.known_cells
-        self._energy = float(self._sim.energy.sum())
-        return self._observe(), {"known_fraction": self._sim._sim.known_fraction}
+        self._team.reset(int(self.np_random.integers(0, 2**31)) if seed is None else seed)
+        return self._observe(), {"known_fraction": self._team.known_fraction}
 
     def step(self, action):
         moves = [int(action)] if self._robots == 1 else [int(a) for a in np.asarray(action)]
-        terminated = self._sim._sim.step_actions(moves)
-        known, energy = self._sim._sim.known_cells, float(self._sim.energy.sum())
-        reward = self._known_reward * (known - self._known) - self._energy_cost * (energy - self._energy)
-        self._known, self._energy = known, energy
-        truncated = not terminated and self._sim.steps >= self._max_steps
-        info = {"known_fraction": self._sim._sim.known_fraction}
-        return self._observe(), float(reward), bool(terminated), bool(truncated), info
+        ended, truncated, gained, paid = self._team.step(moves)
+        reward = self._known_reward * gained - self._energy_cost * float(paid.sum())
+        info = {"known_fraction": self._team.known_fraction}
+        return self._observe(), float(reward), bool(ended), bool(truncated), info
