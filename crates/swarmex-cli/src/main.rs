@@ -37,6 +37,8 @@ enum Command {
     Maps(commands::maps::Args),
     /// Write one of the paper's environments, freshly generated from a seed, as an ASCII map.
     Generate(commands::generate::Args),
+    /// Serve a viewer on 127.0.0.1: start runs in the browser and watch them step.
+    Serve(commands::serve::Args),
 }
 
 /// Lets a closed pipe end the process quietly, as it does any Unix filter: `swarmex maps show --full
@@ -64,6 +66,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => commands::generate::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Maps(args) => commands::maps::run(args),
+        Command::Serve(args) => commands::serve::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,6 +9,7 @@ pub mod merge;
 pub mod plan;
 pub mod reproduce;
 pub mod run;
+pub mod serve;
 mod study;
 pub mod sweep;
 

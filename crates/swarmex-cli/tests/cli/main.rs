@@ -1,6 +1,7 @@
 //! The `swarmex` binary end to end, in one test crate: the commands that look at one run or map
 //! (`commands`), the experiment commands (`experiments`), real map files (`maps`), Explore-Bench's
-//! experiment on its maps (`explore_bench`), and the README's examples and tables (`readme`).
+//! experiment on its maps (`explore_bench`), the README's examples and tables (`readme`), and the viewer's
+//! server over HTTP (`serve`).
 
 mod commands;
 mod common;
@@ -8,3 +9,4 @@ mod experiments;
 mod explore_bench;
 mod maps;
 mod readme;
+mod serve;

@@ -1,0 +1,139 @@
+//! The HTTP API and the page. Every answer is JSON but the page; a refused request gets a 4xx status
+//! and `{"error": MESSAGE}`, the message the command line would give.
+//!
+//! - `GET /` the page; `GET /api/options` the strategies, shipped maps and limits;
+//! - `POST /api/maps?name=FILE` (the file's bytes) uploads a map: `{"upload": ID, "width", "height"}`;
+//! - `POST /api/runs` (`{"env" | "map" | "upload", "options": {KEY: VALUE}}`) starts a run:
+//!   `{"id", "width", "height", "truth", "frame"}`;
+//! - `POST /api/runs/ID/step?n=K` steps it (at most K steps) and returns the frame: counters, robots,
+//!   targets, paths, and the cells whose knowledge changed since the last frame;
+//! - `GET /api/runs/ID/report` its `swarmex run --json` document; `GET /api/runs/ID/explain/ROBOT` a
+//!   robot's Self-Map, Others-Map and candidates; `DELETE /api/runs/ID`.
+
+use super::runs::{Refusal, Registry, RunRequest};
+use axum::body::Bytes;
+use axum::extract::{Path, Query, State};
+use axum::http::{header, StatusCode};
+use axum::response::{Html, IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use serde_json::json;
+use std::collections::HashMap;
+use std::sync::Arc;
+use swarmex_sim::StrategyKind;
+
+type Shared = Arc<Registry>;
+
+const PAGE: &str = include_str!("page.html");
+
+impl IntoResponse for Refusal {
+    fn into_response(self) -> Response {
+        let status = StatusCode::from_u16(self.status).unwrap_or(StatusCode::BAD_REQUEST);
+        (status, Json(json!({ "error": self.message }))).into_response()
+    }
+}
+
+/// The router of a server holding `state`.
+pub fn router(state: Shared) -> Router {
+    Router::new()
+        .route("/", get(|| async { Html(PAGE) }))
+        .route("/api/options", get(options))
+        .route("/api/maps", post(upload))
+        .route("/api/runs", post(start))
+        .route("/api/runs/{id}", axum::routing::delete(delete))
+        .route("/api/runs/{id}/step", post(step))
+        .route("/api/runs/{id}/report", get(report))
+        .route("/api/runs/{id}/explain/{robot}", get(explain))
+        .fallback(|| async {
+            Refusal {
+                status: 404,
+                message: "no such page or API".into(),
+            }
+        })
+        .with_state(state)
+}
+
+async fn options(State(state): State<Shared>) -> impl IntoResponse {
+    Json(json!({
+        "strategies": StrategyKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>(),
+        "maps": swarmex_sim::envs::BUILTIN_MAPS.iter().map(|m| m.name).collect::<Vec<_>>(),
+        "limits": state.limits,
+    }))
+}
+
+async fn upload(
+    State(state): State<Shared>,
+    Query(q): Query<HashMap<String, String>>,
+    body: Bytes,
+) -> Result<impl IntoResponse, Refusal> {
+    let name = q.get("name").cloned().unwrap_or_else(|| "upload".into());
+    let (id, width, height) = state.upload(&name, &body)?;
+    Ok(Json(
+        json!({ "upload": id, "width": width, "height": height }),
+    ))
+}
+
+async fn start(State(state): State<Shared>, body: Bytes) -> Result<impl IntoResponse, Refusal> {
+    let request: RunRequest = serde_json::from_slice(&body).map_err(|e| Refusal {
+        status: 400,
+        message: format!("the run request: {e}"),
+    })?;
+    let (id, size, truth, frame) = state.start(request)?;
+    Ok(Json(json!({
+        "id": id,
+        "width": size.width,
+        "height": size.height,
+        "truth": truth,
+        "frame": frame,
+    })))
+}
+
+/// A number from a path or query, or a 4xx naming it.
+fn number<T: std::str::FromStr>(what: &str, text: &str, status: u16) -> Result<T, Refusal> {
+    text.parse().map_err(|_| Refusal {
+        status,
+        message: format!("{what} {text:?}: expected a whole number"),
+    })
+}
+
+async fn step(
+    State(state): State<Shared>,
+    Path(id): Path<String>,
+    Query(q): Query<HashMap<String, String>>,
+) -> Result<impl IntoResponse, Refusal> {
+    let id = number("run", &id, 404)?;
+    let n = match q.get("n") {
+        Some(n) => number("n", n, 400)?,
+        None => 1,
+    };
+    let frame = tokio::task::block_in_place(|| state.step(id, n))?;
+    Ok(Json(frame))
+}
+
+async fn report(State(state): State<Shared>, Path(id): Path<String>) -> Result<Response, Refusal> {
+    let doc = state.report(number("run", &id, 404)?)?;
+    Ok((
+        [(header::CONTENT_TYPE, "application/json")],
+        serde_json::to_string(&doc).expect("a JSON value"),
+    )
+        .into_response())
+}
+
+async fn explain(
+    State(state): State<Shared>,
+    Path((id, robot)): Path<(String, String)>,
+) -> Result<impl IntoResponse, Refusal> {
+    let (id, robot) = (number("run", &id, 404)?, number("robot", &robot, 404)?);
+    Ok(Json(tokio::task::block_in_place(|| {
+        state.explain(id, robot)
+    })?))
+}
+
+async fn delete(
+    State(state): State<Shared>,
+    Path(id): Path<String>,
+) -> Result<impl IntoResponse, Refusal> {
+    let id = number("run", &id, 404)?;
+    state.delete(id)?;
+    Ok(Json(json!({ "deleted": id })))
+}

@@ -1,0 +1,438 @@
+//! The runs a server holds, each a simulation with what its page has been sent, and the limits on
+//! what one page may ask for.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Mutex;
+use swarmex_grid::{Grid, Knowledge, Terrain};
+use swarmex_lab::document::{MapSize, RunDocument};
+use swarmex_maps::{Format, ReadOptions};
+use swarmex_sim::envs::NamedMap;
+use swarmex_sim::strategy::{explain, TeamView};
+use swarmex_sim::{Config, Simulation};
+
+/// What one server accepts: refused beyond, with a message saying so.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Limits {
+    /// Cells of a map.
+    pub cells: usize,
+    /// Robots of a run.
+    pub robots: usize,
+    /// Runs held at once (the oldest is not dropped: delete one first).
+    pub runs: usize,
+    /// Steps one request may ask for.
+    pub steps_per_request: u64,
+    /// Bytes of an uploaded map.
+    pub upload_bytes: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            cells: 4 << 20,
+            robots: 1024,
+            runs: 16,
+            steps_per_request: 100_000,
+            upload_bytes: 32 << 20,
+        }
+    }
+}
+
+/// A refused request: its HTTP status and the message the page shows.
+#[derive(Debug)]
+pub struct Refusal {
+    pub status: u16,
+    pub message: String,
+}
+
+fn refuse(status: u16, message: impl std::fmt::Display) -> Refusal {
+    Refusal {
+        status,
+        message: message.to_string(),
+    }
+}
+
+/// What a page asks to start: a shipped map or recipe (`env`), a map file under the server's folder
+/// (`map`), or an uploaded map (`upload`), with any configuration keys.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunRequest {
+    pub env: Option<String>,
+    pub map: Option<String>,
+    pub upload: Option<u64>,
+    #[serde(default)]
+    pub options: serde_json::Map<String, Value>,
+}
+
+/// One frame for the page: the counters, the robots, and the cells whose knowledge changed since the
+/// last frame it was sent.
+#[derive(Debug, Serialize)]
+pub struct Frame {
+    pub step: u64,
+    pub done: bool,
+    pub complete: bool,
+    pub reason: Option<&'static str>,
+    pub known_fraction: f64,
+    pub energy: f64,
+    pub moves: Vec<u64>,
+    pub stays: Vec<u64>,
+    pub positions: Vec<[usize; 2]>,
+    pub targets: Vec<Option<[usize; 2]>>,
+    pub paths: Vec<Vec<[usize; 2]>>,
+    /// `[x, y, code]` with code 0 unknown, 1 free, 2 obstacle.
+    pub changed: Vec<[usize; 3]>,
+}
+
+struct Session {
+    sim: Simulation,
+    coverage: Vec<f64>,
+    sent: Grid<Knowledge>,
+}
+
+/// An uploaded map: its name and ground truth.
+struct Upload {
+    truth: Grid<Terrain>,
+    resolution: Option<f64>,
+}
+
+/// The runs and uploads of one server.
+pub struct Registry {
+    pub limits: Limits,
+    runs: Mutex<HashMap<u64, Session>>,
+    uploads: Mutex<HashMap<u64, Upload>>,
+    next: Mutex<u64>,
+}
+
+fn code(k: Knowledge) -> usize {
+    match k {
+        Knowledge::Unknown => 0,
+        Knowledge::Free => 1,
+        Knowledge::Obstacle => 2,
+    }
+}
+
+/// A JSON value as `--set KEY=VALUE` reads its value.
+fn set_text(value: &Value) -> String {
+    match value {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+impl Registry {
+    pub fn new(limits: Limits) -> Self {
+        Registry {
+            limits,
+            runs: Mutex::new(HashMap::new()),
+            uploads: Mutex::new(HashMap::new()),
+            next: Mutex::new(1),
+        }
+    }
+
+    fn id(&self) -> u64 {
+        let mut next = self.next.lock().expect("no panics");
+        *next += 1;
+        *next - 1
+    }
+
+    /// Reads an uploaded map file named `name` (its extension, else its first bytes, tell the format).
+    pub fn upload(&self, name: &str, bytes: &[u8]) -> Result<(u64, usize, usize), Refusal> {
+        if bytes.len() > self.limits.upload_bytes {
+            return Err(refuse(
+                413,
+                format!(
+                    "{name}: {} bytes, more than the {} a map may have here",
+                    bytes.len(),
+                    self.limits.upload_bytes
+                ),
+            ));
+        }
+        let format =
+            Format::from_extension(Path::new(name)).unwrap_or_else(|| Format::sniff(bytes));
+        if format == Format::RosYaml {
+            return Err(refuse(
+                400,
+                format!("{name}: a ROS YAML map names its image file; upload the image (.pgm or .png) itself"),
+            ));
+        }
+        let options = ReadOptions {
+            max_cells: self.limits.cells as u64,
+            ..ReadOptions::default()
+        };
+        let map = swarmex_maps::parse(bytes, format, &options)
+            .map_err(|p| refuse(400, format!("map file {name}{}: {}", p.place, p.message)))?;
+        let truth = map.truth();
+        let (w, h) = (truth.width(), truth.height());
+        let id = self.id();
+        self.uploads.lock().expect("no panics").insert(
+            id,
+            Upload {
+                truth,
+                resolution: map.resolution,
+            },
+        );
+        Ok((id, w, h))
+    }
+
+    /// Starts a run; returns its id, the map's size and truth (a code a cell, row by row), and the
+    /// first frame.
+    pub fn start(&self, request: RunRequest) -> Result<(u64, MapSize, String, Frame), Refusal> {
+        if self.runs.lock().expect("no panics").len() >= self.limits.runs {
+            return Err(refuse(
+                429,
+                format!(
+                    "this server holds {} runs, its most: delete one (DELETE /api/runs/ID) first",
+                    self.limits.runs
+                ),
+            ));
+        }
+        let mut config = Config::default();
+        for (key, value) in &request.options {
+            config
+                .set(key, &set_text(value))
+                .map_err(|e| refuse(400, e))?;
+        }
+        if config.robots > self.limits.robots {
+            return Err(refuse(
+                422,
+                format!(
+                    "robots = {}: this server runs at most {} robots",
+                    config.robots, self.limits.robots
+                ),
+            ));
+        }
+        let given = match (&request.env, &request.map, request.upload) {
+            (Some(env), None, None) => {
+                match NamedMap::parse(env) {
+                    Ok(Some(named)) => config.map = named.name(),
+                    Ok(None) => {
+                        return Err(refuse(
+                            400,
+                            format!(
+                                "env {env:?}: expected a shipped map ({}) or a recipe",
+                                swarmex_lab::load::shipped_names()
+                            ),
+                        ))
+                    }
+                    Err(e) => return Err(refuse(400, format!("env {env:?}: {e}"))),
+                }
+                None
+            }
+            (None, Some(map), None) => {
+                config.map = map.clone();
+                None
+            }
+            (None, None, Some(id)) => {
+                let uploads = self.uploads.lock().expect("no panics");
+                let up = uploads.get(&id).ok_or_else(|| {
+                    refuse(404, format!("upload {id}: no such map (upload it first)"))
+                })?;
+                Some((up.truth.clone(), up.resolution))
+            }
+            (None, None, None) => None,
+            _ => return Err(refuse(400, "give one of env, map and upload")),
+        };
+        let (truth, resolution) = match given {
+            Some(g) => g,
+            None => {
+                // Read under the server's cell limit (checked before allocating), the run's own
+                // configuration left as it was given.
+                let mut reading = config.clone();
+                reading.reading.max_cells = reading.reading.max_cells.min(self.limits.cells as u64);
+                let loaded =
+                    swarmex_lab::load_map(&reading, Path::new("")).map_err(|e| refuse(400, e))?;
+                (loaded.truth, loaded.map.resolution)
+            }
+        };
+        if truth.len() > self.limits.cells {
+            return Err(refuse(
+                413,
+                format!(
+                    "a map of {} cells: this server takes at most {}",
+                    truth.len(),
+                    self.limits.cells
+                ),
+            ));
+        }
+        let settings = config
+            .resolve(truth.len(), resolution)
+            .map_err(|e| refuse(400, format!("map {}: {e}", config.map)))?;
+        let size = MapSize {
+            width: truth.width(),
+            height: truth.height(),
+        };
+        let rows: String = truth
+            .cells()
+            .iter()
+            .map(|t| if *t == Terrain::Free { '1' } else { '2' })
+            .collect();
+        let sim = Simulation::from_settings(truth, &settings).map_err(|e| refuse(400, e))?;
+        let sent = sim.world().truth.same_size(Knowledge::Unknown);
+        let mut session = Session {
+            coverage: vec![sim.world().goal.known_fraction()],
+            sim,
+            sent,
+        };
+        let frame = session.frame();
+        let id = self.id();
+        self.runs.lock().expect("no panics").insert(id, session);
+        Ok((id, size, rows, frame))
+    }
+
+    fn with<T>(
+        &self,
+        id: u64,
+        f: impl FnOnce(&mut Session) -> Result<T, Refusal>,
+    ) -> Result<T, Refusal> {
+        let mut runs = self.runs.lock().expect("no panics");
+        let session = runs
+            .get_mut(&id)
+            .ok_or_else(|| refuse(404, format!("run {id}: no such run")))?;
+        f(session)
+    }
+
+    /// Steps run `id` up to `n` steps (fewer when it ends) and returns the frame.
+    pub fn step(&self, id: u64, n: u64) -> Result<Frame, Refusal> {
+        if n > self.limits.steps_per_request {
+            return Err(refuse(
+                422,
+                format!(
+                    "n = {n}: at most {} steps a request",
+                    self.limits.steps_per_request
+                ),
+            ));
+        }
+        self.with(id, |s| {
+            for _ in 0..n {
+                if s.sim.end().is_some() {
+                    break;
+                }
+                s.sim.step();
+                s.coverage.push(s.sim.world().goal.known_fraction());
+            }
+            Ok(s.frame())
+        })
+    }
+
+    /// The run's document, as `swarmex run --json` prints it (for the run so far).
+    pub fn report(&self, id: u64) -> Result<Value, Refusal> {
+        self.with(id, |s| {
+            let report = s.sim.report();
+            let truth = &s.sim.world().truth;
+            let doc = RunDocument {
+                report: &report,
+                map: MapSize {
+                    width: truth.width(),
+                    height: truth.height(),
+                },
+                coverage: &s.coverage,
+            };
+            serde_json::to_value(doc).map_err(|e| refuse(500, e))
+        })
+    }
+
+    /// Robot `robot`'s Self-Map and Others-Map (cells; null where unreachable) and candidate cells.
+    pub fn explain(&self, id: u64, robot: usize) -> Result<Value, Refusal> {
+        self.with(id, |s| {
+            let w = s.sim.world();
+            if robot >= w.positions.len() {
+                return Err(refuse(
+                    404,
+                    format!(
+                        "robot {robot}: the team has robots 0 to {}",
+                        w.positions.len() - 1
+                    ),
+                ));
+            }
+            let ids = TeamView::identity(w.positions.len());
+            let view = TeamView {
+                known: &w.known,
+                positions: &w.positions,
+                ids: &ids,
+                corners: s.sim.config().motion.corners(),
+                robots_share_cells: false,
+                own_sensing: None,
+            };
+            let e = explain(&view, robot);
+            let cells = |g: &Grid<swarmex_dt::Dist>| -> Vec<Option<f64>> {
+                g.cells().iter().map(|d| d.to_cells()).collect()
+            };
+            let candidates: Vec<[usize; 2]> = e
+                .candidates
+                .iter()
+                .map(|&c| {
+                    let (x, y) = w.truth.xy(c);
+                    [x, y]
+                })
+                .collect();
+            Ok(serde_json::json!({
+                "robot": robot,
+                "self_map": cells(&e.self_map),
+                "others_map": cells(&e.others_map),
+                "candidates": candidates,
+            }))
+        })
+    }
+
+    /// Drops run `id`.
+    pub fn delete(&self, id: u64) -> Result<(), Refusal> {
+        self.runs
+            .lock()
+            .expect("no panics")
+            .remove(&id)
+            .map(|_| ())
+            .ok_or_else(|| refuse(404, format!("run {id}: no such run")))
+    }
+}
+
+impl Session {
+    /// The frame of now, and the changed cells marked as sent.
+    fn frame(&mut self) -> Frame {
+        let w = self.sim.world();
+        let c = self.sim.config();
+        let xy = |cell: usize| {
+            let (x, y) = w.truth.xy(cell);
+            [x, y]
+        };
+        let mut changed = Vec::new();
+        for (i, (&now, was)) in w
+            .known
+            .cells()
+            .iter()
+            .zip(self.sent.cells_mut())
+            .enumerate()
+        {
+            if now != *was {
+                *was = now;
+                let [x, y] = xy(i);
+                changed.push([x, y, code(now)]);
+            }
+        }
+        let end = self.sim.end();
+        Frame {
+            step: w.steps,
+            done: end.is_some(),
+            complete: end.is_some() && end.and_then(swarmex_sim::End::reason).is_none(),
+            reason: end.and_then(swarmex_sim::End::reason),
+            known_fraction: w.goal.known_fraction(),
+            energy: w
+                .robots
+                .iter()
+                .map(|r| r.energy(c.motion.move_cost, c.motion.stay_cost))
+                .sum(),
+            moves: w.robots.iter().map(|r| r.moves).collect(),
+            stays: w.robots.iter().map(|r| r.stays).collect(),
+            positions: w.positions.iter().map(|&p| xy(p)).collect(),
+            targets: self.sim.plans().iter().map(|p| p.target.map(xy)).collect(),
+            paths: self
+                .sim
+                .plans()
+                .iter()
+                .map(|p| p.path.iter().map(|&c| xy(c)).collect())
+                .collect(),
+            changed,
+        }
+    }
+}

@@ -1,0 +1,299 @@
+//! `swarmex serve` over HTTP: a server on a free port, driven as the page drives it, its answers checked
+//! against `swarmex run --json`, every refusal a 4xx with a JSON error.
+
+use crate::common::{stdout, swarmex};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+
+/// A server on a free port of 127.0.0.1, stopped when dropped.
+struct Server {
+    child: Child,
+    port: u16,
+}
+
+impl Server {
+    fn start() -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_swarmex"))
+            .args(["serve", "--port", "0"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        let mut line = String::new();
+        BufReader::new(child.stdout.as_mut().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let port = line
+            .trim()
+            .trim_end_matches('/')
+            .rsplit(':')
+            .next()
+            .and_then(|p| p.parse().ok())
+            .unwrap_or_else(|| panic!("the first line names the address: {line:?}"));
+        Server { child, port }
+    }
+
+    /// Sends one request and returns the status and the body.
+    fn call(&self, method: &str, path: &str, body: &[u8]) -> (u16, Vec<u8>) {
+        let mut stream = TcpStream::connect(("127.0.0.1", self.port)).unwrap();
+        let head = format!(
+            "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n",
+            body.len()
+        );
+        stream.write_all(head.as_bytes()).unwrap();
+        stream.write_all(body).unwrap();
+        let mut answer = Vec::new();
+        stream.read_to_end(&mut answer).unwrap();
+        let split = answer.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+        let head = String::from_utf8_lossy(&answer[..split]).to_string();
+        let status = head.split(' ').nth(1).unwrap().parse().unwrap();
+        let mut body = answer[split + 4..].to_vec();
+        if head
+            .to_ascii_lowercase()
+            .contains("transfer-encoding: chunked")
+        {
+            body = unchunk(&body);
+        }
+        (status, body)
+    }
+
+    fn json(&self, method: &str, path: &str, body: &str) -> (u16, serde_json::Value) {
+        let (status, bytes) = self.call(method, path, body.as_bytes());
+        let value = serde_json::from_slice(&bytes).unwrap_or_else(|e| {
+            panic!(
+                "{method} {path}: not JSON ({e}): {}",
+                String::from_utf8_lossy(&bytes)
+            )
+        });
+        (status, value)
+    }
+}
+
+fn unchunk(mut body: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    loop {
+        let line_end = body.windows(2).position(|w| w == b"\r\n").unwrap();
+        let size =
+            usize::from_str_radix(std::str::from_utf8(&body[..line_end]).unwrap().trim(), 16)
+                .unwrap();
+        if size == 0 {
+            return out;
+        }
+        out.extend_from_slice(&body[line_end + 2..line_end + 2 + size]);
+        body = &body[line_end + 4 + size..];
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+#[test]
+fn a_run_driven_over_http_is_the_command_lines_run() {
+    let server = Server::start();
+    let (status, page) = server.call("GET", "/", b"");
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&page).contains("<canvas id=\"map\""));
+    for (request, args) in [
+        (
+            r#"{"env": "maze", "options": {"robots": 3}}"#,
+            vec!["--env", "maze", "--robots", "3"],
+        ),
+        (
+            r#"{"env": "random", "options": {"robots": 5, "strategy": "minpos", "sensor_range": 4, "criterion": "time"}}"#,
+            vec![
+                "--env",
+                "random",
+                "--robots",
+                "5",
+                "--strategy",
+                "minpos",
+                "--set",
+                "sensor_range=4",
+                "--set",
+                "criterion=time",
+            ],
+        ),
+    ] {
+        let (status, started) = server.json("POST", "/api/runs", request);
+        assert_eq!(status, 200, "{started}");
+        let id = started["id"].as_u64().unwrap();
+        let (w, h) = (
+            started["width"].as_u64().unwrap() as usize,
+            started["height"].as_u64().unwrap() as usize,
+        );
+        assert_eq!(started["truth"].as_str().unwrap().len(), w * h);
+        // Step in small requests, as the page plays, rebuilding the map from the changed cells.
+        let mut known = vec![0u64; w * h];
+        let mut frame = started["frame"].clone();
+        loop {
+            for c in frame["changed"].as_array().unwrap() {
+                let (x, y, code) = (
+                    c[0].as_u64().unwrap(),
+                    c[1].as_u64().unwrap(),
+                    c[2].as_u64().unwrap(),
+                );
+                known[y as usize * w + x as usize] = code;
+            }
+            if frame["done"] == true {
+                break;
+            }
+            let (status, next) = server.json("POST", &format!("/api/runs/{id}/step?n=7"), "");
+            assert_eq!(status, 200);
+            frame = next;
+        }
+        let (status, report) = server.json("GET", &format!("/api/runs/{id}/report"), "");
+        assert_eq!(status, 200);
+        let mut cli = args.clone();
+        cli.push("--json");
+        cli.insert(0, "run");
+        let expected: serde_json::Value = serde_json::from_str(&stdout(&swarmex(&cli))).unwrap();
+        assert_eq!(report, expected, "{request}");
+        let rebuilt = known.iter().filter(|&&c| c != 0).count() as u64;
+        assert_eq!(rebuilt, report["explored_cells"].as_u64().unwrap());
+        assert_eq!(frame["step"], report["steps"]);
+        // The planner's maps of a robot.
+        let (status, e) = server.json("GET", &format!("/api/runs/{id}/explain/1"), "");
+        assert_eq!(status, 200);
+        assert_eq!(e["self_map"].as_array().unwrap().len(), w * h);
+        let (status, gone) = server.json("DELETE", &format!("/api/runs/{id}"), "");
+        assert_eq!((status, gone["deleted"].as_u64()), (200, Some(id)));
+    }
+}
+
+#[test]
+fn bad_requests_get_a_4xx_with_the_message() {
+    let server = Server::start();
+    let refused = |method: &str, path: &str, body: &str, status: u16, needle: &str| {
+        let (got, value) = server.json(method, path, body);
+        assert_eq!(got, status, "{method} {path} {body}: {value}");
+        let message = value["error"]
+            .as_str()
+            .unwrap_or_else(|| panic!("an error: {value}"));
+        assert!(
+            message.contains(needle),
+            "{method} {path}: {message:?} lacks {needle:?}"
+        );
+    };
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "options": {"sensor_rnage": 3}}"#,
+        400,
+        "unknown key \"sensor_rnage\" (did you mean \"sensor_range\"?)",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "options": {"criterion": "fast"}}"#,
+        400,
+        "criterion = fast",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "atlantis"}"#,
+        400,
+        "env \"atlantis\"",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "map": "x.map"}"#,
+        400,
+        "give one of env, map and upload",
+    );
+    refused("POST", "/api/runs", "{not json", 400, "the run request");
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "options": {"robots": 5000}}"#,
+        422,
+        "at most 1024 robots",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"map": "no/such.map"}"#,
+        400,
+        "no/such.map",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "options": {"start": "fixed", "starts": [[0, 0]], "robots": 1}}"#,
+        400,
+        "",
+    );
+    refused("POST", "/api/runs/77/step", "", 404, "run 77: no such run");
+    refused("POST", "/api/runs/abc/step", "", 404, "run \"abc\"");
+    refused("GET", "/api/nothing", "", 404, "no such page");
+    refused(
+        "POST",
+        "/api/maps?name=bad.map",
+        "type octile\nheight 2\n",
+        400,
+        "bad.map",
+    );
+    refused(
+        "POST",
+        "/api/maps?name=m.yaml",
+        "image: m.pgm\n",
+        400,
+        "upload the image",
+    );
+    // A good upload runs.
+    let (status, up) = server.json(
+        "POST",
+        "/api/maps?name=box.txt",
+        "#####\n#...#\n#...#\n#####\n",
+    );
+    assert_eq!(status, 200, "{up}");
+    let id = up["upload"].as_u64().unwrap();
+    let (status, run) = server.json(
+        "POST",
+        "/api/runs",
+        &format!(r#"{{"upload": {id}, "options": {{"robots": 2}}}}"#),
+    );
+    assert_eq!(status, 200, "{run}");
+    let run_id = run["id"].as_u64().unwrap();
+    refused(
+        "POST",
+        &format!("/api/runs/{run_id}/step?n=many"),
+        "",
+        400,
+        "n \"many\"",
+    );
+    refused(
+        "POST",
+        &format!("/api/runs/{run_id}/step?n=100000000"),
+        "",
+        422,
+        "at most 100000 steps",
+    );
+    refused(
+        "GET",
+        &format!("/api/runs/{run_id}/explain/9"),
+        "",
+        404,
+        "robot 9: the team has robots 0 to 1",
+    );
+    let (status, frame) = server.json("POST", &format!("/api/runs/{run_id}/step?n=1000"), "");
+    assert_eq!((status, frame["done"].as_bool()), (200, Some(true)));
+}
+
+#[test]
+fn a_port_in_use_is_a_clear_error() {
+    let server = Server::start();
+    let out = swarmex(&["serve", "--port", &server.port.to_string()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("cannot listen on 127.0.0.1:{}", server.port)),
+        "{err}"
+    );
+}
