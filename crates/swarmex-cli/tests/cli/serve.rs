@@ -225,6 +225,20 @@ fn bad_requests_get_a_4xx_with_the_message() {
     refused(
         "POST",
         "/api/runs",
+        r#"{"map": "/etc/passwd"}"#,
+        403,
+        "under the server's folder",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"map": "maps/../../x.map"}"#,
+        403,
+        "without ..",
+    );
+    refused(
+        "POST",
+        "/api/runs",
         r#"{"env": "maze", "options": {"start": "fixed", "starts": [[0, 0]], "robots": 1}}"#,
         400,
         "",

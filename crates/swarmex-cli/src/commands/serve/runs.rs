@@ -221,6 +221,18 @@ impl Registry {
                 None
             }
             (None, Some(map), None) => {
+                // Files under the folder the server was started in, nowhere else.
+                let path = Path::new(map);
+                if path.is_absolute()
+                    || path
+                        .components()
+                        .any(|c| matches!(c, std::path::Component::ParentDir))
+                {
+                    return Err(refuse(
+                        403,
+                        format!("map {map:?}: only map files under the server's folder are served (a relative path without ..)"),
+                    ));
+                }
                 config.map = map.clone();
                 None
             }
