@@ -13,7 +13,7 @@ use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_lab::{load_map, LoadError};
 use swarmex_maps::{MapCell, MapError};
 use swarmex_sim::envs::NamedMap;
-use swarmex_sim::strategy::{explain, Plan, Strategy, TeamView};
+use swarmex_sim::strategy::{Plan, Strategy, TeamView};
 use swarmex_sim::{Config, RunConfig, Simulation};
 
 /// The cell codes of every array: unknown, free, obstacle.
@@ -488,22 +488,12 @@ impl Sim {
         Vec<(usize, usize)>,
     )> {
         let w = self.sim.world();
-        if i >= w.positions.len() {
-            return Err(value_error(format!(
+        let e = self.sim.explain(i).ok_or_else(|| {
+            value_error(format!(
                 "robot {i}: the team has robots 0 to {}",
                 w.positions.len() - 1
-            )));
-        }
-        let ids = TeamView::identity(w.positions.len());
-        let view = TeamView {
-            known: &w.known,
-            positions: &w.positions,
-            ids: &ids,
-            corners: self.sim.config().motion.corners(),
-            robots_share_cells: false,
-            own_sensing: None,
-        };
-        let e = explain(&view, i);
+            ))
+        })?;
         let candidates = e.candidates.iter().map(|&c| w.truth.xy(c)).collect();
         Ok((
             dist_array(py, &e.self_map)?,

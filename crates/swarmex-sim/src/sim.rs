@@ -8,7 +8,7 @@ use crate::planning::GroupPlanner;
 use crate::report::{self, Report};
 use crate::sensor::Sensor;
 use crate::start::{self, StartError};
-use crate::strategy::{self, OwnSensing, Plan, Strategy, TeamView};
+use crate::strategy::{self, Explanation, OwnSensing, Plan, Strategy, TeamView};
 use crate::streams::{failure_draw, rng_for, Stream};
 use crate::world::{Coverage, RobotStats, World};
 use rand_chacha::ChaCha8Rng;
@@ -250,6 +250,25 @@ impl Simulation {
     /// Returns the plans of the last planning moment, one per robot.
     pub fn plans(&self) -> &[Plan] {
         &self.pipeline.plans
+    }
+
+    /// Returns robot `robot`'s Self-Map, Others-Map and candidate cells on the shared map now, as the
+    /// paper's figures draw them (every other robot's cell closed, SPEC 5), or `None` for a robot the team
+    /// does not have.
+    pub fn explain(&self, robot: usize) -> Option<Explanation> {
+        let w = &self.world;
+        if robot >= w.positions.len() {
+            return None;
+        }
+        let view = TeamView {
+            known: &w.known,
+            positions: &w.positions,
+            ids: &self.pipeline.ids,
+            corners: self.pipeline.rules.corners,
+            robots_share_cells: false,
+            own_sensing: None,
+        };
+        Some(strategy::explain(&view, robot))
     }
 
     /// Returns how the run ended, or `None` while it goes on.

@@ -10,7 +10,6 @@ use swarmex_grid::{Grid, Knowledge, Terrain};
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_maps::{Format, ReadOptions};
 use swarmex_sim::envs::NamedMap;
-use swarmex_sim::strategy::{explain, TeamView};
 use swarmex_sim::{Config, Simulation};
 
 /// What one server accepts: refused beyond, with a message saying so.
@@ -349,25 +348,15 @@ impl Registry {
     pub fn explain(&self, id: u64, robot: usize) -> Result<Value, Refusal> {
         self.with(id, |s| {
             let w = s.sim.world();
-            if robot >= w.positions.len() {
-                return Err(refuse(
+            let e = s.sim.explain(robot).ok_or_else(|| {
+                refuse(
                     404,
                     format!(
                         "robot {robot}: the team has robots 0 to {}",
                         w.positions.len() - 1
                     ),
-                ));
-            }
-            let ids = TeamView::identity(w.positions.len());
-            let view = TeamView {
-                known: &w.known,
-                positions: &w.positions,
-                ids: &ids,
-                corners: s.sim.config().motion.corners(),
-                robots_share_cells: false,
-                own_sensing: None,
-            };
-            let e = explain(&view, robot);
+                )
+            })?;
             let cells = |g: &Grid<swarmex_dt::Dist>| -> Vec<Option<f64>> {
                 g.cells().iter().map(|d| d.to_cells()).collect()
             };
