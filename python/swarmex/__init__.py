@@ -177,6 +177,16 @@ class Simulation:
         opts = dict(options)
         opts.update(robots=robots, seed=seed, strategy=strategy)
         self._sim = _swarmex.Sim(_settings(opts), actions=_actions, **_where(env, map))
+        self._explained: Dict[int, Any] = {}
+        self._explained_at = -1
+
+    def _explain(self, i: int):
+        """Robot ``i``'s Self-Map, Others-Map and candidates, computed once a step."""
+        if self._explained_at != self.steps:
+            self._explained, self._explained_at = {}, self.steps
+        if i not in self._explained:
+            self._explained[i] = self._sim.explain(i)
+        return self._explained[i]
 
     def step(self) -> bool:
         """Runs one step (SPEC 7: plan, resolve, move, charge, sense, check); returns :attr:`done`."""
@@ -236,16 +246,16 @@ class Simulation:
     def self_map(self, i: int) -> np.ndarray:
         """Robot ``i``'s Self-Map (SPEC 5): path distance in cells from it, every other robot's cell
         closed; unreachable as ``inf``. The same map as ``swarmex figures`` draws (a copy)."""
-        return self._sim.explain(i)[0]
+        return self._explain(i)[0].copy()
 
     def others_map(self, i: int) -> np.ndarray:
         """Robot ``i``'s Others-Map: distance from the nearest other robot (a copy)."""
-        return self._sim.explain(i)[1]
+        return self._explain(i)[1].copy()
 
     def gap(self, i: int) -> np.ndarray:
         """``O - S`` at robot ``i``'s candidate cells (unknown cells no other robot is nearer to), NaN
         elsewhere; ``inf`` where no other robot reaches (a copy)."""
-        s, o, candidates = self._sim.explain(i)
+        s, o, candidates = self._explain(i)
         out = np.full(s.shape, np.nan)
         for x, y in candidates:
             out[y, x] = np.inf if math.isinf(o[y, x]) else o[y, x] - s[y, x]
