@@ -13,6 +13,27 @@ pub mod serve;
 mod study;
 pub mod sweep;
 
+/// Notes the simulation's moment in `animation`: the shared map, each robot with its target, and the
+/// marks (`targets` is scratch space kept between calls).
+pub fn observe(
+    animation: &mut swarmex_render::animation::Animation,
+    sim: &swarmex_sim::Simulation,
+    targets: &mut Vec<Option<usize>>,
+) {
+    let w = sim.world();
+    targets.clear();
+    targets.extend(sim.plans().iter().map(|p| p.target));
+    targets.resize(w.positions.len(), None);
+    animation.observe(
+        w.steps,
+        &w.known,
+        &w.positions,
+        targets,
+        w.goal.known_fraction(),
+        &marks(w),
+    );
+}
+
 /// What the pictures of a moment mark: the links of the last exchange and the failed robots.
 pub fn marks(world: &swarmex_sim::World) -> swarmex_render::Marks {
     swarmex_render::Marks {

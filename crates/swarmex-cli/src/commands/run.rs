@@ -135,17 +135,7 @@ pub fn run(args: Args) -> Result<()> {
             swarmex_render::extend_trails(&mut trails, &w.positions);
         }
         if let Some(a) = &mut animation {
-            targets.clear();
-            targets.extend(sim.plans().iter().map(|p| p.target));
-            targets.resize(w.positions.len(), None);
-            a.observe(
-                w.steps,
-                &w.known,
-                &w.positions,
-                &targets,
-                w.goal.known_fraction(),
-                &super::marks(w),
-            );
+            super::observe(a, &sim, &mut targets);
         }
         if sim.end().is_some() {
             break;

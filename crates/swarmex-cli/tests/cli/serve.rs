@@ -130,13 +130,26 @@ fn a_run_driven_over_http_is_the_command_lines_run() {
         // Step in small requests, as the page plays, rebuilding the map from the changed cells.
         let mut known = vec![0u64; w * h];
         let mut frame = started["frame"].clone();
+        let mut steps: Vec<serde_json::Value> = Vec::new();
         loop {
+            // Each step once, in order, ending with the frame's own; each cell at the step it became
+            // known, never before a step already sent.
+            let sent = frame["steps"].as_array().unwrap();
+            assert_eq!(sent.last().unwrap()["step"], frame["step"]);
+            for s in sent {
+                assert_eq!(s["step"].as_u64(), Some(steps.len() as u64));
+                steps.push(s.clone());
+            }
+            let first = sent[0]["step"].as_u64().unwrap();
             for c in frame["changed"].as_array().unwrap() {
-                let (x, y, code) = (
+                let (x, y, code, at) = (
                     c[0].as_u64().unwrap(),
                     c[1].as_u64().unwrap(),
                     c[2].as_u64().unwrap(),
+                    c[3].as_u64().unwrap(),
                 );
+                assert!(first <= at && at <= frame["step"].as_u64().unwrap());
+                assert_eq!(known[y as usize * w + x as usize], 0, "a cell known twice");
                 known[y as usize * w + x as usize] = code;
             }
             if frame["done"] == true {
@@ -156,10 +169,41 @@ fn a_run_driven_over_http_is_the_command_lines_run() {
         let rebuilt = known.iter().filter(|&&c| c != 0).count() as u64;
         assert_eq!(rebuilt, report["explored_cells"].as_u64().unwrap());
         assert_eq!(frame["step"], report["steps"]);
+        // Every step's known share is the report's coverage curve; the last cells are its ends.
+        let shares: Vec<_> = steps.iter().map(|s| s["known_fraction"].clone()).collect();
+        assert_eq!(&serde_json::Value::from(shares), &report["coverage"]);
+        let ends: Vec<_> = report["robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["end"].clone())
+            .collect();
+        assert_eq!(
+            steps.last().unwrap()["positions"],
+            serde_json::Value::from(ends)
+        );
+        assert_eq!(
+            steps.last().unwrap()["energy"].as_f64(),
+            report["energy"].as_f64()
+        );
         // The planner's maps of a robot.
         let (status, e) = server.json("GET", &format!("/api/runs/{id}/explain/1"), "");
         assert_eq!(status, 200);
         assert_eq!(e["self_map"].as_array().unwrap().len(), w * h);
+        assert_eq!(e["step"], report["steps"]);
+        let end = &report["robots"][1]["end"];
+        let at = |v: &serde_json::Value| v.as_u64().unwrap() as usize;
+        assert_eq!(e["self_map"][at(&end[1]) * w + at(&end[0])], 0.0);
+        // The GIF of the run is the one `swarmex run --gif` draws.
+        let (status, gif) = server.call("GET", &format!("/api/runs/{id}/gif"), b"");
+        assert_eq!(status, 200);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.gif");
+        let mut cli = args.clone();
+        cli.insert(0, "run");
+        cli.extend(["--gif", path.to_str().unwrap()]);
+        stdout(&swarmex(&cli));
+        assert!(gif == std::fs::read(&path).unwrap(), "the GIFs differ");
         let (status, gone) = server.json("DELETE", &format!("/api/runs/{id}"), "");
         assert_eq!((status, gone["deleted"].as_u64()), (200, Some(id)));
     }
@@ -252,6 +296,30 @@ fn bad_requests_get_a_4xx_with_the_message() {
         "type octile\nheight 2\n",
         400,
         "bad.map",
+    );
+    let (status, preview) = server.json("POST", "/api/preview", r#"{"env": "maze"}"#);
+    assert_eq!(status, 200, "{preview}");
+    // The preview's truth is the map `maps convert` writes.
+    let dir = tempfile::tempdir().unwrap();
+    let ascii = dir.path().join("maze.txt");
+    stdout(&swarmex(&[
+        "maps",
+        "convert",
+        "maze",
+        ascii.to_str().unwrap(),
+    ]));
+    let expected: String = std::fs::read_to_string(&ascii)
+        .unwrap()
+        .lines()
+        .flat_map(|l| l.chars().map(|c| if c == '.' { '1' } else { '2' }))
+        .collect();
+    assert_eq!(preview["truth"].as_str().unwrap(), expected);
+    refused(
+        "POST",
+        "/api/preview",
+        r#"{"env": "maze", "options": {"sensor_range": "far"}}"#,
+        400,
+        "sensor_range",
     );
     refused(
         "POST",

@@ -3,11 +3,13 @@
 //!
 //! - `GET /` the page; `GET /api/options` the strategies, shipped maps and limits;
 //! - `POST /api/maps?name=FILE` (the file's bytes) uploads a map: `{"upload": ID, "width", "height"}`;
+//! - `POST /api/preview` (a run request) the map it names, before any run: `{"width", "height", "truth"}`;
 //! - `POST /api/runs` (`{"env" | "map" | "upload", "options": {KEY: VALUE}}`) starts a run:
 //!   `{"id", "width", "height", "truth", "frame"}`;
 //! - `POST /api/runs/ID/step?n=K` steps it (at most K steps) and returns the frame: counters, robots,
 //!   targets, paths, and the cells whose knowledge changed since the last frame;
-//! - `GET /api/runs/ID/report` its `swarmex run --json` document; `GET /api/runs/ID/explain/ROBOT` a
+//! - `GET /api/runs/ID/report` its `swarmex run --json` document; `GET /api/runs/ID/gif` the run so far
+//!   as `swarmex run --gif` draws it; `GET /api/runs/ID/explain/ROBOT` a
 //!   robot's Self-Map, Others-Map and candidates; `DELETE /api/runs/ID`.
 
 use super::runs::{Refusal, Registry, RunRequest};
@@ -39,10 +41,12 @@ pub fn router(state: Shared) -> Router {
         .route("/", get(|| async { Html(PAGE) }))
         .route("/api/options", get(options))
         .route("/api/maps", post(upload))
+        .route("/api/preview", post(preview))
         .route("/api/runs", post(start))
         .route("/api/runs/{id}", axum::routing::delete(delete))
         .route("/api/runs/{id}/step", post(step))
         .route("/api/runs/{id}/report", get(report))
+        .route("/api/runs/{id}/gif", get(gif))
         .route("/api/runs/{id}/explain/{robot}", get(explain))
         .fallback(|| async {
             Refusal {
@@ -73,12 +77,26 @@ async fn upload(
     ))
 }
 
-async fn start(State(state): State<Shared>, body: Bytes) -> Result<impl IntoResponse, Refusal> {
-    let request: RunRequest = serde_json::from_slice(&body).map_err(|e| Refusal {
+fn run_request(body: &[u8]) -> Result<RunRequest, Refusal> {
+    serde_json::from_slice(body).map_err(|e| Refusal {
         status: 400,
         message: format!("the run request: {e}"),
-    })?;
-    let (id, size, truth, frame) = state.start(request)?;
+    })
+}
+
+async fn preview(State(state): State<Shared>, body: Bytes) -> Result<impl IntoResponse, Refusal> {
+    let request = run_request(&body)?;
+    let (size, truth) = tokio::task::block_in_place(|| state.preview(request))?;
+    Ok(Json(json!({
+        "width": size.width,
+        "height": size.height,
+        "truth": truth,
+    })))
+}
+
+async fn start(State(state): State<Shared>, body: Bytes) -> Result<impl IntoResponse, Refusal> {
+    let request = run_request(&body)?;
+    let (id, size, truth, frame) = tokio::task::block_in_place(|| state.start(request))?;
     Ok(Json(json!({
         "id": id,
         "width": size.width,
@@ -115,6 +133,22 @@ async fn report(State(state): State<Shared>, Path(id): Path<String>) -> Result<R
     Ok((
         [(header::CONTENT_TYPE, "application/json")],
         serde_json::to_string(&doc).expect("a JSON value"),
+    )
+        .into_response())
+}
+
+async fn gif(State(state): State<Shared>, Path(id): Path<String>) -> Result<Response, Refusal> {
+    let id = number("run", &id, 404)?;
+    let bytes = tokio::task::block_in_place(|| state.gif(id))?;
+    Ok((
+        [
+            (header::CONTENT_TYPE, "image/gif".to_string()),
+            (
+                header::CONTENT_DISPOSITION,
+                format!("attachment; filename=\"swarmex-run-{id}.gif\""),
+            ),
+        ],
+        bytes,
     )
         .into_response())
 }

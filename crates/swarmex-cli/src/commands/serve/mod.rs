@@ -1,9 +1,15 @@
 //! `swarmex serve`: a local web viewer. An HTTP server on 127.0.0.1 (axum on tokio) whose page is
 //! compiled into the binary; the page starts runs, steps them and draws what the API sends: the cells
 //! that changed since the last frame, the robots, their targets and the counters.
+//!
+//! - `api`: the routes, each a thin function from a request to a `runs::Registry` call;
+//! - `runs`: the registry of runs and uploads, the limits, reading the map a request names;
+//! - `session`: one run and what its page has not been sent yet (steps, changed cells), and its GIF;
+//! - `page.html`: the page, one file of HTML, CSS and JavaScript with no library.
 
 mod api;
 mod runs;
+mod session;
 
 use crate::input::bad;
 use anyhow::Result;

@@ -1,16 +1,17 @@
-//! The runs a server holds, each a simulation with what its page has been sent, and the limits on
-//! what one page may ask for.
+//! The runs and uploaded maps a server holds, and the limits on what one page may ask for.
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::HashMap;
 use std::path::Path;
-use std::sync::Mutex;
-use swarmex_grid::{Grid, Knowledge, Terrain};
+use std::sync::{Arc, Mutex};
+use swarmex_grid::{Grid, Terrain};
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_maps::{Format, ReadOptions};
 use swarmex_sim::envs::NamedMap;
 use swarmex_sim::{Config, Simulation};
+
+use super::session::{self, Frame, Session};
 
 /// What one server accepts: refused beyond, with a message saying so.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -65,31 +66,6 @@ pub struct RunRequest {
     pub options: serde_json::Map<String, Value>,
 }
 
-/// One frame for the page: the counters, the robots, and the cells whose knowledge changed since the
-/// last frame it was sent.
-#[derive(Debug, Serialize)]
-pub struct Frame {
-    pub step: u64,
-    pub done: bool,
-    pub complete: bool,
-    pub reason: Option<&'static str>,
-    pub known_fraction: f64,
-    pub energy: f64,
-    pub moves: Vec<u64>,
-    pub stays: Vec<u64>,
-    pub positions: Vec<[usize; 2]>,
-    pub targets: Vec<Option<[usize; 2]>>,
-    pub paths: Vec<Vec<[usize; 2]>>,
-    /// `[x, y, code]` with code 0 unknown, 1 free, 2 obstacle.
-    pub changed: Vec<[usize; 3]>,
-}
-
-struct Session {
-    sim: Simulation,
-    coverage: Vec<f64>,
-    sent: Grid<Knowledge>,
-}
-
 /// An uploaded map: its name and ground truth.
 struct Upload {
     truth: Grid<Terrain>,
@@ -99,17 +75,10 @@ struct Upload {
 /// The runs and uploads of one server.
 pub struct Registry {
     pub limits: Limits,
-    runs: Mutex<HashMap<u64, Session>>,
+    /// Each run behind its own lock, so that a long request on one does not hold up the others.
+    runs: Mutex<HashMap<u64, Arc<Mutex<Session>>>>,
     uploads: Mutex<HashMap<u64, Upload>>,
     next: Mutex<u64>,
-}
-
-fn code(k: Knowledge) -> usize {
-    match k {
-        Knowledge::Unknown => 0,
-        Knowledge::Free => 1,
-        Knowledge::Obstacle => 2,
-    }
 }
 
 /// A JSON value as `--set KEY=VALUE` reads its value.
@@ -175,18 +144,8 @@ impl Registry {
         Ok((id, w, h))
     }
 
-    /// Starts a run; returns its id, the map's size and truth (a code a cell, row by row), and the
-    /// first frame.
-    pub fn start(&self, request: RunRequest) -> Result<(u64, MapSize, String, Frame), Refusal> {
-        if self.runs.lock().expect("no panics").len() >= self.limits.runs {
-            return Err(refuse(
-                429,
-                format!(
-                    "this server holds {} runs, its most: delete one (DELETE /api/runs/ID) first",
-                    self.limits.runs
-                ),
-            ));
-        }
+    /// The configuration a request asks for, checked against the limits.
+    fn config(&self, request: &RunRequest) -> Result<Config, Refusal> {
         let mut config = Config::default();
         for (key, value) in &request.options {
             config
@@ -202,7 +161,17 @@ impl Registry {
                 ),
             ));
         }
-        let given = match (&request.env, &request.map, request.upload) {
+        Ok(config)
+    }
+
+    /// The ground truth a request names, with its resolution (metres a cell) when known; read under
+    /// the server's cell limit, checked before allocating. Sets `config.map` to what it read.
+    fn truth(
+        &self,
+        request: &RunRequest,
+        config: &mut Config,
+    ) -> Result<(Grid<Terrain>, Option<f64>), Refusal> {
+        let (truth, resolution) = match (&request.env, &request.map, request.upload) {
             (Some(env), None, None) => {
                 match NamedMap::parse(env) {
                     Ok(Some(named)) => config.map = named.name(),
@@ -217,7 +186,7 @@ impl Registry {
                     }
                     Err(e) => return Err(refuse(400, format!("env {env:?}: {e}"))),
                 }
-                None
+                self.read(config)?
             }
             (None, Some(map), None) => {
                 // Files under the folder the server was started in, nowhere else.
@@ -233,29 +202,17 @@ impl Registry {
                     ));
                 }
                 config.map = map.clone();
-                None
+                self.read(config)?
             }
             (None, None, Some(id)) => {
                 let uploads = self.uploads.lock().expect("no panics");
                 let up = uploads.get(&id).ok_or_else(|| {
                     refuse(404, format!("upload {id}: no such map (upload it first)"))
                 })?;
-                Some((up.truth.clone(), up.resolution))
+                (up.truth.clone(), up.resolution)
             }
-            (None, None, None) => None,
+            (None, None, None) => self.read(config)?,
             _ => return Err(refuse(400, "give one of env, map and upload")),
-        };
-        let (truth, resolution) = match given {
-            Some(g) => g,
-            None => {
-                // Read under the server's cell limit (checked before allocating), the run's own
-                // configuration left as it was given.
-                let mut reading = config.clone();
-                reading.reading.max_cells = reading.reading.max_cells.min(self.limits.cells as u64);
-                let loaded =
-                    swarmex_lab::load_map(&reading, Path::new("")).map_err(|e| refuse(400, e))?;
-                (loaded.truth, loaded.map.resolution)
-            }
         };
         if truth.len() > self.limits.cells {
             return Err(refuse(
@@ -267,41 +224,70 @@ impl Registry {
                 ),
             ));
         }
+        Ok((truth, resolution))
+    }
+
+    /// Reads `config.map` under the server's cell limit, the run's own configuration left as given.
+    fn read(&self, config: &Config) -> Result<(Grid<Terrain>, Option<f64>), Refusal> {
+        let mut reading = config.clone();
+        reading.reading.max_cells = reading.reading.max_cells.min(self.limits.cells as u64);
+        let loaded = swarmex_lab::load_map(&reading, Path::new("")).map_err(|e| refuse(400, e))?;
+        Ok((loaded.truth, loaded.map.resolution))
+    }
+
+    /// The map a request names, before any run: its size and ground truth (a code a cell, row by
+    /// row), for the page to place robots on.
+    pub fn preview(&self, request: RunRequest) -> Result<(MapSize, String), Refusal> {
+        let mut config = self.config(&request)?;
+        let (truth, _) = self.truth(&request, &mut config)?;
+        Ok(truth_rows(&truth))
+    }
+
+    /// Starts a run; returns its id, the map's size and truth (a code a cell, row by row), and the
+    /// first frame.
+    pub fn start(&self, request: RunRequest) -> Result<(u64, MapSize, String, Frame), Refusal> {
+        if self.runs.lock().expect("no panics").len() >= self.limits.runs {
+            return Err(refuse(
+                429,
+                format!(
+                    "this server holds {} runs, its most: delete one (DELETE /api/runs/ID) first",
+                    self.limits.runs
+                ),
+            ));
+        }
+        let mut config = self.config(&request)?;
+        let (truth, resolution) = self.truth(&request, &mut config)?;
         let settings = config
             .resolve(truth.len(), resolution)
             .map_err(|e| refuse(400, format!("map {}: {e}", config.map)))?;
-        let size = MapSize {
-            width: truth.width(),
-            height: truth.height(),
-        };
-        let rows: String = truth
-            .cells()
-            .iter()
-            .map(|t| if *t == Terrain::Free { '1' } else { '2' })
-            .collect();
-        let sim = Simulation::from_settings(truth, &settings).map_err(|e| refuse(400, e))?;
-        let sent = sim.world().truth.same_size(Knowledge::Unknown);
-        let mut session = Session {
-            coverage: vec![sim.world().goal.known_fraction()],
-            sim,
-            sent,
-        };
+        let (size, rows) = truth_rows(&truth);
+        let sim = Simulation::from_settings(truth, &settings)
+            .map_err(|e| refuse(400, format!("map {}: {e}", config.map)))?;
+        let mut session = Session::new(sim);
         let frame = session.frame();
         let id = self.id();
-        self.runs.lock().expect("no panics").insert(id, session);
+        self.runs
+            .lock()
+            .expect("no panics")
+            .insert(id, Arc::new(Mutex::new(session)));
         Ok((id, size, rows, frame))
     }
 
+    /// Runs `f` on run `id` under its own lock (the registry's is not held meanwhile).
     fn with<T>(
         &self,
         id: u64,
         f: impl FnOnce(&mut Session) -> Result<T, Refusal>,
     ) -> Result<T, Refusal> {
-        let mut runs = self.runs.lock().expect("no panics");
-        let session = runs
-            .get_mut(&id)
+        let session = self
+            .runs
+            .lock()
+            .expect("no panics")
+            .get(&id)
+            .cloned()
             .ok_or_else(|| refuse(404, format!("run {id}: no such run")))?;
-        f(session)
+        let mut session = session.lock().expect("no panics");
+        f(&mut session)
     }
 
     /// Steps run `id` up to `n` steps (fewer when it ends) and returns the frame.
@@ -316,13 +302,7 @@ impl Registry {
             ));
         }
         self.with(id, |s| {
-            for _ in 0..n {
-                if s.sim.end().is_some() {
-                    break;
-                }
-                s.sim.step();
-                s.coverage.push(s.sim.world().goal.known_fraction());
-            }
+            s.advance(n);
             Ok(s.frame())
         })
     }
@@ -344,7 +324,18 @@ impl Registry {
         })
     }
 
-    /// Robot `robot`'s Self-Map and Others-Map (cells; null where unreachable) and candidate cells.
+    /// The run so far as a GIF, drawn as `swarmex run --gif` draws it: replayed from its start (runs
+    /// are deterministic), outside the run's lock.
+    pub fn gif(&self, id: u64) -> Result<Vec<u8>, Refusal> {
+        let (sim, until) = self.with(id, |s| {
+            let sim = s.restart().map_err(|e| refuse(500, e))?;
+            Ok((sim, s.sim.world().steps))
+        })?;
+        session::animate(sim, until).map_err(|e| refuse(500, format!("cannot encode the GIF: {e}")))
+    }
+
+    /// Robot `robot`'s Self-Map and Others-Map (cells to 0.01; null where unreachable), its candidate
+    /// cells and its target.
     pub fn explain(&self, id: u64, robot: usize) -> Result<Value, Refusal> {
         self.with(id, |s| {
             let w = s.sim.world();
@@ -358,21 +349,24 @@ impl Registry {
                 )
             })?;
             let cells = |g: &Grid<swarmex_dt::Dist>| -> Vec<Option<f64>> {
-                g.cells().iter().map(|d| d.to_cells()).collect()
+                g.cells()
+                    .iter()
+                    .map(|d| d.to_cells().map(|v| (v * 100.0).round() / 100.0))
+                    .collect()
             };
-            let candidates: Vec<[usize; 2]> = e
-                .candidates
-                .iter()
-                .map(|&c| {
-                    let (x, y) = w.truth.xy(c);
-                    [x, y]
-                })
-                .collect();
+            let xy = |c: usize| {
+                let (x, y) = w.truth.xy(c);
+                [x, y]
+            };
+            let candidates: Vec<[usize; 2]> = e.candidates.iter().map(|&c| xy(c)).collect();
+            let target = s.sim.plans().get(robot).and_then(|p| p.target).map(xy);
             Ok(serde_json::json!({
                 "robot": robot,
+                "step": w.steps,
                 "self_map": cells(&e.self_map),
                 "others_map": cells(&e.others_map),
                 "candidates": candidates,
+                "target": target,
             }))
         })
     }
@@ -388,52 +382,16 @@ impl Registry {
     }
 }
 
-impl Session {
-    /// The frame of now, and the changed cells marked as sent.
-    fn frame(&mut self) -> Frame {
-        let w = self.sim.world();
-        let c = self.sim.config();
-        let xy = |cell: usize| {
-            let (x, y) = w.truth.xy(cell);
-            [x, y]
-        };
-        let mut changed = Vec::new();
-        for (i, (&now, was)) in w
-            .known
-            .cells()
-            .iter()
-            .zip(self.sent.cells_mut())
-            .enumerate()
-        {
-            if now != *was {
-                *was = now;
-                let [x, y] = xy(i);
-                changed.push([x, y, code(now)]);
-            }
-        }
-        let end = self.sim.end();
-        Frame {
-            step: w.steps,
-            done: end.is_some(),
-            complete: end.is_some() && end.and_then(swarmex_sim::End::reason).is_none(),
-            reason: end.and_then(swarmex_sim::End::reason),
-            known_fraction: w.goal.known_fraction(),
-            energy: w
-                .robots
-                .iter()
-                .map(|r| r.energy(c.motion.move_cost, c.motion.stay_cost))
-                .sum(),
-            moves: w.robots.iter().map(|r| r.moves).collect(),
-            stays: w.robots.iter().map(|r| r.stays).collect(),
-            positions: w.positions.iter().map(|&p| xy(p)).collect(),
-            targets: self.sim.plans().iter().map(|p| p.target.map(xy)).collect(),
-            paths: self
-                .sim
-                .plans()
-                .iter()
-                .map(|p| p.path.iter().map(|&c| xy(c)).collect())
-                .collect(),
-            changed,
-        }
-    }
+/// A map's size and its ground truth as the page reads it: `1` free, `2` obstacle, row by row.
+fn truth_rows(truth: &Grid<Terrain>) -> (MapSize, String) {
+    let size = MapSize {
+        width: truth.width(),
+        height: truth.height(),
+    };
+    let rows = truth
+        .cells()
+        .iter()
+        .map(|t| if *t == Terrain::Free { '1' } else { '2' })
+        .collect();
+    (size, rows)
 }

@@ -1,0 +1,191 @@
+//! One run a server holds and what its page has been sent: every step since the last frame (robots,
+//! targets, known share, energy) and every cell whose knowledge changed, with the step it did, so that the
+//! page can show any step already run.
+
+use serde::Serialize;
+use swarmex_grid::{Grid, Knowledge};
+use swarmex_render::animation::{Animation, AnimationOptions};
+use swarmex_sim::{End, Simulation, World};
+
+/// A cell as the page names it, `[x, y]`.
+pub type Xy = [usize; 2];
+
+/// One step as the page replays it.
+#[derive(Debug, Serialize)]
+pub struct StepRecord {
+    pub step: u64,
+    pub positions: Vec<Xy>,
+    pub targets: Vec<Option<Xy>>,
+    pub known_fraction: f64,
+    pub energy: f64,
+}
+
+/// One frame for the page: the counters and plans of now, the steps run since the last frame, and the
+/// cells whose knowledge changed since then.
+#[derive(Debug, Serialize)]
+pub struct Frame {
+    pub step: u64,
+    pub done: bool,
+    pub complete: bool,
+    pub reason: Option<&'static str>,
+    pub known_fraction: f64,
+    pub energy: f64,
+    pub moves: Vec<u64>,
+    pub stays: Vec<u64>,
+    pub failed: Vec<usize>,
+    pub positions: Vec<Xy>,
+    pub targets: Vec<Option<Xy>>,
+    pub paths: Vec<Vec<Xy>>,
+    /// The steps since the last frame, oldest first, ending with this one.
+    pub steps: Vec<StepRecord>,
+    /// `[x, y, code, step]`: code 0 unknown, 1 free, 2 obstacle; the step at which it became so.
+    pub changed: Vec<[u64; 4]>,
+}
+
+/// A run and what of it the page has not been sent yet.
+pub struct Session {
+    pub sim: Simulation,
+    /// The known share after each step, from step 0.
+    pub coverage: Vec<f64>,
+    /// The map as the page has it (or will, with `changed`).
+    seen: Grid<Knowledge>,
+    steps: Vec<StepRecord>,
+    changed: Vec<[u64; 4]>,
+}
+
+fn code(k: Knowledge) -> u64 {
+    match k {
+        Knowledge::Unknown => 0,
+        Knowledge::Free => 1,
+        Knowledge::Obstacle => 2,
+    }
+}
+
+fn xy(world: &World, cell: usize) -> Xy {
+    let (x, y) = world.truth.xy(cell);
+    [x, y]
+}
+
+fn energy(sim: &Simulation) -> f64 {
+    let (w, m) = (sim.world(), &sim.config().motion);
+    w.robots
+        .iter()
+        .map(|r| r.energy(m.move_cost, m.stay_cost))
+        .sum()
+}
+
+impl Session {
+    /// A session of a run not yet stepped.
+    pub fn new(sim: Simulation) -> Session {
+        let seen = sim.world().truth.same_size(Knowledge::Unknown);
+        let mut session = Session {
+            coverage: Vec::new(),
+            sim,
+            seen,
+            steps: Vec::new(),
+            changed: Vec::new(),
+        };
+        session.note();
+        session
+    }
+
+    /// Steps the run up to `n` times (fewer when it ends).
+    pub fn advance(&mut self, n: u64) {
+        for _ in 0..n {
+            if self.sim.end().is_some() {
+                break;
+            }
+            self.sim.step();
+            self.note();
+        }
+    }
+
+    /// Records the step just run: its robots and counters, and the cells it made known.
+    fn note(&mut self) {
+        let w = self.sim.world();
+        self.coverage.push(w.goal.known_fraction());
+        for (i, (&now, was)) in w
+            .known
+            .cells()
+            .iter()
+            .zip(self.seen.cells_mut())
+            .enumerate()
+        {
+            if now != *was {
+                *was = now;
+                let [x, y] = xy(w, i);
+                self.changed.push([x as u64, y as u64, code(now), w.steps]);
+            }
+        }
+        self.steps.push(StepRecord {
+            step: w.steps,
+            positions: w.positions.iter().map(|&p| xy(w, p)).collect(),
+            targets: self.targets(),
+            known_fraction: w.goal.known_fraction(),
+            energy: energy(&self.sim),
+        });
+    }
+
+    fn targets(&self) -> Vec<Option<Xy>> {
+        let w = self.sim.world();
+        let mut targets: Vec<Option<Xy>> = self
+            .sim
+            .plans()
+            .iter()
+            .map(|p| p.target.map(|t| xy(w, t)))
+            .collect();
+        targets.resize(w.positions.len(), None);
+        targets
+    }
+
+    /// The frame of now, with the steps and cells not sent before.
+    pub fn frame(&mut self) -> Frame {
+        let w = self.sim.world();
+        let end = self.sim.end();
+        let reason = end.and_then(End::reason);
+        Frame {
+            step: w.steps,
+            done: end.is_some(),
+            complete: end.is_some() && reason.is_none(),
+            reason,
+            known_fraction: w.goal.known_fraction(),
+            energy: energy(&self.sim),
+            moves: w.robots.iter().map(|r| r.moves).collect(),
+            stays: w.robots.iter().map(|r| r.stays).collect(),
+            failed: (0..w.robots.len())
+                .filter(|&r| w.robots[r].failed.is_some())
+                .collect(),
+            positions: w.positions.iter().map(|&p| xy(w, p)).collect(),
+            targets: self.targets(),
+            paths: self
+                .sim
+                .plans()
+                .iter()
+                .map(|p| p.path.iter().map(|&c| xy(w, c)).collect())
+                .collect(),
+            steps: std::mem::take(&mut self.steps),
+            changed: std::mem::take(&mut self.changed),
+        }
+    }
+
+    /// A simulation of the same run from its start, to replay.
+    pub fn restart(&self) -> Result<Simulation, swarmex_sim::SimError> {
+        Simulation::from_settings(self.sim.world().truth.clone(), self.sim.config())
+    }
+}
+
+/// The GIF of `sim`'s run from its start to step `until`, drawn as `swarmex run --gif` draws it.
+/// Fails only when the encoder does, with its message.
+pub fn animate(mut sim: Simulation, until: u64) -> Result<Vec<u8>, String> {
+    let truth = &sim.world().truth;
+    let mut animation = Animation::new(truth.width(), truth.height(), AnimationOptions::default());
+    let mut targets = Vec::new();
+    loop {
+        crate::commands::observe(&mut animation, &sim, &mut targets);
+        if sim.end().is_some() || sim.world().steps >= until {
+            break;
+        }
+        sim.step();
+    }
+    Ok(animation.finish().map_err(|e| e.to_string())?.bytes)
+}
