@@ -285,7 +285,28 @@ fn bad_requests_get_a_4xx_with_the_message() {
         "/api/runs",
         r#"{"env": "maze", "options": {"start": "fixed", "starts": [[0, 0]], "robots": 1}}"#,
         400,
-        "",
+        "starts[0] = [0, 0]: not a free cell",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "options": {"start": "fixed", "starts": [[999, 4]], "robots": 1}}"#,
+        400,
+        "starts[0] = [999, 4]: outside the map",
+    );
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "random?width=3000&height=3000"}"#,
+        413,
+        "a map of 9000000 cells: this server takes at most 4194304",
+    );
+    refused(
+        "POST",
+        "/api/preview",
+        r#"{"env": "random?width=3000&height=3000"}"#,
+        413,
+        "at most 4194304",
     );
     refused("POST", "/api/runs/77/step", "", 404, "run 77: no such run");
     refused("POST", "/api/runs/abc/step", "", 404, "run \"abc\"");
@@ -366,6 +387,22 @@ fn bad_requests_get_a_4xx_with_the_message() {
     );
     let (status, frame) = server.json("POST", &format!("/api/runs/{run_id}/step?n=1000"), "");
     assert_eq!((status, frame["done"].as_bool()), (200, Some(true)));
+    // Sixteen runs at once, the seventeenth refused until one is deleted.
+    for _ in 1..16 {
+        let (status, _) = server.json("POST", "/api/runs", r#"{"env": "empty"}"#);
+        assert_eq!(status, 200);
+    }
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "empty"}"#,
+        429,
+        "this server holds 16 runs, its most",
+    );
+    let (status, _) = server.json("DELETE", &format!("/api/runs/{run_id}"), "");
+    assert_eq!(status, 200);
+    let (status, _) = server.json("POST", "/api/runs", r#"{"env": "empty"}"#);
+    assert_eq!(status, 200);
 }
 
 #[test]

@@ -174,7 +174,14 @@ impl Registry {
         let (truth, resolution) = match (&request.env, &request.map, request.upload) {
             (Some(env), None, None) => {
                 match NamedMap::parse(env) {
-                    Ok(Some(named)) => config.map = named.name(),
+                    Ok(Some(named)) => {
+                        // A recipe's size is known before it is generated.
+                        let (w, h) = named.recipe().size();
+                        if w.saturating_mul(h) > self.limits.cells {
+                            return Err(self.too_large(w.saturating_mul(h)));
+                        }
+                        config.map = named.name()
+                    }
                     Ok(None) => {
                         return Err(refuse(
                             400,
@@ -215,16 +222,19 @@ impl Registry {
             _ => return Err(refuse(400, "give one of env, map and upload")),
         };
         if truth.len() > self.limits.cells {
-            return Err(refuse(
-                413,
-                format!(
-                    "a map of {} cells: this server takes at most {}",
-                    truth.len(),
-                    self.limits.cells
-                ),
-            ));
+            return Err(self.too_large(truth.len()));
         }
         Ok((truth, resolution))
+    }
+
+    fn too_large(&self, cells: usize) -> Refusal {
+        refuse(
+            413,
+            format!(
+                "a map of {cells} cells: this server takes at most {}",
+                self.limits.cells
+            ),
+        )
     }
 
     /// Reads `config.map` under the server's cell limit, the run's own configuration left as given.
