@@ -29,7 +29,7 @@ class Browser:
         self.profile = tempfile.mkdtemp(prefix="swarmex-chromium-")
         port = free_port()
         self.process = subprocess.Popen(
-            [binary, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-extensions",
+            [binary, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-extensions",
              "--disable-background-networking", "--disable-component-update", "--disable-sync",
              "--disable-default-apps", "--mute-audio", f"--user-data-dir={self.profile}",
              f"--window-size={width},{height}", f"--remote-debugging-port={port}",

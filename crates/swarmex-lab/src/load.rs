@@ -125,19 +125,7 @@ pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap, LoadError> {
         }
         swarmex_maps::read(path, &read_options(config))?
     };
-    let factor = match config.reading.cell_size {
-        None => config.reading.downsample as usize,
-        Some(size) => {
-            let Some(resolution) = map.resolution else {
-                return Err(LoadError::NoResolution {
-                    size,
-                    name: name.to_string(),
-                });
-            };
-            ((size / resolution).round() as usize).max(1)
-        }
-    };
-    let map = map.downsample(factor);
+    let (map, factor) = convert(map, config)?;
     let truth = map.truth();
     let unknown = map.counts().unknown;
     Ok(LoadedMap {
@@ -146,6 +134,24 @@ pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap, LoadError> {
         unknown,
         factor,
     })
+}
+
+/// Applies the configuration's `downsample` or `cell_size` to a map just read: returns the map and the
+/// factor it was shrunk by (blocks of factor x factor cells become one).
+pub fn convert(map: Map, config: &Config) -> Result<(Map, usize), LoadError> {
+    let factor = match config.reading.cell_size {
+        None => config.reading.downsample as usize,
+        Some(size) => {
+            let Some(resolution) = map.resolution else {
+                return Err(LoadError::NoResolution {
+                    size,
+                    name: config.map.clone(),
+                });
+            };
+            ((size / resolution).round() as usize).max(1)
+        }
+    };
+    Ok((map.downsample(factor), factor))
 }
 
 /// Returns a key that is equal for two configurations exactly when they load the same map.

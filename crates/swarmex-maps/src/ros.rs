@@ -321,9 +321,19 @@ pub fn read_yaml(text: &[u8], folder: &Path, options: &ReadOptions) -> Result<Ma
             format!("cannot read the image {}: {e}", path.display()),
         )
     })?;
-    let format = match Format::from_extension(&path) {
+    yaml_map(&yaml, &path, &bytes, options)
+}
+
+/// The map of a parsed YAML whose image, read from `path`, holds `bytes`.
+pub fn yaml_map(
+    yaml: &RosYaml,
+    path: &Path,
+    bytes: &[u8],
+    options: &ReadOptions,
+) -> Result<Map, YamlError> {
+    let format = match Format::from_extension(path) {
         Some(f @ (Format::Pgm | Format::Png)) => f,
-        _ => match Format::sniff(&bytes) {
+        _ => match Format::sniff(bytes) {
             f @ (Format::Pgm | Format::Png) => f,
             _ => {
                 return Err(Problem::field(
@@ -335,10 +345,10 @@ pub fn read_yaml(text: &[u8], folder: &Path, options: &ReadOptions) -> Result<Ma
         },
     };
     let raster = match format {
-        Format::Pgm => pgm::parse(&bytes, options),
-        _ => png::parse(&bytes, options),
+        Format::Pgm => pgm::parse(bytes, options),
+        _ => png::parse(bytes, options),
     }
-    .map_err(|p| YamlError::Image(p.in_file(&path)))?;
+    .map_err(|p| YamlError::Image(p.in_file(path)))?;
     Ok(Map {
         cells: classify(&raster, &yaml.thresholds),
         resolution: Some(yaml.resolution),

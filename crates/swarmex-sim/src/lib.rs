@@ -42,6 +42,7 @@
 
 #![warn(missing_docs)]
 
+pub mod audit;
 pub mod comm;
 pub mod config;
 pub mod envs;
@@ -58,6 +59,7 @@ mod streams;
 pub mod suggest;
 mod world;
 
+pub use audit::Violation;
 pub use config::{
     Cells, Config, ConfigError, Criterion, Kernel, Length, RunConfig, Selection, StartMode,
     StrategyKind, TangJarvisConfig, WaterRule,

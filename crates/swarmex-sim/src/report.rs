@@ -58,6 +58,9 @@ pub struct Report {
     /// known), `all-known` (all of it, in the same step), or `incomplete` (see `reason`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stop: Option<&'static str>,
+    /// With `check = true`, the rule a step broke (the run's `reason` is then `check-failed`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub violation: Option<String>,
     /// Steps taken: the time T of a complete run.
     pub steps: u64,
     /// Energy paid by all robots: the energy E.
@@ -157,6 +160,7 @@ pub(crate) fn build(world: &World, config: &RunConfig, end: Option<End>, failing
             _ => "incomplete",
         }),
         reason: end.and_then(End::reason),
+        violation: None,
         steps: w.steps,
         energy: robots.iter().map(|r| r.energy).sum(),
         moves: robots.iter().map(|r| r.moves).sum(),

@@ -1,5 +1,6 @@
 //! The simulation: a [`World`], a [`Strategy`], and the step pipeline that advances them.
 
+use crate::audit::{self, Audit, Violation};
 use crate::comm::{Network, OwnMaps};
 use crate::config::{Config, Failure, RunConfig};
 use crate::goal::Goal;
@@ -30,6 +31,8 @@ pub enum End {
     AllFailed,
     /// `stop_coverage` of R and B is known, short of all of it: complete by that rule.
     Coverage,
+    /// With `check = true`, a rule of SPEC did not hold ([`Simulation::violation`] says which).
+    CheckFailed,
 }
 
 impl End {
@@ -41,6 +44,7 @@ impl End {
             End::MaxSteps => Some("max-steps"),
             End::Stall => Some("stall"),
             End::AllFailed => Some("all-failed"),
+            End::CheckFailed => Some("check-failed"),
         }
     }
 }
@@ -91,6 +95,9 @@ pub struct Simulation {
     failing: bool,
     end: Option<End>,
     times: StageTimes,
+    /// With `check = true`, the checker of every step, and what it found.
+    audit: Option<Audit>,
+    violation: Option<Violation>,
 }
 
 /// Wall time spent in each stage of the step pipeline (numbered as in SPEC 7), for profiling. Never
@@ -228,11 +235,16 @@ impl Simulation {
             failing: config.failure.any(),
             end: None,
             times: StageTimes::default(),
+            audit: Audit::new(config),
+            violation: None,
         };
         sim.pipeline.sense_all(&mut sim.world);
         sim.pipeline.exchange(&mut sim.world, 0);
         sim.world.note_progress();
         sim.end = sim.check();
+        if sim.audit.is_some() {
+            sim.failed_check(audit::state(&sim.world));
+        }
         Ok(sim)
     }
 
@@ -271,6 +283,19 @@ impl Simulation {
         Some(strategy::explain(&view, robot))
     }
 
+    /// With `check = true`: the rule of SPEC a step broke, which ended the run (`check-failed`).
+    pub fn violation(&self) -> Option<&Violation> {
+        self.violation.as_ref()
+    }
+
+    /// Ends the run on a violation found by the checker.
+    fn failed_check(&mut self, found: Result<(), Violation>) {
+        if let Err(v) = found {
+            self.violation = Some(v);
+            self.end = Some(End::CheckFailed);
+        }
+    }
+
     /// Returns how the run ended, or `None` while it goes on.
     pub fn end(&self) -> Option<End> {
         self.end
@@ -282,6 +307,9 @@ impl Simulation {
             return self.end;
         }
         let t0 = Instant::now();
+        if let Some(a) = &mut self.audit {
+            a.before(&self.world);
+        }
         // 1. The robots that fail in this step stop (SPEC 12); every other robot plans.
         if self.failing && self.fail_robots() {
             self.end = Some(End::AllFailed);
@@ -307,6 +335,12 @@ impl Simulation {
         w.idle_steps = if moved { 0 } else { w.idle_steps + 1 };
         w.note_progress();
         self.end = self.check();
+        // 6. With `check = true`, the step is held to SPEC's rules (`audit`).
+        if let Some(a) = &self.audit {
+            let planned = self.pipeline.since_plan == 1;
+            let found = a.after(&self.world, &self.pipeline.plans, planned, &self.config);
+            self.failed_check(found);
+        }
         let t4 = Instant::now();
         let times = &mut self.times;
         times.plan += t1 - t0;
@@ -339,7 +373,9 @@ impl Simulation {
 
     /// Returns the report of the run so far.
     pub fn report(&self) -> Report {
-        report::build(&self.world, &self.config, self.end, self.failing)
+        let mut report = report::build(&self.world, &self.config, self.end, self.failing);
+        report.violation = self.violation.as_ref().map(|v| v.to_string());
+        report
     }
 
     /// The failures at the start of the next step (SPEC 12): the robots listed for it and those the

@@ -229,6 +229,10 @@ pub fn run(args: Args) -> Result<()> {
             println!("shared map: {path}");
         }
     }
+    // Under `check = true` a broken rule fails the command (the report above says where it stopped).
+    if let Some(v) = &report.violation {
+        anyhow::bail!("{v}");
+    }
     Ok(())
 }
 

@@ -152,6 +152,7 @@ pub const KEYS: &[&str] = &[
     "max_steps",
     "stall_steps",
     "stop_coverage",
+    "check",
     "start",
     "cluster_radius",
     "starts",
@@ -531,6 +532,7 @@ impl Config {
                 max_steps: Some(schedule.max_steps.unwrap_or(20 * cells as u64)),
                 stall_steps: Some(schedule.stall_steps.unwrap_or(2 * cells as u64)),
                 stop_coverage: schedule.stop_coverage,
+                check: schedule.check,
             },
             start: StartConfig {
                 mode: self.start.mode,

@@ -248,6 +248,10 @@ pub struct ScheduleConfig {
     /// The run ends, complete, once this share of R and B is known. Default 1 (all of it, SPEC 8).
     #[serde(skip_serializing_if = "is_all")]
     pub stop_coverage: f64,
+    /// Verify after every step what SPEC promises, and end the run at the first rule broken
+    /// (`check-failed`, with the report's `violation`). Changes nothing else. Default false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub check: bool,
 }
 
 fn is_all(v: &f64) -> bool {
@@ -378,6 +382,7 @@ impl Default for ScheduleConfig {
             max_steps: None,
             stall_steps: None,
             stop_coverage: 1.0,
+            check: false,
         }
     }
 }

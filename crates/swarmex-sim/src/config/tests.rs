@@ -48,6 +48,7 @@ fn keys_match_the_sections_in_order() {
     full.motion.motion = Connectivity::Four;
     full.motion.robots_share_cells = true;
     full.schedule.stop_coverage = 0.98;
+    full.schedule.check = true;
     let json = serde_json::to_value(&full).unwrap();
     let names: Vec<&str> = json
         .as_object()

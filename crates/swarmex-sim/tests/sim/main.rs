@@ -1,8 +1,10 @@
 //! The simulator as a whole, in one test crate: the model's rules at every step (`invariants`), the
 //! planner against the literal reading of SPEC 5 (`planner`), the figures' maps against the planner's
 //! kernels (`explain`), the competitor strategies (`strategies`), and the recorded default runs
-//! (`golden`), own maps, links and failures (`comm`), and Explore-Bench's options (`ebench`).
+//! (`golden`), own maps, links and failures (`comm`), Explore-Bench's options (`ebench`), and
+//! checking every step (`check`).
 
+mod check;
 mod comm;
 mod ebench;
 mod explain;

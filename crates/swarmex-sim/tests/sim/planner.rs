@@ -2,8 +2,7 @@
 
 use proptest::prelude::*;
 use proptest::strategy::Strategy as PropStrategy;
-use swarmex_dt::{step_cost, Dist, DistanceTransform};
-use swarmex_grid::{step, Corners, Grid, Knowledge, NEIGHBOURS};
+use swarmex_grid::{Corners, Grid, Knowledge};
 use swarmex_sim::snapshot::Snapshot;
 use swarmex_sim::{
     Criterion, Kernel, Plan, Selection, Strategy, TangJarvis, TangJarvisConfig, TeamView,
@@ -158,91 +157,17 @@ fn paths_go_round_known_walls_and_never_cut_corners() {
     assert_eq!(got[0].1, [1, 2]);
 }
 
-// ---- A literal reading of SPEC 5, one robot at a time, with a real multi-source Others-Map. ----
+// ---- Against SPEC 5 read literally (`swarmex_sim::audit::reference`, which `check = true` uses). ----
 
 fn reference(
     known: &Grid<Knowledge>,
     positions: &[usize],
     p: TangJarvisConfig,
 ) -> Vec<(Option<usize>, usize, bool)> {
-    let n = positions.len();
-    let mut dt = DistanceTransform::new();
-    let mut s = Grid::new(1, 1, Dist::ZERO);
-    let mut o = Grid::new(1, 1, Dist::ZERO);
-    let mut out = Vec::new();
-    for i in 0..n {
-        let others: Vec<usize> = (0..n).filter(|&j| j != i).map(|j| positions[j]).collect();
-        dt.compute(known, &[positions[i]], &others, Corners::Round, &mut s);
-        if n > 1 {
-            dt.compute(known, &others, &[positions[i]], Corners::Round, &mut o);
-        } else {
-            o = known.same_size(Dist::UNREACHABLE);
-        }
-        let cells = |d: Dist| d.to_cells().unwrap_or(f64::INFINITY);
-        let mut candidates = Vec::new();
-        for c in 0..known.len() {
-            if !known[c].is_unknown() || !s[c].is_reachable() {
-                continue;
-            }
-            let (sc, oc) = (cells(s[c]), cells(o[c]));
-            if sc > 0.0 && oc >= sc && oc > 0.0 {
-                candidates.push((c, sc, oc - sc));
-            }
-        }
-        let goal = match p.selection {
-            Selection::MaxGap => {
-                let best = candidates
-                    .iter()
-                    .map(|x| x.2)
-                    .fold(f64::NEG_INFINITY, f64::max);
-                candidates
-                    .iter()
-                    .filter(|x| {
-                        if best.is_infinite() {
-                            x.2.is_infinite()
-                        } else {
-                            x.2 >= best - p.tie_epsilon
-                        }
-                    })
-                    .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
-                    .map(|x| x.0)
-            }
-            Selection::NearestOwn => candidates
-                .iter()
-                .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
-                .map(|x| x.0),
-        };
-        let fallback = goal.is_none();
-        let goal = goal.or_else(|| match p.criterion {
-            Criterion::Energy => None,
-            Criterion::Time => (0..known.len())
-                .filter(|&c| known[c].is_unknown() && s[c].is_reachable())
-                .min_by_key(|&c| (s[c], c)),
-        });
-        let next = match goal {
-            None => positions[i],
-            Some(g) => {
-                let mut cur = g;
-                loop {
-                    let pred = NEIGHBOURS
-                        .iter()
-                        .filter_map(|&(dx, dy)| {
-                            let q = step(known, cur, dx, dy, Corners::Round)?;
-                            (s[q].is_reachable() && s[q].0 + step_cost(dx, dy) == s[cur].0)
-                                .then_some(q)
-                        })
-                        .min()
-                        .unwrap();
-                    if pred == positions[i] {
-                        break cur;
-                    }
-                    cur = pred;
-                }
-            }
-        };
-        out.push((goal, next, fallback));
-    }
-    out
+    swarmex_sim::audit::reference::reference_plans(known, positions, &p, Corners::Round)
+        .into_iter()
+        .map(|r| (r.target, r.next, r.fallback))
+        .collect()
 }
 
 fn snapshot_strategy() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {

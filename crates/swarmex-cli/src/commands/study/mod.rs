@@ -222,6 +222,25 @@ pub fn run(
             done.stages.shares()
         );
     }
+    // Under `check = true` a broken rule is a failure of the command, named by its first run.
+    let failed: Vec<&RunRecord> = done
+        .records
+        .iter()
+        .filter(|r| r.reason == "check-failed")
+        .collect();
+    if let Some(first) = failed.first() {
+        anyhow::bail!(
+            "{} of {} runs broke a rule of SPEC under check = true (reason check-failed in {}); the              first: {} with {} robots, strategy {}, seed {}, start_seed {} (swarmex run with that              configuration and --set check=true names the rule and the step)",
+            failed.len(),
+            done.records.len(),
+            dir.join("runs.csv").display(),
+            first.environment,
+            first.robots,
+            first.strategy,
+            first.seed,
+            first.start_seed
+        );
+    }
     Ok((dir, done.records))
 }
 
