@@ -54,6 +54,7 @@ fn quiet_on_closed_pipes() {
 
 fn main() -> ExitCode {
     quiet_on_closed_pipes();
+    let _crash_points = swarmex_lab::crash::setup();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),

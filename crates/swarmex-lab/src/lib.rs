@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod crash;
 pub mod document;
 pub mod experiment;
 pub mod families;

@@ -37,14 +37,15 @@ pub struct RunMap {
 /// finished run's record, with the wall time of its pipeline stages, to `done`, in the order they finish
 /// (runs start in a fixed shuffled order).
 /// Each run is a pure function of its spec, so results do not depend on the thread count. Stops at the
-/// first run that cannot start.
+/// first run that cannot start, and starts no more runs once `done` returns false (the runs under way
+/// finish).
 pub fn execute(
     experiment: &Experiment,
     maps: &[RunMap],
     map_of: impl Fn(&RunSpec) -> usize + Sync,
     runs: &[RunSpec],
     threads: usize,
-    done: impl Fn(RunRecord, StageTimes) + Sync,
+    done: impl Fn(RunRecord, StageTimes) -> bool + Sync,
 ) -> Result<(), RunError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -56,7 +57,11 @@ pub fn execute(
     let mut order: Vec<&RunSpec> = runs.iter().collect();
     order.shuffle(&mut ChaCha8Rng::seed_from_u64(0x0053_5741_524d_4558));
     pool.install(|| {
+        let stopped = std::sync::atomic::AtomicBool::new(false);
         order.par_iter().with_max_len(1).try_for_each(|&spec| {
+            if stopped.load(std::sync::atomic::Ordering::Relaxed) {
+                return Ok(());
+            }
             let failed = |source: SimError| RunError {
                 map: experiment.maps[spec.map].clone(),
                 robots: spec.robots,
@@ -71,7 +76,9 @@ pub fn execute(
             let mut sim =
                 Simulation::from_settings(map.truth.clone(), &settings).map_err(failed)?;
             let report = sim.run();
-            done(RunRecord::new(experiment, spec, &report), sim.stage_times());
+            if !done(RunRecord::new(experiment, spec, &report), sim.stage_times()) {
+                stopped.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
             Ok(())
         })
     })

@@ -21,12 +21,12 @@ pub const COVERAGE_FILE: &str = "coverage.csv";
 #[derive(Debug, Error)]
 pub enum StoreError {
     /// Reading or writing failed.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The file or folder.
         path: PathBuf,
-        /// The failure.
-        source: io::Error,
+        /// The failure (its text is part of this error's, so it is not a separate source).
+        error: io::Error,
     },
     /// The folder holds results of another experiment.
     #[error(
@@ -77,9 +77,9 @@ pub enum StoreError {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
-    move |source| StoreError::Io {
+    move |error| StoreError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     }
 }
 
@@ -105,6 +105,25 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// Removes the temporary files of writes that a killed process left half done in a results folder
+/// (`.NAME.tmpPID`, see [`write_atomic`]); the files they were to replace are whole.
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        let stale = name.starts_with('.')
+            && name
+                .rsplit_once(".tmp")
+                .is_some_and(|(_, pid)| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()));
+        if stale {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 /// An open results folder that new runs are appended to.
@@ -137,6 +156,7 @@ impl Store {
             }
             Err(e) => return Err(io_err(&id_path)(e)),
         }
+        remove_stale_temporaries(dir);
         let mut records = if runs_path.exists() {
             read_runs(&runs_path, experiment, true)?
         } else {
@@ -184,9 +204,18 @@ impl Store {
             (&mut self.runs, RUNS_FILE, record.fields()),
         ] {
             let path = self.dir.join(name);
-            file.write_all(csv_line(&line).as_bytes())
-                .map_err(io_err(&path))?;
-            file.flush().map_err(io_err(&path))?;
+            let text = csv_line(&line);
+            if name == RUNS_FILE && crate::crash::armed("runs-row-torn") {
+                let _ = file.write_all(&text.as_bytes()[..text.len() / 2]);
+                let _ = file.flush();
+                crate::crash::halt("runs-row-torn");
+            }
+            // A failed write (a full disk) is undone, so that the file keeps whole rows only.
+            let before = file.metadata().map_err(io_err(&path))?.len();
+            if let Err(e) = file.write_all(text.as_bytes()).and_then(|()| file.flush()) {
+                let _ = file.set_len(before);
+                return Err(io_err(&path)(e));
+            }
         }
         Ok(())
     }
@@ -239,6 +268,7 @@ pub fn write_sorted(
     }
     let path = dir.join(COVERAGE_FILE);
     write_atomic(&path, coverage.as_bytes()).map_err(io_err(&path))?;
+    crate::crash::point("sorted-rewrite");
     let mut text = csv_line(&header(experiment));
     for r in sorted {
         text.push_str(&csv_line(&r.fields()));

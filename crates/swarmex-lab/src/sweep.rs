@@ -105,10 +105,13 @@ pub fn run(
                 .expect("no panics while holding the lock")
                 .append(&record)
             {
+                // The folder cannot take more (a full disk): no more runs start.
                 failure.lock().expect("no panics").get_or_insert(e);
+                return false;
             }
             fresh.lock().expect("no panics").push(record);
             one_done();
+            true
         },
     );
     let seconds = clock.elapsed().as_secs_f64();

@@ -270,6 +270,7 @@ pub fn write_outputs(
         "summary.csv",
         swarmex_lab::summary::to_csv(experiment, &rows).as_bytes(),
     )?;
+    swarmex_lab::crash::point("summary-rewrite");
     let md = format!(
         "# {}\n\n{}\n{}",
         experiment.name,
