@@ -100,6 +100,18 @@ pub fn load_map(config: &Config, base: &Path) -> Result<LoadedMap, LoadError> {
         named => named.map_err(|e| LoadError::named(name, e))?,
     };
     let map = if let Some(named) = named {
+        // A recipe's size is known before it is generated: held to max_cells as a file's is.
+        let (w, h) = named.recipe().size();
+        let cells = (w as u64).saturating_mul(h as u64);
+        if cells > config.reading.max_cells {
+            return Err(LoadError::named(
+                name,
+                format!(
+                    "{w} x {h} = {cells} cells, more than max_cells = {}",
+                    config.reading.max_cells
+                ),
+            ));
+        }
         let grid = named.grid().map_err(|e| LoadError::named(name, e))?;
         Map::new(grid.map(|t| match t {
             Terrain::Free => MapCell::Free,

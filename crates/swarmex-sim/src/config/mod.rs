@@ -117,6 +117,13 @@ impl<L: LengthIn> Default for Config<L> {
     }
 }
 
+/// The largest team a run takes.
+pub const MAX_ROBOTS: usize = 1 << 20;
+/// The largest team whose robots keep their own maps (SPEC 11): each holds a record of every other.
+pub const MAX_OWN_MAP_ROBOTS: usize = 8192;
+/// With own maps, robots x cells may be at most this many bits (4 GiB of maps).
+pub const MAX_OWN_MAP_BITS: u64 = 1 << 35;
+
 /// The keys a configuration accepts, in the order a configuration writes them.
 pub const KEYS: &[&str] = &[
     "map",
@@ -339,10 +346,10 @@ impl Config {
         let (motion, reading) = (&self.motion, &self.reading);
         check(self.robots >= 1, "robots", self.robots, "at least 1")?;
         check(
-            self.robots <= 1 << 24,
+            self.robots <= MAX_ROBOTS,
             "robots",
             self.robots,
-            "at most 16777216",
+            "at most 1048576 (a robot takes about 2 KB)",
         )?;
         for (key, length) in [
             ("sensor_range", self.sensor.range),
@@ -455,7 +462,7 @@ impl Config {
             "a probability in [0, 1]",
         )?;
         check(
-            !self.comm.is_limited() || self.robots <= 8192,
+            !self.comm.is_limited() || self.robots <= MAX_OWN_MAP_ROBOTS,
             "robots",
             self.robots,
             "at most 8192 when robots keep their own maps (comm_range or comm_line_of_sight)",
@@ -494,6 +501,19 @@ impl Config {
     pub fn resolve(&self, cells: usize, resolution: Option<f64>) -> Result<RunConfig, ConfigError> {
         self.validate()?;
         self.check_failures(self.robots)?;
+        // Own maps take a bit a cell a robot: refused before any is allocated when they would pass
+        // MAX_OWN_MAP_BITS.
+        if self.comm.is_limited()
+            && (self.robots as u64).saturating_mul(cells as u64) > MAX_OWN_MAP_BITS
+        {
+            return Err(ConfigError::OutOfRange {
+                key: "robots",
+                value: format!("{} on a map of {cells} cells", self.robots),
+                expected:
+                    "robots x cells at most 2^35 when robots keep their own maps (comm_range or \
+                           comm_line_of_sight: a bit a cell a robot, 4 GiB in all)",
+            });
+        }
         let convert = |key: &'static str, l: Length| {
             l.in_cells(resolution).ok_or(ConfigError::OutOfRange {
                 key,
