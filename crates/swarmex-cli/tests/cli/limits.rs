@@ -6,6 +6,7 @@ use crate::common::rejects;
 use std::process::Command;
 
 /// Peak resident memory of the binary run with `args`, in bytes (the child's own, by wait4).
+#[allow(clippy::zombie_processes)] // waited for by wait4, which std does not know of
 fn peak_memory(args: &[&str]) -> u64 {
     let child = Command::new(env!("CARGO_BIN_EXE_swarmex"))
         .args(args)
