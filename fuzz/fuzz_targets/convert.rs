@@ -30,7 +30,10 @@ fuzz_target!(|data: &[u8]| {
     match swarmex_lab::load::convert(map, &config) {
         Ok((small, k)) => {
             assert!(k >= 1);
-            assert_eq!((small.cells.width(), small.cells.height()), (w.div_ceil(k), h.div_ceil(k)));
+            assert_eq!(
+                (small.cells.width(), small.cells.height()),
+                (w.div_ceil(k), h.div_ceil(k))
+            );
             let c = small.counts();
             // A block is an obstacle if any of its cells is, else unknown if any is: never more free
             // cells, and a free block only where all its cells are free.

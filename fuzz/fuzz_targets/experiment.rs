@@ -20,5 +20,9 @@ fuzz_target!(|data: &[u8]| {
     let identity = experiment.identity_file();
     let again = Experiment::from_toml(&identity)
         .unwrap_or_else(|e| panic!("the identity file does not read: {e}\n{identity}"));
-    assert_eq!(again.identity(), experiment.identity(), "identity changed in a round trip");
+    assert_eq!(
+        again.identity(),
+        experiment.identity(),
+        "identity changed in a round trip"
+    );
 });

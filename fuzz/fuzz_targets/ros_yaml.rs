@@ -12,8 +12,16 @@ fuzz_target!(|data: &[u8]| {
         Ok(parsed) => parsed,
         Err(problem) => return check_message(&problem.message),
     };
-    assert!(parsed.resolution.is_finite() && parsed.resolution > 0.0, "resolution {}", parsed.resolution);
-    assert!(parsed.origin.iter().all(|v| v.is_finite()), "origin {:?}", parsed.origin);
+    assert!(
+        (ros::MIN_RESOLUTION..=ros::MAX_RESOLUTION).contains(&parsed.resolution),
+        "resolution {}",
+        parsed.resolution
+    );
+    assert!(
+        parsed.origin.iter().all(|v| v.is_finite()),
+        "origin {:?}",
+        parsed.origin
+    );
     match ros::yaml_map(&parsed, Path::new(&parsed.image), image, &options()) {
         Ok(map) => check_map(&map, Format::RosYaml),
         Err(e) => check_message(&swarmex_fuzz::yaml_message(&e)),

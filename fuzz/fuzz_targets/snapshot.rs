@@ -32,7 +32,12 @@ fuzz_target!(|data: &[u8]| {
                 .collect()
         })
         .collect();
-    let again = Snapshot { rows, robots: snapshot.robots.clone() }.to_map().expect("rows written back read");
+    let again = Snapshot {
+        rows,
+        robots: snapshot.robots.clone(),
+    }
+    .to_map()
+    .expect("rows written back read");
     assert_eq!(again.0, known);
     assert_eq!(again.1, robots);
     if known.len() <= 4096 {

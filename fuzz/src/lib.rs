@@ -18,8 +18,14 @@ pub fn options() -> ReadOptions {
 
 /// Checks a map read from bytes in `format`: within the limit, and the same after a write and a read.
 pub fn check_map(map: &Map, format: Format) {
-    assert!(map.cells.len() as u64 <= MAX_CELLS, "a map over the cell limit");
-    assert!(map.cells.width() > 0 && map.cells.height() > 0, "an empty map");
+    assert!(
+        map.cells.len() as u64 <= MAX_CELLS,
+        "a map over the cell limit"
+    );
+    assert!(
+        map.cells.width() > 0 && map.cells.height() > 0,
+        "an empty map"
+    );
     let encoded = encode(map, format, Path::new("again.yaml"));
     let again = match (format, &encoded.image) {
         (Format::RosYaml, Some((name, image))) => {
@@ -73,16 +79,29 @@ pub fn plan_once(known: &swarmex_grid::Grid<swarmex_grid::Knowledge>, robots: &[
         };
         let mut planner = strategy::from_config(&config);
         let mut plans = vec![Plan::default(); robots.len()];
-        planner.plan(&view, &mut rng_for(config.seed, Stream::Strategy), &mut plans);
+        planner.plan(
+            &view,
+            &mut rng_for(config.seed, Stream::Strategy),
+            &mut plans,
+        );
         for (plan, &start) in plans.iter().zip(robots) {
             if let Some(t) = plan.target {
-                assert!(t < known.len() && known[t] != Knowledge::Obstacle, "{kind:?}: target {t}");
+                assert!(
+                    t < known.len() && known[t] != Knowledge::Obstacle,
+                    "{kind:?}: target {t}"
+                );
             }
             let mut at = known.xy(start);
             for &c in &plan.path {
-                assert!(c < known.len() && known[c] != Knowledge::Obstacle, "{kind:?}: path through {c}");
+                assert!(
+                    c < known.len() && known[c] != Knowledge::Obstacle,
+                    "{kind:?}: path through {c}"
+                );
                 let next = known.xy(c);
-                assert!(at.0.abs_diff(next.0) <= 1 && at.1.abs_diff(next.1) <= 1, "{kind:?}: a jump in the path");
+                assert!(
+                    at.0.abs_diff(next.0) <= 1 && at.1.abs_diff(next.1) <= 1,
+                    "{kind:?}: a jump in the path"
+                );
                 at = next;
             }
         }

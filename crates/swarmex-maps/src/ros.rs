@@ -133,6 +133,11 @@ impl From<Problem> for YamlError {
     }
 }
 
+/// The finest resolution a YAML may give, in metres per pixel (a micron).
+pub const MIN_RESOLUTION: f64 = 1e-6;
+/// The coarsest resolution a YAML may give, in metres per pixel.
+pub const MAX_RESOLUTION: f64 = 1000.0;
+
 /// The fields of a map_server YAML.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RosYaml {
@@ -236,11 +241,13 @@ pub fn parse_yaml(text: &[u8], options: &ReadOptions) -> Result<RosYaml, Problem
             ))
         }
     };
-    let resolution = number_field(doc, "resolution", "metres per pixel, a number > 0")?;
-    if !(resolution.is_finite() && resolution > 0.0) {
+    // Bounded so that any length on the map, in cells or metres, stays a finite number.
+    let expected = "metres per pixel, a number from 1e-6 to 1000";
+    let resolution = number_field(doc, "resolution", expected)?;
+    if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&resolution) {
         return Err(Problem::field(
             "resolution",
-            format!("{resolution}: expected metres per pixel, a number > 0"),
+            format!("{resolution:?}: expected {expected}"),
         ));
     }
     let origin_expected = "[x, y, yaw], three numbers";
@@ -496,5 +503,18 @@ mod tests {
         assert!(err("- 1\n- 2\n").message.contains("mapping"));
         let e = err(&GOOD.replace("0.196", "0.7"));
         assert!(e.message.contains("occupied_thresh"), "{e:?}");
+    }
+
+    #[test]
+    fn a_resolution_that_makes_lengths_infinite_is_refused() {
+        // 1e308 m a pixel: a 3-pixel map was inf m wide, and a cell_size of two pixels an infinite
+        // resolution; 1e-300 m made a length of 1 m 1e300 cells.
+        for bad in ["1e308", "1e-300", "1001"] {
+            let e = yaml(&GOOD.replace("0.05", bad)).unwrap_err();
+            assert_eq!(e.place, Place::Field("resolution".into()));
+            assert!(e.message.contains("a number from 1e-6 to 1000"), "{e:?}");
+        }
+        assert!(yaml(&GOOD.replace("0.05", "1000")).is_ok());
+        assert!(yaml(&GOOD.replace("0.05", "0.000001")).is_ok());
     }
 }

@@ -635,3 +635,28 @@ fn comm_sweeps_do_not_depend_on_the_thread_count() {
         .contains(",completion,failed_mean,"));
     assert_eq!(one.0.lines().count(), 1 + 2 * 2 * 3 * 2 * 2 * 2);
 }
+
+#[test]
+fn the_check_experiment_finds_no_broken_rule() {
+    // One trial of experiments/check.toml (450 runs: every strategy, the paper and real maps, 1-16
+    // robots, every step checked); the README gives the command for all 10,350.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("check");
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../experiments/check.toml");
+    let done = swarmex(&[
+        "sweep",
+        file,
+        "--trials",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    let runs = read(&out.join("runs.csv"));
+    assert_eq!(runs.lines().count(), 1 + 450);
+    assert!(!runs.contains("check-failed"));
+}
