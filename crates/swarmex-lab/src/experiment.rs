@@ -23,6 +23,9 @@ use swarmex_sim::envs::{NamedMap, PaperEnv, Recipe};
 use swarmex_sim::{Config, ConfigError, StrategyKind};
 use thiserror::Error;
 
+/// The most runs an experiment may have: its run set is made whole, a configuration a run.
+pub const MAX_RUNS: usize = 1_000_000;
+
 /// Why an experiment file is not acceptable.
 #[derive(Debug, Error)]
 pub enum ExperimentError {
@@ -30,6 +33,12 @@ pub enum ExperimentError {
     /// the closest one).
     #[error("{0}")]
     Toml(String),
+    /// The run set is larger than [`MAX_RUNS`].
+    #[error("the run set has {runs} runs, more than the {MAX_RUNS} an experiment may have: split it into several experiments")]
+    TooLarge {
+        /// The product of the run set's lists, as far as it was counted (or "more than 2^64").
+        runs: String,
+    },
     /// A list that the run set is a product of is empty.
     #[error("empty sweep: `{0}` has no values, so there is nothing to run")]
     Empty(&'static str),
@@ -188,10 +197,10 @@ fn expand_map(entry: usize, map: MapEntry) -> Result<Vec<String>, ExperimentErro
             "env" => {}
             "instances" => {
                 let count = match value {
-                    toml::Value::Integer(n) if *n >= 1 => *n as u64,
+                    toml::Value::Integer(n) if (1..=MAX_RUNS as i64).contains(n) => *n as u64,
                     other => {
                         return Err(fail(format!(
-                            "instances = {other}: expected a whole number, 1 or more"
+                            "instances = {other}: expected a whole number from 1 to {MAX_RUNS}"
                         )))
                     }
                 };
@@ -217,6 +226,18 @@ fn expand_map(entry: usize, map: MapEntry) -> Result<Vec<String>, ExperimentErro
                 lists.push((doc.key, texts));
             }
         }
+    }
+    // The family's size, before it is made.
+    let size = lists
+        .iter()
+        .map(|(_, v)| v.len())
+        .chain(seeds.as_ref().map(Vec::len))
+        .try_fold(1usize, usize::checked_mul);
+    if size.is_none_or(|n| n > MAX_RUNS) {
+        return Err(fail(format!(
+            "the table makes {} maps, more than the {MAX_RUNS} runs an experiment may have",
+            size.map_or("more than 2^64".into(), |n| n.to_string())
+        )));
     }
     // Keys in the generator's order, the seed last so that it varies fastest.
     let order: Vec<&str> = env.keys().map(|k| k.key).collect();
@@ -405,16 +426,13 @@ impl Experiment {
                     .map_err(|message| ExperimentError::UnknownStrategy { key, message })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        fn once<T: PartialEq + std::fmt::Display>(
+        fn once<T: std::fmt::Display>(
             key: &'static str,
             list: &[T],
         ) -> Result<(), ExperimentError> {
-            match list
-                .iter()
-                .enumerate()
-                .find(|(i, v)| list[..*i].contains(v))
-            {
-                Some((_, v)) => Err(ExperimentError::Duplicate {
+            let mut seen = std::collections::HashSet::new();
+            match list.iter().find(|v| !seen.insert(v.to_string())) {
+                Some(v) => Err(ExperimentError::Duplicate {
                     key,
                     value: v.to_string(),
                 }),
@@ -424,6 +442,8 @@ impl Experiment {
         once("maps", &maps)?;
         once("robots", &robots)?;
         once(key, &strategies)?;
+        // The run set's size, before anything of that size is made.
+        let lists = [maps.len(), strategies.len(), robots.len(), file.trials];
         let mut base = Config::default();
         for &n in &robots {
             let mut c = base.clone();
@@ -465,6 +485,15 @@ impl Experiment {
                 }
                 (Err(e), _) => return Err(ExperimentError::Config(e)),
             }
+        }
+        let runs = lists
+            .into_iter()
+            .chain(sweeps.iter().map(|s| s.values.len()))
+            .try_fold(1usize, usize::checked_mul);
+        if runs.is_none_or(|n| n > MAX_RUNS) {
+            return Err(ExperimentError::TooLarge {
+                runs: runs.map_or("more than 2^64".into(), |n| n.to_string()),
+            });
         }
         // Listed failures must name robots of every team, the smallest included.
         let smallest = robots.iter().copied().min().unwrap_or(1);
@@ -809,6 +838,15 @@ mod tests {
         assert!(err("maps = [{ env = 'maze', instances = 2, seed = [1] }]")
             .contains("either instances or seed"));
         assert!(err("maps = [{ env = 'maze', instances = 0 }]").contains("instances = 0"));
+        // Found by the fuzzer: a family of 222 million maps was made whole before anything refused it.
+        assert!(err("maps = [{ env = 'chamber', instances = 222222270 }]")
+            .contains("instances = 222222270: expected a whole number from 1 to 1000000"));
+        assert!(err("maps = [{ env = 'maze', corridor = [2, 3], instances = 999999 }]")
+            .contains("the table makes 1999998 maps, more than the 1000000 runs"));
+        assert!(err("maps = ['maze']\nrobots = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\ntrials = 100001")
+            .contains("the run set has 1000010 runs, more than the 1000000"));
+        assert!(err("maps = ['maze']\ntrials = 9223372036854775807\nrobots = [1, 2]\n[config]\nsensor_range = [1, 2, 3]")
+            .contains("the run set has more than 2^64 runs"));
         assert!(err("maps = [{ env = 'maze', corridor = [] }]").contains("corridor has no values"));
         assert!(err("maps = [{ env = 'office' }]").contains("unknown environment \"office\""));
         assert!(err("maps = ['maze?seed=1', { env = 'maze', seed = 1 }]")
