@@ -841,10 +841,14 @@ mod tests {
         // Found by the fuzzer: a family of 222 million maps was made whole before anything refused it.
         assert!(err("maps = [{ env = 'chamber', instances = 222222270 }]")
             .contains("instances = 222222270: expected a whole number from 1 to 1000000"));
-        assert!(err("maps = [{ env = 'maze', corridor = [2, 3], instances = 999999 }]")
-            .contains("the table makes 1999998 maps, more than the 1000000 runs"));
-        assert!(err("maps = ['maze']\nrobots = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\ntrials = 100001")
-            .contains("the run set has 1000010 runs, more than the 1000000"));
+        assert!(
+            err("maps = [{ env = 'maze', corridor = [2, 3], instances = 999999 }]")
+                .contains("the table makes 1999998 maps, more than the 1000000 runs")
+        );
+        assert!(
+            err("maps = ['maze']\nrobots = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\ntrials = 100001")
+                .contains("the run set has 1000010 runs, more than the 1000000")
+        );
         assert!(err("maps = ['maze']\ntrials = 9223372036854775807\nrobots = [1, 2]\n[config]\nsensor_range = [1, 2, 3]")
             .contains("the run set has more than 2^64 runs"));
         assert!(err("maps = [{ env = 'maze', corridor = [] }]").contains("corridor has no values"));
