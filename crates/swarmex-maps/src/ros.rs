@@ -138,6 +138,15 @@ pub const MIN_RESOLUTION: f64 = 1e-6;
 /// The coarsest resolution a YAML may give, in metres per pixel.
 pub const MAX_RESOLUTION: f64 = 1000.0;
 
+/// A number as a person wrote it: `-1`, `0.05`, or `1e308` rather than its 309 digits.
+fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 /// The fields of a map_server YAML.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RosYaml {
@@ -247,7 +256,7 @@ pub fn parse_yaml(text: &[u8], options: &ReadOptions) -> Result<RosYaml, Problem
     if !(MIN_RESOLUTION..=MAX_RESOLUTION).contains(&resolution) {
         return Err(Problem::field(
             "resolution",
-            format!("{resolution:?}: expected {expected}"),
+            format!("{}: expected {expected}", short(resolution)),
         ));
     }
     let origin_expected = "[x, y, yaw], three numbers";
