@@ -364,10 +364,7 @@ impl Registry {
                     .map(|d| d.to_cells().map(|v| (v * 100.0).round() / 100.0))
                     .collect()
             };
-            let xy = |c: usize| {
-                let (x, y) = w.truth.xy(c);
-                [x, y]
-            };
+            let xy = |c: usize| session::xy(w, c);
             let candidates: Vec<[usize; 2]> = e.candidates.iter().map(|&c| xy(c)).collect();
             let target = s.sim.plans().get(robot).and_then(|p| p.target).map(xy);
             Ok(serde_json::json!({

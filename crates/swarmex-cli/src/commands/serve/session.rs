@@ -61,7 +61,8 @@ fn code(k: Knowledge) -> u64 {
     }
 }
 
-fn xy(world: &World, cell: usize) -> Xy {
+/// Cell `cell` of `world` as the page names it.
+pub fn xy(world: &World, cell: usize) -> Xy {
     let (x, y) = world.truth.xy(cell);
     [x, y]
 }
