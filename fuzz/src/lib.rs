@@ -60,7 +60,7 @@ pub fn split(data: &[u8]) -> (&[u8], &[u8]) {
 pub fn plan_once(known: &swarmex_grid::Grid<swarmex_grid::Knowledge>, robots: &[usize]) {
     use swarmex_grid::Knowledge;
     use swarmex_sim::{rng_for, strategy, Config, Plan, StrategyKind, Stream, TeamView};
-    for kind in StrategyKind::ALL {
+    for kind in StrategyKind::all() {
         let config = Config {
             strategy: kind,
             robots: robots.len(),

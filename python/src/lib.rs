@@ -260,10 +260,6 @@ struct Actions {
 }
 
 impl Strategy for Actions {
-    fn name(&self) -> &'static str {
-        "actions"
-    }
-
     fn plan(&mut self, _view: &TeamView<'_>, _rng: &mut dyn rand::RngCore, plans: &mut [Plan]) {
         let wanted = self.wanted.lock().expect("not poisoned");
         for (plan, want) in plans.iter_mut().zip(wanted.iter()) {

@@ -128,7 +128,7 @@ impl MapChoice {
 
 /// The strategy names, for `--strategy`'s help and checks.
 pub fn strategy_parser() -> clap::builder::PossibleValuesParser {
-    clap::builder::PossibleValuesParser::new(swarmex_sim::StrategyKind::ALL.map(|k| k.name()))
+    clap::builder::PossibleValuesParser::new(swarmex_sim::StrategyKind::all().map(|k| k.name()))
 }
 
 /// The largest picture drawn cell by cell, in pixels (64 Mi: 192 MiB of RGB).

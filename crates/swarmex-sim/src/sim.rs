@@ -192,7 +192,7 @@ impl Simulation {
             goal,
             coverage: Coverage::with_own(
                 cells,
-                Coverage::keeps_own(n, cells, strategy::needs_own_sensing(config))
+                Coverage::keeps_own(n, cells, config.strategy.info().needs.own_sensing)
                     .then(|| OwnMaps::new(n, truth_width, cells)),
             ),
             comm: config
@@ -221,7 +221,7 @@ impl Simulation {
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
             ids: TeamView::identity(n),
-            groups: GroupPlanner::new(strategy::view_margin(config)),
+            groups: GroupPlanner::new(config.strategy.info().needs.view_margin),
         };
         let mut sim = Simulation {
             world,

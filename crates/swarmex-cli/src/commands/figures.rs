@@ -208,10 +208,10 @@ pub fn run(args: Args) -> Result<()> {
         own_sensing: None,
     };
     let paper = Config {
-        strategy: StrategyKind::TangJarvis,
+        strategy: StrategyKind::TANG_JARVIS,
         ..config.clone()
     };
-    let would = if config.strategy == StrategyKind::TangJarvis {
+    let would = if config.strategy == StrategyKind::TANG_JARVIS {
         "target"
     } else {
         "Tang-Jarvis would head for"

@@ -5,7 +5,6 @@ use crate::input::{
 };
 use crate::output::{check_writable, write_atomic, write_png};
 use anyhow::{Context, Result};
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swarmex_grid::{Grid, Knowledge};
@@ -239,13 +238,13 @@ pub fn run(args: Args) -> Result<()> {
 fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
     let c = &r.config;
     // Criterion and selection are the Tang-Jarvis planner's own options.
-    let options = match c.strategy {
-        StrategyKind::TangJarvis => format!(
+    let options = if c.strategy == StrategyKind::TANG_JARVIS {
+        format!(
             " (criterion {}, selection {})",
-            serde_plain(&c.tang_jarvis.criterion),
-            serde_plain(&c.tang_jarvis.selection)
-        ),
-        _ => String::new(),
+            c.tang_jarvis.criterion, c.tang_jarvis.selection
+        )
+    } else {
+        String::new()
     };
     println!(
         "swarmex run: {} robots on {} ({width}x{height}), seed {}, strategy {}{options}",
@@ -312,12 +311,4 @@ fn within<T: Clone>(grid: &Grid<T>, extent: Extent) -> Grid<T> {
         .map(|(x, y)| grid[grid.index(x, y)].clone())
         .collect();
     Grid::from_vec(extent.width, extent.height, cells).expect("the extent lies within the grid")
-}
-
-/// The serde name of a unit enum value, e.g. `max-gap`.
-fn serde_plain<T: Serialize>(value: &T) -> String {
-    serde_json::to_value(value)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
 }

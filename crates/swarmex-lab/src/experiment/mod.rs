@@ -441,9 +441,7 @@ impl Experiment {
     /// then have the columns of its per-robot metrics ([`crate::record::BALANCE_COLUMNS`]).
     pub fn tracks_balance(&self) -> bool {
         let b = &self.base;
-        self.strategies
-            .iter()
-            .any(|s| matches!(s, StrategyKind::Mmpf | StrategyKind::EbenchCost))
+        self.strategies.iter().any(|s| s.info().explore_bench)
             || b.schedule.stop_coverage < 1.0
             || b.sensor.sensor_shape != swarmex_sim::config::SensorShape::Disc
             || b.motion.motion != swarmex_sim::config::Connectivity::Eight

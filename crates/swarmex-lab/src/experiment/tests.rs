@@ -26,9 +26,8 @@ fn the_paper_study_has_8000_runs() {
 fn the_comparison_runs_every_strategy_of_the_papers_model() {
     // Explore-Bench's planners have their own experiment, on its maps and settings.
     let e = Experiment::from_toml(crate::COMPARE_EXPERIMENT).unwrap();
-    let papers: Vec<StrategyKind> = StrategyKind::ALL
-        .into_iter()
-        .filter(|s| !matches!(s, StrategyKind::Mmpf | StrategyKind::EbenchCost))
+    let papers: Vec<StrategyKind> = StrategyKind::all()
+        .filter(|s| !s.info().explore_bench)
         .collect();
     assert_eq!(e.strategies, papers);
     assert_eq!(e.run_count(), 4 * 8 * 10 * 50);
@@ -134,9 +133,18 @@ fn strategy_is_a_sweepable_key() {
     let a = Experiment::from_toml("[config]\nstrategy = ['minpos', 'burgard']\n").unwrap();
     let b = Experiment::from_toml("strategies = ['minpos', 'burgard']\n").unwrap();
     assert_eq!(a, b);
-    assert_eq!(a.strategies, [StrategyKind::Minpos, StrategyKind::Burgard]);
+    assert_eq!(
+        a.strategies,
+        [
+            StrategyKind::named("minpos").unwrap(),
+            StrategyKind::named("burgard").unwrap()
+        ]
+    );
     let one = Experiment::from_toml("[config]\nstrategy = 'potential-field'\n").unwrap();
-    assert_eq!(one.strategies, [StrategyKind::PotentialField]);
+    assert_eq!(
+        one.strategies,
+        [StrategyKind::named("potential-field").unwrap()]
+    );
     let err = |t: &str| Experiment::from_toml(t).unwrap_err().to_string();
     assert!(err("strategies = ['minpos']\n[config]\nstrategy = 'burgard'\n").contains("twice"));
     assert!(err("[config]\nstrategy = ['minpos', 'x']\n")

@@ -18,7 +18,7 @@
 
 pub mod reference;
 
-use crate::config::{Connectivity, RunConfig, StrategyKind};
+use crate::config::{Connectivity, RunConfig};
 use crate::strategy::Plan;
 use crate::world::{RobotStats, World};
 use swarmex_grid::{Grid, Knowledge, Terrain};
@@ -43,8 +43,8 @@ pub(crate) struct Audit {
     known: Grid<Knowledge>,
     positions: Vec<usize>,
     robots: Vec<RobotStats>,
-    /// Whether plans can be held to the reference (Tang-Jarvis on the shared map).
-    reference: bool,
+    /// The literal reading the plans are held to (the strategy's, under the shared map), if any.
+    reference: Option<crate::strategy::ReferencePlanner>,
     /// Whether the step about to run plans at a sampled moment.
     sampled: bool,
 }
@@ -60,7 +60,11 @@ impl Audit {
             known: Grid::new(1, 1, Knowledge::Unknown),
             positions: Vec::new(),
             robots: Vec::new(),
-            reference: config.strategy == StrategyKind::TangJarvis && !config.comm.is_limited(),
+            reference: config
+                .strategy
+                .info()
+                .reference
+                .filter(|_| !config.comm.is_limited()),
             sampled: false,
         })
     }
@@ -85,13 +89,9 @@ impl Audit {
         self.moves(world, config)?;
         self.knowledge(world)?;
         state(world)?;
-        if self.reference && self.sampled && planned && world.failures.is_empty() {
-            let expected = reference::reference_plans(
-                &self.known,
-                &self.positions,
-                &config.tang_jarvis,
-                config.motion.corners(),
-            );
+        let reference = self.reference.filter(|_| self.sampled && planned);
+        if let (Some(reference), true) = (reference, world.failures.is_empty()) {
+            let expected = reference(&self.known, &self.positions, config);
             for (i, (plan, want)) in plans.iter().zip(&expected).enumerate() {
                 let next = plan.next(self.positions[i]);
                 if (plan.target, next, plan.fallback) != (want.target, want.next, want.fallback) {
@@ -366,7 +366,7 @@ mod tests {
     fn a_diagonal_move_on_a_4_connected_grid_is_named() {
         let (mut audit, mut after, mut config) = stayed();
         config.motion.motion = Connectivity::Four;
-        audit.reference = false;
+        audit.reference = None;
         moved(&mut after, 2, 5, 1);
         let v = audit.after(&after, &[], false, &config).unwrap_err();
         assert_eq!(v.rule, "a diagonal move with motion = \"4\"");

@@ -1,94 +1,219 @@
-//! The named values of the configuration: strategies, criteria, selections, kernels, start modes.
+//! The named values of the configuration: criteria, selections, kernels, start modes, motion, sensor
+//! shapes, and the strategy a run names ([`StrategyKind`], one of [`crate::strategy::STRATEGIES`]).
+//!
+//! Each is read and written as its name, and lists its names ([`Choice`]) for the option table, the
+//! documentation and the viewer's menus.
 
+use crate::strategy::{StrategyInfo, STRATEGIES};
 use serde::{Deserialize, Serialize};
 
-/// What a robot does when no unknown cell is nearer to it than to every other robot (SPEC 5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Criterion {
-    /// Conserve energy: stay in place (the paper's setting for all its results).
-    Energy,
-    /// Finish sooner: head for the nearest reachable unknown cell anyway.
-    Time,
+/// A value of the configuration chosen from a fixed list of names.
+pub trait Choice: Sized + Copy + 'static {
+    /// Returns the name the configuration writes for this value.
+    fn name(self) -> &'static str;
+    /// Returns every value's name, in the order the documentation lists them.
+    fn names() -> Vec<&'static str>;
 }
 
-/// Which of a robot's candidate cells the Tang-Jarvis planner picks (SPEC 5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Selection {
-    /// The candidate with the largest O - S, the paper's objective.
-    MaxGap,
-    /// The nearest candidate, the other reading of the paper's "move to the closest one".
-    NearestOwn,
+/// Defines a choice read and written as its names (kebab-case words): the enum, [`Choice`], `Display`,
+/// `FromStr` and serde, so that a name is written once. A name that is not one of them is refused as
+/// serde refuses an unknown variant ("unknown variant `x`, expected one of `a`, `b`").
+macro_rules! choice {
+    ($(#[$meta:meta])* pub enum $name:ident { $($(#[$vmeta:meta])* $variant:ident = $text:literal,)+ }) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$vmeta])* $variant,)+
+        }
+
+        impl $name {
+            /// Every value, in the order the documentation lists them.
+            pub const ALL: &'static [$name] = &[$($name::$variant),+];
+        }
+
+        impl Choice for $name {
+            fn name(self) -> &'static str {
+                match self {
+                    $($name::$variant => $text),+
+                }
+            }
+            fn names() -> Vec<&'static str> {
+                vec![$($text),+]
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl std::str::FromStr for $name {
+            type Err = String;
+            fn from_str(s: &str) -> Result<Self, String> {
+                $name::ALL
+                    .iter()
+                    .copied()
+                    .find(|v| v.name() == s)
+                    .ok_or_else(|| unknown_name(s, &<$name as Choice>::names()))
+            }
+        }
+
+        impl Serialize for $name {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let text = String::deserialize(d)?;
+                text.parse().map_err(serde::de::Error::custom)
+            }
+        }
+
+        impl super::fields::AsNumber for $name {}
+    };
 }
 
-/// How robots are placed at the start (SPEC 9).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum StartMode {
-    /// Within `cluster_radius` of a random centre in the largest free component.
-    Cluster,
-    /// Anywhere in the largest free component.
-    Uniform,
-    /// At the cells listed in `starts`.
-    Fixed,
+/// serde's words for a name that is none of `names`.
+fn unknown_name(s: &str, names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    let expected = match quoted.as_slice() {
+        [one] => format!("expected {one}"),
+        [a, b] => format!("expected {a} or {b}"),
+        _ => format!("expected one of {}", quoted.join(", ")),
+    };
+    format!("unknown variant `{s}`, {expected}")
 }
 
-/// The exploration strategy that plans the robots' moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum StrategyKind {
-    /// Tang & Jarvis 2003: Self-Map and Others-Map distance transforms.
-    TangJarvis,
-    /// Yamauchi 1998: every robot to its nearest frontier cell, uncoordinated.
-    NearestFrontier,
-    /// Bautin et al. 2012: the frontier where the robot ranks best among its teammates.
-    Minpos,
-    /// Burgard et al. 2005: greedy assignment with utility reduced around assigned targets.
-    Burgard,
-    /// Optimal assignment of robots to frontier clusters (Kuhn-Munkres).
-    Hungarian,
-    /// nav2d's multi-wavefront planner: the nearest frontier in the robot's own region.
-    VoronoiFrontier,
-    /// Howard et al. 2002: repulsion from obstacles and robots, attraction to the nearest frontier.
-    PotentialField,
-    /// A seeded random legal move each step: the lower bound.
-    RandomWalk,
-    /// Explore-Bench's multi-robot potential field: frontier clusters pull by size over path distance.
-    Mmpf,
-    /// Explore-Bench's cost method: the nearest frontier-cluster centre by 4-connected search.
-    EbenchCost,
+choice! {
+    /// What a robot does when no unknown cell is nearer to it than to every other robot (SPEC 5).
+    pub enum Criterion {
+        /// Conserve energy: stay in place (the paper's setting for all its results).
+        Energy = "energy",
+        /// Finish sooner: head for the nearest reachable unknown cell anyway.
+        Time = "time",
+    }
 }
+
+choice! {
+    /// Which of a robot's candidate cells the Tang-Jarvis planner picks (SPEC 5).
+    pub enum Selection {
+        /// The candidate with the largest O - S, the paper's objective.
+        MaxGap = "max-gap",
+        /// The nearest candidate, the other reading of the paper's "move to the closest one".
+        NearestOwn = "nearest-own",
+    }
+}
+
+choice! {
+    /// How robots are placed at the start (SPEC 9).
+    pub enum StartMode {
+        /// Within `cluster_radius` of a random centre in the largest free component.
+        Cluster = "cluster",
+        /// Anywhere in the largest free component.
+        Uniform = "uniform",
+        /// At the cells listed in `starts`.
+        Fixed = "fixed",
+    }
+}
+
+choice! {
+    /// How the Tang-Jarvis planner computes each cell's nearest robots.
+    pub enum Kernel {
+        /// One two-label sweep for the whole team, O(N) per step.
+        TwoLabel = "two-label",
+        /// One Self-Map per robot, O(nN) per step: the direct reading, kept as the reference.
+        PerRobot = "per-robot",
+    }
+}
+
+choice! {
+    /// What ground robots make of MovingAI's water cells (`W`).
+    pub enum WaterRule {
+        /// Water is an obstacle (the benchmark's rule for ground units).
+        Obstacle = "obstacle",
+        /// Water is free.
+        Free = "free",
+    }
+}
+
+choice! {
+    /// How far robots' positions travel (SPEC 11).
+    pub enum SharePositions {
+        /// Positions travel with the maps, over the links.
+        InRange = "in-range",
+        /// Every robot learns every working robot's cell every step (a tracking system).
+        Global = "global",
+    }
+}
+
+choice! {
+    /// The shape of the range sensor's window (SPEC 3).
+    pub enum SensorShape {
+        /// Every cell within Euclidean range (the default).
+        Disc = "disc",
+        /// Every cell within Chebyshev range: the square window Explore-Bench scans.
+        Square = "square",
+    }
+}
+
+/// The exploration strategy a configuration names: one of [`STRATEGIES`], read and written as its name.
+#[derive(Clone, Copy)]
+pub struct StrategyKind(&'static StrategyInfo);
 
 impl StrategyKind {
-    /// Every strategy, in the order `compare` lists them.
-    pub const ALL: [StrategyKind; 10] = [
-        StrategyKind::TangJarvis,
-        StrategyKind::NearestFrontier,
-        StrategyKind::Minpos,
-        StrategyKind::Burgard,
-        StrategyKind::Hungarian,
-        StrategyKind::VoronoiFrontier,
-        StrategyKind::PotentialField,
-        StrategyKind::RandomWalk,
-        StrategyKind::Mmpf,
-        StrategyKind::EbenchCost,
-    ];
+    /// The paper's planner, Tang & Jarvis 2003 (the default).
+    pub const TANG_JARVIS: StrategyKind = StrategyKind(&crate::strategy::tang_jarvis::INFO);
+
+    /// Returns every strategy, in the order `compare` lists them.
+    pub fn all() -> impl Iterator<Item = StrategyKind> {
+        STRATEGIES.iter().map(|&info| StrategyKind(info))
+    }
+
+    /// Returns the strategy of this command-line name, if there is one.
+    pub fn named(name: &str) -> Option<StrategyKind> {
+        StrategyKind::all().find(|k| k.name() == name)
+    }
 
     /// Returns the strategy's command-line name (`tang-jarvis`, ...).
     pub fn name(self) -> &'static str {
-        match self {
-            StrategyKind::TangJarvis => "tang-jarvis",
-            StrategyKind::NearestFrontier => "nearest-frontier",
-            StrategyKind::Minpos => "minpos",
-            StrategyKind::Burgard => "burgard",
-            StrategyKind::Hungarian => "hungarian",
-            StrategyKind::VoronoiFrontier => "voronoi-frontier",
-            StrategyKind::PotentialField => "potential-field",
-            StrategyKind::RandomWalk => "random-walk",
-            StrategyKind::Mmpf => "mmpf",
-            StrategyKind::EbenchCost => "ebench-cost",
-        }
+        self.0.name
+    }
+
+    /// Returns what the strategy declares about itself: how it is built, its parameters, what it needs.
+    pub fn info(self) -> &'static StrategyInfo {
+        self.0
+    }
+}
+
+impl Choice for StrategyKind {
+    fn name(self) -> &'static str {
+        self.0.name
+    }
+    fn names() -> Vec<&'static str> {
+        STRATEGIES.iter().map(|s| s.name).collect()
+    }
+}
+
+impl PartialEq for StrategyKind {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.name == other.0.name
+    }
+}
+
+impl Eq for StrategyKind {}
+
+impl std::hash::Hash for StrategyKind {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.0.name.hash(state);
+    }
+}
+
+impl std::fmt::Debug for StrategyKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "StrategyKind({:?})", self.0.name)
     }
 }
 
@@ -103,11 +228,10 @@ impl std::str::FromStr for StrategyKind {
 
     /// Reads a command-line name; the error lists every name.
     fn from_str(s: &str) -> Result<Self, String> {
-        StrategyKind::ALL
-            .into_iter()
+        StrategyKind::all()
             .find(|k| k.name() == s.trim())
             .ok_or_else(|| {
-                let names: Vec<&str> = StrategyKind::ALL.iter().map(|k| k.name()).collect();
+                let names = StrategyKind::names();
                 format!(
                     "unknown strategy {s:?}{}; the strategies are: {}",
                     crate::suggest::hint(s.trim(), names.iter().copied()),
@@ -117,27 +241,24 @@ impl std::str::FromStr for StrategyKind {
     }
 }
 
-/// How the Tang-Jarvis planner computes each cell's nearest robots.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Kernel {
-    /// One two-label sweep for the whole team, O(N) per step.
-    TwoLabel,
-    /// One Self-Map per robot, O(nN) per step: the direct reading, kept as the reference.
-    PerRobot,
+impl Serialize for StrategyKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
 }
 
-/// What ground robots make of MovingAI's water cells (`W`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum WaterRule {
-    /// Water is an obstacle (the benchmark's rule for ground units).
-    Obstacle,
-    /// Water is free.
-    Free,
+impl<'de> Deserialize<'de> for StrategyKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(d)?;
+        StrategyKind::all()
+            .find(|k| k.name() == text)
+            .ok_or_else(|| serde::de::Error::custom(unknown_name(&text, &StrategyKind::names())))
+    }
 }
 
-/// Which robots share maps and positions over the links (SPEC 11).
+impl super::fields::AsNumber for StrategyKind {}
+
+/// Which robots share maps and positions over the links (SPEC 11). Written `"multi"` and `1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Hops {
     /// The robots of one connected component of the links share, as a relay network (`"multi"`).
@@ -145,6 +266,20 @@ pub enum Hops {
     /// Only directly linked robots share (`1`).
     One,
 }
+
+impl Choice for Hops {
+    fn name(self) -> &'static str {
+        match self {
+            Hops::Multi => "multi",
+            Hops::One => "1",
+        }
+    }
+    fn names() -> Vec<&'static str> {
+        vec!["multi", "1"]
+    }
+}
+
+impl super::fields::AsNumber for Hops {}
 
 impl Serialize for Hops {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -188,17 +323,8 @@ impl<'de> Deserialize<'de> for Hops {
     }
 }
 
-/// How far robots' positions travel (SPEC 11).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SharePositions {
-    /// Positions travel with the maps, over the links.
-    InRange,
-    /// Every robot learns every working robot's cell every step (a tracking system).
-    Global,
-}
-
 /// Which neighbours a robot may move to, and which the distance transforms and paths step between.
+/// Written `"8"` and `"4"`; the numbers 8 and 4 read as well.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Connectivity {
     /// The eight neighbours, diagonals at cost sqrt(2) (`"8"`, the default).
@@ -208,19 +334,23 @@ pub enum Connectivity {
     Four,
 }
 
-impl Connectivity {
-    /// Returns true for the default, 8-connected moves.
-    pub fn is_eight(&self) -> bool {
-        *self == Connectivity::Eight
+impl Choice for Connectivity {
+    fn name(self) -> &'static str {
+        match self {
+            Connectivity::Eight => "8",
+            Connectivity::Four => "4",
+        }
+    }
+    fn names() -> Vec<&'static str> {
+        vec!["8", "4"]
     }
 }
 
+impl super::fields::AsNumber for Connectivity {}
+
 impl Serialize for Connectivity {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(match self {
-            Connectivity::Eight => "8",
-            Connectivity::Four => "4",
-        })
+        s.serialize_str(self.name())
     }
 }
 
@@ -252,15 +382,4 @@ impl<'de> Deserialize<'de> for Connectivity {
         }
         d.deserialize_any(Visitor)
     }
-}
-
-/// The shape of the range sensor's window (SPEC 3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SensorShape {
-    /// Every cell within Euclidean range (the default).
-    #[default]
-    Disc,
-    /// Every cell within Chebyshev range: the square window Explore-Bench scans.
-    Square,
 }

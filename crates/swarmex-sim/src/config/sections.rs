@@ -1,38 +1,26 @@
-//! The sections of a configuration, each with its defaults. Their fields are flattened into one level of
-//! keys (see [`super::KEYS`]): a section is how the code groups options, not how users name them.
+//! The sections of a configuration, each with its defaults (`Default`). Their fields are flattened into
+//! one level of keys, each described by its entry in [`super::OPTIONS`]: a section is how the code groups
+//! options, not how users name them.
 
 use super::{
     Connectivity, Criterion, FailureList, Hops, Kernel, Length, LengthIn, Selection, SensorShape,
     SharePositions, StartMode, WaterRule,
 };
-use serde::{Deserialize, Serialize};
 use swarmex_grid::Corners;
 
-/// Communication and own maps (SPEC 11). Written only where they differ from the defaults, the paper's
-/// shared map, so a configuration that does not use them reads and writes as it did before they existed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(
-    default,
-    bound(
-        serialize = "L: Serialize + LengthIn",
-        deserialize = "L: Deserialize<'de> + LengthIn"
-    )
-)]
+/// Communication and own maps (SPEC 11); the defaults are the paper's shared map.
+#[derive(Clone, Debug, PartialEq)]
 pub struct CommConfig<L = Length> {
     /// Robots within this Euclidean distance of each other (cell centres) are linked: cells, metres with
     /// a unit, or `"inf"`. Default `inf`: one shared map, the paper's model.
-    #[serde(rename = "comm_range", skip_serializing_if = "LengthIn::is_infinite")]
     pub range: L,
     /// Whether a ground-truth obstacle strictly between two robots' centres cuts their link. Default
     /// false.
-    #[serde(rename = "comm_line_of_sight", skip_serializing_if = "is_false")]
     pub line_of_sight: bool,
     /// `"multi"` (a component of the links shares, relaying) or 1 (only direct links). Default `multi`.
-    #[serde(rename = "comm_hops", skip_serializing_if = "is_multi")]
     pub hops: Hops,
     /// `"in-range"` (positions travel with the maps) or `"global"` (every robot knows every working
     /// robot's cell every step). Default `in-range`.
-    #[serde(skip_serializing_if = "is_in_range")]
     pub share_positions: SharePositions,
 }
 
@@ -43,18 +31,14 @@ impl<L: LengthIn> CommConfig<L> {
     }
 }
 
-/// Robot failures (SPEC 12). Written only where they differ from the defaults (no failures).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+/// Robot failures (SPEC 12); by default none.
+#[derive(Clone, Debug, PartialEq)]
 pub struct FailureConfig {
     /// Failures at given steps, `"ROBOT@STEP,..."`. Default none.
-    #[serde(skip_serializing_if = "FailureList::is_empty")]
     pub failures: FailureList,
     /// The chance that a working robot fails in a step, from its own seeded stream. Default 0.
-    #[serde(skip_serializing_if = "is_zero")]
     pub failure_rate: f64,
     /// Whether the robots sharing with a robot learn at once that it failed. Default true.
-    #[serde(skip_serializing_if = "is_true")]
     pub failure_detection: bool,
 }
 
@@ -65,59 +49,30 @@ impl FailureConfig {
     }
 }
 
-fn is_false(b: &bool) -> bool {
-    !*b
-}
-
-fn is_true(b: &bool) -> bool {
-    *b
-}
-
-fn is_zero(v: &f64) -> bool {
-    *v == 0.0
-}
-
-fn is_multi(h: &Hops) -> bool {
-    *h == Hops::Multi
-}
-
-fn is_in_range(s: &SharePositions) -> bool {
-    *s == SharePositions::InRange
-}
-
 /// The parameters of the competitor strategies.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+#[derive(Clone, Debug, PartialEq)]
 pub struct StrategyParams<L = Length> {
     /// Frontier strategies: the smallest cluster of frontier cells that counts. Default 1.
     pub min_frontier_size: usize,
     /// `burgard`: the weight of path cost against utility. Default 1.0.
     pub burgard_beta: f64,
     /// `potential-field`'s parameters.
-    #[serde(flatten)]
     pub potential_field: PotentialFieldConfig<L>,
     /// `mmpf`'s and `ebench-cost`'s parameters (Explore-Bench's).
-    #[serde(flatten)]
     pub mmpf: MmpfConfig,
 }
 
-/// The parameters of Explore-Bench's planners, `mmpf` and `ebench-cost`, with its defaults. Written only
-/// where they differ from those, so configurations that do not use them read and write as before.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+/// The parameters of Explore-Bench's planners, `mmpf` and `ebench-cost`, with its defaults.
+#[derive(Clone, Debug, PartialEq)]
 pub struct MmpfConfig {
     /// Two frontier cells closer than this (Manhattan) join one cluster. Default 3.
-    #[serde(rename = "mmpf_cluster_distance", skip_serializing_if = "is_three")]
     pub cluster_distance: u32,
     /// The attraction gain of a cluster: its pull on a cell is `gain x size / distance`. Default 1.
-    #[serde(rename = "mmpf_attract", skip_serializing_if = "is_one")]
     pub attract: f64,
     /// The penalty on a cell the robot's descent has already passed, per pass, times the number of
     /// times the descent was stuck plus one. Default 5.
-    #[serde(rename = "mmpf_revisit_penalty", skip_serializing_if = "is_five")]
     pub revisit_penalty: f64,
     /// The longest descent, in iterations. Default 3000.
-    #[serde(rename = "mmpf_max_iterations", skip_serializing_if = "is_3000")]
     pub max_iterations: u32,
 }
 
@@ -132,67 +87,37 @@ impl Default for MmpfConfig {
     }
 }
 
-fn is_three(v: &u32) -> bool {
-    *v == 3
-}
-
-fn is_one(v: &f64) -> bool {
-    *v == 1.0
-}
-
-fn is_five(v: &f64) -> bool {
-    *v == 5.0
-}
-
-fn is_3000(v: &u32) -> bool {
-    *v == 3000
-}
-
 /// The parameters of the `potential-field` strategy.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PotentialFieldConfig<L = Length> {
     /// How far obstacles and robots repel (Euclidean): cells, or metres with a unit. Default 3 (cells).
-    #[serde(rename = "pf_range")]
     pub range: L,
     /// The repulsion gain of a known obstacle cell, in units of the frontier's attraction. Default 1.0.
-    #[serde(rename = "pf_obstacle_gain")]
     pub obstacle_gain: f64,
     /// The repulsion gain of another robot, in units of the attraction. Default 1.0.
-    #[serde(rename = "pf_robot_gain")]
     pub robot_gain: f64,
     /// How many of its last cells a robot avoids stepping back onto. Default 8.
-    #[serde(rename = "pf_memory")]
     pub memory: usize,
 }
 
 /// The range sensor (SPEC 3).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SensorConfig<L = Length> {
     /// Range between cell centres: cells, or metres with a unit (`"1.5m"`) on a map with a resolution.
     /// Default 5 (cells).
-    #[serde(rename = "sensor_range")]
     pub range: L,
     /// Whether ground-truth obstacles block the sensor (Bresenham line). Default true.
     pub line_of_sight: bool,
     /// The window the sensor covers: `disc` (Euclidean range) or `square` (Chebyshev range,
     /// Explore-Bench's scan). Default `disc`.
-    #[serde(skip_serializing_if = "is_disc")]
     pub sensor_shape: SensorShape,
 }
 
-fn is_disc(s: &SensorShape) -> bool {
-    *s == SensorShape::Disc
-}
-
 /// Moves, their costs, and congestion.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MotionConfig {
     /// `"8"`: moves, distance transforms and paths to the eight neighbours; `"4"`: to the four
     /// orthogonal ones (Explore-Bench's grid). Default `"8"`.
-    #[serde(skip_serializing_if = "Connectivity::is_eight")]
     pub motion: Connectivity,
     /// Whether a diagonal move may pass an obstacle at its corner. Default false (the MovingAI rule).
     pub corner_cutting: bool,
@@ -206,7 +131,6 @@ pub struct MotionConfig {
     pub congestion_distance: u32,
     /// Whether robots may stand in one cell and pass through each other (Explore-Bench's robots do):
     /// no conflicts between moves, and no robot's cell closed to the others' paths. Default false.
-    #[serde(skip_serializing_if = "is_false")]
     pub robots_share_cells: bool,
 }
 
@@ -221,8 +145,7 @@ impl MotionConfig {
 }
 
 /// The Tang-Jarvis planner's options.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TangJarvisConfig {
     /// What a robot with no candidate does: `energy` (stay) or `time` (nearest unknown). Default `energy`.
     pub criterion: Criterion,
@@ -236,8 +159,7 @@ pub struct TangJarvisConfig {
 }
 
 /// How often robots plan, and when a run ends incomplete.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ScheduleConfig {
     /// Robots re-plan every this many steps and follow their last path in between. Default 1.
     pub replan_every: u32,
@@ -246,24 +168,16 @@ pub struct ScheduleConfig {
     /// The run ends incomplete when no robot moved for this many steps. Default (absent) 2 * W * H.
     pub stall_steps: Option<u64>,
     /// The run ends, complete, once this share of R and B is known. Default 1 (all of it, SPEC 8).
-    #[serde(skip_serializing_if = "is_all")]
     pub stop_coverage: f64,
     /// Verify after every step what SPEC promises, and end the run at the first rule broken
     /// (`check-failed`, with the report's `violation`). Changes nothing else. Default false.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub check: bool,
 }
 
-fn is_all(v: &f64) -> bool {
-    *v == 1.0
-}
-
 /// Where the robots start.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, bound(deserialize = "L: Deserialize<'de> + LengthIn"))]
+#[derive(Clone, Debug, PartialEq)]
 pub struct StartConfig<L = Length> {
     /// Start placement: `cluster`, `uniform` or `fixed`. Default `cluster`.
-    #[serde(rename = "start")]
     pub mode: StartMode,
     /// Radius (Euclidean) of the start cluster around its centre: cells, or metres with a unit.
     /// Default 3 (cells).
@@ -273,8 +187,7 @@ pub struct StartConfig<L = Length> {
 }
 
 /// How a map file is read and resampled.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MapReading {
     /// Make every `downsample` x `downsample` block of map pixels one cell (an obstacle if any pixel is
     /// one, else unknown-in-the-map if any is, else free). Default 1 (the map as it is).

@@ -2,7 +2,7 @@ use super::*;
 
 #[test]
 fn strategy_names_round_trip_through_serde_and_from_str() {
-    for kind in StrategyKind::ALL {
+    for kind in StrategyKind::all() {
         let via_serde: StrategyKind = toml::Value::String(kind.name().into()).try_into().unwrap();
         assert_eq!(via_serde, kind);
         assert_eq!(kind.name().parse::<StrategyKind>(), Ok(kind));
@@ -56,18 +56,18 @@ fn keys_match_the_sections_in_order() {
         .keys()
         .map(String::as_str)
         .collect();
-    let mut sorted = KEYS.to_vec();
+    let mut sorted = keys();
     sorted.sort();
     assert_eq!(names, sorted, "serde_json writes a map's keys sorted");
     // The order a run's JSON shows them in is the declaration order, flat.
     let text = serde_json::to_string(&full).unwrap();
-    let positions: Vec<usize> = KEYS
+    let positions: Vec<usize> = keys()
         .iter()
         .map(|k| text.find(&format!("\"{k}\":")).unwrap())
         .collect();
     assert!(positions.windows(2).all(|w| w[0] < w[1]), "{text}");
     let table = toml::Table::try_from(&full).unwrap();
-    assert_eq!(table.len(), KEYS.len());
+    assert_eq!(table.len(), keys().len());
 }
 
 #[test]
@@ -185,6 +185,130 @@ fn resolving_puts_every_length_in_cells_and_fills_the_limits() {
         "{e}"
     );
     // A resolved configuration writes as the configuration it came from, lengths as numbers.
-    let cells: Config = toml::Table::try_from(&run).unwrap().try_into().unwrap();
+    let cells = Config::from_toml(&toml::to_string(&run).unwrap()).unwrap();
     assert_eq!(cells.sensor.range, Length::Cells(4.0));
+}
+
+#[test]
+fn every_key_is_in_the_table_once() {
+    let mut seen = std::collections::HashSet::new();
+    for option in OPTIONS {
+        assert!(seen.insert(option.key), "{} twice", option.key);
+        assert!(!option.doc.is_empty(), "{} has no doc", option.key);
+    }
+}
+
+#[test]
+fn every_default_is_in_its_range_and_its_kind() {
+    let defaults = Config::default();
+    defaults.validate().unwrap();
+    for option in OPTIONS {
+        if let Some(value) = option.default_toml() {
+            // The default reads back as itself.
+            let mut c = Config::default();
+            c.set_value(option.key, value.clone(), &value.to_string())
+                .unwrap_or_else(|e| panic!("{}: {e}", option.key));
+            assert_eq!(c, defaults, "{}", option.key);
+        }
+        if let Kind::Choice(names) = option.kind {
+            let default = option.default_text();
+            assert!(
+                names().contains(&default.as_str()),
+                "{}: {default}",
+                option.key
+            );
+            for name in names() {
+                let mut c = Config::default();
+                c.set(option.key, name)
+                    .unwrap_or_else(|e| panic!("{} = {name}: {e}", option.key));
+            }
+        }
+    }
+}
+
+#[test]
+fn values_out_of_range_are_refused_with_the_range_in_words() {
+    for option in OPTIONS {
+        let Some(expected) = option.expected() else {
+            continue;
+        };
+        let below = match option.range {
+            Range::AtLeast(min) | Range::Above(min) => min - 1.0,
+            Range::Between(min, _) => min as f64 - 1.0,
+            Range::Closed(min, _) | Range::LeftOpen(min, _) => min - 0.5,
+            Range::Any => unreachable!(),
+        };
+        if below < 0.0 && matches!(option.kind, Kind::Whole) {
+            continue; // unsigned: refused by its type
+        }
+        let value = if matches!(option.kind, Kind::Whole) {
+            format!("{}", below as i64)
+        } else {
+            format!("{below:?}")
+        };
+        let mut c = Config::default();
+        let e = c.set(option.key, &value).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!("{} = {}: expected {expected}", option.key, below),
+            "{}",
+            option.key
+        );
+    }
+}
+
+#[test]
+fn every_length_is_converted_by_resolve() {
+    let lengths: Vec<&OptionSpec> = OPTIONS
+        .iter()
+        .filter(|o| matches!(o.kind, Kind::Length { .. }))
+        .collect();
+    assert_eq!(lengths.len(), 4);
+    for option in lengths {
+        let mut c = Config::default();
+        c.set(option.key, "\"2m\"").unwrap();
+        let run = c.resolve(100, Some(0.5)).unwrap();
+        let written = serde_json::to_value(&run).unwrap();
+        assert_eq!(written[option.key], 4.0, "{}", option.key);
+        let e = c.resolve(100, None).unwrap_err().to_string();
+        assert!(
+            e.starts_with(&format!("{} = 2m: expected a number of cells", option.key)),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn keys_written_only_when_set_are_absent_from_a_default_configuration() {
+    let written = toml::Table::try_from(Config::<Length>::default()).unwrap();
+    for option in OPTIONS {
+        let absent = matches!(
+            option.default,
+            DefaultIs::Absent(_) | DefaultIs::Resolved { .. }
+        );
+        assert_eq!(
+            written.contains_key(option.key),
+            option.written == Written::Always && !absent,
+            "{}",
+            option.key
+        );
+    }
+}
+
+#[test]
+fn strategy_parameters_belong_to_strategies() {
+    for option in OPTIONS {
+        let users = option.strategies();
+        assert_eq!(
+            option.group == Group::Strategy,
+            !users.is_empty(),
+            "{}: read by {users:?}",
+            option.key
+        );
+    }
+    for strategy in crate::strategy::STRATEGIES {
+        for key in strategy.parameters {
+            assert!(option(key).is_some(), "{}: no key {key}", strategy.name);
+        }
+    }
 }

@@ -11,7 +11,7 @@
 //! Parameters: `burgard_beta` (beta, default 1), `min_frontier_size` (default 1); r is `sensor_range`.
 
 use super::frontier::{Fields, Frontier};
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::RngCore;
 use swarmex_dt::Dist;
 
@@ -39,11 +39,25 @@ impl Burgard {
     }
 }
 
-impl Strategy for Burgard {
-    fn name(&self) -> &'static str {
-        "burgard"
-    }
+/// Burgard et al.'s greedy coordination.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "burgard",
+    source: "Burgard, Moors, Stachniss & Schneider 2005",
+    build: |c| {
+        let p = &c.strategies;
+        Box::new(Burgard::new(
+            p.burgard_beta,
+            c.sensor.range.0,
+            p.min_frontier_size,
+        ))
+    },
+    parameters: &["burgard_beta", "min_frontier_size"],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for Burgard {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.compute_covering(view, &self.frontier);

@@ -19,7 +19,7 @@
 
 use super::ebench::{Clusters, FreeBfs};
 use super::frontier::Fields;
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
 
@@ -78,11 +78,18 @@ impl EbenchCost {
     }
 }
 
-impl Strategy for EbenchCost {
-    fn name(&self) -> &'static str {
-        "ebench-cost"
-    }
+/// Explore-Bench's cost method.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "ebench-cost",
+    source: "Explore-Bench (Xu et al. 2022), GridEnv.py",
+    build: |c| Box::new(EbenchCost::new(c.strategies.mmpf.cluster_distance)),
+    parameters: &["mmpf_cluster_distance"],
+    needs: Needs::WINDOW,
+    explore_bench: true,
+    reference: None,
+};
 
+impl Strategy for EbenchCost {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         let known = view.known;
         self.find_goals(known);

@@ -11,7 +11,7 @@
 //! Parameter: `min_frontier_size` (default 1).
 
 use super::frontier::{nearest, Fields, Frontier};
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use pathfinding::kuhn_munkres::kuhn_munkres_min;
 use pathfinding::matrix::Matrix;
 use rand::RngCore;
@@ -41,11 +41,18 @@ impl Hungarian {
     }
 }
 
-impl Strategy for Hungarian {
-    fn name(&self) -> &'static str {
-        "hungarian"
-    }
+/// The optimal assignment of robots to frontier clusters.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "hungarian",
+    source: "Kuhn-Munkres assignment",
+    build: |c| Box::new(Hungarian::new(c.strategies.min_frontier_size)),
+    parameters: &["min_frontier_size"],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for Hungarian {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.compute_covering(view, &self.frontier);

@@ -9,7 +9,7 @@
 //! Parameter: `min_frontier_size` (default 1).
 
 use super::frontier::{Fields, Frontier};
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::RngCore;
 use swarmex_dt::Dist;
 
@@ -33,11 +33,18 @@ impl MinPos {
     }
 }
 
-impl Strategy for MinPos {
-    fn name(&self) -> &'static str {
-        "minpos"
-    }
+/// MinPos's frontier allocation.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "minpos",
+    source: "Bautin, Simonin & Charpillet 2012",
+    build: |c| Box::new(MinPos::new(c.strategies.min_frontier_size)),
+    parameters: &["min_frontier_size"],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for MinPos {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.compute_covering(view, &self.frontier);

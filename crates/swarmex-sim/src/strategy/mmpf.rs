@@ -36,7 +36,7 @@
 
 use super::ebench::{Clusters, FreeBfs, UP_LEFT_DOWN_RIGHT};
 use super::frontier::Fields;
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use crate::config::MmpfConfig;
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
@@ -222,11 +222,27 @@ impl Descent {
     }
 }
 
-impl Strategy for Mmpf {
-    fn name(&self) -> &'static str {
-        "mmpf"
-    }
+/// Explore-Bench's multi-robot potential field. It plans from the cells each robot sensed itself, and its
+/// descent may step onto any cell, so it plans on the whole grid.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "mmpf",
+    source: "Explore-Bench (Xu et al. 2022), GridEnv.py",
+    build: |c| Box::new(Mmpf::new(c.strategies.mmpf.clone())),
+    parameters: &[
+        "mmpf_cluster_distance",
+        "mmpf_attract",
+        "mmpf_revisit_penalty",
+        "mmpf_max_iterations",
+    ],
+    needs: Needs {
+        own_sensing: true,
+        view_margin: None,
+    },
+    explore_bench: true,
+    reference: None,
+};
 
+impl Strategy for Mmpf {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         let known = view.known;
         self.find_clusters(known);

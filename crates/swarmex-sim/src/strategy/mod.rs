@@ -16,8 +16,23 @@ mod mmpf;
 mod nearest_frontier;
 mod potential_field;
 mod random_walk;
-mod tang_jarvis;
+pub(crate) mod tang_jarvis;
 mod voronoi;
+
+/// Every strategy, in the order `compare` and the documentation list them. Adding a strategy: its
+/// module, with its [`StrategyInfo`], and a line here.
+pub static STRATEGIES: &[&StrategyInfo] = &[
+    &tang_jarvis::INFO,
+    &nearest_frontier::INFO,
+    &minpos::INFO,
+    &burgard::INFO,
+    &hungarian::INFO,
+    &voronoi::INFO,
+    &potential_field::INFO,
+    &random_walk::INFO,
+    &mmpf::INFO,
+    &ebench_cost::INFO,
+];
 
 pub use burgard::Burgard;
 pub use ebench_cost::EbenchCost;
@@ -30,8 +45,9 @@ pub use random_walk::RandomWalk;
 pub use tang_jarvis::{explain, Explanation, TangJarvis};
 pub use voronoi::VoronoiFrontier;
 
+use crate::audit::reference::ReferencePlan;
 use crate::comm::OwnMaps;
-use crate::config::{RunConfig, StrategyKind};
+use crate::config::RunConfig;
 use rand::RngCore;
 use swarmex_dt::{Mask, Node};
 use swarmex_grid::{Corners, Grid, Knowledge};
@@ -121,60 +137,60 @@ impl Plan {
 
 /// An exploration strategy: plans for the whole team from one shared snapshot.
 pub trait Strategy: Send {
-    /// Returns the strategy's command-line name.
-    fn name(&self) -> &'static str;
-
     /// Writes one plan per robot of the team into `plans`: `plans[i]` for the robot at
     /// `view.positions[i]`, for i below `plans.len()` (the robots after those are others, without plans).
     /// `rng` is the strategy's own seeded stream, for strategies that make random choices.
     fn plan(&mut self, view: &TeamView<'_>, rng: &mut dyn RngCore, plans: &mut [Plan]);
 }
 
+/// What a strategy declares about itself, in its own module: its name, how it is built from a run's
+/// settings, the options it reads, and what the simulator must give it.
+pub struct StrategyInfo {
+    /// The command-line name (`tang-jarvis`).
+    pub name: &'static str,
+    /// Where it comes from, in a few words.
+    pub source: &'static str,
+    /// Builds the strategy from a run's settings.
+    pub build: fn(&RunConfig) -> Box<dyn Strategy>,
+    /// The strategy parameters it reads (keys of [`crate::config::OPTIONS`]).
+    pub parameters: &'static [&'static str],
+    /// What the simulator gives it beyond the map and the robots.
+    pub needs: Needs,
+    /// Whether it is one of Explore-Bench's planners: experiments that run it record Explore-Bench's
+    /// metrics (`runs.csv`'s balance columns).
+    pub explore_bench: bool,
+    /// A literal reading of its rule, one robot at a time, which `check = true` holds its plans to on
+    /// sampled steps under the shared map.
+    pub reference: Option<ReferencePlanner>,
+}
+
+/// A literal reading of a strategy's rule: every robot's plan on a map (`known`), the robots at
+/// `positions`, under a run's settings.
+pub type ReferencePlanner = fn(&Grid<Knowledge>, &[usize], &RunConfig) -> Vec<ReferencePlan>;
+
+/// What a strategy needs of the simulator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Needs {
+    /// The cells each robot sensed itself ([`TeamView::own_sensing`]), kept whatever their size.
+    pub own_sensing: bool,
+    /// How far beyond the cells a team knows it looks when it plans on a window of the grid (own maps and
+    /// failures; see the simulator's planning by groups); `None`: the whole grid (a strategy that
+    /// remembers cells from plan to plan, or whose moves may reach any cell).
+    pub view_margin: Option<usize>,
+}
+
+impl Needs {
+    /// What a strategy on distance transforms and frontier cells needs: nothing more, and a window one
+    /// cell beyond what its team knows.
+    pub const WINDOW: Needs = Needs {
+        own_sensing: false,
+        view_margin: Some(1),
+    };
+}
+
 /// Returns the strategy a run's settings name, with their parameters.
 pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
-    let params = &config.strategies;
-    let min = params.min_frontier_size;
-    let pf = &params.potential_field;
-    match config.strategy {
-        StrategyKind::TangJarvis => Box::new(TangJarvis::new(config.tang_jarvis)),
-        StrategyKind::NearestFrontier => Box::new(NearestFrontier::new(min)),
-        StrategyKind::Minpos => Box::new(MinPos::new(min)),
-        StrategyKind::Burgard => Box::new(Burgard::new(
-            params.burgard_beta,
-            config.sensor.range.0,
-            min,
-        )),
-        StrategyKind::Hungarian => Box::new(Hungarian::new(min)),
-        StrategyKind::VoronoiFrontier => Box::new(VoronoiFrontier::new(min)),
-        StrategyKind::PotentialField => Box::new(PotentialField::new(PotentialFieldParams {
-            range: pf.range.0,
-            obstacle_gain: pf.obstacle_gain,
-            robot_gain: pf.robot_gain,
-            memory: pf.memory,
-            min_frontier_size: min,
-        })),
-        StrategyKind::RandomWalk => Box::new(RandomWalk::default()),
-        StrategyKind::Mmpf => Box::new(Mmpf::new(params.mmpf.clone())),
-        StrategyKind::EbenchCost => Box::new(EbenchCost::new(params.mmpf.cluster_distance)),
-    }
-}
-
-/// Returns true when the run's strategy plans from the cells each robot sensed itself (`mmpf`, as
-/// Explore-Bench's does), so that the run must keep them whatever their size.
-pub fn needs_own_sensing(config: &RunConfig) -> bool {
-    config.strategy == StrategyKind::Mmpf
-}
-
-/// Returns how far beyond the cells a team knows its strategy looks, in cells, when it plans on a window
-/// of the grid (own maps and failures; see the simulator's planning by groups): 1 for the strategies
-/// that work on distance transforms and frontier cells; `None`, the whole grid, for `potential-field`,
-/// which remembers each robot's last cells from plan to plan, and for `mmpf`, whose descent may step
-/// onto any cell.
-pub fn view_margin(config: &RunConfig) -> Option<usize> {
-    match config.strategy {
-        StrategyKind::PotentialField | StrategyKind::Mmpf => None,
-        _ => Some(1),
-    }
+    (config.strategy.info().build)(config)
 }
 
 /// Builds `mask` from the view's shared map with every robot's cell blocked (none when robots share

@@ -7,7 +7,7 @@
 //! Parameter: `min_frontier_size` (default 1), the smallest frontier cluster that counts.
 
 use super::frontier::{Fields, Frontier};
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::RngCore;
 
 /// Yamauchi's nearest-frontier exploration.
@@ -28,11 +28,18 @@ impl NearestFrontier {
     }
 }
 
-impl Strategy for NearestFrontier {
-    fn name(&self) -> &'static str {
-        "nearest-frontier"
-    }
+/// Yamauchi's frontier exploration, every robot on its own.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "nearest-frontier",
+    source: "Yamauchi 1998",
+    build: |c| Box::new(NearestFrontier::new(c.strategies.min_frontier_size)),
+    parameters: &["min_frontier_size"],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for NearestFrontier {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.mask_only(view);

@@ -24,7 +24,7 @@
 //! clutter, where the pull of a frontier behind a wall balances the push of the wall.
 
 use super::frontier::Frontier;
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::RngCore;
 use std::collections::VecDeque;
 use swarmex_grid::{step, Knowledge, NEIGHBOURS};
@@ -143,11 +143,38 @@ fn xy(c: usize, w: usize) -> (f64, f64) {
     ((c % w) as f64, (c / w) as f64)
 }
 
-impl Strategy for PotentialField {
-    fn name(&self) -> &'static str {
-        "potential-field"
-    }
+/// Howard et al.'s potential field. It remembers each robot's last cells from plan to plan, so it plans
+/// on the whole grid.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "potential-field",
+    source: "Howard, Matarić & Sukhatme 2002",
+    build: |c| {
+        let p = &c.strategies;
+        let pf = &p.potential_field;
+        Box::new(PotentialField::new(PotentialFieldParams {
+            range: pf.range.0,
+            obstacle_gain: pf.obstacle_gain,
+            robot_gain: pf.robot_gain,
+            memory: pf.memory,
+            min_frontier_size: p.min_frontier_size,
+        }))
+    },
+    parameters: &[
+        "pf_range",
+        "pf_obstacle_gain",
+        "pf_robot_gain",
+        "pf_memory",
+        "min_frontier_size",
+    ],
+    needs: Needs {
+        own_sensing: false,
+        view_margin: None,
+    },
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for PotentialField {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         if self
             .frontier

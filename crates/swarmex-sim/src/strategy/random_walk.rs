@@ -3,7 +3,7 @@
 //! the move rule that no known obstacle or robot occupies. A robot with none stays. It has no parameters,
 //! and it does not finish large maps within `max_steps`: it is there to show what planning buys.
 
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::{Rng, RngCore};
 use swarmex_grid::{step, Knowledge, NEIGHBOURS};
 
@@ -13,11 +13,18 @@ pub struct RandomWalk {
     moves: Vec<usize>,
 }
 
-impl Strategy for RandomWalk {
-    fn name(&self) -> &'static str {
-        "random-walk"
-    }
+/// The lower bound.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "random-walk",
+    source: "lower bound",
+    build: |_| Box::new(RandomWalk::default()),
+    parameters: &[],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for RandomWalk {
     fn plan(&mut self, view: &TeamView<'_>, rng: &mut dyn RngCore, plans: &mut [Plan]) {
         for (i, plan) in plans.iter_mut().enumerate() {
             let at = view.positions[i];

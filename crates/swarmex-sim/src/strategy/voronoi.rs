@@ -9,7 +9,7 @@
 //! Parameter: `min_frontier_size` (default 1).
 
 use super::frontier::{Fields, Frontier};
-use super::{Plan, Strategy, TeamView};
+use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
 use rand::RngCore;
 use swarmex_dt::{path_down, Dist, NearestBits, NearestLabels, NearestSets, MAX_SOURCES};
 
@@ -35,11 +35,18 @@ impl VoronoiFrontier {
     }
 }
 
-impl Strategy for VoronoiFrontier {
-    fn name(&self) -> &'static str {
-        "voronoi-frontier"
-    }
+/// nav2d's multi-wavefront planner.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "voronoi-frontier",
+    source: "nav2d's multi-wavefront planner",
+    build: |c| Box::new(VoronoiFrontier::new(c.strategies.min_frontier_size)),
+    parameters: &["min_frontier_size"],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: None,
+};
 
+impl Strategy for VoronoiFrontier {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
         self.fields.mask_only(view);

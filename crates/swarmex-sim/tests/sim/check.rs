@@ -56,10 +56,6 @@ struct Altered {
 }
 
 impl Strategy for Altered {
-    fn name(&self) -> &'static str {
-        "altered"
-    }
-
     fn plan(&mut self, view: &TeamView<'_>, rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.inner.plan(view, rng, plans);
         if self.planned == 0 {

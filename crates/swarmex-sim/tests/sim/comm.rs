@@ -125,7 +125,7 @@ fn outcome(report: &swarmex_sim::Report) -> String {
 fn an_unbounded_range_is_the_shared_map_for_every_strategy() {
     // Every robot always in one component: the own maps are the shared map, every record is current,
     // and the group plans as the whole team does, so the runs are the shared map's.
-    for strategy in StrategyKind::ALL {
+    for strategy in StrategyKind::all() {
         for env in [PaperEnv::Random, PaperEnv::Maze] {
             let base = [
                 ("strategy", strategy.name()),

@@ -53,7 +53,10 @@ fn robots_that_share_cells_stand_together_and_pass_each_other() {
 
 #[test]
 fn explore_bench_planners_explore_the_paper_maps_to_its_stop() {
-    for strategy in [StrategyKind::Mmpf, StrategyKind::EbenchCost] {
+    for strategy in [
+        StrategyKind::named("mmpf").unwrap(),
+        StrategyKind::named("ebench-cost").unwrap(),
+    ] {
         for env in [PaperEnv::Empty, PaperEnv::Chamber] {
             let c = config(&[
                 ("strategy", strategy.name()),

@@ -38,7 +38,7 @@ fn runs() -> Vec<String> {
             run(format!("{} {robots}", map.name), map.name, config);
         }
     }
-    for kind in StrategyKind::ALL {
+    for kind in StrategyKind::all() {
         let config = Config {
             strategy: kind,
             ..Config::default()

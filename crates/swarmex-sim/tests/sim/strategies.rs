@@ -6,17 +6,17 @@ use swarmex_sim::envs::PaperEnv;
 use swarmex_sim::snapshot::Snapshot;
 use swarmex_sim::{rng_for, strategy, Config, Plan, Simulation, StrategyKind, Stream, TeamView};
 
-const PLANNED: [StrategyKind; 5] = [
-    StrategyKind::NearestFrontier,
-    StrategyKind::Minpos,
-    StrategyKind::Burgard,
-    StrategyKind::Hungarian,
-    StrategyKind::VoronoiFrontier,
+const PLANNED: [&str; 5] = [
+    "nearest-frontier",
+    "minpos",
+    "burgard",
+    "hungarian",
+    "voronoi-frontier",
 ];
 
-fn config(kind: StrategyKind, robots: usize) -> Config {
+fn config(kind: &str, robots: usize) -> Config {
     Config {
-        strategy: kind,
+        strategy: StrategyKind::named(kind).unwrap(),
         robots,
         ..Config::default()
     }
@@ -41,7 +41,7 @@ fn every_frontier_strategy_explores_every_paper_environment() {
 
 #[test]
 fn random_walk_is_seeded_and_finishes_the_empty_room() {
-    let c = config(StrategyKind::RandomWalk, 8);
+    let c = config("random-walk", 8);
     let a = Simulation::new(PaperEnv::Empty.shipped(), &c)
         .unwrap()
         .run();
@@ -64,7 +64,7 @@ fn potential_field_explores_open_rooms_and_is_caught_in_clutter() {
         ("random", 8),
     ] {
         let grid = swarmex_sim::envs::builtin(map).unwrap().grid();
-        let c = config(StrategyKind::PotentialField, robots);
+        let c = config("potential-field", robots);
         let r = Simulation::new(grid.clone(), &c).unwrap().run();
         assert!(r.complete, "{map} with {robots}: {:?}", r.reason);
         let again = Simulation::new(grid, &c).unwrap().run();
@@ -72,7 +72,7 @@ fn potential_field_explores_open_rooms_and_is_caught_in_clutter() {
     }
     // ...but in the maze and the chambers the robots end in local minima, or circle, until max_steps.
     for env in [PaperEnv::Maze, PaperEnv::Chamber] {
-        let mut c = config(StrategyKind::PotentialField, 3);
+        let mut c = config("potential-field", 3);
         c.schedule.max_steps = Some(5000);
         let r = Simulation::new(env.shipped(), &c).unwrap().run();
         assert!(!r.complete, "{env:?} explored: update the module's docs");
@@ -80,7 +80,7 @@ fn potential_field_explores_open_rooms_and_is_caught_in_clutter() {
 }
 
 /// Plans one moment of `rows` with robots at `robots` ([x, y]) and returns each robot's target [x, y].
-fn targets(kind: StrategyKind, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option<[usize; 2]>> {
+fn targets(kind: &str, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option<[usize; 2]>> {
     let snapshot = Snapshot {
         rows: rows.iter().map(|r| r.to_string()).collect(),
         robots: robots.to_vec(),
@@ -126,14 +126,14 @@ const CORRIDOR: [&str; 4] = [
 
 #[test]
 fn nearest_frontier_sends_everyone_to_the_nearest() {
-    let t = targets(StrategyKind::NearestFrontier, &CORRIDOR, &[[3, 1], [5, 1]]);
+    let t = targets("nearest-frontier", &CORRIDOR, &[[3, 1], [5, 1]]);
     assert_eq!(t, vec![Some([2, 1]), Some([2, 1])]);
 }
 
 #[test]
 fn minpos_sends_the_second_robot_where_it_ranks_first() {
     // Robot 1 is second at the left frontier (robot 0 is nearer) but first at the right one.
-    let t = targets(StrategyKind::Minpos, &CORRIDOR, &[[3, 1], [5, 1]]);
+    let t = targets("minpos", &CORRIDOR, &[[3, 1], [5, 1]]);
     assert_eq!(t, vec![Some([2, 1]), Some([11, 1])]);
 }
 
@@ -142,8 +142,8 @@ fn burgard_splits_two_robots_between_two_nearby_frontiers() {
     // Two frontier cells four cells apart, both nearer the robots at the left: without the utility
     // reduction both robots would take the left frontier.
     let rows = ["###########", "#?...?....#", "#.........#", "###########"];
-    let t = targets(StrategyKind::Burgard, &rows, &[[2, 2], [3, 2]]);
-    let nearest = targets(StrategyKind::NearestFrontier, &rows, &[[2, 2], [3, 2]]);
+    let t = targets("burgard", &rows, &[[2, 2], [3, 2]]);
+    let nearest = targets("nearest-frontier", &rows, &[[2, 2], [3, 2]]);
     assert_eq!(
         nearest[0], nearest[1],
         "uncoordinated, both go to one frontier"
@@ -164,12 +164,12 @@ fn hungarian_minimises_the_total_path() {
         "###############",
     ];
     let robots = [[6, 2], [4, 2]];
-    let nearest = targets(StrategyKind::NearestFrontier, &rows, &robots);
+    let nearest = targets("nearest-frontier", &rows, &robots);
     assert!(
         nearest.iter().all(|t| t.is_some_and(|[x, _]| x < 7)),
         "{nearest:?}"
     );
-    let t = targets(StrategyKind::Hungarian, &rows, &robots);
+    let t = targets("hungarian", &rows, &robots);
     assert!(t[0].is_some_and(|[x, _]| x > 7), "{t:?}");
     assert!(t[1].is_some_and(|[x, _]| x < 7), "{t:?}");
 }
@@ -178,6 +178,6 @@ fn hungarian_minimises_the_total_path() {
 fn voronoi_frontier_waits_without_a_frontier_in_its_region() {
     // Robot 1 sits between robot 0 and the only frontier: robot 0's region has none, so it waits.
     let rows = ["##########", "#......?.#", "##########"];
-    let t = targets(StrategyKind::VoronoiFrontier, &rows, &[[2, 1], [5, 1]]);
+    let t = targets("voronoi-frontier", &rows, &[[2, 1], [5, 1]]);
     assert_eq!(t, vec![None, Some([6, 1])]);
 }

@@ -59,7 +59,7 @@ pub fn router(state: Shared) -> Router {
 
 async fn options(State(state): State<Shared>) -> impl IntoResponse {
     Json(json!({
-        "strategies": StrategyKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>(),
+        "strategies": StrategyKind::all().map(|k| k.name()).collect::<Vec<_>>(),
         "maps": swarmex_sim::envs::BUILTIN_MAPS.iter().map(|m| m.name).collect::<Vec<_>>(),
         "limits": state.limits,
     }))

@@ -414,9 +414,7 @@ pub fn write_comparison(
 /// A line's colour: when the lines are one per strategy, the strategy's place among all strategies, so
 /// that it looks the same in every chart; else the line's own place.
 pub fn colour_of(strategy: &str, line: usize, one_per_strategy: bool) -> usize {
-    let place = swarmex_sim::StrategyKind::ALL
-        .iter()
-        .position(|k| k.name() == strategy);
+    let place = swarmex_sim::StrategyKind::all().position(|k| k.name() == strategy);
     match place {
         Some(p) if one_per_strategy => p,
         _ => line,

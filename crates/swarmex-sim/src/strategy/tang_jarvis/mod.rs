@@ -28,7 +28,7 @@ mod survey;
 
 pub use explain::{explain, Explanation};
 
-use super::{team_mask, Plan, Strategy, TeamView};
+use super::{team_mask, Needs, Plan, Strategy, StrategyInfo, TeamView};
 use crate::config::{Criterion, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
@@ -86,11 +86,25 @@ impl TangJarvis {
     }
 }
 
-impl Strategy for TangJarvis {
-    fn name(&self) -> &'static str {
-        "tang-jarvis"
-    }
+/// The paper's planner.
+pub const INFO: StrategyInfo = StrategyInfo {
+    name: "tang-jarvis",
+    source: "Tang & Jarvis 2003",
+    build: |c| Box::new(TangJarvis::new(c.tang_jarvis)),
+    parameters: &["criterion", "selection", "tie_epsilon", "kernel"],
+    needs: Needs::WINDOW,
+    explore_bench: false,
+    reference: Some(|known, positions, c| {
+        crate::audit::reference::reference_plans(
+            known,
+            positions,
+            &c.tang_jarvis,
+            c.motion.corners(),
+        )
+    }),
+};
 
+impl Strategy for TangJarvis {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         // SPEC 5's maps close every other robot's cell, even when robots may share cells: the two-label
         // kernels are defined so. Which cells are candidates does not change by it: a shortest path
