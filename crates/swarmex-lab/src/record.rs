@@ -23,6 +23,53 @@ pub const COLUMNS: [&str; 16] = [
     "explored_cells",
 ];
 
+/// The columns of an experiment's `runs.csv` and `coverage.csv`, decided once for the experiment (and
+/// held by its results folder's [`crate::Store`]): its swept keys, and whether its rows carry the
+/// columns of own maps and failures ([`COMM_COLUMNS`]) and of Explore-Bench's metrics
+/// ([`BALANCE_COLUMNS`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Schema {
+    /// The swept keys, in the experiment's order: one column each.
+    pub swept: Vec<String>,
+    /// Whether rows have [`COMM_COLUMNS`] ([`Experiment::tracks_comm`]).
+    pub comm: bool,
+    /// Whether rows have [`BALANCE_COLUMNS`] ([`Experiment::tracks_balance`]).
+    pub balance: bool,
+}
+
+impl Schema {
+    /// Returns the columns of `experiment`'s rows.
+    pub fn of(experiment: &Experiment) -> Schema {
+        Schema {
+            swept: experiment.swept.iter().map(|s| s.key.clone()).collect(),
+            comm: experiment.tracks_comm(),
+            balance: experiment.tracks_balance(),
+        }
+    }
+
+    /// Returns the header of `runs.csv`.
+    pub fn header(&self) -> Vec<String> {
+        let comm = COMM_COLUMNS.iter().filter(|_| self.comm);
+        let balance = BALANCE_COLUMNS.iter().filter(|_| self.balance);
+        COLUMNS
+            .iter()
+            .map(|c| c.to_string())
+            .chain(self.swept.iter().cloned())
+            .chain(comm.chain(balance).map(|c| c.to_string()))
+            .collect()
+    }
+
+    /// Returns the header of `coverage.csv`.
+    pub fn coverage_header(&self) -> Vec<String> {
+        ["environment", "strategy", "robots", "trial"]
+            .iter()
+            .map(|c| c.to_string())
+            .chain(self.swept.iter().cloned())
+            .chain(["percent_steps".to_string()])
+            .collect()
+    }
+}
+
 /// The columns `runs.csv` adds, after the swept options, for an experiment whose runs may keep own maps
 /// or fail robots ([`Experiment::tracks_comm`]): the number of failures and each (robot@step, spaces
 /// between), the mean links per step, the mean share of steps a robot was in contact, the smallest
@@ -245,8 +292,8 @@ impl RunKey {
 }
 
 impl RunRecord {
-    /// Builds the row of `spec`'s run from its report.
-    pub fn new(experiment: &Experiment, spec: &RunSpec, report: &Report) -> Self {
+    /// Builds the row of `spec`'s run from its report, with the columns of `schema`.
+    pub fn new(experiment: &Experiment, schema: &Schema, spec: &RunSpec, report: &Report) -> Self {
         let key = RunKey::of(experiment, spec);
         RunRecord {
             environment: key.environment,
@@ -266,10 +313,8 @@ impl RunRecord {
             overlap: report.overlap,
             explored_cells: report.explored_cells,
             values: key.values,
-            comm: experiment.tracks_comm().then(|| CommColumns::of(report)),
-            balance: experiment
-                .tracks_balance()
-                .then(|| BalanceColumns::of(report)),
+            comm: schema.comm.then(|| CommColumns::of(report)),
+            balance: schema.balance.then(|| BalanceColumns::of(report)),
             percent_steps: report.percent_steps.clone(),
         }
     }
@@ -316,14 +361,9 @@ impl RunRecord {
         out
     }
 
-    /// Reads a row from its fields, or says which field is wrong; `comm` and `balance` say whether the
-    /// row has [`COMM_COLUMNS`] and [`BALANCE_COLUMNS`].
-    pub fn from_fields(
-        fields: &[&str],
-        sweeps: usize,
-        comm: bool,
-        balance: bool,
-    ) -> Result<RunRecord, String> {
+    /// Reads a row with the columns of `schema` from its fields, or says which field is wrong.
+    pub fn from_fields(fields: &[&str], schema: &Schema) -> Result<RunRecord, String> {
+        let (sweeps, comm, balance) = (schema.swept.len(), schema.comm, schema.balance);
         let comm_len = if comm { COMM_COLUMNS.len() } else { 0 };
         let extra = comm_len + if balance { BALANCE_COLUMNS.len() } else { 0 };
         if fields.len() != COLUMNS.len() + sweeps + extra {
@@ -402,8 +442,13 @@ impl RunRecord {
     }
 }
 
-/// Reads a row of `coverage.csv` into the run's identity and its percent steps, or says what is wrong.
-pub fn coverage_from_fields(fields: &[&str], sweeps: usize) -> Result<(RunKey, Vec<u64>), String> {
+/// Reads a row of `coverage.csv` with the columns of `schema` into the run's identity and its percent
+/// steps, or says what is wrong.
+pub fn coverage_from_fields(
+    fields: &[&str],
+    schema: &Schema,
+) -> Result<(RunKey, Vec<u64>), String> {
+    let sweeps = schema.swept.len();
     if fields.len() != 5 + sweeps {
         return Err(format!(
             "expected {} fields, found {}",
@@ -439,38 +484,7 @@ pub fn coverage_from_fields(fields: &[&str], sweeps: usize) -> Result<(RunKey, V
     Ok((key, steps))
 }
 
-/// The header of `coverage.csv` for an experiment.
-pub fn coverage_header(experiment: &Experiment) -> Vec<String> {
-    ["environment", "strategy", "robots", "trial"]
-        .iter()
-        .map(|c| c.to_string())
-        .chain(experiment.sweeps.iter().map(|s| s.key.clone()))
-        .chain(["percent_steps".to_string()])
-        .collect()
-}
-
 /// The command-line name of strategy `s` of an experiment.
 pub fn strategy_name(experiment: &Experiment, s: usize) -> String {
     experiment.strategies[s].name().to_string()
-}
-
-/// The header of `runs.csv` for an experiment.
-pub fn header(experiment: &Experiment) -> Vec<String> {
-    COLUMNS
-        .iter()
-        .map(|c| c.to_string())
-        .chain(experiment.sweeps.iter().map(|s| s.key.clone()))
-        .chain(
-            COMM_COLUMNS
-                .iter()
-                .filter(|_| experiment.tracks_comm())
-                .map(|c| c.to_string()),
-        )
-        .chain(
-            BALANCE_COLUMNS
-                .iter()
-                .filter(|_| experiment.tracks_balance())
-                .map(|c| c.to_string()),
-        )
-        .collect()
 }

@@ -1,7 +1,7 @@
 //! Running a set of runs in parallel.
 
 use crate::experiment::{Experiment, RunSpec};
-use crate::record::RunRecord;
+use crate::record::{RunRecord, Schema};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -33,7 +33,7 @@ pub struct RunMap {
     pub resolution: Option<f64>,
 }
 
-/// Runs `runs` (of `experiment`) on `threads` threads, run `r` on `maps[map_of(r)]`, and hands each
+/// Runs `runs` (of `experiment`, rows with the columns of `schema`) on `threads` threads, run `r` on `maps[map_of(r)]`, and hands each
 /// finished run's record, with the wall time of its pipeline stages, to `done`, in the order they finish
 /// (runs start in a fixed shuffled order).
 /// Each run is a pure function of its spec, so results do not depend on the thread count. Stops at the
@@ -41,6 +41,7 @@ pub struct RunMap {
 /// finish).
 pub fn execute(
     experiment: &Experiment,
+    schema: &Schema,
     maps: &[RunMap],
     map_of: impl Fn(&RunSpec) -> usize + Sync,
     runs: &[RunSpec],
@@ -76,7 +77,10 @@ pub fn execute(
             let mut sim =
                 Simulation::from_settings(map.truth.clone(), &settings).map_err(failed)?;
             let report = sim.run();
-            if !done(RunRecord::new(experiment, spec, &report), sim.stage_times()) {
+            if !done(
+                RunRecord::new(experiment, schema, spec, &report),
+                sim.stage_times(),
+            ) {
                 stopped.store(true, std::sync::atomic::Ordering::Relaxed);
             }
             Ok(())

@@ -3,7 +3,7 @@
 //! coverage over time, kept the same way), and the summaries.
 
 use crate::experiment::Experiment;
-use crate::record::{coverage_from_fields, coverage_header, header, RunKey, RunRecord};
+use crate::record::{coverage_from_fields, RunKey, RunRecord, Schema};
 use std::collections::{BTreeMap, HashMap};
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
@@ -129,6 +129,7 @@ fn remove_stale_temporaries(dir: &Path) {
 /// An open results folder that new runs are appended to.
 pub struct Store {
     dir: PathBuf,
+    schema: Schema,
     runs: File,
     coverage: File,
 }
@@ -157,21 +158,19 @@ impl Store {
             Err(e) => return Err(io_err(&id_path)(e)),
         }
         remove_stale_temporaries(dir);
+        let schema = Schema::of(experiment);
         let mut records = if runs_path.exists() {
-            read_runs(&runs_path, experiment, true)?
+            read_runs(&runs_path, &schema, true)?
         } else {
-            let text = csv_line(&header(experiment));
+            let text = csv_line(&schema.header());
             write_atomic(&runs_path, text.as_bytes()).map_err(io_err(&runs_path))?;
             Vec::new()
         };
         let coverage_path = dir.join(COVERAGE_FILE);
         if coverage_path.exists() {
-            attach_coverage(
-                &mut records,
-                read_coverage(&coverage_path, experiment, true)?,
-            );
+            attach_coverage(&mut records, read_coverage(&coverage_path, &schema, true)?);
         } else {
-            let text = csv_line(&coverage_header(experiment));
+            let text = csv_line(&schema.coverage_header());
             write_atomic(&coverage_path, text.as_bytes()).map_err(io_err(&coverage_path))?;
         }
         let append = |path: &Path| {
@@ -183,6 +182,7 @@ impl Store {
         Ok((
             Store {
                 dir: dir.into(),
+                schema,
                 runs: append(&runs_path)?,
                 coverage: append(&coverage_path)?,
             },
@@ -193,6 +193,11 @@ impl Store {
     /// Returns the folder.
     pub fn dir(&self) -> &Path {
         &self.dir
+    }
+
+    /// Returns the columns of its rows.
+    pub fn schema(&self) -> &Schema {
+        &self.schema
     }
 
     /// Appends one finished run: its coverage line, then its runs line, each whole in one write,
@@ -230,24 +235,23 @@ fn attach_coverage(records: &mut [RunRecord], mut coverage: HashMap<RunKey, Vec<
     }
 }
 
-/// Reads a `coverage.csv` into each run's percent steps (a later row of a run replaces an earlier
-/// one). With `repair`, a last line cut short is removed from the file; without, it is an error.
+/// Reads a `coverage.csv` with the columns of `schema` into each run's percent steps (a later row of a
+/// run replaces an earlier one). With `repair`, a last line cut short is removed from the file; without,
+/// it is an error.
 pub fn read_coverage(
     path: &Path,
-    experiment: &Experiment,
+    schema: &Schema,
     repair: bool,
 ) -> Result<HashMap<RunKey, Vec<u64>>, StoreError> {
-    let rows = read_rows(path, &coverage_header(experiment), repair)?;
+    let rows = read_rows(path, &schema.coverage_header(), repair)?;
     let mut out = HashMap::new();
     for (line, fields) in rows {
         let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
         let (key, steps) =
-            coverage_from_fields(&fields, experiment.sweeps.len()).map_err(|reason| {
-                StoreError::BadRow {
-                    path: path.into(),
-                    line,
-                    reason,
-                }
+            coverage_from_fields(&fields, schema).map_err(|reason| StoreError::BadRow {
+                path: path.into(),
+                line,
+                reason,
             })?;
         out.insert(key, steps);
     }
@@ -262,14 +266,15 @@ pub fn write_sorted(
     records: &[RunRecord],
 ) -> Result<(), StoreError> {
     let sorted = sort(experiment, records);
-    let mut coverage = csv_line(&coverage_header(experiment));
+    let schema = Schema::of(experiment);
+    let mut coverage = csv_line(&schema.coverage_header());
     for r in sorted.iter().filter(|r| !r.percent_steps.is_empty()) {
         coverage.push_str(&csv_line(&r.coverage_fields()));
     }
     let path = dir.join(COVERAGE_FILE);
     write_atomic(&path, coverage.as_bytes()).map_err(io_err(&path))?;
     crate::crash::point("sorted-rewrite");
-    let mut text = csv_line(&header(experiment));
+    let mut text = csv_line(&schema.header());
     for r in sorted {
         text.push_str(&csv_line(&r.fields()));
     }
@@ -285,7 +290,7 @@ pub fn sort<'a>(experiment: &Experiment, records: &'a [RunRecord]) -> Vec<&'a Ru
         .map(|s| crate::record::strategy_name(experiment, s))
         .collect();
     let values: Vec<Vec<String>> = experiment
-        .sweeps
+        .swept
         .iter()
         .enumerate()
         .map(|(k, s)| {
@@ -311,24 +316,14 @@ pub fn sort<'a>(experiment: &Experiment, records: &'a [RunRecord]) -> Vec<&'a Ru
     sorted
 }
 
-/// Reads a `runs.csv`. With `repair`, a last line without its newline (a row cut short by a crash) is
-/// removed from the file; without, it is an error.
-pub fn read_runs(
-    path: &Path,
-    experiment: &Experiment,
-    repair: bool,
-) -> Result<Vec<RunRecord>, StoreError> {
-    let rows = read_rows(path, &header(experiment), repair)?;
+/// Reads a `runs.csv` with the columns of `schema`. With `repair`, a last line without its newline (a
+/// row cut short by a crash) is removed from the file; without, it is an error.
+pub fn read_runs(path: &Path, schema: &Schema, repair: bool) -> Result<Vec<RunRecord>, StoreError> {
+    let rows = read_rows(path, &schema.header(), repair)?;
     rows.into_iter()
         .map(|(line, fields)| {
             let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
-            RunRecord::from_fields(
-                &fields,
-                experiment.sweeps.len(),
-                experiment.tracks_comm(),
-                experiment.tracks_balance(),
-            )
-            .map_err(|reason| StoreError::BadRow {
+            RunRecord::from_fields(&fields, schema).map_err(|reason| StoreError::BadRow {
                 path: path.into(),
                 line,
                 reason,
@@ -392,6 +387,7 @@ fn read_rows(
 /// Merges the runs of several folders of one experiment, with their coverage; a run recorded in two
 /// folders must have the same results in both.
 pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>, StoreError> {
+    let schema = Schema::of(experiment);
     let mut all: BTreeMap<RunKey, (RunRecord, PathBuf)> = BTreeMap::new();
     for dir in dirs {
         let identity = std::fs::read_to_string(dir.join(IDENTITY_FILE)).map_err(|e| {
@@ -407,13 +403,10 @@ pub fn merge(dirs: &[PathBuf], experiment: &Experiment) -> Result<Vec<RunRecord>
                 first: dirs[0].clone(),
             });
         }
-        let mut records = read_runs(&dir.join(RUNS_FILE), experiment, false)?;
+        let mut records = read_runs(&dir.join(RUNS_FILE), &schema, false)?;
         let coverage_path = dir.join(COVERAGE_FILE);
         if coverage_path.exists() {
-            attach_coverage(
-                &mut records,
-                read_coverage(&coverage_path, experiment, false)?,
-            );
+            attach_coverage(&mut records, read_coverage(&coverage_path, &schema, false)?);
         }
         for r in records {
             let key = r.key();

@@ -1,7 +1,7 @@
 //! Summaries of runs: means with 95% confidence intervals, and the paper's efficiencies (SPEC 9).
 
 use crate::experiment::Experiment;
-use crate::record::RunRecord;
+use crate::record::{RunRecord, Schema};
 use crate::store::sort;
 use std::fmt::Write as _;
 
@@ -130,6 +130,7 @@ pub fn ratio_estimate(pairs: &[(f64, f64)]) -> Option<Estimate> {
 /// order. Efficiencies need the group's 1-robot runs; without them they are `None`.
 pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryRow> {
     let sorted = sort(experiment, records);
+    let schema = Schema::of(experiment);
     let mut rows = Vec::new();
     let mut i = 0;
     while i < sorted.len() {
@@ -181,7 +182,7 @@ pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryR
                 energy_efficiency: ratio_estimate(&paired(&|r| r.energy, 1.0)),
                 t90: estimate(&values(&|r| r.t90.map(|t| t as f64))),
                 overlap: estimate(&values(&|r| Some(r.overlap))),
-                comm: experiment.tracks_comm().then(|| {
+                comm: schema.comm.then(|| {
                     let all = |f: &dyn Fn(&crate::record::CommColumns) -> Option<f64>| {
                         let xs: Vec<f64> = runs
                             .iter()
@@ -198,7 +199,7 @@ pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryR
                         all_know_step: all(&|c| c.all_know_step.map(|s| s as f64)),
                     }
                 }),
-                balance: experiment.tracks_balance().then(|| {
+                balance: schema.balance.then(|| {
                     let all = |f: &dyn Fn(&crate::record::BalanceColumns) -> Option<f64>| {
                         let xs: Vec<f64> = runs
                             .iter()
@@ -236,7 +237,7 @@ fn num(e: Option<Estimate>, scale: f64, digits: usize) -> (String, String) {
 /// `summary.csv`: one line per row; efficiencies as fractions (1 = 100%).
 pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     let mut out = String::from("environment,strategy,");
-    for s in &experiment.sweeps {
+    for s in &experiment.swept {
         out.push_str(&s.key);
         out.push(',');
     }
@@ -244,13 +245,14 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
         "robots,runs,incomplete,steps_mean,steps_ci95,energy_mean,energy_ci95,time_efficiency,\
          time_efficiency_ci95,energy_efficiency,energy_efficiency_ci95,t90_mean,t90_ci95,overlap_mean,overlap_ci95",
     );
-    if experiment.tracks_comm() {
+    let schema = Schema::of(experiment);
+    if schema.comm {
         out.push_str(
             ",completion,failed_mean,failed_ci95,links_per_step_mean,links_per_step_ci95,contact_mean,\
              contact_ci95,goal_known_min_mean,goal_known_min_ci95,all_know_step_mean,all_know_step_ci95",
         );
     }
-    if experiment.tracks_balance() {
+    if schema.balance {
         out.push_str(",explored_mean,explored_mean_ci95,explored_std,explored_std_ci95");
     }
     out.push('\n');
@@ -329,7 +331,7 @@ pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
         );
         if last != Some(group) {
             let mut title = format!("{} · {}", r.environment, r.strategy);
-            for (s, v) in experiment.sweeps.iter().zip(&r.values) {
+            for (s, v) in experiment.swept.iter().zip(&r.values) {
                 let _ = write!(title, " · {} = {}", s.key, v);
             }
             let _ = writeln!(out, "\n### {title}\n");
@@ -525,7 +527,7 @@ pub const METRICS: [Metric; 6] = [
 /// Returns the label of a row's group within its environment: the strategy, then the swept values.
 pub fn group_label(experiment: &Experiment, row: &SummaryRow) -> String {
     let mut label = row.strategy.clone();
-    for (s, v) in experiment.sweeps.iter().zip(&row.values) {
+    for (s, v) in experiment.swept.iter().zip(&row.values) {
         let _ = write!(label, " {}={}", s.key, v);
     }
     label

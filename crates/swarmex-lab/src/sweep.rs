@@ -32,7 +32,7 @@ pub enum SweepError {
 
 /// What a sweep ran and found.
 #[derive(Debug)]
-pub struct Sweep {
+pub struct SweepOutcome {
     /// Every row of the results folder: those it held, then those just run.
     pub records: Vec<RunRecord>,
     /// How many runs the experiment (or its shard) has.
@@ -75,7 +75,7 @@ pub fn run(
     threads: usize,
     started: impl FnOnce(usize, usize),
     one_done: impl Fn() + Sync,
-) -> Result<Sweep, SweepError> {
+) -> Result<SweepOutcome, SweepError> {
     let (maps, index) = load_maps(experiment, base)?;
     let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
     let (store, existing) = Store::open(dir, experiment)?;
@@ -87,6 +87,7 @@ pub fn run(
     let total = runs.len();
     runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
     started(total, total - runs.len());
+    let schema = store.schema().clone();
     let store = Mutex::new(store);
     let fresh = Mutex::new(Vec::with_capacity(runs.len()));
     let failure: Mutex<Option<StoreError>> = Mutex::new(None);
@@ -94,6 +95,7 @@ pub fn run(
     let clock = Instant::now();
     let result = runner::execute(
         experiment,
+        &schema,
         &maps,
         map_of,
         &runs,
@@ -122,7 +124,7 @@ pub fn run(
     let mut records = existing;
     records.extend(fresh.into_inner().expect("no panics"));
     store::write_sorted(dir, experiment, &records)?;
-    Ok(Sweep {
+    Ok(SweepOutcome {
         records,
         total,
         existing: total - runs.len(),

@@ -4,6 +4,7 @@
 use super::{ExperimentError, MAX_RUNS};
 use serde::Deserialize;
 use swarmex_sim::envs::{NamedMap, PaperEnv, Recipe};
+use swarmex_sim::ConfigError;
 
 /// The file as written.
 #[derive(Deserialize)]
@@ -24,11 +25,84 @@ pub(super) struct File {
     pub(super) config: toml::Table,
 }
 
+impl File {
+    /// Reads the file's TOML (the message names line and key, and the closest to a mistyped one).
+    pub(super) fn parse(text: &str) -> Result<File, ExperimentError> {
+        const FIELDS: [&str; 8] = [
+            "name",
+            "description",
+            "maps",
+            "robots",
+            "trials",
+            "seed",
+            "strategies",
+            "config",
+        ];
+        toml::from_str(text).map_err(|e| match swarmex_sim::config::toml_error(&e, &FIELDS) {
+            ConfigError::Toml(message) => ExperimentError::Toml(message),
+            other => ExperimentError::Toml(other.to_string()),
+        })
+    }
+
+    /// Takes the strategies' names: the top-level `strategies`, or `[config] strategy` (one name or a
+    /// list), or the paper's planner; with where they were given.
+    pub(super) fn strategy_names(
+        &mut self,
+    ) -> Result<(Vec<String>, &'static str), ExperimentError> {
+        let in_config = "[config] strategy";
+        let not_a_name = |message: String| ExperimentError::UnknownStrategy {
+            key: in_config,
+            message,
+        };
+        match (self.strategies.take(), self.config.remove("strategy")) {
+            (Some(_), Some(_)) => Err(ExperimentError::StrategiesTwice),
+            (Some(names), None) => Ok((names, "strategies")),
+            (None, Some(toml::Value::String(s))) => Ok((vec![s], in_config)),
+            (None, Some(toml::Value::Array(values))) => {
+                let names = values
+                    .into_iter()
+                    .map(|v| match v {
+                        toml::Value::String(s) => Ok(s),
+                        other => Err(not_a_name(format!("expected strategy names, got {other}"))),
+                    })
+                    .collect::<Result<_, _>>()?;
+                Ok((names, in_config))
+            }
+            (None, Some(other)) => Err(not_a_name(format!(
+                "expected a strategy name or a list, got {other}"
+            ))),
+            (None, None) => Ok((vec!["tang-jarvis".into()], "strategies")),
+        }
+    }
+
+    /// Expands `maps` into map names, in order (a table into its family).
+    pub(super) fn expand_maps(&mut self) -> Result<Vec<String>, ExperimentError> {
+        if self.maps.is_empty() {
+            return Err(ExperimentError::Empty("maps"));
+        }
+        let mut maps = Vec::new();
+        for (i, entry) in std::mem::take(&mut self.maps).into_iter().enumerate() {
+            maps.extend(expand_map(i + 1, entry)?);
+        }
+        Ok(maps)
+    }
+}
+
+/// A team size or a list of them.
 #[derive(Deserialize)]
 #[serde(untagged)]
 pub(super) enum OneOrMany {
     One(usize),
     Many(Vec<usize>),
+}
+
+impl OneOrMany {
+    pub(super) fn to_vec(&self) -> Vec<usize> {
+        match self {
+            OneOrMany::One(n) => vec![*n],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
 }
 
 /// One entry of `maps`: a name, or a table of generated maps.
@@ -45,7 +119,7 @@ fn default_maps() -> Vec<MapEntry> {
 
 /// Returns the names an entry of `maps` stands for: a shipped or generated map's canonical name, a file's
 /// path as written, or every recipe of a table.
-pub(super) fn expand_map(entry: usize, map: MapEntry) -> Result<Vec<String>, ExperimentError> {
+fn expand_map(entry: usize, map: MapEntry) -> Result<Vec<String>, ExperimentError> {
     let fail = |message: String| ExperimentError::Map { entry, message };
     let table = match map {
         MapEntry::Name(name) => {

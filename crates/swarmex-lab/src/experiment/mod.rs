@@ -20,8 +20,9 @@
 
 mod file;
 
-use file::{expand_map, File, OneOrMany};
+use file::File;
 use serde::Serialize;
+use swarmex_sim::config::{option, Group, OptionSpec, OPTIONS};
 use swarmex_sim::{Config, ConfigError, StrategyKind};
 use thiserror::Error;
 
@@ -111,7 +112,7 @@ pub enum ExperimentError {
 
 /// One option swept over a list of values.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Sweep {
+pub struct SweptOption {
     /// The configuration key.
     pub key: String,
     /// Its values, in the file's order.
@@ -139,27 +140,8 @@ pub struct Experiment {
     /// The options every run shares (defaults, then the single values of `[config]`).
     pub base: Config,
     /// The options swept over, in key order.
-    pub sweeps: Vec<Sweep>,
+    pub swept: Vec<SweptOption>,
 }
-
-/// The configuration keys of own maps, links and failures.
-/// The keys of Explore-Bench's model options (its planners' parameters start `mmpf_`).
-const EBENCH_KEYS: [&str; 4] = [
-    "stop_coverage",
-    "motion",
-    "sensor_shape",
-    "robots_share_cells",
-];
-
-const COMM_KEYS: [&str; 7] = [
-    "comm_range",
-    "comm_line_of_sight",
-    "comm_hops",
-    "share_positions",
-    "failures",
-    "failure_rate",
-    "failure_detection",
-];
 
 /// One run of an experiment.
 #[derive(Clone, Debug, PartialEq)]
@@ -178,73 +160,13 @@ pub struct RunSpec {
     pub config: Config,
 }
 
-/// Keys of `[config]` that are set at the top level of an experiment instead. (`strategy` may be given in
-/// `[config]`, one name or a list, as the top-level `strategies` is.)
-const TOP_LEVEL: [(&str, &str); 4] = [
-    ("map", "maps"),
-    ("robots", "robots"),
-    ("seed", "seed"),
-    ("start_seed", "seed"),
-];
-
 impl Experiment {
     /// Reads and checks an experiment file.
     pub fn from_toml(text: &str) -> Result<Experiment, ExperimentError> {
-        const FIELDS: [&str; 8] = [
-            "name",
-            "description",
-            "maps",
-            "robots",
-            "trials",
-            "seed",
-            "strategies",
-            "config",
-        ];
-        let mut file: File =
-            toml::from_str(text).map_err(|e| {
-                match swarmex_sim::config::toml_error(&e, &FIELDS) {
-                    ConfigError::Toml(message) => ExperimentError::Toml(message),
-                    other => ExperimentError::Toml(other.to_string()),
-                }
-            })?;
-        let (names, key) = match (file.strategies.take(), file.config.remove("strategy")) {
-            (Some(_), Some(_)) => return Err(ExperimentError::StrategiesTwice),
-            (Some(names), None) => (names, "strategies"),
-            (None, Some(value)) => {
-                let names = match value {
-                    toml::Value::String(s) => vec![s],
-                    toml::Value::Array(values) => values
-                        .into_iter()
-                        .map(|v| match v {
-                            toml::Value::String(s) => Ok(s),
-                            other => Err(ExperimentError::UnknownStrategy {
-                                key: "[config] strategy",
-                                message: format!("expected strategy names, got {other}"),
-                            }),
-                        })
-                        .collect::<Result<_, _>>()?,
-                    other => {
-                        return Err(ExperimentError::UnknownStrategy {
-                            key: "[config] strategy",
-                            message: format!("expected a strategy name or a list, got {other}"),
-                        })
-                    }
-                };
-                (names, "[config] strategy")
-            }
-            (None, None) => (vec!["tang-jarvis".into()], "strategies"),
-        };
-        let robots = match file.robots {
-            OneOrMany::One(n) => vec![n],
-            OneOrMany::Many(v) => v,
-        };
-        if file.maps.is_empty() {
-            return Err(ExperimentError::Empty("maps"));
-        }
-        let mut maps = Vec::new();
-        for (i, entry) in file.maps.into_iter().enumerate() {
-            maps.extend(expand_map(i + 1, entry)?);
-        }
+        let mut file = File::parse(text)?;
+        let (names, key) = file.strategy_names()?;
+        let robots = file.robots.to_vec();
+        let maps = file.expand_maps()?;
         if robots.is_empty() {
             return Err(ExperimentError::Empty("robots"));
         }
@@ -261,69 +183,14 @@ impl Experiment {
                     .map_err(|message| ExperimentError::UnknownStrategy { key, message })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        fn once<T: std::fmt::Display>(
-            key: &'static str,
-            list: &[T],
-        ) -> Result<(), ExperimentError> {
-            let mut seen = std::collections::HashSet::new();
-            match list.iter().find(|v| !seen.insert(v.to_string())) {
-                Some(v) => Err(ExperimentError::Duplicate {
-                    key,
-                    value: v.to_string(),
-                }),
-                None => Ok(()),
-            }
-        }
         once("maps", &maps)?;
         once("robots", &robots)?;
         once(key, &strategies)?;
+        let (base, swept) = options(&file.config, &robots)?;
         // The run set's size, before anything of that size is made.
-        let lists = [maps.len(), strategies.len(), robots.len(), file.trials];
-        let mut base = Config::default();
-        for &n in &robots {
-            let mut c = base.clone();
-            c.set_value("robots", toml::Value::Integer(n as i64), &n.to_string())
-                .map_err(ExperimentError::Config)?;
-        }
-        let mut sweeps = Vec::new();
-        for (key, value) in &file.config {
-            if let Some(&(_, top)) = TOP_LEVEL.iter().find(|(k, _)| k == key) {
-                return Err(ExperimentError::TopLevelKey {
-                    key: key.clone(),
-                    top,
-                });
-            }
-            let single = base.set_value(key, value.clone(), &value.to_string());
-            match (single, value) {
-                (Ok(()), _) => {}
-                (Err(ConfigError::UnknownKey { key }), _) => {
-                    return Err(ExperimentError::Config(ConfigError::UnknownKey { key }))
-                }
-                (Err(_), toml::Value::Array(values)) => {
-                    if values.is_empty() {
-                        return Err(ExperimentError::Empty("[config] list"));
-                    }
-                    for (index, v) in values.iter().enumerate() {
-                        let mut probe = base.clone();
-                        probe
-                            .set_value(key, v.clone(), &v.to_string())
-                            .map_err(|source| ExperimentError::SweepValue {
-                                key: key.clone(),
-                                index,
-                                source,
-                            })?;
-                    }
-                    sweeps.push(Sweep {
-                        key: key.clone(),
-                        values: values.clone(),
-                    });
-                }
-                (Err(e), _) => return Err(ExperimentError::Config(e)),
-            }
-        }
-        let runs = lists
+        let runs = [maps.len(), strategies.len(), robots.len(), file.trials]
             .into_iter()
-            .chain(sweeps.iter().map(|s| s.values.len()))
+            .chain(swept.iter().map(|s| s.values.len()))
             .try_fold(1usize, usize::checked_mul);
         if runs.is_none_or(|n| n > MAX_RUNS) {
             return Err(ExperimentError::TooLarge {
@@ -332,21 +199,7 @@ impl Experiment {
         }
         // Listed failures must name robots of every team, the smallest included.
         let smallest = robots.iter().copied().min().unwrap_or(1);
-        base.check_failures(smallest)
-            .map_err(ExperimentError::Config)?;
-        for sweep in sweeps.iter().filter(|s| s.key == "failures") {
-            for (index, v) in sweep.values.iter().enumerate() {
-                let mut probe = base.clone();
-                probe
-                    .set_value(&sweep.key, v.clone(), &v.to_string())
-                    .and_then(|()| probe.check_failures(smallest))
-                    .map_err(|source| ExperimentError::SweepValue {
-                        key: sweep.key.clone(),
-                        index,
-                        source,
-                    })?;
-            }
-        }
+        check_failures(&base, &swept, smallest)?;
         Ok(Experiment {
             name: file.name.unwrap_or_else(|| "experiment".into()),
             description: file.description.unwrap_or_default(),
@@ -356,21 +209,20 @@ impl Experiment {
             seed: file.seed,
             strategies,
             base,
-            sweeps,
+            swept,
         })
     }
 
     /// Sets one option of every run, as `--set KEY=VALUE` does; the key must not be swept or belong at
     /// the top level.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ExperimentError> {
-        let strategy = ("strategy", "strategies");
-        if let Some(&(_, top)) = TOP_LEVEL.iter().chain([&strategy]).find(|(k, _)| *k == key) {
+        if let Some(top) = option(key).and_then(|o| o.run_set) {
             return Err(ExperimentError::RunSetKey {
                 key: key.into(),
                 top,
             });
         }
-        if self.sweeps.iter().any(|s| s.key == key) {
+        if self.swept.iter().any(|s| s.key == key) {
             return Err(ExperimentError::Swept(key.into()));
         }
         self.base.set(key, value).map_err(ExperimentError::Config)
@@ -389,10 +241,10 @@ impl Experiment {
             config: toml::Table,
         }
         let mut config = toml::Table::try_from(&self.base).expect("a Config always serialises");
-        for key in ["map", "robots", "seed", "strategy", "start_seed"] {
-            config.remove(key);
+        for run_set in OPTIONS.iter().filter(|o| o.run_set.is_some()) {
+            config.remove(run_set.key);
         }
-        for sweep in &self.sweeps {
+        for sweep in &self.swept {
             config.insert(sweep.key.clone(), toml::Value::Array(sweep.values.clone()));
         }
         toml::to_string(&Identity {
@@ -425,42 +277,41 @@ impl Experiment {
     }
 
     /// Returns true when some of its runs may keep own maps or fail robots (SPEC 11 and 12): the base
-    /// configuration or a sweep sets a communication or failure key. `runs.csv` and `summary.csv` then
-    /// have their columns ([`crate::record::COMM_COLUMNS`]).
+    /// configuration keeps own maps or fails robots, or a key of those groups is swept. `runs.csv` and
+    /// `summary.csv` then have their columns ([`crate::record::COMM_COLUMNS`]).
     pub fn tracks_comm(&self) -> bool {
         self.base.comm.is_limited()
             || self.base.failure.any()
             || self
-                .sweeps
-                .iter()
-                .any(|s| COMM_KEYS.contains(&s.key.as_str()))
+                .swept_options()
+                .any(|o| matches!(o.group, Group::Communication | Group::Failures))
     }
 
-    /// Returns true when it uses Explore-Bench's options or planners: the base configuration sets one of
-    /// its keys, a sweep does, or a strategy is `mmpf` or `ebench-cost`. `runs.csv` and `summary.csv`
-    /// then have the columns of its per-robot metrics ([`crate::record::BALANCE_COLUMNS`]).
+    /// Returns true when it uses Explore-Bench's options or planners: the base configuration sets a key
+    /// of that group, a sweep sets one or a parameter of Explore-Bench's planners, or one of its
+    /// strategies is Explore-Bench's. `runs.csv` and `summary.csv` then have the columns of its
+    /// per-robot metrics ([`crate::record::BALANCE_COLUMNS`]).
     pub fn tracks_balance(&self) -> bool {
-        let b = &self.base;
+        let explore_bench = |o: &OptionSpec| o.group == Group::ExploreBench;
         self.strategies.iter().any(|s| s.info().explore_bench)
-            || b.schedule.stop_coverage < 1.0
-            || b.sensor.sensor_shape != swarmex_sim::config::SensorShape::Disc
-            || b.motion.motion != swarmex_sim::config::Connectivity::Eight
-            || b.motion.robots_share_cells
-            || self
-                .sweeps
+            || OPTIONS
                 .iter()
-                .any(|s| EBENCH_KEYS.contains(&s.key.as_str()) || s.key.starts_with("mmpf_"))
+                .any(|o| explore_bench(o) && !o.is_default(&self.base))
+            || self
+                .swept_options()
+                .any(|o| explore_bench(o) || o.strategies().iter().any(|s| s.explore_bench))
+    }
+
+    /// The table entries of the swept keys.
+    fn swept_options(&self) -> impl Iterator<Item = &'static OptionSpec> + '_ {
+        self.swept.iter().filter_map(|s| option(&s.key))
     }
 
     /// Returns the number of runs: maps x strategies x sweep values x team sizes x trials.
     pub fn run_count(&self) -> usize {
         self.maps.len()
             * self.strategies.len()
-            * self
-                .sweeps
-                .iter()
-                .map(|s| s.values.len())
-                .product::<usize>()
+            * self.swept.iter().map(|s| s.values.len()).product::<usize>()
             * self.robots.len()
             * self.trials
     }
@@ -474,7 +325,7 @@ impl Experiment {
             for (s, &strategy) in self.strategies.iter().enumerate() {
                 for values in &combos {
                     let mut config = self.base.clone();
-                    for (sweep, &v) in self.sweeps.iter().zip(values) {
+                    for (sweep, &v) in self.swept.iter().zip(values) {
                         config
                             .set_value(&sweep.key, sweep.values[v].clone(), "")
                             .expect("sweep values were checked");
@@ -506,7 +357,7 @@ impl Experiment {
     /// Every combination of sweep value indices, last key fastest.
     fn combinations(&self) -> Vec<Vec<usize>> {
         let mut combos = vec![Vec::new()];
-        for sweep in &self.sweeps {
+        for sweep in &self.swept {
             combos = combos
                 .into_iter()
                 .flat_map(|c| {
@@ -523,8 +374,94 @@ impl Experiment {
 
     /// Returns the text of sweep value `v` of sweep `k`, as runs.csv records it.
     pub fn value_text(&self, k: usize, v: usize) -> String {
-        value_text(&self.sweeps[k].values[v])
+        value_text(&self.swept[k].values[v])
     }
+}
+
+/// Refuses a list that names one value twice (it would run the same runs twice).
+fn once<T: std::fmt::Display>(key: &'static str, list: &[T]) -> Result<(), ExperimentError> {
+    let mut seen = std::collections::HashSet::new();
+    match list.iter().find(|v| !seen.insert(v.to_string())) {
+        Some(v) => Err(ExperimentError::Duplicate {
+            key,
+            value: v.to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Reads `[config]`: the options every run shares (its single values over the defaults) and the keys
+/// swept over a list, each value checked; every team size must be a valid `robots`.
+fn options(
+    table: &toml::Table,
+    robots: &[usize],
+) -> Result<(Config, Vec<SweptOption>), ExperimentError> {
+    let mut base = Config::default();
+    for &n in robots {
+        let mut c = base.clone();
+        c.set_value("robots", toml::Value::Integer(n as i64), &n.to_string())
+            .map_err(ExperimentError::Config)?;
+    }
+    let mut swept = Vec::new();
+    for (key, value) in table {
+        if let Some(top) = option(key).and_then(|o| o.run_set) {
+            return Err(ExperimentError::TopLevelKey {
+                key: key.clone(),
+                top,
+            });
+        }
+        let single = base.set_value(key, value.clone(), &value.to_string());
+        match (single, value) {
+            (Ok(()), _) => {}
+            (Err(ConfigError::UnknownKey { key }), _) => {
+                return Err(ExperimentError::Config(ConfigError::UnknownKey { key }))
+            }
+            (Err(_), toml::Value::Array(values)) => {
+                if values.is_empty() {
+                    return Err(ExperimentError::Empty("[config] list"));
+                }
+                for (index, v) in values.iter().enumerate() {
+                    base.clone()
+                        .set_value(key, v.clone(), &v.to_string())
+                        .map_err(|source| ExperimentError::SweepValue {
+                            key: key.clone(),
+                            index,
+                            source,
+                        })?;
+                }
+                swept.push(SweptOption {
+                    key: key.clone(),
+                    values: values.clone(),
+                });
+            }
+            (Err(e), _) => return Err(ExperimentError::Config(e)),
+        }
+    }
+    Ok((base, swept))
+}
+
+/// Checks that listed failures, given once or swept, name robots of a team of `robots`.
+fn check_failures(
+    base: &Config,
+    swept: &[SweptOption],
+    robots: usize,
+) -> Result<(), ExperimentError> {
+    base.check_failures(robots)
+        .map_err(ExperimentError::Config)?;
+    for sweep in swept.iter().filter(|s| s.key == "failures") {
+        for (index, v) in sweep.values.iter().enumerate() {
+            let mut probe = base.clone();
+            probe
+                .set_value(&sweep.key, v.clone(), &v.to_string())
+                .and_then(|()| probe.check_failures(robots))
+                .map_err(|source| ExperimentError::SweepValue {
+                    key: sweep.key.clone(),
+                    index,
+                    source,
+                })?;
+        }
+    }
+    Ok(())
 }
 
 /// A configuration value as text: strings bare, everything else as TOML writes it.

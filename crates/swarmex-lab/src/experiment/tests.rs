@@ -39,12 +39,12 @@ fn lists_in_config_are_swept() {
         "maps = ['empty']\nrobots = 2\ntrials = 3\n[config]\nsensor_range = [3, 5]\nstarts = [[1, 1], [2, 2]]\nstart = 'fixed'\nselection = ['max-gap', 'nearest-own']\n",
     )
     .unwrap();
-    assert_eq!(e.sweeps.len(), 2, "starts is one value, not a sweep");
+    assert_eq!(e.swept.len(), 2, "starts is one value, not a sweep");
     assert_eq!(e.base.start.starts, vec![[1, 1], [2, 2]]);
     assert_eq!(e.run_count(), 2 * 2 * 3);
     // Sweeps go in key order (selection, sensor_range), the last fastest, then robots, then trials.
     let runs = e.runs();
-    assert_eq!(e.sweeps[0].key, "selection");
+    assert_eq!(e.swept[0].key, "selection");
     let at = |i: usize| {
         (
             runs[i].config.tang_jarvis.selection,

@@ -13,7 +13,8 @@ use super::kinds::{
     Choice, Connectivity, Criterion, Hops, Kernel, Selection, SensorShape, SharePositions,
     StartMode, StrategyKind, WaterRule,
 };
-use super::RunConfig;
+use super::{Config, RunConfig};
+use crate::strategy::StrategyInfo;
 use serde::Serialize;
 
 /// The section of [`Config`] that holds a key's field. Sections are how the code groups options, not how
@@ -324,12 +325,17 @@ impl OptionSpec {
     }
 
     /// Returns the strategies whose parameter this key is (none for other groups).
-    pub fn strategies(&self) -> Vec<&'static str> {
+    pub fn strategies(&self) -> Vec<&'static StrategyInfo> {
         crate::strategy::STRATEGIES
             .iter()
+            .copied()
             .filter(|s| s.parameters.contains(&self.key))
-            .map(|s| s.name)
             .collect()
+    }
+
+    /// Returns true when `config` holds the key's default.
+    pub fn is_default(&self, config: &Config) -> bool {
+        (self.field.is_default)(config)
     }
 }
 

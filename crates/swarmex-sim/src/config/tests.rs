@@ -298,7 +298,7 @@ fn keys_written_only_when_set_are_absent_from_a_default_configuration() {
 #[test]
 fn strategy_parameters_belong_to_strategies() {
     for option in OPTIONS {
-        let users = option.strategies();
+        let users: Vec<&str> = option.strategies().iter().map(|s| s.name).collect();
         assert_eq!(
             option.group == Group::Strategy,
             !users.is_empty(),

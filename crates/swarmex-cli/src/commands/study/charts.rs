@@ -246,7 +246,7 @@ pub fn write_coverage(
             if compare {
                 parts.push(c.strategy.clone());
             }
-            for (s, v) in experiment.sweeps.iter().zip(&c.values) {
+            for (s, v) in experiment.swept.iter().zip(&c.values) {
                 parts.push(format!("{}={v}", s.key));
             }
             if with_robots {
@@ -265,7 +265,7 @@ pub fn write_coverage(
                 .map(|(i, c)| Series {
                     label: label(c, with_robots),
                     colour: if compare {
-                        colour_of(&c.strategy, i, experiment.sweeps.is_empty())
+                        colour_of(&c.strategy, i, experiment.swept.is_empty())
                     } else {
                         i
                     },
@@ -386,7 +386,7 @@ pub fn write_comparison(
                     .enumerate()
                     .map(|(g, (label, strategy))| Series {
                         label: label.clone(),
-                        colour: colour_of(strategy, g, experiment.sweeps.is_empty()),
+                        colour: colour_of(strategy, g, experiment.swept.is_empty()),
                         dashed: g >= swarmex_render::PALETTE.len(),
                         points: here
                             .iter()

@@ -16,14 +16,14 @@ const AXES: [&str; 2] = ["comm_range", "failure_rate"];
 /// Writes `by-<key>-<map>.svg/png` for an experiment that sweeps one of [`AXES`]; returns the key.
 pub fn write(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result<Option<String>> {
     let Some(axis) = experiment
-        .sweeps
+        .swept
         .iter()
         .position(|s| AXES.contains(&s.key.as_str()))
     else {
         return Ok(None);
     };
-    let key = &experiment.sweeps[axis].key;
-    let values: Vec<String> = (0..experiment.sweeps[axis].values.len())
+    let key = &experiment.swept[axis].key;
+    let values: Vec<String> = (0..experiment.swept[axis].values.len())
         .map(|v| experiment.value_text(axis, v))
         .collect();
     let Some(&team) = experiment.robots.iter().max() else {
@@ -40,7 +40,7 @@ pub fn write(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result
         for r in &here {
             let others: Vec<String> = (0..r.values.len())
                 .filter(|&k| k != axis)
-                .map(|k| format!("{}={}", experiment.sweeps[k].key, r.values[k]))
+                .map(|k| format!("{}={}", experiment.swept[k].key, r.values[k]))
                 .collect();
             let label = std::iter::once(r.strategy.clone())
                 .chain(others.iter().cloned())
@@ -76,9 +76,7 @@ pub fn write(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result
                             .filter(|r| {
                                 let mine: Vec<String> = (0..r.values.len())
                                     .filter(|&k| k != axis)
-                                    .map(|k| {
-                                        format!("{}={}", experiment.sweeps[k].key, r.values[k])
-                                    })
+                                    .map(|k| format!("{}={}", experiment.swept[k].key, r.values[k]))
                                     .collect();
                                 mine == *others
                             })
