@@ -3,6 +3,7 @@
 use anyhow::Result;
 use std::fmt;
 use std::path::Path;
+use swarmex_sim::config::{DefaultIs, Kind, OptionSpec};
 use swarmex_sim::envs::NamedMap;
 use swarmex_sim::Config;
 
@@ -63,7 +64,7 @@ impl ConfigArgs {
 /// How a map file is read and resampled, wherever `--map` is accepted.
 #[derive(clap::Args, Debug, Default)]
 pub struct MapArgs {
-    /// Make every K x K block of map pixels one cell (obstacle if any pixel is) [default: 1].
+    /// Make every K x K block of map pixels one cell (obstacle if any pixel is).
     #[arg(long, value_name = "K", allow_hyphen_values = true)]
     pub downsample: Option<String>,
     /// Make cells this many metres wide, on a map with a resolution (ROS YAML).
@@ -126,9 +127,48 @@ impl MapChoice {
     }
 }
 
-/// The strategy names, for `--strategy`'s help and checks.
-pub fn strategy_parser() -> clap::builder::PossibleValuesParser {
-    clap::builder::PossibleValuesParser::new(swarmex_sim::StrategyKind::all().map(|k| k.name()))
+/// Gives every flag that sets a configuration key (its id is the key, in a command that takes `--set`)
+/// what the table of options says of it: its default at the end of its help, and for a choice the values
+/// it accepts. Flags with a default of their own (`figures --robots`), or whose help states one, keep
+/// theirs.
+pub fn describe_option_flags(command: clap::Command) -> clap::Command {
+    let subcommands: Vec<String> = command
+        .get_subcommands()
+        .map(|c| c.get_name().to_string())
+        .collect();
+    let mut command = subcommands.iter().fold(command, |command, name| {
+        command.mut_subcommand(name, describe_option_flags)
+    });
+    if command.get_arguments().all(|a| a.get_id() != "set") {
+        return command;
+    }
+    let flags: Vec<(String, &'static OptionSpec)> = command
+        .get_arguments()
+        .filter(|a| a.get_default_values().is_empty())
+        .filter(|a| {
+            !a.get_help()
+                .is_some_and(|h| h.to_string().contains("[default:"))
+        })
+        .filter_map(|a| {
+            let id = a.get_id().as_str();
+            swarmex_sim::config::option(id).map(|spec| (id.to_string(), spec))
+        })
+        // `--map` is a file, not the key's name of a map; a key with no default says none.
+        .filter(|(_, spec)| {
+            !matches!(spec.kind, Kind::Text) && !matches!(spec.default, DefaultIs::Absent(_))
+        })
+        .collect();
+    for (id, spec) in flags {
+        command = command.mut_arg(id, |arg| {
+            let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+            let arg = arg.help(format!("{help} [default: {}]", spec.default_text()));
+            match spec.kind.choices() {
+                choices if choices.is_empty() => arg,
+                choices => arg.value_parser(clap::builder::PossibleValuesParser::new(choices)),
+            }
+        });
+    }
+    command
 }
 
 /// The largest picture drawn cell by cell, in pixels (64 Mi: 192 MiB of RGB).

@@ -4,7 +4,7 @@ mod commands;
 mod input;
 mod output;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Simulate a robot swarm exploring an unknown grid (Tang & Jarvis 2003 and friends).
@@ -55,7 +55,8 @@ fn quiet_on_closed_pipes() {
 fn main() -> ExitCode {
     quiet_on_closed_pipes();
     let _crash_points = swarmex_lab::crash::setup();
-    let cli = Cli::parse();
+    let command = input::describe_option_flags(Cli::command());
+    let cli = Cli::from_arg_matches(&command.get_matches()).unwrap_or_else(|e| e.exit());
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
         Command::Plan(args) => commands::plan::run(args),

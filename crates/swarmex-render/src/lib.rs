@@ -39,6 +39,9 @@ pub const PALETTE: [Rgb<u8>; 10] = [
     Rgb([23, 190, 207]),
 ];
 
+/// How many robots have colours of their own: robot `i` is drawn as robot `i % ROBOT_COLOURS`.
+pub const ROBOT_COLOURS: usize = 3 * PALETTE.len();
+
 /// Returns robot `i`'s colour; beyond ten robots the palette repeats, darkened on each round.
 pub fn robot_colour(i: usize) -> Rgb<u8> {
     let Rgb([r, g, b]) = PALETTE[i % PALETTE.len()];

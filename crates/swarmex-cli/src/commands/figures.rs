@@ -1,9 +1,7 @@
 //! `swarmex figures`: the paper's figures 2-9 for any map and moment of a run: the run drawn with its
 //! strategy (Tang-Jarvis unless `--strategy` says otherwise), the planner's maps always Tang-Jarvis's.
 
-use crate::input::{
-    apply_flag, bad, check_picture, load_map, strategy_parser, ConfigArgs, LoadedMap, MapChoice,
-};
+use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
 use crate::output::{check_folder_writable, write_png};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -19,12 +17,12 @@ pub struct Args {
     /// Number of robots.
     #[arg(long, default_value = "3", allow_hyphen_values = true)]
     robots: String,
-    /// Seed of every random choice [default: 0].
+    /// Seed of every random choice.
     #[arg(long, allow_hyphen_values = true)]
     seed: Option<String>,
-    /// The strategy that runs [default: tang-jarvis]. The Self-Map, Others-Map, candidates and gaps are
+    /// The strategy that runs. The Self-Map, Others-Map, candidates and gaps are
     /// Tang-Jarvis's at that moment, with the target Tang-Jarvis would pick.
-    #[arg(long, value_name = "NAME", value_parser = strategy_parser())]
+    #[arg(long, value_name = "NAME")]
     strategy: Option<String>,
     /// The moment drawn: after this many steps (the paper's figure 3 is after 5).
     #[arg(long, default_value_t = 5)]

@@ -28,15 +28,15 @@ pub struct Args {
     robot: Vec<String>,
     #[command(flatten)]
     resample: MapArgs,
-    /// What a robot with no candidate does [default: energy].
-    #[arg(long, value_parser = ["energy", "time"])]
+    /// What a robot with no candidate does.
+    #[arg(long)]
     criterion: Option<String>,
-    /// Which candidate the planner takes [default: max-gap].
-    #[arg(long, value_parser = ["max-gap", "nearest-own"])]
+    /// Which candidate the planner takes.
+    #[arg(long)]
     selection: Option<String>,
     /// How the Tang-Jarvis planner finds each cell's nearest robots: one two-label sweep for the team,
-    /// or one Self-Map per robot (the reference; same results, slower) [default: two-label].
-    #[arg(long, value_parser = ["two-label", "per-robot"])]
+    /// or one Self-Map per robot (the reference; same results, slower).
+    #[arg(long)]
     kernel: Option<String>,
     #[command(flatten)]
     config: ConfigArgs,

@@ -1,8 +1,6 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
-use crate::input::{
-    apply_flag, bad, check_picture, load_map, strategy_parser, ConfigArgs, LoadedMap, MapChoice,
-};
+use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
 use crate::output::{check_writable, write_atomic, write_png};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
@@ -17,26 +15,26 @@ use swarmex_sim::{Report, Simulation, StrategyKind};
 pub struct Args {
     #[command(flatten)]
     map: MapChoice,
-    /// Number of robots [default: 4].
+    /// Number of robots.
     #[arg(long, allow_hyphen_values = true)]
     robots: Option<String>,
-    /// Seed of every random choice [default: 0].
+    /// Seed of every random choice.
     #[arg(long, allow_hyphen_values = true)]
     seed: Option<String>,
-    /// The exploration strategy (see the README's Strategies) [default: tang-jarvis].
-    #[arg(long, value_name = "NAME", value_parser = strategy_parser())]
+    /// The exploration strategy (see the README's Strategies).
+    #[arg(long, value_name = "NAME")]
     strategy: Option<String>,
-    /// What a robot with no candidate does [default: energy].
-    #[arg(long, value_parser = ["energy", "time"])]
+    /// What a robot with no candidate does.
+    #[arg(long)]
     criterion: Option<String>,
-    /// Which candidate the planner takes [default: max-gap].
-    #[arg(long, value_parser = ["max-gap", "nearest-own"])]
+    /// Which candidate the planner takes.
+    #[arg(long)]
     selection: Option<String>,
     /// How the Tang-Jarvis planner finds each cell's nearest robots: one two-label sweep for the team,
-    /// or one Self-Map per robot (the reference; same results, slower) [default: two-label].
-    #[arg(long, value_parser = ["two-label", "per-robot"])]
+    /// or one Self-Map per robot (the reference; same results, slower).
+    #[arg(long)]
     kernel: Option<String>,
-    /// Stop, incomplete, after this many steps [default: 20 x cells].
+    /// Stop, incomplete, after this many steps.
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     max_steps: Option<String>,
     #[command(flatten)]

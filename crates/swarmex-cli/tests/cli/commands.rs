@@ -314,6 +314,39 @@ fn every_command_has_help() {
     }
 }
 
+/// The defaults `--help` states are the ones a run uses, and a choice's listed values are accepted.
+#[test]
+fn help_states_the_defaults_a_run_uses() {
+    let help = ok(&["run", "--help"]);
+    let report: serde_json::Value =
+        serde_json::from_str(&ok(&["run", "--env", "maze", "--max-steps", "1", "--json"])).unwrap();
+    for key in [
+        "robots",
+        "seed",
+        "strategy",
+        "criterion",
+        "selection",
+        "kernel",
+    ] {
+        let value = match &report["config"][key] {
+            serde_json::Value::String(s) => s.clone(),
+            other => other.to_string(),
+        };
+        let flag = format!("--{}", key.replace('_', "-"));
+        let line = help
+            .lines()
+            .find(|l| l.trim_start().starts_with(&flag))
+            .unwrap_or_else(|| panic!("{flag} is not in run --help"));
+        assert!(line.contains(&format!("[default: {value}]")), "{line}");
+        if let Some(values) = line.split("[possible values: ").nth(1) {
+            for choice in values.trim_end_matches(']').split(", ") {
+                let out = swarmex(&["run", "--env", "maze", "--max-steps", "1", &flag, choice]);
+                assert!(out.status.success(), "{flag} {choice}");
+            }
+        }
+    }
+}
+
 #[test]
 fn bad_maps_are_rejected_with_their_place() {
     let dir = tempfile::tempdir().unwrap();

@@ -209,6 +209,83 @@ fn a_run_driven_over_http_is_the_command_lines_run() {
     }
 }
 
+/// The page builds its form from what the server serves: every key of a configuration, with the default
+/// a default run reports, the choices the command line accepts, and the colours the GIFs draw robots in.
+#[test]
+fn the_options_it_serves_are_the_runs_defaults_and_the_pictures_colours() {
+    let server = Server::start();
+    let (status, served) = server.json("GET", "/api/options", "");
+    assert_eq!(status, 200);
+    let report: serde_json::Value = serde_json::from_str(&stdout(&swarmex(&[
+        "run",
+        "--env",
+        "maze",
+        "--max-steps",
+        "1",
+        "--json",
+    ])))
+    .unwrap();
+    let written = report["config"].as_object().unwrap();
+    let options = served["options"].as_array().unwrap();
+    let keys: Vec<&str> = options.iter().map(|o| o["key"].as_str().unwrap()).collect();
+    for key in written.keys() {
+        assert!(
+            keys.contains(&key.as_str()),
+            "{key} is written but not served"
+        );
+    }
+    for option in options {
+        let key = option["key"].as_str().unwrap();
+        let default = &option["default"];
+        if option["written"] == "always" && !default.is_null() && key != "max_steps" && key != "map"
+        {
+            assert_eq!(
+                &written[key], default,
+                "{key}: the served default is not a default run's"
+            );
+        }
+        if option["written"] == "when-set" {
+            assert!(
+                !written.contains_key(key),
+                "{key} is written though not set"
+            );
+        }
+        for choice in option["choices"].as_array().unwrap() {
+            let set = format!("{key}={}", choice.as_str().unwrap());
+            // `start = fixed` needs its starts: a refusal that names them is an accepted choice.
+            let out = swarmex(&["run", "--env", "maze", "--max-steps", "1", "--set", &set]);
+            let refused_for_starts = crate::common::stderr(&out).contains("starts");
+            assert!(
+                out.status.success() || refused_for_starts,
+                "{set} is served but refused"
+            );
+        }
+    }
+    let form: Vec<&str> = served["form"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k.as_str().unwrap())
+        .collect();
+    assert!(form.iter().all(|k| keys.contains(k)), "{form:?}");
+    let colours = served["robot_colours"].as_array().unwrap();
+    assert_eq!(colours.len(), swarmex_render::ROBOT_COLOURS);
+    for (i, colour) in colours.iter().enumerate() {
+        let swarmex_render::image::Rgb([r, g, b]) = swarmex_render::robot_colour(i);
+        assert_eq!(
+            colour.as_str().unwrap(),
+            format!("#{r:02x}{g:02x}{b:02x}"),
+            "robot {i}"
+        );
+    }
+    // Robot i is drawn as robot i % ROBOT_COLOURS by the pictures too.
+    let n = swarmex_render::ROBOT_COLOURS;
+    assert_eq!(
+        swarmex_render::robot_colour(n + 7),
+        swarmex_render::robot_colour(7)
+    );
+}
+
 #[test]
 fn bad_requests_get_a_4xx_with_the_message() {
     let server = Server::start();

@@ -280,6 +280,17 @@ impl OptionSpec {
         })
     }
 
+    /// Returns the least and greatest value the key's range takes, where it has them (a form's `min` and
+    /// `max`; an open end is given as the bound it approaches).
+    pub fn bounds(&self) -> (Option<f64>, Option<f64>) {
+        match self.range {
+            Range::Any => (None, None),
+            Range::AtLeast(min) | Range::Above(min) => (Some(min), None),
+            Range::Between(min, max) => (Some(min as f64), Some(max as f64)),
+            Range::Closed(min, max) | Range::LeftOpen(min, max) => (Some(min), Some(max)),
+        }
+    }
+
     /// Returns true when `value` lies in the key's range (infinity only for lengths that take it).
     pub fn accepts(&self, value: f64) -> bool {
         let infinite_ok = matches!(self.kind, Kind::Length { infinite: true });

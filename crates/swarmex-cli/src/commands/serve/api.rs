@@ -1,7 +1,8 @@
 //! The HTTP API and the page. Every answer is JSON but the page; a refused request gets a 4xx status
 //! and `{"error": MESSAGE}`, the message the command line would give.
 //!
-//! - `GET /` the page; `GET /api/options` the strategies, shipped maps and limits;
+//! - `GET /` the page; `GET /api/options` the strategies, shipped maps, limits, the table of options
+//!   (key, group, kind, choices, range, default, doc), the keys of the page's form and the robot colours;
 //! - `POST /api/maps?name=FILE` (the file's bytes) uploads a map: `{"upload": ID, "width", "height"}`;
 //! - `POST /api/preview` (a run request) the map it names, before any run: `{"width", "height", "truth"}`;
 //! - `POST /api/runs` (`{"env" | "map" | "upload", "options": {KEY: VALUE}}`) starts a run:
@@ -22,6 +23,7 @@ use axum::{Json, Router};
 use serde_json::json;
 use std::collections::HashMap;
 use std::sync::Arc;
+use swarmex_sim::config::{OptionSpec, Written, OPTIONS};
 use swarmex_sim::StrategyKind;
 
 type Shared = Arc<Registry>;
@@ -57,11 +59,56 @@ pub fn router(state: Shared) -> Router {
         .with_state(state)
 }
 
+/// The keys the page's form shows, in its order; every other key goes in its "more options" lines.
+const FORM: &[&str] = &[
+    "strategy",
+    "robots",
+    "seed",
+    "sensor_range",
+    "criterion",
+    "selection",
+    "start",
+    "comm_range",
+    "failure_rate",
+];
+
+/// One option of the table as the page reads it: what it is, what it takes and its default.
+fn option_json(spec: &OptionSpec) -> serde_json::Value {
+    let (min, max) = spec.bounds();
+    let default = match spec.default_toml() {
+        Some(toml::Value::Float(f)) if !f.is_finite() => json!(spec.default_text()),
+        Some(value) => serde_json::to_value(value).unwrap_or(serde_json::Value::Null),
+        None => serde_json::Value::Null,
+    };
+    json!({
+        "key": spec.key,
+        "group": spec.group,
+        "kind": spec.kind.name(),
+        "choices": spec.kind.choices(),
+        "min": min,
+        "max": max,
+        "expected": spec.expected(),
+        "default": default,
+        "default_text": spec.default_text(),
+        "written": match spec.written { Written::Always => "always", Written::WhenSet => "when-set" },
+        "doc": spec.doc,
+    })
+}
+
 async fn options(State(state): State<Shared>) -> impl IntoResponse {
+    let colours: Vec<String> = (0..swarmex_render::ROBOT_COLOURS)
+        .map(|i| {
+            let swarmex_render::image::Rgb([r, g, b]) = swarmex_render::robot_colour(i);
+            format!("#{r:02x}{g:02x}{b:02x}")
+        })
+        .collect();
     Json(json!({
         "strategies": StrategyKind::all().map(|k| k.name()).collect::<Vec<_>>(),
         "maps": swarmex_sim::envs::BUILTIN_MAPS.iter().map(|m| m.name).collect::<Vec<_>>(),
         "limits": state.limits,
+        "options": OPTIONS.iter().map(option_json).collect::<Vec<_>>(),
+        "form": FORM,
+        "robot_colours": colours,
     }))
 }
 
