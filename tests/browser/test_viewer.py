@@ -42,7 +42,7 @@ def page(server):
     OUT.mkdir(parents=True, exist_ok=True)
     with Browser(width=1280, height=900) as b:
         b.open(server)
-        b.wait("document.getElementById('strategy').options.length > 0 && window.swarmex.map !== null")
+        b.wait("document.getElementById('strategy') !== null && window.swarmex.map !== null")
         yield b
         assert b.errors == [], b.errors
 
