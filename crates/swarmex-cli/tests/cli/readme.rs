@@ -5,6 +5,8 @@
 //! - `<!-- from: FILE -->` ... `<!-- end -->`: the lines between are FILE (in `docs/results/`), or with
 //!   `<!-- from: FILE: HEADING -->` the first table after the heading that starts with HEADING in it;
 //! - `<!-- each line runs -->` before a fenced block: each of its commands runs and succeeds;
+//! - `<!-- options -->` ... `<!-- end -->`: the table of configuration options, as
+//!   `swarmex_sim::config::markdown_table` writes it (`SWARMEX_BLESS=1` rewrites it);
 //! - the files in `docs/results/` are what swarmex computes today: the first trial of each study, rerun,
 //!   gives exactly the rows recorded beside them (`runs-trial0.csv`).
 
@@ -275,4 +277,25 @@ fn the_explore_bench_table_is_its_recorded_summary() {
         }
     }
     assert_eq!(checked, 12 * 6 * 2);
+}
+
+/// The README's table of options is the one the code holds: every key, its group, default and doc.
+#[test]
+fn the_readmes_table_of_options_is_the_codes() {
+    const START: &str = "<!-- options -->\n";
+    const END: &str = "<!-- end -->\n";
+    let path = root().join("README.md");
+    let text = readme();
+    let start = text.find(START).expect("the README has <!-- options -->") + START.len();
+    let end = start + text[start..].find(END).expect("the options table ends");
+    let table = swarmex_sim::config::markdown_table();
+    if std::env::var_os("SWARMEX_BLESS").is_some() {
+        std::fs::write(&path, format!("{}{table}{}", &text[..start], &text[end..])).unwrap();
+        return;
+    }
+    assert_eq!(
+        text[start..end],
+        table,
+        "the README's table of options differs from the code's: SWARMEX_BLESS=1 cargo test rewrites it"
+    );
 }

@@ -25,6 +25,7 @@ mod kinds;
 mod length;
 pub mod options;
 mod sections;
+mod table;
 
 pub use failures::{Failure, FailureList};
 pub use kinds::{
@@ -32,7 +33,9 @@ pub use kinds::{
     StartMode, StrategyKind, WaterRule,
 };
 pub use length::{Cells, Length, LengthIn};
-pub use options::{option, DefaultIs, Group, Kind, OptionSpec, Range, Section, Written, OPTIONS};
+pub use options::{
+    markdown_table, option, DefaultIs, Group, Kind, OptionSpec, Range, Section, Written, OPTIONS,
+};
 pub use sections::{
     CommConfig, FailureConfig, MapReading, MmpfConfig, MotionConfig, PotentialFieldConfig,
     ScheduleConfig, SensorConfig, StartConfig, StrategyParams, TangJarvisConfig,

@@ -1,0 +1,491 @@
+//! The table itself: every option, in the order a configuration writes them, grouped as the README's
+//! table shows them. [`super::options`] says what an entry holds.
+
+use super::fields::field;
+use super::kinds::{
+    Choice, Connectivity, Criterion, Hops, Kernel, Selection, SensorShape, SharePositions,
+    StartMode, StrategyKind, WaterRule,
+};
+use super::options::{spec, DefaultIs, Group, Kind, OptionSpec, Range, Section};
+
+use Group as G;
+use Section as S;
+
+/// Every option, in the order a configuration writes them.
+pub static OPTIONS: &[OptionSpec] = &[
+    // What is run.
+    spec(
+        "map",
+        S::Run,
+        G::Run,
+        Kind::Text,
+        "a shipped map, a generated one (`\"maze?seed=3&corridor=2\"`), or a map file",
+        field!(map),
+    )
+    .run_set("maps"),
+    spec("robots", S::Run, G::Run, Kind::Whole, "number of robots", field!(robots))
+        .range(Range::AtLeast(1.0))
+        .run_set("robots"),
+    spec("seed", S::Run, G::Run, Kind::Whole, "seed of every random choice", field!(seed))
+        .run_set("seed"),
+    spec(
+        "start_seed",
+        S::Run,
+        G::Run,
+        Kind::Whole,
+        "seed of the start placement alone (experiments share it across team sizes)",
+        field!(start_seed),
+    )
+    .default(DefaultIs::Resolved {
+        doc: "seed",
+        fill: |r, _| {
+            r.start_seed.get_or_insert(r.seed);
+        },
+    })
+    .run_set("seed"),
+    spec(
+        "strategy",
+        S::Run,
+        G::Run,
+        Kind::Choice(StrategyKind::names),
+        "the exploration strategy (see Strategies)",
+        field!(strategy),
+    )
+    .run_set("strategies"),
+    // The strategies' own parameters.
+    spec(
+        "min_frontier_size",
+        S::Strategies,
+        G::Strategy,
+        Kind::Whole,
+        "the smallest frontier cluster that counts",
+        field!(strategies.min_frontier_size),
+    ),
+    spec(
+        "burgard_beta",
+        S::Strategies,
+        G::Strategy,
+        Kind::Number,
+        "weight of path cost against utility",
+        field!(strategies.burgard_beta),
+    ),
+    spec(
+        "pf_range",
+        S::Strategies,
+        G::Strategy,
+        Kind::Length { infinite: false },
+        "repulsion range (Euclidean), cells or `\"…m\"`",
+        field!(length strategies.potential_field.range),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "pf_obstacle_gain",
+        S::Strategies,
+        G::Strategy,
+        Kind::Number,
+        "push of a known obstacle cell, in units of the frontier's pull",
+        field!(strategies.potential_field.obstacle_gain),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "pf_robot_gain",
+        S::Strategies,
+        G::Strategy,
+        Kind::Number,
+        "push of another robot, in units of the pull",
+        field!(strategies.potential_field.robot_gain),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "pf_memory",
+        S::Strategies,
+        G::Strategy,
+        Kind::Whole,
+        "how many of its last cells a robot avoids stepping back onto",
+        field!(strategies.potential_field.memory),
+    ),
+    spec(
+        "mmpf_cluster_distance",
+        S::Strategies,
+        G::Strategy,
+        Kind::Whole,
+        "frontier cells closer than this (Manhattan) form one cluster",
+        field!(strategies.mmpf.cluster_distance),
+    )
+    .range(Range::Between(1, 1000))
+    .noun("whole number of cells")
+    .when_set(),
+    spec(
+        "mmpf_attract",
+        S::Strategies,
+        G::Strategy,
+        Kind::Number,
+        "a cluster's pull on a cell is this × its size / its distance",
+        field!(strategies.mmpf.attract),
+    )
+    .range(Range::Above(0.0))
+    .when_set(),
+    spec(
+        "mmpf_revisit_penalty",
+        S::Strategies,
+        G::Strategy,
+        Kind::Number,
+        "the added potential of a cell the descent has passed, per pass",
+        field!(strategies.mmpf.revisit_penalty),
+    )
+    .range(Range::AtLeast(0.0))
+    .when_set(),
+    spec(
+        "mmpf_max_iterations",
+        S::Strategies,
+        G::Strategy,
+        Kind::Whole,
+        "the longest descent",
+        field!(strategies.mmpf.max_iterations),
+    )
+    .range(Range::Between(1, 10_000_000))
+    .when_set(),
+    // The sensor (SPEC 3).
+    spec(
+        "sensor_range",
+        S::Sensor,
+        G::Model,
+        Kind::Length { infinite: false },
+        "sensor range between cell centres, in cells, or metres as `\"1.5m\"` on a map with a resolution",
+        field!(length sensor.range),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "line_of_sight",
+        S::Sensor,
+        G::Model,
+        Kind::Flag,
+        "obstacles block the sensor (Bresenham line)",
+        field!(sensor.line_of_sight),
+    ),
+    spec(
+        "sensor_shape",
+        S::Sensor,
+        G::ExploreBench,
+        Kind::Choice(SensorShape::names),
+        "`disc`: cells within Euclidean range; `square`: within Chebyshev range (Explore-Bench's scan window), rays as for the disc",
+        field!(sensor.sensor_shape),
+    )
+    .when_set(),
+    // Motion, costs and congestion (SPEC 2, 6).
+    spec(
+        "motion",
+        S::Motion,
+        G::ExploreBench,
+        Kind::Choice(Connectivity::names),
+        "`\"8\"`: moves, distance transforms and paths to the eight neighbours; `\"4\"`: to the four orthogonal ones",
+        field!(motion.motion),
+    )
+    .when_set(),
+    spec(
+        "corner_cutting",
+        S::Motion,
+        G::Model,
+        Kind::Flag,
+        "diagonal moves may pass an obstacle's corner",
+        field!(motion.corner_cutting),
+    ),
+    spec(
+        "move_cost",
+        S::Motion,
+        G::Model,
+        Kind::Number,
+        "energy of a step with a move",
+        field!(motion.move_cost),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "stay_cost",
+        S::Motion,
+        G::Model,
+        Kind::Number,
+        "energy of a step in place",
+        field!(motion.stay_cost),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "congestion",
+        S::Motion,
+        G::Model,
+        Kind::Flag,
+        "robots too close disperse one at a time",
+        field!(motion.congestion),
+    ),
+    spec(
+        "congestion_distance",
+        S::Motion,
+        G::Model,
+        Kind::Whole,
+        "Chebyshev distance that counts as too close",
+        field!(motion.congestion_distance),
+    ),
+    spec(
+        "robots_share_cells",
+        S::Motion,
+        G::ExploreBench,
+        Kind::Flag,
+        "robots may stand in one cell and pass through each other (Explore-Bench's robots): no move conflicts, no robot's cell closed to the others' paths (Tang-Jarvis's maps still close them, as SPEC 5 defines; that changes no candidate)",
+        field!(motion.robots_share_cells),
+    )
+    .when_set(),
+    // The Tang-Jarvis planner (SPEC 5).
+    spec(
+        "criterion",
+        S::TangJarvis,
+        G::Strategy,
+        Kind::Choice(Criterion::names),
+        "no candidate: `energy` stays, `time` goes to the nearest unknown cell",
+        field!(tang_jarvis.criterion),
+    ),
+    spec(
+        "selection",
+        S::TangJarvis,
+        G::Strategy,
+        Kind::Choice(Selection::names),
+        "candidate with the largest O − S, or `nearest-own`: the nearest candidate",
+        field!(tang_jarvis.selection),
+    ),
+    spec(
+        "tie_epsilon",
+        S::TangJarvis,
+        G::Strategy,
+        Kind::Number,
+        "gaps this close (in cells) are tied",
+        field!(tang_jarvis.tie_epsilon),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "kernel",
+        S::TangJarvis,
+        G::Strategy,
+        Kind::Choice(Kernel::names),
+        "how the planner finds each cell's nearest robots: `two-label` (the whole team in O(N)) or `per-robot` (one DT per robot, the reference); same results",
+        field!(tang_jarvis.kernel),
+    ),
+    // The schedule and the end (SPEC 7, 8).
+    spec(
+        "replan_every",
+        S::Schedule,
+        G::Model,
+        Kind::Whole,
+        "steps between plans; robots follow their last path in between",
+        field!(schedule.replan_every),
+    )
+    .range(Range::AtLeast(1.0)),
+    spec(
+        "max_steps",
+        S::Schedule,
+        G::Model,
+        Kind::Whole,
+        "the run ends incomplete after this many steps",
+        field!(schedule.max_steps),
+    )
+    .range(Range::AtLeast(1.0))
+    .default(DefaultIs::Resolved {
+        doc: "20 × W × H",
+        fill: |r, cells| {
+            r.schedule.max_steps.get_or_insert(20 * cells as u64);
+        },
+    }),
+    spec(
+        "stall_steps",
+        S::Schedule,
+        G::Model,
+        Kind::Whole,
+        "the run ends incomplete when no robot moved for this long",
+        field!(schedule.stall_steps),
+    )
+    .range(Range::AtLeast(1.0))
+    .default(DefaultIs::Resolved {
+        doc: "2 × W × H",
+        fill: |r, cells| {
+            r.schedule.stall_steps.get_or_insert(2 * cells as u64);
+        },
+    }),
+    spec(
+        "stop_coverage",
+        S::Schedule,
+        G::ExploreBench,
+        Kind::Number,
+        "the run ends, complete, once this share of R ∪ B is known (Explore-Bench stops at 0.98)",
+        field!(schedule.stop_coverage),
+    )
+    .range(Range::LeftOpen(0.0, 1.0))
+    .noun("share of R and B")
+    .when_set(),
+    spec(
+        "check",
+        S::Schedule,
+        G::Model,
+        Kind::Flag,
+        "verify after every step what SPEC promises; the first rule broken ends the run as `check-failed`",
+        field!(schedule.check),
+    )
+    .when_set(),
+    // Starts (SPEC 9).
+    spec(
+        "start",
+        S::Start,
+        G::Model,
+        Kind::Choice(StartMode::names),
+        "`cluster`, `uniform` (anywhere in the largest free region) or `fixed`",
+        field!(start.mode),
+    ),
+    spec(
+        "cluster_radius",
+        S::Start,
+        G::Model,
+        Kind::Length { infinite: false },
+        "radius of the start cluster (Euclidean; cells, or metres as `\"0.6m\"`)",
+        field!(length start.cluster_radius),
+    )
+    .range(Range::AtLeast(0.0)),
+    spec(
+        "starts",
+        S::Start,
+        G::Model,
+        Kind::CellList,
+        "the cells `[x, y]` for `start = \"fixed\"`, one per robot",
+        field!(start.starts),
+    ),
+    // Reading map files.
+    spec(
+        "downsample",
+        S::Reading,
+        G::MapReading,
+        Kind::Whole,
+        "make each K × K block of map pixels one cell",
+        field!(reading.downsample),
+    )
+    .range(Range::AtLeast(1.0)),
+    spec(
+        "cell_size",
+        S::Reading,
+        G::MapReading,
+        Kind::Number,
+        "instead of `downsample`: cell size in metres, on maps with a resolution",
+        field!(reading.cell_size),
+    )
+    .range(Range::Above(0.0))
+    .noun("number of metres")
+    .default(DefaultIs::Absent("none")),
+    spec(
+        "water",
+        S::Reading,
+        G::MapReading,
+        Kind::Choice(WaterRule::names),
+        "MovingAI water `W`: `obstacle` or `free`",
+        field!(reading.water),
+    ),
+    spec(
+        "occupied_thresh",
+        S::Reading,
+        G::MapReading,
+        Kind::Number,
+        "image pixels with occupancy above this are obstacles",
+        field!(reading.occupied_thresh),
+    )
+    .range(Range::Closed(0.0, 1.0))
+    .default(DefaultIs::Absent("the YAML's, else 0.65")),
+    spec(
+        "free_thresh",
+        S::Reading,
+        G::MapReading,
+        Kind::Number,
+        "image pixels with occupancy below this are free",
+        field!(reading.free_thresh),
+    )
+    .range(Range::Closed(0.0, 1.0))
+    .default(DefaultIs::Absent("the YAML's, else 0.196")),
+    spec(
+        "negate",
+        S::Reading,
+        G::MapReading,
+        Kind::Flag,
+        "dark pixels are free",
+        field!(reading.negate),
+    )
+    .default(DefaultIs::Absent("the YAML's, else false")),
+    spec(
+        "max_cells",
+        S::Reading,
+        G::MapReading,
+        Kind::Whole,
+        "refuse larger maps before reading them",
+        field!(reading.max_cells),
+    )
+    .range(Range::AtLeast(1.0)),
+    // Own maps and links (SPEC 11).
+    spec(
+        "comm_range",
+        S::Comm,
+        G::Communication,
+        Kind::Length { infinite: true },
+        "robots within this distance (cells, or metres as `\"5m\"`) are linked; finite: every robot keeps its own map",
+        field!(length comm.range),
+    )
+    .range(Range::AtLeast(0.0))
+    .when_set(),
+    spec(
+        "comm_line_of_sight",
+        S::Comm,
+        G::Communication,
+        Kind::Flag,
+        "a ground-truth obstacle between two robots cuts their link (own maps even with an infinite range)",
+        field!(comm.line_of_sight),
+    )
+    .when_set(),
+    spec(
+        "comm_hops",
+        S::Comm,
+        G::Communication,
+        Kind::Choice(Hops::names),
+        "`\"multi\"`: a component of the links shares, relaying; `1`: only directly linked robots share",
+        field!(comm.hops),
+    )
+    .when_set(),
+    spec(
+        "share_positions",
+        S::Comm,
+        G::Communication,
+        Kind::Choice(SharePositions::names),
+        "`\"in-range\"`: positions travel with the maps; `\"global\"`: every robot knows every working robot's cell every step",
+        field!(comm.share_positions),
+    )
+    .when_set(),
+    // Failures (SPEC 12).
+    spec(
+        "failures",
+        S::Failure,
+        G::Failures,
+        Kind::FailureList,
+        "robots that fail at given steps, `\"ROBOT@STEP,...\"` (robots from 0, steps from 1)",
+        field!(failure.failures),
+    )
+    .when_set(),
+    spec(
+        "failure_rate",
+        S::Failure,
+        G::Failures,
+        Kind::Number,
+        "the chance that a working robot fails in a step, from its own seeded stream",
+        field!(failure.failure_rate),
+    )
+    .range(Range::Closed(0.0, 1.0))
+    .noun("probability")
+    .when_set(),
+    spec(
+        "failure_detection",
+        S::Failure,
+        G::Failures,
+        Kind::Flag,
+        "the robots sharing with a failed robot learn it at once and plan without it",
+        field!(failure.failure_detection),
+    )
+    .when_set(),
+];
