@@ -55,11 +55,11 @@ pub fn split(data: &[u8]) -> (&[u8], &[u8]) {
     }
 }
 
-/// Plans once on a snapshot with every strategy, as `swarmex plan` does, and checks each plan: a target
+/// Plans once on a snapshot with every strategy, by `swarmex plan`'s own call, and checks each plan: a target
 /// on the map and not an obstacle, a path of neighbouring cells that are not obstacles.
 pub fn plan_once(known: &swarmex_grid::Grid<swarmex_grid::Knowledge>, robots: &[usize]) {
     use swarmex_grid::Knowledge;
-    use swarmex_sim::{rng_for, strategy, Config, Plan, StrategyKind, Stream, TeamView};
+    use swarmex_sim::{Config, StrategyKind};
     for kind in StrategyKind::all() {
         let config = Config {
             strategy: kind,
@@ -69,21 +69,7 @@ pub fn plan_once(known: &swarmex_grid::Grid<swarmex_grid::Knowledge>, robots: &[
         let Ok(config) = config.resolve(known.len(), None) else {
             continue;
         };
-        let view = TeamView {
-            known,
-            positions: robots,
-            ids: &TeamView::identity(robots.len()),
-            corners: config.motion.corners(),
-            robots_share_cells: config.motion.robots_share_cells,
-            own_sensing: None,
-        };
-        let mut planner = strategy::from_config(&config);
-        let mut plans = vec![Plan::default(); robots.len()];
-        planner.plan(
-            &view,
-            &mut rng_for(config.seed, Stream::Strategy),
-            &mut plans,
-        );
+        let plans = swarmex_lab::plan_once(&config, known, robots);
         for (plan, &start) in plans.iter().zip(robots) {
             if let Some(t) = plan.target {
                 assert!(

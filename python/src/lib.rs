@@ -10,9 +10,10 @@ use std::sync::{Arc, Mutex};
 use swarmex_dt::Dist;
 use swarmex_grid::{Grid, Knowledge, Terrain, NEIGHBOURS};
 use swarmex_lab::document::{MapSize, RunDocument};
+use swarmex_lab::prepare::{self, MapNameError, PrepareError};
+use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_lab::{load_map, LoadError};
 use swarmex_maps::{MapCell, MapError};
-use swarmex_sim::envs::NamedMap;
 use swarmex_sim::strategy::{Plan, Strategy, TeamView};
 use swarmex_sim::{Config, RunConfig, Simulation};
 
@@ -63,20 +64,22 @@ fn config_of(settings: &[(String, String)]) -> PyResult<Config> {
 fn map_name(env: Option<&str>, path: Option<&str>) -> PyResult<Option<String>> {
     match (env, path) {
         (Some(_), Some(_)) => Err(value_error("give env or map, not both")),
-        (Some(env), None) => match NamedMap::parse(env) {
-            Ok(Some(map)) => Ok(Some(map.name())),
-            Ok(None) => Err(value_error(format!(
-                "env {env:?}: expected a shipped map ({}) or a recipe such as maze?seed=3&corridor=2; for a map file use map=",
-                swarmex_lab::load::shipped_names()
+        (Some(env), None) => match prepare::shipped_or_generated(env) {
+            Ok(name) => Ok(Some(name)),
+            Err(e @ MapNameError::NotNamed) => Err(value_error(format!(
+                "env {env:?}: {e}; for a map file use map="
             ))),
             Err(e) => Err(value_error(format!("env {env:?}: {e}"))),
         },
-        (None, Some(path)) => Ok(Some(if matches!(NamedMap::parse(path), Ok(None)) {
-            path.to_string()
-        } else {
-            format!("./{path}")
-        })),
+        (None, Some(path)) => Ok(Some(prepare::file_map_name(path))),
         (None, None) => Ok(None),
+    }
+}
+
+fn prepare_error(e: PrepareError) -> PyErr {
+    match e {
+        PrepareError::Load(e) => load_error(e),
+        other => value_error(other),
     }
 }
 
@@ -96,9 +99,7 @@ fn prepare(
             (loaded.truth, loaded.map.resolution)
         }
     };
-    let settings = config
-        .resolve(truth.len(), resolution)
-        .map_err(|e| value_error(format!("map {}: {e}", config.map)))?;
+    let settings = prepare::settings(&config, &truth, resolution).map_err(prepare_error)?;
     Ok((settings, truth))
 }
 
@@ -141,19 +142,13 @@ fn run_json(
     let (settings, truth) = prepare(config, map_name(env, map)?, given)?;
     let (width, height) = (truth.width(), truth.height());
     let mut sim = Simulation::from_settings(truth, &settings).map_err(value_error)?;
-    let mut coverage = Vec::new();
-    loop {
-        coverage.push(sim.world().goal.known_fraction());
-        if sim.end().is_some() {
-            break;
-        }
-        sim.step();
-    }
+    let mut trace = RunTrace::new(Keep::default());
+    sim.run_observed(|w| trace.note(w));
     let report = sim.report();
     let doc = RunDocument {
         report: &report,
         map: MapSize { width, height },
-        coverage: &coverage,
+        coverage: trace.coverage(),
     };
     serde_json::to_string(&doc).map_err(value_error)
 }
@@ -244,12 +239,7 @@ fn sweep_rows(
             swarmex_lab::sweep::SweepError::Map(e) => load_error(e),
             other => value_error(other),
         })?;
-    let rows = swarmex_lab::summarise(&experiment, &done.records);
-    std::fs::write(
-        dir.join("summary.csv"),
-        swarmex_lab::summary::to_csv(&experiment, &rows),
-    )
-    .map_err(|e| value_error(format!("{}: {e}", dir.join("summary.csv").display())))?;
+    swarmex_lab::store::write_summaries(&dir, &experiment, &done.records).map_err(value_error)?;
     Ok(dir.display().to_string())
 }
 
@@ -436,21 +426,17 @@ impl Sim {
 
     /// Each robot's target as (x, y), or None.
     fn targets(&self) -> Vec<Option<(usize, usize)>> {
-        let w = self.sim.world();
-        self.sim
-            .plans()
-            .iter()
-            .map(|p| p.target.map(|c| w.truth.xy(c)))
+        let (w, courses) = (self.sim.world(), self.sim.courses());
+        (0..courses.len())
+            .map(|r| courses.target(r).map(|c| w.truth.xy(c)))
             .collect()
     }
 
-    /// Each robot's path ahead as (x, y) cells.
+    /// Each robot's path still ahead of it, from its next step to its target, as (x, y) cells.
     fn paths(&self) -> Vec<Vec<(usize, usize)>> {
-        let w = self.sim.world();
-        self.sim
-            .plans()
-            .iter()
-            .map(|p| p.path.iter().map(|&c| w.truth.xy(c)).collect())
+        let (w, courses) = (self.sim.world(), self.sim.courses());
+        (0..courses.len())
+            .map(|r| courses.remaining(r).iter().map(|&c| w.truth.xy(c)).collect())
             .collect()
     }
 

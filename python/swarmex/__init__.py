@@ -238,7 +238,9 @@ class Simulation:
         return json.loads(self._sim.report_json())
 
     def plan(self) -> List[Dict[str, Any]]:
-        """Each robot's current plan: ``target`` ``(x, y)`` or None, and ``path``, the cells ahead."""
+        """Each robot's course: ``target`` ``(x, y)`` or None, and ``path``, the cells still ahead of it
+        (from its next step to its target; with ``replan_every`` above 1, what it has walked since it
+        planned is gone)."""
         return [
             {"target": t, "path": p} for t, p in zip(self._sim.targets(), self._sim.paths())
         ]
@@ -284,7 +286,8 @@ def sweep(
 ):
     """Runs an experiment, as ``swarmex sweep`` does: a file, or its contents as a dict (the keys of an
     experiment file: ``name``, ``maps``, ``robots``, ``trials``, ``strategies``, a ``config`` dict).
-    Results go to ``out`` (default ``results/<name>``): ``runs.csv`` and ``summary.csv``; runs already
+    Results go to ``out`` (default ``results/<name>``): ``runs.csv``, ``coverage.csv``, ``summary.csv``
+    and ``summary.md``, as the command line writes them (it adds charts); runs already
     there are kept, so an interrupted sweep resumes. Map files are read relative to ``maps_from``, else
     the experiment file's folder (the current one for a dict). ``threads`` defaults to one per core;
     results do not depend on it.

@@ -38,6 +38,18 @@ def test_state_arrays_have_their_shapes_and_codes():
     assert len(plans) == 3 and all(set(p) == {"target", "path"} for p in plans)
 
 
+def test_a_robots_path_is_what_is_still_ahead_of_it():
+    # Between plans (replan_every = 5) a robot walks its path: the path given starts next to it.
+    sim = swarmex.Simulation("maze", robots=3, replan_every=5)
+    for step in range(12):
+        for (x, y), plan in zip(sim.positions, sim.plan()):
+            if plan["path"]:
+                nx, ny = plan["path"][0]
+                assert max(abs(nx - x), abs(ny - y)) == 1, (step, (x, y), plan["path"][:3])
+                assert plan["path"][-1] == plan["target"]
+        sim.step()
+
+
 def dijkstra(known, source, closed):
     """Octile path distances from `source` over cells not known to be obstacles, never through a
     cell of `closed` nor past an obstacle's corner: SPEC 4 written out again."""

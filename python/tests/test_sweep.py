@@ -36,7 +36,8 @@ def test_a_sweep_from_a_dict_equals_the_command_lines_and_resumes(tmp_path, cli)
     code, _, err = cli("sweep", str(file), "--out", str(theirs), "--threads", "1")
     assert code == 0, err
     assert (ours / "runs.csv").read_text() == (theirs / "runs.csv").read_text()
-    assert (ours / "summary.csv").read_text() == (theirs / "summary.csv").read_text()
+    for name in ["summary.csv", "summary.md", "coverage.csv"]:
+        assert (ours / name).read_text() == (theirs / name).read_text(), name
     first = records[0]
     assert isinstance(first["steps"], int) and isinstance(first["complete"], bool)
     # A second call finds every run in the folder and returns the same rows.

@@ -3,8 +3,8 @@
 use anyhow::Result;
 use std::fmt;
 use std::path::Path;
+use swarmex_lab::prepare::MapNameError;
 use swarmex_sim::config::{DefaultIs, Kind, OptionSpec};
-use swarmex_sim::envs::NamedMap;
 use swarmex_sim::Config;
 
 /// An error in what the user gave (a file, a flag, a value): exit code 2.
@@ -77,30 +77,18 @@ impl MapArgs {
     /// resampling flags to a configuration.
     pub fn apply(&self, config: &mut Config, map: Option<&Path>) -> Result<()> {
         if let Some(path) = map {
-            let mut name = path.to_string_lossy().into_owned();
-            if names_a_generator(&name) {
-                name = format!("./{name}");
-            }
-            config.map = name;
+            config.map = swarmex_lab::prepare::file_map_name(&path.to_string_lossy());
         }
         apply_flag(config, "downsample", "downsample", self.downsample.clone())?;
         apply_flag(config, "cell-size", "cell_size", self.cell_size.clone())
     }
 }
 
-/// Whether a name would be read as a shipped or generated map rather than a file.
-fn names_a_generator(name: &str) -> bool {
-    !matches!(NamedMap::parse(name), Ok(None))
-}
-
 /// Checks a shipped map's name or a recipe, for `--env`.
 fn parse_env(name: &str) -> Result<String, String> {
-    match NamedMap::parse(name) {
-        Ok(Some(map)) => Ok(map.name()),
-        Ok(None) => Err(format!(
-            "expected a shipped map ({}) or a recipe such as maze?seed=3&corridor=2; for a map file use --map",
-            shipped_names()
-        )),
+    match swarmex_lab::prepare::shipped_or_generated(name) {
+        Ok(name) => Ok(name),
+        Err(e @ MapNameError::NotNamed) => Err(format!("{e}; for a map file use --map")),
         Err(e) => Err(e.to_string()),
     }
 }

@@ -4,6 +4,7 @@
 //! Every workload is seeded, so two runs of the bench time the same work. Times are wall-clock minima
 //! over repetitions (the least disturbed run), taken with [`std::time::Instant`].
 
+use crate::prepare::MomentPlanner;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
@@ -11,10 +12,7 @@ use swarmex_dt::{DistanceTransform, Field, Mask};
 use swarmex_grid::{Components, Corners, Grid, Knowledge, Terrain};
 use swarmex_sim::config::{StartConfig, TangJarvisConfig};
 use swarmex_sim::envs::Recipe;
-use swarmex_sim::{
-    rng_for, strategy, Config, Kernel, Plan, Report, SimError, Simulation, StartMode, Stream,
-    TeamView,
-};
+use swarmex_sim::{Config, Kernel, Report, SimError, Simulation, StartMode};
 
 /// The kinds of grid the DT is timed on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -197,22 +195,13 @@ pub fn time_plan(
     let config = team_config(robots, kernel).resolve(truth.len(), None)?;
     let sim = Simulation::from_settings(truth.clone(), &config)?;
     let w = sim.world();
-    let view = TeamView {
-        known: &w.known,
-        positions: &w.positions,
-        ids: &TeamView::identity(w.positions.len()),
-        corners: config.motion.corners(),
-        robots_share_cells: config.motion.robots_share_cells,
-        own_sensing: None,
-    };
-    let mut planner = strategy::from_config(&config);
-    let mut plans = vec![Plan::default(); robots];
-    let mut rng = rng_for(config.seed, Stream::Strategy);
-    planner.plan(&view, &mut rng, &mut plans);
+    let mut planner = MomentPlanner::new(&config);
+    let mut plans = Vec::new();
+    planner.plan_into(&w.known, &w.positions, &mut plans);
     let mut best = Duration::MAX;
     for _ in 0..reps.max(1) {
         let t = Instant::now();
-        planner.plan(&view, &mut rng, &mut plans);
+        planner.plan_into(&w.known, &w.positions, &mut plans);
         best = best.min(t.elapsed());
     }
     let with_target = plans.iter().filter(|p| p.target.is_some()).count();

@@ -3,6 +3,8 @@
 //! - [`experiment`]: experiment files and the run set they describe, with SPEC 9's seeding;
 //! - [`document`]: the JSON document of one run;
 //! - [`load`]: the map a configuration names, loaded as every front end loads it;
+//! - [`prepare`]: a run's input made a simulation, and one moment planned, as every front end does it;
+//! - [`trace`]: what a front end keeps of a run as it steps (coverage, trails, changed cells);
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`sweep`]: running an experiment into its results folder, resumable;
@@ -20,17 +22,21 @@ pub mod experiment;
 pub mod families;
 pub mod load;
 pub mod paper;
+pub mod prepare;
 pub mod record;
 pub mod runner;
 pub mod store;
 pub mod summary;
 pub mod sweep;
+pub mod trace;
 
 pub use experiment::{Experiment, ExperimentError, RunSpec};
 pub use load::{load_map, LoadError, LoadedMap};
+pub use prepare::{plan_once, prepare, PrepareError, PreparedRun};
 pub use record::{RunKey, RunRecord};
 pub use store::{Store, StoreError};
 pub use summary::{summarise, SummaryRow};
+pub use trace::RunTrace;
 
 /// The paper's experiment file (Tang & Jarvis 2003, section 6), which `swarmex reproduce` runs.
 pub const PAPER_EXPERIMENT: &str = include_str!("../../../experiments/paper.toml");

@@ -4,6 +4,7 @@
 
 use crate::experiment::Experiment;
 use crate::record::{coverage_from_fields, RunKey, RunRecord, Schema};
+use crate::summary::{summarise, to_csv, to_markdown, SummaryRow};
 use std::collections::{BTreeMap, HashMap};
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
@@ -441,4 +442,27 @@ fn csv_line(fields: &[String]) -> String {
         .from_writer(Vec::new());
     w.write_record(fields).expect("writing to memory");
     String::from_utf8(w.into_inner().expect("writing to memory")).expect("fields are text")
+}
+
+/// Finishes a results folder: writes its `summary.csv` and `summary.md` (each atomically) from the runs
+/// recorded, as every front end that sweeps does (the command line adds its charts). Returns the
+/// summary rows.
+pub fn write_summaries(
+    dir: &Path,
+    experiment: &Experiment,
+    records: &[RunRecord],
+) -> Result<Vec<SummaryRow>, StoreError> {
+    let rows = summarise(experiment, records);
+    let path = dir.join("summary.csv");
+    write_atomic(&path, to_csv(experiment, &rows).as_bytes()).map_err(io_err(&path))?;
+    crate::crash::point("summary-rewrite");
+    let md = format!(
+        "# {}\n\n{}\n{}",
+        experiment.name,
+        experiment.description,
+        to_markdown(experiment, &rows)
+    );
+    let path = dir.join("summary.md");
+    write_atomic(&path, md.as_bytes()).map_err(io_err(&path))?;
+    Ok(rows)
 }

@@ -199,16 +199,6 @@ pub fn mark_trajectories(
     marks.draw_failed(img, &ends, centre, (px * 0.6).max(3.0));
 }
 
-/// Adds each robot's cell in `positions` to its trail in `trails` (for [`trajectories`]) when it differs
-/// from the trail's last cell.
-pub fn extend_trails(trails: &mut [Vec<usize>], positions: &[usize]) {
-    for (trail, &p) in trails.iter_mut().zip(positions) {
-        if trail.last() != Some(&p) {
-            trail.push(p);
-        }
-    }
-}
-
 /// Encodes an image as PNG bytes.
 pub fn png_bytes(img: &RgbImage) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();

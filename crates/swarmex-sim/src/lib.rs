@@ -45,6 +45,7 @@
 pub mod audit;
 pub mod comm;
 pub mod config;
+pub mod course;
 pub mod envs;
 pub mod goal;
 pub mod motion;
@@ -64,6 +65,7 @@ pub use config::{
     Cells, Config, ConfigError, Criterion, Kernel, Length, RunConfig, Selection, StartMode,
     StrategyKind, TangJarvisConfig, WaterRule,
 };
+pub use course::Courses;
 pub use report::{CommReport, Report, RobotReport};
 pub use sim::{End, SimError, Simulation, StageTimes};
 pub use strategy::{Plan, Strategy, TangJarvis, TeamView};

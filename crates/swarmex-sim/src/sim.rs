@@ -3,6 +3,7 @@
 use crate::audit::{self, Audit, Violation};
 use crate::comm::{Network, OwnMaps};
 use crate::config::{Config, Failure, RunConfig};
+use crate::course::Courses;
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
 use crate::planning::GroupPlanner;
@@ -60,16 +61,12 @@ pub enum SimError {
     Start(#[from] StartError),
 }
 
-/// The step pipeline's scratch: buffers reused across steps, no world state.
+/// The step pipeline's scratch: buffers reused across steps. The run's state is the world's and the
+/// courses'.
 struct Pipeline {
     sensor: Sensor,
     resolver: Resolver,
     rules: MotionRules,
-    plans: Vec<Plan>,
-    /// Index of each robot's next cell on its current path.
-    cursor: Vec<usize>,
-    /// Steps since the last plan.
-    since_plan: u32,
     wanted: Vec<usize>,
     next: Vec<usize>,
     moved: Vec<bool>,
@@ -86,6 +83,8 @@ pub struct Simulation {
     world: World,
     config: RunConfig,
     strategy: Box<dyn Strategy>,
+    /// Each robot's plan and how far along it it is.
+    courses: Courses,
     pipeline: Pipeline,
     motion_rng: ChaCha8Rng,
     strategy_rng: ChaCha8Rng,
@@ -214,9 +213,6 @@ impl Simulation {
                 corners: motion.corners(),
                 share_cells: motion.robots_share_cells,
             },
-            plans: vec![Plan::default(); n],
-            cursor: vec![0; n],
-            since_plan: 0,
             wanted: Vec::with_capacity(n),
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
@@ -227,6 +223,7 @@ impl Simulation {
             world,
             config: config.clone(),
             strategy,
+            courses: Courses::new(n),
             pipeline,
             motion_rng: rng_for(config.seed, Stream::Motion),
             strategy_rng: rng_for(config.seed, Stream::Strategy),
@@ -259,9 +256,15 @@ impl Simulation {
         &self.config
     }
 
-    /// Returns the plans of the last planning moment, one per robot.
+    /// Returns the plans of the last planning moment, one per robot, their paths whole (what is still
+    /// ahead of each robot is its course's [`Courses::remaining`]).
     pub fn plans(&self) -> &[Plan] {
-        &self.pipeline.plans
+        self.courses.plans()
+    }
+
+    /// Returns the robots' courses: each robot's target and the path still ahead of it.
+    pub fn courses(&self) -> &Courses {
+        &self.courses
     }
 
     /// Returns robot `robot`'s Self-Map, Others-Map and candidate cells on the shared map now, as the
@@ -317,11 +320,18 @@ impl Simulation {
         }
         let p = &mut self.pipeline;
         let w = &mut self.world;
-        p.plan(w, &mut *self.strategy, &mut self.strategy_rng, &self.config);
+        let courses = &mut self.courses;
+        p.plan(
+            w,
+            courses,
+            &mut *self.strategy,
+            &mut self.strategy_rng,
+            &self.config,
+        );
         let t1 = Instant::now();
         // 2. Congestion and conflicts are resolved; moves are applied.
         p.resolve(w, &mut self.motion_rng);
-        let moved = p.apply_moves(w);
+        let moved = p.apply_moves(w, courses);
         // 3. Energy is charged.
         p.charge(w);
         let t2 = Instant::now();
@@ -337,8 +347,8 @@ impl Simulation {
         self.end = self.check();
         // 6. With `check = true`, the step is held to SPEC's rules (`audit`).
         if let Some(a) = &self.audit {
-            let planned = self.pipeline.since_plan == 1;
-            let found = a.after(&self.world, &self.pipeline.plans, planned, &self.config);
+            let (plans, planned) = (self.courses.plans(), self.courses.just_planned());
+            let found = a.after(&self.world, plans, planned, &self.config);
             self.failed_check(found);
         }
         let t4 = Instant::now();
@@ -458,11 +468,13 @@ impl Pipeline {
     fn plan(
         &mut self,
         world: &World,
+        courses: &mut Courses,
         strategy: &mut dyn Strategy,
         rng: &mut ChaCha8Rng,
         config: &RunConfig,
     ) {
-        if self.since_plan == 0 || self.since_plan >= config.schedule.replan_every {
+        if courses.due(config.schedule.replan_every) {
+            let plans = courses.replan();
             if world.comm.is_none() && world.failures.is_empty() {
                 let view = TeamView {
                     known: &world.known,
@@ -477,7 +489,7 @@ impl Pipeline {
                         grid_width: world.truth.width(),
                     }),
                 };
-                strategy.plan(&view, rng, &mut self.plans);
+                strategy.plan(&view, rng, plans);
             } else {
                 self.groups.plan(
                     world,
@@ -485,21 +497,18 @@ impl Pipeline {
                     self.rules,
                     strategy,
                     rng,
-                    &mut self.plans,
+                    plans,
                 );
             }
-            self.cursor.fill(0);
-            self.since_plan = 0;
         }
-        self.since_plan += 1;
+        courses.step();
         self.wanted.clear();
         self.wanted.extend(
             world
                 .positions
                 .iter()
-                .zip(&self.plans)
-                .zip(&self.cursor)
-                .map(|((&pos, plan), &k)| plan.path.get(k).copied().unwrap_or(pos)),
+                .enumerate()
+                .map(|(i, &pos)| courses.wanted(i, pos)),
         );
     }
 
@@ -516,13 +525,13 @@ impl Pipeline {
     }
 
     /// Stage 2, second half: moves are applied; returns true when any robot moved.
-    fn apply_moves(&mut self, world: &mut World) -> bool {
+    fn apply_moves(&mut self, world: &mut World, courses: &mut Courses) -> bool {
         self.moved.clear();
         for (i, (pos, &next)) in world.positions.iter_mut().zip(&self.next).enumerate() {
             let moved = *pos != next;
             if moved {
                 *pos = next;
-                self.cursor[i] += 1;
+                courses.advance(i);
             }
             self.moved.push(moved);
         }

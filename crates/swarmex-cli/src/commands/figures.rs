@@ -1,14 +1,15 @@
 //! `swarmex figures`: the paper's figures 2-9 for any map and moment of a run: the run drawn with its
 //! strategy (Tang-Jarvis unless `--strategy` says otherwise), the planner's maps always Tang-Jarvis's.
 
-use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
+use crate::input::{apply_flag, bad, check_picture, ConfigArgs, MapChoice};
 use crate::output::{check_folder_writable, write_png};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use swarmex_grid::{Grid, Knowledge};
+use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_render::figures::{self, robot_label, Label, Legend};
-use swarmex_sim::strategy::{self, explain};
-use swarmex_sim::{rng_for, Config, Plan, Simulation, StrategyKind, Stream, TeamView};
+use swarmex_sim::strategy::explain;
+use swarmex_sim::{Config, Simulation, StrategyKind, TeamView, World};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -48,45 +49,96 @@ pub fn run(args: Args) -> Result<()> {
     apply_flag(&mut config, "seed", "seed", args.seed.clone())?;
     apply_flag(&mut config, "strategy", "strategy", args.strategy.clone())?;
     check_folder_writable(&args.out)?;
-    let loaded = load_map(&config, Path::new(""))?;
-    let config = config
-        .resolve(loaded.truth.len(), loaded.map.resolution)
-        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
-    let LoadedMap { truth, .. } = loaded;
-    let (width, height) = (truth.width(), truth.height());
+    let mut sim = swarmex_lab::prepare(&config, Path::new(""))
+        .map_err(bad)?
+        .sim;
+    let (width, height) = (sim.world().truth.width(), sim.world().truth.height());
     let px = args
         .cell_px
         .unwrap_or_else(|| swarmex_render::default_cell_px(width, height));
     check_picture(width, height, px)?;
-    let mut sim = Simulation::from_settings(truth, &config)
-        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
-    let n = sim.world().positions.len();
-    let mut trails: Vec<Vec<usize>> = vec![Vec::new(); n];
-    if let Some(v) = args.view {
-        if v >= n {
-            return Err(bad(format!(
-                "--view {v}: the team has robots 0 to {}",
-                n.saturating_sub(1)
-            )));
-        }
-        if sim.world().comm.is_none() {
-            return Err(bad(format!(
-                "--view {v}: robots keep their own maps only with a finite comm_range (or \
-                 comm_line_of_sight); under the shared map every robot's map is the snapshot"
-            )));
-        }
-    }
-    let mut moment: Option<(Grid<Knowledge>, Vec<usize>, swarmex_render::Marks)> = None;
-    // The viewed robot's own map and its records of the others (their cells as it last heard them).
-    let mut own: Option<(Grid<Knowledge>, Vec<usize>)> = None;
+    check_view(&args, &sim)?;
+    let mut trace = RunTrace::new(Keep {
+        trails: true,
+        changes: false,
+    });
+    let mut moment = None;
     let report = sim.run_observed(|w| {
-        swarmex_render::extend_trails(&mut trails, &w.positions);
+        trace.note(w);
         if w.steps == args.at {
-            moment = Some((w.known.clone(), w.positions.clone(), super::marks(w)));
-            if let (Some(v), Some(net)) = (args.view, &w.comm) {
+            moment = Some(Moment::of(w, args.view));
+        }
+    });
+    let Some(moment) = moment else {
+        return Err(bad(format!(
+            "--at {}: the run ended after {} steps; choose a moment up to {}",
+            args.at, report.steps, report.steps
+        )));
+    };
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let outcome = match report.reason {
+        None => format!("complete after {} steps", report.steps),
+        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
+    };
+    let figures = Figures {
+        args: &args,
+        sim: &sim,
+        px,
+    };
+    let mut written = Vec::new();
+    written.extend(figures.trajectories(trace.trails(), &outcome)?);
+    written.extend(figures.moment(&moment)?);
+    written.extend(figures.planner(&moment)?);
+    println!(
+        "{} figures of {} robots on {} after {} steps (the run: {outcome}) in {}: {}",
+        written.len(),
+        moment.positions.len(),
+        config.map,
+        args.at,
+        args.out.display(),
+        written.join(", ")
+    );
+    Ok(())
+}
+
+/// Refuses a `--view` of a robot the team does not have, or of a run whose robots share one map.
+fn check_view(args: &Args, sim: &Simulation) -> Result<()> {
+    let Some(v) = args.view else {
+        return Ok(());
+    };
+    let n = sim.world().positions.len();
+    if v >= n {
+        return Err(bad(format!(
+            "--view {v}: the team has robots 0 to {}",
+            n.saturating_sub(1)
+        )));
+    }
+    if sim.world().comm.is_none() {
+        return Err(bad(format!(
+            "--view {v}: robots keep their own maps only with a finite comm_range (or \
+             comm_line_of_sight); under the shared map every robot's map is the snapshot"
+        )));
+    }
+    Ok(())
+}
+
+/// The moment drawn: the map the team knows, its robots and the marks of the moment, and the viewed
+/// robot's own map with its records of the others (their cells as it last heard them).
+struct Moment {
+    known: Grid<Knowledge>,
+    positions: Vec<usize>,
+    marks: swarmex_render::Marks,
+    own: Option<(Grid<Knowledge>, Vec<usize>)>,
+}
+
+impl Moment {
+    fn of(w: &World, view: Option<usize>) -> Moment {
+        let own = match (view, &w.comm) {
+            (Some(v), Some(net)) => {
                 let mut map = w.truth.same_size(Knowledge::Unknown);
                 net.maps.expand(v, &w.truth, &mut map);
-                let heard = (0..n)
+                let heard = (0..w.positions.len())
                     .map(|k| {
                         let r = net.records.get(v, k);
                         if k == v || r.heard == swarmex_sim::comm::Heard::Never {
@@ -96,199 +148,207 @@ pub fn run(args: Args) -> Result<()> {
                         }
                     })
                     .collect();
-                own = Some((map, heard));
+                Some((map, heard))
             }
+            _ => None,
+        };
+        Moment {
+            known: w.known.clone(),
+            positions: w.positions.clone(),
+            marks: super::marks(w),
+            own,
         }
-    });
-    let Some((known, positions, marks)) = moment else {
-        return Err(bad(format!(
-            "--at {}: the run ended after {} steps; choose a moment up to {}",
-            args.at, report.steps, report.steps
-        )));
-    };
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let save = |name: &str, img: &swarmex_render::image::RgbImage| -> Result<()> {
-        write_png(&args.out.join(name), img)
-    };
-    let map = &config.map;
-    let mut written = Vec::new();
+    }
+}
 
-    // Figure 2: the whole run.
-    let world = sim.world();
-    let mut raster = swarmex_render::trajectories(&world.truth, &world.known, &trails, px);
-    let end_marks = super::marks(world);
-    swarmex_render::mark_trajectories(&mut raster, width, &trails, px, &end_marks);
-    let labels: Vec<Label> = trails
-        .iter()
-        .enumerate()
-        .filter_map(|(i, t)| {
-            let &start = t.first()?;
-            let (x, y) = (start % width, start / width);
-            Some(Label {
-                text: robot_label(i),
-                at: ((x as f32 + 0.5) * px as f32, (y as f32 + 0.5) * px as f32),
-            })
-        })
-        .collect();
-    let outcome = match report.reason {
-        None => format!("complete after {} steps", report.steps),
-        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
-    };
-    let mut keys = vec![
-        (Some(swarmex_render::FREE), "free".to_string()),
-        (Some(swarmex_render::OBSTACLE), "obstacle".to_string()),
-        (
-            Some(swarmex_render::UNKNOWN_FREE),
-            "never sensed".to_string(),
-        ),
-    ];
-    keys.extend((0..n).map(|i| {
-        let colour = swarmex_render::robot_colour(i);
-        (Some(colour), format!("robot {}", robot_label(i)))
-    }));
-    keys.push((
-        None,
-        "discs: large at the start, small at the end".to_string(),
-    ));
-    let img = figures::frame(
-        &raster,
-        &format!(
-            "Trajectories: {n} robots ({}) on {map}, {outcome}",
-            config.strategy
-        ),
-        &Legend::Keys(keys),
-        &labels,
-    );
-    save("trajectories.png", &img)?;
-    written.push("trajectories.png".to_string());
+/// What every figure is drawn with: the flags, the run at its end, the pixels per cell.
+struct Figures<'a> {
+    args: &'a Args,
+    sim: &'a Simulation,
+    px: u32,
+}
 
-    // Figure 3: the moment.
-    let shared = if sim.world().comm.is_some() {
-        "The union of the robots' maps"
-    } else {
-        "The shared map"
-    };
-    let img = figures::snapshot(
-        &known,
-        &positions,
-        &marks,
-        px,
-        &format!("{shared} after {} steps: {n} robots on {map}", args.at),
-    );
-    save("snapshot.png", &img)?;
-    written.push("snapshot.png".to_string());
-    if let (Some(v), Some((map_v, heard))) = (args.view, &own) {
-        let x = robot_label(v);
-        let mine = figures::snapshot(
-            map_v,
-            heard,
-            &swarmex_render::Marks::default(),
-            px,
-            &format!(
-                "Robot {x}'s own map after {} steps, the others as {x} last heard",
-                args.at
-            ),
-        );
-        let name = format!("view-{x}.png");
-        save(&name, &figures::beside(&mine, &img))?;
-        written.push(name);
+impl Figures<'_> {
+    fn save(&self, name: &str, img: &swarmex_render::image::RgbImage) -> Result<String> {
+        write_png(&self.args.out.join(name), img)?;
+        Ok(name.to_string())
     }
 
-    // Figures 4-9, per robot, with the target the Tang-Jarvis planner picks at this moment (whatever
-    // strategy ran).
-    let view = TeamView {
-        known: &known,
-        positions: &positions,
-        ids: &TeamView::identity(positions.len()),
-        corners: config.motion.corners(),
-        robots_share_cells: config.motion.robots_share_cells,
-        own_sensing: None,
-    };
-    let paper = Config {
-        strategy: StrategyKind::TANG_JARVIS,
-        ..config.clone()
-    };
-    let would = if config.strategy == StrategyKind::TANG_JARVIS {
-        "target"
-    } else {
-        "Tang-Jarvis would head for"
-    };
-    let mut plans = vec![Plan::default(); n];
-    strategy::from_config(&paper).plan(
-        &view,
-        &mut rng_for(config.seed, Stream::Strategy),
-        &mut plans,
-    );
-    for (i, plan) in plans.iter().enumerate() {
-        let x = robot_label(i);
-        let e = explain(&view, i);
-        let pictures = [
+    /// Figure 2: the whole run, each robot's trail from its start (labelled) to its end.
+    fn trajectories(&self, trails: &[Vec<usize>], outcome: &str) -> Result<Vec<String>> {
+        let (world, px) = (self.sim.world(), self.px);
+        let width = world.truth.width();
+        let n = world.positions.len();
+        let mut raster = swarmex_render::trajectories(&world.truth, &world.known, trails, px);
+        swarmex_render::mark_trajectories(&mut raster, width, trails, px, &super::marks(world));
+        let labels: Vec<Label> = trails
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| {
+                let &start = t.first()?;
+                let (x, y) = (start % width, start / width);
+                Some(Label {
+                    text: robot_label(i),
+                    at: ((x as f32 + 0.5) * px as f32, (y as f32 + 0.5) * px as f32),
+                })
+            })
+            .collect();
+        let mut keys = vec![
+            (Some(swarmex_render::FREE), "free".to_string()),
+            (Some(swarmex_render::OBSTACLE), "obstacle".to_string()),
             (
-                format!("self-{x}.png"),
-                figures::distance_map(
-                    &e.self_map,
-                    &known,
-                    &positions,
-                    px,
-                    &format!("Self-Map S of robot {x}: distance from {x}, other robots blocked"),
-                    "S",
-                ),
-            ),
-            (
-                format!("others-{x}.png"),
-                figures::distance_map(
-                    &e.others_map,
-                    &known,
-                    &positions,
-                    px,
-                    &format!("Others-Map O of robot {x}: distance from the nearest other robot"),
-                    "O",
-                ),
-            ),
-            (
-                format!("candidates-{x}.png"),
-                figures::candidates(
-                    &known,
-                    &positions,
-                    &e.candidates,
-                    px,
-                    &format!("Candidates of robot {x}: {} cells", e.candidates.len()),
-                ),
-            ),
-            (
-                format!("gap-{x}.png"),
-                figures::gaps(
-                    &known,
-                    &positions,
-                    i,
-                    |c| e.gap(c),
-                    plan.target,
-                    px,
-                    &match plan.target {
-                        Some(t) => {
-                            format!(
-                                "O - S for robot {x}: {would} ({}, {})",
-                                t % width,
-                                t / width
-                            )
-                        }
-                        None => format!("O - S for robot {x}: no candidate, it stays"),
-                    },
-                ),
+                Some(swarmex_render::UNKNOWN_FREE),
+                "never sensed".to_string(),
             ),
         ];
-        for (name, img) in pictures {
-            save(&name, &img)?;
-            written.push(name);
-        }
+        keys.extend((0..n).map(|i| {
+            let colour = swarmex_render::robot_colour(i);
+            (Some(colour), format!("robot {}", robot_label(i)))
+        }));
+        keys.push((
+            None,
+            "discs: large at the start, small at the end".to_string(),
+        ));
+        let config = self.sim.config();
+        let img = figures::frame(
+            &raster,
+            &format!(
+                "Trajectories: {n} robots ({}) on {}, {outcome}",
+                config.strategy, config.map
+            ),
+            &Legend::Keys(keys),
+            &labels,
+        );
+        Ok(vec![self.save("trajectories.png", &img)?])
     }
-    println!(
-        "{} figures of {n} robots on {map} after {} steps (the run: {outcome}) in {}: {}",
-        written.len(),
-        args.at,
-        args.out.display(),
-        written.join(", ")
-    );
-    Ok(())
+
+    /// Figure 3: the moment; with `--view`, the viewed robot's own map beside it.
+    fn moment(&self, moment: &Moment) -> Result<Vec<String>> {
+        let (args, n) = (self.args, moment.positions.len());
+        let shared = if self.sim.world().comm.is_some() {
+            "The union of the robots' maps"
+        } else {
+            "The shared map"
+        };
+        let img = figures::snapshot(
+            &moment.known,
+            &moment.positions,
+            &moment.marks,
+            self.px,
+            &format!(
+                "{shared} after {} steps: {n} robots on {}",
+                args.at,
+                self.sim.config().map
+            ),
+        );
+        let mut written = vec![self.save("snapshot.png", &img)?];
+        if let (Some(v), Some((map_v, heard))) = (args.view, &moment.own) {
+            let x = robot_label(v);
+            let mine = figures::snapshot(
+                map_v,
+                heard,
+                &swarmex_render::Marks::default(),
+                self.px,
+                &format!(
+                    "Robot {x}'s own map after {} steps, the others as {x} last heard",
+                    args.at
+                ),
+            );
+            written.push(self.save(&format!("view-{x}.png"), &figures::beside(&mine, &img))?);
+        }
+        Ok(written)
+    }
+
+    /// Figures 4-9, per robot, with the target the Tang-Jarvis planner picks at this moment (whatever
+    /// strategy ran).
+    fn planner(&self, moment: &Moment) -> Result<Vec<String>> {
+        let (known, positions, px) = (&moment.known, &moment.positions, self.px);
+        let config = self.sim.config();
+        let width = known.width();
+        let paper = Config {
+            strategy: StrategyKind::TANG_JARVIS,
+            ..config.clone()
+        };
+        let would = if config.strategy == StrategyKind::TANG_JARVIS {
+            "target"
+        } else {
+            "Tang-Jarvis would head for"
+        };
+        let plans = swarmex_lab::plan_once(&paper, known, positions);
+        let view = TeamView {
+            known,
+            positions,
+            ids: &TeamView::identity(positions.len()),
+            corners: config.motion.corners(),
+            robots_share_cells: config.motion.robots_share_cells,
+            own_sensing: None,
+        };
+        let mut written = Vec::new();
+        for (i, plan) in plans.iter().enumerate() {
+            let x = robot_label(i);
+            let e = explain(&view, i);
+            let gap_title = match plan.target {
+                Some(t) => format!(
+                    "O - S for robot {x}: {would} ({}, {})",
+                    t % width,
+                    t / width
+                ),
+                None => format!("O - S for robot {x}: no candidate, it stays"),
+            };
+            let pictures = [
+                (
+                    format!("self-{x}.png"),
+                    figures::distance_map(
+                        &e.self_map,
+                        known,
+                        positions,
+                        px,
+                        &format!(
+                            "Self-Map S of robot {x}: distance from {x}, other robots blocked"
+                        ),
+                        "S",
+                    ),
+                ),
+                (
+                    format!("others-{x}.png"),
+                    figures::distance_map(
+                        &e.others_map,
+                        known,
+                        positions,
+                        px,
+                        &format!(
+                            "Others-Map O of robot {x}: distance from the nearest other robot"
+                        ),
+                        "O",
+                    ),
+                ),
+                (
+                    format!("candidates-{x}.png"),
+                    figures::candidates(
+                        known,
+                        positions,
+                        &e.candidates,
+                        px,
+                        &format!("Candidates of robot {x}: {} cells", e.candidates.len()),
+                    ),
+                ),
+                (
+                    format!("gap-{x}.png"),
+                    figures::gaps(
+                        known,
+                        positions,
+                        i,
+                        |c| e.gap(c),
+                        plan.target,
+                        px,
+                        &gap_title,
+                    ),
+                ),
+            ];
+            for (name, img) in pictures {
+                written.push(self.save(&name, &img)?);
+            }
+        }
+        Ok(written)
+    }
 }

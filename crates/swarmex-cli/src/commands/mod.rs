@@ -21,9 +21,9 @@ pub fn observe(
     targets: &mut Vec<Option<usize>>,
 ) {
     let w = sim.world();
+    let courses = sim.courses();
     targets.clear();
-    targets.extend(sim.plans().iter().map(|p| p.target));
-    targets.resize(w.positions.len(), None);
+    targets.extend((0..courses.len()).map(|r| courses.target(r)));
     animation.observe(
         w.steps,
         &w.known,

@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use swarmex_grid::{Grid, Knowledge};
 use swarmex_maps::MapCell;
 use swarmex_sim::snapshot::Snapshot;
-use swarmex_sim::{rng_for, strategy, Plan, Stream, TeamView};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -77,21 +76,7 @@ pub fn run(args: Args) -> Result<()> {
     let config = config
         .resolve(known.len(), resolution)
         .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
-    let view = TeamView {
-        known: &known,
-        positions: &positions,
-        ids: &TeamView::identity(positions.len()),
-        corners: config.motion.corners(),
-        robots_share_cells: config.motion.robots_share_cells,
-        own_sensing: None,
-    };
-    let mut planner = strategy::from_config(&config);
-    let mut plans = vec![Plan::default(); positions.len()];
-    planner.plan(
-        &view,
-        &mut rng_for(config.seed, Stream::Strategy),
-        &mut plans,
-    );
+    let plans = swarmex_lab::plan_once(&config, &known, &positions);
     let xy = |c: usize| {
         let (x, y) = known.xy(c);
         [x, y]

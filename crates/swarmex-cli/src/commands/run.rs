@@ -1,13 +1,15 @@
 //! `swarmex run`: one exploration, summarised, as JSON, or drawn.
 
-use crate::input::{apply_flag, bad, check_picture, load_map, ConfigArgs, LoadedMap, MapChoice};
+use crate::input::{apply_flag, bad, check_picture, ConfigArgs, MapChoice};
 use crate::output::{check_writable, write_atomic, write_png};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use swarmex_grid::{Grid, Knowledge};
 use swarmex_lab::document::{MapSize, RunDocument};
-use swarmex_maps::{Extent, Map, MapCell};
+use swarmex_lab::prepare::PreparedRun;
+use swarmex_lab::trace::{Keep, RunTrace};
+use swarmex_maps::{Extent, Format, Map, MapCell};
 use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_sim::{Report, Simulation, StrategyKind};
 
@@ -69,18 +71,10 @@ pub struct Args {
     every: u64,
 }
 
-/// The JSON document of a run: the report, flattened, and the map it ran on.
+/// Runs one exploration as the flags say: prepares it, steps it to the end while noting what the
+/// pictures need, then writes the pictures and the map asked for and prints the report.
 pub fn run(args: Args) -> Result<()> {
-    let mut config = args.config.load()?;
-    args.map.apply(&mut config)?;
-    apply_flag(&mut config, "robots", "robots", args.robots)?;
-    apply_flag(&mut config, "seed", "seed", args.seed)?;
-    apply_flag(&mut config, "strategy", "strategy", args.strategy)?;
-    apply_flag(&mut config, "criterion", "criterion", args.criterion)?;
-    apply_flag(&mut config, "selection", "selection", args.selection)?;
-    apply_flag(&mut config, "kernel", "kernel", args.kernel)?;
-    apply_flag(&mut config, "max-steps", "max_steps", args.max_steps)?;
-
+    let config = configure(&args)?;
     for path in [&args.png, &args.gif].into_iter().flatten() {
         check_writable(path)?;
     }
@@ -88,13 +82,14 @@ pub fn run(args: Args) -> Result<()> {
         Some(path) => Some(super::maps::output_format(path)?),
         None => None,
     };
-    let loaded = load_map(&config, Path::new(""))?;
-    let (width, height) = (loaded.truth.width(), loaded.truth.height());
-    let config = config
-        .resolve(loaded.truth.len(), loaded.map.resolution)
-        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
-    let extent = super::maps::crop(&loaded.map, args.no_crop);
-    let (map_resolution, map_origin) = (loaded.map.resolution, loaded.map.origin);
+    let PreparedRun {
+        mut sim,
+        map,
+        unknown,
+        factor,
+    } = swarmex_lab::prepare(&config, Path::new("")).map_err(bad)?;
+    let (width, height) = (map.cells.width(), map.cells.height());
+    let extent = super::maps::crop(&map, args.no_crop);
     let px = args
         .cell_px
         .unwrap_or_else(|| swarmex_render::default_cell_px(extent.width, extent.height));
@@ -102,16 +97,10 @@ pub fn run(args: Args) -> Result<()> {
         check_picture(extent.width, extent.height, px)?;
     }
     let started = Instant::now();
-    let LoadedMap {
-        truth,
-        unknown,
-        factor,
-        ..
-    } = loaded;
-    let mut sim = Simulation::from_settings(truth, &config)
-        .map_err(|e| bad(format!("map {}: {e}", config.map)))?;
-    let mut trails: Vec<Vec<usize>> = vec![Vec::new(); sim.world().positions.len()];
-    let mut coverage = Vec::new();
+    let mut trace = RunTrace::new(Keep {
+        trails: args.png.is_some(),
+        changes: false,
+    });
     let mut animation = args.gif.as_ref().map(|_| {
         Animation::new(
             width,
@@ -126,11 +115,7 @@ pub fn run(args: Args) -> Result<()> {
     });
     let mut targets = Vec::new();
     loop {
-        let w = sim.world();
-        coverage.push(w.goal.known_fraction());
-        if args.png.is_some() {
-            swarmex_render::extend_trails(&mut trails, &w.positions);
-        }
+        trace.note(sim.world());
         if let Some(a) = &mut animation {
             super::observe(a, &sim, &mut targets);
         }
@@ -142,67 +127,24 @@ pub fn run(args: Args) -> Result<()> {
     let report = sim.report();
     let elapsed = started.elapsed();
 
+    let mut notes = Vec::new();
     if let Some(path) = &args.png {
-        let world = sim.world();
-        // Only the part the map knows is drawn: the grids cut to it, the trails' cells renumbered.
-        let cut = |i: usize| {
-            let (x, y) = (i % width, i / width);
-            (y - extent.y) * extent.width + (x - extent.x)
-        };
-        let trails: Vec<Vec<usize>> = trails
-            .iter()
-            .map(|t| t.iter().map(|&i| cut(i)).collect())
-            .collect();
-        let mut img = swarmex_render::trajectories(
-            &within(&world.truth, extent),
-            &within(&world.known, extent),
-            &trails,
-            px,
-        );
-        // Failed robots crossed out where they stopped, and the last links.
-        swarmex_render::mark_trajectories(
-            &mut img,
-            extent.width,
-            &trails,
-            px,
-            &super::marks(world),
-        );
-        write_png(path, &img)?;
+        draw_trajectories(path, &sim, trace.trails(), extent, px)?;
+        notes.push(format!("picture: {}", path.display()));
     }
-    let mut saved = None;
-    if let (Some(path), Some(format)) = (&args.save_map, save_format) {
-        let known = sim.world().known.map(|k| match k {
-            Knowledge::Unknown => MapCell::Unknown,
-            Knowledge::Free => MapCell::Free,
-            Knowledge::Obstacle => MapCell::Obstacle,
-        });
-        let map = Map {
-            cells: known,
-            resolution: map_resolution,
-            origin: map_origin,
-        };
-        super::maps::write_map(&map, format, path)?;
-        saved = Some(path.display().to_string());
-    }
-    let mut gif_note = None;
     if let (Some(path), Some(a)) = (&args.gif, animation) {
-        let (gw, gh) = a.size();
-        let gif = a.finish().context("cannot encode the GIF")?;
-        write_atomic(path, &gif.bytes)?;
-        gif_note = Some(format!(
-            "animation: {} ({} frames, one every {} steps, {gw}x{gh} px, {:.2} MB)",
-            path.display(),
-            gif.frames,
-            gif.every,
-            gif.bytes.len() as f64 / (1 << 20) as f64
-        ));
+        notes.push(write_gif(path, a)?);
+    }
+    if let (Some(path), Some(format)) = (&args.save_map, save_format) {
+        save_known(path, format, &sim, &map)?;
+        notes.push(format!("shared map: {}", path.display()));
     }
 
     if args.json {
         let doc = RunDocument {
             report: &report,
             map: MapSize { width, height },
-            coverage: &coverage,
+            coverage: trace.coverage(),
         };
         println!("{}", serde_json::to_string(&doc)?);
     } else {
@@ -216,20 +158,91 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         println!("stages: {}", sim.stage_times().shares());
-        if let Some(path) = &args.png {
-            println!("picture: {}", path.display());
-        }
-        if let Some(note) = gif_note {
+        for note in notes {
             println!("{note}");
-        }
-        if let Some(path) = saved {
-            println!("shared map: {path}");
         }
     }
     // Under `check = true` a broken rule fails the command (the report above says where it stopped).
     if let Some(v) = &report.violation {
         anyhow::bail!("{v}");
     }
+    Ok(())
+}
+
+/// The run's configuration: the files and `--set`s, the map flags, then the named flags.
+fn configure(args: &Args) -> Result<swarmex_sim::Config> {
+    let mut config = args.config.load()?;
+    args.map.apply(&mut config)?;
+    for (flag, key, value) in [
+        ("robots", "robots", &args.robots),
+        ("seed", "seed", &args.seed),
+        ("strategy", "strategy", &args.strategy),
+        ("criterion", "criterion", &args.criterion),
+        ("selection", "selection", &args.selection),
+        ("kernel", "kernel", &args.kernel),
+        ("max-steps", "max_steps", &args.max_steps),
+    ] {
+        apply_flag(&mut config, flag, key, value.clone())?;
+    }
+    Ok(config)
+}
+
+/// Draws the run's trajectories into a PNG: only the part of the map inside `extent`, the trails' cells
+/// renumbered to it, failed robots crossed out where they stopped, and the last links.
+fn draw_trajectories(
+    path: &Path,
+    sim: &Simulation,
+    trails: &[Vec<usize>],
+    extent: Extent,
+    px: u32,
+) -> Result<()> {
+    let world = sim.world();
+    let width = world.truth.width();
+    let cut = |i: usize| {
+        let (x, y) = (i % width, i / width);
+        (y - extent.y) * extent.width + (x - extent.x)
+    };
+    let trails: Vec<Vec<usize>> = trails
+        .iter()
+        .map(|t| t.iter().map(|&i| cut(i)).collect())
+        .collect();
+    let mut img = swarmex_render::trajectories(
+        &within(&world.truth, extent),
+        &within(&world.known, extent),
+        &trails,
+        px,
+    );
+    swarmex_render::mark_trajectories(&mut img, extent.width, &trails, px, &super::marks(world));
+    write_png(path, &img)
+}
+
+/// Encodes and writes the GIF; returns the line that describes it.
+fn write_gif(path: &Path, animation: Animation) -> Result<String> {
+    let (gw, gh) = animation.size();
+    let gif = animation.finish().context("cannot encode the GIF")?;
+    write_atomic(path, &gif.bytes)?;
+    Ok(format!(
+        "animation: {} ({} frames, one every {} steps, {gw}x{gh} px, {:.2} MB)",
+        path.display(),
+        gif.frames,
+        gif.every,
+        gif.bytes.len() as f64 / (1 << 20) as f64
+    ))
+}
+
+/// Saves what the team knows at the end as a map file, with the map's resolution and origin.
+fn save_known(path: &Path, format: Format, sim: &Simulation, map: &Map) -> Result<()> {
+    let cells = sim.world().known.map(|k| match k {
+        Knowledge::Unknown => MapCell::Unknown,
+        Knowledge::Free => MapCell::Free,
+        Knowledge::Obstacle => MapCell::Obstacle,
+    });
+    let known = Map {
+        cells,
+        resolution: map.resolution,
+        origin: map.origin,
+    };
+    super::maps::write_map(&known, format, path)?;
     Ok(())
 }
 

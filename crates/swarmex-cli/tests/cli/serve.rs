@@ -209,6 +209,40 @@ fn a_run_driven_over_http_is_the_command_lines_run() {
     }
 }
 
+/// Between plans a robot walks its path, and the frame draws what is still ahead of it: a path that
+/// starts next to the robot and ends at its target.
+#[test]
+fn the_paths_drawn_are_what_is_still_ahead() {
+    let server = Server::start();
+    let (status, started) = server.json(
+        "POST",
+        "/api/runs",
+        r#"{"env": "maze", "options": {"robots": 3, "replan_every": 5}}"#,
+    );
+    assert_eq!(status, 200, "{started}");
+    let id = started["id"].as_u64().unwrap();
+    let mut walked = 0;
+    for _ in 0..12 {
+        let (status, frame) = server.json("POST", &format!("/api/runs/{id}/step?n=1"), "");
+        assert_eq!(status, 200, "{frame}");
+        let cell = |v: &serde_json::Value| [v[0].as_i64().unwrap(), v[1].as_i64().unwrap()];
+        for (r, path) in frame["paths"].as_array().unwrap().iter().enumerate() {
+            let path = path.as_array().unwrap();
+            let Some(first) = path.first() else { continue };
+            let (at, next) = (cell(&frame["positions"][r]), cell(first));
+            assert_eq!(
+                (at[0] - next[0]).abs().max((at[1] - next[1]).abs()),
+                1,
+                "step {}: robot {r} at {at:?}, its path starts at {next:?}",
+                frame["step"]
+            );
+            assert_eq!(cell(path.last().unwrap()), cell(&frame["targets"][r]));
+            walked += 1;
+        }
+    }
+    assert!(walked > 0, "no robot had a path");
+}
+
 /// The page builds its form from what the server serves: every key of a configuration, with the default
 /// a default run reports, the choices the command line accepts, and the colours the GIFs draw robots in.
 #[test]

@@ -9,7 +9,7 @@ use swarmex_grid::{Grid, Terrain};
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_maps::{Format, ReadOptions};
 use swarmex_sim::envs::NamedMap;
-use swarmex_sim::{Config, Simulation};
+use swarmex_sim::Config;
 
 use super::session::{self, Frame, Session};
 
@@ -267,12 +267,9 @@ impl Registry {
         }
         let mut config = self.config(&request)?;
         let (truth, resolution) = self.truth(&request, &mut config)?;
-        let settings = config
-            .resolve(truth.len(), resolution)
-            .map_err(|e| refuse(400, format!("map {}: {e}", config.map)))?;
         let (size, rows) = truth_rows(&truth);
-        let sim = Simulation::from_settings(truth, &settings)
-            .map_err(|e| refuse(400, format!("map {}: {e}", config.map)))?;
+        let sim = swarmex_lab::prepare::simulation(&config, truth, resolution)
+            .map_err(|e| refuse(400, e))?;
         let mut session = Session::new(sim);
         let frame = session.frame();
         let id = self.id();
@@ -328,7 +325,7 @@ impl Registry {
                     width: truth.width(),
                     height: truth.height(),
                 },
-                coverage: &s.coverage,
+                coverage: s.trace.coverage(),
             };
             serde_json::to_value(doc).map_err(|e| refuse(500, e))
         })

@@ -3,7 +3,8 @@
 //! page can show any step already run.
 
 use serde::Serialize;
-use swarmex_grid::{Grid, Knowledge};
+use swarmex_grid::Knowledge;
+use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_sim::{End, Simulation, World};
 
@@ -45,12 +46,9 @@ pub struct Frame {
 /// A run and what of it the page has not been sent yet.
 pub struct Session {
     pub sim: Simulation,
-    /// The known share after each step, from step 0.
-    pub coverage: Vec<f64>,
-    /// The map as the page has it (or will, with `changed`).
-    seen: Grid<Knowledge>,
+    /// The run's moments: its coverage curve, and the cells changed since the last frame.
+    pub trace: RunTrace,
     steps: Vec<StepRecord>,
-    changed: Vec<[u64; 4]>,
 }
 
 fn code(k: Knowledge) -> u64 {
@@ -78,13 +76,13 @@ fn energy(sim: &Simulation) -> f64 {
 impl Session {
     /// A session of a run not yet stepped.
     pub fn new(sim: Simulation) -> Session {
-        let seen = sim.world().truth.same_size(Knowledge::Unknown);
         let mut session = Session {
-            coverage: Vec::new(),
             sim,
-            seen,
+            trace: RunTrace::new(Keep {
+                trails: false,
+                changes: true,
+            }),
             steps: Vec::new(),
-            changed: Vec::new(),
         };
         session.note();
         session
@@ -103,21 +101,8 @@ impl Session {
 
     /// Records the step just run: its robots and counters, and the cells it made known.
     fn note(&mut self) {
+        self.trace.note(self.sim.world());
         let w = self.sim.world();
-        self.coverage.push(w.goal.known_fraction());
-        for (i, (&now, was)) in w
-            .known
-            .cells()
-            .iter()
-            .zip(self.seen.cells_mut())
-            .enumerate()
-        {
-            if now != *was {
-                *was = now;
-                let [x, y] = xy(w, i);
-                self.changed.push([x as u64, y as u64, code(now), w.steps]);
-            }
-        }
         self.steps.push(StepRecord {
             step: w.steps,
             positions: w.positions.iter().map(|&p| xy(w, p)).collect(),
@@ -128,15 +113,10 @@ impl Session {
     }
 
     fn targets(&self) -> Vec<Option<Xy>> {
-        let w = self.sim.world();
-        let mut targets: Vec<Option<Xy>> = self
-            .sim
-            .plans()
-            .iter()
-            .map(|p| p.target.map(|t| xy(w, t)))
-            .collect();
-        targets.resize(w.positions.len(), None);
-        targets
+        let (w, courses) = (self.sim.world(), self.sim.courses());
+        (0..courses.len())
+            .map(|r| courses.target(r).map(|t| xy(w, t)))
+            .collect()
     }
 
     /// The frame of now, with the steps and cells not sent before.
@@ -158,14 +138,22 @@ impl Session {
                 .collect(),
             positions: w.positions.iter().map(|&p| xy(w, p)).collect(),
             targets: self.targets(),
-            paths: self
-                .sim
-                .plans()
-                .iter()
-                .map(|p| p.path.iter().map(|&c| xy(w, c)).collect())
+            paths: (0..self.sim.courses().len())
+                .map(|r| {
+                    let ahead = self.sim.courses().remaining(r);
+                    ahead.iter().map(|&c| xy(w, c)).collect()
+                })
                 .collect(),
             steps: std::mem::take(&mut self.steps),
-            changed: std::mem::take(&mut self.changed),
+            changed: self
+                .trace
+                .take_changes()
+                .into_iter()
+                .map(|c| {
+                    let [x, y] = xy(w, c.cell);
+                    [x as u64, y as u64, code(c.now), c.step]
+                })
+                .collect(),
         }
     }
 

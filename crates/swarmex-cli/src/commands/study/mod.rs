@@ -8,7 +8,6 @@ mod family_outputs;
 mod sweep_charts;
 
 use crate::input::bad;
-use crate::output::write_atomic;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::HashSet;
@@ -17,7 +16,7 @@ use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 use swarmex_lab::families::{self, Family, SpreadRow};
 use swarmex_lab::sweep::{self, SweepError};
-use swarmex_lab::{summarise, Experiment, RunRecord, StoreError, SummaryRow};
+use swarmex_lab::{Experiment, RunRecord, StoreError, SummaryRow};
 
 /// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
 /// (`SWARMEX_PROGRESS_SECONDS` sets another interval) with the runs done, the time elapsed and an estimate
@@ -264,20 +263,7 @@ pub fn write_outputs(
     records: &[RunRecord],
     beside: &[SpreadRow],
 ) -> Result<Summaries> {
-    let rows = summarise(experiment, records);
-    let write = |name: &str, bytes: &[u8]| write_atomic(&dir.join(name), bytes);
-    write(
-        "summary.csv",
-        swarmex_lab::summary::to_csv(experiment, &rows).as_bytes(),
-    )?;
-    swarmex_lab::crash::point("summary-rewrite");
-    let md = format!(
-        "# {}\n\n{}\n{}",
-        experiment.name,
-        experiment.description,
-        swarmex_lab::summary::to_markdown(experiment, &rows)
-    );
-    write("summary.md", md.as_bytes())?;
+    let rows = swarmex_lab::store::write_summaries(dir, experiment, records)?;
     let all = families::families(&experiment.maps);
     let spread = families::spread(&all, &rows);
     let several: Vec<Family> = all.iter().filter(|f| f.maps.len() >= 2).cloned().collect();
