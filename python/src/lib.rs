@@ -51,9 +51,9 @@ fn load_error(e: LoadError) -> PyErr {
 }
 
 /// A configuration from `KEY=VALUE` pairs, each read as `--set` reads it.
-fn config_of(settings: &[(String, String)]) -> PyResult<Config> {
+fn config_of(pairs: &[(String, String)]) -> PyResult<Config> {
     let mut config = Config::default();
-    for (key, value) in settings {
+    for (key, value) in pairs {
         config.set(key, value).map_err(value_error)?;
     }
     Ok(config)
@@ -130,14 +130,14 @@ fn truth_of(array: &PyReadonlyArray2<'_, u8>) -> PyResult<Grid<Terrain>> {
 
 /// Runs to the end and returns the document `swarmex run --json` prints, as JSON text.
 #[pyfunction]
-#[pyo3(signature = (settings, env=None, map=None, cells=None))]
+#[pyo3(signature = (pairs, env=None, map=None, cells=None))]
 fn run_json(
-    settings: Vec<(String, String)>,
+    pairs: Vec<(String, String)>,
     env: Option<&str>,
     map: Option<&str>,
     cells: Option<PyReadonlyArray2<'_, u8>>,
 ) -> PyResult<String> {
-    let config = config_of(&settings)?;
+    let config = config_of(&pairs)?;
     let given = cells.map(|c| truth_of(&c)).transpose()?.map(|t| (t, None));
     let (settings, truth) = prepare(config, map_name(env, map)?, given)?;
     let (width, height) = (truth.width(), truth.height());
@@ -156,15 +156,15 @@ fn run_json(
 /// A map's cells (H x W codes), resolution and origin.
 type MapParts<'py> = (Bound<'py, PyArray2<u8>>, Option<f64>, Option<[f64; 3]>);
 
-/// Reads a map file (any format swarmex reads) resampled as `settings` say: its cells as an H x W
+/// Reads a map file (any format swarmex reads) resampled as the option `pairs` say: its cells as an H x W
 /// array of codes (0 unknown, 1 free, 2 obstacle), its resolution and its origin.
 #[pyfunction]
 fn load_map_cells<'py>(
     py: Python<'py>,
     path: &str,
-    settings: Vec<(String, String)>,
+    pairs: Vec<(String, String)>,
 ) -> PyResult<MapParts<'py>> {
-    let mut config = config_of(&settings)?;
+    let mut config = config_of(&pairs)?;
     config.map = map_name(None, Some(path))?.expect("a path");
     if !Path::new(path).exists() {
         return Err(error(
@@ -296,15 +296,15 @@ impl Sim {
     /// Starts a simulation: the map named by `env` / `map` (or the configuration's), or the cells of
     /// `cells`; with `actions`, stepped by `step_actions` instead of its strategy.
     #[new]
-    #[pyo3(signature = (settings, env=None, map=None, cells=None, actions=false))]
+    #[pyo3(signature = (pairs, env=None, map=None, cells=None, actions=false))]
     fn new(
-        settings: Vec<(String, String)>,
+        pairs: Vec<(String, String)>,
         env: Option<&str>,
         map: Option<&str>,
         cells: Option<PyReadonlyArray2<'_, u8>>,
         actions: bool,
     ) -> PyResult<Self> {
-        let config = config_of(&settings)?;
+        let config = config_of(&pairs)?;
         let given = cells.map(|c| truth_of(&c)).transpose()?.map(|t| (t, None));
         let (mut settings, truth) = prepare(config, map_name(env, map)?, given)?;
         if actions {
@@ -436,7 +436,13 @@ impl Sim {
     fn paths(&self) -> Vec<Vec<(usize, usize)>> {
         let (w, courses) = (self.sim.world(), self.sim.courses());
         (0..courses.len())
-            .map(|r| courses.remaining(r).iter().map(|&c| w.truth.xy(c)).collect())
+            .map(|r| {
+                courses
+                    .remaining(r)
+                    .iter()
+                    .map(|&c| w.truth.xy(c))
+                    .collect()
+            })
             .collect()
     }
 

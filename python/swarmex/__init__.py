@@ -60,7 +60,7 @@ def _text(key: str, value: Any) -> str:
     )
 
 
-def _settings(options: Dict[str, Any]) -> List[Tuple[str, str]]:
+def _pairs(options: Dict[str, Any]) -> List[Tuple[str, str]]:
     for key in options:
         if not isinstance(key, str):
             raise SwarmexValueError(f"option {key!r}: expected a key name")
@@ -117,7 +117,7 @@ def load_map(
     opts["downsample"] = downsample
     if cell_size is not None:
         opts["cell_size"] = cell_size
-    cells, resolution, origin = _swarmex.load_map_cells(str(path), _settings(opts))
+    cells, resolution, origin = _swarmex.load_map_cells(str(path), _pairs(opts))
     cells.setflags(write=False)
     return Map(cells, resolution, None if origin is None else tuple(origin))
 
@@ -147,7 +147,7 @@ def run(
     (``sensor_range=7``, ``criterion="time"``, ``comm_range=10``, ...)."""
     opts = dict(options)
     opts.update(robots=robots, seed=seed, strategy=strategy)
-    text = _swarmex.run_json(_settings(opts), **_where(env, map))
+    text = _swarmex.run_json(_pairs(opts), **_where(env, map))
     return json.loads(text)
 
 
@@ -176,7 +176,7 @@ class Simulation:
             env, map = map, None
         opts = dict(options)
         opts.update(robots=robots, seed=seed, strategy=strategy)
-        self._sim = _swarmex.Sim(_settings(opts), actions=_actions, **_where(env, map))
+        self._sim = _swarmex.Sim(_pairs(opts), actions=_actions, **_where(env, map))
         self._explained: Dict[int, Any] = {}
         self._explained_at = -1
 

@@ -3,8 +3,8 @@
 //! - `dt_random`: the single-source DT on random grids (20% known obstacles, the rest unknown), through the
 //!   `Grid` API (mask build and copy-out included);
 //! - `team_50x50`: the Self-Map minima of a team of robots on a 50 x 50 random grid, by one DT per robot,
-//!   by the two-label sweep and by the two-sweep bit-set kernel, in the same run;
-//! - `team_1024x1024`: the two-sweep kernels on a 1024 x 1024 random grid, with phase 1's packed words
+//!   by the two-label wave and by the two-wave bit-set kernel, in the same run;
+//! - `team_1024x1024`: the two-wave kernels on a 1024 x 1024 random grid, with phase 1's packed words
 //!   and without (the layout of grids too large for them), in the same run.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};

@@ -14,10 +14,10 @@
 //! # Algorithm
 //! A bucket queue in the manner of Dial and Dinitz: bucket `k` holds the cells whose tentative distance lies
 //! in `[k, k + 1)`. The smallest step costs exactly 1, so no cell of bucket `k` can improve another cell of
-//! the same bucket: when the sweep reaches bucket `k`, every cell in it is final and the order within the
+//! the same bucket: when the wave reaches bucket `k`, every cell in it is final and the order within the
 //! bucket does not matter. A step costs less than 2, so only buckets `k`, `k + 1` and `k + 2` are ever live
-//! and three reusable vectors suffice. Each cell is settled once: O(N) for N cells. One sweep engine
-//! (`sweep.rs`) serves the single-label DT and both phases of the two-label kernels ([`two_label`]).
+//! and three reusable vectors suffice. Each cell is settled once: O(N) for N cells. One wave engine
+//! (`wave.rs`) serves the single-label DT and both phases of the two-label kernels ([`two_label`]).
 //!
 //! ```
 //! use swarmex_dt::{Dist, DistanceTransform};
@@ -40,9 +40,9 @@ mod flagged;
 mod mask;
 mod node;
 mod path;
-mod sweep;
 mod transform;
 pub mod two_label;
+mod wave;
 
 pub use dist::{step_cost, Dist, DIAG, UNIT};
 pub use edge::UnknownEdge;

@@ -138,7 +138,7 @@ impl Mask {
 
     /// Returns, by padded cell, which diagonal moves from it pass no wall corner (bits [`NW`], [`NE`],
     /// [`SW`], [`SE`]; none on the border). The first call after [`Mask::build`] computes them, in
-    /// one pass over the mask: a sweep that covers the grid asks for them, a short one does not.
+    /// one pass over the mask: a wave that covers the grid asks for them, a short one does not.
     pub(crate) fn diagonals(&self) -> Ref<'_, [u8]> {
         if !self.diagonals_valid.get() {
             let (w, h, stride) = (self.width, self.height, self.stride());

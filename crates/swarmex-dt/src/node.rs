@@ -19,7 +19,7 @@ impl Node {
         self.0 as usize
     }
 
-    /// The padded indices of `nodes`, for the sweeps (which index their arrays by them).
+    /// The padded indices of `nodes`, for the waves (which index their arrays by them).
     #[inline]
     pub(crate) fn indices(nodes: &[Node]) -> &[u32] {
         // SAFETY: `Node` is a `repr(transparent)` wrapper of `u32`, so the two slices have the same

@@ -1,6 +1,6 @@
 //! The single-label distance transform: a bucket queue over a [`Mask`].
 
-use crate::sweep::{
+use crate::wave::{
     check_interior, get, lower, marked, prefetch, requeue, Ring, Visit, Wave, CLOSED_MARK,
 };
 use crate::{Dist, Field, Mask, Node};
@@ -64,8 +64,8 @@ impl DistanceTransform {
     /// Fills `field` with each cell's distance from the nearest of `sources`. The wave enters the mask's
     /// open cells only ([`Mask::is_open`]), by its corner rule; sources spread whether open or not.
     pub fn run(&mut self, mask: &Mask, sources: &[Node], field: &mut Field) {
-        // A full sweep: marking the closed cells (two passes over the grid) pays for itself.
-        self.sweep::<true>(mask, sources, &mut field.dist, |_| false);
+        // A full wave: marking the closed cells (two passes over the grid) pays for itself.
+        self.spread::<true>(mask, sources, &mut field.dist, |_| false);
     }
 
     /// Like [`DistanceTransform::run`], but stops as soon as the wave settles cells satisfying `stop`:
@@ -81,8 +81,8 @@ impl DistanceTransform {
         found: &mut Vec<Node>,
     ) {
         found.clear();
-        // Perhaps a short sweep: no pass over the whole grid beyond clearing it.
-        self.sweep::<false>(mask, sources, &mut field.dist, |c| {
+        // Perhaps a short wave: no pass over the whole grid beyond clearing it.
+        self.spread::<false>(mask, sources, &mut field.dist, |c| {
             let node = Node(c as u32);
             let hit = stop(node);
             if hit {
@@ -98,7 +98,7 @@ impl DistanceTransform {
     /// Like [`DistanceTransform::run`], but stops once `count` settled cells satisfy `target`: every
     /// such cell then holds its exact distance, as does every cell nearer than the farthest of them;
     /// farther cells hold upper bounds or `UNREACHABLE`. Returns how many target cells it settled (fewer
-    /// than `count` when the rest are unreachable; the sweep then covered everything reachable).
+    /// than `count` when the rest are unreachable; the wave then covered everything reachable).
     pub fn run_covering(
         &mut self,
         mask: &Mask,
@@ -109,20 +109,20 @@ impl DistanceTransform {
     ) -> usize {
         let mut settled = 0;
         if count == 0 {
-            self.sweep::<false>(mask, sources, &mut field.dist, |_| true);
+            self.spread::<false>(mask, sources, &mut field.dist, |_| true);
             return 0;
         }
-        self.sweep::<false>(mask, sources, &mut field.dist, |c| {
+        self.spread::<false>(mask, sources, &mut field.dist, |c| {
             settled += target(Node(c as u32)) as usize;
             settled >= count
         });
         settled
     }
 
-    /// Runs the sweep, calling `visit` with every settled cell; when it returns true the sweep stops
-    /// after the current bucket. `MARKED`: closed cells are marked in `dist` during the sweep (see
+    /// Runs the wave, calling `visit` with every settled cell; when it returns true the wave stops
+    /// after the current bucket. `MARKED`: closed cells are marked in `dist` during the wave (see
     /// [`Distances`]) rather than read from the mask.
-    fn sweep<const MARKED: bool>(
+    fn spread<const MARKED: bool>(
         &mut self,
         mask: &Mask,
         sources: &[Node],
@@ -148,7 +148,7 @@ impl DistanceTransform {
         }
         let mut wave = Distances::<MARKED> { d };
         let mut visit = visit;
-        self.ring.sweep(mask, &self.levels, &mut wave, |c| {
+        self.ring.spread(mask, &self.levels, &mut wave, |c| {
             if visit(c) {
                 Visit::Finish
             } else {
@@ -172,7 +172,7 @@ pub(crate) struct Distances<'a, const MARKED: bool> {
 
 impl<const MARKED: bool> Wave for Distances<'_, MARKED> {
     const MARKED: bool = MARKED;
-    // The unmarked form serves the sweeps that may stop after a few cells.
+    // The unmarked form serves the waves that may stop after a few cells.
     const CORNER_BITS: bool = MARKED;
 
     fn len(&self) -> usize {

@@ -182,7 +182,7 @@ proptest! {
     }
 }
 
-/// Checks both single-label-sweep kernels, with and without packed words, on every cell against one DT
+/// Checks both single-label-wave kernels, with and without packed words, on every cell against one DT
 /// per source.
 fn check_bits_and_sets(
     grid: &Grid<Knowledge>,
@@ -299,10 +299,10 @@ proptest! {
         check_bits_and_sets(&grid, &mask, &sources, &per_source)?;
     }
 
-    /// A sweep that stops once it has covered a set of targets is exact on them and on every cell
+    /// A wave that stops once it has covered a set of targets is exact on them and on every cell
     /// nearer than the farthest.
     #[test]
-    fn covering_sweeps_are_exact_up_to_their_farthest_target(
+    fn covering_waves_are_exact_up_to_their_farthest_target(
         grid in knowledge_grid(),
         source in any::<proptest::sample::Index>(),
         targets in proptest::collection::vec(any::<proptest::sample::Index>(), 0..6),

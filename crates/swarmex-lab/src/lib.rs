@@ -14,6 +14,7 @@
 //! - [`bench`](mod@bench): the workloads of `swarmex bench`.
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod bench;
 pub mod crash;

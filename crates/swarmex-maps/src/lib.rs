@@ -17,6 +17,7 @@
 //! panic on any bytes (they are fuzzed).
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod movingai;
 pub mod pgm;

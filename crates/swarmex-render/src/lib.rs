@@ -7,6 +7,7 @@
 //! writing files is the caller's business.
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod animation;
 pub mod charts;

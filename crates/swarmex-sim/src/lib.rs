@@ -41,11 +41,13 @@
 //! ```
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod audit;
 pub mod comm;
 pub mod config;
 pub mod course;
+mod end;
 pub mod envs;
 pub mod goal;
 pub mod motion;
@@ -58,6 +60,7 @@ pub mod start;
 pub mod strategy;
 mod streams;
 pub mod suggest;
+pub mod window;
 mod world;
 
 pub use audit::Violation;
@@ -66,8 +69,9 @@ pub use config::{
     StrategyKind, TangJarvisConfig, WaterRule,
 };
 pub use course::Courses;
+pub use end::End;
 pub use report::{CommReport, Report, RobotReport};
-pub use sim::{End, SimError, Simulation, StageTimes};
+pub use sim::{SimError, Simulation, StageTimes};
 pub use strategy::{Plan, Strategy, TangJarvis, TeamView};
 pub use streams::{rng_for, Stream};
 pub use world::{Coverage, RobotStats, World};

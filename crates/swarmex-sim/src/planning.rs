@@ -20,6 +20,7 @@ use crate::comm::{Bounds, Heard, Network};
 use crate::config::Hops;
 use crate::motion::MotionRules;
 use crate::strategy::{OwnSensing, Plan, Strategy, TeamView};
+use crate::window::Window;
 use crate::world::World;
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
@@ -28,7 +29,8 @@ use swarmex_grid::{Grid, Knowledge};
 pub(crate) struct GroupPlanner {
     /// How far windows reach beyond what a group knows; `None` for the whole grid.
     margin: Option<usize>,
-    window: Bounds,
+    /// The group's window: its map's cells are the window's.
+    window: Window,
     known: Grid<Knowledge>,
     /// The group's robots (the team, then the others) as global cells, and what the group knows of
     /// the others: working (a robot) or failed (an obstacle).
@@ -47,7 +49,7 @@ impl GroupPlanner {
     pub fn new(margin: Option<usize>) -> Self {
         GroupPlanner {
             margin: margin.map(|m| m.max(1)),
-            window: Bounds::EMPTY,
+            window: Window::whole(1, 1),
             known: Grid::new(1, 1, Knowledge::Unknown),
             robots: Vec::new(),
             positions: Vec::new(),
@@ -81,13 +83,7 @@ impl GroupPlanner {
             self.team.clear();
             self.team.extend((0..n).filter(|&i| working[i]));
             self.gather(world, None, detection);
-            let (w, h) = (world.truth.width(), world.truth.height());
-            self.window = Bounds {
-                x0: 0,
-                y0: 0,
-                x1: w - 1,
-                y1: h - 1,
-            };
+            self.window = Window::whole(world.truth.width(), world.truth.height());
             self.known.clone_from(&world.known);
             self.run(world, strategy, rng, rules, plans, None);
             return;
@@ -161,23 +157,19 @@ impl GroupPlanner {
             b.include(x, y);
         }
         let m = self.margin.unwrap_or(usize::MAX / 2);
-        self.window = Bounds {
+        let bounds = Bounds {
             x0: b.x0.saturating_sub(m),
             y0: b.y0.saturating_sub(m),
             x1: b.x1.saturating_add(m).min(truth.width() - 1),
             y1: b.y1.saturating_add(m).min(truth.height() - 1),
         };
-        let (w, h) = self.size();
+        self.window = Window::of(bounds, truth.width());
+        let (w, h) = self.window.size();
         if self.known.width() != w || self.known.height() != h {
             self.known = Grid::new(w, h, Knowledge::Unknown);
         }
         net.maps
-            .expand_window(observer, truth, self.window, &mut self.known);
-    }
-
-    fn size(&self) -> (usize, usize) {
-        let b = self.window;
-        (b.x1 - b.x0 + 1, b.y1 - b.y0 + 1)
+            .expand_window(observer, truth, bounds, &mut self.known);
     }
 
     /// Plans the gathered group in its window and moves its plans, in grid cells, into `plans` (only
@@ -195,14 +187,11 @@ impl GroupPlanner {
         if team == 0 {
             return;
         }
-        let (grid_w, (w, _)) = (world.truth.width(), self.size());
-        let (x0, y0) = (self.window.x0, self.window.y0);
-        let local = |c: usize| (c / grid_w - y0) * w + (c % grid_w - x0);
-        let global = |l: usize| (l / w + y0) * grid_w + (l % w + x0);
+        let window = self.window;
         self.positions.clear();
         self.ids.clear();
         for &(k, cell, heard) in &self.robots {
-            let l = local(cell);
+            let l = window.local(cell);
             if heard == Heard::Failed {
                 self.known[l] = Knowledge::Obstacle;
             } else {
@@ -221,19 +210,18 @@ impl GroupPlanner {
             ids: &self.ids,
             corners: rules.corners,
             robots_share_cells: rules.share_cells,
-            own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
-                maps,
-                x0,
-                y0,
-                grid_width: grid_w,
-            }),
+            own_sensing: world
+                .coverage
+                .own
+                .as_ref()
+                .map(|maps| OwnSensing { maps, window }),
         };
         strategy.plan(&view, rng, &mut self.plans[..team]);
         for (k, &id) in self.team.iter().enumerate() {
             if keep.is_none_or(|i| i == id) {
                 let plan = &mut self.plans[k];
-                plan.target = plan.target.map(global);
-                plan.path.iter_mut().for_each(|c| *c = global(*c));
+                plan.target = plan.target.map(|c| window.global(c));
+                plan.path.iter_mut().for_each(|c| *c = window.global(*c));
                 std::mem::swap(&mut plans[id], plan);
             }
         }

@@ -2,7 +2,7 @@
 //! at the end (or at any step).
 
 use crate::config::{Failure, RunConfig};
-use crate::sim::End;
+use crate::end::End;
 use crate::world::World;
 use serde::Serialize;
 

@@ -4,6 +4,7 @@ use crate::audit::{self, Audit, Violation};
 use crate::comm::{Network, OwnMaps};
 use crate::config::{Config, Failure, RunConfig};
 use crate::course::Courses;
+use crate::end::End;
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
 use crate::planning::GroupPlanner;
@@ -12,43 +13,11 @@ use crate::sensor::Sensor;
 use crate::start::{self, StartError};
 use crate::strategy::{self, Explanation, OwnSensing, Plan, Strategy, TeamView};
 use crate::streams::{failure_draw, rng_for, Stream};
+use crate::window::Window;
 use crate::world::{Coverage, RobotStats, World};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
 use std::time::{Duration, Instant};
 use swarmex_grid::{Grid, Knowledge, Terrain};
-
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum End {
-    /// Every cell of R and B is known (SPEC 8).
-    Complete,
-    /// `max_steps` steps were taken first.
-    MaxSteps,
-    /// No robot moved for `stall_steps` steps.
-    Stall,
-    /// Every robot failed (SPEC 12).
-    AllFailed,
-    /// `stop_coverage` of R and B is known, short of all of it: complete by that rule.
-    Coverage,
-    /// With `check = true`, a rule of SPEC did not hold ([`Simulation::violation`] says which).
-    CheckFailed,
-}
-
-impl End {
-    /// Returns the reason an incomplete run stopped, as `max-steps`, `stall` or `all-failed`; `None` when
-    /// complete.
-    pub fn reason(self) -> Option<&'static str> {
-        match self {
-            End::Complete | End::Coverage => None,
-            End::MaxSteps => Some("max-steps"),
-            End::Stall => Some("stall"),
-            End::AllFailed => Some("all-failed"),
-            End::CheckFailed => Some("check-failed"),
-        }
-    }
-}
 
 /// Why a simulation cannot start.
 #[derive(Debug, thiserror::Error)]
@@ -109,8 +78,8 @@ pub struct StageTimes {
     pub motion: Duration,
     /// Stage 4: sensing and the shared map's update.
     pub sense: Duration,
-    /// Stage 5: the step counter and the end check.
-    pub check: Duration,
+    /// Stage 5 and the rest: the step counter, the end test and, with `check = true`, the audit.
+    pub rest: Duration,
 }
 
 impl std::ops::AddAssign for StageTimes {
@@ -118,14 +87,14 @@ impl std::ops::AddAssign for StageTimes {
         self.plan += other.plan;
         self.motion += other.motion;
         self.sense += other.sense;
-        self.check += other.check;
+        self.rest += other.rest;
     }
 }
 
 impl StageTimes {
     /// Returns the total.
     pub fn total(&self) -> Duration {
-        self.plan + self.motion + self.sense + self.check
+        self.plan + self.motion + self.sense + self.rest
     }
 
     /// Returns "planning 91.0%, motion 1.2%, sensing 2.3%, the rest 5.5%" style shares of the total.
@@ -137,7 +106,7 @@ impl StageTimes {
             pct(self.plan),
             pct(self.motion),
             pct(self.sense),
-            pct(self.check)
+            pct(self.rest)
         )
     }
 }
@@ -238,7 +207,7 @@ impl Simulation {
         sim.pipeline.sense_all(&mut sim.world);
         sim.pipeline.exchange(&mut sim.world, 0);
         sim.world.note_progress();
-        sim.end = sim.check();
+        sim.end = sim.end_test();
         if sim.audit.is_some() {
             sim.failed_check(audit::state(&sim.world));
         }
@@ -344,7 +313,7 @@ impl Simulation {
         w.steps += 1;
         w.idle_steps = if moved { 0 } else { w.idle_steps + 1 };
         w.note_progress();
-        self.end = self.check();
+        self.end = self.end_test();
         // 6. With `check = true`, the step is held to SPEC's rules (`audit`).
         if let Some(a) = &self.audit {
             let (plans, planned) = (self.courses.plans(), self.courses.just_planned());
@@ -356,7 +325,7 @@ impl Simulation {
         times.plan += t1 - t0;
         times.motion += t2 - t1;
         times.sense += t3 - t2;
-        times.check += t4 - t3;
+        times.rest += t4 - t3;
         self.end
     }
 
@@ -445,7 +414,7 @@ impl Simulation {
     }
 
     /// SPEC 8: complete (all of R and B known, or `stop_coverage` of it), or out of steps, or stalled.
-    fn check(&self) -> Option<End> {
+    fn end_test(&self) -> Option<End> {
         let w = &self.world;
         if w.goal.is_complete() {
             Some(End::Complete)
@@ -484,9 +453,7 @@ impl Pipeline {
                     robots_share_cells: self.rules.share_cells,
                     own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
                         maps,
-                        x0: 0,
-                        y0: 0,
-                        grid_width: world.truth.width(),
+                        window: Window::whole(world.truth.width(), world.truth.height()),
                     }),
                 };
                 strategy.plan(&view, rng, plans);

@@ -7,7 +7,7 @@ use super::phase1::Run;
 use super::phase2::SecondDistances;
 use super::ties::{TieSpread, TieStore};
 use crate::mask::diagonal_rule;
-use crate::sweep::{choose, join, with_wide_vectors, Visit, CLOSED_MARK};
+use crate::wave::{choose, join, with_wide_vectors, Visit, CLOSED_MARK};
 use crate::{DIAG, NE, NW, OPEN, SE, SW, UNIT, WALL};
 
 impl SecondDistances {
@@ -44,7 +44,7 @@ impl SecondDistances {
                 *d = choose((b == OPEN) & (t != T::default()), u64::MAX, CLOSED_MARK);
             }
         });
-        // All clear between runs: the tie sweep below clears what it set.
+        // All clear between runs: the tie wave below clears what it set.
         if self.queued.len() != len {
             self.queued.clear();
             self.queued.resize(len, 0);
@@ -84,7 +84,7 @@ impl SecondDistances {
                 from: S::Set::default(),
             };
             let tied = &mut self.tied;
-            run.ring.sweep(mask, levels, &mut ties, |c| {
+            run.ring.spread(mask, levels, &mut ties, |c| {
                 tied.push(c as u32);
                 Visit::Spread
             });

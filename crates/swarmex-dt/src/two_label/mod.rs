@@ -1,5 +1,5 @@
 //! The two-label transform: every cell's nearest source and second-nearest source, for a whole team, in
-//! two single-label sweeps whatever its size.
+//! two single-label waves whatever its size.
 //!
 //! For sources `0..n`, write `S_j` for the DT from source `j` with every other source's cell blocked.
 //! After a run, every cell has:
@@ -8,13 +8,13 @@
 //!
 //! The two phases:
 //!
-//! 1. A multi-source sweep gives every cell `d1` and one source of `T` (`phase1.rs`). `T(c)` is the union
+//! 1. A multi-source wave gives every cell `d1` and one source of `T` (`phase1.rs`). `T(c)` is the union
 //!    of `T(p)` over the predecessors `p` of `c` on shortest paths (a source nearest at `c` is nearest at
 //!    every cell of its shortest path to `c`), so the few cells where sources tie then get their whole
 //!    set from the borders between kept sources (`ties.rs`, `borders.rs`).
 //! 2. For a cell with one nearest source `a`, `d2` is the shortest path that reaches it either in one step
 //!    from a cell whose nearest sources are not just `{a}`, or through cells whose only nearest source is
-//!    `a`: a second sweep, seeded at the borders between regions and spreading within them (`phase2.rs`).
+//!    `a`: a second wave, seeded at the borders between regions and spreading within them (`phase2.rs`).
 //!
 //! How a cell's tie set is kept is the kernel's type parameter ([`TieSets`]): [`BitSets`] for teams of at
 //! most 64 ([`NearestBits`]), [`TieLists`] for any size ([`NearestSets`]). Each source's wave is kept out
@@ -48,7 +48,7 @@ mod ties;
 
 pub use tie_sets::{BitSets, TieLists, TieSets};
 
-use crate::sweep::{check_interior, Ring};
+use crate::wave::{check_interior, Ring};
 use crate::{Dist, Mask, Node};
 use phase1::Run;
 use phase2::{SecondDistances, TargetCounts};
@@ -98,7 +98,7 @@ pub struct TwoLabel<S: TieSets> {
     /// `run_for`'s targets that need a second distance, and the regions that have seeds.
     counts: TargetCounts,
     ring: Ring,
-    /// The cells that join each sweep, by whole distance: the sources, then phase 2's seeds.
+    /// The cells that join each wave, by whole distance: the sources, then phase 2's seeds.
     levels: Vec<Vec<u32>>,
     /// Whether phase 1 may pack a cell's distance and source in one word (see [`TwoLabel::packing`]).
     packing: bool,
@@ -139,7 +139,7 @@ impl<S: TieSets> TwoLabel<S> {
     /// Computes every cell's labels from `sources` (distinct nodes, at most the layout's team), moving
     /// as [`crate::DistanceTransform::run`] does.
     pub fn run(&mut self, mask: &Mask, sources: &[Node]) {
-        self.sweep(mask, sources, None);
+        self.spread(mask, sources, None);
     }
 
     /// Like [`TwoLabel::run`], but phase 2 (the second distances) stops once every cell of `targets`
@@ -148,10 +148,10 @@ impl<S: TieSets> TwoLabel<S> {
     pub fn run_for(&mut self, mask: &Mask, sources: &[Node], targets: &[Node]) {
         let targets = Node::indices(targets);
         check_interior(mask, targets);
-        self.sweep(mask, sources, Some(targets));
+        self.spread(mask, sources, Some(targets));
     }
 
-    fn sweep(&mut self, mask: &Mask, sources: &[Node], targets: Option<&[u32]>) {
+    fn spread(&mut self, mask: &Mask, sources: &[Node], targets: Option<&[u32]>) {
         let sources = Node::indices(sources);
         assert!(
             sources.len() <= S::MAX_SOURCES,
@@ -162,7 +162,7 @@ impl<S: TieSets> TwoLabel<S> {
         let mut run = Run::new(&mut self.ring, &mut self.levels, mask, sources);
         self.sets.nearest(&mut run, &mut self.second, self.packing);
         self.sets
-            .sweep_second(run, &mut self.second, &mut self.counts, targets);
+            .spread_second(run, &mut self.second, &mut self.counts, targets);
     }
 }
 

@@ -1,13 +1,13 @@
-//! Phase 1: every cell's nearest distance and one of its nearest sources, in one multi-source sweep.
+//! Phase 1: every cell's nearest distance and one of its nearest sources, in one multi-source wave.
 //!
-//! Where a cell's distance and a source fit one 64-bit word ([`fits`]), the sweep moves words
+//! Where a cell's distance and a source fit one 64-bit word ([`fits`]), the wave moves words
 //! ([`PackedWords`]): the distance above, the source below (a bit for small teams, else a number), and an
 //! offer is a plain `min` of words, which keeps the lowest of the nearest sources. Where they do not fit,
 //! the source is kept beside the distance ([`KeepFirst`]): the first to arrive. Either way a cell keeps one
 //! of its nearest sources; the tie completion (`ties.rs`) then gives the few cells where sources tie their
 //! whole set.
 
-use crate::sweep::{
+use crate::wave::{
     choose, fill_from, fill_marked, get, lower, mark, prefetch, requeue, set, Ring, Visit, Wave,
     CLOSED_MARK,
 };
@@ -25,7 +25,7 @@ pub(crate) fn fits(len: usize, payload: u32) -> bool {
     (len as u128 + 1) * (DIAG as u128) < 1u128 << (64 - payload)
 }
 
-/// What one run of a kernel's sweeps works on: the queue and its levels (with the sources listed in
+/// What one run of a kernel's waves works on: the queue and its levels (with the sources listed in
 /// `levels[0]` for phase 1), the mask, the corner rule and the sources.
 pub struct Run<'a> {
     pub(crate) ring: &'a mut Ring,
@@ -58,7 +58,7 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// Sweeps [`PackedWords`] with `SHIFT` payload bits into `words` (which must [`fits`] the mask),
+    /// Spreads [`PackedWords`] with `SHIFT` payload bits into `words` (which must [`fits`] the mask),
     /// source `j` carrying `payload(j)`.
     pub(crate) fn packed<const SHIFT: u32>(
         &mut self,
@@ -76,10 +76,10 @@ impl<'a> Run<'a> {
             words[s as usize] = payload(j);
         }
         let mut wave = PackedWords::<SHIFT> { p: words, from: 0 };
-        self.sweep(&mut wave);
+        self.spread(&mut wave);
     }
 
-    /// Sweeps [`PackedWords`] whose payload is a source number (`SHIFT` bits), and lists each cell's
+    /// Spreads [`PackedWords`] whose payload is a source number (`SHIFT` bits), and lists each cell's
     /// kept source in `kept`, as [`KeepFirst`] does: `as_kept` of [`kept_number`].
     pub(crate) fn numbered<const SHIFT: u32, T: Copy + Default>(
         &mut self,
@@ -91,7 +91,7 @@ impl<'a> Run<'a> {
         fill_from(kept, words, |&w| as_kept(kept_number::<SHIFT>(w)));
     }
 
-    /// Sweeps [`KeepFirst`] into `d1` and `kept`, source `j` kept as `label(j)`.
+    /// Spreads [`KeepFirst`] into `d1` and `kept`, source `j` kept as `label(j)`.
     pub(crate) fn first<T: Copy + Default>(
         &mut self,
         d1: &mut Vec<u64>,
@@ -110,12 +110,12 @@ impl<'a> Run<'a> {
             kept,
             from: T::default(),
         };
-        self.sweep(&mut wave);
+        self.spread(&mut wave);
     }
 
-    fn sweep(&mut self, wave: &mut impl Wave) {
+    fn spread(&mut self, wave: &mut impl Wave) {
         self.ring
-            .sweep(self.mask, self.levels, wave, |_| Visit::Spread);
+            .spread(self.mask, self.levels, wave, |_| Visit::Spread);
     }
 }
 
@@ -177,7 +177,7 @@ pub(crate) fn kept_number<const SHIFT: u32>(word: u64) -> u64 {
 }
 
 /// Phase 1's wave for the teams and grids [`PackedWords`] does not take: the nearest distance in `d`
-/// (closed cells marked, see [`crate::sweep::marked`]) and in `kept` one of the sources at that distance
+/// (closed cells marked, see [`crate::wave::marked`]) and in `kept` one of the sources at that distance
 /// (the default where no source reached the cell), the first to arrive. (Unchecked indexing: see
 /// [`Wave`].)
 struct KeepFirst<'a, T> {

@@ -1,14 +1,14 @@
 //! Phase 2: the second distance `d2` of every cell with a single nearest source `a`: the nearest other
 //! source's. It is the shortest path that reaches the cell either in one step from a cell whose nearest
 //! sources are not just `{a}` (at that cell's `d1` plus the step), or through cells whose only nearest
-//! source is `a` (at their `d2` plus the step): a second sweep, seeded with the first kind at the borders
+//! source is `a` (at their `d2` plus the step): a second wave, seeded with the first kind at the borders
 //! between regions (`borders.rs`) and spreading over the second. With targets, each region is swept only
 //! until its last target has its distance.
 
 use super::kept::Region;
 use super::phase1::Run;
-use crate::sweep::{join, unmarked, Visit};
 use crate::transform::Distances;
+use crate::wave::{join, unmarked, Visit};
 use crate::Dist;
 
 /// Phase 2's distances, with the seeds the border scan left them and the tie completion's buffers.
@@ -35,15 +35,15 @@ impl SecondDistances {
     }
 
     /// Runs phase 2 over `region` (each cell's [`Region`]) from the seeds the border scan left, with
-    /// `counts`' stops when there are `targets` (see [`TargetCounts::sweep`]).
-    pub(crate) fn sweep<R: Region>(
+    /// `counts`' stops when there are `targets` (see [`TargetCounts::wave`]).
+    pub(crate) fn spread<R: Region>(
         &mut self,
         run: Run<'_>,
         counts: &mut TargetCounts,
         region: &[R],
         targets: Option<&[u32]>,
     ) {
-        counts.sweep(
+        counts.spread(
             run,
             &self.seeded[..self.seeds],
             &mut self.d2,
@@ -60,7 +60,7 @@ pub struct TargetCounts {
     /// By cell: whether it is a target that waits for its second distance.
     target: Vec<bool>,
     /// By region number: how many targets are still without their second distance (empty for a run
-    /// without targets, which sweeps everything).
+    /// without targets, which waves everything).
     remaining: Vec<u32>,
     /// By region number: whether phase 2 queued a seed there.
     has_seed: Vec<bool>,
@@ -74,7 +74,7 @@ impl TargetCounts {
     /// sources need none, and phase 2 spreads within a region only, so a region is swept only until
     /// its last target has its distance: seeds of a region without targets are not queued, a region's
     /// cells stop spreading once its targets are done, and the run stops when every region is done.
-    fn sweep<R: Region>(
+    fn spread<R: Region>(
         &mut self,
         run: Run<'_>,
         seeded: &[u32],
@@ -126,7 +126,7 @@ impl TargetCounts {
         }
         let mut second = Distances::<true> { d: d2 };
         if wanted == usize::MAX {
-            ring.sweep(mask, levels, &mut second, |_| Visit::Spread);
+            ring.spread(mask, levels, &mut second, |_| Visit::Spread);
             return;
         }
         // A target whose region has no seed never gets a second distance: not waited for.
@@ -137,7 +137,7 @@ impl TargetCounts {
         if left == 0 {
             return;
         }
-        ring.sweep(mask, levels, &mut second, |c| {
+        ring.spread(mask, levels, &mut second, |c| {
             let r = region[c].number();
             let k = &mut remaining[r];
             if *k == 0 {

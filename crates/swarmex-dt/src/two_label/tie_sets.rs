@@ -7,7 +7,7 @@ use super::kept::{BitSet, KeptSource, SourceBit, SourceNumber};
 use super::phase1::{fits, low_bits, Run};
 use super::phase2::{SecondDistances, TargetCounts};
 use super::ties::{SetsBeside, SetsInWords};
-use crate::sweep::fill_from;
+use crate::wave::fill_from;
 use crate::Dist;
 
 /// A layout of phase 1's arrays: how the kernel keeps each cell's nearest distance and tie set.
@@ -23,7 +23,7 @@ pub(crate) mod sealed {
         /// Runs phase 1 and its tie completion, which also seeds phase 2 in `second`.
         fn nearest(&mut self, run: &mut Run<'_>, second: &mut SecondDistances, packing: bool);
         /// Runs phase 2 over the regions phase 1 left.
-        fn sweep_second(
+        fn spread_second(
             &self,
             run: Run<'_>,
             second: &mut SecondDistances,
@@ -118,7 +118,7 @@ impl Layout for BitSets {
         }
     }
 
-    fn sweep_second(
+    fn spread_second(
         &self,
         run: Run<'_>,
         second: &mut SecondDistances,
@@ -126,9 +126,9 @@ impl Layout for BitSets {
         targets: Option<&[u32]>,
     ) {
         if self.in_words {
-            second.sweep(run, counts, &self.kept_bits, targets);
+            second.spread(run, counts, &self.kept_bits, targets);
         } else {
-            second.sweep(run, counts, &self.kept, targets);
+            second.spread(run, counts, &self.kept, targets);
         }
     }
 
@@ -329,14 +329,14 @@ impl Layout for TieLists {
         second.complete(run, &mut store, &mut self.kept);
     }
 
-    fn sweep_second(
+    fn spread_second(
         &self,
         run: Run<'_>,
         second: &mut SecondDistances,
         counts: &mut TargetCounts,
         targets: Option<&[u32]>,
     ) {
-        second.sweep(run, counts, &self.kept, targets);
+        second.spread(run, counts, &self.kept, targets);
     }
 
     #[inline(always)]

@@ -9,7 +9,7 @@
 //! must change somewhere, at such a border, whichever source each cell kept.)
 
 use super::kept::BitSet;
-use crate::sweep::{get, set, Wave};
+use crate::wave::{get, set, Wave};
 
 /// Where phase 1 left each cell's distance and tie set, for the tie completion to grow the sets.
 pub(crate) trait TieStore {

@@ -261,8 +261,7 @@ impl Strategy for Mmpf {
             self.free.clear();
             self.free
                 .extend(known.cells().iter().enumerate().map(|(c, k)| {
-                    *k == Knowledge::Free
-                        && own.is_none_or(|(own, id)| own.sensed(id, known.width(), c))
+                    *k == Knowledge::Free && own.is_none_or(|(own, id)| own.sensed(id, c))
                 }));
             let slot = match own {
                 Some((_, id)) if keep => id + 1,

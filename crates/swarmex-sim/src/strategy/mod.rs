@@ -48,6 +48,7 @@ pub use voronoi::VoronoiFrontier;
 use crate::audit::reference::ReferencePlan;
 use crate::comm::OwnMaps;
 use crate::config::RunConfig;
+use crate::window::Window;
 use rand::RngCore;
 use swarmex_dt::{Mask, Node};
 use swarmex_grid::{Corners, Grid, Knowledge};
@@ -82,20 +83,14 @@ pub struct TeamView<'a> {
 pub struct OwnSensing<'a> {
     /// Each robot's sensed cells, in grid cells.
     pub maps: &'a OwnMaps,
-    /// The view's column 0 in the grid.
-    pub x0: usize,
-    /// The view's row 0 in the grid.
-    pub y0: usize,
-    /// The grid's width.
-    pub grid_width: usize,
+    /// The part of the grid the view's map covers.
+    pub window: Window,
 }
 
 impl OwnSensing<'_> {
-    /// Returns true when robot `id` (its number in the whole team) sensed cell `cell` of a view
-    /// `view_width` cells wide.
-    pub fn sensed(&self, id: usize, view_width: usize, cell: usize) -> bool {
-        let (x, y) = (cell % view_width + self.x0, cell / view_width + self.y0);
-        self.maps.knows(id, y * self.grid_width + x)
+    /// Returns true when robot `id` (its number in the whole team) sensed the view's cell `cell`.
+    pub fn sensed(&self, id: usize, cell: usize) -> bool {
+        self.maps.knows(id, self.window.global(cell))
     }
 }
 

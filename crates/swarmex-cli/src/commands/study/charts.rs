@@ -65,163 +65,175 @@ pub fn write_efficiency(
     spread: &[&SpreadRow],
     grouped: &HashSet<String>,
 ) -> Result<()> {
-    let mut subjects: Vec<(String, Vec<Lines>)> = Vec::new();
-    for map in experiment.maps.iter().filter(|m| !grouped.contains(*m)) {
-        let family = family_of_shipped(map);
-        let lines = groups_of(rows, map)
-            .into_iter()
-            .map(|(label, points)| {
-                let behind: Vec<&SpreadRow> = spread
-                    .iter()
-                    .copied()
-                    .filter(|s| {
-                        Some(&s.family) == family.as_ref()
-                            && s.strategy == points[0].strategy
-                            && s.values == points[0].values
-                    })
-                    .collect();
-                Lines {
-                    label,
-                    time: points
-                        .iter()
-                        .filter_map(|r| pct(r.robots, r.time_efficiency))
-                        .collect(),
-                    energy: points
-                        .iter()
-                        .filter_map(|r| pct(r.robots, r.energy_efficiency))
-                        .collect(),
-                    bands: (!behind.is_empty()).then(|| bands_of(&behind)),
-                }
-            })
-            .collect();
-        subjects.push((map.clone(), lines));
-    }
+    let mut subjects: Vec<(String, Vec<Lines>)> = experiment
+        .maps
+        .iter()
+        .filter(|m| !grouped.contains(*m))
+        .map(|map| (map.clone(), map_lines(map, rows, spread)))
+        .collect();
     for family in families {
-        let mut lines: Vec<Lines> = Vec::new();
-        let distinct_strategies = experiment.strategies.len() > 1;
-        for s in spread.iter().filter(|s| s.family == family.name) {
-            let mut parts = Vec::new();
-            if distinct_strategies {
-                parts.push(s.strategy.clone());
-            }
-            parts.extend(s.values.iter().cloned());
-            let label = parts.join(" ");
-            if lines.iter().any(|l| l.label == label) {
-                continue;
-            }
-            let of_group: Vec<&SpreadRow> = spread
-                .iter()
-                .copied()
-                .filter(|r| {
-                    r.family == family.name && r.strategy == s.strategy && r.values == s.values
-                })
-                .collect();
-            let mean = |f: fn(&SpreadRow) -> Option<swarmex_lab::families::Spread>| {
-                of_group
-                    .iter()
-                    .filter_map(|r| f(r).map(|x| (r.robots as f64, 100.0 * x.mean, f64::NAN)))
-                    .collect()
-            };
-            lines.push(Lines {
-                label,
-                time: mean(|r| r.time),
-                energy: mean(|r| r.energy),
-                bands: Some(bands_of(&of_group)),
-            });
-        }
+        let lines = family_lines(family, spread, experiment.strategies.len() > 1);
         let instances = family.maps.len();
         subjects.push((format!("{} ({instances} instances)", family.name), lines));
     }
     let mut combined_time = Vec::new();
     let mut combined_energy = Vec::new();
     for (m, (subject, lines)) in subjects.iter().enumerate() {
-        let mut series = Vec::new();
-        let mut bands = Vec::new();
+        let chart = subject_chart(subject, lines);
+        let name = subject.split(" (").next().unwrap_or(subject);
+        write_chart(
+            dir,
+            &format!("efficiency-{}", file_stem(name)),
+            &[chart],
+            1,
+            (720, 480),
+        )?;
         for (g, l) in lines.iter().enumerate() {
-            let suffix = if l.label.is_empty() {
-                String::new()
-            } else {
-                format!(" {}", l.label)
+            let tag = match lines.len() > 1 {
+                true => format!("{subject}{}", suffix(&l.label)),
+                false => subject.clone(),
             };
-            let colour = 2 * g;
-            series.push(Series {
-                label: format!("time{suffix}"),
+            let colour = m * lines.len() + g;
+            let line = |points: &Vec<(f64, f64, f64)>, label: String| Series {
+                label,
                 colour,
                 dashed: false,
-                points: l.time.clone(),
-            });
-            series.push(Series {
-                label: format!("energy{suffix}"),
-                colour: colour + 1,
-                dashed: true,
-                points: l.energy.clone(),
-            });
-            if let Some(b) = &l.bands {
-                bands.push(Band {
-                    label: format!("time{suffix}, family 5th-95th pct."),
-                    colour,
-                    points: b.time.clone(),
-                });
-                bands.push(Band {
-                    label: format!("energy{suffix}, family 5th-95th pct."),
-                    colour: colour + 1,
-                    points: b.energy.clone(),
-                });
-            }
-            let tag = if lines.len() > 1 {
-                format!("{subject}{suffix}")
-            } else {
-                subject.clone()
+                points: points.clone(),
             };
-            let c = m * lines.len() + g;
-            combined_time.push(Series {
-                label: tag.clone(),
-                colour: c,
-                dashed: false,
-                points: l.time.clone(),
-            });
-            combined_energy.push(Series {
-                label: tag,
-                colour: c,
-                dashed: false,
-                points: l.energy.clone(),
+            combined_time.push(line(&l.time, tag.clone()));
+            combined_energy.push(line(&l.energy, tag));
+        }
+    }
+    let both = [
+        efficiency_chart("Time efficiency".into(), combined_time, vec![]),
+        efficiency_chart("Energy efficiency".into(), combined_energy, vec![]),
+    ];
+    write_chart(dir, "efficiency", &both, 2, (1280, 480))
+}
+
+/// The efficiency lines of one shipped or named map: one a group, with the bands of the family of
+/// generated maps it belongs to, if the spread has them.
+fn map_lines(map: &str, rows: &[SummaryRow], spread: &[&SpreadRow]) -> Vec<Lines> {
+    let family = family_of_shipped(map);
+    groups_of(rows, map)
+        .into_iter()
+        .map(|(label, points)| {
+            let behind: Vec<&SpreadRow> = spread
+                .iter()
+                .copied()
+                .filter(|s| {
+                    Some(&s.family) == family.as_ref()
+                        && s.strategy == points[0].strategy
+                        && s.values == points[0].values
+                })
+                .collect();
+            Lines {
+                label,
+                time: points
+                    .iter()
+                    .filter_map(|r| pct(r.robots, r.time_efficiency))
+                    .collect(),
+                energy: points
+                    .iter()
+                    .filter_map(|r| pct(r.robots, r.energy_efficiency))
+                    .collect(),
+                bands: (!behind.is_empty()).then(|| bands_of(&behind)),
+            }
+        })
+        .collect()
+}
+
+/// The efficiency lines of a family of generated maps: the mean over its instances, one a group, with
+/// the instances' 5th-95th percentile band.
+fn family_lines(family: &Family, spread: &[&SpreadRow], distinct_strategies: bool) -> Vec<Lines> {
+    let mut lines: Vec<Lines> = Vec::new();
+    for s in spread.iter().filter(|s| s.family == family.name) {
+        let mut parts = Vec::new();
+        if distinct_strategies {
+            parts.push(s.strategy.clone());
+        }
+        parts.extend(s.values.iter().cloned());
+        let label = parts.join(" ");
+        if lines.iter().any(|l| l.label == label) {
+            continue;
+        }
+        let of_group: Vec<&SpreadRow> = spread
+            .iter()
+            .copied()
+            .filter(|r| r.family == family.name && r.strategy == s.strategy && r.values == s.values)
+            .collect();
+        let mean = |f: fn(&SpreadRow) -> Option<swarmex_lab::families::Spread>| {
+            of_group
+                .iter()
+                .filter_map(|r| f(r).map(|x| (r.robots as f64, 100.0 * x.mean, f64::NAN)))
+                .collect()
+        };
+        lines.push(Lines {
+            label,
+            time: mean(|r| r.time),
+            energy: mean(|r| r.energy),
+            bands: Some(bands_of(&of_group)),
+        });
+    }
+    lines
+}
+
+/// A line label's suffix in a legend: ` LABEL`, or nothing for the one group of a map.
+fn suffix(label: &str) -> String {
+    match label.is_empty() {
+        true => String::new(),
+        false => format!(" {label}"),
+    }
+}
+
+/// One subject's chart: time (solid) and energy (dashed) efficiency a group, with their bands.
+fn subject_chart(subject: &str, lines: &[Lines]) -> Chart {
+    let mut series = Vec::new();
+    let mut bands = Vec::new();
+    for (g, l) in lines.iter().enumerate() {
+        let suffix = suffix(&l.label);
+        let colour = 2 * g;
+        for (what, colour, dashed, points) in [
+            ("time", colour, false, &l.time),
+            ("energy", colour + 1, true, &l.energy),
+        ] {
+            series.push(Series {
+                label: format!("{what}{suffix}"),
+                colour,
+                dashed,
+                points: points.clone(),
             });
         }
-        let chart = Chart {
-            title: format!("Efficiency in {subject}"),
-            x_label: "robots".into(),
-            y_label: "efficiency (%)".into(),
-            series,
-            bands,
-            reference: Some((100.0, "100%".into())),
-            legend: Some(Corner::LowerLeft),
-            log_x: false,
-            x_ticks: None,
-            y_range: None,
-            log_y: false,
-        };
-        let name = subject.split(" (").next().unwrap_or(subject);
-        let stem = file_stem(name);
-        write_chart(dir, &format!("efficiency-{stem}"), &[chart], 1, (720, 480))?;
+        if let Some(b) = &l.bands {
+            for (what, colour, points) in
+                [("time", colour, &b.time), ("energy", colour + 1, &b.energy)]
+            {
+                bands.push(Band {
+                    label: format!("{what}{suffix}, family 5th-95th pct."),
+                    colour,
+                    points: points.clone(),
+                });
+            }
+        }
     }
-    let panel = |title: &str, series: Vec<Series>| Chart {
-        title: title.into(),
+    efficiency_chart(format!("Efficiency in {subject}"), series, bands)
+}
+
+/// A chart of efficiencies against team size, with the 100% line.
+fn efficiency_chart(title: String, series: Vec<Series>, bands: Vec<Band>) -> Chart {
+    Chart {
+        title,
         x_label: "robots".into(),
         y_label: "efficiency (%)".into(),
         series,
-        bands: vec![],
+        bands,
         reference: Some((100.0, "100%".into())),
         legend: Some(Corner::LowerLeft),
         log_x: false,
         x_ticks: None,
         y_range: None,
         log_y: false,
-    };
-    let both = [
-        panel("Time efficiency", combined_time),
-        panel("Energy efficiency", combined_energy),
-    ];
-    write_chart(dir, "efficiency", &both, 2, (1280, 480))
+    }
 }
 
 /// Writes `coverage-<map>.svg/png`: the mean known fraction of R and B against steps. With one strategy,

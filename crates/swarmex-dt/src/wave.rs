@@ -1,16 +1,16 @@
-//! The bucket-queue sweep that every kernel of this crate runs, with a [`Wave`] saying what a step
+//! The bucket-queue wave that every kernel of this crate runs, with a [`Wave`] saying what a step
 //! from one cell does to its neighbour.
 //!
 //! Bucket `k` holds the cells whose distance lies in `[k, k + 1)` (in whole cells). The smallest step
-//! costs exactly 1, so when the sweep reaches bucket `k` every cell in it is final and the order within the
+//! costs exactly 1, so when the wave reaches bucket `k` every cell in it is final and the order within the
 //! bucket does not matter. Only two buckets are filled while bucket `k` is swept: an orthogonal step from
 //! `[k, k + 1)` lands in `k + 1`, and the four diagonal steps of one cell all land in `k + 1` or all in
 //! `k + 2`. The step loop has no data-dependent branch: a closed neighbour gets the candidate `u64::MAX`,
 //! which improves nothing, and every candidate is written to its bucket's next free slot, which only
 //! counts when the wave says so. Branch mispredictions and dependency chains, not arithmetic, bound a
-//! sweep over a grid that fits in cache.
+//! wave over a grid that fits in cache.
 //!
-//! A sweep that covers the grid reads the corner rule from one byte per cell that the mask keeps
+//! A wave that covers the grid reads the corner rule from one byte per cell that the mask keeps
 //! ([`Mask::corners`]: which diagonal moves pass no wall corner) instead of testing four sides per
 //! settled cell; one that may stop after a few cells tests the sides and spares the pass that
 //! computes those bytes ([`Wave::CORNER_BITS`]).
@@ -18,7 +18,7 @@
 //! Two things keep memory from bounding the larger grids. Most waves mark closed cells in their own
 //! distance array ([`CLOSED_MARK`]: a value below one step, which no offer improves), so a step
 //! touches one array instead of two and never reads the mask's bytes. And on grids over
-//! [`PREFETCH_CELLS`] the sweep prefetches the three rows around the cell [`AHEAD`] places further in
+//! [`PREFETCH_CELLS`] the wave prefetches the three rows around the cell [`AHEAD`] places further in
 //! the bucket: a bucket's cells lie along a wave front scattered over the grid, so each one's rows are
 //! otherwise a cache miss away.
 
@@ -26,19 +26,19 @@ use crate::mask::{corner_bits, diagonal_rule, NE, NW, SE, SW};
 use crate::{Mask, DIAG, OPEN, UNIT, WALL};
 pub(crate) use swarmex_grid::with_wide_vectors;
 
-/// One kernel's rule: the distances it sweeps and how a step enters a neighbour.
+/// One kernel's rule: the distances it spreads and how a step enters a neighbour.
 ///
-/// The sweep calls these methods only with indices of cells of the mask it sweeps, and checks first that
+/// The wave calls these methods only with indices of cells of the mask it spreads over, and checks first that
 /// [`Wave::len`] is at least the mask's length, so implementations may index their arrays unchecked.
 pub(crate) trait Wave {
     /// Returns the length of the wave's arrays.
     fn len(&self) -> usize;
     /// Returns the raw distance of padded cell `c`.
     fn dist(&self, c: usize) -> u64;
-    /// Prepares to spread from cell `c`, which the sweep has just settled.
+    /// Prepares to spread from cell `c`, which the wave has just settled.
     fn enter(&mut self, c: usize);
     /// Whether the wave marks closed cells in its distances ([`CLOSED_MARK`], set up with
-    /// [`fill_marked`]): then no step improves them, and the sweep never reads the mask's bytes.
+    /// [`fill_marked`]): then no step improves them, and the wave never reads the mask's bytes.
     const MARKED: bool = false;
     /// Returns all ones when the wave from the entered cell may not step into cell `n`, whose mask byte
     /// is `byte`; zero when it may. By default: never for a marked wave (its marks refuse every
@@ -51,9 +51,9 @@ pub(crate) trait Wave {
             ((byte != OPEN) as u64).wrapping_neg()
         }
     }
-    /// Whether the sweep reads the corner rule from the mask's corner bits ([`Mask::corners`]: one
+    /// Whether the wave reads the corner rule from the mask's corner bits ([`Mask::corners`]: one
     /// pass over the grid to compute, then one byte per settled cell) rather than testing four sides
-    /// per settled cell: by default yes, for sweeps that cover the grid.
+    /// per settled cell: by default yes, for waves that cover the grid.
     const CORNER_BITS: bool = true;
     /// Hints that the three cells of a row from `west` on will be read soon.
     #[inline(always)]
@@ -63,7 +63,7 @@ pub(crate) trait Wave {
     fn offer(&mut self, n: usize, cand: u64) -> bool;
 }
 
-/// What a sweep does with a cell it has just settled, as its `visit` callback decides.
+/// What a wave does with a cell it has just settled, as its `visit` callback decides.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Visit {
     /// Spread from the cell, and go on.
@@ -74,18 +74,18 @@ pub(crate) enum Visit {
     Finish,
 }
 
-/// The three live buckets of a sweep, kept between sweeps.
+/// The three live buckets of a wave, kept between waves.
 #[derive(Default)]
 pub(crate) struct Ring {
     buckets: [Vec<u32>; 3],
 }
 
 impl Ring {
-    /// Sweeps `mask` in order of whole distance. `levels[k]` lists cells that join the sweep at bucket `k`
+    /// Spreads over `mask` in order of whole distance. `levels[k]` lists cells that join the wave at bucket `k`
     /// (the sources at 0; seeds anywhere), each already holding its distance in the wave. `visit` sees
     /// every settled cell and says whether to spread from it and whether to stop after the current
     /// bucket ([`Visit`]). Every listed and reached cell must be an interior cell of the padded mask.
-    pub(crate) fn sweep<W: Wave>(
+    pub(crate) fn spread<W: Wave>(
         &mut self,
         mask: &Mask,
         levels: &[Vec<u32>],
@@ -201,8 +201,8 @@ impl Ring {
     }
 }
 
-/// Lists cell `c`, which holds the raw distance `dist`, to join a sweep at its whole distance
-/// (`levels` as [`Ring::sweep`] takes them), adding levels as needed.
+/// Lists cell `c`, which holds the raw distance `dist`, to join a wave at its whole distance
+/// (`levels` as [`Ring::spread`] takes them), adding levels as needed.
 pub(crate) fn join(levels: &mut Vec<Vec<u32>>, c: usize, dist: u64) {
     let level = (dist >> 32) as usize;
     if levels.len() <= level {
@@ -211,7 +211,7 @@ pub(crate) fn join(levels: &mut Vec<Vec<u32>>, c: usize, dist: u64) {
     levels[level].push(c as u32);
 }
 
-/// A closed cell's distance during a sweep, for waves that mark closed cells in their distances: below
+/// A closed cell's distance during a wave, for waves that mark closed cells in their distances: below
 /// every step (a step costs at least [`UNIT`]), so no offer improves it, and unlike any source's 0.
 pub(crate) const CLOSED_MARK: u64 = 1;
 
@@ -269,9 +269,9 @@ pub(crate) fn unmarked(d: u64) -> crate::Dist {
     }
 }
 
-/// How many queued cells ahead of the one being settled the sweep prefetches.
+/// How many queued cells ahead of the one being settled the wave prefetches.
 const AHEAD: usize = 8;
-/// The largest mask (in cells) the sweep does not prefetch for.
+/// The largest mask (in cells) the wave does not prefetch for.
 const PREFETCH_CELLS: usize = 1 << 14;
 
 /// Hints that `v[i]` will be read soon (nothing where the target has no such hint).
@@ -291,7 +291,7 @@ pub(crate) fn prefetch<T>(v: &[T], i: usize) {
 #[inline(always)]
 pub(crate) fn get<T: Copy>(v: &[T], i: usize) -> T {
     debug_assert!(i < v.len());
-    // SAFETY: the sweep only passes indices of mask cells, and checked that the wave covers the mask.
+    // SAFETY: the wave only passes indices of mask cells, and checked that the wave covers the mask.
     unsafe { *v.get_unchecked(i) }
 }
 
@@ -320,7 +320,7 @@ pub(crate) fn requeue(old: u64, cand: u64) -> bool {
     cand >> 32 < old >> 32
 }
 
-/// Panics unless every cell of `sources` is an interior cell of the padded mask: the sweep reads the eight
+/// Panics unless every cell of `sources` is an interior cell of the padded mask: the wave reads the eight
 /// neighbours of every cell it settles.
 pub(crate) fn check_interior(mask: &Mask, sources: &[u32]) {
     let stride = mask.stride();
