@@ -1,5 +1,7 @@
 //! `--config` TOML, then `--set KEY=VALUE` lines, then resolving against a map: every step refuses
-//! with a message or gives a configuration that writes back to TOML and reads again the same.
+//! with a message or gives a configuration that writes back to TOML and reads again the same; and a
+//! configuration that resolves runs a few steps on a small map (whatever its values, in bounded time
+//! and memory: libFuzzer's limits in `fuzz/run` catch a table that grows with a value).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use swarmex_fuzz::{check_message, split};
@@ -27,5 +29,17 @@ fuzz_target!(|data: &[u8]| {
         if let Err(e) = config.resolve(cells, resolution) {
             check_message(&e.to_string());
         }
+    }
+    let truth = swarmex_grid::Grid::new(16, 12, swarmex_grid::Terrain::Free);
+    let mut config = config;
+    config.robots = config.robots.min(8);
+    config.schedule.max_steps = Some(3);
+    match swarmex_sim::Simulation::new(truth, &config) {
+        Ok(mut sim) => {
+            for _ in 0..3 {
+                sim.step();
+            }
+        }
+        Err(e) => check_message(&e.to_string()),
     }
 });

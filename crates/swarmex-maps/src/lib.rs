@@ -380,6 +380,23 @@ pub enum MapError {
         #[source]
         source: std::io::Error,
     },
+    /// The file holds more bytes than a map within the cell limit can (a device, a pipe or an endless
+    /// file is refused once it has given that many).
+    #[error(
+        "map file {}: more than {limit} bytes, more than a map of max_cells = {max_cells} cells takes \
+         in its format ({format}); raise max_cells for a larger map",
+        file.display()
+    )]
+    TooLarge {
+        /// The file.
+        file: PathBuf,
+        /// The format it was read as.
+        format: &'static str,
+        /// The most bytes read.
+        limit: u64,
+        /// The cell limit the byte limit comes from.
+        max_cells: u64,
+    },
     /// The file's content is not a valid map.
     #[error("map file {}{place}: {message}", file.display())]
     Bad {
@@ -436,11 +453,9 @@ pub(crate) fn check_size(
 /// assert!(missing.to_string().contains("no/such.map"));
 /// ```
 pub fn read(path: &Path, options: &ReadOptions) -> Result<Map, MapError> {
-    let bytes = std::fs::read(path).map_err(|source| MapError::Io {
-        file: path.to_path_buf(),
-        source,
-    })?;
-    let format = Format::from_extension(path).unwrap_or_else(|| Format::sniff(&bytes));
+    let named = Format::from_extension(path);
+    let bytes = read_bounded(path, named, options.max_cells)?;
+    let format = named.unwrap_or_else(|| Format::sniff(&bytes));
     match format {
         Format::RosYaml => {
             let folder = path.parent().unwrap_or(Path::new(""));
@@ -451,6 +466,57 @@ pub fn read(path: &Path, options: &ReadOptions) -> Result<Map, MapError> {
         }
         other => parse(&bytes, other, options).map_err(|p| p.in_file(path)),
     }
+}
+
+/// Returns the most bytes a file in `format` (`None`: not known yet) holds for a map of at most
+/// `max_cells` cells: what its most verbose form takes a cell (three bytes a cell of a text map with one
+/// cell and a CRLF a row, eight of a 16-bit plain PGM, nine of a 16-bit RGBA PNG stored uncompressed),
+/// and a mebibyte for headers and comments; a YAML is text of a mebibyte at most.
+pub fn byte_limit(format: Option<Format>, max_cells: u64) -> u64 {
+    const SLACK: u64 = 1 << 20;
+    let per_cell = match format {
+        Some(Format::RosYaml) => return SLACK,
+        Some(Format::MovingAi) | Some(Format::Ascii) => 3,
+        Some(Format::Pgm) => 8,
+        Some(Format::Png) | None => 9,
+    };
+    max_cells.saturating_mul(per_cell).saturating_add(SLACK)
+}
+
+/// Reads the file at `path`, refusing it once it gives more than [`byte_limit`] bytes (a regular
+/// file's size is checked before anything is read; a device, FIFO or pipe is read up to the limit).
+pub(crate) fn read_bounded(
+    path: &Path,
+    format: Option<Format>,
+    max_cells: u64,
+) -> Result<Vec<u8>, MapError> {
+    use std::io::Read;
+    let limit = byte_limit(format, max_cells);
+    let io = |source| MapError::Io {
+        file: path.to_path_buf(),
+        source,
+    };
+    let too_large = || MapError::TooLarge {
+        file: path.to_path_buf(),
+        format: format.map_or("not known from its name", Format::name),
+        limit,
+        max_cells,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let meta = file.metadata().map_err(io)?;
+    if meta.is_file() && meta.len() > limit {
+        return Err(too_large());
+    }
+    let mut bytes = Vec::with_capacity(if meta.is_file() {
+        meta.len() as usize
+    } else {
+        0
+    });
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large());
+    }
+    Ok(bytes)
 }
 
 /// Parses a map file's bytes in a format other than ROS YAML (whose image lives in another file: see

@@ -331,11 +331,14 @@ pub fn parse_yaml(text: &[u8], options: &ReadOptions) -> Result<RosYaml, Problem
 pub fn read_yaml(text: &[u8], folder: &Path, options: &ReadOptions) -> Result<Map, YamlError> {
     let yaml = parse_yaml(text, options)?;
     let path = folder.join(&yaml.image);
-    let bytes = std::fs::read(&path).map_err(|e| {
-        Problem::field(
+    let format = Format::from_extension(&path).or(Some(Format::Png));
+    let bytes = crate::read_bounded(&path, format, options.max_cells).map_err(|e| match e {
+        MapError::Io { source, .. } => Problem::field(
             "image",
-            format!("cannot read the image {}: {e}", path.display()),
+            format!("cannot read the image {}: {source}", path.display()),
         )
+        .into(),
+        other => YamlError::Image(other),
     })?;
     yaml_map(&yaml, &path, &bytes, options)
 }

@@ -23,7 +23,13 @@ struct Ray {
 pub struct Sensor {
     rays: Vec<Ray>,
     line_of_sight: bool,
+    /// Whether the rays hold their lines; a sensor whose lines would pass [`LINE_BUDGET`] cells draws
+    /// each line as it senses (the same cells: its memory stays bounded whatever the range).
+    lines_kept: bool,
 }
+
+/// The most cells the precomputed lines of sight may hold in all (64 MiB).
+const LINE_BUDGET: usize = 1 << 22;
 
 impl Sensor {
     /// Returns a disc sensor of the given range in cells.
@@ -33,27 +39,55 @@ impl Sensor {
 
     /// Returns a sensor of the given range in cells and window shape.
     pub fn shaped(range: f64, line_of_sight: bool, shape: SensorShape) -> Self {
-        let reach = range.floor() as isize;
+        Self::on_grid(range, line_of_sight, shape, usize::MAX, usize::MAX)
+    }
+
+    /// Returns a sensor of the given range and shape for a grid of `width` x `height` cells: a cell
+    /// further than the grid is wide or high is never in it, so a range beyond the grid's size covers
+    /// the whole grid with no table larger than the grid.
+    pub fn on_grid(
+        range: f64,
+        line_of_sight: bool,
+        shape: SensorShape,
+        width: usize,
+        height: usize,
+    ) -> Self {
+        let reach = range.floor().min(isize::MAX as f64 / 4.0) as isize;
+        let span = |cells: usize| (cells.saturating_sub(1)).min(isize::MAX as usize / 4) as isize;
+        let (reach_x, reach_y) = (reach.min(span(width)), reach.min(span(height)));
         let limit = range * range + 1e-9;
-        let mut rays = Vec::new();
-        for dy in -reach..=reach {
-            for dx in -reach..=reach {
+        let mut offsets = Vec::new();
+        for dy in -reach_y..=reach_y {
+            for dx in -reach_x..=reach_x {
                 let inside = match shape {
                     SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= limit,
                     SensorShape::Square => true,
                 };
                 if inside {
-                    rays.push(Ray {
-                        dx,
-                        dy,
-                        between: bresenham_between(dx, dy),
-                    });
+                    offsets.push((dx, dy));
                 }
             }
         }
+        let line_cells: usize = offsets
+            .iter()
+            .map(|&(dx, dy)| dx.unsigned_abs().max(dy.unsigned_abs()))
+            .fold(0usize, |a, b| a.saturating_add(b));
+        let lines_kept = !line_of_sight || line_cells <= LINE_BUDGET;
+        let rays = offsets
+            .into_iter()
+            .map(|(dx, dy)| Ray {
+                dx,
+                dy,
+                between: match line_of_sight && lines_kept {
+                    true => bresenham_between(dx, dy),
+                    false => Vec::new(),
+                },
+            })
+            .collect();
         Sensor {
             rays,
             line_of_sight,
+            lines_kept,
         }
     }
 
@@ -78,7 +112,15 @@ impl Sensor {
                 continue;
             };
             if self.line_of_sight {
-                for &(bx, by) in &ray.between {
+                let drawn;
+                let between = match self.lines_kept {
+                    true => &ray.between,
+                    false => {
+                        drawn = bresenham_between(ray.dx, ray.dy);
+                        &drawn
+                    }
+                };
+                for &(bx, by) in between {
                     // Cells between two cells of the grid lie inside the grid.
                     let b = truth.index((x + bx) as usize, (y + by) as usize);
                     if truth[b] == Terrain::Obstacle {

@@ -141,7 +141,7 @@ impl Simulation {
         }
         let motion = &config.motion;
         let goal = Goal::new(&truth, &known, &starts, motion.corners());
-        let (cells, truth_width) = (truth.len(), truth.width());
+        let (cells, truth_width, truth_height) = (truth.len(), truth.width(), truth.height());
         let world = World {
             truth,
             known,
@@ -170,10 +170,12 @@ impl Simulation {
             failures: Vec::new(),
         };
         let pipeline = Pipeline {
-            sensor: Sensor::shaped(
+            sensor: Sensor::on_grid(
                 config.sensor.range.0,
                 config.sensor.line_of_sight,
                 config.sensor.sensor_shape,
+                truth_width,
+                truth_height,
             ),
             resolver: Resolver::new(),
             rules: MotionRules {

@@ -82,10 +82,16 @@ pub fn place(truth: &Grid<Terrain>, config: &RunConfig) -> Result<Vec<usize>, St
             let r2 = radius * radius + 1e-9;
             let cluster = |centre: usize| -> Vec<usize> {
                 let (cx, cy) = truth.xy(centre);
-                let reach = radius.floor() as isize;
+                // Cells beyond the grid are never in it: a radius past its size is the whole grid.
+                let reach = radius.floor().min(isize::MAX as f64 / 4.0) as isize;
+                let span = |cells: usize| cells.saturating_sub(1) as isize;
+                let (reach_x, reach_y) = (
+                    reach.min(span(truth.width())),
+                    reach.min(span(truth.height())),
+                );
                 let mut cells = Vec::new();
-                for dy in -reach..=reach {
-                    for dx in -reach..=reach {
+                for dy in -reach_y..=reach_y {
+                    for dx in -reach_x..=reach_x {
                         let Some(c) = truth.checked_index(cx as isize + dx, cy as isize + dy)
                         else {
                             continue;

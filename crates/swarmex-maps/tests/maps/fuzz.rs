@@ -89,3 +89,44 @@ fn the_corpus_reads_without_panicking() {
     }
     assert!(count > 0, "the corpus in {} is not empty", dir.display());
 }
+
+/// A device that never ends (or a FIFO, or a pipe) is refused once it has given more bytes than a map
+/// within the cell limit can take, whatever format its name says, and a regular file that large before
+/// it is read.
+#[cfg(unix)]
+#[test]
+fn endless_files_are_refused_at_the_byte_limit() {
+    use swarmex_maps::{byte_limit, read, MapError};
+    let dir = std::env::temp_dir().join(format!("swarmex-endless-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let options = options();
+    for device in ["/dev/zero", "/dev/urandom"] {
+        for name in ["m.map", "m.pgm", "m.png", "m.txt", "m.yaml", "m"] {
+            let path = dir.join(name);
+            let _ = std::fs::remove_file(&path);
+            std::os::unix::fs::symlink(device, &path).unwrap();
+            let format = Format::from_extension(&path);
+            match read(&path, &options) {
+                Err(MapError::TooLarge { limit, .. }) => {
+                    assert_eq!(
+                        limit,
+                        byte_limit(format, options.max_cells),
+                        "{device} as {name}"
+                    )
+                }
+                other => panic!("{device} as {name}: {other:?}"),
+            }
+        }
+    }
+    let big = dir.join("big.txt");
+    let limit = byte_limit(Some(Format::Ascii), options.max_cells);
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(limit + 1)
+        .unwrap();
+    assert!(matches!(
+        read(&big, &options),
+        Err(MapError::TooLarge { .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -77,7 +77,7 @@ pub static OPTIONS: &[OptionSpec] = &[
         "repulsion range (Euclidean), cells or `\"…m\"`",
         field!(length strategies.potential_field.range),
     )
-    .range(Range::AtLeast(0.0)),
+    .range(Range::Closed(0.0, 1000.0)),
     spec(
         "pf_obstacle_gain",
         S::Strategies,

@@ -29,6 +29,9 @@ use rand::RngCore;
 use std::collections::VecDeque;
 use swarmex_grid::{step, Knowledge, NEIGHBOURS};
 
+/// The longest repulsion range, in cells (`pf_range`'s limit).
+const MAX_RANGE: f64 = 1000.0;
+
 /// The parameters of [`PotentialField`], all documented in the module.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PotentialFieldParams {
@@ -79,7 +82,8 @@ impl PotentialField {
         let (ax, ay) = (gx - px, gy - py);
         let len = (ax * ax + ay * ay).sqrt();
         let (mut fx, mut fy) = (ax / len, ay / len);
-        let range = self.params.range;
+        // A range in metres may pass the 1000 cells `pf_range` takes in cells: held to them.
+        let range = self.params.range.min(MAX_RANGE);
         let reach = range.floor() as isize;
         let mut push = |ox: f64, oy: f64, gain: f64| {
             let (dx, dy) = (px - ox, py - oy);

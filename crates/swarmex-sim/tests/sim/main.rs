@@ -8,6 +8,7 @@ mod check;
 mod comm;
 mod ebench;
 mod explain;
+mod extremes;
 mod golden;
 mod invariants;
 mod planner;
