@@ -45,6 +45,14 @@ pub enum ExperimentError {
     /// A list that the run set is a product of is empty.
     #[error("empty sweep: `{0}` has no values, so there is nothing to run")]
     Empty(&'static str),
+    /// A name that cannot be one folder's name: the results go to `results/NAME`.
+    #[error("name = {name:?}: {why}; an experiment's name becomes the folder results/NAME, so it must be one folder name")]
+    BadName {
+        /// The name given.
+        name: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
     /// A strategy name that does not exist (the message lists the strategies).
     #[error("{key}: {message}")]
     UnknownStrategy {
@@ -201,7 +209,10 @@ impl Experiment {
         let smallest = robots.iter().copied().min().unwrap_or(1);
         check_failures(&base, &swept, smallest)?;
         Ok(Experiment {
-            name: file.name.unwrap_or_else(|| "experiment".into()),
+            name: match file.name {
+                Some(name) => check_name(name)?,
+                None => "experiment".into(),
+            },
             description: file.description.unwrap_or_default(),
             maps,
             robots,
@@ -481,6 +492,28 @@ fn mix(mut z: u64) -> u64 {
 }
 
 /// FNV-1a over the bytes of a name: stable across platforms and versions.
+/// Returns `name` when it can be one folder's name: not empty, not `.` or `..`, no separator, no
+/// control character, not absolute or a drive.
+pub fn check_name(name: String) -> Result<String, ExperimentError> {
+    let why = if name.is_empty() {
+        Some("it is empty")
+    } else if name == "." || name == ".." {
+        Some("it names a folder relative to another")
+    } else if name.contains(['/', '\\']) {
+        Some("it holds a path separator")
+    } else if name.contains(':') && cfg!(windows) {
+        Some("it names a drive")
+    } else if name.chars().any(char::is_control) {
+        Some("it holds a control character")
+    } else {
+        None
+    };
+    match why {
+        Some(why) => Err(ExperimentError::BadName { name, why }),
+        None => Ok(name),
+    }
+}
+
 fn name_hash(name: &str) -> u64 {
     name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3)

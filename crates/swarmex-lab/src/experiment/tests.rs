@@ -243,3 +243,15 @@ fn seeds_are_stable() {
     assert_eq!(name_hash(""), 0xcbf2_9ce4_8422_2325);
     assert_eq!(name_hash("a"), 0xaf63_dc4c_8601_ec8c);
 }
+
+#[test]
+fn a_name_is_one_folder_name() {
+    let named = |name: &str| Experiment::from_toml(&format!("name = {name:?}\nmaps = ['empty']"));
+    for bad in ["../../escape", "/tmp/x", "..", ".", "a/b", "a\\b", "", "tab\there", "nl\n"] {
+        let e = named(bad).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains("one folder name"), "{bad:?}: {e}");
+    }
+    for good in ["paper", "sensor-range v2", "ünïcode", "a.b"] {
+        assert_eq!(named(good).unwrap().name, good);
+    }
+}
