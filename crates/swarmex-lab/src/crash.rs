@@ -6,7 +6,7 @@
 //!
 //! The points: `runs-row-torn` (half of a runs.csv row written and flushed), `sorted-rewrite` (between
 //! the sorted rewrites of coverage.csv and runs.csv when a sweep or merge ends), `summary-rewrite`
-//! (between the summary files, in the binary).
+//! (between the summary files).
 
 /// Starts reading `FAILPOINTS`; keep the guard for the life of the process. Does nothing without the
 /// feature.

@@ -55,6 +55,16 @@ pub enum StoreError {
         /// The folder.
         dir: PathBuf,
     },
+    /// Another process holds the folder (it is running into it).
+    #[error(
+        "{dir} is in use: {holder} is running into it; wait for it to end, or choose another --out folder"
+    )]
+    Locked {
+        /// The folder.
+        dir: PathBuf,
+        /// Who holds it: `process N` as its lock file says, or `another process`.
+        holder: String,
+    },
     /// A malformed runs.csv.
     #[error("{path}, line {line}: {reason}")]
     BadRow {
@@ -127,10 +137,55 @@ fn remove_stale_temporaries(dir: &Path) {
     }
 }
 
+/// The file whose advisory lock a process holds while it writes into a results folder; it names the
+/// process. The operating system releases the lock when the process ends, however it ends.
+pub const LOCK_FILE: &str = ".swarmex.lock";
+
+/// A results folder held by this process until it is dropped.
+#[derive(Debug)]
+pub struct FolderLock {
+    _file: File,
+}
+
+impl FolderLock {
+    /// Takes the lock of the folder `dir` (which exists), or says who holds it.
+    pub fn take(dir: &Path) -> Result<FolderLock, StoreError> {
+        use fs4::fs_std::FileExt;
+        let path = dir.join(LOCK_FILE);
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(io_err(&path))?;
+        if !file.try_lock_exclusive().map_err(io_err(&path))? {
+            let mut holder = String::new();
+            let _ = io::Read::read_to_string(&mut file, &mut holder);
+            let holder = match holder.trim().parse::<u32>() {
+                Ok(pid) => format!("process {pid}"),
+                Err(_) => "another process".to_string(),
+            };
+            return Err(StoreError::Locked {
+                dir: dir.into(),
+                holder,
+            });
+        }
+        let named = file
+            .set_len(0)
+            .and_then(|()| io::Seek::seek(&mut file, io::SeekFrom::Start(0)))
+            .and_then(|_| write!(file, "{}", std::process::id()))
+            .and_then(|()| file.flush());
+        named.map_err(io_err(&path))?;
+        Ok(FolderLock { _file: file })
+    }
+}
+
 /// An open results folder that new runs are appended to.
 pub struct Store {
     dir: PathBuf,
     schema: Schema,
+    _lock: FolderLock,
     runs: File,
     coverage: File,
 }
@@ -145,18 +200,26 @@ impl Store {
     ) -> Result<(Store, Vec<RunRecord>), StoreError> {
         let id_path = dir.join(IDENTITY_FILE);
         let runs_path = dir.join(RUNS_FILE);
-        match std::fs::read_to_string(&id_path) {
-            Ok(existing) if experiment.same_as(&existing) => {}
-            Ok(_) => return Err(StoreError::Different { dir: dir.into() }),
-            Err(e) if e.kind() == io::ErrorKind::NotFound => {
-                if runs_path.exists() {
-                    return Err(StoreError::NotResults { dir: dir.into() });
-                }
-                std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-                let identity = experiment.identity_file();
-                write_atomic(&id_path, identity.as_bytes()).map_err(io_err(&id_path))?;
+        // A folder of another experiment is refused untouched; this one is locked before anything in it
+        // is read for good or written (and its identity read again under the lock, in case another
+        // process made the folder meanwhile).
+        let identity_is = |id_path: &Path| match std::fs::read_to_string(id_path) {
+            Ok(existing) if experiment.same_as(&existing) => Ok(true),
+            Ok(_) => Err(StoreError::Different { dir: dir.into() }),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(false),
+            Err(e) => Err(io_err(id_path)(e)),
+        };
+        if !identity_is(&id_path)? && runs_path.exists() {
+            return Err(StoreError::NotResults { dir: dir.into() });
+        }
+        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+        let lock = FolderLock::take(dir)?;
+        if !identity_is(&id_path)? {
+            if runs_path.exists() {
+                return Err(StoreError::NotResults { dir: dir.into() });
             }
-            Err(e) => return Err(io_err(&id_path)(e)),
+            let identity = experiment.identity_file();
+            write_atomic(&id_path, identity.as_bytes()).map_err(io_err(&id_path))?;
         }
         remove_stale_temporaries(dir);
         let schema = Schema::of(experiment);
@@ -184,11 +247,17 @@ impl Store {
             Store {
                 dir: dir.into(),
                 schema,
+                _lock: lock,
                 runs: append(&runs_path)?,
                 coverage: append(&coverage_path)?,
             },
             records,
         ))
+    }
+
+    /// Closes the folder's files and returns its lock, for what is still to be written into it.
+    pub fn into_lock(self) -> FolderLock {
+        self._lock
     }
 
     /// Returns the folder.

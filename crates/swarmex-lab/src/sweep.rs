@@ -33,6 +33,9 @@ pub enum SweepError {
 /// What a sweep ran and found.
 #[derive(Debug)]
 pub struct SweepOutcome {
+    /// The folder's lock, held while the outcome lives, so that what is written from it (summaries,
+    /// charts) is this process's alone.
+    pub lock: crate::store::FolderLock,
     /// Every row of the results folder: those it held, then those just run.
     pub records: Vec<RunRecord>,
     /// How many runs the experiment (or its shard) has.
@@ -124,7 +127,9 @@ pub fn run(
     let mut records = existing;
     records.extend(fresh.into_inner().expect("no panics"));
     store::write_sorted(dir, experiment, &records)?;
+    let lock = store.into_inner().expect("no panics").into_lock();
     Ok(SweepOutcome {
+        lock,
         records,
         total,
         existing: total - runs.len(),

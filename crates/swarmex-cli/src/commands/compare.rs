@@ -90,7 +90,7 @@ pub fn run(mut args: Args) -> Result<()> {
         args.run.out = Some(Path::new("results").join("compare"));
     }
     let started = std::time::Instant::now();
-    let (dir, records) = study::run(&mut experiment, Path::new(""), None, &args.run)?;
+    let (dir, records, _lock) = study::run(&mut experiment, Path::new(""), None, &args.run)?;
     let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
     println!(

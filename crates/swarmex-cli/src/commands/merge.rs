@@ -29,6 +29,10 @@ pub fn run(args: Args) -> Result<()> {
     })?;
     let out = args.out.unwrap_or_else(|| first.clone());
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let _lock = store::FolderLock::take(&out).map_err(|e| match e {
+        store::StoreError::Io { .. } => anyhow::Error::new(e),
+        other => bad(other),
+    })?;
     match std::fs::read_to_string(out.join(IDENTITY_FILE)) {
         Ok(existing) if !experiment.same_as(&existing) => {
             return Err(bad(store::StoreError::Different { dir: out }));

@@ -34,7 +34,7 @@ pub fn run(mut args: Args) -> Result<()> {
     if args.run.out.is_none() {
         args.run.out = Some(Path::new("results").join("paper"));
     }
-    let (dir, records) = study::run(&mut experiment, Path::new(""), None, &args.run)?;
+    let (dir, records, _lock) = study::run(&mut experiment, Path::new(""), None, &args.run)?;
     let instances = match args.instances {
         0 => None,
         k => Some(run_instances(&args, &experiment, &dir, k as usize)?),
@@ -85,7 +85,7 @@ fn run_instances(args: &Args, paper: &Experiment, dir: &Path, k: usize) -> Resul
         shard: args.run.shard,
         set: Vec::new(),
     };
-    let (idir, records) = study::run(&mut experiment, Path::new(""), None, &run)?;
+    let (idir, records, _ilock) = study::run(&mut experiment, Path::new(""), None, &run)?;
     let summaries = study::write_outputs(&idir, &experiment, &records, &[])?;
     Ok(Instances {
         rows: summaries.rows,

@@ -302,3 +302,32 @@ fn a_read_only_folder_is_refused_and_left_as_it_was() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(files(&dir), before, "the folder changed");
 }
+
+/// A folder a sweep is running into is locked: a second sweep into it is refused (exit 2) with the
+/// folder and the process that holds it, and the lock dies with that process, killed or not.
+#[test]
+fn a_second_sweep_into_a_held_folder_is_refused_until_the_first_dies() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = experiment(tmp.path());
+    let out = tmp.path().join("held");
+    let out_s = out.to_str().unwrap();
+    let (mut first, lines) = spawn(&sweep_args(&file, out_s), "sorted-rewrite=return");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        match lines.recv_timeout(left) {
+            Ok(line) if line.contains("stopped at crash point sorted-rewrite") => break,
+            Ok(_) => continue,
+            Err(_) => panic!("the first sweep never stopped: {:?}", first.try_wait()),
+        }
+    }
+    let second = swarmex(&sweep_args(&file, out_s));
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    let message = stderr(&second);
+    assert!(message.contains(out_s) && message.contains("is in use"), "{message}");
+    assert!(message.contains(&format!("process {}", first.id())), "{message}");
+    first.kill().unwrap();
+    first.wait().unwrap();
+    let again = swarmex(&sweep_args(&file, out_s));
+    assert!(again.status.success(), "{}", stderr(&again));
+}

@@ -16,6 +16,7 @@ use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 use swarmex_lab::families::{self, Family, SpreadRow};
 use swarmex_lab::sweep::{self, SweepError};
+use swarmex_lab::store::FolderLock;
 use swarmex_lab::{Experiment, RunRecord, StoreError, SummaryRow};
 
 /// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
@@ -154,14 +155,14 @@ fn store_error(e: StoreError) -> anyhow::Error {
 }
 
 /// Runs what `experiment` still lacks in its results folder, then rewrites runs.csv sorted and writes the
-/// summaries and charts. `base` is the folder that relative map paths are relative to, and `file` the
+/// summaries and charts; returns the folder, its rows and its lock (held while the caller writes). `base` is the folder that relative map paths are relative to, and `file` the
 /// experiment file, which errors about its maps name.
 pub fn run(
     experiment: &mut Experiment,
     base: &Path,
     file: Option<&Path>,
     args: &RunArgs,
-) -> Result<(PathBuf, Vec<RunRecord>)> {
+) -> Result<(PathBuf, Vec<RunRecord>, FolderLock)> {
     args.apply(experiment)?;
     let experiment = &*experiment;
     let dir = args
@@ -240,7 +241,7 @@ pub fn run(
             first.start_seed
         );
     }
-    Ok((dir, done.records))
+    Ok((dir, done.records, done.lock))
 }
 
 /// What an experiment's summaries hold: a row per map, group and team size, and the spread over the
