@@ -41,19 +41,23 @@ enum Command {
     Serve(commands::serve::Args),
 }
 
-/// Lets a closed pipe end the process quietly, as it does any Unix filter: `swarmex maps show --full
-/// FILE | head` stops when `head` has what it wants, with no error. Rust ignores SIGPIPE, which would
-/// turn every later write to standard output into a panic.
-fn quiet_on_closed_pipes() {
+/// Sets the two signals a file write can raise. A closed pipe ends the process quietly, as it does any
+/// Unix filter: `swarmex maps show --full FILE | head` stops when `head` has what it wants, with no
+/// error (Rust ignores SIGPIPE, which would turn every later write to standard output into a panic).
+/// A file-size limit (`ulimit -f`) is ignored, so that a write past it fails with EFBIG: the error is
+/// reported, temporary files are removed, and the results folder stays resumable, where the signal
+/// would kill the process mid-write.
+fn set_write_signals() {
     #[cfg(unix)]
-    // SAFETY: setting a signal's disposition to the default before any thread is started.
+    // SAFETY: setting signals' dispositions before any thread is started.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
 }
 
 fn main() -> ExitCode {
-    quiet_on_closed_pipes();
+    set_write_signals();
     let _crash_points = swarmex_lab::crash::setup();
     let command = input::describe_option_flags(Cli::command());
     let cli = Cli::from_arg_matches(&command.get_matches()).unwrap_or_else(|e| e.exit());

@@ -331,3 +331,29 @@ fn a_second_sweep_into_a_held_folder_is_refused_until_the_first_dies() {
     let again = swarmex(&sweep_args(&file, out_s));
     assert!(again.status.success(), "{}", stderr(&again));
 }
+
+/// Under a file-size limit (`ulimit -f`) a write past it is an error the sweep reports (exit 1), not a
+/// signal that kills it mid-write: no temporary file is left, and the folder resumes to the end.
+#[cfg(unix)]
+#[test]
+fn a_file_size_limit_is_an_error_that_leaves_no_temporaries() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = experiment(tmp.path());
+    let out = tmp.path().join("limited");
+    let script = format!(
+        "ulimit -f 16; exec '{}' sweep '{file}' --out '{}' --threads 2",
+        env!("CARGO_BIN_EXE_swarmex"),
+        out.display()
+    );
+    let limited = Command::new("sh").args(["-c", &script]).output().unwrap();
+    assert_eq!(limited.status.code(), Some(1), "{}", stderr(&limited));
+    assert!(stderr(&limited).contains("File too large"), "{}", stderr(&limited));
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
+    let again = swarmex(&sweep_args(&file, out.to_str().unwrap()));
+    assert!(again.status.success(), "{}", stderr(&again));
+}
