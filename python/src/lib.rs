@@ -6,6 +6,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyModule;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use swarmex_dt::Dist;
 use swarmex_grid::{Grid, Knowledge, Terrain, NEIGHBOURS};
@@ -132,6 +133,7 @@ fn truth_of(array: &PyReadonlyArray2<'_, u8>) -> PyResult<Grid<Terrain>> {
 #[pyfunction]
 #[pyo3(signature = (pairs, env=None, map=None, cells=None))]
 fn run_json(
+    py: Python<'_>,
     pairs: Vec<(String, String)>,
     env: Option<&str>,
     map: Option<&str>,
@@ -143,7 +145,15 @@ fn run_json(
     let (width, height) = (truth.width(), truth.height());
     let mut sim = Simulation::from_settings(truth, &settings).map_err(value_error)?;
     let mut trace = RunTrace::new(Keep::default());
-    sim.run_observed(|w| trace.note(w));
+    trace.note(sim.world());
+    while sim.end().is_none() {
+        sim.step();
+        trace.note(sim.world());
+        // Ctrl-C stops a long run within a few steps.
+        if sim.world().steps % 64 == 0 {
+            py.check_signals()?;
+        }
+    }
     let report = sim.report();
     let doc = RunDocument {
         report: &report,
@@ -223,22 +233,43 @@ fn sweep_rows(
     };
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let done = py
-        .detach(|| {
-            swarmex_lab::sweep::run(
-                &experiment,
-                Path::new(base),
-                &dir,
-                None,
-                threads,
-                |_, _| {},
-                || {},
-            )
+    // The sweep runs on a thread of its own while this one looks for signals (Ctrl-C) every 50 ms: a
+    // signal stops it (the runs under way finish and are kept, so the folder resumes) and is raised.
+    let stop = AtomicBool::new(false);
+    let mut raised: Option<PyErr> = None;
+    let outcome = py.detach(|| {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| {
+                swarmex_lab::sweep::run(
+                    &experiment,
+                    Path::new(base),
+                    &dir,
+                    None,
+                    threads,
+                    |_, _| {},
+                    || {},
+                    &stop,
+                )
+            });
+            while !worker.is_finished() {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                if raised.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        stop.store(true, Ordering::Relaxed);
+                        raised = Some(e);
+                    }
+                }
+            }
+            worker.join().expect("the sweep does not panic")
         })
-        .map_err(|e| match e {
-            swarmex_lab::sweep::SweepError::Map(e) => load_error(e),
-            other => value_error(other),
-        })?;
+    });
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    let done = outcome.map_err(|e| match e {
+        swarmex_lab::sweep::SweepError::Map(e) => load_error(e),
+        other => value_error(other),
+    })?;
     swarmex_lab::store::write_summaries(&dir, &experiment, &done.records).map_err(value_error)?;
     Ok(dir.display().to_string())
 }
@@ -370,11 +401,14 @@ impl Sim {
 
     /// Steps to the end without returning to Python between steps (the benchmark's baseline); returns
     /// the steps taken.
-    fn run_native(&mut self) -> u64 {
+    fn run_native(&mut self, py: Python<'_>) -> PyResult<u64> {
         while self.sim.end().is_none() {
             self.sim.step();
+            if self.sim.world().steps % 1024 == 0 {
+                py.check_signals()?;
+            }
         }
-        self.sim.world().steps
+        Ok(self.sim.world().steps)
     }
 
     /// Whether the run has ended.

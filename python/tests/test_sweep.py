@@ -53,3 +53,31 @@ def test_bad_experiments_raise(tmp_path):
         swarmex.sweep({**EXPERIMENT, "trials": "many"}, out=tmp_path / "x")
     with pytest.raises(ValueError, match="strategies"):
         swarmex.sweep({**EXPERIMENT, "strategies": ["nobody"]}, out=tmp_path / "y")
+
+
+def test_ctrl_c_stops_a_sweep_soon_and_keeps_its_rows(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "interrupted"
+    script = (
+        "import swarmex\n"
+        "swarmex.sweep({'name': 'long', 'maps': ['random'], 'robots': list(range(1, 11)),"
+        f" 'trials': 200}}, threads=2, out={str(out)!r})\n"
+    )
+    child = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while not (out / "runs.csv").exists() or len((out / "runs.csv").read_text().splitlines()) < 20:
+        assert time.time() < deadline and child.poll() is None, "the sweep never got going"
+        time.sleep(0.05)
+    child.send_signal(signal.SIGINT)
+    sent = time.time()
+    _, err = child.communicate(timeout=30)
+    assert time.time() - sent < 3, "it did not stop within a few seconds"
+    assert child.returncode != 0 and "KeyboardInterrupt" in err, err
+    rows = (out / "runs.csv").read_text().splitlines()
+    assert 20 <= len(rows) - 1 < 2000, len(rows)
+    # The rows kept are whole rows: the folder resumes from them.
+    assert all(len(r.split(",")) == len(rows[0].split(",")) for r in rows)

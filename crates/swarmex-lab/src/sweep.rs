@@ -11,6 +11,7 @@ use crate::{Experiment, RunSpec};
 use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 use swarmex_sim::StageTimes;
@@ -28,6 +29,12 @@ pub enum SweepError {
     /// A run cannot start.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// The caller asked it to stop: the runs finished so far are in the folder, which resumes.
+    #[error("interrupted after {ran} runs; the folder keeps them and resumes")]
+    Interrupted {
+        /// The runs finished (and recorded) before it stopped.
+        ran: usize,
+    },
 }
 
 /// What a sweep ran and found.
@@ -69,7 +76,8 @@ pub fn load_maps(
 
 /// Runs what `experiment` (or shard `k` of `n`) still lacks in the results folder `dir` on `threads`
 /// threads, map files relative to `base`; `started(total, existing)` is told the run set before any
-/// run, `one_done()` after each. Rewrites `runs.csv` sorted at the end.
+/// run, `one_done()` after each. Rewrites `runs.csv` sorted at the end. Once `stop` is set, no run
+/// starts and the runs under way finish and are recorded: then it returns [`SweepError::Interrupted`].
 pub fn run(
     experiment: &Experiment,
     base: &Path,
@@ -78,6 +86,7 @@ pub fn run(
     threads: usize,
     started: impl FnOnce(usize, usize),
     one_done: impl Fn() + Sync,
+    stop: &AtomicBool,
 ) -> Result<SweepOutcome, SweepError> {
     let (maps, index) = load_maps(experiment, base)?;
     let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
@@ -116,7 +125,7 @@ pub fn run(
             }
             fresh.lock().expect("no panics").push(record);
             one_done();
-            true
+            !stop.load(Ordering::Relaxed)
         },
     );
     let seconds = clock.elapsed().as_secs_f64();
@@ -124,8 +133,12 @@ pub fn run(
     if let Some(e) = failure.into_inner().expect("no panics") {
         return Err(e.into());
     }
+    let fresh = fresh.into_inner().expect("no panics");
+    if stop.load(Ordering::Relaxed) && fresh.len() < runs.len() {
+        return Err(SweepError::Interrupted { ran: fresh.len() });
+    }
     let mut records = existing;
-    records.extend(fresh.into_inner().expect("no panics"));
+    records.extend(fresh);
     store::write_sorted(dir, experiment, &records)?;
     let lock = store.into_inner().expect("no panics").into_lock();
     Ok(SweepOutcome {

@@ -47,7 +47,8 @@ pub fn run(args: Args) -> Result<()> {
             .map(PathBuf::from)
             .unwrap_or_default(),
     };
-    let (dir, records, _lock) = study::run(&mut experiment, &base, Some(&args.experiment), &args.run)?;
+    let (dir, records, _lock) =
+        study::run(&mut experiment, &base, Some(&args.experiment), &args.run)?;
     let summaries = study::write_outputs(&dir, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
     println!("\nwritten to {}: {}", dir.display(), study::outputs(&dir)?);

@@ -324,8 +324,14 @@ fn a_second_sweep_into_a_held_folder_is_refused_until_the_first_dies() {
     let second = swarmex(&sweep_args(&file, out_s));
     assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
     let message = stderr(&second);
-    assert!(message.contains(out_s) && message.contains("is in use"), "{message}");
-    assert!(message.contains(&format!("process {}", first.id())), "{message}");
+    assert!(
+        message.contains(out_s) && message.contains("is in use"),
+        "{message}"
+    );
+    assert!(
+        message.contains(&format!("process {}", first.id())),
+        "{message}"
+    );
     first.kill().unwrap();
     first.wait().unwrap();
     let again = swarmex(&sweep_args(&file, out_s));
@@ -347,7 +353,11 @@ fn a_file_size_limit_is_an_error_that_leaves_no_temporaries() {
     );
     let limited = Command::new("sh").args(["-c", &script]).output().unwrap();
     assert_eq!(limited.status.code(), Some(1), "{}", stderr(&limited));
-    assert!(stderr(&limited).contains("File too large"), "{}", stderr(&limited));
+    assert!(
+        stderr(&limited).contains("File too large"),
+        "{}",
+        stderr(&limited)
+    );
     let left: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -247,7 +247,17 @@ fn seeds_are_stable() {
 #[test]
 fn a_name_is_one_folder_name() {
     let named = |name: &str| Experiment::from_toml(&format!("name = {name:?}\nmaps = ['empty']"));
-    for bad in ["../../escape", "/tmp/x", "..", ".", "a/b", "a\\b", "", "tab\there", "nl\n"] {
+    for bad in [
+        "../../escape",
+        "/tmp/x",
+        "..",
+        ".",
+        "a/b",
+        "a\\b",
+        "",
+        "tab\there",
+        "nl\n",
+    ] {
         let e = named(bad).map(|_| ()).unwrap_err().to_string();
         assert!(e.contains("one folder name"), "{bad:?}: {e}");
     }

@@ -12,11 +12,12 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 use swarmex_lab::families::{self, Family, SpreadRow};
-use swarmex_lab::sweep::{self, SweepError};
 use swarmex_lab::store::FolderLock;
+use swarmex_lab::sweep::{self, SweepError};
 use swarmex_lab::{Experiment, RunRecord, StoreError, SummaryRow};
 
 /// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
@@ -200,6 +201,7 @@ pub fn run(
                 p.one_done();
             }
         },
+        &AtomicBool::new(false),
     );
     if let Some(p) = progress.get() {
         p.finish();
@@ -212,6 +214,7 @@ pub fn run(
         },
         SweepError::Store(e) => store_error(e),
         SweepError::Run(e) => bad(e),
+        e @ SweepError::Interrupted { .. } => anyhow::Error::new(e),
     })?;
     if done.ran > 0 {
         eprintln!(
