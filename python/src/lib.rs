@@ -150,7 +150,7 @@ fn run_json(
         sim.step();
         trace.note(sim.world());
         // Ctrl-C stops a long run within a few steps.
-        if sim.world().steps % 64 == 0 {
+        if sim.world().steps.is_multiple_of(64) {
             py.check_signals()?;
         }
     }
@@ -240,16 +240,12 @@ fn sweep_rows(
     let outcome = py.detach(|| {
         std::thread::scope(|scope| {
             let worker = scope.spawn(|| {
-                swarmex_lab::sweep::run(
-                    &experiment,
-                    Path::new(base),
-                    &dir,
-                    None,
+                let plan = swarmex_lab::sweep::SweepPlan {
+                    shard: None,
                     threads,
-                    |_, _| {},
-                    || {},
-                    &stop,
-                )
+                    stop: &stop,
+                };
+                swarmex_lab::sweep::run(&experiment, Path::new(base), &dir, plan, |_, _| {}, || {})
             });
             while !worker.is_finished() {
                 std::thread::sleep(std::time::Duration::from_millis(50));
@@ -404,7 +400,7 @@ impl Sim {
     fn run_native(&mut self, py: Python<'_>) -> PyResult<u64> {
         while self.sim.end().is_none() {
             self.sim.step();
-            if self.sim.world().steps % 1024 == 0 {
+            if self.sim.world().steps.is_multiple_of(1024) {
                 py.check_signals()?;
             }
         }

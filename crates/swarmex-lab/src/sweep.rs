@@ -74,20 +74,34 @@ pub fn load_maps(
     Ok((maps, index))
 }
 
-/// Runs what `experiment` (or shard `k` of `n`) still lacks in the results folder `dir` on `threads`
-/// threads, map files relative to `base`; `started(total, existing)` is told the run set before any
-/// run, `one_done()` after each. Rewrites `runs.csv` sorted at the end. Once `stop` is set, no run
-/// starts and the runs under way finish and are recorded: then it returns [`SweepError::Interrupted`].
+/// Which part of an experiment's run set a sweep runs, on how many threads, and when it stops.
+#[derive(Clone, Copy, Debug)]
+pub struct SweepPlan<'a> {
+    /// Shard `k` of `n` (from 1), or the whole run set.
+    pub shard: Option<(usize, usize)>,
+    /// Worker threads (at least 1).
+    pub threads: usize,
+    /// Once set, no run starts and the runs under way finish and are recorded; the sweep then returns
+    /// [`SweepError::Interrupted`].
+    pub stop: &'a AtomicBool,
+}
+
+/// Runs what `experiment` (or the plan's shard) still lacks in the results folder `dir`, map files
+/// relative to `base`; `started(total, existing)` is told the run set before any run, `one_done()`
+/// after each. Rewrites `runs.csv` sorted at the end.
 pub fn run(
     experiment: &Experiment,
     base: &Path,
     dir: &Path,
-    shard: Option<(usize, usize)>,
-    threads: usize,
+    plan: SweepPlan<'_>,
     started: impl FnOnce(usize, usize),
     one_done: impl Fn() + Sync,
-    stop: &AtomicBool,
 ) -> Result<SweepOutcome, SweepError> {
+    let SweepPlan {
+        shard,
+        threads,
+        stop,
+    } = plan;
     let (maps, index) = load_maps(experiment, base)?;
     let map_of = |spec: &RunSpec| index[&map_key(&spec.config)];
     let (store, existing) = Store::open(dir, experiment)?;

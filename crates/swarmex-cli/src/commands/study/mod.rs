@@ -17,6 +17,7 @@ use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
 use swarmex_lab::families::{self, Family, SpreadRow};
 use swarmex_lab::store::FolderLock;
+use swarmex_lab::sweep::SweepPlan;
 use swarmex_lab::sweep::{self, SweepError};
 use swarmex_lab::{Experiment, RunRecord, StoreError, SummaryRow};
 
@@ -189,20 +190,17 @@ pub fn run(
         );
         let _ = progress.set(Progress::new(&experiment.name, total - existing));
     };
-    let outcome = sweep::run(
-        experiment,
-        base,
-        &dir,
-        args.shard,
+    let stop = AtomicBool::new(false);
+    let plan = SweepPlan {
+        shard: args.shard,
         threads,
-        announce,
-        || {
-            if let Some(p) = progress.get() {
-                p.one_done();
-            }
-        },
-        &AtomicBool::new(false),
-    );
+        stop: &stop,
+    };
+    let outcome = sweep::run(experiment, base, &dir, plan, announce, || {
+        if let Some(p) = progress.get() {
+            p.one_done();
+        }
+    });
     if let Some(p) = progress.get() {
         p.finish();
     }
