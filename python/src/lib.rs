@@ -524,6 +524,7 @@ impl Sim {
 /// The native half of the `swarmex` package.
 #[pymodule]
 fn _swarmex(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(run_json, m)?)?;
     m.add_function(wrap_pyfunction!(load_map_cells, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_rows, m)?)?;

@@ -24,7 +24,10 @@ import numpy as np
 from . import _swarmex
 from .errors import SwarmexError, SwarmexFileNotFoundError, SwarmexValueError
 
+__version__ = _swarmex.__version__
+
 __all__ = [
+    "__version__",
     "UNKNOWN",
     "FREE",
     "OBSTACLE",

@@ -15,7 +15,12 @@ from __future__ import annotations
 
 from typing import Any, Dict, Optional
 
-import gymnasium as gym
+try:
+    import gymnasium as gym
+except ImportError as e:  # pragma: no cover - what a user without the extra sees
+    raise ImportError(
+        "swarmex.gym needs gymnasium: pip install gymnasium (or swarmex's extra: pip install './python[gym]')"
+    ) from e
 import numpy as np
 
 from ._team import TeamRun, window

@@ -13,9 +13,16 @@ from __future__ import annotations
 import functools
 from typing import Any, Dict, Optional
 
-import gymnasium as gym
 import numpy as np
-from pettingzoo import ParallelEnv
+
+try:
+    import gymnasium as gym
+    from pettingzoo import ParallelEnv
+except ImportError as e:  # pragma: no cover - what a user without the extra sees
+    raise ImportError(
+        "swarmex.pettingzoo needs pettingzoo and gymnasium: pip install pettingzoo gymnasium "
+        "(or swarmex's extra: pip install './python[pettingzoo]')"
+    ) from e
 
 from ._team import TeamRun, window
 

@@ -50,3 +50,25 @@ def test_missing_and_bad_maps_raise(tmp_path):
         swarmex.Simulation(str(tmp_path / "none.map"))
     with pytest.raises(ValueError, match="maze"):
         swarmex.Simulation("mazes")
+
+
+def test_the_version_is_the_packages(cli):
+    code, out, _ = cli("--version")
+    assert code == 0 and out.split() == ["swarmex", swarmex.__version__]
+
+
+def test_the_environments_without_their_libraries_say_what_to_install(tmp_path):
+    import subprocess
+    import sys
+
+    # A gymnasium that cannot be imported, ahead of the real one on the path.
+    (tmp_path / "gymnasium").mkdir()
+    (tmp_path / "gymnasium" / "__init__.py").write_text("raise ImportError('no gymnasium here')\n")
+    for module, needs in [("swarmex.gym", "pip install gymnasium"), ("swarmex.pettingzoo", "pip install pettingzoo")]:
+        run = subprocess.run(
+            [sys.executable, "-c", f"import {module}"],
+            env={"PYTHONPATH": str(tmp_path)},
+            capture_output=True,
+            text=True,
+        )
+        assert run.returncode != 0 and needs in run.stderr, run.stderr
