@@ -8,13 +8,24 @@ from typing import Any, List, Optional, Tuple
 import numpy as np
 
 from . import OBSTACLE, Simulation
+from .errors import SwarmexValueError
+
+
+def _whole(name: str, value: Any, least: int) -> None:
+    """Refuses a value that is not a whole number of at least ``least``, naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
+        raise SwarmexValueError(f"{name} = {value!r}: expected a whole number, at least {least}")
 
 
 class TeamRun:
     """A team's run stepped by moves (0 stays, 1 to 8 the neighbours), with the map's size known before
     the first reset."""
 
-    def __init__(self, map: Any, robots: int, max_steps: int, options: dict) -> None:
+    def __init__(self, map: Any, robots: int, max_steps: int, options: dict, view: Optional[int] = None) -> None:
+        _whole("max_steps", max_steps, 1)
+        _whole("robots", robots, 1)
+        if view is not None:
+            _whole("view", view, 0)
         self.map, self.robots, self.max_steps, self.options = map, robots, max_steps, options
         probe = Simulation(map, robots=robots, seed=0, _actions=True, **options)
         self.height, self.width = probe.truth.shape

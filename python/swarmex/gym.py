@@ -43,7 +43,7 @@ class ExplorationEnv(gym.Env):
         **options: Any,
     ) -> None:
         super().__init__()
-        self._team = TeamRun(map, robots, max_steps, options)
+        self._team = TeamRun(map, robots, max_steps, options, view)
         self._robots, self._view = robots, view
         self._known_reward, self._energy_cost = known_reward, energy_cost
         if robots == 1:

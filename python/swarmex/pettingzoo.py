@@ -42,7 +42,7 @@ class ParallelExplorationEnv(ParallelEnv):
         max_steps: int = 2000,
         **options: Any,
     ) -> None:
-        self._team = TeamRun(map, robots, max_steps, options)
+        self._team = TeamRun(map, robots, max_steps, options, view)
         self._robots, self._view = robots, view
         self._known_reward, self._energy_cost = known_reward, energy_cost
         self.possible_agents = [f"robot_{i}" for i in range(robots)]

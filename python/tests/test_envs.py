@@ -1,6 +1,7 @@
 """The learning environments pass their libraries' checkers and move by swarmex's rules."""
 
 import numpy as np
+import pytest
 from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test
 
@@ -61,3 +62,18 @@ def test_the_examples_run(root, tmp_path):
         capture_output=True, text=True, check=True,
     ).stdout
     assert "3 robots: time efficiency" in out and chart.stat().st_size > 1000
+
+
+def test_bad_sizes_are_refused_with_their_names():
+    from swarmex.gym import ExplorationEnv
+    from swarmex.pettingzoo import ParallelExplorationEnv
+
+    for env in (ExplorationEnv, ParallelExplorationEnv):
+        for kwargs, needle in [
+            ({"max_steps": 0}, "max_steps = 0"),
+            ({"max_steps": -3}, "max_steps = -3"),
+            ({"view": -1}, "view = -1"),
+            ({"robots": 0}, "robots = 0"),
+        ]:
+            with pytest.raises(swarmex.SwarmexValueError, match=needle):
+                env(**kwargs)

@@ -30,6 +30,21 @@ pub fn read_text(path: &Path, what: &str) -> Result<String> {
         .map_err(|e| bad(format!("cannot read {what} {}: {e}", path.display())))
 }
 
+/// The fields of an experiment file that TOML `text` has at its top level (`maps`, `trials`,
+/// `strategies`, `[config]`), named as a message names them, or `None` when it has none.
+fn experiment_fields(text: &str) -> Option<String> {
+    let table: toml::Table = toml::from_str(text).ok()?;
+    let found: Vec<String> = ["maps", "trials", "strategies", "config"]
+        .iter()
+        .filter(|f| table.contains_key(**f))
+        .map(|f| match *f {
+            "config" => "[config]".to_string(),
+            other => format!("`{other}`"),
+        })
+        .collect();
+    (!found.is_empty()).then(|| found.join(", "))
+}
+
 /// Configuration options shared by every command that simulates or plans.
 #[derive(clap::Args, Debug, Default)]
 pub struct ConfigArgs {
@@ -47,8 +62,16 @@ impl ConfigArgs {
         let mut config = match &self.config {
             Some(path) => {
                 let text = read_text(path, "config file")?;
-                Config::from_toml(&text)
-                    .map_err(|e| bad(format!("config file {}: {e}", path.display())))?
+                Config::from_toml(&text).map_err(|e| match experiment_fields(&text) {
+                    Some(fields) => bad(format!(
+                        "config file {}: it is an experiment file (it has {fields}): run it with \
+                         `swarmex sweep {}`; --config takes the options of one run (see the \
+                         README's Configuration)",
+                        path.display(),
+                        path.display()
+                    )),
+                    None => bad(format!("config file {}: {e}", path.display())),
+                })?
             }
             None => Config::default(),
         };

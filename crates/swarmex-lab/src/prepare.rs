@@ -30,10 +30,13 @@ pub enum PrepareError {
         error: ConfigError,
     },
     /// The simulation cannot start (the robots cannot be placed).
-    #[error("map {map}: {error}")]
+    #[error("map {map}{resampled}: {error}")]
     Start {
         /// The map's name.
         map: String,
+        /// The map's size after resampling, when it was (` (3 x 3 cells after downsample 16)`), else
+        /// nothing.
+        resampled: String,
         /// Why.
         error: SimError,
     },
@@ -87,7 +90,15 @@ pub struct PreparedRun {
 /// configuration on it and builds the simulation.
 pub fn prepare(config: &Config, base: &Path) -> Result<PreparedRun, PrepareError> {
     let loaded = load_map(config, base)?;
-    let sim = simulation(config, loaded.truth, loaded.map.resolution)?;
+    let (width, height, factor) = (loaded.truth.width(), loaded.truth.height(), loaded.factor);
+    let sim = simulation(config, loaded.truth, loaded.map.resolution).map_err(|e| match e {
+        PrepareError::Start { map, error, .. } if factor > 1 => PrepareError::Start {
+            map,
+            resampled: format!(" ({width} x {height} cells after downsample {factor})"),
+            error,
+        },
+        other => other,
+    })?;
     Ok(PreparedRun {
         sim,
         map: loaded.map,
@@ -106,6 +117,7 @@ pub fn simulation(
     let settings = settings(config, &truth, resolution)?;
     Simulation::from_settings(truth, &settings).map_err(|error| PrepareError::Start {
         map: config.map.clone(),
+        resampled: String::new(),
         error,
     })
 }

@@ -1017,3 +1017,66 @@ fn the_example_partial_map_is_what_its_recorded_command_writes() {
         );
     }
 }
+
+/// What a user wrote wrong is said in a user's words, not serde's or Rust's.
+#[test]
+fn messages_speak_of_what_to_write_not_of_rust_types() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    rejects(
+        &["run", "--robots", "-3"],
+        "robots = -3: expected a whole number, at least 1",
+    );
+    rejects(
+        &["run", "--robots", "2.5"],
+        "expected a whole number, at least 1",
+    );
+    rejects(
+        &["run", "--set", "seed=-1"],
+        "seed = -1: expected a whole number, 0 or more",
+    );
+    rejects(
+        &["run", "--set", "move_cost=x"],
+        "move_cost = x: expected a finite number >= 0",
+    );
+    rejects(
+        &["run", "--set", "congestion=3"],
+        "congestion = 3: expected true or false",
+    );
+    let experiment = write(
+        d,
+        "x.toml",
+        "name = \"x\"\nmaps = [\"empty\"]\nrobots = [-1]\n",
+    );
+    rejects(
+        &["sweep", &experiment],
+        "robots: expected a team size (a whole number, at least 1) or a list of team sizes",
+    );
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let paper = root.join("experiments/paper.toml");
+    rejects(
+        &["run", "--config", paper.to_str().unwrap()],
+        "it is an experiment file (it has `maps`",
+    );
+    let maze = root.join("maps/real/maze-32-32-2.map");
+    rejects(
+        &[
+            "run",
+            "--map",
+            maze.to_str().unwrap(),
+            "--downsample",
+            "1000",
+        ],
+        "(1 x 1 cells after downsample 1000): the map has no free cell",
+    );
+    for out in [
+        swarmex(&["run", "--robots", "-3"]),
+        swarmex(&["sweep", &experiment]),
+    ] {
+        let text = crate::common::stderr(&out);
+        assert!(
+            !text.contains("usize") && !text.contains("untagged enum"),
+            "{text}"
+        );
+    }
+}

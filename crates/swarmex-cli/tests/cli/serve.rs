@@ -341,6 +341,23 @@ fn bad_requests_get_a_4xx_with_the_message() {
         400,
         "unknown key \"sensor_rnage\" (did you mean \"sensor_range\"?)",
     );
+    // A route asked with a method it does not take answers JSON too.
+    refused(
+        "GET",
+        "/api/runs",
+        "",
+        405,
+        "GET /api/runs: this route takes other methods",
+    );
+    refused("PUT", "/api/options", "", 405, "PUT /api/options");
+    // The server's own cap on cells is its limit, which max_cells cannot raise.
+    refused(
+        "POST",
+        "/api/runs",
+        r#"{"env": "random?width=4000&height=4000", "options": {"max_cells": 100000000}}"#,
+        413,
+        "this server takes at most",
+    );
     refused(
         "POST",
         "/api/runs",

@@ -38,9 +38,16 @@ impl File {
             "strategies",
             "config",
         ];
+        // serde names the type it wanted; a user wants to hear what to write.
+        let plain = |message: String| {
+            message.replace(
+                "data did not match any variant of untagged enum OneOrMany",
+                "robots: expected a team size (a whole number, at least 1) or a list of team sizes",
+            )
+        };
         toml::from_str(text).map_err(|e| match swarmex_sim::config::toml_error(&e, &FIELDS) {
-            ConfigError::Toml(message) => ExperimentError::Toml(message),
-            other => ExperimentError::Toml(other.to_string()),
+            ConfigError::Toml(message) => ExperimentError::Toml(plain(message)),
+            other => ExperimentError::Toml(plain(other.to_string())),
         })
     }
 

@@ -213,6 +213,31 @@ pub fn toml_error(e: &toml::de::Error, keys: &[&str]) -> ConfigError {
     }
 }
 
+/// A value's error in a user's words: what serde says of Rust's types (`invalid value: integer `-3`,
+/// expected usize`) becomes what the key takes (`expected a whole number, at least 1`).
+fn plain_words(option: &OptionSpec, message: &str) -> String {
+    const RUST_TYPES: [&str; 6] = ["usize", "u64", "u32", "u8", "f64", "a boolean"];
+    let names_a_type = message
+        .rsplit_once("expected ")
+        .is_some_and(|(_, wanted)| RUST_TYPES.contains(&wanted.trim()));
+    if !names_a_type {
+        return message.to_string();
+    }
+    let what = match option.kind {
+        Kind::Whole => "a whole number",
+        Kind::Number => "a number",
+        Kind::Flag => "true or false",
+        _ => return message.to_string(),
+    };
+    match (option.expected(), option.kind) {
+        // The range's words name the kind (`a finite number >= 0`) or only the bound (`at least 1`).
+        (Some(range), _) if range.starts_with("a ") => format!("expected {range}"),
+        (Some(range), _) => format!("expected {what}, {range}"),
+        (None, Kind::Whole) => format!("expected {what}, 0 or more"),
+        (None, _) => format!("expected {what}"),
+    }
+}
+
 /// The line (from 1) where `key` is set in TOML `text`, or 1 when it cannot be told.
 fn line_of(text: &str, key: &str) -> usize {
     text.lines()
@@ -263,7 +288,7 @@ impl Config {
         let option = option(key).ok_or_else(|| ConfigError::UnknownKey { key: key.into() })?;
         let mut updated = self.clone();
         (option.field.set)(&mut updated, value).map_err(|e| {
-            let message = e.message().trim().to_string();
+            let message = plain_words(option, e.message().trim());
             // The names of a choice: suggest the closest to a mistyped one.
             let hint = match option.kind {
                 Kind::Choice(names) if message.starts_with("unknown variant") => {

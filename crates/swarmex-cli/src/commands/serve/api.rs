@@ -50,6 +50,17 @@ pub fn router(state: Shared) -> Router {
         .route("/api/runs/{id}/report", get(report))
         .route("/api/runs/{id}/gif", get(gif))
         .route("/api/runs/{id}/explain/{robot}", get(explain))
+        .method_not_allowed_fallback(
+            |method: axum::http::Method, uri: axum::http::Uri| async move {
+                Refusal {
+                    status: 405,
+                    message: format!(
+                        "{method} {}: this route takes other methods (the Allow header names them)",
+                        uri.path()
+                    ),
+                }
+            },
+        )
         .fallback(|| async {
             Refusal {
                 status: 404,

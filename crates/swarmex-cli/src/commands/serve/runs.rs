@@ -241,7 +241,30 @@ impl Registry {
     fn read(&self, config: &Config) -> Result<(Grid<Terrain>, Option<f64>), Refusal> {
         let mut reading = config.clone();
         reading.reading.max_cells = reading.reading.max_cells.min(self.limits.cells as u64);
-        let loaded = swarmex_lab::load_map(&reading, Path::new("")).map_err(|e| refuse(400, e))?;
+        let capped = reading.reading.max_cells < config.reading.max_cells;
+        let loaded = swarmex_lab::load_map(&reading, Path::new("")).map_err(|e| {
+            let message = e.to_string();
+            // Where the server's own cap refused it, max_cells cannot raise it.
+            match capped && message.contains("max_cells") {
+                true => refuse(
+                    413,
+                    message
+                        .replace("(raise it with max_cells)", "(this server's limit)")
+                        .replace(
+                            &format!("max_cells = {}", self.limits.cells),
+                            &format!("this server's limit of {} cells", self.limits.cells),
+                        )
+                        .replace(
+                            "; raise max_cells for a larger map",
+                            &format!(
+                                "; this server takes maps of at most {} cells",
+                                self.limits.cells
+                            ),
+                        ),
+                ),
+                false => refuse(400, message),
+            }
+        })?;
         Ok((loaded.truth, loaded.map.resolution))
     }
 
