@@ -133,9 +133,20 @@ fn show(args: ShowArgs) -> Result<()> {
     if args.full || w <= 100 {
         print!("{}", ascii::to_string(&map.cells));
     } else {
-        let k = w.div_ceil(100);
-        println!("preview, one character per {k} x {k} cells ('#' where any is an obstacle):");
-        print!("{}", ascii::to_string(&map.downsample(k).cells));
+        // The preview shows the part the map knows, as the picture does (unless --no-crop).
+        let known = Map::new(within(&map.cells, extent));
+        let k = extent.width.div_ceil(100);
+        let part = match (extent.width, extent.height) == (w, h) {
+            true => String::new(),
+            false => format!(
+                " of the known part, {} x {} cells from ({}, {})",
+                extent.width, extent.height, extent.x, extent.y
+            ),
+        };
+        println!(
+            "preview{part}, one character per {k} x {k} cells ('#' where any is an obstacle):"
+        );
+        print!("{}", ascii::to_string(&known.downsample(k).cells));
     }
     if let Some(path) = &args.png {
         write_atomic(path, &picture(map, extent, px as usize))?;
@@ -238,4 +249,13 @@ fn convert(args: ConvertArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The cells of `grid` inside `extent`, as a grid of their own.
+pub fn within<T: Clone>(grid: &Grid<T>, extent: Extent) -> Grid<T> {
+    let cells = (extent.y..extent.y + extent.height)
+        .flat_map(|y| (extent.x..extent.x + extent.width).map(move |x| (x, y)))
+        .map(|(x, y)| grid[grid.index(x, y)].clone())
+        .collect();
+    Grid::from_vec(extent.width, extent.height, cells).expect("the extent lies within the grid")
 }

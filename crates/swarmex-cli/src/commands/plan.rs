@@ -11,7 +11,7 @@ use swarmex_sim::snapshot::Snapshot;
 #[derive(clap::Args)]
 pub struct Args {
     /// The snapshot: {"rows": ["#####", "#.?.#", ...], "robots": [[x, y], ...]} with '#' obstacle,
-    /// '.' known free, '?' unknown.
+    /// '.' known free, '?' unknown; `-` reads it from standard input.
     #[arg(
         value_name = "SNAPSHOT.json",
         required_unless_present = "map",
@@ -60,7 +60,15 @@ pub fn run(args: Args) -> Result<()> {
     apply_flag(&mut config, "kernel", "kernel", args.kernel)?;
     let (known, positions, resolution) = match &args.snapshot {
         Some(path) => {
-            let text = read_text(path, "snapshot")?;
+            let text = if path.as_os_str() == "-" {
+                let mut text = String::new();
+                std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).map_err(|e| {
+                    bad(format!("cannot read the snapshot from standard input: {e}"))
+                })?;
+                text
+            } else {
+                read_text(path, "snapshot")?
+            };
             let snapshot: Snapshot = serde_json::from_str(&text)
                 .map_err(|e| bad(format!("snapshot {}: {e}", path.display())))?;
             let (known, positions) = snapshot

@@ -5,7 +5,7 @@ use crate::output::{check_writable, write_atomic, write_png};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use swarmex_grid::{Grid, Knowledge};
+use swarmex_grid::Knowledge;
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_lab::prepare::PreparedRun;
 use swarmex_lab::trace::{Keep, RunTrace};
@@ -207,8 +207,8 @@ fn draw_trajectories(
         .map(|t| t.iter().map(|&i| cut(i)).collect())
         .collect();
     let mut img = swarmex_render::trajectories(
-        &within(&world.truth, extent),
-        &within(&world.known, extent),
+        &super::maps::within(&world.truth, extent),
+        &super::maps::within(&world.known, extent),
         &trails,
         px,
     );
@@ -313,13 +313,4 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
             robot.energy
         );
     }
-}
-
-/// The cells of `grid` inside `extent`, as a grid of their own.
-fn within<T: Clone>(grid: &Grid<T>, extent: Extent) -> Grid<T> {
-    let cells = (extent.y..extent.y + extent.height)
-        .flat_map(|y| (extent.x..extent.x + extent.width).map(move |x| (x, y)))
-        .map(|(x, y)| grid[grid.index(x, y)].clone())
-        .collect();
-    Grid::from_vec(extent.width, extent.height, cells).expect("the extent lies within the grid")
 }

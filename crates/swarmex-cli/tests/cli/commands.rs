@@ -161,6 +161,20 @@ fn plan_prints_targets_and_next_steps() {
             {"target": [9, 1], "next": [8, 1], "fallback": false}
         ]})
     );
+    // `-` reads the snapshot from standard input, with the same answer.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_swarmex"))
+        .args(["plan", "-"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::io::Write::write_all(
+        &mut child.stdin.take().unwrap(),
+        std::fs::read(&snap).unwrap().as_slice(),
+    )
+    .unwrap();
+    let piped = child.wait_with_output().unwrap();
+    assert_eq!(stdout(&piped), stdout(&out));
     // A robot with nothing of its own: energy stays, time moves.
     let snap = write(
         dir.path(),

@@ -271,3 +271,28 @@ fn sweeps_take_map_files_and_sweep_their_resampling() {
         "cannot read map file",
     );
 }
+
+/// A large map that is mostly unknown (a scan's YAML) is previewed by its known part, as its picture is
+/// drawn, not as a field of `?`.
+#[test]
+fn show_previews_the_known_part_of_a_mostly_unknown_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let (w, h) = (2000usize, 2000usize);
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    for y in 0..h {
+        for x in 0..w {
+            let known = (970..1030).contains(&x) && (970..1030).contains(&y);
+            pgm.push(if known { 254 } else { 128 });
+        }
+    }
+    std::fs::write(dir.path().join("scan.pgm"), &pgm).unwrap();
+    let yaml = write(
+        dir.path(),
+        "scan.yaml",
+        "image: scan.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n",
+    );
+    let out = ok(&["maps", "show", &yaml]);
+    let free = out.matches('.').count();
+    assert!(free >= 60 * 60, "{free} free cells previewed:\n{out}");
+    assert!(out.contains("of the known part"), "{out}");
+}
