@@ -19,6 +19,29 @@ impl fmt::Display for BadInput {
 
 impl std::error::Error for BadInput {}
 
+/// A run that ended on the stall rule, with cells still to explore: exit code 3 (`run --allow-stall`
+/// makes it a success).
+#[derive(Debug)]
+pub struct Stalled {
+    /// The steps it ran.
+    pub steps: u64,
+    /// The cells of R and B still unknown.
+    pub unknown: usize,
+}
+
+impl fmt::Display for Stalled {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the run stalled after {} steps with {} cells to explore still unknown (no robot moved for \
+             stall_steps); exit code 3, or 0 with --allow-stall",
+            self.steps, self.unknown
+        )
+    }
+}
+
+impl std::error::Error for Stalled {}
+
 /// Returns a bad-input error with the given message.
 pub fn bad(message: impl fmt::Display) -> anyhow::Error {
     anyhow::Error::new(BadInput(message.to_string()))

@@ -80,6 +80,8 @@ fn main() -> ExitCode {
             eprintln!("swarmex: error: {err:#}");
             if err.downcast_ref::<input::BadInput>().is_some() {
                 ExitCode::from(2)
+            } else if err.downcast_ref::<input::Stalled>().is_some() {
+                ExitCode::from(3)
             } else {
                 ExitCode::from(1)
             }

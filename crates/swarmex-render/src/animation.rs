@@ -3,8 +3,10 @@
 //! An [`Animation`] is fed the world after every step ([`Animation::observe`]) and keeps one frame every
 //! `every` steps, each compressed as soon as it is drawn. When the frames would make a file larger than
 //! the byte budget, every other frame is dropped and `every` doubles, so a run of any length gives a
-//! file under the budget. [`Animation::finish`] adds the last moment, held for at least a second, and
-//! returns the GIF's bytes. Maps larger than `max_side` pixels at one pixel per cell are drawn smaller,
+//! file under the budget. A moment that shows nothing new (no robot moved or turned, no cell became
+//! known, the same links and failures) adds no frame: a run that stalls ends at its last change, whose
+//! caption says until which step nothing changed. [`Animation::finish`] adds the last moment, held for
+//! at least a second, and returns the GIF's bytes. Maps larger than `max_side` pixels at one pixel per cell are drawn smaller,
 //! each pixel showing the cell under its centre.
 
 use crate::{disc, robot_colour, thick_line, Marks, FAILED, FREE, LINK, OBSTACLE};
@@ -57,6 +59,9 @@ pub struct Gif {
     pub frames: usize,
     /// The stride it ended with: one frame every this many steps (and the last).
     pub every: u64,
+    /// When the run ended on moments that showed nothing new: the step of the last change and the last
+    /// step observed.
+    pub unchanged: Option<(u64, u64)>,
 }
 
 /// An animation being recorded. See the module documentation.
@@ -73,7 +78,10 @@ pub struct Animation {
     bytes: usize,
     every: u64,
     trails: Vec<VecDeque<usize>>,
+    /// The last moment that showed something new.
     last: Option<Moment>,
+    /// The last step observed, when it showed nothing new since `last`.
+    unchanged_until: Option<u64>,
 }
 
 /// What one frame shows.
@@ -123,6 +131,7 @@ impl Animation {
             bytes: 0,
             trails: Vec::new(),
             last: None,
+            unchanged_until: None,
         }
     }
 
@@ -153,6 +162,18 @@ impl Animation {
         known_share: f64,
         marks: &Marks,
     ) {
+        let same = self.last.as_ref().is_some_and(|l| {
+            l.positions == positions
+                && l.targets == targets
+                && l.known_share == known_share
+                && l.marks == *marks
+                && l.known == *known
+        });
+        if same {
+            self.unchanged_until = Some(step);
+            return;
+        }
+        self.unchanged_until = None;
         self.trails.resize_with(positions.len(), VecDeque::new);
         for (trail, &p) in self.trails.iter_mut().zip(positions) {
             if trail.back() != Some(&p) {
@@ -193,10 +214,15 @@ impl Animation {
 
     /// Ends the animation with the last moment observed, held for at least a second, and returns the GIF.
     pub fn finish(mut self) -> Result<Gif, gif::EncodingError> {
+        let unchanged = self.unchanged_until.zip(self.last.as_ref().map(|l| l.step));
+        let unchanged = unchanged.map(|(until, since)| (since, until));
         if let Some(last) = self.last.take() {
-            if self.frames.last().map(|(s, _)| *s) != Some(last.step) {
-                let frame = self.frame(&last);
-                self.frames.push((last.step, frame));
+            if self.frames.last().map(|(s, _)| *s) != Some(last.step) || unchanged.is_some() {
+                let frame = self.frame_until(&last, unchanged.map(|(_, until)| until));
+                match self.frames.last_mut() {
+                    Some((s, f)) if *s == last.step => *f = frame,
+                    _ => self.frames.push((last.step, frame)),
+                }
             }
         }
         let delay = (100 / self.options.fps.clamp(1, 100)) as u16;
@@ -223,12 +249,18 @@ impl Animation {
             bytes: out,
             frames: self.frames.len(),
             every: self.every,
+            unchanged,
         })
     }
 
     /// Draws a moment and returns it as a compressed indexed frame.
     fn frame(&mut self, m: &Moment) -> gif::Frame<'static> {
-        let img = self.draw(m);
+        self.frame_until(m, None)
+    }
+
+    /// Draws a moment, captioned as unchanged until step `until` when given, as a compressed frame.
+    fn frame_until(&mut self, m: &Moment, until: Option<u64>) -> gif::Frame<'static> {
+        let img = self.draw(m, until);
         let mut pixels = Vec::with_capacity((self.width * self.height) as usize);
         let mut last = (FREE, 1u8);
         for p in img.pixels() {
@@ -263,7 +295,7 @@ impl Animation {
     }
 
     /// Draws a moment in full colour: the caption, the map, trails, targets and robots.
-    fn draw(&self, m: &Moment) -> RgbImage {
+    fn draw(&self, m: &Moment, until: Option<u64>) -> RgbImage {
         let (w, h) = (self.width, self.height);
         let mut img = RgbImage::from_pixel(w, h, FREE);
         let known = &m.known;
@@ -323,20 +355,28 @@ impl Animation {
             disc(&mut img, x, y, r - 1.0, robot_colour(i));
         }
         m.marks.draw_failed(&mut img, &m.positions, centre, r + 1.0);
-        self.caption(&mut img, m);
+        self.caption(&mut img, m, until);
         img
     }
 
-    /// Writes "step N · K% known" into the band above the map.
-    fn caption(&self, img: &mut RgbImage, m: &Moment) {
+    /// Writes "step N · K% known" into the band above the map; for a moment unchanged until a later step,
+    /// says so instead of the key.
+    fn caption(&self, img: &mut RgbImage, m: &Moment, until: Option<u64>) {
         crate::charts::register_font();
         let (w, h) = img.dimensions();
-        let mut text = format!(
-            "step {} · {:.0}% known · {} robots, squares: targets",
-            m.step,
-            100.0 * m.known_share,
-            m.positions.len()
-        );
+        let mut text = match until {
+            Some(until) => format!(
+                "step {} · {:.0}% known · nothing changed until the end, step {until}",
+                m.step,
+                100.0 * m.known_share
+            ),
+            None => format!(
+                "step {} · {:.0}% known · {} robots, squares: targets",
+                m.step,
+                100.0 * m.known_share,
+                m.positions.len()
+            ),
+        };
         if !m.marks.failed.is_empty() {
             text += &format!(", {} failed (crossed)", m.marks.failed.len());
         }

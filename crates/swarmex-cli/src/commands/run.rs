@@ -66,6 +66,10 @@ pub struct Args {
     /// Frames per second of the GIF.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=50))]
     fps: u32,
+    /// Exit 0 when the run ends on the stall rule (no robot moved for `stall_steps`), which otherwise
+    /// exits with code 3.
+    #[arg(long)]
+    allow_stall: bool,
     /// Draw a GIF frame every K steps (more when the size limit demands).
     #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     every: u64,
@@ -166,6 +170,13 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(v) = &report.violation {
         anyhow::bail!("{v}");
     }
+    // A run that stalled did not explore its map: a script should hear of it.
+    if report.reason == Some("stall") && !args.allow_stall {
+        return Err(anyhow::Error::new(crate::input::Stalled {
+            steps: report.steps,
+            unknown: report.goal_unknown,
+        }));
+    }
     Ok(())
 }
 
@@ -221,8 +232,14 @@ fn write_gif(path: &Path, animation: Animation) -> Result<String> {
     let (gw, gh) = animation.size();
     let gif = animation.finish().context("cannot encode the GIF")?;
     write_atomic(path, &gif.bytes)?;
+    let still = match gif.unchanged {
+        Some((since, until)) => {
+            format!("; nothing changed from step {since} to the end at {until}, so it ends there")
+        }
+        None => String::new(),
+    };
     Ok(format!(
-        "animation: {} ({} frames, one every {} steps, {gw}x{gh} px, {:.2} MB)",
+        "animation: {} ({} frames, one every {} steps, {gw}x{gh} px, {:.2} MB{still})",
         path.display(),
         gif.frames,
         gif.every,

@@ -1094,3 +1094,54 @@ fn messages_speak_of_what_to_write_not_of_rust_types() {
         );
     }
 }
+
+/// A run that ends on the stall rule exits with code 3 (0 with --allow-stall), and its GIF ends at the
+/// last change instead of repeating one frame for thousands of steps.
+#[test]
+fn a_stalled_run_exits_3_and_its_gif_ends_at_its_last_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let gif = dir.path().join("stall.gif");
+    let args = [
+        "run",
+        "--env",
+        "chamber",
+        "--robots",
+        "8",
+        "--set",
+        "comm_range=6",
+        "--gif",
+        gif.to_str().unwrap(),
+    ];
+    let out = swarmex(&args);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the run stalled after"),
+        "{}",
+        stderr(&out)
+    );
+    let printed = stdout(&out);
+    assert!(
+        printed.contains("INCOMPLETE") && printed.contains("(stall)"),
+        "{printed}"
+    );
+    assert!(printed.contains("nothing changed from step"), "{printed}");
+    let steps: u64 = printed
+        .lines()
+        .find_map(|l| l.strip_prefix("INCOMPLETE after "))
+        .and_then(|l| l.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap();
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::Indexed);
+    let mut decoder = options
+        .read_info(std::fs::File::open(&gif).unwrap())
+        .unwrap();
+    let mut frames = 0u64;
+    while decoder.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert!(frames * 4 < steps, "{frames} frames for {steps} steps");
+    let mut allowed = args.to_vec();
+    allowed.push("--allow-stall");
+    assert_eq!(swarmex(&allowed).status.code(), Some(0));
+}
