@@ -514,7 +514,7 @@ mod tests {
             let mut a = Animation::new(20, 10, AnimationOptions::default());
             a.observe(0, &known, &[22, 37], &[None, None], 0.5, marks);
             let m = a.last.clone().unwrap();
-            a.draw(&m)
+            a.draw(&m, None)
         };
         let count = |img: &RgbImage, c: Rgb<u8>| img.pixels().filter(|p| **p == c).count();
         let plain = draw(&Marks::default());
