@@ -208,9 +208,19 @@ impl Statement {
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
                         (l.min(p.1.mean), h.max(p.1.mean))
                     });
+                // Where every mean clears the bound but an interval does not, the interval decides:
+                // more trials would narrow it.
+                let undecided = lo <= bound && range.iter().all(|p| p.1.mean > bound);
+                let note = match undecided {
+                    true => format!(
+                        " (every mean is over {:.0}%; the interval decides: more trials narrow it)",
+                        pct(bound)
+                    ),
+                    false => String::new(),
+                };
                 (
                     format!(
-                        "{:.1}% to {:.1}%; lowest interval {} at n = {n}",
+                        "{:.1}% to {:.1}%; lowest interval {} at n = {n}{note}",
                         pct(min),
                         pct(max),
                         show(lowest)
@@ -305,6 +315,11 @@ mod tests {
             text.contains("lowest interval 78.0% ± 1.6 at n = 3"),
             "{text}"
         );
+        // Every mean clears 77%, so the interval alone decided, and the table says so.
+        assert!(text.contains("the interval decides"), "{text}");
+        let clear = rows(&[(2, 0.97, 0.01), (3, 0.88, 0.01), (4, 0.80, 0.01)]);
+        let clear: Vec<&SummaryRow> = clear.iter().collect();
+        assert!(!STATEMENTS[5].judge(&clear).0.contains("decides"));
         // Random's 4-robot time efficiency is 0.95 +- 0.03; rows put time at energy - 0.1.
         let random = rows(&[(4, 1.0805, 0.01)]);
         let random: Vec<&SummaryRow> = random.iter().collect();

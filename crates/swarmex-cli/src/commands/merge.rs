@@ -43,6 +43,7 @@ pub fn run(args: Args) -> Result<()> {
     store::write_sorted(&out, &experiment, &records).map_err(anyhow::Error::new)?;
     let summaries = study::write_outputs(&out, &experiment, &records, &[])?;
     study::print_summary(&experiment, &summaries);
+    super::reproduce::write_merged_paper_tables(&out, &experiment, &summaries.rows)?;
     println!(
         "\nmerged {} runs from {} folders into {}",
         records.len(),

@@ -42,19 +42,50 @@ pub fn run(mut args: Args) -> Result<()> {
     let beside = instances.as_ref().map_or(&[][..], |i| &i.spread[..]);
     let summaries = study::write_outputs(&dir, &experiment, &records, beside)?;
     study::print_summary(&experiment, &summaries);
-    let table = reference_table(&summaries.rows, instances.as_ref());
-    println!("\n{table}");
-    write_atomic(&dir.join("reference.md"), table.as_bytes())?;
-    write_atomic(
-        &dir.join("efficiency.md"),
-        efficiency_table(&summaries.rows).as_bytes(),
-    )?;
+    if let Some((k, n)) = args.run.shard {
+        // A shard holds part of every team's trials: the statements are judged on the merged study.
+        println!(
+            "\nshard {k}/{n}: the paper's statements are judged on the whole study, which `swarmex merge` \
+             of the shards' folders writes (reference.md, efficiency.md)"
+        );
+    } else {
+        write_paper_tables(&dir, &summaries.rows, instances.as_ref())?;
+    }
     if let Some(i) = &instances {
         let spread = spread_table(&summaries.rows, &i.spread);
         println!("{spread}");
         write_atomic(&dir.join("instances.md"), spread.as_bytes())?;
     }
     println!("\nwritten to {}: {}", dir.display(), study::outputs(&dir)?);
+    Ok(())
+}
+
+/// Judges SPEC 10's statements on the study's summary rows and writes them (printed too) into
+/// `reference.md`, with the efficiency table into `efficiency.md`.
+fn write_paper_tables(
+    dir: &Path,
+    rows: &[SummaryRow],
+    instances: Option<&Instances>,
+) -> Result<()> {
+    let table = reference_table(rows, instances);
+    println!("\n{table}");
+    write_atomic(&dir.join("reference.md"), table.as_bytes())?;
+    write_atomic(
+        &dir.join("efficiency.md"),
+        efficiency_table(rows).as_bytes(),
+    )
+}
+
+/// Writes the paper's tables of a merged study, when the experiment merged is the paper's.
+pub fn write_merged_paper_tables(
+    dir: &Path,
+    experiment: &Experiment,
+    rows: &[SummaryRow],
+) -> Result<()> {
+    let paper = Experiment::from_toml(PAPER_EXPERIMENT).expect("the shipped experiment is valid");
+    if paper.same_as(&experiment.identity_file()) {
+        write_paper_tables(dir, rows, None)?;
+    }
     Ok(())
 }
 

@@ -660,3 +660,28 @@ fn the_check_experiment_finds_no_broken_rule() {
     assert_eq!(runs.lines().count(), 1 + 450);
     assert!(!runs.contains("check-failed"));
 }
+
+/// Shards of `reproduce` leave the paper's verdicts to the merge, which judges the whole study: its
+/// reference.md and efficiency.md are those of the unsharded study.
+#[test]
+fn merged_reproduce_shards_judge_the_whole_study() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = |name: &str| tmp.path().join(name).to_str().unwrap().to_string();
+    let (whole, a, b, merged) = (dir("whole"), dir("a"), dir("b"), dir("merged"));
+    for (out, shard) in [(&whole, None), (&a, Some("1/2")), (&b, Some("2/2"))] {
+        let mut args = vec!["reproduce", "--trials", "4", "--out", out.as_str()];
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        let printed = crate::common::ok(&args);
+        if shard.is_some() {
+            assert!(printed.contains("judged on the whole study"), "{printed}");
+            assert!(!std::path::Path::new(out).join("reference.md").exists());
+        }
+    }
+    crate::common::ok(&["merge", &a, &b, "--out", &merged]);
+    for file in ["reference.md", "efficiency.md", "runs.csv", "summary.csv"] {
+        let read = |d: &str| std::fs::read_to_string(std::path::Path::new(d).join(file)).unwrap();
+        assert_eq!(read(&merged), read(&whole), "{file}");
+    }
+}
