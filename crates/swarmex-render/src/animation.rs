@@ -385,7 +385,8 @@ impl Animation {
         }
         let buffer: &mut [u8] = img.as_mut();
         let root = BitMapBackend::with_buffer(buffer, (w, h)).into_drawing_area();
-        let style = ("sans-serif", 15).into_font().color(&BLACK);
+        let size = crate::fitting_font_size(&text, w.saturating_sub(12), 15, 8);
+        let style = ("sans-serif", size).into_font().color(&BLACK);
         // Drawing into memory cannot fail, and a caption that did not fit would only be clipped.
         let _ = root.draw_text(&text, &style, (6, 3));
         let _ = root.present();

@@ -163,7 +163,12 @@ pub fn frame(map: &RgbImage, title: &str, legend: &Legend, labels: &[Label]) -> 
         let root = BitMapBackend::with_buffer(img.as_mut(), (w, h)).into_drawing_area();
         let font = |size: u32| ("sans-serif", size).into_font().color(&BLACK);
         // Drawing into memory cannot fail; text that does not fit is only clipped.
-        let _ = root.draw_text(title, &font(17), (MARGIN as i32, 9));
+        let size = crate::fitting_font_size(title, w - 2 * MARGIN, 17, 9);
+        let _ = root.draw_text(
+            title,
+            &font(size),
+            (MARGIN as i32, 9 + (17 - size as i32) / 2),
+        );
         for l in labels {
             let (x, y) = (
                 (l.at.0 + MARGIN as f32) as i32 + 5,

@@ -306,3 +306,21 @@ mod tests {
         }
     }
 }
+
+/// Returns the largest font size from `largest` down to `smallest` at which `text` in the bundled sans
+/// serif is at most `width` pixels wide (the smallest when none is): titles and captions shrink to fit
+/// their picture instead of being cut off.
+pub fn fitting_font_size(text: &str, width: u32, largest: u32, smallest: u32) -> u32 {
+    use plotters::prelude::*;
+    charts::register_font();
+    let fits = |size: u32| {
+        ("sans-serif", size)
+            .into_font()
+            .box_size(text)
+            .is_ok_and(|(w, _)| w <= width)
+    };
+    (smallest..=largest)
+        .rev()
+        .find(|&s| fits(s))
+        .unwrap_or(smallest)
+}

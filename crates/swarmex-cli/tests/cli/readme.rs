@@ -299,3 +299,61 @@ fn the_readmes_table_of_options_is_the_codes() {
         "the README's table of options differs from the code's: SWARMEX_BLESS=1 cargo test rewrites it"
     );
 }
+
+/// The pictures at the top of the README are what the commands it gives for them draw today, byte for
+/// byte (`SWARMEX_BLESS=1` redraws them into `docs/images`).
+#[test]
+fn the_readmes_pictures_are_what_its_commands_draw() {
+    let text = readme();
+    let flat = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let tmp = tempfile::tempdir().unwrap();
+    let bless = std::env::var_os("SWARMEX_BLESS").is_some();
+    let images = root().join("docs/images");
+    let out = |name: &str| match bless {
+        true => images.join(name),
+        false => tmp.path().join(name),
+    };
+    for (command, args) in [
+        (
+            "swarmex figures --env random --robots 3 --seed 1 --out docs/images/figures",
+            vec!["figures", "--env", "random", "--robots", "3", "--seed", "1", "--out"],
+        ),
+        (
+            "swarmex run --map maps/real/room-64-64-8.map --robots 4 --gif docs/images/room-64-64-8.gif --every 2 --fps 15",
+            vec!["run", "--map", "maps/real/room-64-64-8.map", "--robots", "4", "--every", "2", "--fps", "15", "--gif"],
+        ),
+    ] {
+        assert!(flat.contains(command), "the README no longer gives `{command}`");
+        let target = if command.contains("figures") { out("figures") } else { out("room-64-64-8.gif") };
+        let mut args = args;
+        let target_text = target.to_str().unwrap().to_string();
+        args.push(&target_text);
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_swarmex"))
+            .args(&args)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{command}: {}", String::from_utf8_lossy(&run.stderr));
+    }
+    if bless {
+        return;
+    }
+    let mut compared = 0;
+    for entry in std::fs::read_dir(images.join("figures")).unwrap() {
+        let name = entry.unwrap().file_name();
+        let drawn = std::fs::read(tmp.path().join("figures").join(&name)).unwrap();
+        let kept = std::fs::read(images.join("figures").join(&name)).unwrap();
+        assert!(
+            drawn == kept,
+            "docs/images/figures/{name:?} is not what the command draws today"
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, 14);
+    let drawn = std::fs::read(tmp.path().join("room-64-64-8.gif")).unwrap();
+    let kept = std::fs::read(images.join("room-64-64-8.gif")).unwrap();
+    assert!(
+        drawn == kept,
+        "docs/images/room-64-64-8.gif is not what the command draws today"
+    );
+}
