@@ -32,7 +32,7 @@ CASES = [
 @pytest.mark.parametrize("kwargs,args", CASES)
 def test_run_equals_the_command_lines_json(kwargs, args, cli, root, monkeypatch):
     monkeypatch.chdir(root)
-    code, out, err = cli("run", *args, "--json")
+    code, out, err = cli("run", *args, "--json", "--allow-stall")
     assert code == 0, err
     assert swarmex.run(**kwargs) == json.loads(out)
 

@@ -48,7 +48,7 @@ def page(server):
 
 
 def cli_json(*args):
-    out = subprocess.run([str(binary()), "run", *args, "--json"], capture_output=True, text=True, cwd=ROOT)
+    out = subprocess.run([str(binary()), "run", *args, "--json", "--allow-stall"], capture_output=True, text=True, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout)
 

@@ -263,6 +263,24 @@ pub fn thick_line(img: &mut RgbImage, a: (f32, f32), b: (f32, f32), width: f32, 
     }
 }
 
+/// Returns the largest font size from `largest` down to `smallest` at which `text` in the bundled sans
+/// serif is at most `width` pixels wide (the smallest when none is): titles and captions shrink to fit
+/// their picture instead of being cut off.
+pub fn fitting_font_size(text: &str, width: u32, largest: u32, smallest: u32) -> u32 {
+    use plotters::prelude::*;
+    charts::register_font();
+    let fits = |size: u32| {
+        ("sans-serif", size)
+            .into_font()
+            .box_size(text)
+            .is_ok_and(|(w, _)| w <= width)
+    };
+    (smallest..=largest)
+        .rev()
+        .find(|&s| fits(s))
+        .unwrap_or(smallest)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -305,22 +323,4 @@ mod tests {
             }
         }
     }
-}
-
-/// Returns the largest font size from `largest` down to `smallest` at which `text` in the bundled sans
-/// serif is at most `width` pixels wide (the smallest when none is): titles and captions shrink to fit
-/// their picture instead of being cut off.
-pub fn fitting_font_size(text: &str, width: u32, largest: u32, smallest: u32) -> u32 {
-    use plotters::prelude::*;
-    charts::register_font();
-    let fits = |size: u32| {
-        ("sans-serif", size)
-            .into_font()
-            .box_size(text)
-            .is_ok_and(|(w, _)| w <= width)
-    };
-    (smallest..=largest)
-        .rev()
-        .find(|&s| fits(s))
-        .unwrap_or(smallest)
 }

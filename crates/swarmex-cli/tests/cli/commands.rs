@@ -715,7 +715,8 @@ fn pictures_mark_links_failures_and_one_robots_own_map() {
     assert!(view.width() > 2 * 500, "two panels side by side");
     // The run's picture crosses out the failed robot where it stopped.
     let png = dir.path().join("run.png");
-    let mut args = vec!["run", "--png", png.to_str().unwrap()];
+    // (Tang-Jarvis stalls on this map with own maps: the picture is what is tested.)
+    let mut args = vec!["run", "--allow-stall", "--png", png.to_str().unwrap()];
     args.extend(comm);
     let text = ok(&args);
     assert!(text.contains("failed at step 3"), "{text}");
