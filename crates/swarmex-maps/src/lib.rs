@@ -646,6 +646,59 @@ pub fn encode(map: &Map, format: Format, path: &Path) -> Encoded {
     Encoded { main, image }
 }
 
+/// Returns a map file's provenance: its leading comment lines, without their marks (an ASCII map's `;`
+/// lines, a YAML's `#` lines before its first field, a PGM header's `#` comments). PNG and MovingAI
+/// files have none that swarmex reads.
+pub fn notes(bytes: &[u8], format: Format) -> Vec<String> {
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(64 << 10)]);
+    let marked = |mark: char| -> Vec<String> {
+        text.lines()
+            .map(str::trim)
+            .take_while(|l| l.starts_with(mark) || l.is_empty())
+            .filter_map(|l| l.strip_prefix(mark))
+            .map(|l| l.trim().to_string())
+            .collect()
+    };
+    match format {
+        Format::Ascii => marked(';'),
+        Format::RosYaml => marked('#'),
+        Format::Pgm => text
+            .lines()
+            .skip(1)
+            .take_while(|l| l.trim_start().starts_with('#'))
+            .map(|l| l.trim_start()[1..].trim().to_string())
+            .filter(|l| l != "swarmex")
+            .collect(),
+        Format::Png | Format::MovingAi => Vec::new(),
+    }
+}
+
+/// Writes `notes` into an encoded file as its format's comments (an ASCII map's `;` lines, a YAML's
+/// `#` lines, a PGM header's `#` comments); returns false for a format that has none (MovingAI, PNG).
+pub fn add_notes(encoded: &mut Encoded, format: Format, notes: &[String]) -> bool {
+    let lines = |mark: &str| -> Vec<u8> {
+        notes
+            .iter()
+            .flat_map(|n| format!("{mark} {n}\n").into_bytes())
+            .collect()
+    };
+    match format {
+        Format::Ascii => encoded.main.splice(0..0, lines(";")).for_each(drop),
+        Format::RosYaml => encoded.main.splice(0..0, lines("#")).for_each(drop),
+        // After the magic number's line.
+        Format::Pgm => {
+            let at = encoded
+                .main
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(0, |i| i + 1);
+            encoded.main.splice(at..at, lines("#")).for_each(drop);
+        }
+        Format::Png | Format::MovingAi => return notes.is_empty(),
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

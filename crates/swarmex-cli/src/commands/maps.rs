@@ -212,7 +212,18 @@ pub fn output_format(path: &Path) -> Result<Format> {
 /// Writes a map file in `format`, a ROS YAML's image first, so that a YAML never names an image that
 /// is not there. Returns the image's path, if the format has one.
 pub fn write_map(map: &Map, format: Format, path: &Path) -> Result<Option<PathBuf>> {
-    let encoded = encode(map, format, path);
+    write_map_with_notes(map, format, path, &[])
+}
+
+/// Like [`write_map`], with `notes` as the file's leading comments where its format has them.
+pub fn write_map_with_notes(
+    map: &Map,
+    format: Format,
+    path: &Path,
+    notes: &[String],
+) -> Result<Option<PathBuf>> {
+    let mut encoded = encode(map, format, path);
+    swarmex_maps::add_notes(&mut encoded, format, notes);
     let image = match &encoded.image {
         Some((name, bytes)) => {
             let image = path.with_file_name(name);
@@ -228,7 +239,26 @@ pub fn write_map(map: &Map, format: Format, path: &Path) -> Result<Option<PathBu
 fn convert(args: ConvertArgs) -> Result<()> {
     let format = output_format(&args.output)?;
     let loaded = load(&args.input, &args.resample, &args.config)?;
-    let image = write_map(&loaded.map, format, &args.output)?;
+    // The input's provenance goes with it, and a line saying where it came from.
+    let input = Path::new(&args.input);
+    let mut notes = match (input.is_file(), Format::from_extension(input)) {
+        (true, Some(from)) => std::fs::read(input)
+            .map(|bytes| swarmex_maps::notes(&bytes, from))
+            .unwrap_or_default(),
+        _ => Vec::new(),
+    };
+    let provenance = notes.len();
+    notes.push(format!(
+        "converted from {} by swarmex maps convert",
+        args.input
+    ));
+    let image = write_map_with_notes(&loaded.map, format, &args.output, &notes)?;
+    if provenance > 0 && matches!(format, Format::MovingAi | Format::Png) {
+        println!(
+            "note: {} files hold no comments, so the input's {provenance} provenance lines are not carried over",
+            format.name()
+        );
+    }
     let (w, h) = (loaded.map.cells.width(), loaded.map.cells.height());
     let c = loaded.map.counts();
     println!(

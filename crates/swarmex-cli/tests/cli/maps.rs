@@ -296,3 +296,39 @@ fn show_previews_the_known_part_of_a_mostly_unknown_map() {
     assert!(free >= 60 * 60, "{free} free cells previewed:\n{out}");
     assert!(out.contains("of the known part"), "{out}");
 }
+
+/// A map's provenance lines go with it through conversions, in each format's comments, with a line
+/// for each conversion; formats without comments say what they drop.
+#[test]
+fn convert_carries_the_provenance_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/paper/maze.txt");
+    let shipped = shipped.to_str().unwrap();
+    ok(&["maps", "convert", shipped, &at("m.pgm")]);
+    ok(&["maps", "convert", &at("m.pgm"), &at("m.yaml")]);
+    ok(&["maps", "convert", &at("m.yaml"), &at("back.txt")]);
+    let back = read(Path::new(&at("back.txt")));
+    let notes: Vec<&str> = back.lines().take_while(|l| l.starts_with(';')).collect();
+    assert_eq!(notes[0], "; swarmex map: maze?seed=9", "{back}");
+    assert!(
+        notes
+            .iter()
+            .any(|l| l.contains("converted from") && l.contains("m.pgm")),
+        "{notes:?}"
+    );
+    assert_eq!(notes.len(), 5, "{notes:?}");
+    let text = ok(&["maps", "convert", shipped, &at("m.map")]);
+    assert!(
+        text.contains("provenance lines are not carried over"),
+        "{text}"
+    );
+    // The cells are the shipped map's.
+    let cells = |t: &str| {
+        t.lines()
+            .filter(|l| !l.starts_with(';'))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(cells(&back), cells(&read(Path::new(shipped))));
+}
