@@ -48,8 +48,9 @@ fn show_describes_a_map() {
     assert!(out.contains("7903 free"), "{out}");
     assert!(out.contains("138683 unknown in the map"), "{out}");
     assert!(out.contains("free regions"), "{out}");
+    // A scan is mostly unknown: the preview shows its known part, as its picture does.
     assert!(
-        out.contains("preview, one character per 4 x 4 cells"),
+        out.contains("preview of the known part, 118 x 109 cells from (139, 130), one character per 2 x 2 cells"),
         "{out}"
     );
     let out = ok(&["maps", "show", &real("room-32-32-4.map")]);
