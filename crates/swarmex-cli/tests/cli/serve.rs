@@ -544,3 +544,35 @@ fn a_port_in_use_is_a_clear_error() {
         "{err}"
     );
 }
+
+/// A long request whose client goes away stops soon after: the run is left where it got to, and the
+/// server answers the next request at once.
+#[test]
+fn a_long_request_stops_when_its_client_goes_away() {
+    let server = Server::start();
+    let (status, started) = server.json(
+        "POST",
+        "/api/runs",
+        r#"{"env": "random?width=1024&height=1024", "options": {"robots": 4}}"#,
+    );
+    assert_eq!(status, 200, "{started}");
+    let id = started["id"].as_u64().unwrap();
+    {
+        let mut stream = TcpStream::connect(("127.0.0.1", server.port)).unwrap();
+        let head = format!(
+            "POST /api/runs/{id}/step?n=100000 HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 0\r\n\r\n"
+        );
+        stream.write_all(head.as_bytes()).unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+    } // the client goes away
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let steps = || {
+        let (status, report) = server.json("GET", &format!("/api/runs/{id}/report"), "");
+        assert_eq!(status, 200, "{report}");
+        report["steps"].as_u64().unwrap()
+    };
+    let first = steps();
+    assert!(first < 100_000, "it ran every step for nobody");
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    assert_eq!(steps(), first, "the run went on after its client left");
+}

@@ -22,6 +22,7 @@ use axum::routing::{get, post};
 use axum::{Json, Router};
 use serde_json::json;
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use swarmex_sim::config::{OptionSpec, Written, OPTIONS};
 use swarmex_sim::StrategyKind;
@@ -164,6 +165,30 @@ async fn start(State(state): State<Shared>, body: Bytes) -> Result<impl IntoResp
     })))
 }
 
+/// Runs `work` on a blocking thread and answers with what it returns. When the client goes away first,
+/// the server drops this future: the flag `work` is handed is set, and the work stops at its next check
+/// instead of running on for nobody.
+async fn until_the_client_goes<T: Send + 'static>(
+    work: impl FnOnce(&AtomicBool) -> Result<T, Refusal> + Send + 'static,
+) -> Result<T, Refusal> {
+    struct SetOnDrop(Arc<AtomicBool>);
+    impl Drop for SetOnDrop {
+        fn drop(&mut self) {
+            self.0.store(true, Ordering::Relaxed);
+        }
+    }
+    let gone = Arc::new(AtomicBool::new(false));
+    let _guard = SetOnDrop(Arc::clone(&gone));
+    tokio::task::spawn_blocking(move || work(&gone))
+        .await
+        .unwrap_or_else(|e| {
+            Err(Refusal {
+                status: 500,
+                message: format!("the request failed: {e}"),
+            })
+        })
+}
+
 /// A number from a path or query, or a 4xx naming it.
 fn number<T: std::str::FromStr>(what: &str, text: &str, status: u16) -> Result<T, Refusal> {
     text.parse().map_err(|_| Refusal {
@@ -182,7 +207,7 @@ async fn step(
         Some(n) => number("n", n, 400)?,
         None => 1,
     };
-    let frame = tokio::task::block_in_place(|| state.step(id, n))?;
+    let frame = until_the_client_goes(move |gone| state.step(id, n, gone)).await?;
     Ok(Json(frame))
 }
 
@@ -197,7 +222,7 @@ async fn report(State(state): State<Shared>, Path(id): Path<String>) -> Result<R
 
 async fn gif(State(state): State<Shared>, Path(id): Path<String>) -> Result<Response, Refusal> {
     let id = number("run", &id, 404)?;
-    let bytes = tokio::task::block_in_place(|| state.gif(id))?;
+    let bytes = until_the_client_goes(move |gone| state.gif(id, gone)).await?;
     Ok((
         [
             (header::CONTENT_TYPE, "image/gif".to_string()),

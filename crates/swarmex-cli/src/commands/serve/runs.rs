@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use swarmex_grid::{Grid, Terrain};
 use swarmex_lab::document::{MapSize, RunDocument};
@@ -321,7 +322,7 @@ impl Registry {
     }
 
     /// Steps run `id` up to `n` steps (fewer when it ends) and returns the frame.
-    pub fn step(&self, id: u64, n: u64) -> Result<Frame, Refusal> {
+    pub fn step(&self, id: u64, n: u64, gone: &AtomicBool) -> Result<Frame, Refusal> {
         if n > self.limits.steps_per_request {
             return Err(refuse(
                 422,
@@ -332,7 +333,7 @@ impl Registry {
             ));
         }
         self.with(id, |s| {
-            s.advance(n);
+            s.advance(n, gone);
             Ok(s.frame())
         })
     }
@@ -356,12 +357,13 @@ impl Registry {
 
     /// The run so far as a GIF, drawn as `swarmex run --gif` draws it: replayed from its start (runs
     /// are deterministic), outside the run's lock.
-    pub fn gif(&self, id: u64) -> Result<Vec<u8>, Refusal> {
+    pub fn gif(&self, id: u64, gone: &AtomicBool) -> Result<Vec<u8>, Refusal> {
         let (sim, until) = self.with(id, |s| {
             let sim = s.restart().map_err(|e| refuse(500, e))?;
             Ok((sim, s.sim.world().steps))
         })?;
-        session::animate(sim, until).map_err(|e| refuse(500, format!("cannot encode the GIF: {e}")))
+        session::animate(sim, until, gone)
+            .map_err(|e| refuse(500, format!("cannot encode the GIF: {e}")))
     }
 
     /// Robot `robot`'s Self-Map and Others-Map (cells to 0.01; null where unreachable), its candidate

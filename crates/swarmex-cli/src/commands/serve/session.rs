@@ -3,6 +3,7 @@
 //! page can show any step already run.
 
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
 use swarmex_grid::Knowledge;
 use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_render::animation::{Animation, AnimationOptions};
@@ -89,9 +90,10 @@ impl Session {
     }
 
     /// Steps the run up to `n` times (fewer when it ends).
-    pub fn advance(&mut self, n: u64) {
+    /// Stops early once `gone` is set (the client went away).
+    pub fn advance(&mut self, n: u64, gone: &AtomicBool) {
         for _ in 0..n {
-            if self.sim.end().is_some() {
+            if self.sim.end().is_some() || gone.load(Ordering::Relaxed) {
                 break;
             }
             self.sim.step();
@@ -165,7 +167,8 @@ impl Session {
 
 /// The GIF of `sim`'s run from its start to step `until`, drawn as `swarmex run --gif` draws it.
 /// Fails only when the encoder does, with its message.
-pub fn animate(mut sim: Simulation, until: u64) -> Result<Vec<u8>, String> {
+/// Stops, with an error, once `gone` is set (the client went away).
+pub fn animate(mut sim: Simulation, until: u64, gone: &AtomicBool) -> Result<Vec<u8>, String> {
     let truth = &sim.world().truth;
     let mut animation = Animation::new(truth.width(), truth.height(), AnimationOptions::default());
     let mut targets = Vec::new();
@@ -173,6 +176,9 @@ pub fn animate(mut sim: Simulation, until: u64) -> Result<Vec<u8>, String> {
         crate::commands::observe(&mut animation, &sim, &mut targets);
         if sim.end().is_some() || sim.world().steps >= until {
             break;
+        }
+        if gone.load(Ordering::Relaxed) {
+            return Err("the client went away".into());
         }
         sim.step();
     }
