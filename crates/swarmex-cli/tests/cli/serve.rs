@@ -460,6 +460,7 @@ fn bad_requests_get_a_4xx_with_the_message() {
     let expected: String = std::fs::read_to_string(&ascii)
         .unwrap()
         .lines()
+        .filter(|l| !l.starts_with(';'))
         .flat_map(|l| l.chars().map(|c| if c == '.' { '1' } else { '2' }))
         .collect();
     assert_eq!(preview["truth"].as_str().unwrap(), expected);
