@@ -384,7 +384,8 @@ impl Animation {
             text += ", lines: links";
         }
         let buffer: &mut [u8] = img.as_mut();
-        let root = BitMapBackend::with_buffer(buffer, (w, h)).into_drawing_area();
+        let root =
+            crate::text::Glyphs(BitMapBackend::with_buffer(buffer, (w, h))).into_drawing_area();
         let size = crate::fitting_font_size(&text, w.saturating_sub(12), 15, 8);
         let style = ("sans-serif", size).into_font().color(&BLACK);
         // Drawing into memory cannot fail, and a caption that did not fit would only be clipped.

@@ -96,7 +96,8 @@ pub fn png(panels: &[Chart], columns: usize, width: u32, height: u32) -> RgbImag
     register_font();
     let mut buffer = vec![0u8; (width * height * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
+        let root = crate::text::Glyphs(BitMapBackend::with_buffer(&mut buffer, (width, height)))
+            .into_drawing_area();
         draw(&root, panels, columns).expect("drawing into memory");
     }
     RgbImage::from_raw(width, height, buffer).expect("the buffer has width x height pixels")

@@ -160,7 +160,8 @@ pub fn frame(map: &RgbImage, title: &str, legend: &Legend, labels: &[Label]) -> 
     }
     let (w, h) = img.dimensions();
     {
-        let root = BitMapBackend::with_buffer(img.as_mut(), (w, h)).into_drawing_area();
+        let root = crate::text::Glyphs(BitMapBackend::with_buffer(img.as_mut(), (w, h)))
+            .into_drawing_area();
         let font = |size: u32| ("sans-serif", size).into_font().color(&BLACK);
         // Drawing into memory cannot fail; text that does not fit is only clipped.
         let size = crate::fitting_font_size(title, w - 2 * MARGIN, 17, 9);

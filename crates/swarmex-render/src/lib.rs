@@ -12,6 +12,7 @@
 pub mod animation;
 pub mod charts;
 pub mod figures;
+mod text;
 
 pub use image;
 use image::{Rgb, RgbImage};
