@@ -194,33 +194,41 @@ fn draw<DB: DrawingBackend>(
             .x_label_area_size(40)
             .y_label_area_size(64);
         let floor = if chart.log_y { y0 } else { f64::NEG_INFINITY };
+        // The plot's size inside the panel: less the label areas and margins set above.
+        let (pw, ph) = area.dim_in_pixel();
+        let plot = (
+            pw.saturating_sub(64 + 24).max(1),
+            ph.saturating_sub(40 + 24 + 30).max(1),
+        );
         let view = View {
             x: (x0, x1),
             floor,
             x_floor: if chart.log_x { 0.0 } else { f64::NEG_INFINITY },
+            legend: legend_corner(chart, (x0, x1), (y0, y1), plot),
         };
-        // Log axes get their own ticks: plotters' own give one label, or none, on a range within a decade.
-        let log = |a: f64, b: f64| {
-            let (major, light) = log_ticks(a, b);
+        // Log axes get their own ticks: plotters' own give one label, or none, on a range within a decade;
+        // as many as the axis has room for without their labels meeting.
+        let log = |a: f64, b: f64, pixels: u32| {
+            let (major, light) = log_ticks(a, b, pixels);
             (a..b)
                 .log_scale()
                 .with_key_points(major)
                 .with_light_points(light)
         };
         match (chart.log_x, chart.log_y) {
-            (false, false) => plot(builder.build_cartesian_2d(x0..x1, y0..y1)?, chart, view)?,
-            (false, true) => plot(
-                builder.build_cartesian_2d(x0..x1, log(y0, y1))?,
+            (false, false) => plot_panel(builder.build_cartesian_2d(x0..x1, y0..y1)?, chart, view)?,
+            (false, true) => plot_panel(
+                builder.build_cartesian_2d(x0..x1, log(y0, y1, plot.1))?,
                 chart,
                 view,
             )?,
-            (true, false) => plot(
-                builder.build_cartesian_2d(log(x0, x1), y0..y1)?,
+            (true, false) => plot_panel(
+                builder.build_cartesian_2d(log(x0, x1, plot.0), y0..y1)?,
                 chart,
                 view,
             )?,
-            (true, true) => plot(
-                builder.build_cartesian_2d(log(x0, x1), log(y0, y1))?,
+            (true, true) => plot_panel(
+                builder.build_cartesian_2d(log(x0, x1, plot.0), log(y0, y1, plot.1))?,
                 chart,
                 view,
             )?,
@@ -229,8 +237,8 @@ fn draw<DB: DrawingBackend>(
     root.present()
 }
 
-/// What `plot` needs to know of a panel's axes.
-#[derive(Clone, Copy)]
+/// What `plot_panel` needs to know of a panel's axes.
+#[derive(Clone)]
 struct View {
     /// The x range.
     x: (f64, f64),
@@ -238,6 +246,8 @@ struct View {
     floor: f64,
     /// Points at or below this x are left out.
     x_floor: f64,
+    /// Where the legend goes.
+    legend: SeriesLabelPosition,
 }
 
 /// The smallest padding of a linear y axis: 1 for spans of a few units or more, less for fractions.
@@ -251,7 +261,7 @@ fn chart_pad(span: f64) -> f64 {
 
 /// Draws one panel's mesh, reference line, lines, points, error bars and legend on `ctx`, whatever
 /// its axes.
-fn plot<'a, DB, X, Y>(
+fn plot_panel<'a, DB, X, Y>(
     mut ctx: ChartContext<'a, DB, Cartesian2d<X, Y>>,
     chart: &Chart,
     view: View,
@@ -352,24 +362,131 @@ where
             },
         ))?;
     }
-    if let Some(corner) = chart.legend {
+    if chart.legend.is_some() {
         ctx.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(200, 200, 200))
             .label_font(("sans-serif", 13))
-            .position(match corner {
-                Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
-                Corner::LowerRight => SeriesLabelPosition::LowerRight,
-            })
+            .position(view.legend)
             .draw()?;
     }
     Ok(())
 }
 
-/// The labelled ticks of a log axis from `lo` to `hi` (both positive): 1, 2 and 5 times each power of
-/// ten in range, or every whole multiple when that gives fewer than three; and the light grid lines at
-/// every whole multiple.
-fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+/// The corner of a panel whose legend box covers the fewest drawn points (lines sampled between their
+/// points), the chart's own corner first on a tie; `plot` is the plot's size in pixels.
+fn legend_corner(
+    chart: &Chart,
+    x: (f64, f64),
+    y: (f64, f64),
+    plot: (u32, u32),
+) -> SeriesLabelPosition {
+    let preferred_left = matches!(chart.legend, Some(Corner::LowerLeft) | None);
+    let scale = |v: f64, (a, b): (f64, f64), log: bool| match log {
+        true if v > 0.0 => (v.ln() - a.ln()) / (b.ln() - a.ln()),
+        true => f64::NAN,
+        false => (v - a) / (b - a),
+    };
+    let mut points = Vec::new();
+    for s in &chart.series {
+        let at: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|p| (scale(p.0, x, chart.log_x), scale(p.1, y, chart.log_y)))
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        for pair in at.windows(2) {
+            for k in 0..8 {
+                let t = k as f64 / 8.0;
+                points.push((
+                    pair[0].0 + t * (pair[1].0 - pair[0].0),
+                    pair[0].1 + t * (pair[1].1 - pair[0].1),
+                ));
+            }
+        }
+        points.extend(at.last().copied());
+    }
+    // The legend's size: a row of 18 px a series, band and reference line, as wide as its longest label.
+    let rows = chart.series.len() + chart.bands.len() + chart.reference.iter().count();
+    let longest = chart
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .chain(chart.bands.iter().map(|b| b.label.chars().count()))
+        .max()
+        .unwrap_or(4);
+    let w = ((7 * longest + 50) as f64 / plot.0 as f64).min(1.0);
+    let h = ((18 * rows + 16) as f64 / plot.1 as f64).min(1.0);
+    let covered = |left: bool, low: bool| {
+        points
+            .iter()
+            .filter(|&&(px, py)| {
+                let in_x = if left { px <= w } else { px >= 1.0 - w };
+                let in_y = if low { py <= h } else { py >= 1.0 - h };
+                in_x && in_y
+            })
+            .count()
+    };
+    // The chart's own corner, then the others: (left, low).
+    let corners = [
+        (preferred_left, true),
+        (true, true),
+        (false, true),
+        (true, false),
+        (false, false),
+    ];
+    let (left, low) = corners
+        .into_iter()
+        .min_by_key(|&(left, low)| covered(left, low))
+        .unwrap_or((preferred_left, true));
+    match (left, low) {
+        (true, true) => SeriesLabelPosition::LowerLeft,
+        (false, true) => SeriesLabelPosition::LowerRight,
+        (true, false) => SeriesLabelPosition::UpperLeft,
+        (false, false) => SeriesLabelPosition::UpperRight,
+    }
+}
+
+/// The labelled ticks of a log axis from `lo` to `hi` (both positive) that is `pixels` long: 1, 2 and 5
+/// times each power of ten in range, or every whole multiple when that gives fewer than three; fewer
+/// (1 and 5, then the powers of ten, then every other one) where their labels would meet; and the light
+/// grid lines at every whole multiple.
+fn log_ticks(lo: f64, hi: f64, pixels: u32) -> (Vec<f64>, Vec<f64>) {
+    let (major, every) = log_ticks_all(lo, hi);
+    // A label of k characters takes about 7.5 px at the labels' 13 px, and wants 8 px of air.
+    let fits = |ticks: &[f64]| {
+        let span = (hi / lo).ln();
+        ticks.windows(2).all(|p| {
+            let chars = number(p[0]).len().max(number(p[1]).len()) as f64;
+            pixels as f64 * (p[1] / p[0]).ln() / span >= 7.5 * chars + 8.0
+        })
+    };
+    if fits(&major) {
+        return (major, every);
+    }
+    let leading = |v: f64| (v / 10f64.powf(v.log10().floor())).round();
+    let fives: Vec<f64> = major
+        .iter()
+        .copied()
+        .filter(|&v| leading(v) != 2.0)
+        .collect();
+    if fives.len() >= 2 && fits(&fives) {
+        return (fives, every);
+    }
+    let decades: Vec<f64> = major
+        .iter()
+        .copied()
+        .filter(|&v| leading(v) == 1.0)
+        .collect();
+    if decades.len() >= 2 && fits(&decades) {
+        return (decades, every);
+    }
+    let sparse: Vec<f64> = decades.iter().copied().step_by(2).collect();
+    (if sparse.len() >= 2 { sparse } else { decades }, every)
+}
+
+/// [`log_ticks`] with room for every label.
+fn log_ticks_all(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
     let mut every = Vec::new();
     let mut decade = 10f64.powf(lo.log10().floor());
     while decade <= hi {
@@ -487,14 +604,22 @@ mod tests {
     #[test]
     fn log_axes_label_at_least_three_ticks() {
         assert_eq!(
-            log_ticks(60.0, 4000.0).0,
+            log_ticks_all(60.0, 4000.0).0,
             [100.0, 200.0, 500.0, 1000.0, 2000.0]
         );
         assert_eq!(
-            log_ticks(60.0, 300.0).0,
+            log_ticks_all(60.0, 300.0).0,
             [60.0, 70.0, 80.0, 90.0, 100.0, 200.0, 300.0]
         );
-        assert_eq!(log_ticks(1.0, 1e4).0.len(), 13);
+        assert_eq!(log_ticks_all(1.0, 1e4).0.len(), 13);
+        // A narrow axis keeps fewer labels, none of them meeting: 1-2-5, then 1-5, then decades.
+        assert_eq!(log_ticks(1.0, 1e4, 2000).0.len(), 13);
+        assert_eq!(
+            log_ticks(1.0, 1e4, 200).0,
+            vec![1.0, 10.0, 100.0, 1000.0, 10000.0]
+        );
+        let (narrow, _) = log_ticks(1.0, 1e4, 100);
+        assert!(narrow.len() >= 2 && narrow.len() < 5, "{narrow:?}");
         // A narrow panel of steps still shows labels on its axis.
         let mut chart = sample().remove(0);
         chart.log_y = true;
