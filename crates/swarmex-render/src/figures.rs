@@ -115,8 +115,10 @@ pub struct Label {
     pub at: (f32, f32),
 }
 
-const TITLE: u32 = 34;
-const MARGIN: u32 = 10;
+/// The height of a framed picture's title band, in pixels.
+pub const TITLE: u32 = 34;
+/// The margin around a framed picture's map, in pixels.
+pub const MARGIN: u32 = 10;
 const BAR: u32 = 96;
 const KEY_ROW: u32 = 22;
 

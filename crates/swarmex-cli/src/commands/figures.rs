@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use swarmex_grid::{Grid, Knowledge};
 use swarmex_lab::trace::{Keep, RunTrace};
-use swarmex_render::figures::{self, robot_label, Label, Legend};
+use swarmex_render::figures::{self, robot_label};
 use swarmex_sim::strategy::explain;
 use swarmex_sim::{Config, Simulation, StrategyKind, TeamView, World};
 
@@ -181,34 +181,7 @@ impl Figures<'_> {
         let n = world.positions.len();
         let mut raster = swarmex_render::trajectories(&world.truth, &world.known, trails, px);
         swarmex_render::mark_trajectories(&mut raster, width, trails, px, &super::marks(world));
-        let labels: Vec<Label> = trails
-            .iter()
-            .enumerate()
-            .filter_map(|(i, t)| {
-                let &start = t.first()?;
-                let (x, y) = (start % width, start / width);
-                Some(Label {
-                    text: robot_label(i),
-                    at: ((x as f32 + 0.5) * px as f32, (y as f32 + 0.5) * px as f32),
-                })
-            })
-            .collect();
-        let mut keys = vec![
-            (Some(swarmex_render::FREE), "free".to_string()),
-            (Some(swarmex_render::OBSTACLE), "obstacle".to_string()),
-            (
-                Some(swarmex_render::UNKNOWN_FREE),
-                "never sensed".to_string(),
-            ),
-        ];
-        keys.extend((0..n).map(|i| {
-            let colour = swarmex_render::robot_colour(i);
-            (Some(colour), format!("robot {}", robot_label(i)))
-        }));
-        keys.push((
-            None,
-            "discs: large at the start, small at the end".to_string(),
-        ));
+        let (legend, labels) = super::trajectory_legend(trails, width, px, &super::marks(world));
         let config = self.sim.config();
         let img = figures::frame(
             &raster,
@@ -216,7 +189,7 @@ impl Figures<'_> {
                 "Trajectories: {n} robots ({}) on {}, {outcome}",
                 config.strategy, config.map
             ),
-            &Legend::Keys(keys),
+            &legend,
             &labels,
         );
         Ok(vec![self.save("trajectories.png", &img)?])

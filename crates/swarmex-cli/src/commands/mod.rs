@@ -47,3 +47,56 @@ pub fn marks(world: &swarmex_sim::World) -> swarmex_render::Marks {
             .collect(),
     }
 }
+
+/// What a trajectories picture's legend and labels show: the cells' colours, each robot's colour and
+/// letter at its start, the end marks (links, failed robots) when the picture has them. `trails` are in
+/// the cells of a picture `width` cells wide drawn at `px` pixels a cell.
+pub fn trajectory_legend(
+    trails: &[Vec<usize>],
+    width: usize,
+    px: u32,
+    marks: &swarmex_render::Marks,
+) -> (
+    swarmex_render::figures::Legend,
+    Vec<swarmex_render::figures::Label>,
+) {
+    use swarmex_render::figures::{robot_label, Label, Legend};
+    let labels = trails
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let &start = t.first()?;
+            let (x, y) = (start % width, start / width);
+            Some(Label {
+                text: robot_label(i),
+                at: ((x as f32 + 0.5) * px as f32, (y as f32 + 0.5) * px as f32),
+            })
+        })
+        .collect();
+    let mut keys = vec![
+        (Some(swarmex_render::FREE), "free".to_string()),
+        (Some(swarmex_render::OBSTACLE), "obstacle".to_string()),
+        (
+            Some(swarmex_render::UNKNOWN_FREE),
+            "never sensed".to_string(),
+        ),
+    ];
+    keys.extend((0..trails.len()).map(|i| {
+        let colour = swarmex_render::robot_colour(i);
+        (Some(colour), format!("robot {}", robot_label(i)))
+    }));
+    if !marks.links.is_empty() {
+        keys.push((
+            Some(swarmex_render::LINK),
+            "straight lines: the last links".to_string(),
+        ));
+    }
+    if !marks.failed.is_empty() {
+        keys.push((Some(swarmex_render::FAILED), "crossed: failed".to_string()));
+    }
+    keys.push((
+        None,
+        "discs: large at the start, small at the end".to_string(),
+    ));
+    (Legend::Keys(keys), labels)
+}

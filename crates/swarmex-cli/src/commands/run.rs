@@ -199,7 +199,8 @@ fn configure(args: &Args) -> Result<swarmex_sim::Config> {
 }
 
 /// Draws the run's trajectories into a PNG: only the part of the map inside `extent`, the trails' cells
-/// renumbered to it, failed robots crossed out where they stopped, and the last links.
+/// renumbered to it, failed robots crossed out where they stopped, and the last links; with a title and
+/// a legend.
 fn draw_trajectories(
     path: &Path,
     sim: &Simulation,
@@ -223,8 +224,26 @@ fn draw_trajectories(
         &trails,
         px,
     );
-    swarmex_render::mark_trajectories(&mut img, extent.width, &trails, px, &super::marks(world));
-    write_png(path, &img)
+    let marks = super::marks(world);
+    swarmex_render::mark_trajectories(&mut img, extent.width, &trails, px, &marks);
+    // Framed as `figures` frames its trajectories: a title, the robots' letters, a legend.
+    let (legend, labels) = super::trajectory_legend(&trails, extent.width, px, &marks);
+    let report = sim.report();
+    let outcome = match report.reason {
+        None => format!("complete after {} steps", report.steps),
+        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
+    };
+    let config = sim.config();
+    let title = format!(
+        "Trajectories: {} robots ({}) on {}, {outcome}",
+        trails.len(),
+        config.strategy,
+        config.map
+    );
+    write_png(
+        path,
+        &swarmex_render::figures::frame(&img, &title, &legend, &labels),
+    )
 }
 
 /// Encodes and writes the GIF; returns the line that describes it.

@@ -137,10 +137,20 @@ fn map_files_load_and_png_is_drawn() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stdout(&out).contains("complete after"));
     let img = image::open(&png).unwrap().to_rgb8();
-    assert_eq!(img.dimensions(), (80, 40));
-    // The top-left corner cell is wall and drawn dark; the wall (0,2) too.
-    assert_eq!(img.get_pixel(1, 1).0, [40, 40, 40]);
-    assert_eq!(img.get_pixel(4, 20).0, [40, 40, 40]);
+    // The 80 x 40 px map, framed below its title and beside its margin, with a legend below.
+    let (margin, title) = (
+        swarmex_render::figures::MARGIN,
+        swarmex_render::figures::TITLE,
+    );
+    assert!(
+        img.width() >= 80 + 2 * margin && img.height() > title + 40,
+        "{:?}",
+        img.dimensions()
+    );
+    // The top-left corner cell is wall and drawn dark; the wall (0,2) too; the margin is not.
+    assert_eq!(img.get_pixel(margin + 1, title + 1).0, [40, 40, 40]);
+    assert_eq!(img.get_pixel(margin + 4, title + 20).0, [40, 40, 40]);
+    assert_ne!(img.get_pixel(margin - 2, title + 20).0, [40, 40, 40]);
 }
 
 #[test]
@@ -721,7 +731,18 @@ fn pictures_mark_links_failures_and_one_robots_own_map() {
     let text = ok(&args);
     assert!(text.contains("failed at step 3"), "{text}");
     assert!(text.contains("own maps: "), "{text}");
-    assert!(count(&image::open(&png).unwrap().to_rgb8(), red) > 10);
+    let run = image::open(&png).unwrap().to_rgb8();
+    assert!(count(&run, red) > 10);
+    // Titled and with a legend, as `figures` draws trajectories: text in the title band.
+    let title = swarmex_render::figures::TITLE;
+    let inked = (0..run.width())
+        .flat_map(|x| (0..title).map(move |y| (x, y)))
+        .filter(|&(x, y)| run.get_pixel(x, y).0[0] < 100)
+        .count();
+    assert!(
+        inked > 100,
+        "no title: {inked} dark pixels in the title band"
+    );
     rejects(
         &["figures", "--view", "0", "--out", o],
         "--view 0: robots keep their own maps only with a finite comm_range",
@@ -927,13 +948,16 @@ fn run_names_its_strategy_and_crops_its_picture() {
     ok(&[&run[..], &["--png", p]].concat());
     ok(&[&run[..], &["--png", f, "--no-crop"]].concat());
     let (cropped, whole) = (image::open(&png).unwrap(), image::open(&full).unwrap());
-    // 96 x 96 cells in all; the known island is about 30 x 28 of them.
-    assert_eq!((whole.width(), whole.height()), (480, 480));
+    // 96 x 96 cells in all (480 px, framed); the known island is about 30 x 28 of them.
+    let margin = swarmex_render::figures::MARGIN;
+    assert_eq!(whole.width(), 480 + 2 * margin);
     assert!(
-        cropped.width() < 200 && cropped.height() < 200,
-        "{}x{}",
+        cropped.height() + 300 < whole.height(),
+        "{}x{} against {}x{}",
         cropped.width(),
-        cropped.height()
+        cropped.height(),
+        whole.width(),
+        whole.height()
     );
     ok(&[
         "run",
