@@ -77,10 +77,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let outcome = match report.reason {
-        None => format!("complete after {} steps", report.steps),
-        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
-    };
+    let outcome = super::outcome(&report);
     let figures = Figures {
         args: &args,
         sim: &sim,
@@ -177,20 +174,15 @@ impl Figures<'_> {
     /// Figure 2: the whole run, each robot's trail from its start (labelled) to its end.
     fn trajectories(&self, trails: &[Vec<usize>], outcome: &str) -> Result<Vec<String>> {
         let (world, px) = (self.sim.world(), self.px);
-        let width = world.truth.width();
-        let n = world.positions.len();
-        let mut raster = swarmex_render::trajectories(&world.truth, &world.known, trails, px);
-        swarmex_render::mark_trajectories(&mut raster, width, trails, px, &super::marks(world));
-        let (legend, labels) = super::trajectory_legend(trails, width, px, &super::marks(world));
-        let config = self.sim.config();
-        let img = figures::frame(
-            &raster,
-            &format!(
-                "Trajectories: {n} robots ({}) on {}, {outcome}",
-                config.strategy, config.map
-            ),
-            &legend,
-            &labels,
+        let raster = swarmex_render::trajectories(&world.truth, &world.known, trails, px);
+        let img = super::framed_trajectories(
+            raster,
+            world.truth.width(),
+            trails,
+            px,
+            &super::marks(world),
+            self.sim.config(),
+            outcome,
         );
         Ok(vec![self.save("trajectories.png", &img)?])
     }

@@ -100,3 +100,35 @@ pub fn trajectory_legend(
     ));
     (Legend::Keys(keys), labels)
 }
+
+/// How a run ended, as picture titles and summaries say it: `complete after N steps`, or `incomplete
+/// after N steps (REASON)`.
+pub fn outcome(report: &swarmex_sim::Report) -> String {
+    match report.reason {
+        None => format!("complete after {} steps", report.steps),
+        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
+    }
+}
+
+/// A run's trajectories picture as `run --png` and `figures` draw it: `raster` (the map `width` cells
+/// wide, drawn at `px` pixels a cell, with `trails` in its cells) with the end's marks, under a title
+/// naming the team, strategy, map and outcome, above the legend.
+pub fn framed_trajectories(
+    mut raster: swarmex_render::image::RgbImage,
+    width: usize,
+    trails: &[Vec<usize>],
+    px: u32,
+    marks: &swarmex_render::Marks,
+    config: &swarmex_sim::RunConfig,
+    outcome: &str,
+) -> swarmex_render::image::RgbImage {
+    swarmex_render::mark_trajectories(&mut raster, width, trails, px, marks);
+    let (legend, labels) = trajectory_legend(trails, width, px, marks);
+    let title = format!(
+        "Trajectories: {} robots ({}) on {}, {outcome}",
+        trails.len(),
+        config.strategy,
+        config.map
+    );
+    swarmex_render::figures::frame(&raster, &title, &legend, &labels)
+}

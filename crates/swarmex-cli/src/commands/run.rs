@@ -133,7 +133,7 @@ pub fn run(args: Args) -> Result<()> {
 
     let mut notes = Vec::new();
     if let Some(path) = &args.png {
-        draw_trajectories(path, &sim, trace.trails(), extent, px)?;
+        draw_trajectories(path, &sim, &report, trace.trails(), extent, px)?;
         notes.push(format!("picture: {}", path.display()));
     }
     if let (Some(path), Some(a)) = (&args.gif, animation) {
@@ -204,6 +204,7 @@ fn configure(args: &Args) -> Result<swarmex_sim::Config> {
 fn draw_trajectories(
     path: &Path,
     sim: &Simulation,
+    report: &Report,
     trails: &[Vec<usize>],
     extent: Extent,
     px: u32,
@@ -218,32 +219,23 @@ fn draw_trajectories(
         .iter()
         .map(|t| t.iter().map(|&i| cut(i)).collect())
         .collect();
-    let mut img = swarmex_render::trajectories(
+    let raster = swarmex_render::trajectories(
         &super::maps::within(&world.truth, extent),
         &super::maps::within(&world.known, extent),
         &trails,
         px,
     );
-    let marks = super::marks(world);
-    swarmex_render::mark_trajectories(&mut img, extent.width, &trails, px, &marks);
     // Framed as `figures` frames its trajectories: a title, the robots' letters, a legend.
-    let (legend, labels) = super::trajectory_legend(&trails, extent.width, px, &marks);
-    let report = sim.report();
-    let outcome = match report.reason {
-        None => format!("complete after {} steps", report.steps),
-        Some(reason) => format!("incomplete after {} steps ({reason})", report.steps),
-    };
-    let config = sim.config();
-    let title = format!(
-        "Trajectories: {} robots ({}) on {}, {outcome}",
-        trails.len(),
-        config.strategy,
-        config.map
+    let img = super::framed_trajectories(
+        raster,
+        extent.width,
+        &trails,
+        px,
+        &super::marks(world),
+        sim.config(),
+        &super::outcome(report),
     );
-    write_png(
-        path,
-        &swarmex_render::figures::frame(&img, &title, &legend, &labels),
-    )
+    write_png(path, &img)
 }
 
 /// Encodes and writes the GIF; returns the line that describes it.
