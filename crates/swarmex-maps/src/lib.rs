@@ -646,11 +646,14 @@ pub fn encode(map: &Map, format: Format, path: &Path) -> Encoded {
     Encoded { main, image }
 }
 
+/// How far into a file its provenance lines are looked for: [`notes`] reads no further.
+pub const NOTES_BYTES: u64 = 64 << 10;
+
 /// Returns a map file's provenance: its leading comment lines, without their marks (an ASCII map's `;`
 /// lines, a YAML's `#` lines before its first field, a PGM header's `#` comments). PNG and MovingAI
 /// files have none that swarmex reads.
 pub fn notes(bytes: &[u8], format: Format) -> Vec<String> {
-    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(64 << 10)]);
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(NOTES_BYTES as usize)]);
     let marked = |mark: char| -> Vec<String> {
         text.lines()
             .map(str::trim)

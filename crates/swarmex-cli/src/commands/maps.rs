@@ -241,8 +241,17 @@ fn convert(args: ConvertArgs) -> Result<()> {
     let loaded = load(&args.input, &args.resample, &args.config)?;
     // The input's provenance goes with it, and a line saying where it came from.
     let input = Path::new(&args.input);
+    // Only its head: the lines come first, and the map itself was read above.
+    let head = |path: &Path| -> std::io::Result<Vec<u8>> {
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(std::fs::File::open(path)?, swarmex_maps::NOTES_BYTES),
+            &mut bytes,
+        )?;
+        Ok(bytes)
+    };
     let mut notes = match (input.is_file(), Format::from_extension(input)) {
-        (true, Some(from)) => std::fs::read(input)
+        (true, Some(from)) => head(input)
             .map(|bytes| swarmex_maps::notes(&bytes, from))
             .unwrap_or_default(),
         _ => Vec::new(),
