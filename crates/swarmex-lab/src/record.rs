@@ -73,14 +73,20 @@ impl Schema {
 /// The columns `runs.csv` adds, after the swept options, for an experiment whose runs may keep own maps
 /// or fail robots ([`Experiment::tracks_comm`]): the number of failures and each (robot@step, spaces
 /// between), the mean links per step, the mean share of steps a robot was in contact, the smallest
-/// share of R and B a robot's own map held at the end, and the step every working robot knew them all.
-pub const COMM_COLUMNS: [&str; 6] = [
+/// share of R and B a robot's own map held at the end, the step every working robot knew them all, the
+/// cells sent over the links, the mean age of the records planned with, and with a base station the
+/// steps it knew 90% and all of R and B.
+pub const COMM_COLUMNS: [&str; 10] = [
     "failed",
     "failures",
     "links_per_step",
     "contact",
     "goal_known_min",
     "all_know_step",
+    "cells_sent",
+    "record_age",
+    "base_knows_90",
+    "base_knows_100",
 ];
 
 /// The columns `runs.csv` adds, after those of own maps, for an experiment that uses Explore-Bench's
@@ -147,6 +153,14 @@ pub struct CommColumns {
     pub goal_known_min: f64,
     /// The step at which every working robot's map first held R and B.
     pub all_know_step: Option<u64>,
+    /// The cells that reached a robot or the base over the links (0 under the shared map).
+    pub cells_sent: u64,
+    /// The mean age of the records of others the robots planned with (0 under the shared map).
+    pub record_age: f64,
+    /// With a base station: the first step it knew 90% of R and B.
+    pub base_knows_90: Option<u64>,
+    /// With a base station: the first step it knew all of R and B.
+    pub base_knows_100: Option<u64>,
 }
 
 impl CommColumns {
@@ -175,19 +189,26 @@ impl CommColumns {
                 Some(c) => c.all_know_step,
                 None => report.complete.then_some(report.steps),
             },
+            cells_sent: comm.map_or(0, |c| c.cells_sent),
+            record_age: comm.map_or(0.0, |c| c.record_age),
+            base_knows_90: comm.and_then(|c| c.base_knows.as_ref()?.step_90),
+            base_knows_100: comm.and_then(|c| c.base_knows.as_ref()?.step_100),
         }
     }
 
     fn fields(&self) -> Vec<String> {
+        let step = |s: Option<u64>| s.map(|s| s.to_string()).unwrap_or_default();
         vec![
             self.failed.to_string(),
             self.failures.clone(),
             self.links_per_step.to_string(),
             self.contact.to_string(),
             self.goal_known_min.to_string(),
-            self.all_know_step
-                .map(|s| s.to_string())
-                .unwrap_or_default(),
+            step(self.all_know_step),
+            self.cells_sent.to_string(),
+            self.record_age.to_string(),
+            step(self.base_knows_90),
+            step(self.base_knows_100),
         ]
     }
 
@@ -197,17 +218,23 @@ impl CommColumns {
                 .parse()
                 .map_err(|_| format!("{}: {:?} is not a number", COMM_COLUMNS[i], fields[i]))
         };
+        let step = |i: usize| -> Result<Option<u64>, String> {
+            match fields[i].is_empty() {
+                true => Ok(None),
+                false => num(i).map(|s| Some(s as u64)),
+            }
+        };
         Ok(CommColumns {
             failed: num(0)? as usize,
             failures: fields[1].to_string(),
             links_per_step: num(2)?,
             contact: num(3)?,
             goal_known_min: num(4)?,
-            all_know_step: if fields[5].is_empty() {
-                None
-            } else {
-                Some(num(5)? as u64)
-            },
+            all_know_step: step(5)?,
+            cells_sent: num(6)? as u64,
+            record_age: num(7)?,
+            base_knows_90: step(8)?,
+            base_knows_100: step(9)?,
         })
     }
 }

@@ -72,6 +72,12 @@ pub struct CommSummary {
     pub goal_known_min: Option<Estimate>,
     /// The step every working robot knew R and B, over the runs where they came to.
     pub all_know_step: Option<Estimate>,
+    /// Cells sent over the links per run.
+    pub cells_sent: Option<Estimate>,
+    /// The mean age of the records planned with.
+    pub record_age: Option<Estimate>,
+    /// The step a base station knew 90% of R and B, over the runs where it came to.
+    pub base_knows_90: Option<Estimate>,
 }
 
 /// The two-sided 95% quantile of Student's t with `df` degrees of freedom.
@@ -197,6 +203,9 @@ pub fn summarise(experiment: &Experiment, records: &[RunRecord]) -> Vec<SummaryR
                         contact: all(&|c| Some(c.contact)),
                         goal_known_min: all(&|c| Some(c.goal_known_min)),
                         all_know_step: all(&|c| c.all_know_step.map(|s| s as f64)),
+                        cells_sent: all(&|c| Some(c.cells_sent as f64)),
+                        record_age: all(&|c| Some(c.record_age)),
+                        base_knows_90: all(&|c| c.base_knows_90.map(|s| s as f64)),
                     }
                 }),
                 balance: schema.balance.then(|| {
@@ -249,7 +258,8 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     if schema.comm {
         out.push_str(
             ",completion,failed_mean,failed_ci95,links_per_step_mean,links_per_step_ci95,contact_mean,\
-             contact_ci95,goal_known_min_mean,goal_known_min_ci95,all_know_step_mean,all_know_step_ci95",
+             contact_ci95,goal_known_min_mean,goal_known_min_ci95,all_know_step_mean,all_know_step_ci95,\
+             cells_sent_mean,cells_sent_ci95,record_age_mean,record_age_ci95,base_knows_90_mean,base_knows_90_ci95",
         );
     }
     if schema.balance {
@@ -282,6 +292,9 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
                 (comm.contact, 4),
                 (comm.goal_known_min, 4),
                 (comm.all_know_step, 2),
+                (comm.cells_sent, 1),
+                (comm.record_age, 2),
+                (comm.base_knows_90, 2),
             ] {
                 let (m, c) = num(e, 1.0, digits);
                 fields.push(m);

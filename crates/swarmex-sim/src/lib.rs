@@ -47,6 +47,7 @@ pub mod audit;
 pub mod comm;
 pub mod config;
 pub mod course;
+mod detour;
 mod end;
 pub mod envs;
 pub mod goal;
@@ -70,7 +71,7 @@ pub use config::{
 };
 pub use course::Courses;
 pub use end::End;
-pub use report::{CommReport, Report, RobotReport};
+pub use report::{BaseKnows, CommReport, Report, RobotReport};
 pub use sim::{SimError, Simulation, StageTimes};
 pub use strategy::{Plan, Strategy, TangJarvis, TeamView};
 pub use streams::{rng_for, Stream};

@@ -3,9 +3,12 @@
 //! failed robots stay, and the others plan without them (detected: their cells known obstacles) or
 //! with them (undetected: still robots, in the Others-Map).
 //!
-//! A group is a component of the links with relaying (`comm_hops = "multi"`): its robots hold one map
-//! and one set of records after the exchange, so it plans once. With `comm_hops = 1` each robot plans
-//! with the robots it hears directly, from its own map, and keeps its own plan.
+//! A group is a component of the links with relaying (`comm_hops = "multi"`) and links of unlimited
+//! bandwidth: its robots hold one map and one set of records after the exchange, so it plans once.
+//! Otherwise each robot plans with the robots it shares with (its direct links with `comm_hops = 1`, its
+//! component with relaying), from its own map, and keeps its own plan. A base station is no robot: it
+//! is in no team. A record older than `record_ttl` steps stands for no robot; the ages of the records
+//! that do are counted for the report.
 //!
 //! A group plans on a window of the grid: the rectangle of the cells its map knows and of the robots it
 //! plans with, grown by a margin. Outside the known cells everything is unknown, so passable, and any
@@ -18,6 +21,7 @@
 
 use crate::comm::{Bounds, Heard, Network};
 use crate::config::Hops;
+use crate::detour::Detours;
 use crate::motion::MotionRules;
 use crate::strategy::{OwnSensing, Plan, Strategy, TeamView};
 use crate::window::Window;
@@ -41,12 +45,22 @@ pub(crate) struct GroupPlanner {
     team: Vec<usize>,
     in_team: Vec<bool>,
     taken: Vec<bool>,
+    /// With own maps: the detours from the strategy's plans (a wait that ages; heading home).
+    detours: Detours,
+    /// With `end = "base-knows"`: robots with nothing to explore walk to the base.
+    homing: bool,
+    /// The robots planned since the last [`GroupPlanner::take_waits`], each with whether it now waits
+    /// on robots it does not share with.
+    waits: Vec<(usize, bool)>,
+    /// The ages of the records planned with since the last [`GroupPlanner::take_record_ages`]: their
+    /// sum and number.
+    ages: (u64, u64),
 }
 
 impl GroupPlanner {
     /// Returns a planner whose windows reach `margin` cells beyond what a group knows (at least 1), or
-    /// cover the whole grid (`None`).
-    pub fn new(margin: Option<usize>) -> Self {
+    /// cover the whole grid (`None`); with `homing`, robots with nothing to explore head for the base.
+    pub fn new(margin: Option<usize>, homing: bool) -> Self {
         GroupPlanner {
             margin: margin.map(|m| m.max(1)),
             window: Window::whole(1, 1),
@@ -58,7 +72,22 @@ impl GroupPlanner {
             team: Vec::new(),
             in_team: Vec::new(),
             taken: Vec::new(),
+            detours: Detours::default(),
+            homing,
+            waits: Vec::new(),
+            ages: (0, 0),
         }
+    }
+
+    /// Returns the robots planned since the last call, each with whether it now waits on robots it
+    /// does not share with (its strategy left it without a target while it plans with such robots).
+    pub fn take_waits(&mut self) -> std::vec::Drain<'_, (usize, bool)> {
+        self.waits.drain(..)
+    }
+
+    /// Returns the ages of the records planned with since the last call (their sum and number).
+    pub fn take_record_ages(&mut self) -> (u64, u64) {
+        std::mem::take(&mut self.ages)
     }
 
     /// Writes every robot's plan into `plans`: failed robots stay, the others plan by groups.
@@ -85,29 +114,40 @@ impl GroupPlanner {
             self.gather(world, None, detection);
             self.window = Window::whole(world.truth.width(), world.truth.height());
             self.known.clone_from(&world.known);
-            self.run(world, strategy, rng, rules, plans, None);
+            self.run(world, None, strategy, rng, rules, plans, None);
             return;
         };
-        match net.hops() {
-            Hops::Multi => {
-                for group in net.links.groups() {
-                    self.team.clone_from(&group);
-                    self.gather(world, Some((net, group[0])), detection);
-                    self.own_window(world, net, group[0]);
-                    self.run(world, strategy, rng, rules, plans, None);
+        let groups = net.links.groups();
+        if net.component_shares_map() {
+            for group in &groups {
+                self.team.clear();
+                self.team.extend(group.iter().filter(|&&i| i < n));
+                let Some(&observer) = self.team.first() else {
+                    continue;
+                };
+                self.gather(world, Some((net, observer)), detection);
+                self.own_window(world, net, observer);
+                self.run(world, Some(net), strategy, rng, rules, plans, None);
+            }
+            return;
+        }
+        for i in (0..n).filter(|&i| working[i]) {
+            self.team.clear();
+            self.team.push(i);
+            match net.hops() {
+                Hops::One => self.team.extend(&net.links.neighbours[i]),
+                Hops::Multi => {
+                    let c = net.links.component[i];
+                    let group = groups.iter().find(|g| Some(g[0]) == c);
+                    self.team
+                        .extend(group.into_iter().flatten().filter(|&&k| k != i));
                 }
             }
-            Hops::One => {
-                for i in (0..n).filter(|&i| working[i]) {
-                    self.team.clear();
-                    self.team.push(i);
-                    self.team.extend(&net.links.neighbours[i]);
-                    self.team.sort_unstable();
-                    self.gather(world, Some((net, i)), detection);
-                    self.own_window(world, net, i);
-                    self.run(world, strategy, rng, rules, plans, Some(i));
-                }
-            }
+            self.team.retain(|&k| k < n);
+            self.team.sort_unstable();
+            self.gather(world, Some((net, i)), detection);
+            self.own_window(world, net, i);
+            self.run(world, Some(net), strategy, rng, rules, plans, Some(i));
         }
     }
 
@@ -129,6 +169,15 @@ impl GroupPlanner {
             let (cell, heard) = match records {
                 Some((net, observer)) => {
                     let r = net.records.get(observer, k);
+                    let age = world.steps.saturating_sub(r.step);
+                    if r.heard == Heard::Working && !net.record_ttl().allows(age) {
+                        // Too old: it stands for no robot.
+                        continue;
+                    }
+                    if r.heard == Heard::Working && !self.taken[r.cell] {
+                        self.ages.0 += age;
+                        self.ages.1 += 1;
+                    }
                     (r.cell, r.heard)
                 }
                 None if world.robots[k].failed.is_some() && detection => {
@@ -156,6 +205,10 @@ impl GroupPlanner {
             let (x, y) = truth.xy(cell);
             b.include(x, y);
         }
+        if let (true, Some((_, cell))) = (self.homing, net.base()) {
+            let (x, y) = truth.xy(cell);
+            b.include(x, y);
+        }
         let m = self.margin.unwrap_or(usize::MAX / 2);
         let bounds = Bounds {
             x0: b.x0.saturating_sub(m),
@@ -174,9 +227,11 @@ impl GroupPlanner {
 
     /// Plans the gathered group in its window and moves its plans, in grid cells, into `plans` (only
     /// robot `keep`'s, when given).
+    #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
         world: &World,
+        net: Option<&Network>,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
         rules: MotionRules,
@@ -217,6 +272,43 @@ impl GroupPlanner {
                 .map(|maps| OwnSensing { maps, window }),
         };
         strategy.plan(&view, rng, &mut self.plans[..team]);
+        if let Some(net) = net {
+            let plans = &mut self.plans[..team];
+            // Robots beyond the team that stand for robots: those the team may wait on.
+            let others = self.positions.len() > team;
+            let ttl = net.record_ttl().finite();
+            self.detours.new_view();
+            for (k, &id) in self.team.iter().enumerate() {
+                if keep.is_some_and(|i| i != id) || plans[k].target.is_some() {
+                    continue;
+                }
+                let waited = net.waiting_since(id).map(|s| world.steps.saturating_sub(s));
+                if others && ttl.is_some_and(|t| waited.is_some_and(|w| w >= t)) {
+                    let known = view.known;
+                    self.detours
+                        .head_for(&view, k, &mut plans[k], |c| known[c].is_unknown());
+                }
+            }
+            if let (true, Some((node, cell))) = (self.homing, net.base()) {
+                let base = window.local(cell);
+                for (k, &id) in self.team.iter().enumerate() {
+                    let linked = match net.component_shares_map() {
+                        true => net.links.component[id] == net.links.component[node],
+                        false => net.links.neighbours[id].contains(&node),
+                    };
+                    let idle = plans[k].target.is_none() && view.positions[k] != base;
+                    if idle && !linked && keep.is_none_or(|i| i == id) {
+                        self.detours
+                            .head_for(&view, k, &mut plans[k], |c| c == base);
+                    }
+                }
+            }
+            for (k, &id) in self.team.iter().enumerate() {
+                if keep.is_none_or(|i| i == id) {
+                    self.waits.push((id, others && plans[k].target.is_none()));
+                }
+            }
+        }
         for (k, &id) in self.team.iter().enumerate() {
             if keep.is_none_or(|i| i == id) {
                 let plan = &mut self.plans[k];

@@ -45,6 +45,26 @@ pub struct CommReport {
     pub contact: f64,
     /// The first step (0: the start) at which every working robot's own map held all of R and B.
     pub all_know_step: Option<u64>,
+    /// The cells that reached a robot (or the base) over the links, each once per receiver.
+    pub cells_sent: u64,
+    /// The mean age, in steps, of the records of other robots the robots planned with.
+    pub record_age: f64,
+    /// With a base station: the first steps at which its map held 90% and all of R and B.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_knows: Option<BaseKnows>,
+}
+
+/// When a base station knew R and B (SPEC 11).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct BaseKnows {
+    /// The base's cell `[x, y]`.
+    pub cell: [usize; 2],
+    /// The first step at which its map held 90% of R and B.
+    pub step_90: Option<u64>,
+    /// The first step at which its map held all of them.
+    pub step_100: Option<u64>,
+    /// The share of R and B its map holds at the end.
+    pub goal_known: f64,
 }
 
 /// The outcome of a run.
@@ -150,6 +170,17 @@ pub(crate) fn build(world: &World, config: &RunConfig, end: Option<End>, failing
             links: net.links_per_step.clone(),
             contact: robots.iter().filter_map(|r| r.contact).sum::<f64>() / robots.len() as f64,
             all_know_step: net.all_know,
+            cells_sent: net.cells_sent,
+            record_age: net.mean_record_age(),
+            base_knows: net.base().map(|(node, cell)| {
+                let (x, y) = w.truth.xy(cell);
+                BaseKnows {
+                    cell: [x, y],
+                    step_90: net.base_knows[0],
+                    step_100: net.base_knows[1],
+                    goal_known: net.goal_share(node, w.goal.total()),
+                }
+            }),
         }
     });
     Report {

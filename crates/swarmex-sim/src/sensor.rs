@@ -22,6 +22,8 @@ struct Ray {
 #[derive(Clone, Debug)]
 pub struct Sensor {
     rays: Vec<Ray>,
+    range: f64,
+    shape: SensorShape,
     line_of_sight: bool,
     /// Whether the rays hold their lines; a sensor whose lines would pass [`LINE_BUDGET`] cells draws
     /// each line as it senses (the same cells: its memory stays bounded whatever the range).
@@ -86,9 +88,33 @@ impl Sensor {
             .collect();
         Sensor {
             rays,
+            range,
+            shape,
             line_of_sight,
             lines_kept,
         }
+    }
+
+    /// Returns true when a robot on cell `from` of `truth` senses cell `to`: SPEC 3's rule for a cell
+    /// (in range for the sensor's shape and, with line of sight, no obstacle strictly between on the line
+    /// drawn from `from`), as [`Sensor::sense`] applies it.
+    pub fn sees(&self, truth: &Grid<Terrain>, from: usize, to: usize) -> bool {
+        let (x0, y0) = truth.xy(from);
+        let (x1, y1) = truth.xy(to);
+        let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
+        let inside = match self.shape {
+            SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= self.range * self.range + 1e-9,
+            SensorShape::Square => {
+                let reach = self.range.floor();
+                (dx.unsigned_abs() as f64) <= reach && (dy.unsigned_abs() as f64) <= reach
+            }
+        };
+        inside
+            && (!self.line_of_sight
+                || bresenham_between(dx, dy).into_iter().all(|(bx, by)| {
+                    let c = truth.index((x0 as isize + bx) as usize, (y0 as isize + by) as usize);
+                    truth[c] != Terrain::Obstacle
+                }))
     }
 
     /// Returns the number of cells an unobstructed sensor covers.
@@ -187,6 +213,31 @@ mod tests {
         assert_eq!(Sensor::new(1.0, true).footprint(), 5);
         assert_eq!(Sensor::new(1.5, true).footprint(), 9);
         assert_eq!(Sensor::new(0.0, true).footprint(), 1);
+    }
+
+    #[test]
+    fn a_robot_sees_another_where_it_would_sense_its_cell() {
+        let truth = ascii::parse(
+            "..........\n...#......\n..........\n.....##...\n..........\n..........\n",
+        )
+        .unwrap();
+        for shape in [SensorShape::Disc, SensorShape::Square] {
+            for los in [true, false] {
+                let sensor = Sensor::shaped(3.5, los, shape);
+                for from in 0..truth.len() {
+                    let mut known = Grid::new(truth.width(), truth.height(), Knowledge::Unknown);
+                    let mut sensed = vec![false; truth.len()];
+                    sensor.sense(&truth, &mut known, from, |c, _| sensed[c] = true);
+                    for (to, &seen) in sensed.iter().enumerate() {
+                        assert_eq!(
+                            sensor.sees(&truth, from, to),
+                            seen,
+                            "{shape:?} {los} {from} {to}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

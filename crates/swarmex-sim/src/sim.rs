@@ -2,7 +2,7 @@
 
 use crate::audit::{self, Audit, Violation};
 use crate::comm::{Network, OwnMaps};
-use crate::config::{Config, Failure, RunConfig};
+use crate::config::{Config, EndRule, Failure, RunConfig};
 use crate::course::Courses;
 use crate::end::End;
 use crate::goal::Goal;
@@ -18,6 +18,10 @@ use crate::world::{Coverage, RobotStats, World};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 use swarmex_grid::{Grid, Knowledge, Terrain};
+
+/// The most robot-cells (robots and base times map cells) a run with a finite `comm_bandwidth` keeps
+/// learning steps for.
+const MAX_BANDWIDTH_CELLS: usize = 1 << 28;
 
 /// Why a simulation cannot start.
 #[derive(Debug, thiserror::Error)]
@@ -140,6 +144,20 @@ impl Simulation {
             known[s] = Knowledge::Free;
         }
         let motion = &config.motion;
+        let base = start::base_cell(&truth, config)?;
+        if config.comm.bandwidth.finite().is_some()
+            && (n + 1).saturating_mul(truth.len()) > MAX_BANDWIDTH_CELLS
+        {
+            return Err(SimError::Config(crate::config::ConfigError::OutOfRange {
+                key: "comm_bandwidth",
+                value: config.comm.bandwidth.to_string(),
+                expected: format!(
+                    "\"inf\" for {n} robots on a map of {} cells: a finite bandwidth keeps the step each \
+                     robot learnt each cell, at most {MAX_BANDWIDTH_CELLS} robot-cells (1 GiB)",
+                    truth.len()
+                ),
+            }));
+        }
         let goal = Goal::new(&truth, &known, &starts, motion.corners());
         let (cells, truth_width, truth_height) = (truth.len(), truth.width(), truth.height());
         let world = World {
@@ -166,7 +184,7 @@ impl Simulation {
             comm: config
                 .comm
                 .is_limited()
-                .then(|| Network::new(&config.comm, n, truth_width, cells)),
+                .then(|| Network::new(&config.comm, config.seed, n, base, truth_width, cells)),
             failures: Vec::new(),
         };
         let pipeline = Pipeline {
@@ -188,7 +206,10 @@ impl Simulation {
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
             ids: TeamView::identity(n),
-            groups: GroupPlanner::new(config.strategy.info().needs.view_margin),
+            groups: GroupPlanner::new(
+                config.strategy.info().needs.view_margin,
+                config.comm.end == EndRule::BaseKnows,
+            ),
         };
         let mut sim = Simulation {
             world,
@@ -299,6 +320,13 @@ impl Simulation {
             &mut self.strategy_rng,
             &self.config,
         );
+        if let Some(net) = &mut w.comm {
+            let (sum, count) = p.groups.take_record_ages();
+            net.note_record_ages(sum, count);
+            for (r, waits) in p.groups.take_waits() {
+                net.note_wait(r, waits, w.steps);
+            }
+        }
         let t1 = Instant::now();
         // 2. Congestion and conflicts are resolved; moves are applied.
         p.resolve(w, &mut self.motion_rng);
@@ -396,7 +424,7 @@ impl Simulation {
             return true;
         }
         if let Some(net) = &mut w.comm {
-            net.relink(&w.truth, &w.positions, &working);
+            net.relink(&working);
             net.union_known(&w.truth, &working, &mut w.known);
         }
         let mut truth = w.truth.clone();
@@ -415,12 +443,19 @@ impl Simulation {
         false
     }
 
-    /// SPEC 8: complete (all of R and B known, or `stop_coverage` of it), or out of steps, or stalled.
+    /// SPEC 8: complete (all of R and B known, or `stop_coverage` of it; with `end = "base-knows"`, all
+    /// of it known to the base), or out of steps, or stalled.
     fn end_test(&self) -> Option<End> {
         let w = &self.world;
-        if w.goal.is_complete() {
+        let complete = match self.config.comm.end {
+            EndRule::TeamKnows => w.goal.is_complete(),
+            EndRule::BaseKnows => w.comm.as_ref().is_some_and(Network::base_knows_all),
+        };
+        if complete {
             Some(End::Complete)
-        } else if w.goal.reaches(self.config.schedule.stop_coverage) {
+        } else if self.config.comm.end == EndRule::TeamKnows
+            && w.goal.reaches(self.config.schedule.stop_coverage)
+        {
             Some(End::Coverage)
         } else if w.steps >= self.max_steps {
             Some(End::MaxSteps)
@@ -555,7 +590,7 @@ impl Pipeline {
         }
         let working = world.working();
         if let Some(net) = &mut world.comm {
-            net.exchange(&world.truth, &world.positions, &working, step);
+            net.exchange(&world.truth, &self.sensor, &world.positions, &working, step);
         }
     }
 

@@ -45,6 +45,14 @@ pub enum StartError {
         /// Robots asked for.
         robots: usize,
     },
+    /// The base station outside the map or on an obstacle.
+    #[error("base = \"{cell}\": {reason}")]
+    Base {
+        /// The cell as given.
+        cell: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A fixed start outside the map, on an obstacle, repeated, or cut off from the first.
     #[error("starts[{index}] = {cell:?}: {reason}")]
     FixedCell {
@@ -55,6 +63,29 @@ pub enum StartError {
         /// What is wrong with it.
         reason: &'static str,
     },
+}
+
+/// Returns the cell of the base station `config` names, if any, checked to be a free cell of `truth`.
+pub fn base_cell(truth: &Grid<Terrain>, config: &RunConfig) -> Result<Option<usize>, StartError> {
+    let Some(base) = config.comm.base else {
+        return Ok(None);
+    };
+    let bad = |reason| StartError::Base {
+        cell: base.to_string(),
+        reason,
+    };
+    if base.x >= truth.width() || base.y >= truth.height() {
+        return Err(bad(format!(
+            "outside the map (columns 0..{}, rows 0..{})",
+            truth.width(),
+            truth.height()
+        )));
+    }
+    let c = truth.index(base.x, base.y);
+    if truth[c] != Terrain::Free {
+        return Err(bad("an obstacle; a base stands on a free cell".into()));
+    }
+    Ok(Some(c))
 }
 
 /// Places `config.robots` robots on `truth` and returns their cells, robot 0 first.

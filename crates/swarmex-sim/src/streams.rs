@@ -18,6 +18,8 @@ pub enum Stream {
     Placement = 3,
     /// Random failures (SPEC 12): one stream per robot, see [`failure_draw`].
     Failure = 4,
+    /// Which links fail in a step (`comm_loss`, SPEC 11): one draw per pair in range, in order.
+    LinkLoss = 5,
 }
 
 /// Returns the random stream `stream` of the run seeded with `seed`.

@@ -320,6 +320,21 @@ fn print_summary(r: &Report, width: usize, height: usize, seconds: f64) {
             comm.all_know_step
                 .map_or("never".to_string(), |s| format!("at step {s}"))
         );
+        println!(
+            "  {} cells sent over the links; records planned with were {:.1} steps old on average",
+            comm.cells_sent, comm.record_age
+        );
+        if let Some(base) = &comm.base_knows {
+            let at = |s: Option<u64>| s.map_or("never".to_string(), |s| format!("at step {s}"));
+            println!(
+                "  base at ({},{}): knew 90% of R and B {}, all {}; {:.0}% at the end",
+                base.cell[0],
+                base.cell[1],
+                at(base.step_90),
+                at(base.step_100),
+                100.0 * base.goal_known
+            );
+        }
     }
     for (i, robot) in r.robots.iter().enumerate() {
         let mut extra = String::new();

@@ -497,6 +497,41 @@ fn bad_options_are_rejected() {
         ("mmpf_max_iterations=0", "mmpf_max_iterations = 0"),
         ("mmpf_revisit_penalty=-2", "mmpf_revisit_penalty = -2"),
         ("robots_share_cells=yes", "robots_share_cells = yes"),
+        // Links as real teams have them.
+        (
+            "record_ttl=0",
+            "record_ttl = 0: expected a whole number >= 1 or \"inf\"",
+        ),
+        (
+            "record_ttl=-3",
+            "record_ttl = -3: -3: expected a whole number or \"inf\"",
+        ),
+        (
+            "comm_loss=1",
+            "comm_loss = 1: expected a probability in [0, 1)",
+        ),
+        (
+            "comm_loss=-0.5",
+            "comm_loss = -0.5: expected a probability in [0, 1)",
+        ),
+        (
+            "comm_bandwidth=0",
+            "comm_bandwidth = 0: expected a whole number >= 1 or \"inf\"",
+        ),
+        (
+            "base=70,3",
+            "base = \"70,3\": outside the map (columns 0..50, rows 0..50)",
+        ),
+        (
+            "base=0,0",
+            "base = \"0,0\": an obstacle; a base stands on a free cell",
+        ),
+        ("base=north", "expected a cell \"x,y\""),
+        (
+            "end=base-knows",
+            "end = \"base-knows\": expected \"team-knows\" without a base",
+        ),
+        ("end=operator", "expected `team-knows` or `base-knows`"),
     ] {
         rejects(&["run", "--set", set], needle);
     }
@@ -1134,6 +1169,9 @@ fn a_stalled_run_exits_3_and_its_gif_ends_at_its_last_change() {
         "8",
         "--set",
         "comm_range=6",
+        // Records that never age: robots wait on where others were (the deadlock ageing prevents).
+        "--set",
+        "record_ttl=inf",
         "--gif",
         gif.to_str().unwrap(),
     ];

@@ -626,7 +626,12 @@ fn comm_sweeps_do_not_depend_on_the_thread_count() {
     };
     let (one, two) = (run("1"), run("2"));
     assert_eq!(one, two);
-    assert!(one.0.lines().next().unwrap().ends_with("all_know_step"));
+    assert!(one
+        .0
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with("all_know_step,cells_sent,record_age,base_knows_90,base_knows_100"));
     assert!(one
         .1
         .lines()

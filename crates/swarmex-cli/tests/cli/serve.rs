@@ -288,7 +288,9 @@ fn the_options_it_serves_are_the_runs_defaults_and_the_pictures_colours() {
             let set = format!("{key}={}", choice.as_str().unwrap());
             // `start = fixed` needs its starts: a refusal that names them is an accepted choice.
             let out = swarmex(&["run", "--env", "maze", "--max-steps", "1", "--set", &set]);
-            let refused_for_starts = crate::common::stderr(&out).contains("starts");
+            // So is `end = base-knows`, which needs a base.
+            let text = crate::common::stderr(&out);
+            let refused_for_starts = text.contains("starts") || text.contains("without a base");
             assert!(
                 out.status.success() || refused_for_starts,
                 "{set} is served but refused"

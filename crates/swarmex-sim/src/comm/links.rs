@@ -37,26 +37,44 @@ impl LinkRule {
 }
 
 impl Links {
-    /// Computes the links among the working robots (`working[i]`) standing on `positions`.
+    /// Computes the links among the working nodes (`working[i]`) standing on `positions`; `holds` is
+    /// asked, pair by pair in ascending order, whether a link the rule makes survives this step (a
+    /// lossy link's draw).
     pub fn compute(
         &mut self,
         truth: &Grid<Terrain>,
         positions: &[usize],
         working: &[bool],
         rule: LinkRule,
+        mut holds: impl FnMut() -> bool,
     ) {
         let n = positions.len();
         self.pairs.clear();
-        self.neighbours.resize_with(n, Vec::new);
-        self.neighbours.iter_mut().for_each(Vec::clear);
         for a in (0..n).filter(|&a| working[a]) {
             for b in (a + 1..n).filter(|&b| working[b]) {
-                if rule.links(truth, positions[a], positions[b]) {
+                if rule.links(truth, positions[a], positions[b]) && holds() {
                     self.pairs.push((a, b));
-                    self.neighbours[a].push(b);
-                    self.neighbours[b].push(a);
                 }
             }
+        }
+        self.connect(working);
+    }
+
+    /// Drops the links of the nodes that no longer work (after failures): the links of the moment are
+    /// those of the last exchange among the nodes still working.
+    pub fn retain_working(&mut self, working: &[bool]) {
+        self.pairs.retain(|&(a, b)| working[a] && working[b]);
+        self.connect(working);
+    }
+
+    /// Derives the neighbours and components from the pairs.
+    fn connect(&mut self, working: &[bool]) {
+        let n = working.len();
+        self.neighbours.resize_with(n, Vec::new);
+        self.neighbours.iter_mut().for_each(Vec::clear);
+        for &(a, b) in &self.pairs {
+            self.neighbours[a].push(b);
+            self.neighbours[b].push(a);
         }
         // Components by union-find, each named by its smallest member.
         let mut parent: Vec<usize> = (0..n).collect();
@@ -140,19 +158,26 @@ mod tests {
         let truth = ascii::parse(&".".repeat(20)).unwrap();
         let positions: Vec<usize> = [0, 2, 4, 9, 11].to_vec();
         let mut links = Links::default();
-        links.compute(&truth, &positions, &[true; 5], rule(2.0, false));
+        links.compute(&truth, &positions, &[true; 5], rule(2.0, false), || true);
         assert_eq!(links.pairs, vec![(0, 1), (1, 2), (3, 4)]);
         assert_eq!(links.groups(), vec![vec![0, 1, 2], vec![3, 4]]);
         assert_eq!(links.neighbours[0], vec![1]);
         // A failed relay splits the chain.
-        links.compute(
-            &truth,
-            &positions,
-            &[true, false, true, true, true],
-            rule(2.0, false),
-        );
-        assert_eq!(links.groups(), vec![vec![0], vec![2], vec![3, 4]]);
-        assert_eq!(links.component[1], None);
-        assert!(!links.in_contact(0));
+        let working = [true, false, true, true, true];
+        let mut fresh = Links::default();
+        fresh.compute(&truth, &positions, &working, rule(2.0, false), || true);
+        assert_eq!(fresh.groups(), vec![vec![0], vec![2], vec![3, 4]]);
+        assert_eq!(fresh.component[1], None);
+        assert!(!fresh.in_contact(0));
+        // Dropping the failed relay's links gives the links computed afresh.
+        links.retain_working(&working);
+        assert_eq!(links, fresh);
+        // A lossy step: every second link in range fails.
+        let mut flip = false;
+        links.compute(&truth, &positions, &[true; 5], rule(2.0, false), || {
+            flip = !flip;
+            flip
+        });
+        assert_eq!(links.pairs, vec![(0, 1), (3, 4)]);
     }
 }

@@ -2,20 +2,28 @@
 //! own records of the others, and robots share them only over links.
 //!
 //! [`Network`] is that state, part of the [`World`](crate::World): the own maps ([`OwnMaps`], one bit a
-//! cell a robot), the records ([`Records`]), the links of the last exchange ([`Links`]), and the counts
-//! the report gives. The shared map of the world is then the union of the working robots' maps: what the
-//! swarm as a whole knows, and what SPEC 8's end is judged on.
+//! cell a node), the records ([`Records`]), the links of the last exchange ([`Links`]), and the counts
+//! the report gives. The nodes are the robots, robot 0 first, then the base station when there is one:
+//! it links, relays and keeps a map as a robot does, and does nothing else. The shared map of the world
+//! is the union of the working robots' maps: what the swarm as a whole knows, and what SPEC 8's end is
+//! judged on.
 
 mod links;
 mod maps;
+mod narrow;
 mod records;
 
 pub use links::{LinkRule, Links};
 pub use maps::{bit_set, Bounds, OwnMaps};
+pub use narrow::Bandwidth;
 pub use records::{Heard, Record, Records};
 
-use crate::config::{Cells, CommConfig, Hops, SharePositions};
+use crate::config::{Cells, CommConfig, Hops, Limit, SharePositions};
 use crate::goal::Goal;
+use crate::sensor::Sensor;
+use crate::streams::{rng_for, Stream};
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
 /// The robots' own maps and records, the links between them, and what the report counts of them.
@@ -24,51 +32,102 @@ pub struct Network {
     rule: LinkRule,
     hops: Hops,
     share_positions: SharePositions,
-    /// Each robot's known cells.
+    record_ttl: Limit,
+    /// A link's chance to fail in a step, and the stream that decides.
+    loss: Option<(f64, ChaCha8Rng)>,
+    /// With a finite `comm_bandwidth`: what each link carries.
+    bandwidth: Option<Bandwidth>,
+    /// The robots in the team (the base, if any, is node `robots`).
+    robots: usize,
+    /// The base station's cell.
+    base: Option<usize>,
+    /// Each node's known cells.
     pub maps: OwnMaps,
-    /// Each robot's records of the others.
+    /// Each node's records of the others.
     pub records: Records,
-    /// The links of the last exchange (or of the moment after the last failures).
+    /// The links of the last exchange (or of the moment after the last failures), among the nodes.
     pub links: Links,
     /// The number of links at each step's exchange, step 1 first.
     pub links_per_step: Vec<u32>,
-    /// The steps in which each robot was working and linked to another.
+    /// The steps in which each robot was working and linked to another node.
     pub contact_steps: Vec<u64>,
     /// The steps each robot was working.
     pub working_steps: Vec<u64>,
-    /// The goal cells (R and B) as a bit set.
+    /// The cells that reached a node over the links (each cell once per node that gained it).
+    pub cells_sent: u64,
+    /// The ages (steps since heard of) summed over the records the robots planned with, and their
+    /// number.
+    pub record_ages: (u64, u64),
+    /// The goal cells (R and B) as a bit set, and how many there are.
     goal: Vec<u64>,
-    /// The goal cells each robot's map does not hold.
+    goal_total: usize,
+    /// The goal cells each node's map does not hold.
     pub missing: Vec<usize>,
     /// The first step (0 for the start) at which every working robot's map held all of R and B.
     pub all_know: Option<u64>,
+    /// The first steps at which the base's map held 90% and all of R and B.
+    pub base_knows: [Option<u64>; 2],
+    /// The step from which each robot has waited on robots it does not share with, while it does.
+    waiting_since: Vec<Option<u64>>,
+    /// The step the cells sensed from now on are learnt at (the next exchange's).
+    now: u64,
+    nodes_at: Vec<usize>,
+    nodes_working: Vec<bool>,
     union: Vec<u64>,
     before: Option<OwnMaps>,
 }
 
 impl Network {
-    /// Returns the network of a team of `robots` on a map of `cells` cells, under `config`, before
-    /// anyone has sensed.
-    pub fn new(config: &CommConfig<Cells>, robots: usize, width: usize, cells: usize) -> Self {
-        Network {
+    /// Returns the network of a team of `robots` on a map of `cells` cells, under `config`, with a base
+    /// station on cell `base` if given, before anyone has sensed (the base knows its own cell).
+    pub fn new(
+        config: &CommConfig<Cells>,
+        seed: u64,
+        robots: usize,
+        base: Option<usize>,
+        width: usize,
+        cells: usize,
+    ) -> Self {
+        let nodes = robots + usize::from(base.is_some());
+        let mut net = Network {
             rule: LinkRule {
                 range: config.range.0,
                 line_of_sight: config.line_of_sight,
             },
             hops: config.hops,
             share_positions: config.share_positions,
-            maps: OwnMaps::new(robots, width, cells),
-            records: Records::new(robots),
+            record_ttl: config.record_ttl,
+            loss: (config.loss > 0.0).then(|| (config.loss, rng_for(seed, Stream::LinkLoss))),
+            bandwidth: config
+                .bandwidth
+                .finite()
+                .map(|b| Bandwidth::new(b, nodes, width, cells)),
+            robots,
+            base,
+            maps: OwnMaps::new(nodes, width, cells),
+            records: Records::new(nodes),
             links: Links::default(),
             links_per_step: Vec::new(),
             contact_steps: vec![0; robots],
             working_steps: vec![0; robots],
+            cells_sent: 0,
+            record_ages: (0, 0),
             goal: Vec::new(),
-            missing: vec![0; robots],
+            goal_total: 0,
+            missing: vec![0; nodes],
             all_know: None,
+            base_knows: [None; 2],
+            waiting_since: vec![None; robots],
+            now: 0,
+            nodes_at: Vec::new(),
+            nodes_working: Vec::new(),
             union: Vec::new(),
             before: None,
+        };
+        if let Some(b) = base {
+            net.sensed(robots, b);
         }
+        net
     }
 
     /// Returns how robots share: over a component of the links, or over direct links only.
@@ -76,38 +135,103 @@ impl Network {
         self.hops
     }
 
+    /// Returns true when the robots of a component of the links hold one map after each exchange
+    /// (relaying, links of unlimited bandwidth), so that they plan as one.
+    pub fn component_shares_map(&self) -> bool {
+        self.hops == Hops::Multi && self.bandwidth.is_none()
+    }
+
+    /// Returns how long a record of a robot stands for it in planning.
+    pub fn record_ttl(&self) -> Limit {
+        self.record_ttl
+    }
+
+    /// Returns the base station's node and cell, when there is one.
+    pub fn base(&self) -> Option<(usize, usize)> {
+        self.base.map(|cell| (self.robots, cell))
+    }
+
+    /// Returns true when the base station's map holds all of R and B.
+    pub fn base_knows_all(&self) -> bool {
+        self.base.is_some() && self.missing[self.robots] == 0
+    }
+
     /// Records that robot `r` sensed cell `c`.
     #[inline]
     pub fn sensed(&mut self, r: usize, c: usize) {
-        if self.maps.learn(r, c)
-            && self
+        if self.maps.learn(r, c) {
+            if let Some(bw) = &mut self.bandwidth {
+                bw.learnt(r, c, self.now);
+            }
+            if self
                 .goal
                 .get(c / 64)
                 .is_some_and(|w| w >> (c % 64) & 1 == 1)
-        {
-            self.missing[r] -= 1;
+            {
+                self.missing[r] -= 1;
+            }
         }
     }
 
-    /// Links the working robots where they stand, without exchanging anything (after failures).
-    pub fn relink(&mut self, truth: &Grid<Terrain>, positions: &[usize], working: &[bool]) {
-        self.links.compute(truth, positions, working, self.rule);
+    /// Drops the links of robots that failed since the last exchange, exchanging nothing.
+    pub fn relink(&mut self, working: &[bool]) {
+        self.nodes_working.clear();
+        self.nodes_working.extend_from_slice(working);
+        if self.base.is_some() {
+            self.nodes_working.push(true);
+        }
+        self.links.retain_working(&self.nodes_working);
     }
 
-    /// SPEC 11's exchange at `step` (0 at the start): links, then maps and records shared among the
-    /// robots that share, then, with global positions, every working robot's cell to everyone.
+    /// Returns the step from which robot `r` has waited on robots it does not share with, if it does.
+    pub fn waiting_since(&self, r: usize) -> Option<u64> {
+        self.waiting_since[r]
+    }
+
+    /// Notes, after planning at `step`, whether robot `r` now waits on robots it does not share with.
+    pub fn note_wait(&mut self, r: usize, waits: bool, step: u64) {
+        let since = &mut self.waiting_since[r];
+        *since = if waits { since.or(Some(step)) } else { None };
+    }
+
+    /// Notes the ages of the records a group planned with: their sum and number.
+    pub fn note_record_ages(&mut self, sum: u64, count: u64) {
+        self.record_ages.0 += sum;
+        self.record_ages.1 += count;
+    }
+
+    /// SPEC 11's exchange at `step` (0 at the start): links (each surviving its loss draw); each robot
+    /// sees the robots in its sensor's view (`sensor`); maps shared among the nodes that share (merged
+    /// over a component, or carried over each link by its bandwidth) and records likewise; then, with
+    /// global positions, every working robot's cell to everyone.
     pub fn exchange(
         &mut self,
         truth: &Grid<Terrain>,
+        sensor: &Sensor,
         positions: &[usize],
         working: &[bool],
         step: u64,
     ) {
-        self.relink(truth, positions, working);
         let n = positions.len();
-        for i in (0..n).filter(|&i| working[i]) {
-            self.records.hear(i, i, positions[i], step);
+        self.nodes_at.clear();
+        self.nodes_at.extend_from_slice(positions);
+        self.nodes_working.clear();
+        self.nodes_working.extend_from_slice(working);
+        if let Some(b) = self.base {
+            self.nodes_at.push(b);
+            self.nodes_working.push(true);
         }
+        let loss = &mut self.loss;
+        let holds = || {
+            loss.as_mut()
+                .is_none_or(|(p, rng)| rng.random::<f64>() >= *p)
+        };
+        self.links
+            .compute(truth, &self.nodes_at, &self.nodes_working, self.rule, holds);
+        for i in (0..self.nodes_at.len()).filter(|&i| self.nodes_working[i]) {
+            self.records.hear(i, i, self.nodes_at[i], step);
+        }
+        self.sight(truth, sensor, positions, working, step);
         let Network {
             maps,
             goal,
@@ -117,19 +241,22 @@ impl Network {
             records,
             before,
             hops,
+            bandwidth,
+            cells_sent,
+            nodes_at,
             ..
         } = &mut *self;
         let mut gained = |r: usize, k: usize, bits: u64| {
             missing[r] -= (bits & goal[k]).count_ones() as usize;
+            *cells_sent += u64::from(bits.count_ones());
         };
-        match hops {
-            Hops::Multi => {
+        match (*hops, bandwidth) {
+            (Hops::Multi, None) => {
                 for group in links.groups().iter().filter(|g| g.len() > 1) {
                     maps.share(group, union, &mut gained);
-                    records.share(group);
                 }
             }
-            Hops::One => {
+            (Hops::One, None) => {
                 let before = before.get_or_insert_with(|| maps.clone());
                 before.clone_from(maps);
                 for (i, near) in links.neighbours.iter().enumerate() {
@@ -138,11 +265,23 @@ impl Network {
                         maps.add(i, union, bounds, &mut gained);
                     }
                 }
-                records.share_with_neighbours(&links.neighbours);
+            }
+            (_, Some(bw)) => {
+                let before = before.get_or_insert_with(|| maps.clone());
+                before.clone_from(maps);
+                bw.carry(&links.pairs, before, nodes_at, maps, step, &mut gained);
             }
         }
+        match hops {
+            Hops::Multi => {
+                for group in links.groups().iter().filter(|g| g.len() > 1) {
+                    records.share(group);
+                }
+            }
+            Hops::One => records.share_with_neighbours(&links.neighbours),
+        }
         if self.share_positions == SharePositions::Global {
-            for o in (0..n).filter(|&o| working[o]) {
+            for o in (0..self.nodes_at.len()).filter(|&o| self.nodes_working[o]) {
                 for (k, &cell) in positions.iter().enumerate() {
                     if working[k] || self.records.get(o, k).heard != Heard::Never {
                         self.records.hear(o, k, cell, step);
@@ -158,9 +297,28 @@ impl Network {
             }
         }
         self.note_all_know(working, step);
+        self.now = step + 1;
     }
 
-    /// Tells the robots that share with robot `f` (its component, or its direct links with one hop, as
+    /// SPEC 11's sight: each working robot knows the cell of every robot its sensor would sense there.
+    fn sight(
+        &mut self,
+        truth: &Grid<Terrain>,
+        sensor: &Sensor,
+        positions: &[usize],
+        working: &[bool],
+        step: u64,
+    ) {
+        for i in (0..positions.len()).filter(|&i| working[i]) {
+            for (k, &cell) in positions.iter().enumerate() {
+                if k != i && sensor.sees(truth, positions[i], cell) {
+                    self.records.hear(i, k, cell, step);
+                }
+            }
+        }
+    }
+
+    /// Tells the nodes that share with robot `f` (its component, or its direct links with one hop, as
     /// of the last links) that it failed at `step` on `cell`.
     pub fn detect_failure(&mut self, f: usize, cell: usize, step: u64) {
         let sharers: Vec<usize> = match self.hops {
@@ -185,12 +343,12 @@ impl Network {
         }
     }
 
-    /// Takes `goal` as R and B: each robot's count of goal cells its map lacks is recounted.
+    /// Takes `goal` as R and B: each node's count of goal cells its map lacks is recounted.
     pub fn set_goal(&mut self, goal: &Goal, cells: usize, working: &[bool], step: u64) {
         self.goal = bit_set(cells, |c| goal.contains(c));
-        let total = goal.total();
+        self.goal_total = goal.total();
         for (r, m) in self.missing.iter_mut().enumerate() {
-            *m = total - self.maps.count_in(r, &self.goal);
+            *m = self.goal_total - self.maps.count_in(r, &self.goal);
         }
         self.note_all_know(working, step);
     }
@@ -214,7 +372,7 @@ impl Network {
         }
     }
 
-    /// Returns robot `r`'s share of R and B (its map's goal cells over `total`).
+    /// Returns node `r`'s share of R and B (its map's goal cells over `total`).
     pub fn goal_share(&self, r: usize, total: usize) -> f64 {
         if total == 0 {
             1.0
@@ -223,10 +381,26 @@ impl Network {
         }
     }
 
+    /// Returns the mean age of the records the robots planned with (0 when none).
+    pub fn mean_record_age(&self) -> f64 {
+        match self.record_ages {
+            (_, 0) => 0.0,
+            (sum, count) => sum as f64 / count as f64,
+        }
+    }
+
     fn note_all_know(&mut self, working: &[bool], step: u64) {
         let all = (0..working.len()).all(|r| !working[r] || self.missing[r] == 0);
         if self.all_know.is_none() && all && working.contains(&true) {
             self.all_know = Some(step);
+        }
+        if self.base.is_some() {
+            let known = self.goal_total - self.missing[self.robots];
+            for (k, share) in [(0, 9), (1, 10)] {
+                if self.base_knows[k].is_none() && known * 10 >= self.goal_total * share {
+                    self.base_knows[k] = Some(step);
+                }
+            }
         }
     }
 }

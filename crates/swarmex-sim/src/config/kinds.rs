@@ -150,6 +150,16 @@ choice! {
 }
 
 choice! {
+    /// What ends a run as complete (SPEC 8 and 11).
+    pub enum EndRule {
+        /// The union of the working robots' maps covers R and B (SPEC 8).
+        TeamKnows = "team-knows",
+        /// The base station's map covers R and B (SPEC 11, with a `base`).
+        BaseKnows = "base-knows",
+    }
+}
+
+choice! {
     /// The shape of the range sensor's window (SPEC 3).
     pub enum SensorShape {
         /// Every cell within Euclidean range (the default).

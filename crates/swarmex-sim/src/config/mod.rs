@@ -19,6 +19,7 @@
 //! assert!(config.resolve(2500, None).unwrap_err().to_string().contains("sensor_range"));
 //! ```
 
+mod comm_values;
 mod failures;
 pub(crate) mod fields;
 mod kinds;
@@ -27,9 +28,10 @@ pub mod options;
 mod sections;
 mod table;
 
+pub use comm_values::{BaseCell, Limit};
 pub use failures::{Failure, FailureList};
 pub use kinds::{
-    Choice, Connectivity, Criterion, Hops, Kernel, Selection, SensorShape, SharePositions,
+    Choice, Connectivity, Criterion, EndRule, Hops, Kernel, Selection, SensorShape, SharePositions,
     StartMode, StrategyKind, WaterRule,
 };
 pub use length::{Cells, Length, LengthIn};
@@ -360,6 +362,12 @@ impl Config {
             "robots",
             self.robots.to_string(),
             "at most 8192 when robots keep their own maps (comm_range or comm_line_of_sight)",
+        )?;
+        rule(
+            self.comm.end != EndRule::BaseKnows || self.comm.base.is_some(),
+            "end",
+            format!("\"{}\"", self.comm.end),
+            "\"team-knows\" without a base (give `base = \"x,y\"` for \"base-knows\")",
         )?;
         rule(
             !self.map.is_empty(),

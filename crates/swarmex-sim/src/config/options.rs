@@ -99,6 +99,10 @@ pub enum Kind {
     Text,
     /// A list of cells `[x, y]`.
     CellList,
+    /// One cell, `"x,y"`.
+    Cell,
+    /// A whole number, or `"inf"` for no limit.
+    Limit,
     /// Failures, `"ROBOT@STEP,..."`.
     FailureList,
 }
@@ -114,6 +118,8 @@ impl Kind {
             Kind::Choice(_) => "choice",
             Kind::Text => "text",
             Kind::CellList => "cells",
+            Kind::Cell => "cell",
+            Kind::Limit => "limit",
             Kind::FailureList => "failures",
         }
     }
@@ -142,6 +148,8 @@ pub enum Range {
     Closed(f64, f64),
     /// A number in `(min, max]`.
     LeftOpen(f64, f64),
+    /// A number in `[min, max)`.
+    RightOpen(f64, f64),
 }
 
 /// What a key's default is.
@@ -265,6 +273,7 @@ impl OptionSpec {
             Range::Any => return None,
             Range::AtLeast(min) => match self.kind {
                 Kind::Whole => format!("at least {min}"),
+                Kind::Limit => format!("a whole number >= {min} or \"inf\""),
                 Kind::Length { infinite: true } => {
                     format!("a length >= {min} (cells, metres like \"5m\") or \"inf\"")
                 }
@@ -274,6 +283,7 @@ impl OptionSpec {
             Range::Between(min, max) => format!("a {noun} from {min} to {max}"),
             Range::Closed(min, max) => format!("a {noun} in [{min}, {max}]"),
             Range::LeftOpen(min, max) => format!("a {noun} in ({min}, {max}]"),
+            Range::RightOpen(min, max) => format!("a {noun} in [{min}, {max})"),
         })
     }
 
@@ -284,13 +294,15 @@ impl OptionSpec {
             Range::Any => (None, None),
             Range::AtLeast(min) | Range::Above(min) => (Some(min), None),
             Range::Between(min, max) => (Some(min as f64), Some(max as f64)),
-            Range::Closed(min, max) | Range::LeftOpen(min, max) => (Some(min), Some(max)),
+            Range::Closed(min, max) | Range::LeftOpen(min, max) | Range::RightOpen(min, max) => {
+                (Some(min), Some(max))
+            }
         }
     }
 
     /// Returns true when `value` lies in the key's range (infinity only for lengths that take it).
     pub fn accepts(&self, value: f64) -> bool {
-        let infinite_ok = matches!(self.kind, Kind::Length { infinite: true });
+        let infinite_ok = matches!(self.kind, Kind::Length { infinite: true } | Kind::Limit);
         let finite = value.is_finite() || (infinite_ok && value == f64::INFINITY);
         match self.range {
             Range::Any => true,
@@ -299,6 +311,7 @@ impl OptionSpec {
             Range::Between(min, max) => value >= min as f64 && value <= max as f64,
             Range::Closed(min, max) => value >= min && value <= max,
             Range::LeftOpen(min, max) => value > min && value <= max,
+            Range::RightOpen(min, max) => value >= min && value < max,
         }
     }
 

@@ -3,8 +3,8 @@
 //! options, not how users name them.
 
 use super::{
-    Connectivity, Criterion, FailureList, Hops, Kernel, Length, LengthIn, Selection, SensorShape,
-    SharePositions, StartMode, WaterRule,
+    BaseCell, Connectivity, Criterion, EndRule, FailureList, Hops, Kernel, Length, LengthIn, Limit,
+    Selection, SensorShape, SharePositions, StartMode, WaterRule,
 };
 use swarmex_grid::Corners;
 
@@ -22,12 +22,28 @@ pub struct CommConfig<L = Length> {
     /// `"in-range"` (positions travel with the maps) or `"global"` (every robot knows every working
     /// robot's cell every step). Default `in-range`.
     pub share_positions: SharePositions,
+    /// Records older than this many steps stand for no robot in planning. Default 20 (chosen by
+    /// measurement: the README's communication section).
+    pub record_ttl: Limit,
+    /// The chance that a link fails in a step, from its own seeded stream. Default 0.
+    pub loss: f64,
+    /// The cells a link carries a step in each direction. Default `inf`: a component merges its maps.
+    pub bandwidth: Limit,
+    /// A base station's cell. Default none.
+    pub base: Option<BaseCell>,
+    /// What ends a run as complete: the team's maps or the base's. Default `team-knows`.
+    pub end: EndRule,
 }
 
 impl<L: LengthIn> CommConfig<L> {
-    /// Returns true when the robots keep their own maps: a finite range, or line of sight asked for.
+    /// Returns true when the robots keep their own maps: a finite range, line of sight, a lossy or
+    /// narrow link, or a base station.
     pub fn is_limited(&self) -> bool {
-        !self.range.is_infinite() || self.line_of_sight
+        !self.range.is_infinite()
+            || self.line_of_sight
+            || self.loss > 0.0
+            || self.bandwidth != Limit::Unlimited
+            || self.base.is_some()
     }
 }
 
@@ -217,6 +233,11 @@ impl<L: LengthIn> Default for CommConfig<L> {
             line_of_sight: false,
             hops: Hops::Multi,
             share_positions: SharePositions::InRange,
+            record_ttl: Limit::Finite(20),
+            loss: 0.0,
+            bandwidth: Limit::Unlimited,
+            base: None,
+            end: EndRule::TeamKnows,
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use super::fields::field;
 use super::kinds::{
-    Choice, Connectivity, Criterion, Hops, Kernel, Selection, SensorShape, SharePositions,
+    Choice, Connectivity, Criterion, EndRule, Hops, Kernel, Selection, SensorShape, SharePositions,
     StartMode, StrategyKind, WaterRule,
 };
 use super::options::{spec, DefaultIs, Group, Kind, OptionSpec, Range, Section};
@@ -456,6 +456,56 @@ pub static OPTIONS: &[OptionSpec] = &[
         Kind::Choice(SharePositions::names),
         "`\"in-range\"`: positions travel with the maps; `\"global\"`: every robot knows every working robot's cell every step",
         field!(comm.share_positions),
+    )
+    .when_set(),
+    spec(
+        "record_ttl",
+        S::Comm,
+        G::Communication,
+        Kind::Limit,
+        "a record of another robot older than this many steps stands for no robot in planning (`\"inf\"`: records never age)",
+        field!(comm.record_ttl),
+    )
+    .range(Range::AtLeast(1.0))
+    .when_set(),
+    spec(
+        "comm_loss",
+        S::Comm,
+        G::Communication,
+        Kind::Number,
+        "the chance that a link fails in a step, from its own seeded stream",
+        field!(comm.loss),
+    )
+    .range(Range::RightOpen(0.0, 1.0))
+    .noun("probability")
+    .when_set(),
+    spec(
+        "comm_bandwidth",
+        S::Comm,
+        G::Communication,
+        Kind::Limit,
+        "the cells a link carries a step in each direction, newest and nearest first (`\"inf\"`: a component merges its maps)",
+        field!(comm.bandwidth),
+    )
+    .range(Range::AtLeast(1.0))
+    .when_set(),
+    spec(
+        "base",
+        S::Comm,
+        G::Communication,
+        Kind::Cell,
+        "a base station's free cell `\"x,y\"`: it links as a robot does, relays and keeps a map",
+        field!(comm.base),
+    )
+    .default(DefaultIs::Absent("none"))
+    .when_set(),
+    spec(
+        "end",
+        S::Comm,
+        G::Communication,
+        Kind::Choice(EndRule::names),
+        "`\"team-knows\"`: complete when the robots' maps cover R and B; `\"base-knows\"`: when the base's does",
+        field!(comm.end),
     )
     .when_set(),
     // Failures (SPEC 12).

@@ -31,6 +31,11 @@ fn keys_match_the_sections_in_order() {
         line_of_sight: true,
         hops: crate::config::Hops::One,
         share_positions: crate::config::SharePositions::Global,
+        record_ttl: crate::config::Limit::Finite(7),
+        loss: 0.25,
+        bandwidth: crate::config::Limit::Finite(30),
+        base: Some(crate::config::BaseCell { x: 1, y: 2 }),
+        end: crate::config::EndRule::BaseKnows,
     };
     full.failure = crate::config::FailureConfig {
         failures: "1@3".parse().unwrap(),
@@ -219,6 +224,9 @@ fn every_default_is_in_its_range_and_its_kind() {
             );
             for name in names() {
                 let mut c = Config::default();
+                if option.key == "end" {
+                    c.set("base", "1,1").unwrap(); // "base-knows" needs a base
+                }
                 c.set(option.key, name)
                     .unwrap_or_else(|e| panic!("{} = {name}: {e}", option.key));
             }
@@ -235,13 +243,13 @@ fn values_out_of_range_are_refused_with_the_range_in_words() {
         let below = match option.range {
             Range::AtLeast(min) | Range::Above(min) => min - 1.0,
             Range::Between(min, _) => min as f64 - 1.0,
-            Range::Closed(min, _) | Range::LeftOpen(min, _) => min - 0.5,
+            Range::Closed(min, _) | Range::LeftOpen(min, _) | Range::RightOpen(min, _) => min - 0.5,
             Range::Any => unreachable!(),
         };
-        if below < 0.0 && matches!(option.kind, Kind::Whole) {
+        if below < 0.0 && matches!(option.kind, Kind::Whole | Kind::Limit) {
             continue; // unsigned: refused by its type
         }
-        let value = if matches!(option.kind, Kind::Whole) {
+        let value = if matches!(option.kind, Kind::Whole | Kind::Limit) {
             format!("{}", below as i64)
         } else {
             format!("{below:?}")

@@ -9,7 +9,7 @@ use swarmex_sim::{Config, Simulation, StrategyKind};
 /// The values at the ends of a key's range, as `--set` writes them.
 fn extremes(range: Range, kind: Kind) -> Vec<String> {
     let huge = match kind {
-        Kind::Whole => u64::MAX.to_string(),
+        Kind::Whole | Kind::Limit => u64::MAX.to_string(),
         _ => "1e300".to_string(),
     };
     match range {
@@ -19,6 +19,7 @@ fn extremes(range: Range, kind: Kind) -> Vec<String> {
         Range::Between(min, max) => vec![min.to_string(), max.to_string()],
         Range::Closed(min, max) => vec![format!("{min}"), format!("{max}")],
         Range::LeftOpen(min, max) => vec![format!("{}", min + 1e-9), format!("{max}")],
+        Range::RightOpen(min, max) => vec![format!("{min}"), format!("{}", max - 1e-9)],
     }
 }
 
@@ -31,7 +32,10 @@ fn every_key_at_the_ends_of_its_range_runs_a_few_steps() {
     .unwrap();
     let mut ran = 0;
     for spec in OPTIONS {
-        if !matches!(spec.kind, Kind::Number | Kind::Whole | Kind::Length { .. }) {
+        if !matches!(
+            spec.kind,
+            Kind::Number | Kind::Whole | Kind::Limit | Kind::Length { .. }
+        ) {
             continue;
         }
         // Keys that only size the run or read the map: the run set's, and the reading limits.

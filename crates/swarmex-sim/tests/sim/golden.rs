@@ -52,6 +52,36 @@ fn runs() -> Vec<String> {
         ..crate::config(&[("selection", "nearest-own")])
     };
     run("chamber 7 selection=nearest-own".into(), "chamber", nearest);
+    // Own maps and links (SPEC 11): sight, ageing records and waits, loss, bandwidth, a base.
+    for (name, map, pairs) in [
+        (
+            "random 4 comm_range=3 comm_hops=1 seed=2",
+            "random",
+            &[("comm_range", "3"), ("comm_hops", "1"), ("seed", "2")][..],
+        ),
+        ("maze 4 comm_range=0", "maze", &[("comm_range", "0")]),
+        (
+            "chamber 6 comm_range=8 comm_loss=0.3",
+            "chamber",
+            &[("robots", "6"), ("comm_range", "8"), ("comm_loss", "0.3")],
+        ),
+        (
+            "random 4 comm_range=6 comm_bandwidth=20",
+            "random",
+            &[("comm_range", "6"), ("comm_bandwidth", "20")],
+        ),
+        (
+            "empty 4 comm_range=6 base=25,25 end=base-knows",
+            "empty",
+            &[
+                ("comm_range", "6"),
+                ("base", "\"25,25\""),
+                ("end", "\"base-knows\""),
+            ],
+        ),
+    ] {
+        run(name.into(), map, crate::config(pairs));
+    }
     out
 }
 

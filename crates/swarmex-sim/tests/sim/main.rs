@@ -1,7 +1,8 @@
 //! The simulator as a whole, in one test crate: the model's rules at every step (`invariants`), the
 //! planner against the literal reading of SPEC 5 (`planner`), the figures' maps against the planner's
 //! kernels (`explain`), the competitor strategies (`strategies`), and the recorded default runs
-//! (`golden`), own maps, links and failures (`comm`), Explore-Bench's options (`ebench`), and
+//! (`golden`), own maps, links and failures (`comm`), sight, ageing records, lossy and narrow links and
+//! the base station (`links`), Explore-Bench's options (`ebench`), and
 //! checking every step (`check`).
 
 mod check;
@@ -11,6 +12,7 @@ mod explain;
 mod extremes;
 mod golden;
 mod invariants;
+mod links;
 mod planner;
 mod strategies;
 
