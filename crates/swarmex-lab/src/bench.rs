@@ -295,19 +295,63 @@ pub fn time_comm_study(
     })
 }
 
+/// One stretch of a long run from its start: how many steps, how long they took, the mean number of
+/// link components, and whether the run had ended.
+#[derive(Clone, Copy, Debug)]
+pub struct Stretch {
+    /// Steps from the start.
+    pub steps: u64,
+    /// Wall time from the start.
+    pub elapsed: Duration,
+    /// The mean number of link components over those steps.
+    pub groups: f64,
+    /// Whether the run ended within them (complete or not).
+    pub ended: bool,
+}
+
+impl Stretch {
+    /// Returns the steps per second over the stretch.
+    pub fn steps_per_second(&self) -> f64 {
+        self.steps as f64 / self.elapsed.as_secs_f64().max(1e-12)
+    }
+}
+
 /// The large workload of the communication benchmark: `robots` Tang-Jarvis robots placed uniformly on
-/// `truth` (seed 1) with `comm_range` set, for `steps` steps from the start.
+/// `truth` (seed 1) with `comm_range` set, stepped from the start up to each of `marks` (ascending; a
+/// run that ends sooner stops there, and `u64::MAX` runs to the end). Returns one stretch a mark and
+/// the run's report.
 pub fn time_comm_large(
     truth: &Grid<Terrain>,
     robots: usize,
     comm_range: &str,
-    steps: u64,
-) -> Result<StepCost, SimError> {
+    marks: &[u64],
+) -> Result<(Vec<Stretch>, swarmex_sim::Report), SimError> {
     let mut config = team_config(robots, Kernel::TwoLabel);
     config
         .set("comm_range", comm_range)
         .map_err(SimError::Config)?;
-    time_steps(truth, &config, steps)
+    let mut sim = Simulation::new(truth.clone(), &config)?;
+    let (mut steps, mut groups, mut ended) = (0u64, 0usize, false);
+    let mut stretches = Vec::new();
+    let t = Instant::now();
+    for &mark in marks {
+        while steps < mark && !ended {
+            ended = sim.step().is_some();
+            steps += 1;
+            groups += sim
+                .world()
+                .comm
+                .as_ref()
+                .map_or(1, |net| net.links.groups().len());
+        }
+        stretches.push(Stretch {
+            steps,
+            elapsed: t.elapsed(),
+            groups: groups as f64 / steps.max(1) as f64,
+            ended,
+        });
+    }
+    Ok((stretches, sim.report()))
 }
 
 #[cfg(test)]

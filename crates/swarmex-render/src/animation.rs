@@ -523,9 +523,23 @@ mod tests {
         let marked = draw(&Marks {
             links: vec![(0, 1)],
             failed: vec![1],
+            base: None,
         });
         assert_eq!(count(&plain, LINK) + count(&plain, FAILED), 0);
         assert!(count(&marked, LINK) > 20, "a line between the two robots");
         assert!(count(&marked, FAILED) > 10, "a cross on robot 1");
+        // A base station: node 2 of a team of two, on cell 150; its link ends there.
+        let based = draw(&Marks {
+            links: vec![(0, 2)],
+            failed: vec![],
+            base: Some(150),
+        });
+        let only_link = draw(&Marks {
+            links: vec![(0, 2)],
+            failed: vec![],
+            base: None,
+        });
+        assert_eq!(count(&only_link, LINK), 0, "no base, no end to draw to");
+        assert!(count(&based, LINK) > 40, "the link and the base's square");
     }
 }

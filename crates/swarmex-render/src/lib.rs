@@ -127,10 +127,12 @@ pub const FAILED: Rgb<u8> = Rgb([200, 0, 0]);
 /// contact and the robots that failed, by robot number.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Marks {
-    /// Each linked pair of robots.
+    /// Each linked pair of nodes: robots by number, then the base station (number = team size).
     pub links: Vec<(usize, usize)>,
     /// The robots that failed.
     pub failed: Vec<usize>,
+    /// The base station's cell, when there is one.
+    pub base: Option<usize>,
 }
 
 impl Marks {
@@ -143,8 +145,25 @@ impl Marks {
         centre: impl Fn(usize) -> (f32, f32),
         width: f32,
     ) {
+        let end = |k: usize| positions.get(k).copied().or(self.base);
         for &(a, b) in &self.links {
-            thick_line(img, centre(positions[a]), centre(positions[b]), width, LINK);
+            if let (Some(a), Some(b)) = (end(a), end(b)) {
+                thick_line(img, centre(a), centre(b), width, LINK);
+            }
+        }
+        if let Some(base) = self.base {
+            // The base: a square outline around its cell's centre.
+            let (x, y) = centre(base);
+            let h = 3.0 * width.max(1.0);
+            let corners = [
+                (x - h, y - h),
+                (x + h, y - h),
+                (x + h, y + h),
+                (x - h, y + h),
+            ];
+            for k in 0..4 {
+                thick_line(img, corners[k], corners[(k + 1) % 4], width, LINK);
+            }
         }
     }
 

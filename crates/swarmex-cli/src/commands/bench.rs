@@ -30,8 +30,12 @@ pub struct Args {
     /// Only the communication benchmark (own maps and links, SPEC 11).
     #[arg(long)]
     comm: bool,
-    /// Steps of the large communication workload (256 robots, comm_range = 20), from the start.
-    #[arg(long, value_name = "N", default_value_t = 50)]
+    /// Run the large communication workload (256 robots, comm_range = 20) to its end as well.
+    #[arg(long)]
+    comm_whole: bool,
+    /// Steps of the large communication workload's long stretch (256 robots, comm_range = 20), from
+    /// the start (its first 50 steps are timed as well).
+    #[arg(long, value_name = "N", default_value_t = 1000)]
     comm_steps: u64,
 }
 
@@ -58,7 +62,7 @@ pub fn run(args: Args) -> Result<()> {
     );
 
     if args.comm {
-        return comm(args.quick, args.comm_steps);
+        return comm(args.quick, args.comm_steps, args.comm_whole);
     }
 
     // 1. The DT alone.
@@ -130,7 +134,7 @@ pub fn run(args: Args) -> Result<()> {
     }
 
     // 3. Own maps and links.
-    comm(args.quick, args.comm_steps)?;
+    comm(args.quick, args.comm_steps, args.comm_whole)?;
 
     // 4. A whole run.
     if !args.quick && args.run_robots > 0 {
@@ -152,7 +156,7 @@ pub fn run(args: Args) -> Result<()> {
 /// The communication benchmark: on the paper's maps, a step of the same team with own maps against a
 /// step of the shared map (all in one component; and at a short range, against the number of
 /// components), then 256 robots on den520d upscaled 4x with `comm_range = 20`.
-fn comm(quick: bool, large_steps: u64) -> Result<()> {
+fn comm(quick: bool, large_steps: u64, whole: bool) -> Result<()> {
     use swarmex_sim::envs::PaperEnv;
     let trials = if quick { 3 } else { 20 };
     let robots = 8;
@@ -186,20 +190,47 @@ fn comm(quick: bool, large_steps: u64) -> Result<()> {
         );
     }
     let map = bench::den520d_x4();
-    let (n, steps) = (256, if quick { 10 } else { large_steps.max(1) });
+    let n = 256;
+    let marks: Vec<u64> = match (quick, whole) {
+        (true, _) => vec![10],
+        (false, false) => vec![50, large_steps.max(50)],
+        (false, true) => vec![50, large_steps.max(50), u64::MAX],
+    };
+    let mut marks = marks;
+    marks.dedup();
     memory::reset_peak();
-    let large = bench::time_comm_large(&map, n, "20", steps)
+    let (stretches, report) = bench::time_comm_large(&map, n, "20", &marks)
         .map_err(|e| bad(format!("{n} robots: {e}")))?;
     println!(
-        "\n{n} robots placed uniformly on den520d upscaled 4x ({}x{}), comm_range = 20, the first {} \
-         steps: {} per step, {:.1} steps/s (target at least 2), {:.1} components on average, peak \
-         memory {} (target under 1 GiB)",
+        "\n{n} robots placed uniformly on den520d upscaled 4x ({}x{}), comm_range = 20 (target: at least \
+         2 steps/s over every stretch, peak memory under 1 GiB)\n",
         map.width(),
         map.height(),
-        large.steps,
-        ms(large.per_step),
-        1.0 / large.per_step.as_secs_f64(),
-        large.groups,
+    );
+    println!("| steps from the start | per step | steps/s | components on average |");
+    println!("|---|---:|---:|---:|");
+    for s in &stretches {
+        let label = match s.ended {
+            true => format!(
+                "{} (the whole run, {})",
+                s.steps,
+                if report.complete {
+                    "complete"
+                } else {
+                    "incomplete"
+                }
+            ),
+            false => s.steps.to_string(),
+        };
+        println!(
+            "| {label} | {} | {:.2} | {:.1} |",
+            ms(s.elapsed / s.steps.max(1) as u32),
+            s.steps_per_second(),
+            s.groups
+        );
+    }
+    println!(
+        "\npeak memory {}",
         memory::peak_mib().map_or("n/a".to_string(), |m| format!("{m:.0} MiB"))
     );
     Ok(())

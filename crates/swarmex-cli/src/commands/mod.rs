@@ -45,6 +45,11 @@ pub fn marks(world: &swarmex_sim::World) -> swarmex_render::Marks {
         failed: (0..world.robots.len())
             .filter(|&r| world.robots[r].failed.is_some())
             .collect(),
+        base: world
+            .comm
+            .as_ref()
+            .and_then(|net| net.base())
+            .map(|(_, cell)| cell),
     }
 }
 

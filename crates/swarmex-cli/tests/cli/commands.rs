@@ -1208,3 +1208,35 @@ fn a_stalled_run_exits_3_and_its_gif_ends_at_its_last_change() {
     allowed.push("--allow-stall");
     assert_eq!(swarmex(&allowed).status.code(), Some(0));
 }
+
+/// A run with a base station prints when the base knew R and B, and draws its pictures (the base and
+/// its links are drawn as `swarmex_render`'s tests hold).
+#[test]
+fn a_run_with_a_base_reports_it_and_draws_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let (gif, png) = (dir.path().join("base.gif"), dir.path().join("base.png"));
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--env",
+            "empty",
+            "--robots",
+            "4",
+            "--set",
+            "comm_range=6",
+            "--gif",
+            gif.to_str().unwrap(),
+            "--png",
+            png.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        ok(&args)
+    };
+    let text = run(&["--set", "base=25,25", "--set", "end=base-knows"]);
+    assert!(
+        text.contains("base at (25,25): knew 90% of R and B at step"),
+        "{text}"
+    );
+    assert!(text.contains("100% at the end"), "{text}");
+    assert!(gif.exists() && png.exists());
+}

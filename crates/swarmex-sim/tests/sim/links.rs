@@ -94,10 +94,25 @@ fn records_that_age_free_the_cells_a_departed_robot_claimed() {
     assert!(aged.robots.iter().all(|r| r.moves > 0));
     let comm = aged.comm.as_ref().unwrap();
     assert!(comm.record_age <= 20.0, "{}", comm.record_age);
-    // Records that never age keep a departed robot next to robot 1 for good.
-    let kept = crowded("\"inf\"");
-    assert!(!kept.complete, "the deadlock is gone without ageing");
+    // A team of four on Random at comm_range = 10 (a comm.toml trial): with records that never age,
+    // robots plan around where others were long ago and the run stalls; with ageing it completes.
+    let run = |ttl: &str| {
+        let c = config(&[
+            ("robots", "4"),
+            ("seed", "2364760905502876806"),
+            ("start_seed", "3672418375057804122"),
+            ("comm_range", "10"),
+            ("record_ttl", ttl),
+            ("stall_steps", "100"),
+        ]);
+        Simulation::new(PaperEnv::Random.shipped(), &c)
+            .unwrap()
+            .run()
+    };
+    let kept = run("\"inf\"");
+    assert_eq!(kept.reason, Some("stall"));
     assert!(kept.comm.as_ref().unwrap().record_age > 20.0);
+    assert!(run("20").complete);
 }
 
 #[test]

@@ -51,6 +51,16 @@ pub fn write(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result
             }
         }
         // A strategy keeps its colour in every chart; the other swept values are told apart by dashes.
+        let firsts: Vec<String> = (0..experiment.swept.len())
+            .filter(|&k| k != axis)
+            .map(|k| {
+                format!(
+                    "{}={}",
+                    experiment.swept[k].key,
+                    experiment.value_text(k, 0)
+                )
+            })
+            .collect();
         let one_per_strategy = true;
         let measure =
             |title: &str, percent: bool, value: &dyn Fn(&SummaryRow) -> Option<(f64, f64)>| Chart {
@@ -67,9 +77,9 @@ pub fn write(dir: &Path, experiment: &Experiment, rows: &[SummaryRow]) -> Result
                     .map(|(g, (label, strategy, others))| Series {
                         label: label.clone(),
                         colour: colour_of(strategy, g, one_per_strategy),
-                        dashed: others
-                            .iter()
-                            .any(|o| o.ends_with("=global") || o.ends_with("=false")),
+                        // Dashed: another swept key away from its first value (global
+                        // positions, no detection, records that never age).
+                        dashed: others.iter().zip(firsts.iter()).any(|(o, f)| o != f),
                         points: here
                             .iter()
                             .filter(|r| r.strategy == *strategy)
