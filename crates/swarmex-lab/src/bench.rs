@@ -234,6 +234,14 @@ pub struct StepCost {
     pub groups: f64,
 }
 
+/// Returns the number of link components of a simulation now (1 under the shared map).
+fn components(sim: &Simulation) -> usize {
+    sim.world()
+        .comm
+        .as_ref()
+        .map_or(1, |net| net.links.groups().len())
+}
+
 /// Runs `config` on `truth` from the start for at most `max_steps` steps (or to the end) and returns
 /// the cost per step. The workload of the communication benchmarks: the same team with and without own
 /// maps.
@@ -247,11 +255,7 @@ pub fn time_steps(
     let t = Instant::now();
     while steps < max_steps && sim.step().is_none() {
         steps += 1;
-        groups += sim
-            .world()
-            .comm
-            .as_ref()
-            .map_or(1, |net| net.links.groups().len());
+        groups += components(&sim);
     }
     if sim.end().is_some() {
         steps += 1;
@@ -338,11 +342,7 @@ pub fn time_comm_large(
         while steps < mark && !ended {
             ended = sim.step().is_some();
             steps += 1;
-            groups += sim
-                .world()
-                .comm
-                .as_ref()
-                .map_or(1, |net| net.links.groups().len());
+            groups += components(&sim);
         }
         stretches.push(Stretch {
             steps,
