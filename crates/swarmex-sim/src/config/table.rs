@@ -463,7 +463,7 @@ pub static OPTIONS: &[OptionSpec] = &[
         S::Comm,
         G::Communication,
         Kind::Limit,
-        "a record of another robot older than this many steps stands for no robot in planning (`\"inf\"`: records never age)",
+        "a record of another robot older than this many steps stands for no robot in planning, and a robot waiting this long on robots it cannot talk to heads for its nearest unknown cell (`\"inf\"`: nothing ages)",
         field!(comm.record_ttl),
     )
     .range(Range::AtLeast(1.0))
