@@ -9,17 +9,12 @@
 //! - **Heading home** (`end = "base-knows"`): what the team knows counts only once the base holds it, so
 //!   a robot left without a target that is not linked with the base walks to the base's cell.
 
-use crate::strategy::{team_mask, Plan, TeamView};
-use swarmex_dt::{path_down, DistanceTransform, Field, Mask, Node};
+use crate::strategy::{Fields, Plan, TeamView};
 
-/// The scratch of the detours: a mask and one sweep.
+/// The scratch of the detours: the view's mask (built at the first detour of a view) and one sweep.
 #[derive(Default)]
 pub(crate) struct Detours {
-    mask: Mask,
-    robots: Vec<Node>,
-    dt: DistanceTransform,
-    field: Field,
-    found: Vec<Node>,
+    fields: Fields,
     built: bool,
 }
 
@@ -40,20 +35,13 @@ impl Detours {
         target: impl Fn(usize) -> bool,
     ) -> bool {
         if !self.built {
-            team_mask(view, &mut self.mask, &mut self.robots);
+            self.fields.mask_only(view);
             self.built = true;
         }
-        let from = self.robots[k];
-        let mask = &self.mask;
-        let stop = |n: Node| n != from && target(mask.cell(n));
-        self.dt
-            .run_until(mask, &[from], &mut self.field, stop, &mut self.found);
-        let Some(goal) = self.found.iter().copied().min_by_key(|&n| mask.cell(n)) else {
+        let Some(goal) = self.fields.nearest_until(k, target) else {
             return false;
         };
-        let field = &self.field;
-        path_down(mask, |n| field[n], from, goal, &mut plan.path);
-        plan.target = Some(mask.cell(goal));
+        self.fields.head_for(k, goal, plan);
         plan.fallback = true;
         true
     }

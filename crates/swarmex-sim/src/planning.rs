@@ -166,7 +166,8 @@ impl GroupPlanner {
             if self.in_team[k] {
                 continue;
             }
-            let (cell, heard) = match records {
+            // The cell, what is known of the robot, and a record's age (none under the shared map).
+            let (cell, heard, age) = match records {
                 Some((net, observer)) => {
                     let r = net.records.get(observer, k);
                     let age = world.steps.saturating_sub(r.step);
@@ -174,20 +175,20 @@ impl GroupPlanner {
                         // Too old: it stands for no robot.
                         continue;
                     }
-                    if r.heard == Heard::Working && !self.taken[r.cell] {
-                        self.ages.0 += age;
-                        self.ages.1 += 1;
-                    }
-                    (r.cell, r.heard)
+                    (r.cell, r.heard, Some(age))
                 }
                 None if world.robots[k].failed.is_some() && detection => {
-                    (world.positions[k], Heard::Failed)
+                    (world.positions[k], Heard::Failed, None)
                 }
-                None => (world.positions[k], Heard::Working),
+                None => (world.positions[k], Heard::Working, None),
             };
             if heard != Heard::Never && !self.taken[cell] {
                 self.taken[cell] = true;
                 self.robots.push((k, cell, heard));
+                if let (Heard::Working, Some(age)) = (heard, age) {
+                    self.ages.0 += age;
+                    self.ages.1 += 1;
+                }
             }
         }
         for &(k, cell, _) in &self.robots {

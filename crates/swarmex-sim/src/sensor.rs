@@ -57,15 +57,10 @@ impl Sensor {
         let reach = range.floor().min(isize::MAX as f64 / 4.0) as isize;
         let span = |cells: usize| (cells.saturating_sub(1)).min(isize::MAX as usize / 4) as isize;
         let (reach_x, reach_y) = (reach.min(span(width)), reach.min(span(height)));
-        let limit = range * range + 1e-9;
         let mut offsets = Vec::new();
         for dy in -reach_y..=reach_y {
             for dx in -reach_x..=reach_x {
-                let inside = match shape {
-                    SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= limit,
-                    SensorShape::Square => true,
-                };
-                if inside {
+                if in_range(shape, range, dx, dy) {
                     offsets.push((dx, dy));
                 }
             }
@@ -102,19 +97,8 @@ impl Sensor {
         let (x0, y0) = truth.xy(from);
         let (x1, y1) = truth.xy(to);
         let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
-        let inside = match self.shape {
-            SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= self.range * self.range + 1e-9,
-            SensorShape::Square => {
-                let reach = self.range.floor();
-                (dx.unsigned_abs() as f64) <= reach && (dy.unsigned_abs() as f64) <= reach
-            }
-        };
-        inside
-            && (!self.line_of_sight
-                || bresenham_between(dx, dy).into_iter().all(|(bx, by)| {
-                    let c = truth.index((x0 as isize + bx) as usize, (y0 as isize + by) as usize);
-                    truth[c] != Terrain::Obstacle
-                }))
+        in_range(self.shape, self.range, dx, dy)
+            && (!self.line_of_sight || clear_line(truth, from, dx, dy))
     }
 
     /// Returns the number of cells an unobstructed sensor covers.
@@ -170,7 +154,31 @@ pub fn clear_between(truth: &Grid<Terrain>, a: usize, b: usize) -> bool {
     let (from, to) = (a.min(b), a.max(b));
     let (x0, y0) = truth.xy(from);
     let (x1, y1) = truth.xy(to);
-    let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
+    clear_line(
+        truth,
+        from,
+        x1 as isize - x0 as isize,
+        y1 as isize - y0 as isize,
+    )
+}
+
+/// Returns true when an offset `(dx, dy)` lies within `range` of the sensor's centre for `shape`
+/// (Euclidean for the disc, Chebyshev for the square), with the tolerance that lets a range of 5 reach
+/// `(3, 4)`.
+fn in_range(shape: SensorShape, range: f64, dx: isize, dy: isize) -> bool {
+    match shape {
+        SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= range * range + 1e-9,
+        SensorShape::Square => {
+            let reach = range.floor();
+            (dx.unsigned_abs() as f64) <= reach && (dy.unsigned_abs() as f64) <= reach
+        }
+    }
+}
+
+/// Returns true when no ground-truth obstacle lies strictly between cell `from` and the cell `(dx, dy)`
+/// from it, on the Bresenham line drawn from `from`.
+fn clear_line(truth: &Grid<Terrain>, from: usize, dx: isize, dy: isize) -> bool {
+    let (x0, y0) = truth.xy(from);
     bresenham_between(dx, dy).into_iter().all(|(bx, by)| {
         let c = truth.index((x0 as isize + bx) as usize, (y0 as isize + by) as usize);
         truth[c] != Terrain::Obstacle

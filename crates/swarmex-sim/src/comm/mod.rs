@@ -26,6 +26,13 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
+/// Copies `maps` into `before` (kept between exchanges, so its buffers are reused) and returns it.
+fn snapshot<'a>(before: &'a mut Option<OwnMaps>, maps: &OwnMaps) -> &'a OwnMaps {
+    let kept = before.get_or_insert_with(|| maps.clone());
+    kept.clone_from(maps);
+    kept
+}
+
 /// The robots' own maps and records, the links between them, and what the report counts of them.
 #[derive(Clone, Debug)]
 pub struct Network {
@@ -175,12 +182,17 @@ impl Network {
 
     /// Drops the links of robots that failed since the last exchange, exchanging nothing.
     pub fn relink(&mut self, working: &[bool]) {
+        self.set_nodes_working(working);
+        self.links.retain_working(&self.nodes_working);
+    }
+
+    /// Sets which nodes work: the robots as `working` says, and the base, which always does.
+    fn set_nodes_working(&mut self, working: &[bool]) {
         self.nodes_working.clear();
         self.nodes_working.extend_from_slice(working);
         if self.base.is_some() {
             self.nodes_working.push(true);
         }
-        self.links.retain_working(&self.nodes_working);
     }
 
     /// Returns the step from which robot `r` has waited on robots it does not share with, if it does.
@@ -215,12 +227,8 @@ impl Network {
         let n = positions.len();
         self.nodes_at.clear();
         self.nodes_at.extend_from_slice(positions);
-        self.nodes_working.clear();
-        self.nodes_working.extend_from_slice(working);
-        if let Some(b) = self.base {
-            self.nodes_at.push(b);
-            self.nodes_working.push(true);
-        }
+        self.nodes_at.extend(self.base);
+        self.set_nodes_working(working);
         let loss = &mut self.loss;
         let holds = || {
             loss.as_mut()
@@ -250,15 +258,20 @@ impl Network {
             missing[r] -= (bits & goal[k]).count_ones() as usize;
             *cells_sent += u64::from(bits.count_ones());
         };
-        match (*hops, bandwidth) {
-            (Hops::Multi, None) => {
-                for group in links.groups().iter().filter(|g| g.len() > 1) {
+        // A component that relays over links of unlimited bandwidth merges at once; otherwise each
+        // node takes from its links what they knew before this exchange.
+        let groups = match hops {
+            Hops::Multi => links.groups(),
+            Hops::One => Vec::new(),
+        };
+        match bandwidth {
+            None if *hops == Hops::Multi => {
+                for group in groups.iter().filter(|g| g.len() > 1) {
                     maps.share(group, union, &mut gained);
                 }
             }
-            (Hops::One, None) => {
-                let before = before.get_or_insert_with(|| maps.clone());
-                before.clone_from(maps);
+            None => {
+                let before = snapshot(before, maps);
                 for (i, near) in links.neighbours.iter().enumerate() {
                     if !near.is_empty() {
                         let bounds = before.union_of(near.iter().copied(), union);
@@ -266,15 +279,14 @@ impl Network {
                     }
                 }
             }
-            (_, Some(bw)) => {
-                let before = before.get_or_insert_with(|| maps.clone());
-                before.clone_from(maps);
+            Some(bw) => {
+                let before = snapshot(before, maps);
                 bw.carry(&links.pairs, before, nodes_at, maps, step, &mut gained);
             }
         }
         match hops {
             Hops::Multi => {
-                for group in links.groups().iter().filter(|g| g.len() > 1) {
+                for group in groups.iter().filter(|g| g.len() > 1) {
                     records.share(group);
                 }
             }

@@ -51,21 +51,21 @@ impl Bandwidth {
         step: u64,
         mut gained: impl FnMut(usize, usize, u64),
     ) {
-        self.carried.clear();
+        let mut carried = std::mem::take(&mut self.carried);
+        carried.clear();
         for &(a, b) in pairs {
             for (from, to) in [(a, b), (b, a)] {
                 self.choose(before, from, to, at[to]);
-                for k in 0..self.candidates.len() {
-                    self.carried.push((to, self.candidates[k].2));
-                }
+                carried.extend(self.candidates.iter().map(|&(_, _, c)| (to, c)));
             }
         }
-        for &(to, c) in &self.carried {
+        for &(to, c) in &carried {
             if maps.learn(to, c) {
                 gained(to, c / 64, 1 << (c % 64));
-                self.learnt[to * self.cells + c] = step.min(u64::from(u32::MAX)) as u32;
+                self.learnt(to, c, step);
             }
         }
+        self.carried = carried;
     }
 
     /// Leaves in `candidates` the cells `from` sends `to` (standing on `at`) this step, in order.

@@ -71,20 +71,25 @@ fn robots_in_view_are_known_where_they_stand_and_walls_hide_them() {
     }
 }
 
+/// The whole run on `env` of the configuration `common` with `extra` added.
+fn run_on(env: PaperEnv, common: &[(&str, &str)], extra: &[(&str, &str)]) -> Report {
+    let pairs: Vec<(&str, &str)> = common.iter().chain(extra).copied().collect();
+    Simulation::new(env.shipped(), &config(&pairs))
+        .unwrap()
+        .run()
+}
+
 /// The run of the team that deadlocked before records aged: four Tang-Jarvis robots on Random,
 /// comm_range = 3, comm_hops = 1, seed 2.
 fn crowded(ttl: &str) -> Report {
-    let c = config(&[
+    let team = [
         ("robots", "4"),
         ("seed", "2"),
         ("comm_range", "3"),
         ("comm_hops", "1"),
-        ("record_ttl", ttl),
         ("max_steps", "3000"),
-    ]);
-    Simulation::new(PaperEnv::Random.shipped(), &c)
-        .unwrap()
-        .run()
+    ];
+    run_on(PaperEnv::Random, &team, &[("record_ttl", ttl)])
 }
 
 #[test]
@@ -96,19 +101,14 @@ fn records_that_age_free_the_cells_a_departed_robot_claimed() {
     assert!(comm.record_age <= 20.0, "{}", comm.record_age);
     // A team of four on Random at comm_range = 10 (a comm.toml trial): with records that never age,
     // robots plan around where others were long ago and the run stalls; with ageing it completes.
-    let run = |ttl: &str| {
-        let c = config(&[
-            ("robots", "4"),
-            ("seed", "2364760905502876806"),
-            ("start_seed", "3672418375057804122"),
-            ("comm_range", "10"),
-            ("record_ttl", ttl),
-            ("stall_steps", "100"),
-        ]);
-        Simulation::new(PaperEnv::Random.shipped(), &c)
-            .unwrap()
-            .run()
-    };
+    let team = [
+        ("robots", "4"),
+        ("seed", "2364760905502876806"),
+        ("start_seed", "3672418375057804122"),
+        ("comm_range", "10"),
+        ("stall_steps", "100"),
+    ];
+    let run = |ttl: &str| run_on(PaperEnv::Random, &team, &[("record_ttl", ttl)]);
     let kept = run("\"inf\"");
     assert_eq!(kept.reason, Some("stall"));
     assert!(kept.comm.as_ref().unwrap().record_age > 20.0);
@@ -120,17 +120,14 @@ fn robots_that_see_each_other_but_cannot_talk_do_not_wait_on_each_other_for_good
     // Four Tang-Jarvis robots on the maze with comm_range = 0: two pairs end up in corridors in view of
     // each other, each waiting for the other to take the cells it knows of (which the other does not
     // know). A wait ages as a record does.
-    let run = |ttl: &str| {
-        let c = config(&[
-            ("robots", "4"),
-            ("seed", "2220158881182648067"),
-            ("start_seed", "497505299406497721"),
-            ("comm_range", "0"),
-            ("record_ttl", ttl),
-            ("stall_steps", "100"),
-        ]);
-        Simulation::new(PaperEnv::Maze.shipped(), &c).unwrap().run()
-    };
+    let team = [
+        ("robots", "4"),
+        ("seed", "2220158881182648067"),
+        ("start_seed", "497505299406497721"),
+        ("comm_range", "0"),
+        ("stall_steps", "100"),
+    ];
+    let run = |ttl: &str| run_on(PaperEnv::Maze, &team, &[("record_ttl", ttl)]);
     let waits = run("\"inf\"");
     assert_eq!(waits.reason, Some("stall"));
     let ages = run("20");
@@ -139,13 +136,8 @@ fn robots_that_see_each_other_but_cannot_talk_do_not_wait_on_each_other_for_good
 
 #[test]
 fn a_lossless_link_is_no_option_and_lossy_links_are_fewer_and_seeded() {
-    let run = |pairs: &[(&str, &str)]| {
-        let mut all = vec![("robots", "6"), ("comm_range", "8")];
-        all.extend_from_slice(pairs);
-        Simulation::new(PaperEnv::Chamber.shipped(), &config(&all))
-            .unwrap()
-            .run()
-    };
+    let team = [("robots", "6"), ("comm_range", "8")];
+    let run = |pairs: &[(&str, &str)]| run_on(PaperEnv::Chamber, &team, pairs);
     let plain = run(&[]);
     let mut zero = run(&[("comm_loss", "0")]);
     zero.config = plain.config.clone();
@@ -197,13 +189,8 @@ fn a_narrow_link_fills_a_map_in_over_time() {
 
 #[test]
 fn a_base_station_relays_keeps_a_map_and_can_end_the_run() {
-    let run = |pairs: &[(&str, &str)]| {
-        let mut all = vec![("robots", "4"), ("comm_range", "6")];
-        all.extend_from_slice(pairs);
-        Simulation::new(PaperEnv::Empty.shipped(), &config(&all))
-            .unwrap()
-            .run()
-    };
+    let team = [("robots", "4"), ("comm_range", "6")];
+    let run = |pairs: &[(&str, &str)]| run_on(PaperEnv::Empty, &team, pairs);
     // The base at the start cluster's edge: it knows what reaches it.
     let team = run(&[("base", "\"25,25\"")]);
     let base = team.comm.as_ref().unwrap().base_knows.clone().unwrap();
