@@ -16,6 +16,8 @@ pub struct DistanceTransform {
     mask: Mask,
     field: Field,
     sources: Vec<Node>,
+    /// The shape of the mask of the wave [`DistanceTransform::start`] began, while it may go on.
+    started: Option<(usize, usize)>,
 }
 
 impl DistanceTransform {
@@ -65,7 +67,7 @@ impl DistanceTransform {
     /// open cells only ([`Mask::is_open`]), by its corner rule; sources spread whether open or not.
     pub fn run(&mut self, mask: &Mask, sources: &[Node], field: &mut Field) {
         // A full wave: marking the closed cells (two passes over the grid) pays for itself.
-        self.spread::<true>(mask, sources, &mut field.dist, |_| false);
+        self.spread::<true>(mask, sources, &mut field.dist, |_| Visit::Spread);
     }
 
     /// Like [`DistanceTransform::run`], but stops as soon as the wave settles cells satisfying `stop`:
@@ -88,7 +90,7 @@ impl DistanceTransform {
             if hit {
                 found.push(node);
             }
-            hit
+            finish_if(hit)
         });
         if let Some(best) = found.iter().map(|&c| field[c]).min() {
             found.retain(|&c| field[c] == best);
@@ -109,26 +111,97 @@ impl DistanceTransform {
     ) -> usize {
         let mut settled = 0;
         if count == 0 {
-            self.spread::<false>(mask, sources, &mut field.dist, |_| true);
+            self.spread::<false>(mask, sources, &mut field.dist, |_| Visit::Finish);
             return 0;
         }
         self.spread::<false>(mask, sources, &mut field.dist, |c| {
             settled += target(Node(c as u32)) as usize;
-            settled >= count
+            finish_if(settled >= count)
         });
         settled
     }
 
-    /// Runs the wave, calling `visit` with every settled cell; when it returns true the wave stops
-    /// after the current bucket. `MARKED`: closed cells are marked in `dist` during the wave (see
+    /// Like [`DistanceTransform::run`], but settles only the cells within `limit` of the sources (and
+    /// those up to a cell farther that share its whole distance), calling `visit` with each cell it
+    /// settles and its distance, in order of whole distance; the wave spreads from the cells for which
+    /// `visit` returns true. When it spreads from every cell, every cell within `limit` holds its exact
+    /// distance; farther cells hold upper bounds or `UNREACHABLE`. Returns true when the wave paused at
+    /// the limit with cells still queued (perhaps only stale ones), false when it settled every cell
+    /// it reaches.
+    pub fn run_within(
+        &mut self,
+        mask: &Mask,
+        sources: &[Node],
+        field: &mut Field,
+        limit: Dist,
+        visit: impl FnMut(Node, Dist) -> bool,
+    ) -> bool {
+        self.start(mask, sources, field);
+        self.sweep_to(mask, field, limit, visit)
+    }
+
+    /// Starts a wave from `sources` over `mask` into `field`, which [`DistanceTransform::sweep_to`]
+    /// then sweeps out limit by limit: a search that widens its radius pays for each cell once.
+    pub fn start(&mut self, mask: &Mask, sources: &[Node], field: &mut Field) {
+        self.begin::<false>(mask, sources, &mut field.dist);
+    }
+
+    /// Sweeps the wave that [`DistanceTransform::start`] began over `mask` and `field` on, from where
+    /// the last sweep left it out to `limit`, as [`DistanceTransform::run_within`] does. Returns true
+    /// when it paused at the limit with cells still queued (perhaps only stale ones: the next sweep
+    /// then settles nothing), false when it has settled every cell it reaches.
+    ///
+    /// # Panics
+    /// When the wave was started over a mask of another shape, or another transform ran since.
+    pub fn sweep_to(
+        &mut self,
+        mask: &Mask,
+        field: &mut Field,
+        limit: Dist,
+        mut visit: impl FnMut(Node, Dist) -> bool,
+    ) -> bool {
+        assert_eq!(
+            self.started,
+            Some((mask.width(), mask.height())),
+            "the wave was started over this mask"
+        );
+        let last = usize::try_from(limit.0 >> 32).unwrap_or(usize::MAX);
+        let d = Dist::as_raw_mut(&mut field.dist);
+        let mut wave = Distances::<false> { d };
+        self.ring
+            .sweep_to(mask, &self.levels, &mut wave, last, |c, d| {
+                match visit(Node(c as u32), Dist(d)) {
+                    true => Visit::Spread,
+                    false => Visit::Hold,
+                }
+            })
+    }
+
+    /// Runs a whole wave, calling `visit` with every settled cell, which says what the wave does
+    /// with it ([`Visit`]). `MARKED`: closed cells are marked in `dist` during the wave (see
     /// [`Distances`]) rather than read from the mask.
     fn spread<const MARKED: bool>(
         &mut self,
         mask: &Mask,
         sources: &[Node],
         dist: &mut Vec<Dist>,
-        visit: impl FnMut(usize) -> bool,
+        mut visit: impl FnMut(usize) -> Visit,
     ) {
+        self.begin::<MARKED>(mask, sources, dist);
+        self.started = None;
+        let d = Dist::as_raw_mut(dist);
+        let mut wave = Distances::<MARKED> { d };
+        self.ring
+            .sweep_to(mask, &self.levels, &mut wave, usize::MAX, |c, _| visit(c));
+        if MARKED {
+            for x in d.iter_mut() {
+                *x = if *x == CLOSED_MARK { u64::MAX } else { *x };
+            }
+        }
+    }
+
+    /// Sets a wave from `sources` going over `mask` in `dist`: nothing settled, the sources queued.
+    fn begin<const MARKED: bool>(&mut self, mask: &Mask, sources: &[Node], dist: &mut Vec<Dist>) {
         let sources = Node::indices(sources);
         check_interior(mask, sources);
         dist.clear();
@@ -146,20 +219,16 @@ impl DistanceTransform {
                 self.levels[0].push(s);
             }
         }
-        let mut wave = Distances::<MARKED> { d };
-        let mut visit = visit;
-        self.ring.spread(mask, &self.levels, &mut wave, |c| {
-            if visit(c) {
-                Visit::Finish
-            } else {
-                Visit::Spread
-            }
-        });
-        if MARKED {
-            for x in d.iter_mut() {
-                *x = if *x == CLOSED_MARK { u64::MAX } else { *x };
-            }
-        }
+        self.ring.restart();
+        self.started = Some((mask.width(), mask.height()));
+    }
+}
+
+/// Stops the wave after the current bucket when `done`.
+fn finish_if(done: bool) -> Visit {
+    match done {
+        true => Visit::Finish,
+        false => Visit::Spread,
     }
 }
 

@@ -78,6 +78,18 @@ pub(crate) enum Visit {
 #[derive(Default)]
 pub(crate) struct Ring {
     buckets: [Vec<u32>; 3],
+    /// Where a paused wave stands ([`Ring::sweep_to`]).
+    front: Front,
+}
+
+/// Where a wave stands between two sweeps: the bucket it sweeps next and how many entries each live
+/// bucket holds.
+#[derive(Clone, Copy, Debug, Default)]
+struct Front {
+    k: usize,
+    current: usize,
+    next: usize,
+    later: usize,
 }
 
 impl Ring {
@@ -92,6 +104,29 @@ impl Ring {
         wave: &mut W,
         mut visit: impl FnMut(usize) -> Visit,
     ) {
+        self.restart();
+        self.sweep_to(mask, levels, wave, usize::MAX, |c, _| visit(c));
+    }
+
+    /// Empties the buckets, for a new wave that [`Ring::sweep_to`] then sweeps.
+    pub(crate) fn restart(&mut self) {
+        self.front = Front::default();
+    }
+
+    /// Sweeps the wave on from where the last call left it (from the start after
+    /// [`Ring::restart`]) as [`Ring::spread`] does, but no bucket after bucket `last`: the cells nearer
+    /// than `last + 1` whole cells are then settled, and farther ones hold upper bounds or nothing.
+    /// `visit` sees each settled cell's raw distance too. Returns true when it paused there with
+    /// entries still queued (some perhaps stale), false when the wave ran out or `visit` finished it
+    /// (a wave that is finished cannot go on).
+    pub(crate) fn sweep_to<W: Wave>(
+        &mut self,
+        mask: &Mask,
+        levels: &[Vec<u32>],
+        wave: &mut W,
+        last: usize,
+        mut visit: impl FnMut(usize, u64) -> Visit,
+    ) -> bool {
         let cells = mask.bytes();
         assert!(wave.len() >= cells.len(), "the wave covers the mask");
         // SAFETY: the border of the padded mask is WALL, which no wave enters, and the joining cells are
@@ -107,7 +142,12 @@ impl Ring {
                 bucket.resize(cells.len() + 1, 0);
             }
         }
-        let (mut n_current, mut n_next, mut n_later) = (0usize, 0usize, 0usize);
+        let Front {
+            mut k,
+            current: mut n_current,
+            next: mut n_next,
+            later: mut n_later,
+        } = self.front;
         // The corner rule on the corner bits: all four set when corner cutting is allowed, so that every
         // diagonal passes; all cleared with no diagonal moves.
         let (cut, keep) = diagonal_rule(mask.corners());
@@ -120,7 +160,9 @@ impl Ring {
         );
         // Grids this small stay in the nearest caches, where prefetching only costs.
         let fetch = cells.len() > PREFETCH_CELLS;
-        let mut k = 0usize;
+        if k > last {
+            return k < levels.len() || n_current + n_next > 0;
+        }
         while k < levels.len() || n_current + n_next + n_later > 0 {
             if let Some(joining) = levels.get(k) {
                 if current.len() < n_current + joining.len() {
@@ -148,7 +190,7 @@ impl Ring {
                 if (dc >> 32) as usize != k {
                     continue; // a stale entry: the cell improved into an earlier bucket
                 }
-                match visit(c) {
+                match visit(c, dc) {
                     Visit::Spread => {}
                     Visit::Hold => continue,
                     Visit::Finish => stop = true,
@@ -195,9 +237,24 @@ impl Ring {
             n_later = 0;
             k += 1;
             if stop {
-                break;
+                self.front = Front::default();
+                return false;
+            }
+            if k > last {
+                self.front = Front {
+                    k,
+                    current: n_current,
+                    next: n_next,
+                    later: n_later,
+                };
+                return k < levels.len() || n_current + n_next > 0;
             }
         }
+        self.front = Front {
+            k,
+            ..Front::default()
+        };
+        false
     }
 }
 

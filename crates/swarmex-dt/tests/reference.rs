@@ -340,6 +340,56 @@ proptest! {
         }
     }
 
+    /// A wave swept out a radius at a time is exact within each, visits each cell it settles once, in
+    /// order of whole distance, and says whether cells may be left beyond.
+    #[test]
+    fn waves_swept_radius_by_radius_are_exact_inside_each(
+        grid in knowledge_grid(),
+        picks in proptest::collection::vec(any::<proptest::sample::Index>(), 1..4),
+        radii in proptest::collection::vec(0.0f64..30.0, 1..4),
+        corners in corner_rule(),
+    ) {
+        let mut mask = Mask::new();
+        mask.build(&grid, corners);
+        let sources: Vec<Node> = picks.iter().map(|p| mask.node(p.index(grid.len()))).collect();
+        let mut dt = DistanceTransform::new();
+        let mut full = Field::new();
+        dt.run(&mask, &sources, &mut full);
+        let (mut part, mut visited) = (Field::new(), Vec::new());
+        let mut radii = radii;
+        radii.sort_by(f64::total_cmp);
+        dt.start(&mask, &sources, &mut part);
+        for radius in radii {
+            let limit = Dist::from_cells(radius);
+            let left = dt.sweep_to(&mask, &mut part, limit, |n, d| {
+                visited.push((mask.cell(n), d));
+                true
+            });
+            let whole_limit = limit.floor_cells();
+            let mut inside = Vec::new();
+            for c in 0..grid.len() {
+                let d = full.at(&mask, c);
+                if d.is_reachable() && d.floor_cells() <= whole_limit {
+                    prop_assert_eq!(part.at(&mask, c), d, "cell {}", c);
+                    inside.push(c);
+                }
+            }
+            for &(c, d) in &visited {
+                prop_assert_eq!(d, full.at(&mask, c), "visited {}", c);
+            }
+            let whole: Vec<u64> = visited.iter().map(|&(c, _)| full.at(&mask, c).floor_cells()).collect();
+            prop_assert!(whole.windows(2).all(|w| w[0] <= w[1]), "out of order: {:?}", whole);
+            let mut cells: Vec<usize> = visited.iter().map(|v| v.0).collect();
+            cells.sort_unstable();
+            prop_assert_eq!(&cells, &inside);
+            let beyond = (0..grid.len()).any(|c| {
+                let d = full.at(&mask, c);
+                d.is_reachable() && d.floor_cells() > whole_limit
+            });
+            prop_assert!(left || !beyond, "cells beyond the radius, but the wave says none");
+        }
+    }
+
     /// Stopping the second distances once a set of targets has them leaves those targets' labels exact,
     /// for teams of either kernel.
     #[test]

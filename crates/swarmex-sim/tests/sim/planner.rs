@@ -266,3 +266,79 @@ fn large_teams_use_the_general_two_label_kernel_and_agree() {
         }
     }
 }
+
+/// Plans robot 0 alone among the others, robots without plans (as a group plans with its records of
+/// robots it does not talk to): its plan.
+fn plan_first(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -> Plan {
+    let view = TeamView {
+        known,
+        positions,
+        ids: &TeamView::identity(positions.len()),
+        corners: Corners::Round,
+        robots_share_cells: false,
+        own_sensing: None,
+    };
+    let mut plans = vec![Plan::default()];
+    let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
+    TangJarvis::new(p).plan(&view, &mut rng, &mut plans);
+    plans.pop().unwrap()
+}
+
+/// Maps up to 60 cells a side with their own shares of obstacles (0-30%) and unknown cells (1-60%),
+/// so that a lone robot's waves stop anywhere from its first cells to the far side of the map.
+fn wide_snapshot() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {
+    (3usize..60, 3usize..60, 2usize..7, 0u8..30, 1u8..60).prop_flat_map(
+        |(w, h, n, walls, unknown)| {
+            (
+                proptest::collection::vec(0u8..100, w * h),
+                proptest::collection::vec(any::<proptest::sample::Index>(), n),
+            )
+                .prop_map(move |(rolls, picks)| {
+                    let cells = rolls
+                        .iter()
+                        .map(|&r| match r {
+                            r if r < walls => Knowledge::Obstacle,
+                            r if r < walls + unknown => Knowledge::Unknown,
+                            _ => Knowledge::Free,
+                        })
+                        .collect();
+                    let mut grid = Grid::from_vec(w, h, cells).unwrap();
+                    let mut robots = Vec::new();
+                    for p in picks {
+                        let c = p.index(grid.len());
+                        if !robots.contains(&c) {
+                            grid[c] = Knowledge::Free;
+                            robots.push(c);
+                        }
+                    }
+                    (grid, robots)
+                })
+        },
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// A team of one among others has its own waves, which stop at its choice: they must choose as the
+    /// per-robot kernel does and as SPEC 5 read literally does, path and all.
+    #[test]
+    fn a_team_of_one_among_others_plans_as_the_literal_definition(
+        (known, robots) in wide_snapshot(),
+        time in any::<bool>(),
+        nearest in any::<bool>(),
+        wide_ties in any::<bool>(),
+    ) {
+        let p = TangJarvisConfig {
+            criterion: if time { Criterion::Time } else { Criterion::Energy },
+            selection: if nearest { Selection::NearestOwn } else { Selection::MaxGap },
+            tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
+            kernel: Kernel::TwoLabel,
+        };
+        let got = plan_first(&known, &robots, p);
+        let per_robot = TangJarvisConfig { kernel: Kernel::PerRobot, ..p };
+        prop_assert_eq!(&got, &plan_first(&known, &robots, per_robot), "{:?} robots {:?}", known, robots);
+        let literal = reference(&known, &robots, p)[0];
+        prop_assert_eq!((got.target, got.next(robots[0]), got.fallback), literal);
+    }
+}

@@ -24,14 +24,16 @@
 
 mod explain;
 mod select;
+mod solo;
 mod survey;
 
 pub use explain::{explain, Explanation};
 
 use super::{team_mask, Needs, Plan, Strategy, StrategyInfo, TeamView};
-use crate::config::{Criterion, Selection, TangJarvisConfig};
+use crate::config::{Criterion, Kernel, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
+use solo::SoloSearch;
 use survey::{survey_for, Entry, Moment, Survey};
 use swarmex_dt::{path_down, DistanceTransform, Field, Mask, Node};
 
@@ -42,6 +44,8 @@ pub struct TangJarvis {
     robots: Vec<Node>,
     /// The kernel, chosen at the first plan for the team's size (again should a larger team come).
     survey: Option<Box<dyn Survey>>,
+    /// A team of one among robots without plans, by the two-label kernel: waves that stop at its choice.
+    solo: SoloSearch,
     entries: Vec<Entry>,
     choice: Vec<Option<Choice>>,
     choosing: Choosing,
@@ -59,6 +63,7 @@ impl TangJarvis {
             mask: Mask::new(),
             robots: Vec::new(),
             survey: None,
+            solo: SoloSearch::default(),
             entries: Vec::new(),
             choice: Vec::new(),
             choosing: Choosing::default(),
@@ -127,7 +132,19 @@ impl Strategy for TangJarvis {
             mask: &self.mask,
             robots: &self.robots,
         };
-        if let (false, Some(survey)) = (lone, self.survey.as_deref_mut()) {
+        // A team of one planning among robots without plans: its own waves, which stop at its choice,
+        // unless its gaps may be infinite.
+        let solo = !lone && plans.len() == 1 && self.params.kernel == Kernel::TwoLabel;
+        let by_solo = solo
+            .then(|| {
+                self.solo
+                    .choose(&moment, self.params.selection, self.params.tie_epsilon)
+            })
+            .flatten();
+        if let Some(choice) = by_solo {
+            self.choice.clear();
+            self.choice.push(choice);
+        } else if let (false, Some(survey)) = (lone, self.survey.as_deref_mut()) {
             let gaps = self.params.selection == Selection::MaxGap;
             survey.survey(&moment, gaps, &mut self.entries);
             choose(
@@ -142,12 +159,16 @@ impl Strategy for TangJarvis {
         }
         for (i, plan) in plans.iter_mut().enumerate().take(n) {
             let choice = if lone { None } else { self.choice[i] };
-            let goal = if let (Some(choice), Some(survey)) = (choice, self.survey.as_deref()) {
-                let moment = Moment {
-                    known: view.known,
-                    mask: &self.mask,
-                    robots: &self.robots,
-                };
+            let moment = Moment {
+                known: view.known,
+                mask: &self.mask,
+                robots: &self.robots,
+            };
+            let goal = if let (Some(choice), true) = (choice, by_solo.is_some()) {
+                self.solo.path(&moment, choice.cell, &mut plan.path);
+                plan.fallback = false;
+                choice.cell
+            } else if let (Some(choice), Some(survey)) = (choice, self.survey.as_deref()) {
                 survey.path(&moment, i, choice.cell, &mut plan.path);
                 plan.fallback = false;
                 choice.cell

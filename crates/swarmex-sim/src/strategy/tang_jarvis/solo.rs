@@ -1,0 +1,197 @@
+//! A team of one among robots it only knows of (a group of one robot with its records of others, or the
+//! last working robot beside undetected failed ones): its choice by two waves that stop once they have
+//! found it, rather than the survey's two waves over the whole map.
+//!
+//! Write S for the robot's Self-Map and O for its Others-Map, and call a cell the robot's when no other
+//! robot is nearer (O >= S). Two facts carry the search:
+//! - a shortest path of S to a cell of the robot's passes only cells of the robot's (a nearer robot at
+//!   one would be nearer beyond it), so S's wave need not spread from other cells;
+//! - along such a path the gap O - S never grows: for a cell f on it before c, S(c) = S(f) + D(f, c)
+//!   and O(c) <= O(f) + D(f, c) (S's mask blocks every robot's cell, O's only the planner's, so S's
+//!   paths are O's too).
+//!
+//! S's wave meets cells in the order of the choice's tie-break (smallest S, then index), one whole cell
+//! of distance at a time. Every cell beyond bucket k is reached through a cell of the robot's in buckets
+//! k - 1 or k (no step is longer than sqrt(2)), so the largest gap there bounds every gap not yet met;
+//! before the first bucket, the robot's moves give the bound. O need be known only up to S plus that
+//! bound, so its wave goes out just ahead of S's, each resumed where it paused. Once a candidate met has
+//! a gap as large as the bound, the largest gap is known, and the choice (the nearest candidate whose gap
+//! is within `tie_epsilon` of it) has been met. With `nearest-own` the first candidate met is the choice,
+//! and O need be known only up to S. Like the survey, the waves look at the unknown cells next to known
+//! free ones only.
+//!
+//! When some move of the robot leads to a cell no other robot reaches, gaps may be infinite and no bound
+//! holds; the planner then surveys as for any team.
+
+use super::select::Choice;
+use super::survey::Moment;
+use crate::config::Selection;
+use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Node, DIAG, UNIT};
+use swarmex_grid::{Knowledge, NEIGHBOURS};
+
+/// The two waves of a team of one, with their fields and buffers kept between plans.
+#[derive(Default)]
+pub(super) struct SoloSearch {
+    self_dt: DistanceTransform,
+    others_dt: DistanceTransform,
+    self_map: Field,
+    others_map: Field,
+    /// The robot's moves (its neighbours one step away on S).
+    moves: Vec<Node>,
+    /// The candidates S's wave met (unknown edge cells where no other robot is nearer), with S and
+    /// the gap.
+    met: Vec<(Dist, Node, u64)>,
+}
+
+impl SoloSearch {
+    /// Returns the choice of robot 0 of `moment` (the others are robots without plans): `Some(None)`
+    /// when it has no candidate, `None` when its gaps may be infinite (survey the team instead).
+    pub fn choose(
+        &mut self,
+        moment: &Moment<'_>,
+        selection: Selection,
+        tie_epsilon: f64,
+    ) -> Option<Option<Choice>> {
+        let (mask, known) = (moment.mask, moment.known);
+        let (me, others) = (moment.robots[0], &moment.robots[1..]);
+        let gaps = selection == Selection::MaxGap;
+        let is_edge = |node: Node| {
+            let cell = mask.cell(node);
+            known[cell].is_unknown()
+                && NEIGHBOURS.iter().any(|&(dx, dy)| {
+                    known
+                        .offset(cell, dx, dy)
+                        .is_some_and(|n| known[n] == Knowledge::Free)
+                })
+        };
+        // The bound on the gaps beyond the robot's cell (none is wanted with `nearest-own`).
+        let mut bound = match gaps.then(|| self.bound(moment, me, others)) {
+            None => 0,
+            Some(Bound::Infinite) => return None,
+            Some(Bound::Negative) => return Some(None),
+            Some(Bound::At(b)) => b,
+        };
+        // The waves go out a whole cell of S at a time, O a bound ahead.
+        self.self_dt.start(mask, &[me], &mut self.self_map);
+        if !gaps {
+            self.others_dt.start(mask, others, &mut self.others_map);
+        }
+        self.met.clear();
+        let mut largest = None;
+        // The largest gap of the cells of the last bucket where no other robot is nearer.
+        let mut last_front = None;
+        for k in 0.. {
+            // O exactly up to S + G on every cell of S's bucket k (below k + 1 cells).
+            let reach = Dist((k + 1) * UNIT + bound);
+            self.others_dt
+                .sweep_to(mask, &mut self.others_map, reach, |_, _| true);
+            // S's wave spreads only from cells where no other robot is nearer: a shortest path to a
+            // candidate passes no other cell. Its candidates are the edge cells among them.
+            let (others_map, met) = (&self.others_map, &mut self.met);
+            let mut front = None;
+            let more =
+                self.self_dt
+                    .sweep_to(mask, &mut self.self_map, Dist(k * UNIT), |node, s| {
+                        let o = others_map[node];
+                        if o < s {
+                            return false;
+                        }
+                        if node != me {
+                            let gap = o.0 - s.0;
+                            front = front.max(Some(gap));
+                            if is_edge(node) {
+                                largest = largest.max(Some(gap));
+                                met.push((s, node, gap));
+                            }
+                        }
+                        true
+                    });
+            debug_assert!(!gaps || largest.is_none_or(|gap| gap <= bound));
+            if !more {
+                break;
+            }
+            if gaps && k > 0 {
+                // Every cell beyond bucket k is reached through one of buckets k - 1 and k (no step is
+                // longer than sqrt(2)), where no other robot is nearer; its gap is no larger.
+                match last_front.max(front) {
+                    Some(b) => bound = b,
+                    None => break,
+                }
+            }
+            last_front = front;
+            let chosen = match (gaps, largest) {
+                (false, found) => found.is_some(),
+                (true, found) => found >= Some(bound),
+            };
+            if chosen {
+                break;
+            }
+        }
+        let eps = Dist::from_cells(tie_epsilon).0;
+        let qualifies = |gap: u64| !gaps || largest.is_some_and(|m| gap + eps >= m);
+        let best = self
+            .met
+            .iter()
+            .filter(|&&(_, _, gap)| qualifies(gap))
+            .map(|&(dist, cell, _)| (dist, cell))
+            .min();
+        Some(best.map(|(dist, cell)| Choice { cell, dist }))
+    }
+
+    /// Returns the bound G on robot `me`'s gaps (the largest O(n) - S(n) over its moves n), from S's
+    /// first wave.
+    fn bound(&mut self, moment: &Moment<'_>, me: Node, others: &[Node]) -> Bound {
+        let mask = moment.mask;
+        // S one step out: the robot's moves.
+        self.self_dt
+            .run_within(mask, &[me], &mut self.self_map, Dist(UNIT), |_, _| true);
+        let cell = mask.cell(me);
+        self.moves.clear();
+        for &(dx, dy) in &NEIGHBOURS {
+            let Some(n) = moment.known.offset(cell, dx, dy).map(|c| mask.node(c)) else {
+                continue;
+            };
+            let step = if dx != 0 && dy != 0 { DIAG } else { UNIT };
+            if self.self_map[n].0 == step {
+                self.moves.push(n);
+            }
+        }
+        // O out until every move is settled: the wave then goes on from there.
+        self.others_dt.start(mask, others, &mut self.others_map);
+        for k in 0.. {
+            let more =
+                self.others_dt
+                    .sweep_to(mask, &mut self.others_map, Dist(k * UNIT), |_, _| true);
+            let settled = |n: &Node| self.others_map[*n].floor_cells() <= k;
+            if self.moves.iter().all(settled) {
+                break;
+            }
+            if !more {
+                return Bound::Infinite;
+            }
+        }
+        let gap = |&n: &Node| self.others_map[n].0 as i128 - self.self_map[n].0 as i128;
+        match self.moves.iter().map(gap).max() {
+            Some(g) if g >= 0 => Bound::At(g as u64),
+            // No move, or none that leads nearer to the robot than to the others: no candidate.
+            _ => Bound::Negative,
+        }
+    }
+
+    /// Writes into `path` the cells of robot 0's shortest path to `goal`, down the Self-Map of the last
+    /// [`SoloSearch::choose`] (exact out to the goal).
+    pub fn path(&self, moment: &Moment<'_>, goal: Node, path: &mut Vec<usize>) {
+        let map = &self.self_map;
+        path_down(moment.mask, |n| map[n], moment.robots[0], goal, path);
+    }
+}
+
+/// What the robot's moves say of its gaps.
+enum Bound {
+    /// Some move leads to a cell no other robot reaches: gaps may be infinite.
+    Infinite,
+    /// Every gap is below zero: the robot has no candidate.
+    Negative,
+    /// No gap exceeds this.
+    At(u64),
+}
