@@ -23,11 +23,15 @@ use crate::comm::{Bounds, Heard, Network};
 use crate::config::Hops;
 use crate::detour::Detours;
 use crate::motion::MotionRules;
-use crate::strategy::{OwnSensing, Plan, Strategy, TeamView};
+use crate::strategy::{OpenSides, OwnSensing, Plan, Strategy, TeamView};
 use crate::window::Window;
 use crate::world::World;
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
+
+/// How far beyond the robots a small team's parts of its window reach, in turn, before it plans on
+/// the whole window.
+const PART_MARGINS: [usize; 2] = [48, 192];
 
 /// The scratch of planning by groups: one group's window, robots and plans at a time.
 pub(crate) struct GroupPlanner {
@@ -49,6 +53,8 @@ pub(crate) struct GroupPlanner {
     detours: Detours,
     /// With `end = "base-knows"`: robots with nothing to explore walk to the base.
     homing: bool,
+    /// The largest team the strategy may plan on a part of its window ([`Strategy::plan_in_part`]).
+    in_part: usize,
     /// The robots planned since the last [`GroupPlanner::take_waits`], each with whether it now waits
     /// on robots it does not share with.
     waits: Vec<(usize, bool)>,
@@ -60,7 +66,7 @@ pub(crate) struct GroupPlanner {
 impl GroupPlanner {
     /// Returns a planner whose windows reach `margin` cells beyond what a group knows (at least 1), or
     /// cover the whole grid (`None`); with `homing`, robots with nothing to explore head for the base.
-    pub fn new(margin: Option<usize>, homing: bool) -> Self {
+    pub fn new(margin: Option<usize>, homing: bool, in_part: usize) -> Self {
         GroupPlanner {
             margin: margin.map(|m| m.max(1)),
             window: Window::whole(1, 1),
@@ -74,6 +80,7 @@ impl GroupPlanner {
             taken: Vec::new(),
             detours: Detours::default(),
             homing,
+            in_part,
             waits: Vec::new(),
             ages: (0, 0),
         }
@@ -114,7 +121,7 @@ impl GroupPlanner {
             self.gather(world, None, detection);
             self.window = Window::whole(world.truth.width(), world.truth.height());
             self.known.clone_from(&world.known);
-            self.run(world, None, strategy, rng, rules, plans, None);
+            self.run(world, None, strategy, rng, rules, plans, None, None);
             return;
         };
         let groups = net.links.groups();
@@ -126,8 +133,7 @@ impl GroupPlanner {
                     continue;
                 };
                 self.gather(world, Some((net, observer)), detection);
-                self.own_window(world, net, observer);
-                self.run(world, Some(net), strategy, rng, rules, plans, None);
+                self.plan_group(world, net, observer, strategy, rng, rules, plans, None);
             }
             return;
         }
@@ -146,9 +152,65 @@ impl GroupPlanner {
             self.team.retain(|&k| k < n);
             self.team.sort_unstable();
             self.gather(world, Some((net, i)), detection);
-            self.own_window(world, net, i);
-            self.run(world, Some(net), strategy, rng, rules, plans, Some(i));
+            self.plan_group(world, net, i, strategy, rng, rules, plans, Some(i));
         }
+    }
+
+    /// Plans the gathered group from robot `observer`'s map (only robot `keep`'s plan, when given): a
+    /// small team first on parts of its window around the robots it plans with, while the strategy can
+    /// tell that a part gives the plans of the whole window; else on the whole window.
+    #[allow(clippy::too_many_arguments)]
+    fn plan_group(
+        &mut self,
+        world: &World,
+        net: &Network,
+        observer: usize,
+        strategy: &mut dyn Strategy,
+        rng: &mut dyn RngCore,
+        rules: MotionRules,
+        plans: &mut [Plan],
+        keep: Option<usize>,
+    ) {
+        let whole = self.window_bounds(world, net, observer);
+        if self.team.len() <= self.in_part {
+            let mut around = Bounds::EMPTY;
+            for &(_, cell, _) in &self.robots {
+                let (x, y) = world.truth.xy(cell);
+                around.include(x, y);
+            }
+            for margin in PART_MARGINS {
+                let part = Bounds {
+                    x0: around.x0.saturating_sub(margin).max(whole.x0),
+                    y0: around.y0.saturating_sub(margin).max(whole.y0),
+                    x1: around.x1.saturating_add(margin).min(whole.x1),
+                    y1: around.y1.saturating_add(margin).min(whole.y1),
+                };
+                if part == whole {
+                    break;
+                }
+                let open = OpenSides {
+                    west: part.x0 > whole.x0,
+                    north: part.y0 > whole.y0,
+                    east: part.x1 < whole.x1,
+                    south: part.y1 < whole.y1,
+                };
+                self.set_window(world, net, observer, part);
+                if self.run(
+                    world,
+                    Some(net),
+                    strategy,
+                    rng,
+                    rules,
+                    plans,
+                    keep,
+                    Some(open),
+                ) {
+                    return;
+                }
+            }
+        }
+        self.set_window(world, net, observer, whole);
+        self.run(world, Some(net), strategy, rng, rules, plans, keep, None);
     }
 
     /// Lists the group's robots: the team at their cells, then the others it knows of at their
@@ -197,9 +259,9 @@ impl GroupPlanner {
         }
     }
 
-    /// Makes the group's window robot `observer`'s known cells and the group's robots, grown by the
-    /// margin, and its map the observer's own map there.
-    fn own_window(&mut self, world: &World, net: &Network, observer: usize) {
+    /// Returns the group's window: robot `observer`'s known cells and the group's robots (and the base,
+    /// for robots that may head home), grown by the margin.
+    fn window_bounds(&self, world: &World, net: &Network, observer: usize) -> Bounds {
         let truth = &world.truth;
         let mut b = net.maps.bounds(observer);
         for &(_, cell, _) in &self.robots {
@@ -211,12 +273,17 @@ impl GroupPlanner {
             b.include(x, y);
         }
         let m = self.margin.unwrap_or(usize::MAX / 2);
-        let bounds = Bounds {
+        Bounds {
             x0: b.x0.saturating_sub(m),
             y0: b.y0.saturating_sub(m),
             x1: b.x1.saturating_add(m).min(truth.width() - 1),
             y1: b.y1.saturating_add(m).min(truth.height() - 1),
-        };
+        }
+    }
+
+    /// Makes `bounds` the group's window, and its map robot `observer`'s own map there.
+    fn set_window(&mut self, world: &World, net: &Network, observer: usize, bounds: Bounds) {
+        let truth = &world.truth;
         self.window = Window::of(bounds, truth.width());
         let (w, h) = self.window.size();
         if self.known.width() != w || self.known.height() != h {
@@ -227,7 +294,9 @@ impl GroupPlanner {
     }
 
     /// Plans the gathered group in its window and moves its plans, in grid cells, into `plans` (only
-    /// robot `keep`'s, when given).
+    /// robot `keep`'s, when given). With `part` (the window is a part of the group's, which goes on
+    /// beyond those sides) returns false, writing nothing, when the strategy cannot tell that the part
+    /// gives the plans of the whole or a detour would need the whole; else true.
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -238,10 +307,11 @@ impl GroupPlanner {
         rules: MotionRules,
         plans: &mut [Plan],
         keep: Option<usize>,
-    ) {
+        part: Option<OpenSides>,
+    ) -> bool {
         let team = self.team.len();
         if team == 0 {
-            return;
+            return true;
         }
         let window = self.window;
         self.positions.clear();
@@ -272,35 +342,61 @@ impl GroupPlanner {
                 .as_ref()
                 .map(|maps| OwnSensing { maps, window }),
         };
-        strategy.plan(&view, rng, &mut self.plans[..team]);
+        match part {
+            Some(open) => {
+                if !strategy.plan_in_part(&view, rng, &mut self.plans[..team], open) {
+                    return false;
+                }
+            }
+            None => strategy.plan(&view, rng, &mut self.plans[..team]),
+        }
         if let Some(net) = net {
             let plans = &mut self.plans[..team];
             // Robots beyond the team that stand for robots: those the team may wait on.
             let others = self.positions.len() > team;
             let ttl = net.record_ttl().finite();
+            let planned = |id: usize| keep.is_none_or(|i| i == id);
+            let waits_out = |id: usize, plan: &Plan| {
+                let waited = net.waiting_since(id).map(|s| world.steps.saturating_sub(s));
+                planned(id)
+                    && plan.target.is_none()
+                    && others
+                    && ttl.is_some_and(|t| waited.is_some_and(|w| w >= t))
+            };
+            let base = net.base().filter(|_| self.homing);
+            let heads_home = |k: usize, id: usize, plan: &Plan| {
+                base.is_some_and(|(node, cell)| {
+                    let linked = match net.component_shares_map() {
+                        true => net.links.component[id] == net.links.component[node],
+                        false => net.links.neighbours[id].contains(&node),
+                    };
+                    let idle = plan.target.is_none() && window.global(view.positions[k]) != cell;
+                    planned(id) && idle && !linked
+                })
+            };
+            // A detour sweeps the whole window: on a part, plan on the whole instead.
+            let detour = self
+                .team
+                .iter()
+                .enumerate()
+                .any(|(k, &id)| waits_out(id, &plans[k]) || heads_home(k, id, &plans[k]));
+            if part.is_some() && detour {
+                return false;
+            }
             self.detours.new_view();
             for (k, &id) in self.team.iter().enumerate() {
-                if keep.is_some_and(|i| i != id) || plans[k].target.is_some() {
-                    continue;
-                }
-                let waited = net.waiting_since(id).map(|s| world.steps.saturating_sub(s));
-                if others && ttl.is_some_and(|t| waited.is_some_and(|w| w >= t)) {
+                if waits_out(id, &plans[k]) {
                     let known = view.known;
                     self.detours
                         .head_for(&view, k, &mut plans[k], |c| known[c].is_unknown());
                 }
             }
-            if let (true, Some((node, cell))) = (self.homing, net.base()) {
-                let base = window.local(cell);
+            if let Some((_, cell)) = base {
+                let home = window.local(cell);
                 for (k, &id) in self.team.iter().enumerate() {
-                    let linked = match net.component_shares_map() {
-                        true => net.links.component[id] == net.links.component[node],
-                        false => net.links.neighbours[id].contains(&node),
-                    };
-                    let idle = plans[k].target.is_none() && view.positions[k] != base;
-                    if idle && !linked && keep.is_none_or(|i| i == id) {
+                    if heads_home(k, id, &plans[k]) {
                         self.detours
-                            .head_for(&view, k, &mut plans[k], |c| c == base);
+                            .head_for(&view, k, &mut plans[k], |c| c == home);
                     }
                 }
             }
@@ -318,5 +414,6 @@ impl GroupPlanner {
                 std::mem::swap(&mut plans[id], plan);
             }
         }
+        true
     }
 }

@@ -209,6 +209,7 @@ impl Simulation {
             groups: GroupPlanner::new(
                 config.strategy.info().needs.view_margin,
                 config.comm.end == EndRule::BaseKnows,
+                config.strategy.info().needs.plans_in_part,
             ),
         };
         let mut sim = Simulation {

@@ -237,6 +237,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
     needs: Needs {
         own_sensing: true,
         view_margin: None,
+        plans_in_part: 0,
     },
     explore_bench: true,
     reference: None,

@@ -137,6 +137,55 @@ pub trait Strategy: Send {
     /// `view.positions[i]`, for i below `plans.len()` (the robots after those are others, without plans).
     /// `rng` is the strategy's own seeded stream, for strategies that make random choices.
     fn plan(&mut self, view: &TeamView<'_>, rng: &mut dyn RngCore, plans: &mut [Plan]);
+
+    /// Plans as [`Strategy::plan`] does on a view whose map is a part of the team's, which goes on
+    /// beyond the `open` sides, and returns true when the plans are those the whole map gives; false
+    /// (its plans unspecified) when the part may not be enough. Only strategies that declare
+    /// [`Needs::plans_in_part`] are asked, for teams no larger; the rest keep the default, which is
+    /// never enough.
+    fn plan_in_part(
+        &mut self,
+        view: &TeamView<'_>,
+        rng: &mut dyn RngCore,
+        plans: &mut [Plan],
+        open: OpenSides,
+    ) -> bool {
+        let _ = (view, rng, plans, open);
+        false
+    }
+}
+
+/// The sides of a view's map beyond which the team's map goes on (see [`Strategy::plan_in_part`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpenSides {
+    /// Beyond the first column.
+    pub west: bool,
+    /// Beyond the first row.
+    pub north: bool,
+    /// Beyond the last column.
+    pub east: bool,
+    /// Beyond the last row.
+    pub south: bool,
+}
+
+impl OpenSides {
+    /// Returns how far a wave from `cell` of `map` may go and settle no cell of an open side: every such
+    /// cell lies at least that many cells away (`u64::MAX` with no open side).
+    pub fn reach<T>(&self, map: &Grid<T>, cell: usize) -> u64 {
+        let (x, y) = map.xy(cell);
+        let (w, h) = (map.width(), map.height());
+        [
+            (self.west, x),
+            (self.north, y),
+            (self.east, w - 1 - x),
+            (self.south, h - 1 - y),
+        ]
+        .into_iter()
+        .filter(|&(open, _)| open)
+        .map(|(_, d)| d as u64)
+        .min()
+        .unwrap_or(u64::MAX)
+    }
 }
 
 /// What a strategy declares about itself, in its own module: its name, how it is built from a run's
@@ -173,6 +222,9 @@ pub struct Needs {
     /// failures; see the simulator's planning by groups); `None`: the whole grid (a strategy that
     /// remembers cells from plan to plan, or whose moves may reach any cell).
     pub view_margin: Option<usize>,
+    /// The largest team that plans on a part of its window first ([`Strategy::plan_in_part`]); 0 for
+    /// none.
+    pub plans_in_part: usize,
 }
 
 impl Needs {
@@ -181,6 +233,7 @@ impl Needs {
     pub const WINDOW: Needs = Needs {
         own_sensing: false,
         view_margin: Some(1),
+        plans_in_part: 0,
     };
 }
 

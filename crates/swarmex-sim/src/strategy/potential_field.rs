@@ -173,6 +173,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
     needs: Needs {
         own_sensing: false,
         view_margin: None,
+        plans_in_part: 0,
     },
     explore_bench: false,
     reference: None,

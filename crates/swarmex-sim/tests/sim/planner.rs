@@ -267,9 +267,14 @@ fn large_teams_use_the_general_two_label_kernel_and_agree() {
     }
 }
 
-/// Plans robot 0 alone among the others, robots without plans (as a group plans with its records of
-/// robots it does not talk to): its plan.
-fn plan_first(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -> Plan {
+/// Plans the first `team` robots among the others, robots without plans (as a group plans with its
+/// records of robots it does not talk to): their plans.
+fn plan_team(
+    known: &Grid<Knowledge>,
+    positions: &[usize],
+    team: usize,
+    p: TangJarvisConfig,
+) -> Vec<Plan> {
     let view = TeamView {
         known,
         positions,
@@ -278,10 +283,10 @@ fn plan_first(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig)
         robots_share_cells: false,
         own_sensing: None,
     };
-    let mut plans = vec![Plan::default()];
+    let mut plans = vec![Plan::default(); team];
     let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
     TangJarvis::new(p).plan(&view, &mut rng, &mut plans);
-    plans.pop().unwrap()
+    plans
 }
 
 /// Maps up to 60 cells a side with their own shares of obstacles (0-30%) and unknown cells (1-60%),
@@ -320,11 +325,12 @@ fn wide_snapshot() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
-    /// A team of one among others has its own waves, which stop at its choice: they must choose as the
-    /// per-robot kernel does and as SPEC 5 read literally does, path and all.
+    /// A small team among others plans each robot with its own waves, which stop at its choice: they
+    /// must choose as the per-robot kernel does and as SPEC 5 read literally does, path and all.
     #[test]
-    fn a_team_of_one_among_others_plans_as_the_literal_definition(
+    fn a_small_team_among_others_plans_as_the_literal_definition(
         (known, robots) in wide_snapshot(),
+        team in 1usize..4,
         time in any::<bool>(),
         nearest in any::<bool>(),
         wide_ties in any::<bool>(),
@@ -335,10 +341,82 @@ proptest! {
             tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
             kernel: Kernel::TwoLabel,
         };
-        let got = plan_first(&known, &robots, p);
+        prop_assume!(robots.len() >= 2);
+        let team = team.min(robots.len() - 1);
+        let got = plan_team(&known, &robots, team, p);
         let per_robot = TangJarvisConfig { kernel: Kernel::PerRobot, ..p };
-        prop_assert_eq!(&got, &plan_first(&known, &robots, per_robot), "{:?} robots {:?}", known, robots);
-        let literal = reference(&known, &robots, p)[0];
-        prop_assert_eq!((got.target, got.next(robots[0]), got.fallback), literal);
+        prop_assert_eq!(&got, &plan_team(&known, &robots, team, per_robot), "{:?} robots {:?}", known, robots);
+        let literal = &reference(&known, &robots, p)[..team];
+        let plans: Vec<_> = got.iter().zip(&robots).map(|(plan, &pos)| (plan.target, plan.next(pos), plan.fallback)).collect();
+        prop_assert_eq!(&plans[..], literal);
     }
+}
+
+/// On a part of the map around the robots, a small team's plans are the whole map's whenever the
+/// planner says the part was enough, and it says so often.
+#[test]
+fn plans_on_a_part_of_the_map_are_the_whole_maps_when_the_planner_says_so() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    use swarmex_sim::strategy::OpenSides;
+    let mut runner = TestRunner::deterministic();
+    let (mut enough, mut cases) = (0, 0);
+    while cases < 400 {
+        let (known, robots) = wide_snapshot().new_tree(&mut runner).unwrap().current();
+        if robots.len() < 2 {
+            continue;
+        }
+        cases += 1;
+        let team = 1 + cases % 3.min(robots.len() - 1);
+        let p = params(Criterion::Time, Selection::MaxGap);
+        let whole = plan_team(&known, &robots, team, p);
+        // The robots' rectangle, grown by a margin that varies with the case.
+        let margin = cases % 12;
+        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+        for &r in &robots {
+            let (x, y) = known.xy(r);
+            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+        }
+        let (x0, y0) = (x0.saturating_sub(margin), y0.saturating_sub(margin));
+        let x1 = (x1 + margin).min(known.width() - 1);
+        let y1 = (y1 + margin).min(known.height() - 1);
+        let (w, h) = (x1 - x0 + 1, y1 - y0 + 1);
+        let part = Grid::from_vec(
+            w,
+            h,
+            (0..w * h).map(|i| known[known.index(x0 + i % w, y0 + i / w)]).collect(),
+        )
+        .unwrap();
+        let local = |c: usize| {
+            let (x, y) = known.xy(c);
+            (y - y0) * w + (x - x0)
+        };
+        let global = |c: usize| known.index(x0 + c % w, y0 + c / w);
+        let positions: Vec<usize> = robots.iter().map(|&r| local(r)).collect();
+        let open = OpenSides {
+            west: x0 > 0,
+            north: y0 > 0,
+            east: x1 < known.width() - 1,
+            south: y1 < known.height() - 1,
+        };
+        let view = TeamView {
+            known: &part,
+            positions: &positions,
+            ids: &TeamView::identity(positions.len()),
+            corners: Corners::Round,
+            robots_share_cells: false,
+            own_sensing: None,
+        };
+        let mut plans = vec![Plan::default(); team];
+        let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
+        if TangJarvis::new(p).plan_in_part(&view, &mut rng, &mut plans, open) {
+            enough += 1;
+            for plan in &mut plans {
+                plan.target = plan.target.map(global);
+                plan.path.iter_mut().for_each(|c| *c = global(*c));
+            }
+            assert_eq!(plans, whole, "{known:?} robots {robots:?} part {x0},{y0} to {x1},{y1}");
+        }
+    }
+    assert!(enough > 50, "the part was enough in only {enough} of {cases} cases");
 }

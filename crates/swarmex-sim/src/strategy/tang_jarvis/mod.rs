@@ -29,11 +29,11 @@ mod survey;
 
 pub use explain::{explain, Explanation};
 
-use super::{team_mask, Needs, Plan, Strategy, StrategyInfo, TeamView};
+use super::{team_mask, Needs, OpenSides, Plan, Strategy, StrategyInfo, TeamView};
 use crate::config::{Criterion, Kernel, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
-use solo::SoloSearch;
+use solo::{Reach, Solo, SoloSearch};
 use survey::{survey_for, Entry, Moment, Survey};
 use swarmex_dt::{path_down, DistanceTransform, Field, Mask, Node};
 
@@ -53,7 +53,13 @@ pub struct TangJarvis {
     dt: DistanceTransform,
     fallback_field: Field,
     found: Vec<Node>,
+    /// How far a wave from each robot may go (see [`OpenSides::reach`]; unbounded on a whole map).
+    reach: Vec<u64>,
 }
+
+/// The largest team among others planned robot by robot with its own waves (`solo.rs`) rather than by
+/// the survey.
+pub(crate) const SOLO_TEAM: usize = 8;
 
 impl TangJarvis {
     /// Returns a planner with the given parameters.
@@ -70,6 +76,7 @@ impl TangJarvis {
             dt: DistanceTransform::new(),
             fallback_field: Field::new(),
             found: Vec::new(),
+            reach: Vec::new(),
         }
     }
 
@@ -97,7 +104,10 @@ pub const INFO: StrategyInfo = StrategyInfo {
     source: "Tang & Jarvis 2003",
     build: |c| Box::new(TangJarvis::new(c.tang_jarvis)),
     parameters: &["criterion", "selection", "tie_epsilon", "kernel"],
-    needs: Needs::WINDOW,
+    needs: Needs {
+        plans_in_part: SOLO_TEAM,
+        ..Needs::WINDOW
+    },
     explore_bench: false,
     reference: Some(|known, positions, c| {
         crate::audit::reference::reference_plans(
@@ -111,6 +121,29 @@ pub const INFO: StrategyInfo = StrategyInfo {
 
 impl Strategy for TangJarvis {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
+        self.plan_view(view, plans, None);
+    }
+
+    fn plan_in_part(
+        &mut self,
+        view: &TeamView<'_>,
+        _rng: &mut dyn RngCore,
+        plans: &mut [Plan],
+        open: OpenSides,
+    ) -> bool {
+        self.plan_view(view, plans, Some(open))
+    }
+}
+
+impl TangJarvis {
+    /// Plans the team. On a part of the team's map (beyond the `open` sides, when given) returns false
+    /// as soon as a wave would have to reach an open side; true when the plans are the whole map's.
+    fn plan_view(
+        &mut self,
+        view: &TeamView<'_>,
+        plans: &mut [Plan],
+        open: Option<OpenSides>,
+    ) -> bool {
         // SPEC 5's maps close every other robot's cell, even when robots may share cells: the two-label
         // kernels are defined so. Which cells are candidates does not change by it: a shortest path
         // from one robot through another's cell makes the cells beyond nearer to that other robot.
@@ -120,77 +153,141 @@ impl Strategy for TangJarvis {
         };
         team_mask(&closed, &mut self.mask, &mut self.robots);
         let n = self.robots.len();
+        let team = plans.len().min(n);
+        // How far a wave from each robot may go on this part of the map.
+        self.reach.clear();
+        self.reach.extend(
+            (0..n).map(|i| open.map_or(u64::MAX, |o| o.reach(view.known, view.positions[i]))),
+        );
         // A lone robot owns every cell it can reach (O = +infinity), so all its gaps tie at infinity and
         // both selections take the nearest reachable unknown cell, smallest S then smallest index: a sweep
         // that stops at the first unknown cell it settles gives exactly that, without the survey.
-        let lone = n == 1;
-        if !lone && self.survey.as_ref().is_none_or(|s| s.capacity() < n) {
+        if n == 1 {
+            return self.finish(view, 0, None, &mut plans[0]);
+        }
+        // A small team among robots without plans: each robot's own waves, which stop at its choice,
+        // unless its gaps may be infinite.
+        if team < n && team <= SOLO_TEAM && self.params.kernel == Kernel::TwoLabel {
+            match self.plan_solo(view, &mut plans[..team]) {
+                Some(done) => return done,
+                None if open.is_some() => return false,
+                None => {}
+            }
+        } else if open.is_some() {
+            // The survey's waves cover the map.
+            return false;
+        }
+        if self.survey.as_ref().is_none_or(|s| s.capacity() < n) {
             self.survey = Some(survey_for(self.params.kernel, n));
         }
+        let survey = self.survey.as_deref_mut().expect("just made");
         let moment = Moment {
             known: view.known,
             mask: &self.mask,
             robots: &self.robots,
         };
-        // A team of one planning among robots without plans: its own waves, which stop at its choice,
-        // unless its gaps may be infinite.
-        let solo = !lone && plans.len() == 1 && self.params.kernel == Kernel::TwoLabel;
-        let by_solo = solo
-            .then(|| {
-                self.solo
-                    .choose(&moment, self.params.selection, self.params.tie_epsilon)
-            })
-            .flatten();
-        if let Some(choice) = by_solo {
-            self.choice.clear();
-            self.choice.push(choice);
-        } else if let (false, Some(survey)) = (lone, self.survey.as_deref_mut()) {
-            let gaps = self.params.selection == Selection::MaxGap;
-            survey.survey(&moment, gaps, &mut self.entries);
-            choose(
-                &self.entries,
-                survey,
-                self.params.selection,
-                self.params.tie_epsilon,
-                n,
-                &mut self.choosing,
-                &mut self.choice,
-            );
+        let gaps = self.params.selection == Selection::MaxGap;
+        survey.survey(&moment, gaps, &mut self.entries);
+        choose(
+            &self.entries,
+            survey,
+            self.params.selection,
+            self.params.tie_epsilon,
+            n,
+            &mut self.choosing,
+            &mut self.choice,
+        );
+        for (i, plan) in plans.iter_mut().enumerate().take(team) {
+            let choice = self.choice[i];
+            if let (Some(choice), Some(survey)) = (choice, self.survey.as_deref()) {
+                let moment = Moment {
+                    known: view.known,
+                    mask: &self.mask,
+                    robots: &self.robots,
+                };
+                survey.path(&moment, i, choice.cell, &mut plan.path);
+            }
+            self.finish(view, i, choice, plan);
         }
-        for (i, plan) in plans.iter_mut().enumerate().take(n) {
-            let choice = if lone { None } else { self.choice[i] };
+        true
+    }
+
+    /// Plans each robot of the team with its own waves (see `solo.rs`). Returns whether the plans are
+    /// the whole map's (false: a wave would reach an open side), or `None` when some robot's gaps may
+    /// be infinite, for the survey to plan.
+    fn plan_solo(&mut self, view: &TeamView<'_>, plans: &mut [Plan]) -> Option<bool> {
+        for (i, plan) in plans.iter_mut().enumerate() {
+            let others = (0..self.robots.len()).filter(|&j| j != i);
+            let reach = Reach {
+                me: self.reach[i],
+                others: others.map(|j| self.reach[j]).min().unwrap_or(u64::MAX),
+            };
             let moment = Moment {
                 known: view.known,
                 mask: &self.mask,
                 robots: &self.robots,
             };
-            let goal = if let (Some(choice), true) = (choice, by_solo.is_some()) {
-                self.solo.path(&moment, choice.cell, &mut plan.path);
-                plan.fallback = false;
-                choice.cell
-            } else if let (Some(choice), Some(survey)) = (choice, self.survey.as_deref()) {
-                survey.path(&moment, i, choice.cell, &mut plan.path);
-                plan.fallback = false;
-                choice.cell
-            } else if (lone || self.params.criterion == Criterion::Time)
-                && self.nearest_unknown(view, i)
+            let p = &self.params;
+            let choice = match self
+                .solo
+                .choose(&moment, i, p.selection, p.tie_epsilon, reach)
             {
-                // Alone, this is the candidate; otherwise the time criterion's fallback.
-                let (goal, field) = (self.found[0], &self.fallback_field);
-                path_down(
-                    &self.mask,
-                    |node| field[node],
-                    self.robots[i],
-                    goal,
-                    &mut plan.path,
-                );
-                plan.fallback = !lone;
-                goal
-            } else {
-                plan.stay(true);
-                continue;
+                Solo::Chosen(choice) => choice,
+                Solo::Unbounded => return None,
+                Solo::Wider => return Some(false),
             };
-            plan.target = Some(self.mask.cell(goal));
+            if let Some(choice) = choice {
+                self.solo.path(&moment, i, choice.cell, &mut plan.path);
+            }
+            if !self.finish(view, i, choice, plan) {
+                return Some(false);
+            }
         }
+        Some(true)
+    }
+
+    /// Completes robot `i`'s plan from its choice, whose path is already in `plan` (or, with none, a
+    /// lone robot's nearest unknown cell, the time criterion's fallback, or a stay). Returns false when
+    /// the nearest unknown cell may lie beyond an open side of a part of the map.
+    fn finish(
+        &mut self,
+        view: &TeamView<'_>,
+        i: usize,
+        choice: Option<Choice>,
+        plan: &mut Plan,
+    ) -> bool {
+        let lone = self.robots.len() == 1;
+        if let Some(choice) = choice {
+            plan.fallback = false;
+            plan.target = Some(self.mask.cell(choice.cell));
+            return true;
+        }
+        if !lone && self.params.criterion != Criterion::Time {
+            plan.stay(true);
+            return true;
+        }
+        // Alone, the nearest unknown cell is the candidate; otherwise the time criterion's fallback.
+        // On a part of the map, it must lie nearer than an open side.
+        let found = self.nearest_unknown(view, i);
+        let reach = self.reach[i];
+        if reach < u64::MAX && !(found && self.fallback_field[self.found[0]].floor_cells() < reach)
+        {
+            return false;
+        }
+        if !found {
+            plan.stay(true);
+            return true;
+        }
+        let (goal, field) = (self.found[0], &self.fallback_field);
+        path_down(
+            &self.mask,
+            |node| field[node],
+            self.robots[i],
+            goal,
+            &mut plan.path,
+        );
+        plan.fallback = !lone;
+        plan.target = Some(self.mask.cell(goal));
+        true
     }
 }

@@ -1,6 +1,6 @@
-//! A team of one among robots it only knows of (a group of one robot with its records of others, or the
-//! last working robot beside undetected failed ones): its choice by two waves that stop once they have
-//! found it, rather than the survey's two waves over the whole map.
+//! A small team among robots it only knows of (a group with its records of others, or the working
+//! robots beside undetected failed ones): each robot's choice by two waves of its own that stop once
+//! they have found it, rather than the survey's two waves over the whole map.
 //!
 //! Write S for the robot's Self-Map and O for its Others-Map, and call a cell the robot's when no other
 //! robot is nearer (O >= S). Two facts carry the search:
@@ -36,6 +36,8 @@ pub(super) struct SoloSearch {
     others_dt: DistanceTransform,
     self_map: Field,
     others_map: Field,
+    /// The others' nodes.
+    others: Vec<Node>,
     /// The robot's moves (its neighbours one step away on S).
     moves: Vec<Node>,
     /// The candidates S's wave met (unknown edge cells where no other robot is nearer), with S and
@@ -44,16 +46,43 @@ pub(super) struct SoloSearch {
 }
 
 impl SoloSearch {
-    /// Returns the choice of robot 0 of `moment` (the others are robots without plans): `Some(None)`
-    /// when it has no candidate, `None` when its gaps may be infinite (survey the team instead).
+    /// Returns the choice of robot `i` of `moment` (every other robot an other), with its waves kept
+    /// within `reach`.
     pub fn choose(
         &mut self,
         moment: &Moment<'_>,
+        i: usize,
         selection: Selection,
         tie_epsilon: f64,
-    ) -> Option<Option<Choice>> {
+        reach: Reach,
+    ) -> Solo {
+        let mut others = std::mem::take(&mut self.others);
+        others.clear();
+        let robots = moment.robots.iter().enumerate();
+        others.extend(robots.filter(|&(j, _)| j != i).map(|(_, &r)| r));
+        let found = self.search(
+            moment,
+            moment.robots[i],
+            &others,
+            selection,
+            tie_epsilon,
+            reach,
+        );
+        self.others = others;
+        found
+    }
+
+    /// The search of [`SoloSearch::choose`] for the robot at `me`.
+    fn search(
+        &mut self,
+        moment: &Moment<'_>,
+        me: Node,
+        others: &[Node],
+        selection: Selection,
+        tie_epsilon: f64,
+        reach: Reach,
+    ) -> Solo {
         let (mask, known) = (moment.mask, moment.known);
-        let (me, others) = (moment.robots[0], &moment.robots[1..]);
         let gaps = selection == Selection::MaxGap;
         let is_edge = |node: Node| {
             let cell = mask.cell(node);
@@ -65,10 +94,11 @@ impl SoloSearch {
                 })
         };
         // The bound on the gaps beyond the robot's cell (none is wanted with `nearest-own`).
-        let mut bound = match gaps.then(|| self.bound(moment, me, others)) {
+        let mut bound = match gaps.then(|| self.bound(moment, me, others, reach)) {
             None => 0,
-            Some(Bound::Infinite) => return None,
-            Some(Bound::Negative) => return Some(None),
+            Some(Bound::Infinite) => return Solo::Unbounded,
+            Some(Bound::Negative) => return Solo::Chosen(None),
+            Some(Bound::Beyond) => return Solo::Wider,
             Some(Bound::At(b)) => b,
         };
         // The waves go out a whole cell of S at a time, O a bound ahead.
@@ -82,9 +112,12 @@ impl SoloSearch {
         let mut last_front = None;
         for k in 0.. {
             // O exactly up to S + G on every cell of S's bucket k (below k + 1 cells).
-            let reach = Dist((k + 1) * UNIT + bound);
+            let ahead = Dist((k + 1) * UNIT + bound);
+            if k + 1 > reach.me || ahead.floor_cells() + 1 > reach.others {
+                return Solo::Wider;
+            }
             self.others_dt
-                .sweep_to(mask, &mut self.others_map, reach, |_, _| true);
+                .sweep_to(mask, &mut self.others_map, ahead, |_, _| true);
             // S's wave spreads only from cells where no other robot is nearer: a shortest path to a
             // candidate passes no other cell. Its candidates are the edge cells among them.
             let (others_map, met) = (&self.others_map, &mut self.met);
@@ -135,13 +168,16 @@ impl SoloSearch {
             .filter(|&&(_, _, gap)| qualifies(gap))
             .map(|&(dist, cell, _)| (dist, cell))
             .min();
-        Some(best.map(|(dist, cell)| Choice { cell, dist }))
+        Solo::Chosen(best.map(|(dist, cell)| Choice { cell, dist }))
     }
 
     /// Returns the bound G on robot `me`'s gaps (the largest O(n) - S(n) over its moves n), from S's
     /// first wave.
-    fn bound(&mut self, moment: &Moment<'_>, me: Node, others: &[Node]) -> Bound {
+    fn bound(&mut self, moment: &Moment<'_>, me: Node, others: &[Node], reach: Reach) -> Bound {
         let mask = moment.mask;
+        if reach.me < 2 {
+            return Bound::Beyond;
+        }
         // S one step out: the robot's moves.
         self.self_dt
             .run_within(mask, &[me], &mut self.self_map, Dist(UNIT), |_, _| true);
@@ -159,6 +195,9 @@ impl SoloSearch {
         // O out until every move is settled: the wave then goes on from there.
         self.others_dt.start(mask, others, &mut self.others_map);
         for k in 0.. {
+            if k + 1 > reach.others {
+                return Bound::Beyond;
+            }
             let more =
                 self.others_dt
                     .sweep_to(mask, &mut self.others_map, Dist(k * UNIT), |_, _| true);
@@ -178,16 +217,36 @@ impl SoloSearch {
         }
     }
 
-    /// Writes into `path` the cells of robot 0's shortest path to `goal`, down the Self-Map of the last
-    /// [`SoloSearch::choose`] (exact out to the goal).
-    pub fn path(&self, moment: &Moment<'_>, goal: Node, path: &mut Vec<usize>) {
+    /// Writes into `path` the cells of robot `i`'s shortest path to `goal`, down the Self-Map of the
+    /// last [`SoloSearch::choose`], which must have been robot `i`'s (exact out to the goal).
+    pub fn path(&self, moment: &Moment<'_>, i: usize, goal: Node, path: &mut Vec<usize>) {
         let map = &self.self_map;
-        path_down(moment.mask, |n| map[n], moment.robots[0], goal, path);
+        path_down(moment.mask, |n| map[n], moment.robots[i], goal, path);
     }
+}
+
+/// How far each wave may go (in whole cells: it settles only cells nearer than that), from the robot
+/// and from the nearest of the others: on a part of the map, the nearest open side.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Reach {
+    pub me: u64,
+    pub others: u64,
+}
+
+/// What the search found.
+pub(super) enum Solo {
+    /// The robot's choice (`None`: it has no candidate).
+    Chosen(Option<Choice>),
+    /// Its gaps may be infinite: no bound holds, survey the team instead.
+    Unbounded,
+    /// A wave would have to go beyond its reach.
+    Wider,
 }
 
 /// What the robot's moves say of its gaps.
 enum Bound {
+    /// O's wave would have to go beyond its reach to tell.
+    Beyond,
     /// Some move leads to a cell no other robot reaches: gaps may be infinite.
     Infinite,
     /// Every gap is below zero: the robot has no candidate.
