@@ -158,22 +158,7 @@ impl OwnMaps {
     /// Writes robot `r`'s map into `known` (which must have the cells of `truth`): what it knows as the
     /// ground truth has it, the rest unknown.
     pub fn expand(&self, r: usize, truth: &Grid<Terrain>, known: &mut Grid<Knowledge>) {
-        let (out, t) = (known.cells_mut(), truth.cells());
-        for (k, &w) in self.words(r).iter().enumerate() {
-            let base = k * 64;
-            let end = (base + 64).min(out.len());
-            if w == 0 {
-                out[base..end].fill(Knowledge::Unknown);
-            } else {
-                for c in base..end {
-                    out[c] = if w >> (c - base) & 1 == 1 {
-                        Knowledge::sensed(t[c])
-                    } else {
-                        Knowledge::Unknown
-                    };
-                }
-            }
-        }
+        expand_span(self.words(r), truth.cells(), 0, known.cells_mut());
     }
 
     /// Writes the part `window` of robot `r`'s map into `known` (of the window's size), as
@@ -187,17 +172,10 @@ impl OwnMaps {
     ) {
         let (w, t) = (self.width, truth.cells());
         let words = self.words(r);
-        let out = known.cells_mut();
         let span = window.x1 - window.x0 + 1;
-        for (row, y) in (window.y0..=window.y1).enumerate() {
-            for (col, x) in (window.x0..=window.x1).enumerate() {
-                let c = y * w + x;
-                out[row * span + col] = if words[c / 64] >> (c % 64) & 1 == 1 {
-                    Knowledge::sensed(t[c])
-                } else {
-                    Knowledge::Unknown
-                };
-            }
+        let rows = known.cells_mut().chunks_mut(span);
+        for (out, y) in rows.zip(window.y0..=window.y1) {
+            expand_span(words, t, y * w + window.x0, out);
         }
     }
 
@@ -217,6 +195,37 @@ impl OwnMaps {
     }
 }
 
+/// Writes into `out` what the bit set `words` knows of cells `from..from + out.len()` of `truth`: a
+/// word at a time, so that the cells of a word known whole or not at all are one pass each.
+fn expand_span(words: &[u64], truth: &[Terrain], from: usize, out: &mut [Knowledge]) {
+    let mut done = 0;
+    while done < out.len() {
+        let c = from + done;
+        let (word, bit) = (c / 64, c % 64);
+        let n = (64 - bit).min(out.len() - done);
+        let all = if n == 64 { u64::MAX } else { (1 << n) - 1 };
+        let known = words[word] >> bit & all;
+        let (out, truth) = (&mut out[done..done + n], &truth[c..c + n]);
+        match known {
+            0 => out.fill(Knowledge::Unknown),
+            k if k == all => {
+                for (o, &t) in out.iter_mut().zip(truth) {
+                    *o = Knowledge::sensed(t);
+                }
+            }
+            k => {
+                for (i, (o, &t)) in out.iter_mut().zip(truth).enumerate() {
+                    *o = match k >> i & 1 {
+                        1 => Knowledge::sensed(t),
+                        _ => Knowledge::Unknown,
+                    };
+                }
+            }
+        }
+        done += n;
+    }
+}
+
 /// Returns the cells `member` accepts as a bit set of words of 64 cells.
 pub fn bit_set(cells: usize, member: impl Fn(usize) -> bool) -> Vec<u64> {
     let mut set = vec![0u64; cells.div_ceil(64)];
@@ -229,6 +238,59 @@ pub fn bit_set(cells: usize, member: impl Fn(usize) -> bool) -> Vec<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn windows_of_a_map_hold_what_the_robot_knows_cell_by_cell() {
+        // A width that is no multiple of 64, known cells in runs and alone, windows of every kind.
+        let (w, h) = (130, 9);
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let truth = Grid::from_vec(
+            w,
+            h,
+            (0..w * h)
+                .map(|_| match next() % 3 {
+                    0 => Terrain::Obstacle,
+                    _ => Terrain::Free,
+                })
+                .collect(),
+        )
+        .unwrap();
+        let mut maps = OwnMaps::new(1, w, w * h);
+        for c in 0..w * h {
+            let (x, y) = truth.xy(c);
+            let run = (x / 20 + y) % 3 == 0;
+            if run || next() % 4 == 0 {
+                maps.learn(0, c);
+            }
+        }
+        for _ in 0..200 {
+            let (xa, xb) = ((next() % w as u64) as usize, (next() % w as u64) as usize);
+            let (ya, yb) = ((next() % h as u64) as usize, (next() % h as u64) as usize);
+            let window = Bounds {
+                x0: xa.min(xb),
+                y0: ya.min(yb),
+                x1: xa.max(xb),
+                y1: ya.max(yb),
+            };
+            let (ww, wh) = (window.x1 - window.x0 + 1, window.y1 - window.y0 + 1);
+            let mut known = Grid::new(ww, wh, Knowledge::Free);
+            maps.expand_window(0, &truth, window, &mut known);
+            for (i, &k) in known.cells().iter().enumerate() {
+                let c = truth.index(window.x0 + i % ww, window.y0 + i / ww);
+                let expected = match maps.knows(0, c) {
+                    true => Knowledge::sensed(truth[c]),
+                    false => Knowledge::Unknown,
+                };
+                assert_eq!(k, expected, "cell {c} of window {window:?}");
+            }
+        }
+    }
 
     #[test]
     fn sharing_is_a_union_among_the_members_only() {

@@ -384,7 +384,9 @@ fn plans_on_a_part_of_the_map_are_the_whole_maps_when_the_planner_says_so() {
         let part = Grid::from_vec(
             w,
             h,
-            (0..w * h).map(|i| known[known.index(x0 + i % w, y0 + i / w)]).collect(),
+            (0..w * h)
+                .map(|i| known[known.index(x0 + i % w, y0 + i / w)])
+                .collect(),
         )
         .unwrap();
         let local = |c: usize| {
@@ -415,8 +417,14 @@ fn plans_on_a_part_of_the_map_are_the_whole_maps_when_the_planner_says_so() {
                 plan.target = plan.target.map(global);
                 plan.path.iter_mut().for_each(|c| *c = global(*c));
             }
-            assert_eq!(plans, whole, "{known:?} robots {robots:?} part {x0},{y0} to {x1},{y1}");
+            assert_eq!(
+                plans, whole,
+                "{known:?} robots {robots:?} part {x0},{y0} to {x1},{y1}"
+            );
         }
     }
-    assert!(enough > 50, "the part was enough in only {enough} of {cases} cases");
+    assert!(
+        enough > 50,
+        "the part was enough in only {enough} of {cases} cases"
+    );
 }
