@@ -29,9 +29,12 @@ use crate::world::World;
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
 
-/// How far beyond the robots a small team's parts of its window reach, in turn, before it plans on
-/// the whole window.
-const PART_MARGINS: [usize; 2] = [48, 192];
+/// How far beyond its robots a small team's first part of its window reaches, until its planning
+/// says how far it needs. Each part that is not enough is followed by one `PART_GROWTH` times wider,
+/// then the whole window.
+const FIRST_PART: usize = 48;
+/// See [`FIRST_PART`].
+const PART_GROWTH: usize = 4;
 
 /// The scratch of planning by groups: one group's window, robots and plans at a time.
 pub(crate) struct GroupPlanner {
@@ -55,6 +58,9 @@ pub(crate) struct GroupPlanner {
     homing: bool,
     /// The largest team the strategy may plan on a part of its window ([`Strategy::plan_in_part`]).
     in_part: usize,
+    /// By robot: the margin of the part its team's planning starts with (`usize::MAX`: the whole
+    /// window), from the part that was enough the last time. It decides only how much is swept.
+    part_margin: Vec<usize>,
     /// The robots planned since the last [`GroupPlanner::take_waits`], each with whether it now waits
     /// on robots it does not share with.
     waits: Vec<(usize, bool)>,
@@ -81,6 +87,7 @@ impl GroupPlanner {
             detours: Detours::default(),
             homing,
             in_part,
+            part_margin: Vec::new(),
             waits: Vec::new(),
             ages: (0, 0),
         }
@@ -178,7 +185,10 @@ impl GroupPlanner {
                 let (x, y) = world.truth.xy(cell);
                 around.include(x, y);
             }
-            for margin in PART_MARGINS {
+            let first = self.team[0];
+            self.part_margin.resize(world.positions.len(), FIRST_PART);
+            let mut margin = self.part_margin[first];
+            for _ in 0..2 {
                 let part = Bounds {
                     x0: around.x0.saturating_sub(margin).max(whole.x0),
                     y0: around.y0.saturating_sub(margin).max(whole.y0),
@@ -205,9 +215,14 @@ impl GroupPlanner {
                     keep,
                     Some(open),
                 ) {
+                    // Enough: start a little narrower next time.
+                    self.part_margin[first] = (margin - margin / 8).max(FIRST_PART);
                     return;
                 }
+                margin = margin.saturating_mul(PART_GROWTH);
             }
+            // The whole window was needed: try a part half as wide next time.
+            self.part_margin[first] = (margin / 2).max(FIRST_PART);
         }
         self.set_window(world, net, observer, whole);
         self.run(world, Some(net), strategy, rng, rules, plans, keep, None);
