@@ -29,7 +29,7 @@ use crate::config::Selection;
 use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Node, DIAG, UNIT};
 use swarmex_grid::{Knowledge, NEIGHBOURS};
 
-/// The two waves of a team of one, with their fields and buffers kept between plans.
+/// The two waves of one robot among others, with their fields and buffers kept between plans.
 #[derive(Default)]
 pub(super) struct SoloSearch {
     self_dt: DistanceTransform,
