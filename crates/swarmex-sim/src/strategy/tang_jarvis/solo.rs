@@ -27,7 +27,7 @@ use super::select::Choice;
 use super::survey::Moment;
 use crate::config::Selection;
 use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Node, DIAG, UNIT};
-use swarmex_grid::{Knowledge, NEIGHBOURS};
+use swarmex_grid::{moves, Knowledge, NEIGHBOURS};
 
 /// The two waves of one robot among others, with their fields and buffers kept between plans.
 #[derive(Default)]
@@ -38,8 +38,8 @@ pub(super) struct SoloSearch {
     others_map: Field,
     /// The others' nodes.
     others: Vec<Node>,
-    /// The robot's moves (its neighbours one step away on S).
-    moves: Vec<Node>,
+    /// The robot's moves, with their steps.
+    moves: Vec<(Node, u64)>,
     /// The candidates S's wave met (unknown edge cells where no other robot is nearer), with S and
     /// the gap.
     met: Vec<(Dist, Node, u64)>,
@@ -171,25 +171,18 @@ impl SoloSearch {
         Solo::Chosen(best.map(|(dist, cell)| Choice { cell, dist }))
     }
 
-    /// Returns the bound G on robot `me`'s gaps (the largest O(n) - S(n) over its moves n), from S's
-    /// first wave.
+    /// Returns the bound G on robot `me`'s gaps: the largest O(n) - S(n) over its moves n.
     fn bound(&mut self, moment: &Moment<'_>, me: Node, others: &[Node], reach: Reach) -> Bound {
         let mask = moment.mask;
-        if reach.me < 2 {
-            return Bound::Beyond;
-        }
-        // S one step out: the robot's moves.
-        self.self_dt
-            .run_within(mask, &[me], &mut self.self_map, Dist(UNIT), |_, _| true);
-        let cell = mask.cell(me);
+        // The robot's moves (S of each is its step): legal on the map, into no robot's cell. The
+        // first four of `moves` are the orthogonal ones.
         self.moves.clear();
-        for &(dx, dy) in &NEIGHBOURS {
-            let Some(n) = moment.known.offset(cell, dx, dy).map(|c| mask.node(c)) else {
-                continue;
-            };
-            let step = if dx != 0 && dy != 0 { DIAG } else { UNIT };
-            if self.self_map[n].0 == step {
-                self.moves.push(n);
+        let to = moves(moment.known, mask.cell(me), mask.corners());
+        for (k, to) in to.into_iter().enumerate() {
+            let step = if k < 4 { UNIT } else { DIAG };
+            match to.map(|c| mask.node(c)) {
+                Some(n) if mask.is_open(n) => self.moves.push((n, step)),
+                _ => {}
             }
         }
         // O out until every move is settled: the wave then goes on from there.
@@ -201,7 +194,7 @@ impl SoloSearch {
             let more =
                 self.others_dt
                     .sweep_to(mask, &mut self.others_map, Dist(k * UNIT), |_, _| true);
-            let settled = |n: &Node| self.others_map[*n].floor_cells() <= k;
+            let settled = |&(n, _): &(Node, u64)| self.others_map[n].floor_cells() <= k;
             if self.moves.iter().all(settled) {
                 break;
             }
@@ -209,7 +202,7 @@ impl SoloSearch {
                 return Bound::Infinite;
             }
         }
-        let gap = |&n: &Node| self.others_map[n].0 as i128 - self.self_map[n].0 as i128;
+        let gap = |&(n, step): &(Node, u64)| self.others_map[n].0 as i128 - step as i128;
         match self.moves.iter().map(gap).max() {
             Some(g) if g >= 0 => Bound::At(g as u64),
             // No move, or none that leads nearer to the robot than to the others: no candidate.
