@@ -63,18 +63,7 @@ fn plan(rows: &[&str], p: TangJarvisConfig) -> Vec<(Option<[usize; 2]>, [usize; 
 }
 
 fn plan_map(known: &Grid<Knowledge>, positions: &[usize], p: TangJarvisConfig) -> Vec<Plan> {
-    let view = TeamView {
-        known,
-        positions,
-        ids: &TeamView::identity(positions.len()),
-        corners: Corners::Round,
-        robots_share_cells: false,
-        own_sensing: None,
-    };
-    let mut plans = vec![Plan::default(); positions.len()];
-    let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
-    TangJarvis::new(p).plan(&view, &mut rng, &mut plans);
-    plans
+    plan_team(known, positions, positions.len(), p)
 }
 
 const PAPER: (Criterion, Selection) = (Criterion::Energy, Selection::MaxGap);
@@ -170,18 +159,47 @@ fn reference(
         .collect()
 }
 
+/// The planner's parameters a property test drew: the criterion, the selection, narrow or wide ties.
+fn drawn(time: bool, nearest: bool, wide_ties: bool, kernel: Kernel) -> TangJarvisConfig {
+    TangJarvisConfig {
+        criterion: if time {
+            Criterion::Time
+        } else {
+            Criterion::Energy
+        },
+        selection: if nearest {
+            Selection::NearestOwn
+        } else {
+            Selection::MaxGap
+        },
+        tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
+        kernel,
+    }
+}
+
 fn snapshot_strategy() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {
-    (2usize..14, 2usize..14, 1usize..6).prop_flat_map(|(w, h, n)| {
+    snapshots(2..14, 1..6, 20..21, 40..41)
+}
+
+/// Maps with sides in `sides`, up to `robots` robots (on known free cells), and shares of obstacles and
+/// unknown cells (percent) drawn from `walls` and `unknown` for each map.
+fn snapshots(
+    sides: std::ops::Range<usize>,
+    robots: std::ops::Range<usize>,
+    walls: std::ops::Range<u8>,
+    unknown: std::ops::Range<u8>,
+) -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {
+    (sides.clone(), sides, robots, walls, unknown).prop_flat_map(|(w, h, n, walls, unknown)| {
         (
-            proptest::collection::vec(0u8..10, w * h),
+            proptest::collection::vec(0u8..100, w * h),
             proptest::collection::vec(any::<proptest::sample::Index>(), n),
         )
             .prop_map(move |(rolls, picks)| {
                 let cells = rolls
                     .iter()
                     .map(|&r| match r {
-                        0..=1 => Knowledge::Obstacle,
-                        2..=5 => Knowledge::Unknown,
+                        r if r < walls => Knowledge::Obstacle,
+                        r if r < walls + unknown => Knowledge::Unknown,
                         _ => Knowledge::Free,
                     })
                     .collect();
@@ -210,12 +228,8 @@ proptest! {
         wide_ties in any::<bool>(),
         per_robot in any::<bool>(),
     ) {
-        let p = TangJarvisConfig {
-            criterion: if time { Criterion::Time } else { Criterion::Energy },
-            selection: if nearest { Selection::NearestOwn } else { Selection::MaxGap },
-            tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
-            kernel: if per_robot { Kernel::PerRobot } else { Kernel::TwoLabel },
-        };
+        let kernel = if per_robot { Kernel::PerRobot } else { Kernel::TwoLabel };
+        let p = drawn(time, nearest, wide_ties, kernel);
         let expected = reference(&known, &robots, p);
         let got: Vec<_> = plan_map(&known, &robots, p)
             .iter()
@@ -290,36 +304,9 @@ fn plan_team(
 }
 
 /// Maps up to 60 cells a side with their own shares of obstacles (0-30%) and unknown cells (1-60%),
-/// so that a lone robot's waves stop anywhere from its first cells to the far side of the map.
+/// so that a robot's waves stop anywhere from its first cells to the far side of the map.
 fn wide_snapshot() -> impl PropStrategy<Value = (Grid<Knowledge>, Vec<usize>)> {
-    (3usize..60, 3usize..60, 2usize..7, 0u8..30, 1u8..60).prop_flat_map(
-        |(w, h, n, walls, unknown)| {
-            (
-                proptest::collection::vec(0u8..100, w * h),
-                proptest::collection::vec(any::<proptest::sample::Index>(), n),
-            )
-                .prop_map(move |(rolls, picks)| {
-                    let cells = rolls
-                        .iter()
-                        .map(|&r| match r {
-                            r if r < walls => Knowledge::Obstacle,
-                            r if r < walls + unknown => Knowledge::Unknown,
-                            _ => Knowledge::Free,
-                        })
-                        .collect();
-                    let mut grid = Grid::from_vec(w, h, cells).unwrap();
-                    let mut robots = Vec::new();
-                    for p in picks {
-                        let c = p.index(grid.len());
-                        if !robots.contains(&c) {
-                            grid[c] = Knowledge::Free;
-                            robots.push(c);
-                        }
-                    }
-                    (grid, robots)
-                })
-        },
-    )
+    snapshots(3..60, 2..7, 0..30, 1..60)
 }
 
 proptest! {
@@ -335,12 +322,7 @@ proptest! {
         nearest in any::<bool>(),
         wide_ties in any::<bool>(),
     ) {
-        let p = TangJarvisConfig {
-            criterion: if time { Criterion::Time } else { Criterion::Energy },
-            selection: if nearest { Selection::NearestOwn } else { Selection::MaxGap },
-            tie_epsilon: if wide_ties { 0.5 } else { 1e-9 },
-            kernel: Kernel::TwoLabel,
-        };
+        let p = drawn(time, nearest, wide_ties, Kernel::TwoLabel);
         prop_assume!(robots.len() >= 2);
         let team = team.min(robots.len() - 1);
         let got = plan_team(&known, &robots, team, p);
