@@ -163,7 +163,10 @@ impl TangJarvis {
         // both selections take the nearest reachable unknown cell, smallest S then smallest index: a sweep
         // that stops at the first unknown cell it settles gives exactly that, without the survey.
         if n == 1 {
-            return self.finish(view, 0, None, &mut plans[0]);
+            return match plans.first_mut() {
+                Some(plan) => self.finish(view, 0, None, plan),
+                None => true,
+            };
         }
         // A small team among robots without plans: each robot's own waves, which stop at its choice,
         // unless its gaps may be infinite.
