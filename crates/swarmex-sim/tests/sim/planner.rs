@@ -289,6 +289,18 @@ fn plan_team(
     team: usize,
     p: TangJarvisConfig,
 ) -> Vec<Plan> {
+    plan_on(known, positions, team, p, None).1
+}
+
+/// Plans the first `team` robots as [`plan_team`] does, or, given `open` sides, on a part of a map
+/// through `plan_in_part`: whether the planner says the part was enough, and the plans.
+fn plan_on(
+    known: &Grid<Knowledge>,
+    positions: &[usize],
+    team: usize,
+    p: TangJarvisConfig,
+    open: Option<swarmex_sim::strategy::OpenSides>,
+) -> (bool, Vec<Plan>) {
     let view = TeamView {
         known,
         positions,
@@ -299,8 +311,15 @@ fn plan_team(
     };
     let mut plans = vec![Plan::default(); team];
     let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
-    TangJarvis::new(p).plan(&view, &mut rng, &mut plans);
-    plans
+    let mut planner = TangJarvis::new(p);
+    let enough = match open {
+        Some(open) => planner.plan_in_part(&view, &mut rng, &mut plans, open),
+        None => {
+            planner.plan(&view, &mut rng, &mut plans);
+            true
+        }
+    };
+    (enough, plans)
 }
 
 /// Maps up to 60 cells a side with their own shares of obstacles (0-30%) and unknown cells (1-60%),
@@ -383,17 +402,8 @@ fn plans_on_a_part_of_the_map_are_the_whole_maps_when_the_planner_says_so() {
             east: x1 < known.width() - 1,
             south: y1 < known.height() - 1,
         };
-        let view = TeamView {
-            known: &part,
-            positions: &positions,
-            ids: &TeamView::identity(positions.len()),
-            corners: Corners::Round,
-            robots_share_cells: false,
-            own_sensing: None,
-        };
-        let mut plans = vec![Plan::default(); team];
-        let mut rng = swarmex_sim::rng_for(0, swarmex_sim::Stream::Strategy);
-        if TangJarvis::new(p).plan_in_part(&view, &mut rng, &mut plans, open) {
+        let (in_part, mut plans) = plan_on(&part, &positions, team, p, Some(open));
+        if in_part {
             enough += 1;
             for plan in &mut plans {
                 plan.target = plan.target.map(global);
