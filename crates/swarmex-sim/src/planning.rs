@@ -189,12 +189,7 @@ impl GroupPlanner {
             self.part_margin.resize(world.positions.len(), FIRST_PART);
             let mut margin = self.part_margin[first];
             for _ in 0..2 {
-                let part = Bounds {
-                    x0: around.x0.saturating_sub(margin).max(whole.x0),
-                    y0: around.y0.saturating_sub(margin).max(whole.y0),
-                    x1: around.x1.saturating_add(margin).min(whole.x1),
-                    y1: around.y1.saturating_add(margin).min(whole.y1),
-                };
+                let part = around.grown(margin, whole);
                 if part == whole {
                     break;
                 }
@@ -288,12 +283,13 @@ impl GroupPlanner {
             b.include(x, y);
         }
         let m = self.margin.unwrap_or(usize::MAX / 2);
-        Bounds {
-            x0: b.x0.saturating_sub(m),
-            y0: b.y0.saturating_sub(m),
-            x1: b.x1.saturating_add(m).min(truth.width() - 1),
-            y1: b.y1.saturating_add(m).min(truth.height() - 1),
-        }
+        let grid = Bounds {
+            x0: 0,
+            y0: 0,
+            x1: truth.width() - 1,
+            y1: truth.height() - 1,
+        };
+        b.grown(m, grid)
     }
 
     /// Makes `bounds` the group's window, and its map robot `observer`'s own map there.

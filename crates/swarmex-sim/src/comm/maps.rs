@@ -39,6 +39,16 @@ impl Bounds {
         self.x0 > self.x1 || self.y0 > self.y1
     }
 
+    /// Returns it grown by `margin` cells on every side, within `within` (which it must overlap).
+    pub fn grown(&self, margin: usize, within: Bounds) -> Bounds {
+        Bounds {
+            x0: self.x0.saturating_sub(margin).max(within.x0),
+            y0: self.y0.saturating_sub(margin).max(within.y0),
+            x1: self.x1.saturating_add(margin).min(within.x1),
+            y1: self.y1.saturating_add(margin).min(within.y1),
+        }
+    }
+
     /// Grows it to hold cell `(x, y)`.
     pub fn include(&mut self, x: usize, y: usize) {
         self.x0 = self.x0.min(x);
