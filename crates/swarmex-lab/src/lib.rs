@@ -5,6 +5,7 @@
 //! - [`load`]: the map a configuration names, loaded as every front end loads it;
 //! - [`prepare`]: a run's input made a simulation, and one moment planned, as every front end does it;
 //! - [`trace`]: what a front end keeps of a run as it steps (coverage, trails, changed cells);
+//! - [`step_log`]: a run step by step as JSON lines (`run --trace`);
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`sweep`]: running an experiment into its results folder, resumable;
@@ -26,6 +27,7 @@ pub mod paper;
 pub mod prepare;
 pub mod record;
 pub mod runner;
+pub mod step_log;
 pub mod store;
 pub mod summary;
 pub mod sweep;

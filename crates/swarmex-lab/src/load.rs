@@ -70,6 +70,7 @@ impl LoadedMap {
         RunMap {
             truth: self.truth.clone(),
             resolution: self.map.resolution,
+            unmapped: (self.unknown > 0).then(|| self.map.unknown_cells()),
         }
     }
 }

@@ -91,14 +91,25 @@ pub struct PreparedRun {
 pub fn prepare(config: &Config, base: &Path) -> Result<PreparedRun, PrepareError> {
     let loaded = load_map(config, base)?;
     let (width, height, factor) = (loaded.truth.width(), loaded.truth.height(), loaded.factor);
-    let sim = simulation(config, loaded.truth, loaded.map.resolution).map_err(|e| match e {
-        PrepareError::Start { map, error, .. } if factor > 1 => PrepareError::Start {
-            map,
-            resampled: format!(" ({width} x {height} cells after downsample {factor})"),
-            error,
-        },
-        other => other,
-    })?;
+    let run_map = loaded.run_map();
+    let sim = settings(config, &run_map.truth, run_map.resolution)
+        .and_then(|settings| {
+            run_map
+                .simulation(&settings)
+                .map_err(|error| PrepareError::Start {
+                    map: config.map.clone(),
+                    resampled: String::new(),
+                    error,
+                })
+        })
+        .map_err(|e| match e {
+            PrepareError::Start { map, error, .. } if factor > 1 => PrepareError::Start {
+                map,
+                resampled: format!(" ({width} x {height} cells after downsample {factor})"),
+                error,
+            },
+            other => other,
+        })?;
     Ok(PreparedRun {
         sim,
         map: loaded.map,

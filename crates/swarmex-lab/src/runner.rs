@@ -7,6 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use swarmex_grid::{Grid, Terrain};
+use swarmex_sim::config::RunConfig;
 use swarmex_sim::{SimError, Simulation, StageTimes};
 
 /// A run that could not start.
@@ -31,6 +32,18 @@ pub struct RunMap {
     pub truth: Grid<Terrain>,
     /// Metres per cell, for lengths given in metres.
     pub resolution: Option<f64>,
+    /// The cells the map itself marks unknown (obstacles of the truth), where it marks any.
+    pub unmapped: Option<Grid<bool>>,
+}
+
+impl RunMap {
+    /// Builds the simulation of a run's settings on this map.
+    pub fn simulation(&self, settings: &RunConfig) -> Result<Simulation, SimError> {
+        match &self.unmapped {
+            Some(unmapped) => Simulation::on_map(self.truth.clone(), unmapped.clone(), settings),
+            None => Simulation::from_settings(self.truth.clone(), settings),
+        }
+    }
 }
 
 /// Runs `runs` (of `experiment`, rows with the columns of `schema`) on `threads` threads, run `r` on `maps[map_of(r)]`, and hands each
@@ -74,8 +87,7 @@ pub fn execute(
                 .config
                 .resolve(map.truth.len(), map.resolution)
                 .map_err(|e| failed(e.into()))?;
-            let mut sim =
-                Simulation::from_settings(map.truth.clone(), &settings).map_err(failed)?;
+            let mut sim = map.simulation(&settings).map_err(failed)?;
             let report = sim.run();
             if !done(
                 RunRecord::new(experiment, schema, spec, &report),

@@ -123,6 +123,11 @@ impl Map {
         })
     }
 
+    /// Returns which cells the map marks unknown.
+    pub fn unknown_cells(&self) -> Grid<bool> {
+        self.cells.map(|c| *c == MapCell::Unknown)
+    }
+
     /// Returns the part of the map that it knows (its free and obstacle cells) as a rectangle `margin`
     /// cells larger on each side, within the map; the whole map when it knows no cell. Scans are often a
     /// small known island in a large unknown canvas, and pictures are drawn of this part.

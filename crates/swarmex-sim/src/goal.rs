@@ -9,16 +9,20 @@ pub struct Goal {
     member: Vec<bool>,
     total: usize,
     remaining: usize,
+    /// Whether a share is reached only when more of it is known (Explore-Bench's `> 0.98`).
+    above: bool,
 }
 
 impl Goal {
     /// Computes R and B from the robots' starts on the ground truth, and counts which of them `known`
-    /// already knows.
+    /// already knows. The map's own unknown cells (true in `unmapped`), obstacles of the truth, are no
+    /// part of B.
     pub fn new(
         truth: &Grid<Terrain>,
         known: &Grid<Knowledge>,
         starts: &[usize],
         corners: Corners,
+        unmapped: Option<&Grid<bool>>,
     ) -> Self {
         let mut member = vec![false; truth.len()];
         let mut stack: Vec<usize> = Vec::new();
@@ -39,7 +43,7 @@ impl Goal {
                     }
                 } else if dx == 0 || dy == 0 {
                     if let Some(n) = truth.offset(c, dx, dy) {
-                        if truth[n] == Terrain::Obstacle {
+                        if truth[n] == Terrain::Obstacle && !unmapped.is_some_and(|u| u[n]) {
                             border.push(n);
                         }
                     }
@@ -57,6 +61,36 @@ impl Goal {
             member,
             total,
             remaining,
+            above: false,
+        }
+    }
+
+    /// Explore-Bench's measure (`coverage_cells = "mapped"`): every cell that is not the map's own
+    /// unknown (true in `unmapped`), a share reached when more of them than it is known.
+    pub fn mapped(known: &Grid<Knowledge>, unmapped: Option<&Grid<bool>>) -> Self {
+        let member: Vec<bool> = (0..known.len())
+            .map(|c| !unmapped.is_some_and(|u| u[c]))
+            .collect();
+        let total = member.iter().filter(|&&m| m).count();
+        let remaining = (0..known.len())
+            .filter(|&c| member[c] && known[c].is_unknown())
+            .count();
+        Goal {
+            member,
+            total,
+            remaining,
+            above: true,
+        }
+    }
+
+    /// Returns the same cells to know, counted again on `known`.
+    pub fn recounted(&self, known: &Grid<Knowledge>) -> Goal {
+        let remaining = (0..known.len())
+            .filter(|&c| self.member[c] && known[c].is_unknown())
+            .count();
+        Goal {
+            remaining,
+            ..self.clone()
         }
     }
 
@@ -94,10 +128,14 @@ impl Goal {
 
     /// Returns true when at least the share `coverage` (in (0, 1]) of R and B is known: `known >=
     /// coverage x total`, with a relative tolerance of 1e-12 so that a share written in decimal (0.9 of
-    /// 1000 cells) means what it says whatever its binary rounding.
+    /// 1000 cells) means what it says whatever its binary rounding. Under Explore-Bench's measure, when
+    /// `known / total > coverage` as it computes it (or every cell is known).
     pub fn reaches(&self, coverage: f64) -> bool {
         let known = (self.total - self.remaining) as f64;
-        known >= coverage * self.total as f64 * (1.0 - 1e-12)
+        match self.above {
+            true => self.remaining == 0 || known / self.total as f64 > coverage,
+            false => known >= coverage * self.total as f64 * (1.0 - 1e-12),
+        }
     }
 
     /// Returns true when cell `c` belongs to R or B.
@@ -140,7 +178,7 @@ mod tests {
         // The free region is the left column and the middle; the obstacle at (2,0) touches R at a corner only.
         let truth = ascii::parse("..#\n...\n###\n").unwrap();
         let known = truth.same_size(Knowledge::Unknown);
-        let goal = Goal::new(&truth, &known, &[0], Corners::Round);
+        let goal = Goal::new(&truth, &known, &[0], Corners::Round, None);
         // R: 5 free cells. B: (2,0) shares an edge with (1,0) and (2,1): in B; the bottom row: in B.
         assert_eq!(goal.total(), 9);
         let truth = ascii::parse(".#.\n#..\n").unwrap();
@@ -149,6 +187,7 @@ mod tests {
             &truth.same_size(Knowledge::Unknown),
             &[0],
             Corners::Round,
+            None,
         );
         // (0,0) is boxed in by the corner rule: R = {(0,0)}, B = {(1,0), (0,1)}.
         assert_eq!(goal.total(), 3);

@@ -52,6 +52,7 @@ mod end;
 pub mod envs;
 pub mod goal;
 pub mod motion;
+mod paths;
 mod planning;
 mod report;
 pub mod sensor;

@@ -2,11 +2,12 @@
 
 use crate::audit::{self, Audit, Violation};
 use crate::comm::{Network, OwnMaps};
-use crate::config::{Config, EndRule, Failure, RunConfig};
+use crate::config::{Config, CoverageCells, EndRule, Failure, RunConfig, SensorShape};
 use crate::course::Courses;
 use crate::end::End;
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
+use crate::paths::Walk;
 use crate::planning::GroupPlanner;
 use crate::report::{self, Report};
 use crate::sensor::Sensor;
@@ -38,6 +39,8 @@ pub enum SimError {
 /// courses'.
 struct Pipeline {
     sensor: Sensor,
+    /// How the robots walk to their targets (`paths`).
+    walk: Walk,
     resolver: Resolver,
     rules: MotionRules,
     wanted: Vec<usize>,
@@ -131,9 +134,30 @@ impl Simulation {
         Self::with_strategy(truth, settings, strategy)
     }
 
+    /// Like [`Simulation::from_settings`], on a map that marks some of its cells unknown (true in
+    /// `unmapped`, a grid of the truth's size; the truth holds them as obstacles): Explore-Bench's scan
+    /// neither stops at them nor knows them, and they are no part of B.
+    pub fn on_map(
+        truth: Grid<Terrain>,
+        unmapped: Grid<bool>,
+        settings: &RunConfig,
+    ) -> Result<Self, SimError> {
+        let strategy = strategy::from_config(settings);
+        Self::build(truth, Some(unmapped), settings, strategy)
+    }
+
     /// Like [`Simulation::from_settings`], with a strategy of the caller's.
     pub fn with_strategy(
         truth: Grid<Terrain>,
+        config: &RunConfig,
+        strategy: Box<dyn Strategy>,
+    ) -> Result<Self, SimError> {
+        Self::build(truth, None, config, strategy)
+    }
+
+    fn build(
+        truth: Grid<Terrain>,
+        unmapped: Option<Grid<bool>>,
         config: &RunConfig,
         strategy: Box<dyn Strategy>,
     ) -> Result<Self, SimError> {
@@ -158,7 +182,17 @@ impl Simulation {
                 ),
             }));
         }
-        let goal = Goal::new(&truth, &known, &starts, motion.corners());
+        // The disc and the square take the map's unknown cells as the obstacles the truth holds:
+        // sensed, and part of B.
+        let unsensed = unmapped
+            .clone()
+            .filter(|_| config.sensor.sensor_shape == SensorShape::ExploreBench);
+        let goal = match config.schedule.coverage_cells {
+            CoverageCells::Goal => {
+                Goal::new(&truth, &known, &starts, motion.corners(), unsensed.as_ref())
+            }
+            CoverageCells::Mapped => Goal::mapped(&known, unmapped.as_ref()),
+        };
         let (cells, truth_width, truth_height) = (truth.len(), truth.width(), truth.height());
         let world = World {
             truth,
@@ -187,14 +221,18 @@ impl Simulation {
                 .then(|| Network::new(&config.comm, config.seed, n, base, truth_width, cells)),
             failures: Vec::new(),
         };
+        let mut sensor = Sensor::on_grid(
+            config.sensor.range.0,
+            config.sensor.line_of_sight,
+            config.sensor.sensor_shape,
+            truth_width,
+            truth_height,
+        );
+        if let Some(unsensed) = unsensed {
+            sensor = sensor.with_unmapped(unsensed);
+        }
         let pipeline = Pipeline {
-            sensor: Sensor::on_grid(
-                config.sensor.range.0,
-                config.sensor.line_of_sight,
-                config.sensor.sensor_shape,
-                truth_width,
-                truth_height,
-            ),
+            sensor,
             resolver: Resolver::new(),
             rules: MotionRules {
                 congestion: motion.congestion,
@@ -202,6 +240,7 @@ impl Simulation {
                 corners: motion.corners(),
                 share_cells: motion.robots_share_cells,
             },
+            walk: Walk::new(config.motion.paths, cells),
             wanted: Vec::with_capacity(n),
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
@@ -338,6 +377,7 @@ impl Simulation {
         // 4. The robots that moved sense (the others see what they saw); the shared map is updated, and
         //    with own maps the robots that share exchange maps and positions.
         p.sense_movers(w);
+        p.touch_obstacles(w);
         p.exchange(w, w.steps + 1);
         let t3 = Instant::now();
         // 5. The step counter advances; the end is checked.
@@ -437,7 +477,17 @@ impl Simulation {
                 truth[pos] = Terrain::Obstacle;
             }
         }
-        w.goal = Goal::new(&truth, &w.known, &alive, self.config.motion.corners());
+        w.goal = match self.config.schedule.coverage_cells {
+            CoverageCells::Goal => Goal::new(
+                &truth,
+                &w.known,
+                &alive,
+                self.config.motion.corners(),
+                self.pipeline.sensor.unmapped(),
+            ),
+            // Every mapped cell stays to be known, whoever failed.
+            CoverageCells::Mapped => w.goal.recounted(&w.known),
+        };
         if let Some(net) = &mut w.comm {
             net.set_goal(&w.goal, w.truth.len(), &working, w.steps);
         }
@@ -505,6 +555,8 @@ impl Pipeline {
                     plans,
                 );
             }
+            self.walk
+                .apply(&world.truth, &world.positions, self.rules.corners, plans);
         }
         courses.step();
         self.wanted.clear();
@@ -614,5 +666,35 @@ impl Pipeline {
                 net.sensed(r, c);
             }
         });
+    }
+
+    /// A robot that wanted to move into a cell it did not know, and stayed because the truth has an
+    /// obstacle there, has touched it: it knows the obstacle as if it had sensed it (SPEC 2). Only a
+    /// sensor that may leave a robot's neighbours unknown (Explore-Bench's scan, whose centre can be a
+    /// cell off the robot's) lets a robot plan into one; the disc and the square of range 1.5 and more
+    /// always know them.
+    fn touch_obstacles(&self, world: &mut World) {
+        for r in 0..world.positions.len() {
+            let (at, wanted) = (world.positions[r], self.wanted[r]);
+            if self.moved[r] || wanted == at || world.truth[wanted] != Terrain::Obstacle {
+                continue;
+            }
+            let World {
+                truth,
+                known,
+                goal,
+                coverage,
+                comm,
+                ..
+            } = world;
+            if known[wanted].is_unknown() {
+                known[wanted] = Knowledge::sensed(truth[wanted]);
+                goal.record(wanted);
+            }
+            coverage.record(r, wanted);
+            if let Some(net) = comm {
+                net.sensed(r, wanted);
+            }
+        }
     }
 }

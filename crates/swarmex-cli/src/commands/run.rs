@@ -8,6 +8,7 @@ use std::time::Instant;
 use swarmex_grid::Knowledge;
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_lab::prepare::PreparedRun;
+use swarmex_lab::step_log::StepLog;
 use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_maps::{Extent, Format, Map, MapCell};
 use swarmex_render::animation::{Animation, AnimationOptions};
@@ -63,6 +64,11 @@ pub struct Args {
     /// Large maps are drawn at most 800 px on a side, and frames are thinned to keep it under 20 MB.
     #[arg(long, value_name = "FILE")]
     gif: Option<PathBuf>,
+    /// Write the run step by step into this file as JSON lines: a line about the run (map size,
+    /// starts, |R| + |B|, cells known), then one a step (positions, targets, cells known, coverage, the
+    /// cells that became known), cells as [x, y].
+    #[arg(long, value_name = "FILE")]
+    trace: Option<PathBuf>,
     /// Frames per second of the GIF.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=50))]
     fps: u32,
@@ -79,7 +85,7 @@ pub struct Args {
 /// pictures need, then writes the pictures and the map asked for and prints the report.
 pub fn run(args: Args) -> Result<()> {
     let config = configure(&args)?;
-    for path in [&args.png, &args.gif].into_iter().flatten() {
+    for path in [&args.png, &args.gif, &args.trace].into_iter().flatten() {
         check_writable(path)?;
     }
     let save_format = match &args.save_map {
@@ -118,8 +124,12 @@ pub fn run(args: Args) -> Result<()> {
         )
     });
     let mut targets = Vec::new();
+    let mut steps = args.trace.as_ref().map(|_| StepLog::new());
     loop {
         trace.note(sim.world());
+        if let Some(log) = &mut steps {
+            log.note(&sim);
+        }
         if let Some(a) = &mut animation {
             super::observe(a, &sim, &mut targets);
         }
@@ -138,6 +148,10 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let (Some(path), Some(a)) = (&args.gif, animation) {
         notes.push(write_gif(path, a)?);
+    }
+    if let (Some(path), Some(log)) = (&args.trace, &steps) {
+        write_atomic(path, log.text().as_bytes())?;
+        notes.push(format!("trace: {}", path.display()));
     }
     if let (Some(path), Some(format)) = (&args.save_map, save_format) {
         save_known(path, format, &sim, &map)?;

@@ -480,7 +480,10 @@ fn bad_options_are_rejected() {
         // Explore-Bench's options.
         ("motion=6", "motion = 6: \"6\": expected \"8\" or \"4\""),
         ("motion=diagonal", "expected \"8\" or \"4\""),
-        ("sensor_shape=round", "expected `disc` or `square`"),
+        (
+            "sensor_shape=round",
+            "expected one of `disc`, `square`, `explore-bench`",
+        ),
         (
             "stop_coverage=0",
             "stop_coverage = 0: expected a share of R and B in (0, 1]",

@@ -133,3 +133,137 @@ fn a_run_reports_the_coverage_stop_and_the_balance() {
     let std = (shares.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
     assert!((report["balance"].as_f64().unwrap() - std).abs() < 1e-12);
 }
+
+/// One of Explore-Bench's own recorded runs (the traces' README says how they were made).
+struct RecordedRun {
+    name: String,
+    /// Line 1: the starts, the cells known after the first scan.
+    header: serde_json::Value,
+    /// One line a step: `goal`, `pos`, `known`.
+    steps: Vec<serde_json::Value>,
+}
+
+fn recorded_runs() -> Vec<RecordedRun> {
+    let dir = maps().join("traces");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".jsonl"))
+        .collect();
+    names.sort();
+    names
+        .into_iter()
+        .map(|name| {
+            let text = read(&dir.join(&name));
+            let mut lines = text.lines().map(|l| serde_json::from_str(l).unwrap());
+            RecordedRun {
+                name: name.trim_end_matches(".jsonl").to_string(),
+                header: lines.next().unwrap(),
+                steps: lines.collect(),
+            }
+        })
+        .collect()
+}
+
+/// Explore-Bench's `[row, col]` as swarmex's `[x, y]`.
+fn xy(cell: &serde_json::Value) -> serde_json::Value {
+    serde_json::json!([cell[1], cell[0]])
+}
+
+/// Runs `mmpf` with the shipped experiment's settings from a recorded run's starts, and returns the
+/// first step (from 1) where swarmex's trace parts from it, with what each said; `None` when every
+/// step and the run's length agree.
+fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
+    let text = shipped();
+    let settings = &text[text.find("[config]").unwrap() + "[config]".len()..];
+    let map_name = run.name.trim_start_matches("upstream_");
+    let map_name = &map_name[..map_name.rfind("_n").unwrap()];
+    let starts = run.header["starts"].as_array().unwrap();
+    let starts: Vec<String> = starts.iter().map(|s| xy(s).to_string()).collect();
+    let map = maps().join(format!("{map_name}.pgm"));
+    let config = write(
+        dir,
+        &format!("{}.toml", run.name),
+        &format!(
+            "map = {:?}\nrobots = {}\nstrategy = \"mmpf\"\nstarts = [{}]\n{}",
+            map.to_str().unwrap(),
+            starts.len(),
+            starts.join(", "),
+            settings.replace("start = \"uniform\"", "start = \"fixed\""),
+        ),
+    );
+    let trace = dir.join(format!("{}.jsonl", run.name));
+    ok(&[
+        "run",
+        "--config",
+        &config,
+        "--trace",
+        trace.to_str().unwrap(),
+        "--allow-stall",
+    ]);
+    let text = read(&trace);
+    let mine: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    if mine[0]["known"] != run.header["known0"] {
+        return Some(format!(
+            "the first scan: {} known, Explore-Bench {}",
+            mine[0]["known"], run.header["known0"]
+        ));
+    }
+    for (k, (ours, theirs)) in mine[1..].iter().zip(&run.steps).enumerate() {
+        let pos: Vec<_> = theirs["pos"].as_array().unwrap().iter().map(xy).collect();
+        let goal: Vec<_> = theirs["goal"].as_array().unwrap().iter().map(xy).collect();
+        let ours_goal: Vec<_> = ours["targets"].as_array().unwrap().to_vec();
+        if ours["positions"].as_array().unwrap() != &pos
+            || ours_goal != goal
+            || ours["known"] != theirs["known"]
+        {
+            return Some(format!(
+                "step {}: positions {} targets {:?} known {}; Explore-Bench {:?} {:?} {}",
+                k + 1,
+                ours["positions"],
+                ours_goal,
+                ours["known"],
+                pos,
+                goal,
+                theirs["known"]
+            ));
+        }
+    }
+    (mine.len() - 1 != run.steps.len()).then(|| {
+        format!(
+            "the run's length: {} steps, Explore-Bench {}",
+            mine.len() - 1,
+            run.steps.len()
+        )
+    })
+}
+
+/// With Explore-Bench's scan and A* moves, swarmex's `mmpf` runs as Explore-Bench's own simulator
+/// did: the same goals, cells and known counts at every step of every recorded run, to the same end.
+#[test]
+fn mmpf_with_its_scan_and_moves_repeats_every_recorded_run_step_for_step() {
+    let runs = recorded_runs();
+    assert!(runs.len() >= 41, "{} recorded runs", runs.len());
+    let dir = tempfile::tempdir().unwrap();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let partings = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..2 {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(run) = runs.get(k) else { break };
+                if let Some(why) = first_parting(run, dir.path()) {
+                    partings
+                        .lock()
+                        .unwrap()
+                        .push(format!("{}: {why}", run.name));
+                }
+            });
+        }
+    });
+    let partings = partings.into_inner().unwrap();
+    assert!(partings.is_empty(), "{}", partings.join("\n"));
+}

@@ -160,12 +160,37 @@ choice! {
 }
 
 choice! {
+    /// Which cells a run must know (SPEC 8), for its coverage and its end.
+    pub enum CoverageCells {
+        /// R and B: the free cells reachable from the starts and the obstacles beside them (the
+        /// default).
+        Goal = "goal",
+        /// Every cell the map does not mark unknown, with a run done once more than `stop_coverage`
+        /// of them is known: Explore-Bench's measure (`total_cell_size`, and its `> 0.98`).
+        Mapped = "mapped",
+    }
+}
+
+choice! {
+    /// How a robot walks to its target.
+    pub enum PathRule {
+        /// Along its strategy's path on the known map (the default).
+        Known = "known",
+        /// Along Explore-Bench's A* path on the ground truth, searched at every planning moment.
+        ExploreBench = "explore-bench",
+    }
+}
+
+choice! {
     /// The shape of the range sensor's window (SPEC 3).
     pub enum SensorShape {
         /// Every cell within Euclidean range (the default).
         Disc = "disc",
         /// Every cell within Chebyshev range: the square window Explore-Bench scans.
         Square = "square",
+        /// Explore-Bench's scan itself: its window, its rays from the window's border, walls seen whole
+        /// at grazing angles, the 3 x 3 around the robot.
+        ExploreBench = "explore-bench",
     }
 }
 

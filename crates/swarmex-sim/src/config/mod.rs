@@ -31,8 +31,8 @@ mod table;
 pub use comm_values::{BaseCell, Limit};
 pub use failures::{Failure, FailureList};
 pub use kinds::{
-    Choice, Connectivity, Criterion, EndRule, Hops, Kernel, Selection, SensorShape, SharePositions,
-    StartMode, StrategyKind, WaterRule,
+    Choice, Connectivity, CoverageCells, Criterion, EndRule, Hops, Kernel, PathRule, Selection,
+    SensorShape, SharePositions, StartMode, StrategyKind, WaterRule,
 };
 pub use length::{Cells, Length, LengthIn};
 pub use options::{

@@ -3,8 +3,8 @@
 //! options, not how users name them.
 
 use super::{
-    BaseCell, Connectivity, Criterion, EndRule, FailureList, Hops, Kernel, Length, LengthIn, Limit,
-    Selection, SensorShape, SharePositions, StartMode, WaterRule,
+    BaseCell, Connectivity, CoverageCells, Criterion, EndRule, FailureList, Hops, Kernel, Length,
+    LengthIn, Limit, PathRule, Selection, SensorShape, SharePositions, StartMode, WaterRule,
 };
 use swarmex_grid::Corners;
 
@@ -148,6 +148,9 @@ pub struct MotionConfig {
     /// Whether robots may stand in one cell and pass through each other (Explore-Bench's robots do):
     /// no conflicts between moves, and no robot's cell closed to the others' paths. Default false.
     pub robots_share_cells: bool,
+    /// How a robot walks to its target: `known` (its strategy's path on the known map) or
+    /// `explore-bench` (Explore-Bench's A* on the ground truth). Default `known`.
+    pub paths: PathRule,
 }
 
 impl MotionConfig {
@@ -185,6 +188,9 @@ pub struct ScheduleConfig {
     pub stall_steps: Option<u64>,
     /// The run ends, complete, once this share of R and B is known. Default 1 (all of it, SPEC 8).
     pub stop_coverage: f64,
+    /// Which cells the run must know: `goal` (R and B) or `mapped` (Explore-Bench's: every cell the map
+    /// does not mark unknown). Default `goal`.
+    pub coverage_cells: CoverageCells,
     /// Verify after every step what SPEC promises, and end the run at the first rule broken
     /// (`check-failed`, with the report's `violation`). Changes nothing else. Default false.
     pub check: bool,
@@ -294,6 +300,7 @@ impl Default for MotionConfig {
             congestion: true,
             congestion_distance: 1,
             robots_share_cells: false,
+            paths: PathRule::Known,
         }
     }
 }
@@ -316,6 +323,7 @@ impl Default for ScheduleConfig {
             max_steps: None,
             stall_steps: None,
             stop_coverage: 1.0,
+            coverage_cells: CoverageCells::Goal,
             check: false,
         }
     }

@@ -3,8 +3,8 @@
 
 use super::fields::field;
 use super::kinds::{
-    Choice, Connectivity, Criterion, EndRule, Hops, Kernel, Selection, SensorShape, SharePositions,
-    StartMode, StrategyKind, WaterRule,
+    Choice, Connectivity, CoverageCells, Criterion, EndRule, Hops, Kernel, PathRule, Selection,
+    SensorShape, SharePositions, StartMode, StrategyKind, WaterRule,
 };
 use super::options::{spec, DefaultIs, Group, Kind, OptionSpec, Range, Section};
 
@@ -168,7 +168,7 @@ pub static OPTIONS: &[OptionSpec] = &[
         S::Sensor,
         G::ExploreBench,
         Kind::Choice(SensorShape::names),
-        "`disc`: cells within Euclidean range; `square`: within Chebyshev range (Explore-Bench's scan window), rays as for the disc",
+        "`disc`: cells within Euclidean range; `square`: within Chebyshev range, rays as for the disc; `explore-bench`: Explore-Bench's scan (its window, rays from the window's border that see a wall met at a grazing angle whole, the 3 x 3 around the robot; the map's unknown cells never known)",
         field!(sensor.sensor_shape),
     )
     .when_set(),
@@ -231,6 +231,15 @@ pub static OPTIONS: &[OptionSpec] = &[
         Kind::Flag,
         "robots may stand in one cell and pass through each other (Explore-Bench's robots): no move conflicts, no robot's cell closed to the others' paths (Tang-Jarvis's maps still close them, as SPEC 5 defines; that changes no candidate)",
         field!(motion.robots_share_cells),
+    )
+    .when_set(),
+    spec(
+        "paths",
+        S::Motion,
+        G::ExploreBench,
+        Kind::Choice(PathRule::names),
+        "how a robot walks to its target: `known`, its strategy's path on the known map; `explore-bench`, Explore-Bench's A* on the ground truth at every planning moment (its ties; where the truth has no free cell at the target, a strategy's own path, or none for `mmpf`, which then stays as Explore-Bench's robots do)",
+        field!(motion.paths),
     )
     .when_set(),
     // The Tang-Jarvis planner (SPEC 5).
@@ -317,6 +326,15 @@ pub static OPTIONS: &[OptionSpec] = &[
     )
     .range(Range::LeftOpen(0.0, 1.0))
     .noun("share of R and B")
+    .when_set(),
+    spec(
+        "coverage_cells",
+        S::Schedule,
+        G::ExploreBench,
+        Kind::Choice(CoverageCells::names),
+        "the cells a run must know, for its coverage and end: `goal`, R ∪ B; `mapped`, Explore-Bench's: every cell the map does not mark unknown, a run ending once more than `stop_coverage` of them is known",
+        field!(schedule.coverage_cells),
+    )
     .when_set(),
     spec(
         "check",

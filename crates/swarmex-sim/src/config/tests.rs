@@ -52,6 +52,7 @@ fn keys_match_the_sections_in_order() {
     full.sensor.sensor_shape = SensorShape::Square;
     full.motion.motion = Connectivity::Four;
     full.motion.robots_share_cells = true;
+    full.motion.paths = crate::config::PathRule::ExploreBench;
     full.schedule.stop_coverage = 0.98;
     full.schedule.check = true;
     let json = serde_json::to_value(&full).unwrap();

@@ -11,9 +11,9 @@
 //!   starts a cluster; passes over the cells left, from the last to the first, add each cell closer than
 //!   `cluster_distance` (Manhattan) to a member, until a pass adds none; then the last cell left starts
 //!   the next cluster. A cluster's size is its number of cells; its centre is the member nearest
-//!   (Manhattan) to the members' mean, the first in the order they joined on a tie. (Explore-Bench starts
-//!   that search at distance 100 and fails on a cluster with no member that near; here it starts at
-//!   infinity. It compares floating-point distances; here they are compared exactly.)
+//!   (Manhattan) to the members' mean, the first in the order they joined on a tie, in Explore-Bench's
+//!   floating-point arithmetic. (Explore-Bench starts that search at distance 100 and fails on a
+//!   cluster with no member that near; here it starts at infinity.)
 //! - Distances are breadth-first steps over known free cells, four neighbours, from a source that may
 //!   itself be unknown (a centre): Explore-Bench's `dismapConstruction_start_target`, whatever `motion`
 //!   says, because they are part of its planners' rules rather than of the robots' motion.
@@ -126,18 +126,20 @@ impl Clusters {
     }
 }
 
-/// Returns the member of `members` nearest (Manhattan) to their mean, the first on a tie. Distances are
-/// compared exactly, as `n x distance` in integers, so that a tie is a tie wherever the grid's origin
-/// lies (Explore-Bench compares floating-point distances).
+/// Returns the member of `members` nearest (Manhattan) to their mean, the first on a tie, in
+/// Explore-Bench's floating-point arithmetic: the mean is each coordinate's sum divided by the count,
+/// a distance `|mean_row - row| + |mean_col - col|`, and a member is taken when its distance is
+/// strictly less, so rounding decides what would be an exact tie as it decides there.
 fn centre(members: &[usize], width: usize) -> usize {
-    let n = members.len() as i64;
-    let (sx, sy) = members.iter().fold((0i64, 0i64), |(sx, sy), &c| {
-        (sx + (c % width) as i64, sy + (c / width) as i64)
+    let n = members.len() as f64;
+    let (sx, sy) = members.iter().fold((0u64, 0u64), |(sx, sy), &c| {
+        (sx + (c % width) as u64, sy + (c / width) as u64)
     });
-    let mut best = (i64::MAX, members[0]);
+    let (mean_x, mean_y) = (sx as f64 / n, sy as f64 / n);
+    let mut best = (f64::INFINITY, members[0]);
     for &c in members {
-        let (x, y) = ((c % width) as i64, (c / width) as i64);
-        let d = (sx - n * x).abs() + (sy - n * y).abs();
+        let (x, y) = ((c % width) as f64, (c / width) as f64);
+        let d = (mean_y - y).abs() + (mean_x - x).abs();
         if d < best.0 {
             best = (d, c);
         }

@@ -17,6 +17,8 @@
 //! 4. The cell where it ends is the robot's goal, and the robot takes a shortest path there under the
 //!    run's motion rule. A goal on the robot's own cell, or on a cell not known free, means it stays
 //!    (Explore-Bench prints "finish exploration" or "Choose a non-free frontier" and does not move it).
+//!    With `paths = "explore-bench"` the goal is the target whatever is known of it, and the run walks
+//!    Explore-Bench's A* to it on the ground truth, or stays where the truth has no free cell there.
 //!
 //! Parameters, with Explore-Bench's values as defaults: `mmpf_cluster_distance` (3),
 //! `mmpf_attract` (`K_ATTRACT`, 1), `mmpf_revisit_penalty` (5), `mmpf_max_iterations` (3000).
@@ -37,7 +39,7 @@
 use super::ebench::{Clusters, FreeBfs, UP_LEFT_DOWN_RIGHT};
 use super::frontier::Fields;
 use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
-use crate::config::MmpfConfig;
+use crate::config::{MmpfConfig, PathRule};
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
 
@@ -58,6 +60,10 @@ pub struct Mmpf {
     free: Vec<bool>,
     descent: Descent,
     fields: Fields,
+    /// With `paths = "explore-bench"`: every goal off the robot's cell is its target, for the run's
+    /// A* on the ground truth to walk to or refuse (as Explore-Bench's `step_for_mmpf` does), with no
+    /// path of its own.
+    goals_as_targets: bool,
 }
 
 /// A potential field with the free cells and the clusters (their generation) it was measured on.
@@ -101,6 +107,7 @@ impl Mmpf {
             free: Vec::new(),
             descent: Descent::default(),
             fields: Fields::default(),
+            goals_as_targets: false,
         }
     }
 
@@ -227,7 +234,11 @@ impl Descent {
 pub const INFO: StrategyInfo = StrategyInfo {
     name: "mmpf",
     source: "Explore-Bench (Xu et al. 2022), GridEnv.py",
-    build: |c| Box::new(Mmpf::new(c.strategies.mmpf.clone())),
+    build: |c| {
+        let mut mmpf = Mmpf::new(c.strategies.mmpf.clone());
+        mmpf.goals_as_targets = c.motion.paths == PathRule::ExploreBench;
+        Box::new(mmpf)
+    },
     parameters: &[
         "mmpf_cluster_distance",
         "mmpf_attract",
@@ -282,6 +293,10 @@ impl Strategy for Mmpf {
                 .run(known, &cached.field, &self.params, from, |c| cached.free[c]);
             if goal == from {
                 plan.stay(false);
+                continue;
+            }
+            if self.goals_as_targets {
+                plan.aim(goal);
                 continue;
             }
             if known[goal] != Knowledge::Free {

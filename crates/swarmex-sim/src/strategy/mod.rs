@@ -129,6 +129,14 @@ impl Plan {
         self.path.clear();
         self.fallback = fallback;
     }
+
+    /// Heads for `goal` by the main rule with no path of the strategy's own: the run's path rule
+    /// (`paths = "explore-bench"`) finds it.
+    pub fn aim(&mut self, goal: usize) {
+        self.target = Some(goal);
+        self.path.clear();
+        self.fallback = false;
+    }
 }
 
 /// An exploration strategy: plans for the whole team from one shared snapshot.

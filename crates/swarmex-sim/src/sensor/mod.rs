@@ -1,8 +1,12 @@
-//! The range sensor (SPEC 3): every cell within Euclidean range (or, as Explore-Bench scans, within
-//! Chebyshev range: a square window) whose line of sight is clear.
+//! The range sensor (SPEC 3): every cell within Euclidean range (or within Chebyshev range: a square
+//! window) whose line of sight is clear; or Explore-Bench's own scan ([`explore_bench`]).
 
 use crate::config::SensorShape;
 use swarmex_grid::{Grid, Knowledge, Terrain};
+
+mod explore_bench;
+
+use explore_bench::ExploreBenchScan;
 
 /// One cell the sensor can see, relative to the robot, with the cells its line of sight crosses.
 #[derive(Clone, Debug)]
@@ -13,14 +17,31 @@ struct Ray {
     between: Vec<(isize, isize)>,
 }
 
-/// A range sensor with precomputed rays, so sensing costs a few hundred lookups per robot.
+/// A range sensor: the disc or square of SPEC 3 with its precomputed rays, or Explore-Bench's scan,
+/// chosen once by the configuration's `sensor_shape`.
+#[derive(Clone, Debug)]
+pub struct Sensor {
+    scan: Scan,
+    /// The map's own unknown cells, when the simulation was given them: Explore-Bench's scan neither
+    /// stops at them nor knows them (the disc and square take them as the obstacles the truth has).
+    unmapped: Option<Grid<bool>>,
+}
+
+/// How a sensor finds the cells it senses.
+#[derive(Clone, Debug)]
+enum Scan {
+    Rays(RaySensor),
+    ExploreBench(ExploreBenchScan),
+}
+
+/// SPEC 3's sensor: every cell within range whose Bresenham line of sight is clear.
 ///
 /// A cell is sensed when the distance between cell centres is at most the range (Euclidean for the disc,
 /// Chebyshev for the square: `|dx|` and `|dy|` at most the range) and, with line of sight on,
 /// no ground-truth obstacle lies strictly between the two centres on the Bresenham line from the robot to
 /// the cell. The blocking obstacle itself is sensed. Cells outside the grid are never recorded.
 #[derive(Clone, Debug)]
-pub struct Sensor {
+struct RaySensor {
     rays: Vec<Ray>,
     range: f64,
     shape: SensorShape,
@@ -54,6 +75,89 @@ impl Sensor {
         width: usize,
         height: usize,
     ) -> Self {
+        let scan = match shape {
+            SensorShape::ExploreBench => {
+                Scan::ExploreBench(ExploreBenchScan::new(range, line_of_sight))
+            }
+            SensorShape::Disc | SensorShape::Square => Scan::Rays(RaySensor::on_grid(
+                range,
+                line_of_sight,
+                shape,
+                width,
+                height,
+            )),
+        };
+        Sensor {
+            scan,
+            unmapped: None,
+        }
+    }
+
+    /// Returns the sensor for a map whose own unknown cells (true in `unmapped`, of the truth's size)
+    /// the truth holds as obstacles.
+    pub fn with_unmapped(mut self, unmapped: Grid<bool>) -> Self {
+        self.unmapped = Some(unmapped);
+        self
+    }
+
+    /// Returns the map's own unknown cells, where the sensor was given them.
+    pub fn unmapped(&self) -> Option<&Grid<bool>> {
+        self.unmapped.as_ref()
+    }
+
+    /// Returns true when a robot on cell `from` of `truth` senses cell `to`, as [`Sensor::sense`]
+    /// senses it: for the disc and square, SPEC 3's rule for a cell (in range for the sensor's shape and,
+    /// with line of sight, no obstacle strictly between on the line drawn from `from`).
+    pub fn sees(&self, truth: &Grid<Terrain>, from: usize, to: usize) -> bool {
+        match &self.scan {
+            Scan::Rays(rays) => rays.sees(truth, from, to),
+            Scan::ExploreBench(scan) => {
+                let mut seen = false;
+                scan.scan(truth, self.unmapped.as_ref(), from, |c| seen |= c == to);
+                seen
+            }
+        }
+    }
+
+    /// Returns the number of cells an unobstructed sensor covers.
+    pub fn footprint(&self) -> usize {
+        match &self.scan {
+            Scan::Rays(rays) => rays.rays.len(),
+            Scan::ExploreBench(scan) => scan.footprint(),
+        }
+    }
+
+    /// Senses from cell `at`: records what it sees of `truth` into `known`, and calls `seen(cell, new)` for
+    /// every cell in view, `new` being true when the cell was unknown before.
+    pub fn sense(
+        &self,
+        truth: &Grid<Terrain>,
+        known: &mut Grid<Knowledge>,
+        at: usize,
+        mut seen: impl FnMut(usize, bool),
+    ) {
+        let record = |target: usize| {
+            let new = known[target].is_unknown();
+            if new {
+                known[target] = Knowledge::sensed(truth[target]);
+            }
+            seen(target, new);
+        };
+        match &self.scan {
+            Scan::Rays(rays) => rays.scan(truth, at, record),
+            Scan::ExploreBench(scan) => scan.scan(truth, self.unmapped.as_ref(), at, record),
+        }
+    }
+}
+
+impl RaySensor {
+    fn on_grid(
+        range: f64,
+        line_of_sight: bool,
+        shape: SensorShape,
+        width: usize,
+        height: usize,
+    ) -> Self {
         let reach = range.floor().min(isize::MAX as f64 / 4.0) as isize;
         let span = |cells: usize| (cells.saturating_sub(1)).min(isize::MAX as usize / 4) as isize;
         let (reach_x, reach_y) = (reach.min(span(width)), reach.min(span(height)));
@@ -81,7 +185,7 @@ impl Sensor {
                 },
             })
             .collect();
-        Sensor {
+        RaySensor {
             rays,
             range,
             shape,
@@ -90,10 +194,7 @@ impl Sensor {
         }
     }
 
-    /// Returns true when a robot on cell `from` of `truth` senses cell `to`: SPEC 3's rule for a cell
-    /// (in range for the sensor's shape and, with line of sight, no obstacle strictly between on the line
-    /// drawn from `from`), as [`Sensor::sense`] applies it.
-    pub fn sees(&self, truth: &Grid<Terrain>, from: usize, to: usize) -> bool {
+    fn sees(&self, truth: &Grid<Terrain>, from: usize, to: usize) -> bool {
         let (x0, y0) = truth.xy(from);
         let (x1, y1) = truth.xy(to);
         let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
@@ -101,20 +202,8 @@ impl Sensor {
             && (!self.line_of_sight || clear_line(truth, from, dx, dy))
     }
 
-    /// Returns the number of cells an unobstructed sensor covers.
-    pub fn footprint(&self) -> usize {
-        self.rays.len()
-    }
-
-    /// Senses from cell `at`: records what it sees of `truth` into `known`, and calls `seen(cell, new)` for
-    /// every cell in view, `new` being true when the cell was unknown before.
-    pub fn sense(
-        &self,
-        truth: &Grid<Terrain>,
-        known: &mut Grid<Knowledge>,
-        at: usize,
-        mut seen: impl FnMut(usize, bool),
-    ) {
+    /// Calls `visit` for every cell a robot on cell `at` senses.
+    fn scan(&self, truth: &Grid<Terrain>, at: usize, mut visit: impl FnMut(usize)) {
         let (x, y) = truth.xy(at);
         let (x, y) = (x as isize, y as isize);
         'rays: for ray in &self.rays {
@@ -138,11 +227,7 @@ impl Sensor {
                     }
                 }
             }
-            let new = known[target].is_unknown();
-            if new {
-                known[target] = Knowledge::sensed(truth[target]);
-            }
-            seen(target, new);
+            visit(target);
         }
     }
 }
@@ -168,7 +253,7 @@ pub fn clear_between(truth: &Grid<Terrain>, a: usize, b: usize) -> bool {
 fn in_range(shape: SensorShape, range: f64, dx: isize, dy: isize) -> bool {
     match shape {
         SensorShape::Disc => ((dx * dx + dy * dy) as f64) <= range * range + 1e-9,
-        SensorShape::Square => {
+        SensorShape::Square | SensorShape::ExploreBench => {
             let reach = range.floor();
             (dx.unsigned_abs() as f64) <= reach && (dy.unsigned_abs() as f64) <= reach
         }
