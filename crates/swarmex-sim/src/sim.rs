@@ -228,6 +228,7 @@ impl Simulation {
             truth_width,
             truth_height,
         );
+        sensor = sensor.with_walls(config.sensor.sensor_walls);
         if let Some(unsensed) = unsensed {
             sensor = sensor.with_unmapped(unsensed);
         }

@@ -71,9 +71,21 @@ fn a_sweep_of_its_settings_reads_maps_from_the_folder_given_and_writes_its_metri
         ["explored_mean", "explored_std"]
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 6);
+    // Two maps, three strategies, two sensors (Explore-Bench's scan and swarmex's square).
+    assert_eq!(rows.len(), 12);
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let sensors: std::collections::BTreeSet<&str> =
+        rows.iter().map(|r| r[col("sensor_shape")]).collect();
+    assert_eq!(
+        sensors.into_iter().collect::<Vec<_>>(),
+        ["explore-bench", "square"]
+    );
     for row in &rows {
-        let (strategy, complete, steps) = (row[1], row[6], row[8].parse::<u64>().unwrap());
+        let (strategy, complete, steps) = (
+            row[col("strategy")],
+            row[col("complete")],
+            row[col("steps")].parse::<u64>().unwrap(),
+        );
         let mean: f64 = row[header.len() - 2].parse().unwrap();
         assert!(mean > 0.0 && mean <= 1.0, "{row:?}");
         assert!(steps <= 3000, "{row:?}");
@@ -189,7 +201,12 @@ fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
             map.to_str().unwrap(),
             starts.len(),
             starts.join(", "),
-            settings.replace("start = \"uniform\"", "start = \"fixed\""),
+            settings
+                .replace("start = \"uniform\"", "start = \"fixed\"")
+                .replace(
+                    "sensor_shape = [\"explore-bench\", \"square\"]",
+                    "sensor_shape = \"explore-bench\""
+                ),
         ),
     );
     let trace = dir.join(format!("{}.jsonl", run.name));

@@ -172,6 +172,17 @@ choice! {
 }
 
 choice! {
+    /// What an obstacle on a line of sight hides (the disc and the square sensors).
+    pub enum WallRule {
+        /// Everything behind it: a cell is sensed when no obstacle lies strictly between (SPEC 3).
+        First = "first",
+        /// Everything behind it but more obstacles: an obstacle is sensed when its line runs only
+        /// through obstacles from the first one on, so a wall seen at a grazing angle is seen whole.
+        Surface = "surface",
+    }
+}
+
+choice! {
     /// How a robot walks to its target.
     pub enum PathRule {
         /// Along its strategy's path on the known map (the default).

@@ -32,7 +32,7 @@ pub use comm_values::{BaseCell, Limit};
 pub use failures::{Failure, FailureList};
 pub use kinds::{
     Choice, Connectivity, CoverageCells, Criterion, EndRule, Hops, Kernel, PathRule, Selection,
-    SensorShape, SharePositions, StartMode, StrategyKind, WaterRule,
+    SensorShape, SharePositions, StartMode, StrategyKind, WallRule, WaterRule,
 };
 pub use length::{Cells, Length, LengthIn};
 pub use options::{

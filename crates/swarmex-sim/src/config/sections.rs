@@ -4,7 +4,8 @@
 
 use super::{
     BaseCell, Connectivity, CoverageCells, Criterion, EndRule, FailureList, Hops, Kernel, Length,
-    LengthIn, Limit, PathRule, Selection, SensorShape, SharePositions, StartMode, WaterRule,
+    LengthIn, Limit, PathRule, Selection, SensorShape, SharePositions, StartMode, WallRule,
+    WaterRule,
 };
 use swarmex_grid::Corners;
 
@@ -127,6 +128,9 @@ pub struct SensorConfig<L = Length> {
     /// The window the sensor covers: `disc` (Euclidean range) or `square` (Chebyshev range,
     /// Explore-Bench's scan). Default `disc`.
     pub sensor_shape: SensorShape,
+    /// What an obstacle on a line of sight hides: `first` (all behind it) or `surface` (all but the
+    /// obstacles behind it, from the first on). Default `first`.
+    pub sensor_walls: WallRule,
 }
 
 /// Moves, their costs, and congestion.
@@ -286,6 +290,7 @@ impl<L: LengthIn> Default for SensorConfig<L> {
             range: L::cells(5.0),
             line_of_sight: true,
             sensor_shape: SensorShape::Disc,
+            sensor_walls: WallRule::First,
         }
     }
 }

@@ -4,7 +4,7 @@
 use super::fields::field;
 use super::kinds::{
     Choice, Connectivity, CoverageCells, Criterion, EndRule, Hops, Kernel, PathRule, Selection,
-    SensorShape, SharePositions, StartMode, StrategyKind, WaterRule,
+    SensorShape, SharePositions, StartMode, StrategyKind, WallRule, WaterRule,
 };
 use super::options::{spec, DefaultIs, Group, Kind, OptionSpec, Range, Section};
 
@@ -170,6 +170,15 @@ pub static OPTIONS: &[OptionSpec] = &[
         Kind::Choice(SensorShape::names),
         "`disc`: cells within Euclidean range; `square`: within Chebyshev range, rays as for the disc; `explore-bench`: Explore-Bench's scan (its window, rays from the window's border that see a wall met at a grazing angle whole, the 3 x 3 around the robot; the map's unknown cells never known)",
         field!(sensor.sensor_shape),
+    )
+    .when_set(),
+    spec(
+        "sensor_walls",
+        S::Sensor,
+        G::Model,
+        Kind::Choice(WallRule::names),
+        "what an obstacle on a line of sight hides (`disc` and `square`): `first`, everything behind it (SPEC 3); `surface`, all but obstacles: an obstacle is sensed when its line runs only through obstacles from the first one on, so a wall seen at a grazing angle is seen whole",
+        field!(sensor.sensor_walls),
     )
     .when_set(),
     // Motion, costs and congestion (SPEC 2, 6).

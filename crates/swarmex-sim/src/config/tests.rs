@@ -50,10 +50,12 @@ fn keys_match_the_sections_in_order() {
         max_iterations: 10,
     };
     full.sensor.sensor_shape = SensorShape::Square;
+    full.sensor.sensor_walls = crate::config::WallRule::Surface;
     full.motion.motion = Connectivity::Four;
     full.motion.robots_share_cells = true;
     full.motion.paths = crate::config::PathRule::ExploreBench;
     full.schedule.stop_coverage = 0.98;
+    full.schedule.coverage_cells = crate::config::CoverageCells::Mapped;
     full.schedule.check = true;
     let json = serde_json::to_value(&full).unwrap();
     let names: Vec<&str> = json

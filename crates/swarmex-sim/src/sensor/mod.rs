@@ -1,7 +1,7 @@
 //! The range sensor (SPEC 3): every cell within Euclidean range (or within Chebyshev range: a square
 //! window) whose line of sight is clear; or Explore-Bench's own scan ([`explore_bench`]).
 
-use crate::config::SensorShape;
+use crate::config::{SensorShape, WallRule};
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
 mod explore_bench;
@@ -46,6 +46,7 @@ struct RaySensor {
     range: f64,
     shape: SensorShape,
     line_of_sight: bool,
+    walls: WallRule,
     /// Whether the rays hold their lines; a sensor whose lines would pass [`LINE_BUDGET`] cells draws
     /// each line as it senses (the same cells: its memory stays bounded whatever the range).
     lines_kept: bool,
@@ -91,6 +92,15 @@ impl Sensor {
             scan,
             unmapped: None,
         }
+    }
+
+    /// Returns the sensor with the wall rule `walls` (`sensor_walls`; the disc and the square only:
+    /// Explore-Bench's scan has its own).
+    pub fn with_walls(mut self, walls: WallRule) -> Self {
+        if let Scan::Rays(rays) = &mut self.scan {
+            rays.walls = walls;
+        }
+        self
     }
 
     /// Returns the sensor for a map whose own unknown cells (true in `unmapped`, of the truth's size)
@@ -190,6 +200,7 @@ impl RaySensor {
             range,
             shape,
             line_of_sight,
+            walls: WallRule::First,
             lines_kept,
         }
     }
@@ -199,7 +210,13 @@ impl RaySensor {
         let (x1, y1) = truth.xy(to);
         let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
         in_range(self.shape, self.range, dx, dy)
-            && (!self.line_of_sight || clear_line(truth, from, dx, dy))
+            && (!self.line_of_sight
+                || self.walls.allows(
+                    bresenham_between(dx, dy).into_iter().map(|(bx, by)| {
+                        truth[truth.index((x0 as isize + bx) as usize, (y0 as isize + by) as usize)]
+                    }),
+                    truth[to],
+                ))
     }
 
     /// Calls `visit` for every cell a robot on cell `at` senses.
@@ -219,15 +236,32 @@ impl RaySensor {
                         &drawn
                     }
                 };
-                for &(bx, by) in between {
-                    // Cells between two cells of the grid lie inside the grid.
-                    let b = truth.index((x + bx) as usize, (y + by) as usize);
-                    if truth[b] == Terrain::Obstacle {
-                        continue 'rays;
-                    }
+                // Cells between two cells of the grid lie inside the grid.
+                let line = between
+                    .iter()
+                    .map(|&(bx, by)| truth[truth.index((x + bx) as usize, (y + by) as usize)]);
+                if !self.walls.allows(line, truth[target]) {
+                    continue 'rays;
                 }
             }
             visit(target);
+        }
+    }
+}
+
+impl WallRule {
+    /// Returns true when a line of sight whose cells strictly between are `line` (from the robot out)
+    /// lets the sensor see a target cell of terrain `target`: no obstacle on it; or, for `surface`, an
+    /// obstacle target behind obstacles only, from the line's first obstacle on.
+    #[inline]
+    fn allows(self, mut line: impl Iterator<Item = Terrain>, target: Terrain) -> bool {
+        match self {
+            WallRule::First => line.all(|t| t != Terrain::Obstacle),
+            WallRule::Surface => {
+                let mut line = line.skip_while(|&t| t != Terrain::Obstacle).peekable();
+                line.peek().is_none()
+                    || (target == Terrain::Obstacle && line.all(|t| t == Terrain::Obstacle))
+            }
         }
     }
 }
@@ -450,5 +484,71 @@ mod tests {
             Sensor::shaped(5.0, true, SensorShape::Square).footprint(),
             121
         );
+    }
+
+    /// The wall-surface rule, checked against its definition written out cell by cell: a free cell
+    /// needs a clear line; an obstacle needs every cell of its line from the first obstacle on to be an
+    /// obstacle. It sees all the first rule sees, and more only of obstacles.
+    #[test]
+    fn the_surface_rule_sees_what_its_definition_says() {
+        let mut seed = 29u64;
+        let mut roll = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 33) as usize
+        };
+        let mut more = 0;
+        for trial in 0..40 {
+            let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
+            let cells = (0..w * h)
+                .map(|_| match roll() % 3 {
+                    0 => Terrain::Obstacle,
+                    _ => Terrain::Free,
+                })
+                .collect();
+            let truth = Grid::from_vec(w, h, cells).unwrap();
+            let at = roll() % truth.len();
+            let range = 2.0 + (roll() % 7) as f64;
+            let shape = [SensorShape::Disc, SensorShape::Square][roll() % 2];
+            let surface = Sensor::shaped(range, true, shape).with_walls(WallRule::Surface);
+            let first = Sensor::shaped(range, true, shape);
+            let (mut by_surface, mut by_first) = (
+                truth.same_size(Knowledge::Unknown),
+                truth.same_size(Knowledge::Unknown),
+            );
+            surface.sense(&truth, &mut by_surface, at, |_, _| {});
+            first.sense(&truth, &mut by_first, at, |_, _| {});
+            let (x0, y0) = truth.xy(at);
+            for c in 0..truth.len() {
+                let (x, y) = truth.xy(c);
+                let (dx, dy) = (x as isize - x0 as isize, y as isize - y0 as isize);
+                let line: Vec<Terrain> = line_between(x0 as i64, y0 as i64, x as i64, y as i64)
+                    .iter()
+                    .map(|&(bx, by)| truth[truth.index(bx as usize, by as usize)])
+                    .collect();
+                let first_obstacle = line.iter().position(|&t| t == Terrain::Obstacle);
+                let seen = c == at
+                    || match first_obstacle {
+                        None => true,
+                        Some(k) => {
+                            truth[c] == Terrain::Obstacle
+                                && line[k..].iter().all(|&t| t == Terrain::Obstacle)
+                        }
+                    };
+                let want = in_range(shape, range, dx, dy) && seen;
+                assert_eq!(
+                    !by_surface[c].is_unknown(),
+                    want,
+                    "trial {trial}: ({x}, {y})"
+                );
+                assert_eq!(surface.sees(&truth, at, c), want);
+                if !by_first[c].is_unknown() {
+                    assert!(!by_surface[c].is_unknown());
+                } else if want {
+                    assert_eq!(truth[c], Terrain::Obstacle);
+                    more += 1;
+                }
+            }
+        }
+        assert!(more > 0, "the rule never saw more than the first rule");
     }
 }

@@ -15,11 +15,13 @@
 //!
 //! Where swarmex differs, and why: the robots move by swarmex's rules (SPEC 2, 6), as for `mmpf`: to a
 //! goal its search does not reach, Explore-Bench's robots walk an A* path on the ground truth, swarmex's a
-//! shortest path on the known map with unknown cells passable (SPEC 4).
+//! shortest path on the known map with unknown cells passable (SPEC 4). With `paths = "explore-bench"`
+//! every goal is the target and the robots walk Explore-Bench's A* to it.
 
 use super::ebench::{Clusters, FreeBfs};
 use super::frontier::Fields;
 use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
+use crate::config::PathRule;
 use rand::RngCore;
 use swarmex_grid::{Grid, Knowledge};
 
@@ -30,6 +32,9 @@ pub struct EbenchCost {
     goals: Vec<usize>,
     bfs: FreeBfs,
     fields: Fields,
+    /// With `paths = "explore-bench"`: the goal is the target, for the run's A* on the ground truth
+    /// to walk to (as Explore-Bench's `step_for_cost` does), with no path of its own.
+    goals_as_targets: bool,
 }
 
 impl EbenchCost {
@@ -41,6 +46,7 @@ impl EbenchCost {
             goals: Vec::new(),
             bfs: FreeBfs::default(),
             fields: Fields::default(),
+            goals_as_targets: false,
         }
     }
 
@@ -82,7 +88,11 @@ impl EbenchCost {
 pub const INFO: StrategyInfo = StrategyInfo {
     name: "ebench-cost",
     source: "Explore-Bench (Xu et al. 2022), GridEnv.py",
-    build: |c| Box::new(EbenchCost::new(c.strategies.mmpf.cluster_distance)),
+    build: |c| {
+        let mut cost = EbenchCost::new(c.strategies.mmpf.cluster_distance);
+        cost.goals_as_targets = c.motion.paths == PathRule::ExploreBench;
+        Box::new(cost)
+    },
     parameters: &["mmpf_cluster_distance"],
     needs: Needs::WINDOW,
     explore_bench: true,
@@ -98,6 +108,7 @@ impl Strategy for EbenchCost {
             let from = view.positions[i];
             match self.goal_from(known, from) {
                 Some(goal) if goal == from => plan.stay(false),
+                Some(goal) if self.goals_as_targets => plan.aim(goal),
                 Some(goal) => match self.fields.nearest_until(i, |c| c == goal) {
                     Some(_) => self.fields.head_for(i, goal, plan),
                     None => plan.stay(true),
