@@ -179,6 +179,7 @@ impl MomentPlanner {
             ids: &TeamView::identity(positions.len()),
             corners: self.settings.motion.corners(),
             robots_share_cells: self.settings.motion.robots_share_cells,
+            window: swarmex_sim::window::Window::whole(known.width(), known.height()),
             own_sensing: None,
         };
         plans.clear();

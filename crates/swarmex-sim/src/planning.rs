@@ -347,6 +347,7 @@ impl GroupPlanner {
             ids: &self.ids,
             corners: rules.corners,
             robots_share_cells: rules.share_cells,
+            window,
             own_sensing: world
                 .coverage
                 .own

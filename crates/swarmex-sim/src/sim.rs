@@ -314,6 +314,7 @@ impl Simulation {
             ids: &self.pipeline.ids,
             corners: self.pipeline.rules.corners,
             robots_share_cells: false,
+            window: Window::whole(w.known.width(), w.known.height()),
             own_sensing: None,
         };
         Some(strategy::explain(&view, robot))
@@ -540,6 +541,7 @@ impl Pipeline {
                     ids: &self.ids,
                     corners: self.rules.corners,
                     robots_share_cells: self.rules.share_cells,
+                    window: Window::whole(world.known.width(), world.known.height()),
                     own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
                         maps,
                         window: Window::whole(world.truth.width(), world.truth.height()),

@@ -39,6 +39,11 @@ impl Window {
         }
     }
 
+    /// The grid cell `(x, y)` of its first cell.
+    pub fn origin(&self) -> (usize, usize) {
+        (self.x0, self.y0)
+    }
+
     /// Its width and height in cells.
     pub fn size(&self) -> (usize, usize) {
         (self.width, self.height)

@@ -246,6 +246,7 @@ impl Figures<'_> {
             ids: &TeamView::identity(positions.len()),
             corners: config.motion.corners(),
             robots_share_cells: config.motion.robots_share_cells,
+            window: swarmex_sim::window::Window::whole(known.width(), known.height()),
             own_sensing: None,
         };
         let mut written = Vec::new();

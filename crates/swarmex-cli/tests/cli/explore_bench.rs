@@ -146,18 +146,22 @@ fn a_run_reports_the_coverage_stop_and_the_balance() {
     assert!((report["balance"].as_f64().unwrap() - std).abs() < 1e-12);
 }
 
-/// One of Explore-Bench's own recorded runs (the traces' README says how they were made).
+/// One of Explore-Bench's own recorded runs: its `mmpf` runs in the developers' shared folder (whose
+/// README says how they were made), and swarmex's recordings of its `ebench-cost`
+/// (`docs/results/explore-bench/traces`, by the `record.py` there).
 struct RecordedRun {
     name: String,
+    strategy: &'static str,
+    /// The map's name, from the file's (`[upstream_]MAP_nN_sS`).
+    map: String,
     /// Line 1: the starts, the cells known after the first scan.
     header: serde_json::Value,
     /// One line a step: `goal`, `pos`, `known`.
     steps: Vec<serde_json::Value>,
 }
 
-fn recorded_runs() -> Vec<RecordedRun> {
-    let dir = maps().join("traces");
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
+fn recorded_runs(dir: &std::path::Path, strategy: &'static str) -> Vec<RecordedRun> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".jsonl"))
@@ -165,11 +169,16 @@ fn recorded_runs() -> Vec<RecordedRun> {
     names.sort();
     names
         .into_iter()
-        .map(|name| {
-            let text = read(&dir.join(&name));
+        .map(|file| {
+            let text = read(&dir.join(&file));
             let mut lines = text.lines().map(|l| serde_json::from_str(l).unwrap());
+            let name = file.trim_end_matches(".jsonl").to_string();
+            let map = name.trim_start_matches("upstream_");
+            let map = map[..map.rfind("_n").unwrap()].to_string();
             RecordedRun {
-                name: name.trim_end_matches(".jsonl").to_string(),
+                name: format!("{strategy} {name}"),
+                strategy,
+                map,
                 header: lines.next().unwrap(),
                 steps: lines.collect(),
             }
@@ -182,24 +191,24 @@ fn xy(cell: &serde_json::Value) -> serde_json::Value {
     serde_json::json!([cell[1], cell[0]])
 }
 
-/// Runs `mmpf` with the shipped experiment's settings from a recorded run's starts, and returns the
-/// first step (from 1) where swarmex's trace parts from it, with what each said; `None` when every
+/// Runs the recorded run's strategy with the shipped experiment's settings from its starts, and returns
+/// the first step (from 1) where swarmex's trace parts from it, with what each said; `None` when every
 /// step and the run's length agree.
 fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
     let text = shipped();
     let settings = &text[text.find("[config]").unwrap() + "[config]".len()..];
-    let map_name = run.name.trim_start_matches("upstream_");
-    let map_name = &map_name[..map_name.rfind("_n").unwrap()];
     let starts = run.header["starts"].as_array().unwrap();
     let starts: Vec<String> = starts.iter().map(|s| xy(s).to_string()).collect();
-    let map = maps().join(format!("{map_name}.pgm"));
+    let map = maps().join(format!("{}.pgm", run.map));
+    let file = run.name.replace(' ', "_");
     let config = write(
         dir,
-        &format!("{}.toml", run.name),
+        &format!("{file}.toml"),
         &format!(
-            "map = {:?}\nrobots = {}\nstrategy = \"mmpf\"\nstarts = [{}]\n{}",
+            "map = {:?}\nrobots = {}\nstrategy = \"{}\"\nstarts = [{}]\n{}",
             map.to_str().unwrap(),
             starts.len(),
+            run.strategy,
             starts.join(", "),
             settings
                 .replace("start = \"uniform\"", "start = \"fixed\"")
@@ -209,7 +218,7 @@ fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
                 ),
         ),
     );
-    let trace = dir.join(format!("{}.jsonl", run.name));
+    let trace = dir.join(format!("{file}.jsonl"));
     ok(&[
         "run",
         "--config",
@@ -258,12 +267,18 @@ fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
     })
 }
 
-/// With Explore-Bench's scan and A* moves, swarmex's `mmpf` runs as Explore-Bench's own simulator
-/// did: the same goals, cells and known counts at every step of every recorded run, to the same end.
+/// With Explore-Bench's scan, A* moves and coverage, swarmex's `mmpf` and `ebench-cost` run as
+/// Explore-Bench's own simulator did: the same goals, cells and known counts at every step of every
+/// recorded run, to the same end.
 #[test]
-fn mmpf_with_its_scan_and_moves_repeats_every_recorded_run_step_for_step() {
-    let runs = recorded_runs();
-    assert!(runs.len() >= 41, "{} recorded runs", runs.len());
+fn its_planners_with_its_scan_and_moves_repeat_every_recorded_run_step_for_step() {
+    let manifest = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let ours = manifest.join("../../docs/results/explore-bench/traces/ebench-cost");
+    let mut runs = recorded_runs(&maps().join("traces"), "mmpf");
+    assert!(runs.len() >= 41, "{} recorded mmpf runs", runs.len());
+    let cost = recorded_runs(&ours, "ebench-cost");
+    assert!(cost.len() >= 2, "{} recorded ebench-cost runs", cost.len());
+    runs.extend(cost);
     let dir = tempfile::tempdir().unwrap();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let partings = std::sync::Mutex::new(Vec::new());

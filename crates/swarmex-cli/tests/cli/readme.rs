@@ -237,17 +237,41 @@ fn the_explore_bench_table_is_its_recorded_summary() {
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (env, strategy, robots) = (col("environment"), col("strategy"), col("robots"));
     let (incomplete, steps) = (col("incomplete"), col("steps_mean"));
+    // The map tables are Explore-Bench's own scan; the last table compares sensors.
+    let sensor = col("sensor_shape");
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let table = read(&results.join("table.md"));
     let mut checked = 0;
     let mut team = "";
     let mut strategies: Vec<String> = Vec::new();
+    let mut sensors = false;
     for line in table.lines() {
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        if sensors {
+            // | strategy | robots | explore-bench: short | square: short | ... |: the runs short of
+            // 98%, summed over the maps.
+            if line.starts_with("| ") && !line.starts_with("| strategy") {
+                for (k, shape) in ["explore-bench", "square"].into_iter().enumerate() {
+                    let short: usize = rows
+                        .iter()
+                        .filter(|r| {
+                            r[strategy] == cells[0] && r[robots] == cells[1] && r[sensor] == shape
+                        })
+                        .map(|r| r[incomplete].parse::<usize>().unwrap())
+                        .sum();
+                    assert_eq!(cells[2 + k], short.to_string(), "{line}");
+                }
+                checked += 1;
+            }
+            continue;
+        }
         if let Some(rest) = line.strip_prefix("#### ") {
+            if rest.starts_with("What the sensor decides") {
+                sensors = true;
+            }
             team = rest.split(' ').next().unwrap();
             continue;
         }
-        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
         if line.starts_with("| map |") {
             strategies = cells[1..].iter().map(|s| s.to_string()).collect();
             continue;
@@ -263,12 +287,17 @@ fn the_explore_bench_table_is_its_recorded_summary() {
             let row = rows
                 .iter()
                 .find(|r| {
-                    r[env] == format!("{}.pgm", cells[0]) && r[strategy] == s && r[robots] == team
+                    r[env] == format!("{}.pgm", cells[0])
+                        && r[strategy] == s
+                        && r[robots] == team
+                        && r[sensor] == "explore-bench"
                 })
                 .unwrap_or_else(|| panic!("{} {s} {team} in the summary", cells[0]));
-            let mean: f64 = row[steps].parse().unwrap();
             let missing: usize = row[incomplete].parse().unwrap();
-            let mut want = format!("{mean:.0}");
+            let mut want = match row[steps] {
+                "" => "-".to_string(),
+                mean => format!("{:.0}", mean.parse::<f64>().unwrap()),
+            };
             if missing > 0 {
                 want += &format!(" ({missing})");
             }
@@ -276,7 +305,7 @@ fn the_explore_bench_table_is_its_recorded_summary() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 12 * 6 * 2);
+    assert_eq!(checked, 12 * 6 * 2 + 6 * 2);
 }
 
 /// The README's table of options is the one the code holds: every key, its group, default and doc.

@@ -70,8 +70,9 @@ pub(crate) fn is_frontier(known: &Grid<Knowledge>, c: usize) -> bool {
 }
 
 impl Clusters {
-    /// Finds the frontier clusters of `known`, cells joining when closer than `distance` (Manhattan).
-    pub fn find(&mut self, known: &Grid<Knowledge>, distance: u32) {
+    /// Finds the frontier clusters of `known`, whose first cell is grid cell `origin`, cells joining when
+    /// closer than `distance` (Manhattan).
+    pub fn find(&mut self, known: &Grid<Knowledge>, origin: (usize, usize), distance: u32) {
         self.clusters.clear();
         self.left.clear();
         self.left
@@ -119,7 +120,7 @@ impl Clusters {
                 }
             }
             self.clusters.push(Cluster {
-                centre: centre(&self.members, known.width()),
+                centre: centre(&self.members, known.width(), origin),
                 size: self.members.len(),
             });
         }
@@ -129,16 +130,18 @@ impl Clusters {
 /// Returns the member of `members` nearest (Manhattan) to their mean, the first on a tie, in
 /// Explore-Bench's floating-point arithmetic: the mean is each coordinate's sum divided by the count,
 /// a distance `|mean_row - row| + |mean_col - col|`, and a member is taken when its distance is
-/// strictly less, so rounding decides what would be an exact tie as it decides there.
-fn centre(members: &[usize], width: usize) -> usize {
+/// strictly less, so rounding decides what would be an exact tie as it decides there. Rounding depends
+/// on where the cells lie, so the map's cells are at `origin` (the grid cell of the map's first cell:
+/// a group's window is measured where it lies in the grid).
+fn centre(members: &[usize], width: usize, (x0, y0): (usize, usize)) -> usize {
     let n = members.len() as f64;
     let (sx, sy) = members.iter().fold((0u64, 0u64), |(sx, sy), &c| {
-        (sx + (c % width) as u64, sy + (c / width) as u64)
+        (sx + (c % width + x0) as u64, sy + (c / width + y0) as u64)
     });
     let (mean_x, mean_y) = (sx as f64 / n, sy as f64 / n);
     let mut best = (f64::INFINITY, members[0]);
     for &c in members {
-        let (x, y) = ((c % width) as f64, (c / width) as f64);
+        let (x, y) = ((c % width + x0) as f64, (c / width + y0) as f64);
         let d = (mean_y - y).abs() + (mean_x - x).abs();
         if d < best.0 {
             best = (d, c);
@@ -247,7 +250,7 @@ mod tests {
         // join, (3, 0), is the centre.
         let known = snapshot("#????##?#\n#........\n#........\n#########\n");
         let mut c = Clusters::default();
-        c.find(&known, 3);
+        c.find(&known, (0, 0), 3);
         let cells: Vec<(usize, (usize, usize))> = c
             .clusters
             .iter()

@@ -51,8 +51,8 @@ impl EbenchCost {
     }
 
     /// Lists each cluster's goal cell, in cluster order.
-    fn find_goals(&mut self, known: &Grid<Knowledge>) {
-        self.clusters.find(known, self.cluster_distance);
+    fn find_goals(&mut self, known: &Grid<Knowledge>, origin: (usize, usize)) {
+        self.clusters.find(known, origin, self.cluster_distance);
         self.goals.clear();
         for cluster in &self.clusters.clusters {
             let (x, y) = known.xy(cluster.centre);
@@ -102,7 +102,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
 impl Strategy for EbenchCost {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         let known = view.known;
-        self.find_goals(known);
+        self.find_goals(known, view.window.origin());
         self.fields.mask_only(view);
         for (i, plan) in plans.iter_mut().enumerate() {
             let from = view.positions[i];
@@ -134,7 +134,7 @@ mod tests {
     fn the_nearest_centre_wins_and_a_tie_goes_to_the_first_cluster() {
         let known = two_ends();
         let mut cost = EbenchCost::new(3);
-        cost.find_goals(&known);
+        cost.find_goals(&known, (0, 0));
         // The large cluster is found first (it holds the last frontier cell); its goal is the first free
         // cell around (10, 2) in row-major order, (9, 1); the small one's is (1, 1).
         let goals: Vec<(usize, usize)> = cost.goals.iter().map(|&g| known.xy(g)).collect();
@@ -153,7 +153,7 @@ mod tests {
         // Explore-Bench's distance 0 and wins over the left one, one step away.
         let known = snapshot("#######\n?..#..?\n#######\n");
         let mut cost = EbenchCost::new(3);
-        cost.find_goals(&known);
+        cost.find_goals(&known, (0, 0));
         assert_eq!(cost.goals.len(), 2);
         let goal = cost.goal_from(&known, known.index(2, 1));
         assert_eq!(goal.map(|g| known.xy(g)), Some((5, 1)));

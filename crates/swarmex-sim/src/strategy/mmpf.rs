@@ -50,8 +50,9 @@ const START_POTENTIAL: f64 = 10000.0;
 pub struct Mmpf {
     params: MmpfConfig,
     clusters: Clusters,
-    /// The map the clusters were found on, and how many times they have been found (from 1).
-    clustered: Option<Grid<Knowledge>>,
+    /// The map the clusters were found on with where it lies in the grid, and how many times they
+    /// have been found (from 1).
+    clustered: Option<(Grid<Knowledge>, (usize, usize))>,
     generation: u64,
     bfs: FreeBfs,
     /// The field of the map's free cells (views without own sensing), then one per robot number: a
@@ -112,10 +113,15 @@ impl Mmpf {
     }
 
     /// Finds the clusters of `known` unless they are those of the last plan's map.
-    fn find_clusters(&mut self, known: &Grid<Knowledge>) {
-        if self.clustered.as_ref() != Some(known) {
-            self.clusters.find(known, self.params.cluster_distance);
-            self.clustered = Some(known.clone());
+    fn find_clusters(&mut self, known: &Grid<Knowledge>, origin: (usize, usize)) {
+        if self
+            .clustered
+            .as_ref()
+            .is_none_or(|(map, at)| map != known || *at != origin)
+        {
+            self.clusters
+                .find(known, origin, self.params.cluster_distance);
+            self.clustered = Some((known.clone(), origin));
             self.generation += 1;
         }
     }
@@ -257,7 +263,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
 impl Strategy for Mmpf {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         let known = view.known;
-        self.find_clusters(known);
+        self.find_clusters(known, view.window.origin());
         if self.clusters.clusters.is_empty() {
             for plan in plans.iter_mut() {
                 plan.stay(true);
@@ -317,7 +323,7 @@ impl Strategy for Mmpf {
 pub(crate) fn goal_of(known: &Grid<Knowledge>, from: usize, params: MmpfConfig) -> usize {
     let mut m = Mmpf::new(params);
     let free = |c: usize| known[c] == Knowledge::Free;
-    m.find_clusters(known);
+    m.find_clusters(known, (0, 0));
     m.free = (0..known.len()).map(free).collect();
     m.refresh(0, known);
     m.descent
@@ -357,7 +363,7 @@ mod tests {
         let known = snapshot("###########\n?.........?\n#######...?\n#######...?\n###########\n");
         let mut m = Mmpf::new(MmpfConfig::default());
         let free = |c: usize| known[c] == Knowledge::Free;
-        m.find_clusters(&known);
+        m.find_clusters(&known, (0, 0));
         m.free = (0..known.len()).map(free).collect();
         m.refresh(0, &known);
         let goal = m.descent.run(

@@ -74,6 +74,8 @@ pub struct TeamView<'a> {
     /// Whether robots may share cells (`robots_share_cells`): then no robot's cell is closed to the
     /// others' distance transforms and paths.
     pub robots_share_cells: bool,
+    /// The part of the grid `known` covers: the whole grid, or a group's window (SPEC 11).
+    pub window: Window,
     /// The cells each robot sensed itself, when the run keeps them (Explore-Bench's per-robot maps).
     pub own_sensing: Option<OwnSensing<'a>>,
 }

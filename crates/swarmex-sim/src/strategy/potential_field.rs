@@ -290,6 +290,7 @@ mod tests {
             ids: &TeamView::identity(positions.len()),
             corners: Corners::Round,
             robots_share_cells: false,
+            window: crate::window::Window::whole(known.width(), known.height()),
             own_sensing: None,
         };
         let mut plans = vec![Plan::default(); positions.len()];

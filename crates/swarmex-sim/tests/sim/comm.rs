@@ -251,6 +251,7 @@ fn detection_decides_whether_the_others_plan_around_a_failed_robot() {
                     ids: &[0, 1],
                     corners,
                     robots_share_cells: false,
+                    window: swarmex_sim::window::Window::whole(known.width(), known.height()),
                     own_sensing: None,
                 },
                 &mut ChaCha8Rng::seed_from_u64(0),

@@ -25,6 +25,7 @@ fn the_planner_takes_the_largest_gap_that_explain_finds() {
                     ids: &TeamView::identity(w.positions.len()),
                     corners: config.motion.corners(),
                     robots_share_cells: config.motion.robots_share_cells,
+                    window: swarmex_sim::window::Window::whole(w.known.width(), w.known.height()),
                     own_sensing: None,
                 };
                 let mut plans = vec![Plan::default(); robots];

@@ -269,11 +269,25 @@ fn end_conditions_max_steps_and_stall() {
 }
 
 #[test]
-fn stall_ends_a_run_where_nobody_can_move() {
-    // Sensor range 0: robots learn only the cells they stand on, so the walls stay unknown, the map never
-    // completes, and the robots end up pushing against unknown walls (passable for planning, not for
-    // motion) until the stall rule stops the run.
+fn stall_ends_a_run_where_nobody_moves() {
+    // Sensor range 0: robots learn only the cells they stand on and the walls they push against. Planning
+    // once in 1000 steps, they reach their first targets and stand still there, the map incomplete, until
+    // the stall rule stops the run.
     let truth = swarmex_grid::ascii::parse("#######\n#.....#\n#######\n").unwrap();
+    let config = Config {
+        robots: 2,
+        ..crate::config(&[
+            ("start", "fixed"),
+            ("starts", "[[1, 1], [2, 1]]"),
+            ("sensor_range", "0"),
+            ("stall_steps", "5"),
+            ("replan_every", "1000"),
+        ])
+    };
+    let report = Simulation::new(truth.clone(), &config).unwrap().run();
+    assert!(!report.complete);
+    assert_eq!(report.reason, Some("stall"), "{report:?}");
+    // Planning every step, they learn every wall of the corridor by touching it, and finish.
     let config = Config {
         robots: 2,
         ..crate::config(&[
@@ -284,8 +298,7 @@ fn stall_ends_a_run_where_nobody_can_move() {
         ])
     };
     let report = Simulation::new(truth, &config).unwrap().run();
-    assert!(!report.complete);
-    assert_eq!(report.reason, Some("stall"), "{report:?}");
+    assert!(report.complete, "{report:?}");
 }
 
 #[test]

@@ -307,6 +307,7 @@ fn plan_on(
         ids: &TeamView::identity(positions.len()),
         corners: Corners::Round,
         robots_share_cells: false,
+        window: swarmex_sim::window::Window::whole(known.width(), known.height()),
         own_sensing: None,
     };
     let mut plans = vec![Plan::default(); team];
