@@ -13,6 +13,7 @@ use swarmex_grid::{Grid, Knowledge, Terrain, NEIGHBOURS};
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_lab::prepare::{self, MapNameError, PrepareError};
 use swarmex_lab::trace::{Keep, RunTrace};
+use swarmex_lab::runner::RunMap;
 use swarmex_lab::{load_map, LoadError};
 use swarmex_maps::{MapCell, MapError};
 use swarmex_sim::strategy::{Plan, Strategy, TeamView};
@@ -84,24 +85,38 @@ fn prepare_error(e: PrepareError) -> PyErr {
     }
 }
 
-/// The run's settings and ground truth: the map named in the configuration, or `cells` given.
+/// The run's settings and map: the map named in the configuration, or `cells` given.
 fn prepare(
     mut config: Config,
     name: Option<String>,
-    cells: Option<(Grid<Terrain>, Option<f64>)>,
-) -> PyResult<(RunConfig, Grid<Terrain>)> {
+    cells: Option<RunMap>,
+) -> PyResult<(RunConfig, RunMap)> {
     if let Some(name) = name {
         config.map = name;
     }
-    let (truth, resolution) = match cells {
+    let map = match cells {
         Some(given) => given,
-        None => {
-            let loaded = load_map(&config, Path::new("")).map_err(load_error)?;
-            (loaded.truth, loaded.map.resolution)
-        }
+        None => load_map(&config, Path::new(""))
+            .map_err(load_error)?
+            .run_map(),
     };
-    let settings = prepare::settings(&config, &truth, resolution).map_err(prepare_error)?;
-    Ok((settings, truth))
+    let settings = prepare::settings(&config, &map.truth, map.resolution).map_err(prepare_error)?;
+    Ok((settings, map))
+}
+
+/// A map from an array of cell codes (free 1; obstacle 2; unknown 0 counts as obstacle, outside the
+/// world, as map files' unknown cells do).
+fn map_of(array: &PyReadonlyArray2<'_, u8>) -> PyResult<RunMap> {
+    let truth = truth_of(array)?;
+    let unknown: Vec<bool> = array.as_array().iter().map(|&v| v == UNKNOWN).collect();
+    let unmapped = unknown
+        .contains(&true)
+        .then(|| Grid::from_vec(truth.width(), truth.height(), unknown).expect("w x h cells"));
+    Ok(RunMap {
+        truth,
+        resolution: None,
+        unmapped,
+    })
 }
 
 /// A grid of terrain from an array of cell codes (free 1; obstacle 2; unknown 0 counts as obstacle,
@@ -140,10 +155,10 @@ fn run_json(
     cells: Option<PyReadonlyArray2<'_, u8>>,
 ) -> PyResult<String> {
     let config = config_of(&pairs)?;
-    let given = cells.map(|c| truth_of(&c)).transpose()?.map(|t| (t, None));
-    let (settings, truth) = prepare(config, map_name(env, map)?, given)?;
-    let (width, height) = (truth.width(), truth.height());
-    let mut sim = Simulation::from_settings(truth, &settings).map_err(value_error)?;
+    let given = cells.map(|c| map_of(&c)).transpose()?;
+    let (settings, map) = prepare(config, map_name(env, map)?, given)?;
+    let (width, height) = (map.truth.width(), map.truth.height());
+    let mut sim = map.simulation(&settings).map_err(value_error)?;
     let mut trace = RunTrace::new(Keep::default());
     trace.note(sim.world());
     while sim.end().is_none() {
@@ -332,21 +347,22 @@ impl Sim {
         actions: bool,
     ) -> PyResult<Self> {
         let config = config_of(&pairs)?;
-        let given = cells.map(|c| truth_of(&c)).transpose()?.map(|t| (t, None));
-        let (mut settings, truth) = prepare(config, map_name(env, map)?, given)?;
+        let given = cells.map(|c| map_of(&c)).transpose()?;
+        let (mut settings, map) = prepare(config, map_name(env, map)?, given)?;
         if actions {
             settings.schedule.replan_every = 1;
             let wanted = Arc::new(Mutex::new(vec![None; settings.robots]));
             let strategy = Box::new(Actions {
                 wanted: Arc::clone(&wanted),
             });
-            let sim = Simulation::with_strategy(truth, &settings, strategy).map_err(value_error)?;
+            let sim = Simulation::with_strategy_on_map(map.truth, map.unmapped, &settings, strategy)
+                .map_err(value_error)?;
             Ok(Sim {
                 sim,
                 actions: Some(wanted),
             })
         } else {
-            let sim = Simulation::from_settings(truth, &settings).map_err(value_error)?;
+            let sim = map.simulation(&settings).map_err(value_error)?;
             Ok(Sim { sim, actions: None })
         }
     }

@@ -143,7 +143,7 @@ impl Simulation {
         settings: &RunConfig,
     ) -> Result<Self, SimError> {
         let strategy = strategy::from_config(settings);
-        Self::build(truth, Some(unmapped), settings, strategy)
+        Self::with_strategy_on_map(truth, Some(unmapped), settings, strategy)
     }
 
     /// Like [`Simulation::from_settings`], with a strategy of the caller's.
@@ -152,10 +152,12 @@ impl Simulation {
         config: &RunConfig,
         strategy: Box<dyn Strategy>,
     ) -> Result<Self, SimError> {
-        Self::build(truth, None, config, strategy)
+        Self::with_strategy_on_map(truth, None, config, strategy)
     }
 
-    fn build(
+    /// Like [`Simulation::with_strategy`], on a map that may mark some of its cells unknown (see
+    /// [`Simulation::on_map`]).
+    pub fn with_strategy_on_map(
         truth: Grid<Terrain>,
         unmapped: Option<Grid<bool>>,
         config: &RunConfig,
