@@ -53,45 +53,35 @@ impl Goal {
         for b in border {
             member[b] = true;
         }
+        Self::counted(member, known, false)
+    }
+
+    /// The goal of the cells `member` marks, with what `known` knows of them counted.
+    fn counted(member: Vec<bool>, known: &Grid<Knowledge>, above: bool) -> Self {
         let total = member.iter().filter(|&&m| m).count();
-        let remaining = (0..truth.len())
+        let remaining = (0..known.len())
             .filter(|&c| member[c] && known[c].is_unknown())
             .count();
         Goal {
             member,
             total,
             remaining,
-            above: false,
+            above,
         }
     }
 
     /// Explore-Bench's measure (`coverage_cells = "mapped"`): every cell that is not the map's own
     /// unknown (true in `unmapped`), a share reached when more of them than it is known.
     pub fn mapped(known: &Grid<Knowledge>, unmapped: Option<&Grid<bool>>) -> Self {
-        let member: Vec<bool> = (0..known.len())
+        let member = (0..known.len())
             .map(|c| !unmapped.is_some_and(|u| u[c]))
             .collect();
-        let total = member.iter().filter(|&&m| m).count();
-        let remaining = (0..known.len())
-            .filter(|&c| member[c] && known[c].is_unknown())
-            .count();
-        Goal {
-            member,
-            total,
-            remaining,
-            above: true,
-        }
+        Self::counted(member, known, true)
     }
 
     /// Returns the same cells to know, counted again on `known`.
     pub fn recounted(&self, known: &Grid<Knowledge>) -> Goal {
-        let remaining = (0..known.len())
-            .filter(|&c| self.member[c] && known[c].is_unknown())
-            .count();
-        Goal {
-            remaining,
-            ..self.clone()
-        }
+        Self::counted(self.member.clone(), known, self.above)
     }
 
     /// Records that cell `c` has just become known.

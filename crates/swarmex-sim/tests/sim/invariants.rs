@@ -274,30 +274,24 @@ fn stall_ends_a_run_where_nobody_moves() {
     // once in 1000 steps, they reach their first targets and stand still there, the map incomplete, until
     // the stall rule stops the run.
     let truth = swarmex_grid::ascii::parse("#######\n#.....#\n#######\n").unwrap();
-    let config = Config {
-        robots: 2,
-        ..crate::config(&[
-            ("start", "fixed"),
-            ("starts", "[[1, 1], [2, 1]]"),
-            ("sensor_range", "0"),
-            ("stall_steps", "5"),
-            ("replan_every", "1000"),
-        ])
+    let run = |replan_every: &str| {
+        let config = Config {
+            robots: 2,
+            ..crate::config(&[
+                ("start", "fixed"),
+                ("starts", "[[1, 1], [2, 1]]"),
+                ("sensor_range", "0"),
+                ("stall_steps", "5"),
+                ("replan_every", replan_every),
+            ])
+        };
+        Simulation::new(truth.clone(), &config).unwrap().run()
     };
-    let report = Simulation::new(truth.clone(), &config).unwrap().run();
+    let report = run("1000");
     assert!(!report.complete);
     assert_eq!(report.reason, Some("stall"), "{report:?}");
     // Planning every step, they learn every wall of the corridor by touching it, and finish.
-    let config = Config {
-        robots: 2,
-        ..crate::config(&[
-            ("start", "fixed"),
-            ("starts", "[[1, 1], [2, 1]]"),
-            ("sensor_range", "0"),
-            ("stall_steps", "5"),
-        ])
-    };
-    let report = Simulation::new(truth, &config).unwrap().run();
+    let report = run("1");
     assert!(report.complete, "{report:?}");
 }
 
