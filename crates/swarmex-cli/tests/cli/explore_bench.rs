@@ -258,7 +258,17 @@ fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
             ));
         }
     }
-    (mine.len() - 1 != run.steps.len()).then(|| {
+    // A recording that stops short of 98% known is the start of a run: only its steps are compared.
+    let finished = run
+        .steps
+        .last()
+        .is_some_and(|s| s["cov"].as_f64().unwrap() > 0.98);
+    let ran = mine.len() - 1;
+    let wrong = match finished {
+        true => ran != run.steps.len(),
+        false => ran < run.steps.len(),
+    };
+    wrong.then(|| {
         format!(
             "the run's length: {} steps, Explore-Bench {}",
             mine.len() - 1,
@@ -273,12 +283,14 @@ fn first_parting(run: &RecordedRun, dir: &std::path::Path) -> Option<String> {
 #[test]
 fn its_planners_with_its_scan_and_moves_repeat_every_recorded_run_step_for_step() {
     let manifest = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let ours = manifest.join("../../docs/results/explore-bench/traces/ebench-cost");
+    let ours = manifest.join("../../docs/results/explore-bench/traces");
     let mut runs = recorded_runs(&maps().join("traces"), "mmpf");
     assert!(runs.len() >= 41, "{} recorded mmpf runs", runs.len());
-    let cost = recorded_runs(&ours, "ebench-cost");
+    let cost = recorded_runs(&ours.join("ebench-cost"), "ebench-cost");
     assert!(cost.len() >= 2, "{} recorded ebench-cost runs", cost.len());
     runs.extend(cost);
+    // The start of a run in which Explore-Bench's own mmpf stalls (from swarmex's starts).
+    runs.extend(recorded_runs(&ours.join("mmpf"), "mmpf"));
     let dir = tempfile::tempdir().unwrap();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let partings = std::sync::Mutex::new(Vec::new());
