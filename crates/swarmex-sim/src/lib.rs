@@ -53,6 +53,7 @@ pub mod envs;
 pub mod goal;
 pub mod motion;
 mod paths;
+mod pipeline;
 mod planning;
 mod report;
 pub mod sensor;

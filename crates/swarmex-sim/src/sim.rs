@@ -8,11 +8,12 @@ use crate::end::End;
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
 use crate::paths::Walk;
+use crate::pipeline::Pipeline;
 use crate::planning::GroupPlanner;
 use crate::report::{self, Report};
 use crate::sensor::Sensor;
 use crate::start::{self, StartError};
-use crate::strategy::{self, Explanation, OwnSensing, Plan, Strategy, TeamView};
+use crate::strategy::{self, Explanation, Plan, Strategy, TeamView};
 use crate::streams::{failure_draw, rng_for, Stream};
 use crate::window::Window;
 use crate::world::{Coverage, RobotStats, World};
@@ -33,23 +34,6 @@ pub enum SimError {
     /// The robots cannot be placed.
     #[error(transparent)]
     Start(#[from] StartError),
-}
-
-/// The step pipeline's scratch: buffers reused across steps. The run's state is the world's and the
-/// courses'.
-struct Pipeline {
-    sensor: Sensor,
-    /// How the robots walk to their targets (`paths`).
-    walk: Walk,
-    resolver: Resolver,
-    rules: MotionRules,
-    wanted: Vec<usize>,
-    next: Vec<usize>,
-    moved: Vec<bool>,
-    /// Each robot's number, for the view of the whole team in order.
-    ids: Vec<usize>,
-    /// Planning by groups, with own maps or failures.
-    groups: GroupPlanner,
 }
 
 /// A running exploration: the world, its strategy and its random streams.
@@ -518,188 +502,6 @@ impl Simulation {
             Some(End::Stall)
         } else {
             None
-        }
-    }
-}
-
-impl Pipeline {
-    /// Stage 1: every robot plans (re-planning every `replan_every` steps), and says which cell it wants
-    /// next. Under the shared map with every robot working, the whole team plans from one snapshot;
-    /// otherwise by groups ([`GroupPlanner`]).
-    fn plan(
-        &mut self,
-        world: &World,
-        courses: &mut Courses,
-        strategy: &mut dyn Strategy,
-        rng: &mut ChaCha8Rng,
-        config: &RunConfig,
-    ) {
-        if courses.due(config.schedule.replan_every) {
-            let plans = courses.replan();
-            if world.comm.is_none() && world.failures.is_empty() {
-                let view = TeamView {
-                    known: &world.known,
-                    positions: &world.positions,
-                    ids: &self.ids,
-                    corners: self.rules.corners,
-                    robots_share_cells: self.rules.share_cells,
-                    window: Window::whole(world.known.width(), world.known.height()),
-                    own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
-                        maps,
-                        window: Window::whole(world.truth.width(), world.truth.height()),
-                    }),
-                };
-                strategy.plan(&view, rng, plans);
-            } else {
-                self.groups.plan(
-                    world,
-                    config.failure.failure_detection,
-                    self.rules,
-                    strategy,
-                    rng,
-                    plans,
-                );
-            }
-            self.walk
-                .apply(&world.truth, &world.positions, self.rules.corners, plans);
-        }
-        courses.step();
-        self.wanted.clear();
-        self.wanted.extend(
-            world
-                .positions
-                .iter()
-                .enumerate()
-                .map(|(i, &pos)| courses.wanted(i, pos)),
-        );
-    }
-
-    /// Stage 2, first half: congestion and conflicts decide which wanted moves happen.
-    fn resolve(&mut self, world: &World, rng: &mut ChaCha8Rng) {
-        self.resolver.resolve(
-            &world.truth,
-            &world.positions,
-            &self.wanted,
-            self.rules,
-            rng,
-            &mut self.next,
-        );
-    }
-
-    /// Stage 2, second half: moves are applied; returns true when any robot moved.
-    fn apply_moves(&mut self, world: &mut World, courses: &mut Courses) -> bool {
-        self.moved.clear();
-        for (i, (pos, &next)) in world.positions.iter_mut().zip(&self.next).enumerate() {
-            let moved = *pos != next;
-            if moved {
-                *pos = next;
-                courses.advance(i);
-            }
-            self.moved.push(moved);
-        }
-        self.moved.contains(&true)
-    }
-
-    /// Stage 3: every working robot pays for its step, moved or not.
-    fn charge(&self, world: &mut World) {
-        for (r, &moved) in world.robots.iter_mut().zip(&self.moved) {
-            if r.failed.is_some() {
-                continue;
-            }
-            if moved {
-                r.moves += 1;
-            } else {
-                r.stays += 1;
-            }
-        }
-    }
-
-    /// Stage 4: the robots that moved sense; the shared map is updated. (A robot that stayed would sense
-    /// only what it already sensed from the same cell: the ground truth does not change.)
-    fn sense_movers(&self, world: &mut World) {
-        for r in 0..world.positions.len() {
-            if self.moved[r] {
-                self.sense(world, r);
-            }
-        }
-    }
-
-    /// Every robot senses (time 0).
-    fn sense_all(&self, world: &mut World) {
-        if let Some(net) = &mut world.comm {
-            // Each robot knows its own cell, as the shared map knows every start.
-            for (r, &p) in world.positions.iter().enumerate() {
-                net.sensed(r, p);
-            }
-        }
-        for r in 0..world.positions.len() {
-            self.sense(world, r);
-        }
-        if let Some(net) = &mut world.comm {
-            let working = vec![true; world.positions.len()];
-            net.set_goal(&world.goal, world.truth.len(), &working, 0);
-        }
-    }
-
-    /// With own maps, the exchange of `step` (SPEC 11): links, then maps and positions shared.
-    fn exchange(&self, world: &mut World, step: u64) {
-        if world.comm.is_none() {
-            return;
-        }
-        let working = world.working();
-        if let Some(net) = &mut world.comm {
-            net.exchange(&world.truth, &self.sensor, &world.positions, &working, step);
-        }
-    }
-
-    fn sense(&self, world: &mut World, r: usize) {
-        let World {
-            truth,
-            known,
-            positions,
-            goal,
-            coverage,
-            comm,
-            ..
-        } = world;
-        self.sensor.sense(truth, known, positions[r], |c, new| {
-            if new {
-                goal.record(c);
-            }
-            coverage.record(r, c);
-            if let Some(net) = comm {
-                net.sensed(r, c);
-            }
-        });
-    }
-
-    /// A robot that wanted to move into a cell it did not know, and stayed because the truth has an
-    /// obstacle there, has touched it: it knows the obstacle as if it had sensed it (SPEC 2). Only a
-    /// sensor that may leave a robot's neighbours unknown (Explore-Bench's scan, whose centre can be a
-    /// cell off the robot's) lets a robot plan into one; the disc and the square of range 1.5 and more
-    /// always know them.
-    fn touch_obstacles(&self, world: &mut World) {
-        for r in 0..world.positions.len() {
-            let (at, wanted) = (world.positions[r], self.wanted[r]);
-            if self.moved[r] || wanted == at || world.truth[wanted] != Terrain::Obstacle {
-                continue;
-            }
-            let World {
-                truth,
-                known,
-                goal,
-                coverage,
-                comm,
-                ..
-            } = world;
-            if known[wanted].is_unknown() {
-                known[wanted] = Knowledge::sensed(truth[wanted]);
-                goal.record(wanted);
-            }
-            coverage.record(r, wanted);
-            if let Some(net) = comm {
-                net.sensed(r, wanted);
-            }
         }
     }
 }
