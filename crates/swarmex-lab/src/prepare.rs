@@ -4,6 +4,7 @@
 //! and one moment planned as `swarmex plan` plans it.
 
 use crate::load::{load_map, shipped_names, LoadError};
+use crate::runner::RunMap;
 use std::path::Path;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 use swarmex_maps::Map;
@@ -91,25 +92,14 @@ pub struct PreparedRun {
 pub fn prepare(config: &Config, base: &Path) -> Result<PreparedRun, PrepareError> {
     let loaded = load_map(config, base)?;
     let (width, height, factor) = (loaded.truth.width(), loaded.truth.height(), loaded.factor);
-    let run_map = loaded.run_map();
-    let sim = settings(config, &run_map.truth, run_map.resolution)
-        .and_then(|settings| {
-            run_map
-                .simulation(&settings)
-                .map_err(|error| PrepareError::Start {
-                    map: config.map.clone(),
-                    resampled: String::new(),
-                    error,
-                })
-        })
-        .map_err(|e| match e {
-            PrepareError::Start { map, error, .. } if factor > 1 => PrepareError::Start {
-                map,
-                resampled: format!(" ({width} x {height} cells after downsample {factor})"),
-                error,
-            },
-            other => other,
-        })?;
+    let sim = simulation(config, &loaded.run_map()).map_err(|e| match e {
+        PrepareError::Start { map, error, .. } if factor > 1 => PrepareError::Start {
+            map,
+            resampled: format!(" ({width} x {height} cells after downsample {factor})"),
+            error,
+        },
+        other => other,
+    })?;
     Ok(PreparedRun {
         sim,
         map: loaded.map,
@@ -118,19 +108,15 @@ pub fn prepare(config: &Config, base: &Path) -> Result<PreparedRun, PrepareError
     })
 }
 
-/// Resolves `config` on a ground truth the caller has (`resolution`: metres a cell, if known) and builds
-/// the simulation.
-pub fn simulation(
-    config: &Config,
-    truth: Grid<Terrain>,
-    resolution: Option<f64>,
-) -> Result<Simulation, PrepareError> {
-    let settings = settings(config, &truth, resolution)?;
-    Simulation::from_settings(truth, &settings).map_err(|error| PrepareError::Start {
-        map: config.map.clone(),
-        resampled: String::new(),
-        error,
-    })
+/// Resolves `config` on a map the caller has and builds the simulation.
+pub fn simulation(config: &Config, map: &RunMap) -> Result<Simulation, PrepareError> {
+    let settings = settings(config, &map.truth, map.resolution)?;
+    map.simulation(&settings)
+        .map_err(|error| PrepareError::Start {
+            map: config.map.clone(),
+            resampled: String::new(),
+            error,
+        })
 }
 
 /// Resolves `config` on a ground truth (`resolution`: metres a cell, if known): the run's settings.

@@ -8,6 +8,7 @@ use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use swarmex_grid::{Grid, Terrain};
 use swarmex_lab::document::{MapSize, RunDocument};
+use swarmex_lab::runner::RunMap;
 use swarmex_maps::{Format, ReadOptions};
 use swarmex_sim::envs::NamedMap;
 use swarmex_sim::Config;
@@ -69,8 +70,7 @@ pub struct RunRequest {
 
 /// An uploaded map: its name and ground truth.
 struct Upload {
-    truth: Grid<Terrain>,
-    resolution: Option<f64>,
+    map: RunMap,
 }
 
 /// The runs and uploads of one server.
@@ -132,16 +132,18 @@ impl Registry {
         };
         let map = swarmex_maps::parse(bytes, format, &options)
             .map_err(|p| refuse(400, format!("map file {name}{}: {}", p.place, p.message)))?;
-        let truth = map.truth();
-        let (w, h) = (truth.width(), truth.height());
+        let (w, h) = (map.cells.width(), map.cells.height());
+        let unknown = map.counts().unknown;
+        let map = RunMap {
+            truth: map.truth(),
+            resolution: map.resolution,
+            unmapped: (unknown > 0).then(|| map.unknown_cells()),
+        };
         let id = self.id();
-        self.uploads.lock().expect("no panics").insert(
-            id,
-            Upload {
-                truth,
-                resolution: map.resolution,
-            },
-        );
+        self.uploads
+            .lock()
+            .expect("no panics")
+            .insert(id, Upload { map });
         Ok((id, w, h))
     }
 
@@ -167,12 +169,8 @@ impl Registry {
 
     /// The ground truth a request names, with its resolution (metres a cell) when known; read under
     /// the server's cell limit, checked before allocating. Sets `config.map` to what it read.
-    fn truth(
-        &self,
-        request: &RunRequest,
-        config: &mut Config,
-    ) -> Result<(Grid<Terrain>, Option<f64>), Refusal> {
-        let (truth, resolution) = match (&request.env, &request.map, request.upload) {
+    fn truth(&self, request: &RunRequest, config: &mut Config) -> Result<RunMap, Refusal> {
+        let map = match (&request.env, &request.map, request.upload) {
             (Some(env), None, None) => {
                 match NamedMap::parse(env) {
                     Ok(Some(named)) => {
@@ -217,15 +215,15 @@ impl Registry {
                 let up = uploads.get(&id).ok_or_else(|| {
                     refuse(404, format!("upload {id}: no such map (upload it first)"))
                 })?;
-                (up.truth.clone(), up.resolution)
+                up.map.clone()
             }
             (None, None, None) => self.read(config)?,
             _ => return Err(refuse(400, "give one of env, map and upload")),
         };
-        if truth.len() > self.limits.cells {
-            return Err(self.too_large(truth.len()));
+        if map.truth.len() > self.limits.cells {
+            return Err(self.too_large(map.truth.len()));
         }
-        Ok((truth, resolution))
+        Ok(map)
     }
 
     fn too_large(&self, cells: usize) -> Refusal {
@@ -239,7 +237,7 @@ impl Registry {
     }
 
     /// Reads `config.map` under the server's cell limit, the run's own configuration left as given.
-    fn read(&self, config: &Config) -> Result<(Grid<Terrain>, Option<f64>), Refusal> {
+    fn read(&self, config: &Config) -> Result<RunMap, Refusal> {
         let mut reading = config.clone();
         reading.reading.max_cells = reading.reading.max_cells.min(self.limits.cells as u64);
         let capped = reading.reading.max_cells < config.reading.max_cells;
@@ -266,15 +264,15 @@ impl Registry {
                 false => refuse(400, message),
             }
         })?;
-        Ok((loaded.truth, loaded.map.resolution))
+        Ok(loaded.run_map())
     }
 
     /// The map a request names, before any run: its size and ground truth (a code a cell, row by
     /// row), for the page to place robots on.
     pub fn preview(&self, request: RunRequest) -> Result<(MapSize, String), Refusal> {
         let mut config = self.config(&request)?;
-        let (truth, _) = self.truth(&request, &mut config)?;
-        Ok(truth_rows(&truth))
+        let map = self.truth(&request, &mut config)?;
+        Ok(truth_rows(&map.truth))
     }
 
     /// Starts a run; returns its id, the map's size and truth (a code a cell, row by row), and the
@@ -290,10 +288,9 @@ impl Registry {
             ));
         }
         let mut config = self.config(&request)?;
-        let (truth, resolution) = self.truth(&request, &mut config)?;
-        let (size, rows) = truth_rows(&truth);
-        let sim = swarmex_lab::prepare::simulation(&config, truth, resolution)
-            .map_err(|e| refuse(400, e))?;
+        let map = self.truth(&request, &mut config)?;
+        let (size, rows) = truth_rows(&map.truth);
+        let sim = swarmex_lab::prepare::simulation(&config, &map).map_err(|e| refuse(400, e))?;
         let mut session = Session::new(sim);
         let frame = session.frame();
         let id = self.id();

@@ -236,7 +236,8 @@ fn efficiency_chart(title: String, series: Vec<Series>, bands: Vec<Band>) -> Cha
     }
 }
 
-/// Writes `coverage-<map>.svg/png`: the mean known fraction of R and B against steps. With one strategy,
+/// Writes `coverage-<map>.svg/png`: the mean known fraction of R and B (or with `coverage_cells =
+/// "mapped"`, of the map's cells) against steps. With one strategy,
 /// one panel with a line per team size (and swept values); with several, a panel per team size with a
 /// line per strategy, on a log step axis since their times differ by orders of magnitude.
 pub fn write_coverage(
@@ -248,6 +249,11 @@ pub fn write_coverage(
     use swarmex_lab::summary::coverage_curves;
     let compare = experiment.strategies.len() > 1;
     let curves = coverage_curves(experiment, records, 240, compare);
+    // The cells a run must know, as the runs counted them.
+    let y_label = match experiment.base.schedule.coverage_cells {
+        swarmex_sim::config::CoverageCells::Goal => "known (% of R ∪ B)",
+        swarmex_sim::config::CoverageCells::Mapped => "known (% of the map's cells)",
+    };
     for map in experiment.maps.iter().filter(|m| !grouped.contains(*m)) {
         let here: Vec<_> = curves.iter().filter(|c| c.environment == *map).collect();
         if here.is_empty() {
@@ -293,7 +299,7 @@ pub fn write_coverage(
         let panel = |title: String, series: Vec<Series>, legend: bool| Chart {
             title,
             x_label: if compare { "steps (log)" } else { "steps" }.into(),
-            y_label: "known (% of R ∪ B)".into(),
+            y_label: y_label.into(),
             series,
             bands: vec![],
             reference: None,
