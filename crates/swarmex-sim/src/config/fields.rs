@@ -29,8 +29,9 @@ pub(crate) struct Field {
     pub resolve: fn(&Config, &mut RunConfig, Option<f64>) -> bool,
 }
 
-/// The [`Field`] at a path of [`Config`]: `field!(motion.stay_cost)`, or `field!(length
-/// sensor.range)` for a length, which a run's settings hold in cells.
+/// The [`Field`] at a path of [`Config`]: `field!(motion.stay_cost)`, `field!(length sensor.range)`
+/// for a length, which a run's settings hold in cells, or `field!(seed seed)` for a seed, which may be
+/// above TOML's largest integer (`runs.csv` writes any u64) and is then read from its digits.
 macro_rules! field {
     (length $($path:ident).+) => {
         field!(@with $($path).+; |c, r, resolution| match c.$($path).+.in_cells(resolution) {
@@ -39,20 +40,26 @@ macro_rules! field {
                 true
             }
             None => false,
-        })
+        }; serde::Deserialize::deserialize)
+    };
+    (seed $($path:ident).+) => {
+        field!(@with $($path).+; |c, r, _| {
+            r.$($path).+ = c.$($path).+.clone();
+            true
+        }; $crate::config::fields::SeedValue::read)
     };
     ($($path:ident).+) => {
         field!(@with $($path).+; |c, r, _| {
             r.$($path).+ = c.$($path).+.clone();
             true
-        })
+        }; serde::Deserialize::deserialize)
     };
-    (@with $($path:ident).+; $resolve:expr) => {
+    (@with $($path:ident).+; $resolve:expr; $read:path) => {
         $crate::config::fields::Field {
             given: |c| &c.$($path).+,
             resolved: |c| &c.$($path).+,
             set: |c, v| {
-                c.$($path).+ = serde::Deserialize::deserialize(v)?;
+                c.$($path).+ = $read(v)?;
                 Ok(())
             },
             is_default: |c| c.$($path).+ == $crate::config::fields::defaults().$($path).+,
@@ -66,6 +73,37 @@ macro_rules! field {
     };
 }
 pub(crate) use field;
+
+/// A seed as a configuration reads it: a TOML integer, or (above TOML's `i64`) the number's digits,
+/// as `--set seed=N` passes a number too large for TOML.
+pub(crate) trait SeedValue: Sized {
+    fn read(value: toml::Value) -> Result<Self, toml::de::Error>;
+}
+
+impl SeedValue for u64 {
+    fn read(value: toml::Value) -> Result<Self, toml::de::Error> {
+        use serde::de::Error;
+        match value {
+            toml::Value::String(digits)
+                if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) =>
+            {
+                digits.parse().map_err(|_| {
+                    toml::de::Error::custom(format!(
+                        "invalid value: {digits}, expected a whole number up to {}",
+                        u64::MAX
+                    ))
+                })
+            }
+            other => serde::Deserialize::deserialize(other),
+        }
+    }
+}
+
+impl SeedValue for Option<u64> {
+    fn read(value: toml::Value) -> Result<Self, toml::de::Error> {
+        u64::read(value).map(Some)
+    }
+}
 
 /// The default configuration, made once.
 pub(crate) fn defaults() -> &'static Config {

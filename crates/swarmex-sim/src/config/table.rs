@@ -26,7 +26,7 @@ pub static OPTIONS: &[OptionSpec] = &[
     spec("robots", S::Run, G::Run, Kind::Whole, "number of robots", field!(robots))
         .range(Range::AtLeast(1.0))
         .run_set("robots"),
-    spec("seed", S::Run, G::Run, Kind::Whole, "seed of every random choice", field!(seed))
+    spec("seed", S::Run, G::Run, Kind::Whole, "seed of every random choice", field!(seed seed))
         .run_set("seed"),
     spec(
         "start_seed",
@@ -34,7 +34,7 @@ pub static OPTIONS: &[OptionSpec] = &[
         G::Run,
         Kind::Whole,
         "seed of the start placement alone (experiments share it across team sizes)",
-        field!(start_seed),
+        field!(seed start_seed),
     )
     .default(DefaultIs::Resolved {
         doc: "seed",

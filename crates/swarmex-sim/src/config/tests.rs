@@ -140,6 +140,25 @@ fn set_parses_toml_values_and_bare_words() {
 }
 
 #[test]
+fn seeds_above_tomls_integers_are_read_from_their_digits() {
+    // runs.csv writes any u64 seed; each must be usable again, by --set and in a file.
+    let big = u64::MAX - 7;
+    let mut c = Config::default();
+    c.set_pair(&format!("seed={big}")).unwrap();
+    c.set_pair(&format!("start_seed={big}")).unwrap();
+    assert_eq!((c.seed, c.start_seed), (big, Some(big)));
+    let file = Config::from_toml(&format!("seed = \"{big}\"\nstart_seed = 12")).unwrap();
+    assert_eq!((file.seed, file.start_seed), (big, Some(12)));
+    let e = c
+        .set_pair("seed=18446744073709551616")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("up to 18446744073709551615"), "{e}");
+    assert!(c.set_pair("seed=\"12a\"").is_err());
+    assert!(c.set_pair("seed=-1").is_err());
+}
+
+#[test]
 fn set_rejects_what_does_not_fit() {
     let mut c = Config::default();
     let before = c.clone();
