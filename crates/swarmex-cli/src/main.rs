@@ -39,6 +39,10 @@ enum Command {
     Generate(commands::generate::Args),
     /// Serve a viewer on 127.0.0.1: start runs in the browser and watch them step.
     Serve(commands::serve::Args),
+    /// Coordinate a ROS 2 robot team's exploration over DDS: targets as Nav2 goals or advice.
+    Ros(commands::ros::Args),
+    /// Play a team of Nav2 robots on a map over DDS, for trying `swarmex ros` without robots.
+    RosTeam(commands::ros::TeamArgs),
 }
 
 /// Sets the two signals a file write can raise. A closed pipe ends the process quietly, as it does any
@@ -73,6 +77,8 @@ fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::run(args),
         Command::Maps(args) => commands::maps::run(args),
         Command::Serve(args) => commands::serve::run(args),
+        Command::Ros(args) => commands::ros::run(args),
+        Command::RosTeam(args) => commands::ros::run_team(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

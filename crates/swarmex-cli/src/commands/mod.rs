@@ -8,6 +8,7 @@ pub mod maps;
 pub mod merge;
 pub mod plan;
 pub mod reproduce;
+pub mod ros;
 pub mod run;
 pub mod serve;
 mod study;

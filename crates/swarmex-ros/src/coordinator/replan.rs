@@ -1,0 +1,360 @@
+//! One replanning: the snapshot (the planning map within the boundary, the robots on their cells), the
+//! strategy's targets through `swarmex_lab::plan_once` (what `swarmex plan` calls), the blacklist, the
+//! commands, and the reason exploration ends when no robot has a target.
+
+use super::{Command, Coordinator, Goal};
+use crate::frames::Pose2;
+use crate::markers::Picture;
+use crate::params::Mode;
+use serde::Serialize;
+use swarmex_grid::{Grid, Knowledge};
+
+/// One planning: the snapshot as `swarmex plan` reads it, and the targets it gave.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlanRecord {
+    /// What was planned from.
+    pub snapshot: SnapshotRows,
+    /// The planned robots' namespaces, in the snapshot's order.
+    pub namespaces: Vec<String>,
+    /// Each one's target `[x, y]`, or none.
+    pub targets: Vec<Option<[usize; 2]>>,
+}
+
+/// A snapshot as `swarmex plan` reads it: the rows (`#` obstacle, `.` free, `?` unknown; row 0 at the
+/// map's origin) and each planned robot's `[x, y]`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SnapshotRows {
+    /// The map, a string a row.
+    pub rows: Vec<String>,
+    /// The robots' cells.
+    pub robots: Vec<[usize; 2]>,
+}
+
+/// How many times a robot whose target is blacklisted for it is planned again with its blacklist
+/// closed.
+const BLACKLIST_ROUNDS: usize = 3;
+
+impl Coordinator {
+    pub(super) fn replan(&mut self, now: f64, out: &mut Vec<Command>) {
+        let Some(planning) = self.planning_map().cloned() else {
+            return;
+        };
+        let mut known = planning.known;
+        if let Some(boundary) = &self.boundary {
+            for c in 0..known.len() {
+                let (x, y) = planning.placement.centre(known.xy(c).0, known.xy(c).1);
+                if !inside(boundary, x, y) {
+                    known[c] = Knowledge::Obstacle;
+                }
+            }
+        }
+        // The robots with a pose on the map, each on a cell of its own.
+        let mut planned: Vec<usize> = Vec::new();
+        let mut positions: Vec<usize> = Vec::new();
+        for r in 0..self.robots.len() {
+            let Some((pose, _)) = self.robots[r].pose else {
+                continue;
+            };
+            if self.robots[r].unresponsive() {
+                continue;
+            }
+            let ns = self.params.robots[r].clone();
+            let Some(cell) = planning.placement.cell_in(&known, pose.x, pose.y) else {
+                self.say_once(
+                    format!("off map {ns}"),
+                    format!(
+                        "{ns}: at ({:.2}, {:.2}), outside the map: planned without it",
+                        pose.x, pose.y
+                    ),
+                );
+                continue;
+            };
+            if let Some(k) = positions.iter().position(|&p| p == cell) {
+                let other = self.params.robots[planned[k]].clone();
+                self.say_once(
+                    format!("shared {ns} {other}"),
+                    format!(
+                        "{ns}: on the same planning cell as {other}: planned without it this time"
+                    ),
+                );
+                continue;
+            }
+            planned.push(r);
+            positions.push(cell);
+        }
+        if planned.is_empty() {
+            self.say_once(
+                "no robots".into(),
+                "no robot has a pose on the map yet: waiting".into(),
+            );
+            return;
+        }
+        for &p in &positions {
+            known[p] = Knowledge::Free;
+        }
+        let settings = match self
+            .config
+            .resolve(known.len(), Some(planning.placement.resolution))
+        {
+            Ok(s) => s,
+            Err(e) => {
+                self.say_once(format!("config {e}"), format!("cannot plan: {e}"));
+                return;
+            }
+        };
+        let mut targets = self.plan(&settings, &known, &planned, &positions);
+        // A robot sent into its own blacklist plans again with its blacklist closed to it.
+        let centre = |c: usize| planning.placement.centre(known.xy(c).0, known.xy(c).1);
+        for _ in 0..BLACKLIST_ROUNDS {
+            let shunned: Vec<usize> = (0..planned.len())
+                .filter(|&k| {
+                    targets[k].is_some_and(|t| {
+                        let (x, y) = centre(t);
+                        self.robots[planned[k]].shuns(x, y, now)
+                    })
+                })
+                .collect();
+            if shunned.is_empty() {
+                break;
+            }
+            let mut closed = known.clone();
+            for c in 0..closed.len() {
+                let (x, y) = centre(c);
+                if !positions.contains(&c)
+                    && shunned
+                        .iter()
+                        .any(|&k| self.robots[planned[k]].shuns(x, y, now))
+                {
+                    closed[c] = Knowledge::Obstacle;
+                }
+            }
+            let again = self.plan(&settings, &closed, &planned, &positions);
+            for &k in &shunned {
+                targets[k] = again[k];
+            }
+        }
+        for (k, target) in targets.iter_mut().enumerate() {
+            if target.is_some_and(|t| {
+                let (x, y) = centre(t);
+                self.robots[planned[k]].shuns(x, y, now)
+            }) {
+                *target = None;
+            }
+        }
+        let frontiers = frontier_cells(&known);
+        out.push(Command::Show(Picture {
+            cell: planning.placement.resolution,
+            frontiers: frontiers.iter().map(|&c| centre(c)).collect(),
+            targets: planned
+                .iter()
+                .zip(&targets)
+                .filter_map(|(&r, t)| Some((r, centre((*t)?))))
+                .collect(),
+            blacklist: self
+                .robots
+                .iter()
+                .flat_map(|r| r.blacklist.iter())
+                .filter(|b| now < b.until)
+                .map(|b| (b.x, b.y, b.radius))
+                .collect(),
+        }));
+        for (k, &r) in planned.iter().enumerate() {
+            let from = self.robots[r].pose.expect("planned robots have poses").0;
+            match targets[k] {
+                Some(t) => {
+                    let (x, y) = centre(t);
+                    let same = self.robots[r].goal.as_ref().is_some_and(|g| {
+                        (g.pose.x - x).hypot(g.pose.y - y) < planning.placement.resolution / 2.0
+                    });
+                    if same {
+                        continue;
+                    }
+                    let pose = Pose2 {
+                        x,
+                        y,
+                        yaw: (y - from.y).atan2(x - from.x),
+                    };
+                    self.robots[r].goal = Some(Goal {
+                        pose,
+                        home: false,
+                        progress_at: now,
+                        progress_from: Some(from),
+                    });
+                    out.push(match self.params.mode {
+                        Mode::Drive => Command::Navigate { robot: r, pose },
+                        Mode::Advise => Command::Advise { robot: r, pose },
+                    });
+                }
+                None => {
+                    if self.robots[r].goal.take().is_some() && self.params.mode == Mode::Drive {
+                        out.push(Command::Cancel { robot: r });
+                    }
+                }
+            }
+        }
+        if targets.iter().all(Option::is_none) {
+            let reason = self.end_reason(&frontiers, planned.len(), now);
+            self.say(format!("exploration ended: {reason}"));
+            out.push(Command::Status(format!("ended: {reason}")));
+            self.ended = Some(reason);
+            if self.params.return_to_init {
+                self.send_home(now, out);
+            }
+        }
+    }
+
+    /// The strategy's target for each planned robot, on one snapshot; recorded when asked.
+    fn plan(
+        &mut self,
+        settings: &swarmex_sim::RunConfig,
+        known: &Grid<Knowledge>,
+        planned: &[usize],
+        positions: &[usize],
+    ) -> Vec<Option<usize>> {
+        let plans = swarmex_lab::plan_once(settings, known, positions);
+        let targets: Vec<Option<usize>> = plans.iter().map(|p| p.target).collect();
+        if self.keep_records {
+            let xy = |c: usize| {
+                let (x, y) = known.xy(c);
+                [x, y]
+            };
+            self.records.push(PlanRecord {
+                snapshot: SnapshotRows {
+                    rows: rows(known),
+                    robots: positions.iter().map(|&c| xy(c)).collect(),
+                },
+                namespaces: planned
+                    .iter()
+                    .map(|&r| self.params.robots[r].clone())
+                    .collect(),
+                targets: targets.iter().map(|t| t.map(xy)).collect(),
+            });
+        }
+        targets
+    }
+
+    /// Why no robot has a target: nothing left, or what keeps the robots from what is left.
+    fn end_reason(&self, frontiers: &[usize], planned: usize, now: f64) -> String {
+        let unplanned = self.robots.len() - planned;
+        let without = if unplanned > 0 {
+            format!(" ({unplanned} robot(s) without a pose not planned)")
+        } else {
+            String::new()
+        };
+        if frontiers.is_empty() {
+            return format!("explored: no frontier left{without}");
+        }
+        let blacklisted = self
+            .robots
+            .iter()
+            .any(|r| r.blacklist.iter().any(|b| now < b.until));
+        let what = if blacklisted {
+            "blacklisted or beyond reach"
+        } else {
+            "beyond reach"
+        };
+        format!(
+            "{} frontier cells left, {what} (robot_radius = {} m{}){without}",
+            frontiers.len(),
+            self.params.reading.robot_radius,
+            if self.boundary.is_some() {
+                ", within the boundary"
+            } else {
+                ""
+            }
+        )
+    }
+
+    fn send_home(&mut self, now: f64, out: &mut Vec<Command>) {
+        for r in 0..self.robots.len() {
+            let Some(start) = self.robots[r].start else {
+                continue;
+            };
+            self.robots[r].goal = Some(Goal {
+                pose: start,
+                home: true,
+                progress_at: now,
+                progress_from: self.robots[r].pose.map(|p| p.0),
+            });
+            out.push(match self.params.mode {
+                Mode::Drive => Command::Navigate {
+                    robot: r,
+                    pose: start,
+                },
+                Mode::Advise => Command::Advise {
+                    robot: r,
+                    pose: start,
+                },
+            });
+        }
+    }
+}
+
+/// The map as a snapshot's rows.
+pub(super) fn rows(known: &Grid<Knowledge>) -> Vec<String> {
+    (0..known.height())
+        .map(|y| {
+            (0..known.width())
+                .map(|x| match known[y * known.width() + x] {
+                    Knowledge::Free => '.',
+                    Knowledge::Obstacle => '#',
+                    Knowledge::Unknown => '?',
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The unknown cells with a known free 4-neighbour.
+fn frontier_cells(known: &Grid<Knowledge>) -> Vec<usize> {
+    let (w, h) = (known.width(), known.height());
+    (0..known.len())
+        .filter(|&c| {
+            if known[c] != Knowledge::Unknown {
+                return false;
+            }
+            let (x, y) = (c % w, c / w);
+            (x > 0 && known[c - 1] == Knowledge::Free)
+                || (x + 1 < w && known[c + 1] == Knowledge::Free)
+                || (y > 0 && known[c - w] == Knowledge::Free)
+                || (y + 1 < h && known[c + w] == Knowledge::Free)
+        })
+        .collect()
+}
+
+/// Whether a point lies inside a polygon (even-odd rule).
+fn inside(polygon: &[(f64, f64)], x: f64, y: f64) -> bool {
+    let mut inside = false;
+    let mut j = polygon.len() - 1;
+    for i in 0..polygon.len() {
+        let ((xi, yi), (xj, yj)) = (polygon[i], polygon[j]);
+        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::inside;
+
+    #[test]
+    fn points_in_and_out_of_a_polygon() {
+        let square = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)];
+        assert!(inside(&square, 1.0, 1.0));
+        assert!(!inside(&square, 3.0, 1.0));
+        assert!(!inside(&square, -0.1, 1.0));
+        let l = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ];
+        assert!(inside(&l, 0.5, 1.5));
+        assert!(!inside(&l, 1.5, 1.5));
+    }
+}
