@@ -329,10 +329,14 @@ pub struct Reading {
 /// The map the strategies plan on, and where it lies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanningMap {
-    /// The cells, row 0 at the origin.
+    /// The cells, row 0 at the origin, obstacles grown by the robot's radius.
     pub known: Grid<Knowledge>,
+    /// The cells before the obstacles grew.
+    pub read: Grid<Knowledge>,
     /// Where they lie (resolution times `downsample`).
     pub placement: Placement,
+    /// The robot's radius in cells.
+    pub radius: f64,
 }
 
 impl PlanningMap {
@@ -356,8 +360,26 @@ impl PlanningMap {
             resolution: map.placement.resolution * k as f64,
             origin: map.placement.origin,
         };
-        inflate(&mut known, reading.robot_radius / placement.resolution);
-        PlanningMap { known, placement }
+        let read = known.clone();
+        let radius = reading.robot_radius / placement.resolution;
+        inflate(&mut known, radius);
+        PlanningMap {
+            known,
+            read,
+            placement,
+            radius,
+        }
+    }
+
+    /// Opens the cells around a robot at `cell` that are obstacles only for the robot's radius, in
+    /// `known` (a copy of this map's): a robot that stands closer to a wall than its radius can still
+    /// plan its way out.
+    pub fn clear_around(&self, known: &mut Grid<Knowledge>, cell: usize) {
+        for c in disc(&self.read, cell, self.radius) {
+            if self.read[c] != Knowledge::Obstacle {
+                known[c] = self.read[c];
+            }
+        }
     }
 
     /// The cell under a point of the map frame, if the map has one there.
@@ -372,28 +394,42 @@ impl PlanningMap {
     }
 }
 
-/// Makes every cell within `radius` cells (centre to centre) of a known obstacle an obstacle.
-fn inflate(known: &mut Grid<Knowledge>, radius: f64) {
-    // Below one cell (or NaN) nothing grows.
+/// The offsets of the cells other than the centre within `radius` cells of it (centre to centre).
+fn offsets(radius: f64) -> Vec<(isize, isize)> {
+    // Below one cell (or NaN) there are none.
     if radius.is_nan() || radius < 1.0 {
-        return;
+        return Vec::new();
     }
-    let r = radius.floor() as i64;
-    let offsets: Vec<(i64, i64)> = (-r..=r)
+    let r = radius.floor() as isize;
+    (-r..=r)
         .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
         .filter(|&(dx, dy)| ((dx * dx + dy * dy) as f64) <= radius * radius)
         .filter(|&d| d != (0, 0))
-        .collect();
-    let (w, h) = (known.width() as i64, known.height() as i64);
+        .collect()
+}
+
+/// The cells of `grid` within `radius` cells of `cell`, itself included.
+fn disc<T>(grid: &Grid<T>, cell: usize, radius: f64) -> impl Iterator<Item = usize> + '_ {
+    std::iter::once(cell).chain(
+        offsets(radius)
+            .into_iter()
+            .filter_map(move |(dx, dy)| grid.offset(cell, dx, dy)),
+    )
+}
+
+/// Makes every cell within `radius` cells (centre to centre) of a known obstacle an obstacle.
+fn inflate(known: &mut Grid<Knowledge>, radius: f64) {
+    let offsets = offsets(radius);
+    if offsets.is_empty() {
+        return;
+    }
     let obstacles: Vec<usize> = (0..known.len())
         .filter(|&c| known[c] == Knowledge::Obstacle)
         .collect();
     for c in obstacles {
-        let (x, y) = known.xy(c);
         for &(dx, dy) in &offsets {
-            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-            if nx >= 0 && ny >= 0 && nx < w && ny < h {
-                known[(ny * w + nx) as usize] = Knowledge::Obstacle;
+            if let Some(n) = known.offset(c, dx, dy) {
+                known[n] = Knowledge::Obstacle;
             }
         }
     }

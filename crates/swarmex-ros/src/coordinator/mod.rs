@@ -7,6 +7,8 @@
 
 mod replan;
 mod robots;
+#[cfg(test)]
+mod tests;
 
 pub use replan::{PlanRecord, SnapshotRows};
 pub use robots::{Blacklisted, Goal, Robot};

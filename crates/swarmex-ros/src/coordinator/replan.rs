@@ -39,7 +39,7 @@ impl Coordinator {
         let Some(planning) = self.planning_map().cloned() else {
             return;
         };
-        let mut known = planning.known;
+        let mut known = planning.known.clone();
         if let Some(boundary) = &self.boundary {
             for c in 0..known.len() {
                 let (x, y) = planning.placement.centre(known.xy(c).0, known.xy(c).1);
@@ -83,13 +83,18 @@ impl Coordinator {
             positions.push(cell);
         }
         if planned.is_empty() {
+            let unseen = self.robots.iter().filter(|r| r.pose.is_none()).count();
+            let mute = self.robots.iter().filter(|r| r.unresponsive()).count();
             self.say_once(
-                "no robots".into(),
-                "no robot has a pose on the map yet: waiting".into(),
+                format!("no robots {unseen} {mute}"),
+                format!(
+                    "no robot to plan ({unseen} without a pose, {mute} not answering): waiting"
+                ),
             );
             return;
         }
         for &p in &positions {
+            planning.clear_around(&mut known, p);
             known[p] = Knowledge::Free;
         }
         let settings = match self
@@ -193,7 +198,7 @@ impl Coordinator {
             }
         }
         if targets.iter().all(Option::is_none) {
-            let reason = self.end_reason(&frontiers, planned.len(), now);
+            let reason = self.end_reason(&known, &frontiers, &positions, now);
             self.say(format!("exploration ended: {reason}"));
             out.push(Command::Status(format!("ended: {reason}")));
             self.ended = Some(reason);
@@ -233,34 +238,52 @@ impl Coordinator {
         targets
     }
 
-    /// Why no robot has a target: nothing left, or what keeps the robots from what is left.
-    fn end_reason(&self, frontiers: &[usize], planned: usize, now: f64) -> String {
-        let unplanned = self.robots.len() - planned;
+    /// Why no robot has a target: nothing left, nothing left that the robots can reach, or what keeps
+    /// them from what is left.
+    fn end_reason(
+        &self,
+        known: &Grid<Knowledge>,
+        frontiers: &[usize],
+        positions: &[usize],
+        now: f64,
+    ) -> String {
+        let unplanned = self.robots.len() - positions.len();
         let without = if unplanned > 0 {
             format!(" ({unplanned} robot(s) without a pose not planned)")
         } else {
             String::new()
         };
+        let within = if self.boundary.is_some() {
+            " within the boundary"
+        } else {
+            ""
+        };
         if frontiers.is_empty() {
-            return format!("explored: no frontier left{without}");
+            return format!("explored: no frontier left{within}{without}");
+        }
+        let reached = reachable_free(known, positions);
+        let open = frontiers
+            .iter()
+            .filter(|&&c| neighbours4(known, c).any(|n| reached[n]))
+            .count();
+        let radius = self.params.reading.robot_radius;
+        if open == 0 {
+            return format!(
+                "explored: no frontier the robots can reach{within} ({} frontier cells beyond \
+                 reach with robot_radius = {radius} m){without}",
+                frontiers.len(),
+            );
         }
         let blacklisted = self
             .robots
             .iter()
             .any(|r| r.blacklist.iter().any(|b| now < b.until));
-        let what = if blacklisted {
-            "blacklisted or beyond reach"
-        } else {
-            "beyond reach"
-        };
         format!(
-            "{} frontier cells left, {what} (robot_radius = {} m{}){without}",
-            frontiers.len(),
-            self.params.reading.robot_radius,
-            if self.boundary.is_some() {
-                ", within the boundary"
+            "{open} reachable frontier cells left, {}{without}",
+            if blacklisted {
+                "all blacklisted for the robots that could reach them"
             } else {
-                ""
+                "but the strategy gave no robot a target"
             }
         )
     }
@@ -303,6 +326,28 @@ pub(super) fn rows(known: &Grid<Knowledge>) -> Vec<String> {
                 .collect()
         })
         .collect()
+}
+
+/// The 4-neighbours of a cell.
+fn neighbours4(known: &Grid<Knowledge>, c: usize) -> impl Iterator<Item = usize> + '_ {
+    [(1, 0), (-1, 0), (0, 1), (0, -1)]
+        .into_iter()
+        .filter_map(move |(dx, dy)| known.offset(c, dx, dy))
+}
+
+/// The known free cells a robot can reach from `starts` through known free cells (4-connected: the
+/// cells an 8-connected move without corner cutting reaches too).
+fn reachable_free(known: &Grid<Knowledge>, starts: &[usize]) -> Vec<bool> {
+    let mut reached = vec![false; known.len()];
+    let mut stack = starts.to_vec();
+    while let Some(c) = stack.pop() {
+        if reached[c] || known[c] != Knowledge::Free {
+            continue;
+        }
+        reached[c] = true;
+        stack.extend(neighbours4(known, c));
+    }
+    reached
 }
 
 /// The unknown cells with a known free 4-neighbour.
