@@ -107,45 +107,15 @@ impl Coordinator {
                 return;
             }
         };
-        let mut targets = self.plan(&settings, &known, &planned, &positions);
-        // A robot sent into its own blacklist plans again with its blacklist closed to it.
+        let targets = self.targets(
+            &settings,
+            &known,
+            &planning.placement,
+            &planned,
+            &positions,
+            now,
+        );
         let centre = |c: usize| planning.placement.centre(known.xy(c).0, known.xy(c).1);
-        for _ in 0..BLACKLIST_ROUNDS {
-            let shunned: Vec<usize> = (0..planned.len())
-                .filter(|&k| {
-                    targets[k].is_some_and(|t| {
-                        let (x, y) = centre(t);
-                        self.robots[planned[k]].shuns(x, y, now)
-                    })
-                })
-                .collect();
-            if shunned.is_empty() {
-                break;
-            }
-            let mut closed = known.clone();
-            for c in 0..closed.len() {
-                let (x, y) = centre(c);
-                if !positions.contains(&c)
-                    && shunned
-                        .iter()
-                        .any(|&k| self.robots[planned[k]].shuns(x, y, now))
-                {
-                    closed[c] = Knowledge::Obstacle;
-                }
-            }
-            let again = self.plan(&settings, &closed, &planned, &positions);
-            for &k in &shunned {
-                targets[k] = again[k];
-            }
-        }
-        for (k, target) in targets.iter_mut().enumerate() {
-            if target.is_some_and(|t| {
-                let (x, y) = centre(t);
-                self.robots[planned[k]].shuns(x, y, now)
-            }) {
-                *target = None;
-            }
-        }
         let frontiers = frontier_cells(&known);
         out.push(Command::Show(Picture {
             cell: planning.placement.resolution,
@@ -179,11 +149,17 @@ impl Coordinator {
                         y,
                         yaw: (y - from.y).atan2(x - from.x),
                     };
+                    // A goal that replaces one the robot still follows keeps its progress mark: a robot
+                    // that does not move times out however often its target changes.
+                    let (progress_at, progress_from) = match &self.robots[r].goal {
+                        Some(g) => (g.progress_at, g.progress_from),
+                        None => (now, Some(from)),
+                    };
                     self.robots[r].goal = Some(Goal {
                         pose,
                         home: false,
-                        progress_at: now,
-                        progress_from: Some(from),
+                        progress_at,
+                        progress_from,
                     });
                     out.push(match self.params.mode {
                         Mode::Drive => Command::Navigate { robot: r, pose },
@@ -206,6 +182,76 @@ impl Coordinator {
                 self.send_home(now, out);
             }
         }
+    }
+
+    /// Each planned robot's target, its blacklist kept: the team is planned on the snapshot; a robot
+    /// sent into its own blacklist is planned again with its blacklist's unknown cells closed (up to
+    /// [`BLACKLIST_ROUNDS`] times, on the snapshot with every such robot's blacklist closed); and robots
+    /// left without a target while one was turned away, whose plans the turned-away robot's claims may
+    /// have emptied, are planned again among themselves on the open snapshot.
+    fn targets(
+        &mut self,
+        settings: &swarmex_sim::RunConfig,
+        known: &Grid<Knowledge>,
+        placement: &crate::occupancy::Placement,
+        planned: &[usize],
+        positions: &[usize],
+        now: f64,
+    ) -> Vec<Option<usize>> {
+        let centre = |c: usize| placement.centre(known.xy(c).0, known.xy(c).1);
+        let shuns = |this: &Self, k: usize, t: Option<usize>| {
+            t.is_some_and(|t| {
+                let (x, y) = centre(t);
+                this.robots[planned[k]].shuns(x, y, now)
+            })
+        };
+        let mut targets = self.plan(settings, known, planned, positions);
+        let mut turned_away = vec![false; planned.len()];
+        for _ in 0..BLACKLIST_ROUNDS {
+            let shunned: Vec<usize> = (0..planned.len())
+                .filter(|&k| shuns(self, k, targets[k]))
+                .collect();
+            if shunned.is_empty() {
+                break;
+            }
+            // Its blacklist's unknown cells are closed, not its free ones: it may not be sent there,
+            // but it may pass.
+            let mut closed = known.clone();
+            for c in 0..closed.len() {
+                let (x, y) = centre(c);
+                if closed[c] == Knowledge::Unknown
+                    && shunned
+                        .iter()
+                        .any(|&k| self.robots[planned[k]].shuns(x, y, now))
+                {
+                    closed[c] = Knowledge::Obstacle;
+                }
+            }
+            let again = self.plan(settings, &closed, planned, positions);
+            for &k in &shunned {
+                turned_away[k] = true;
+                targets[k] = again[k];
+            }
+        }
+        for k in 0..planned.len() {
+            if shuns(self, k, targets[k]) {
+                targets[k] = None;
+            }
+        }
+        let idle: Vec<usize> = (0..planned.len())
+            .filter(|&k| targets[k].is_none() && !turned_away[k])
+            .collect();
+        if turned_away.contains(&true) && !idle.is_empty() {
+            let robots: Vec<usize> = idle.iter().map(|&k| planned[k]).collect();
+            let cells: Vec<usize> = idle.iter().map(|&k| positions[k]).collect();
+            let among = self.plan(settings, known, &robots, &cells);
+            for (i, &k) in idle.iter().enumerate() {
+                if !shuns(self, k, among[i]) {
+                    targets[k] = among[i];
+                }
+            }
+        }
+        targets
     }
 
     /// The strategy's target for each planned robot, on one snapshot; recorded when asked.

@@ -655,18 +655,19 @@ impl BadInput {
             height: 4,
             data: vec![0; 16],
         });
-        // A NaN pose, a loop, and a transform stamped in the past for a real robot.
+        // A NaN pose, a loop under the namespace `ghost` (a robot a coordinator may be told of that never
+        // publishes a pose), and a transform stamped in the past for a real robot.
         let nan = transform(
             "map",
-            "ghost/base_link",
+            "nan/base_link",
             Pose2 {
                 x: f64::NAN,
                 y: 0.0,
                 yaw: 0.0,
             },
         );
-        let a = transform("loop_a", "loop_b", Pose2::IDENTITY);
-        let b = transform("loop_b", "loop_a", Pose2::IDENTITY);
+        let a = transform("ghost/odom", "ghost/base_link", Pose2::IDENTITY);
+        let b = transform("ghost/base_link", "ghost/odom", Pose2::IDENTITY);
         let mut old = transform(
             &format!("{}/odom", setup.namespaces[0]),
             &format!("{}/base_link", setup.namespaces[0]),
