@@ -233,9 +233,9 @@ impl Coordinator {
                 targets[k] = again[k];
             }
         }
-        for k in 0..planned.len() {
-            if shuns(self, k, targets[k]) {
-                targets[k] = None;
+        for (k, target) in targets.iter_mut().enumerate() {
+            if shuns(self, k, *target) {
+                *target = None;
             }
         }
         let idle: Vec<usize> = (0..planned.len())
