@@ -152,16 +152,34 @@ pub fn upscale(truth: &Grid<Terrain>, k: usize) -> Grid<Terrain> {
 /// MovingAI's den520d (256 x 257, in `maps/real/`, compiled in).
 const DEN520D: &str = include_str!("../../../maps/real/den520d.map");
 
-/// Returns the large map of the planner and whole-run benchmarks: MovingAI's den520d upscaled 4 x,
-/// 1024 x 1028 cells.
-pub fn den520d_x4() -> Grid<Terrain> {
-    let map = swarmex_maps::parse(
-        DEN520D.as_bytes(),
+/// MovingAI's warehouse-10-20-10-2-1 (161 x 63, in `maps/real/`, compiled in).
+const WAREHOUSE: &str = include_str!("../../../maps/real/warehouse-10-20-10-2-1.map");
+
+/// A bundled MovingAI map's ground truth.
+fn bundled(text: &str) -> Grid<Terrain> {
+    swarmex_maps::parse(
+        text.as_bytes(),
         swarmex_maps::Format::MovingAi,
         &Default::default(),
     )
-    .expect("the bundled den520d is a valid map (checked by the tests)");
-    upscale(&map.truth(), 4)
+    .expect("the bundled maps are valid (checked by the tests)")
+    .truth()
+}
+
+/// Returns the large map of the planner and whole-run benchmarks: MovingAI's den520d upscaled 4 x,
+/// 1024 x 1028 cells.
+pub fn den520d_x4() -> Grid<Terrain> {
+    upscale(&bundled(DEN520D), 4)
+}
+
+/// MovingAI's den520d upscaled `k` x.
+pub fn den520d(k: usize) -> Grid<Terrain> {
+    upscale(&bundled(DEN520D), k)
+}
+
+/// MovingAI's warehouse-10-20-10-2-1 upscaled `k` x.
+pub fn warehouse(k: usize) -> Grid<Terrain> {
+    upscale(&bundled(WAREHOUSE), k)
 }
 
 /// The configuration of the planner benchmarks: `robots` Tang-Jarvis robots placed uniformly at random

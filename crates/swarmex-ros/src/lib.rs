@@ -10,9 +10,11 @@
 //! - [`node`]: the coordinator on DDS, the `swarmex ros` command.
 //! - [`team`]: a simulated team of Nav2 robots on DDS, for trying the coordinator without robots and
 //!   for the tests.
+//! - [`bench`]: the coordinator's latency from a map message to goals (`swarmex bench --ros`).
 //! - [`dds`]: what both share of DDS (participants, QoS, topics).
 #![forbid(unsafe_code)]
 
+pub mod bench;
 pub mod coordinator;
 pub mod dds;
 pub mod frames;

@@ -37,6 +37,9 @@ pub struct Args {
     /// the start (its first 50 steps are timed as well).
     #[arg(long, value_name = "N", default_value_t = 1000)]
     comm_steps: u64,
+    /// Only the ROS coordinator: from a map message to every robot's goal, on large maps.
+    #[arg(long)]
+    ros: bool,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -63,6 +66,10 @@ pub fn run(args: Args) -> Result<()> {
 
     if args.comm {
         return comm(args.quick, args.comm_steps, args.comm_whole);
+    }
+    if args.ros {
+        ros(args.quick);
+        return Ok(());
     }
 
     // 1. The DT alone.
@@ -156,6 +163,41 @@ pub fn run(args: Args) -> Result<()> {
 /// The communication benchmark: on the paper's maps, a step of the same team with own maps against a
 /// step of the shared map (all in one component; and at a short range, against the number of
 /// components), then 256 robots on den520d upscaled 4x with `comm_range = 20`.
+/// `swarmex ros` from a map message to goals: the message read into the planning map (map_server's
+/// thresholds, obstacles grown by a 0.1 m radius), then every robot planned, on maps of about 4,000
+/// cells a side at 0.05 m, their left half known.
+fn ros(quick: bool) {
+    let reps = if quick { 1 } else { 3 };
+    println!(
+        "## ROS coordinator: a map message to every robot's goal (Tang-Jarvis, robot_radius 0.1 m, the \
+         map's left half known)\n"
+    );
+    println!("| map | cells | downsample | robots | read the message | plan | message to goals |");
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    let maps = [
+        (
+            "warehouse-10-20-10-2-1 upscaled 25x, 0.05 m",
+            bench::warehouse(25),
+        ),
+        ("den520d upscaled 16x, 0.05 m", bench::den520d(16)),
+    ];
+    let config = swarmex_sim::Config::default();
+    for (name, truth) in &maps {
+        for (downsample, robots) in [(1, 3), (1, 16), (2, 3), (2, 16)] {
+            let t =
+                swarmex_ros::bench::map_to_goals(truth, 0.05, robots, downsample, &config, reps);
+            println!(
+                "| {name} | {}x{} | {downsample} | {robots} | {:.0} ms | {:.0} ms | {:.0} ms |",
+                truth.width(),
+                truth.height(),
+                t.read.as_secs_f64() * 1e3,
+                (t.total - t.read.min(t.total)).as_secs_f64() * 1e3,
+                t.total.as_secs_f64() * 1e3,
+            );
+        }
+    }
+}
+
 fn comm(quick: bool, large_steps: u64, whole: bool) -> Result<()> {
     use swarmex_sim::envs::PaperEnv;
     let trials = if quick { 3 } else { 20 };

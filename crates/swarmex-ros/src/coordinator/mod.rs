@@ -161,6 +161,17 @@ impl Coordinator {
         let source = self.map_topic(robot);
         match OccupancyMap::from_message(msg, self.params.max_cells) {
             Ok(map) => {
+                if self.maps[slot].is_none() {
+                    let age = ros2_client::builtin_interfaces::Time::now().to_nanos()
+                        - msg.header.stamp.to_nanos();
+                    self.say(format!(
+                        "first map on {source}: {} x {} cells at {} m, read {:.0} ms after its stamp",
+                        map.width,
+                        map.height,
+                        msg.info.resolution,
+                        age as f64 / 1e6
+                    ));
+                }
                 self.maps[slot] = Some(map);
                 self.planning = None;
             }
@@ -406,11 +417,13 @@ impl Coordinator {
         }
     }
 
-    /// The planning map of the maps received, made again only when they change.
-    fn planning_map(&mut self) -> Option<&PlanningMap> {
+    /// The planning map of the maps received, made again only when they change; taken out of the
+    /// coordinator while a replanning uses it.
+    fn take_planning_map(&mut self) -> Option<PlanningMap> {
         if self.planning.is_none() {
+            let merged;
             let map = match &self.params.maps {
-                MapSource::Merged(_) => self.maps[0].clone()?,
+                MapSource::Merged(_) => self.maps[0].as_ref()?,
                 MapSource::PerRobot(starts) => {
                     let have: Vec<(&OccupancyMap, Pose2)> = self
                         .maps
@@ -422,7 +435,10 @@ impl Coordinator {
                         return None;
                     }
                     match merge(&have, self.params.max_cells) {
-                        Ok(map) => map,
+                        Ok(map) => {
+                            merged = map;
+                            &merged
+                        }
                         Err(e) => {
                             self.say_once(format!("merge {e}"), format!("maps not merged: {e}"));
                             return None;
@@ -430,8 +446,8 @@ impl Coordinator {
                     }
                 }
             };
-            self.planning = Some(PlanningMap::read(&map, &self.params.reading));
+            self.planning = Some(PlanningMap::read(map, &self.params.reading));
         }
-        self.planning.as_ref()
+        self.planning.take()
     }
 }

@@ -5,6 +5,7 @@
 use super::{Command, Coordinator, Goal};
 use crate::frames::Pose2;
 use crate::markers::Picture;
+use crate::occupancy::PlanningMap;
 use crate::params::Mode;
 use serde::Serialize;
 use swarmex_grid::{Grid, Knowledge};
@@ -36,9 +37,14 @@ const BLACKLIST_ROUNDS: usize = 3;
 
 impl Coordinator {
     pub(super) fn replan(&mut self, now: f64, out: &mut Vec<Command>) {
-        let Some(planning) = self.planning_map().cloned() else {
+        let Some(planning) = self.take_planning_map() else {
             return;
         };
+        self.replan_on(&planning, now, out);
+        self.planning = Some(planning);
+    }
+
+    fn replan_on(&mut self, planning: &PlanningMap, now: f64, out: &mut Vec<Command>) {
         let mut known = planning.known.clone();
         if let Some(boundary) = &self.boundary {
             for c in 0..known.len() {
