@@ -258,3 +258,78 @@ impl TeamWorld {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A world of ASCII rows (`#` obstacle), row 0 first, robots at `starts`, a sensor of `range`.
+    fn world(
+        rows: &[&str],
+        starts: &[(usize, usize)],
+        refused: &[(usize, usize)],
+        range: f64,
+    ) -> TeamWorld {
+        let (w, h) = (rows[0].len(), rows.len());
+        let mut truth = Grid::new(w, h, Terrain::Free);
+        for (y, row) in rows.iter().enumerate() {
+            for (x, c) in row.chars().enumerate() {
+                if c == '#' {
+                    truth[y * w + x] = Terrain::Obstacle;
+                }
+            }
+        }
+        let mut no = Grid::new(w, h, false);
+        for &(x, y) in refused {
+            no[y * w + x] = true;
+        }
+        let starts: Vec<usize> = starts.iter().map(|&(x, y)| y * w + x).collect();
+        TeamWorld::new(truth, &starts, Sensor::new(range, true), no)
+    }
+
+    const CORRIDOR: [&str; 3] = ["#########", "#.......#", "#########"];
+
+    #[test]
+    fn a_robot_walks_its_path_sensing_and_succeeds_at_its_goal() {
+        let mut w = world(&CORRIDOR, &[(1, 1)], &[], 1.5);
+        assert_eq!(w.known[9 + 3], Knowledge::Unknown);
+        w.set_goal(0, 9 + 7).unwrap();
+        let mut steps = 0;
+        let outcome = loop {
+            steps += 1;
+            if let Some(o) = w.advance(0) {
+                break o;
+            }
+        };
+        assert_eq!(
+            (outcome, steps, w.robots[0].cell),
+            (Outcome::Succeeded, 6, 9 + 7)
+        );
+        assert_eq!(w.robots[0].moves, 6);
+        assert_eq!(w.coverage(), (7, 7));
+        assert!(w.take_changed().is_some());
+    }
+
+    #[test]
+    fn a_goal_only_through_refused_cells_is_aborted() {
+        // The walls known (a long sensor): no way round the refused cell.
+        let mut w = world(&CORRIDOR, &[(1, 1)], &[(4, 1)], 10.0);
+        assert!(w.set_goal(0, 9 + 7).is_none());
+        // Given anyway (a goal accepted before the door was found), the robot gives up at the door.
+        w.refused[9 + 4] = false;
+        w.set_goal(0, 9 + 7).unwrap();
+        w.refused[9 + 4] = true;
+        let outcome = (0..20).find_map(|_| w.advance(0));
+        assert_eq!(outcome, Some(Outcome::Aborted));
+        assert!(w.robots[0].cell < 9 + 4);
+    }
+
+    #[test]
+    fn a_goal_on_an_obstacle_is_reached_beside_it() {
+        let mut w = world(&["#####", "#...#", "#####"], &[(1, 1)], &[], 10.0);
+        w.set_goal(0, 4 + 5).unwrap();
+        let outcome = (0..10).find_map(|_| w.advance(0));
+        assert_eq!(outcome, Some(Outcome::Succeeded));
+        assert_eq!(w.robots[0].cell, 3 + 5);
+    }
+}
