@@ -132,23 +132,29 @@ pub mod qos {
     }
 }
 
+/// A creation error, as RustDDS or ros2-client gave it.
+fn failed(what: String, why: impl std::fmt::Debug) -> DdsError {
+    DdsError::Create {
+        what,
+        why: format!("{why:?}"),
+    }
+}
+
+/// The topic of `T` on `path`.
+fn topic<T: Typed>(node: &Node, path: &str, qos: &QosProfile) -> Result<rustdds::Topic, DdsError> {
+    node.create_topic(&name(path)?, T::type_name(), qos)
+        .map_err(|e| failed(format!("topic {path}"), e))
+}
+
 /// A publisher of `T` on `path`.
 pub fn publisher<T: Typed + serde::Serialize>(
     node: &mut Node,
     path: &str,
     qos: QosProfile,
 ) -> Result<ros2_client::Publisher<T>, DdsError> {
-    let topic = node
-        .create_topic(&name(path)?, T::type_name(), &qos)
-        .map_err(|e| DdsError::Create {
-            what: format!("topic {path}"),
-            why: format!("{e:?}"),
-        })?;
+    let topic = topic::<T>(node, path, &qos)?;
     node.create_publisher(&topic, None)
-        .map_err(|e| DdsError::Create {
-            what: format!("a publisher on {path}"),
-            why: format!("{e:?}"),
-        })
+        .map_err(|e| failed(format!("a publisher on {path}"), e))
 }
 
 /// A subscription to `T` on `path`.
@@ -157,17 +163,9 @@ pub fn subscription<T: Typed + for<'de> serde::Deserialize<'de>>(
     path: &str,
     qos: QosProfile,
 ) -> Result<ros2_client::Subscription<T>, DdsError> {
-    let topic = node
-        .create_topic(&name(path)?, T::type_name(), &qos)
-        .map_err(|e| DdsError::Create {
-            what: format!("topic {path}"),
-            why: format!("{e:?}"),
-        })?;
+    let topic = topic::<T>(node, path, &qos)?;
     node.create_subscription(&topic, None)
-        .map_err(|e| DdsError::Create {
-            what: format!("a subscription to {path}"),
-            why: format!("{e:?}"),
-        })
+        .map_err(|e| failed(format!("a subscription to {path}"), e))
 }
 
 /// Takes every message waiting on `sub`; a message that cannot be decoded is counted in `bad`, not
