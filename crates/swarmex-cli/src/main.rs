@@ -43,6 +43,14 @@ enum Command {
     Ros(commands::ros::Args),
     /// Play a team of Nav2 robots on a map over DDS, for trying `swarmex ros` without robots.
     RosTeam(commands::ros::TeamArgs),
+    /// Write a run as a rosbag2 MCAP recording, or shrink a bag to the topics a replay needs.
+    Bag(commands::bag::Args),
+    /// Replay a recorded run (rosbag2 MCAP or .db3): what each strategy would choose, moment by moment.
+    Replay(commands::recorded::ReplayArgs),
+    /// Why exploration stops on a recorded map: every frontier region and why it is not a target.
+    Diagnose(commands::recorded::DiagnoseArgs),
+    /// Score a recorded run against a ground-truth map: coverage over time, map quality, paths.
+    Score(commands::recorded::ScoreArgs),
 }
 
 /// Sets the two signals a file write can raise. A closed pipe ends the process quietly, as it does any
@@ -79,6 +87,10 @@ fn main() -> ExitCode {
         Command::Serve(args) => commands::serve::run(args),
         Command::Ros(args) => commands::ros::run(args),
         Command::RosTeam(args) => commands::ros::run_team(args),
+        Command::Bag(args) => commands::bag::run(args),
+        Command::Replay(args) => commands::recorded::replay(args),
+        Command::Diagnose(args) => commands::recorded::diagnose(args),
+        Command::Score(args) => commands::recorded::score(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

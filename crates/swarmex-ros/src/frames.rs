@@ -192,6 +192,11 @@ impl FrameTree {
         Ok(())
     }
 
+    /// Every frame that has a parent.
+    pub fn frames(&self) -> impl Iterator<Item = &str> {
+        self.edges.keys().map(String::as_str)
+    }
+
     /// The pose of `frame` in `target`, walking from `frame` up its parents until `target`.
     pub fn pose_in(&self, frame: &str, target: &str) -> Result<Pose2, FrameError> {
         let mut pose = Pose2::IDENTITY;

@@ -412,3 +412,90 @@ pub struct NavigateFeedback {
     pub distance_remaining: f32,
 }
 impl Message for NavigateFeedback {}
+
+/// A row-major 6 x 6 covariance (`float64[36]`: a fixed array, no length on the wire).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Covariance(pub [f64; 36]);
+
+impl Default for Covariance {
+    fn default() -> Self {
+        Covariance([0.0; 36])
+    }
+}
+
+impl Serialize for Covariance {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        let mut t = s.serialize_tuple(36)?;
+        for v in &self.0 {
+            t.serialize_element(v)?;
+        }
+        t.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Covariance {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Values;
+        impl<'de> serde::de::Visitor<'de> for Values {
+            type Value = Covariance;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("36 numbers")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Covariance, A::Error> {
+                let mut out = [0.0; 36];
+                for (i, v) in out.iter_mut().enumerate() {
+                    *v = seq
+                        .next_element()?
+                        .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                Ok(Covariance(out))
+            }
+        }
+        d.deserialize_tuple(36, Values)
+    }
+}
+
+/// `geometry_msgs/PoseWithCovariance`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PoseWithCovariance {
+    /// The pose.
+    pub pose: Pose,
+    /// Its covariance.
+    pub covariance: Covariance,
+}
+
+/// `geometry_msgs/Twist` (two `Vector3`s).
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct Twist {
+    /// Metres a second.
+    pub linear: Point,
+    /// Radians a second.
+    pub angular: Point,
+}
+
+/// `geometry_msgs/TwistWithCovariance`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TwistWithCovariance {
+    /// The twist.
+    pub twist: Twist,
+    /// Its covariance.
+    pub covariance: Covariance,
+}
+
+/// `nav_msgs/Odometry`: the pose of `child_frame_id` in `header.frame_id`, and its twist.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Odometry {
+    /// Frame and time.
+    pub header: Header,
+    /// The robot's frame.
+    pub child_frame_id: String,
+    /// Its pose.
+    pub pose: PoseWithCovariance,
+    /// Its velocity.
+    pub twist: TwistWithCovariance,
+}
+typed!(Odometry, "nav_msgs", "Odometry");

@@ -227,94 +227,104 @@ impl Figures<'_> {
     /// Figures 4-9, per robot, with the target the Tang-Jarvis planner picks at this moment (whatever
     /// strategy ran).
     fn planner(&self, moment: &Moment) -> Result<Vec<String>> {
-        let (known, positions, px) = (&moment.known, &moment.positions, self.px);
-        let config = self.sim.config();
-        let width = known.width();
-        let paper = Config {
-            strategy: StrategyKind::TANG_JARVIS,
-            ..config.clone()
-        };
-        let would = if config.strategy == StrategyKind::TANG_JARVIS {
-            "target"
-        } else {
-            "Tang-Jarvis would head for"
-        };
-        let plans = swarmex_lab::plan_once(&paper, known, positions);
-        let view = TeamView {
-            known,
-            positions,
-            ids: &TeamView::identity(positions.len()),
-            corners: config.motion.corners(),
-            robots_share_cells: config.motion.robots_share_cells,
-            window: swarmex_sim::window::Window::whole(known.width(), known.height()),
-            own_sensing: None,
-        };
         let mut written = Vec::new();
-        for (i, plan) in plans.iter().enumerate() {
-            let x = robot_label(i);
-            let e = explain(&view, i);
-            let gap_title = match plan.target {
-                Some(t) => format!(
-                    "O - S for robot {x}: {would} ({}, {})",
-                    t % width,
-                    t / width
-                ),
-                None => format!("O - S for robot {x}: no candidate, it stays"),
-            };
-            let pictures = [
-                (
-                    format!("self-{x}.png"),
-                    figures::distance_map(
-                        &e.self_map,
-                        known,
-                        positions,
-                        px,
-                        &format!(
-                            "Self-Map S of robot {x}: distance from {x}, other robots blocked"
-                        ),
-                        "S",
-                    ),
-                ),
-                (
-                    format!("others-{x}.png"),
-                    figures::distance_map(
-                        &e.others_map,
-                        known,
-                        positions,
-                        px,
-                        &format!(
-                            "Others-Map O of robot {x}: distance from the nearest other robot"
-                        ),
-                        "O",
-                    ),
-                ),
-                (
-                    format!("candidates-{x}.png"),
-                    figures::candidates(
-                        known,
-                        positions,
-                        &e.candidates,
-                        px,
-                        &format!("Candidates of robot {x}: {} cells", e.candidates.len()),
-                    ),
-                ),
-                (
-                    format!("gap-{x}.png"),
-                    figures::gaps(
-                        known,
-                        positions,
-                        i,
-                        |c| e.gap(c),
-                        plan.target,
-                        px,
-                        &gap_title,
-                    ),
-                ),
-            ];
-            for (name, img) in pictures {
-                written.push(self.save(&name, &img)?);
-            }
+        for (name, img) in
+            planner_figures(&moment.known, &moment.positions, self.sim.config(), self.px)
+        {
+            written.push(self.save(&name, &img)?);
         }
         Ok(written)
     }
+}
+
+/// Figures 4-9 of a moment (the known map and the robots' cells), per robot: the Tang-Jarvis
+/// Self-Map, Others-Map, candidates and gaps, with the target Tang-Jarvis picks (whatever strategy
+/// `config` names).
+pub fn planner_figures(
+    known: &Grid<Knowledge>,
+    positions: &[usize],
+    config: &swarmex_sim::RunConfig,
+    px: u32,
+) -> Vec<(String, swarmex_render::image::RgbImage)> {
+    let width = known.width();
+    let paper = Config {
+        strategy: StrategyKind::TANG_JARVIS,
+        ..config.clone()
+    };
+    let would = if config.strategy == StrategyKind::TANG_JARVIS {
+        "target"
+    } else {
+        "Tang-Jarvis would head for"
+    };
+    let plans = swarmex_lab::plan_once(&paper, known, positions);
+    let view = TeamView {
+        known,
+        positions,
+        ids: &TeamView::identity(positions.len()),
+        corners: config.motion.corners(),
+        robots_share_cells: config.motion.robots_share_cells,
+        window: swarmex_sim::window::Window::whole(known.width(), known.height()),
+        own_sensing: None,
+    };
+    let mut written = Vec::new();
+    for (i, plan) in plans.iter().enumerate() {
+        let x = robot_label(i);
+        let e = explain(&view, i);
+        let gap_title = match plan.target {
+            Some(t) => format!(
+                "O - S for robot {x}: {would} ({}, {})",
+                t % width,
+                t / width
+            ),
+            None => format!("O - S for robot {x}: no candidate, it stays"),
+        };
+        let pictures = [
+            (
+                format!("self-{x}.png"),
+                figures::distance_map(
+                    &e.self_map,
+                    known,
+                    positions,
+                    px,
+                    &format!("Self-Map S of robot {x}: distance from {x}, other robots blocked"),
+                    "S",
+                ),
+            ),
+            (
+                format!("others-{x}.png"),
+                figures::distance_map(
+                    &e.others_map,
+                    known,
+                    positions,
+                    px,
+                    &format!("Others-Map O of robot {x}: distance from the nearest other robot"),
+                    "O",
+                ),
+            ),
+            (
+                format!("candidates-{x}.png"),
+                figures::candidates(
+                    known,
+                    positions,
+                    &e.candidates,
+                    px,
+                    &format!("Candidates of robot {x}: {} cells", e.candidates.len()),
+                ),
+            ),
+            (
+                format!("gap-{x}.png"),
+                figures::gaps(
+                    known,
+                    positions,
+                    i,
+                    |c| e.gap(c),
+                    plan.target,
+                    px,
+                    &gap_title,
+                ),
+            ),
+        ];
+        written.extend(pictures);
+    }
+    written
 }

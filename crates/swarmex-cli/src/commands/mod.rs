@@ -1,5 +1,6 @@
 //! One module per subcommand; `study` holds what the experiment commands share.
 
+pub mod bag;
 pub mod bench;
 pub mod compare;
 pub mod figures;
@@ -7,6 +8,7 @@ pub mod generate;
 pub mod maps;
 pub mod merge;
 pub mod plan;
+pub mod recorded;
 pub mod reproduce;
 pub mod ros;
 pub mod run;
