@@ -4,7 +4,7 @@
 
 use crate::BagError;
 use mcap::records::Record;
-use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader};
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use std::collections::{BTreeMap, HashMap};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -150,7 +150,13 @@ fn read_mcap(
         why,
     };
     let mut file = std::fs::File::open(path).map_err(|e| BagError::io(path, e))?;
-    let mut reader = LinearReader::new();
+    // A corrupt length must not make the reader allocate without bound: no record is longer than the
+    // file, or than 64 times the file once decompressed (maps compress well), within 256 MiB to 4 GiB.
+    let size = file.metadata().map_err(|e| BagError::io(path, e))?.len();
+    let limit = size.saturating_mul(64).clamp(256 << 20, 4 << 30);
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default().with_record_length_limit(limit as usize),
+    );
     let mut schemas: HashMap<u16, String> = HashMap::new();
     let mut channels: HashMap<u16, (String, String, String)> = HashMap::new();
     while let Some(event) = reader.next_event() {

@@ -361,7 +361,9 @@ impl PlanningMap {
             origin: map.placement.origin,
         };
         let read = known.clone();
-        let radius = reading.robot_radius / placement.resolution;
+        // Resolutions arrive as f32 (0.05 is 0.0500000007): a radius of a whole number of cells must
+        // not fall just short of it.
+        let radius = reading.robot_radius / placement.resolution * (1.0 + 1e-6);
         inflate(&mut known, radius);
         PlanningMap {
             known,
