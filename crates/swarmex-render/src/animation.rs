@@ -82,6 +82,8 @@ pub struct Animation {
     last: Option<Moment>,
     /// The last step observed, when it showed nothing new since `last`.
     unchanged_until: Option<u64>,
+    /// The map's size in cells.
+    grid: (usize, usize),
 }
 
 /// What one frame shows.
@@ -132,7 +134,13 @@ impl Animation {
             trails: Vec::new(),
             last: None,
             unchanged_until: None,
+            grid: (grid_width, grid_height),
         }
+    }
+
+    /// The map's size in cells (what every moment observed must have).
+    pub fn grid_size(&self) -> (usize, usize) {
+        self.grid
     }
 
     /// Returns the size of each frame in pixels.

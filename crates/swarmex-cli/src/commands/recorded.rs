@@ -10,6 +10,7 @@ use swarmex_bag::score::{Scorer, Truth};
 use swarmex_bag::{follow, Bag, BagError, Event, Reading, Recording};
 use swarmex_grid::{Grid, Knowledge, Terrain};
 use swarmex_lab::prepare::MomentPlanner;
+use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_ros::frames::Pose2;
 use swarmex_ros::occupancy::{Placement, PlanningMap, Reading as MapReading, Thresholds};
 use swarmex_sim::Plan;
@@ -133,6 +134,10 @@ pub struct ReplayArgs {
     /// candidates and gaps of each robot) and its snapshot for `swarmex plan`.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Also draw the recorded map and poses with the first strategy's targets as an animated GIF, a
+    /// frame a moment.
+    #[arg(long, value_name = "FILE.gif")]
+    gif: Option<PathBuf>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -212,6 +217,8 @@ pub fn replay(args: ReplayArgs) -> Result<()> {
     let mut waiting: Option<BagError> = None;
     let mut explained: Option<(Grid<Knowledge>, Vec<usize>, Vec<Plan>)> = None;
     let mut plans = Vec::new();
+    let mut animation: Option<Animation> = None;
+    let mut frames = 0u64;
     follow(&bag, &mut rec, None, |rec, event| {
         let t = rec.seconds();
         let due = match args.every {
@@ -276,6 +283,18 @@ pub fn replay(args: ReplayArgs) -> Result<()> {
             if k == 0 && args.at.is_some() {
                 explained = Some((known.clone(), cells.clone(), plans.clone()));
             }
+            if k == 0 && args.gif.is_some() {
+                let a = animation.get_or_insert_with(|| {
+                    Animation::new(known.width(), known.height(), AnimationOptions::default())
+                });
+                if a.grid_size() == (known.width(), known.height()) {
+                    let aims: Vec<Option<usize>> = plans.iter().map(|p| p.target).collect();
+                    let share = known.cells().iter().filter(|c| !c.is_unknown()).count() as f64
+                        / known.len() as f64;
+                    a.observe(frames, &known, &cells, &aims, share, &Default::default());
+                    frames += 1;
+                }
+            }
         }
         let robots = poses
             .iter()
@@ -306,6 +325,9 @@ pub fn replay(args: ReplayArgs) -> Result<()> {
         );
     } else {
         print_moments(&moments);
+    }
+    if let (Some(path), Some(a)) = (&args.gif, animation) {
+        eprintln!("{}", super::run::write_gif(path, a)?);
     }
     if let (Some(dir), Some((known, cells, plans))) = (&args.out, explained) {
         explain_moment(dir, &known, &cells, &plans, &configs[0])?;

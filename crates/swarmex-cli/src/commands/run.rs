@@ -253,7 +253,7 @@ fn draw_trajectories(
 }
 
 /// Encodes and writes the GIF; returns the line that describes it.
-fn write_gif(path: &Path, animation: Animation) -> Result<String> {
+pub fn write_gif(path: &Path, animation: Animation) -> Result<String> {
     let (gw, gh) = animation.size();
     let gif = animation.finish().context("cannot encode the GIF")?;
     write_atomic(path, &gif.bytes)?;
