@@ -7,6 +7,7 @@
 //! node uses (`swarmex_ros::msgs`).
 #![forbid(unsafe_code)]
 
+pub mod bench;
 pub mod cdr;
 pub mod defs;
 pub mod diagnose;

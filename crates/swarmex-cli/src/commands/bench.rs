@@ -40,6 +40,10 @@ pub struct Args {
     /// Only the ROS coordinator: from a map message to every robot's goal, on large maps.
     #[arg(long)]
     ros: bool,
+    /// Only replaying: write a recording of this many minutes of a 4096 x 4112 map (a map every 5 s,
+    /// TF at 10 Hz) and time `swarmex replay` on it.
+    #[arg(long, value_name = "MINUTES")]
+    replay: Option<u64>,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -70,6 +74,9 @@ pub fn run(args: Args) -> Result<()> {
     if args.ros {
         ros(args.quick);
         return Ok(());
+    }
+    if let Some(minutes) = args.replay {
+        return replay(minutes);
     }
 
     // 1. The DT alone.
@@ -196,6 +203,56 @@ fn ros(quick: bool) {
             );
         }
     }
+}
+
+/// `swarmex replay` on a long recording of a large map: writing it, then replaying it whole.
+fn replay(minutes: u64) -> Result<()> {
+    if minutes == 0 {
+        return Err(bad("--replay 0: expected minutes, 1 or more"));
+    }
+    let truth = bench::den520d(16);
+    let dir = std::env::temp_dir().join(format!("swarmex-bench-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let bag = dir.join("long.mcap");
+    println!(
+        "## Replaying {minutes} minutes of den520d upscaled 16x ({}x{}, 0.05 m): a map every 5 s, TF at 10 Hz, 3 robots\n",
+        truth.width(),
+        truth.height()
+    );
+    let t = std::time::Instant::now();
+    let written = swarmex_bag::bench::write_long_recording(&bag, &truth, 0.05, minutes * 60, 5)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let write = t.elapsed();
+    let t = std::time::Instant::now();
+    let out = std::process::Command::new(std::env::current_exe()?)
+        .args(["replay", &bag.display().to_string(), "--json"])
+        .stdout(std::process::Stdio::null())
+        .output()?;
+    let replay = t.elapsed();
+    let _ = std::fs::remove_dir_all(&dir);
+    if !out.status.success() {
+        return Err(anyhow::anyhow!(
+            "replay failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    println!("| | maps | TF messages | bag | time | per map message |");
+    println!("|---|---:|---:|---:|---:|---:|");
+    let per = |d: Duration| d.as_secs_f64() * 1e3 / written.maps as f64;
+    println!(
+        "| write | {} | {} | {:.1} MB | {:.1} s | {:.0} ms |",
+        written.maps,
+        written.tf,
+        written.bytes as f64 / 1e6,
+        write.as_secs_f64(),
+        per(write)
+    );
+    println!(
+        "| replay (Tang-Jarvis, every map message) | | | | {:.1} s | {:.0} ms |",
+        replay.as_secs_f64(),
+        per(replay)
+    );
+    Ok(())
 }
 
 fn comm(quick: bool, large_steps: u64, whole: bool) -> Result<()> {
