@@ -1,6 +1,6 @@
 //! A long recording to time replaying with (`swarmex bench --replay`): a large map published whole
 //! every `map_every` seconds as slam_toolbox does (its default `map_update_interval` is 5 s), its known
-//! part growing from the left edge to the whole map over the recording, and three robots' TF at 10 Hz,
+//! part growing from the left tenth to the whole map over the recording, and three robots' TF at 10 Hz,
 //! each robot on a free cell of the known part.
 
 use crate::{BagError, BagWriter};
@@ -45,7 +45,8 @@ pub fn write_long_recording(
         let t_ns = tenth * 100_000_000;
         let stamp = crate::record::Stamp::from_nanos(t_ns as i64);
         if tenth % (map_every * 10) == 0 {
-            let share = ((tenth / 10) as f64 + map_every as f64) / seconds as f64;
+            // From a tenth of the map known to all of it.
+            let share = 0.1 + 0.9 * ((tenth / 10) as f64 + map_every as f64) / seconds as f64;
             let cols = ((w as f64 * share.min(1.0)) as usize).max(2);
             let data = (0..truth.len())
                 .map(|c| match (c % w < cols, truth[c]) {
@@ -55,7 +56,9 @@ pub fn write_long_recording(
                 })
                 .collect();
             let cands = free_in(cols);
-            robots = (0..3).map(|i| cands[(i * cands.len()) / 3]).collect();
+            if !cands.is_empty() {
+                robots = (0..3).map(|i| cands[(i * cands.len()) / 3]).collect();
+            }
             out.write(
                 "/map",
                 t_ns,
