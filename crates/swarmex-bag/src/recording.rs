@@ -73,6 +73,8 @@ pub struct Recording {
     pub start_ns: Option<u64>,
     /// Map messages and updates applied.
     pub maps: u64,
+    /// The rectangle the latest update changed (x, y, width, height), or none after a whole map.
+    pub changed: Option<(usize, usize, usize, usize)>,
     /// Messages that could not be used (transforms refused, updates outside the map), in words.
     pub notes: Vec<String>,
 }
@@ -95,6 +97,7 @@ impl Recording {
             now_ns: 0,
             start_ns: None,
             maps: 0,
+            changed: None,
             notes: Vec::new(),
         }
     }
@@ -142,12 +145,21 @@ impl Recording {
                     .map_err(|e| bad(e.to_string()))?;
                 self.map = Some(map);
                 self.maps += 1;
+                self.changed = None;
             }
             Event::Update => {
                 let update: OccupancyGridUpdate = cdr::decode(msg.data).map_err(bad)?;
                 match self.map.as_mut() {
                     Some(map) => match map.apply(&update) {
-                        Ok(()) => self.maps += 1,
+                        Ok(()) => {
+                            self.maps += 1;
+                            self.changed = Some((
+                                update.x as usize,
+                                update.y as usize,
+                                update.width as usize,
+                                update.height as usize,
+                            ));
+                        }
                         Err(e) => self.notes.push(format!("{}: {e}", msg.topic)),
                     },
                     None => self

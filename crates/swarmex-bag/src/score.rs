@@ -148,9 +148,14 @@ impl Scorer {
         o
     }
 
-    /// Counts the map as it is at `t` seconds: the cells changed since the last count (all of them
-    /// when the map's geometry changed).
-    pub fn note_map(&mut self, map: &OccupancyMap, t: f64) {
+    /// Counts the map as it is at `t` seconds: the cells of `changed` (x, y, width, height: what an
+    /// update replaced), or every cell after a whole map or when the map's geometry changed.
+    pub fn note_map(
+        &mut self,
+        map: &OccupancyMap,
+        changed: Option<(usize, usize, usize, usize)>,
+        t: f64,
+    ) {
         let same = self.overlay.as_ref().is_some_and(|o| {
             o.width == map.width && o.height == map.height && o.placement == map.placement
         });
@@ -160,7 +165,15 @@ impl Scorer {
             self.known_free = 0;
         }
         let o = self.overlay.as_ref().expect("made above");
-        for (c, (&now, before)) in map.data.iter().zip(self.last.iter_mut()).enumerate() {
+        let rows: Box<dyn Iterator<Item = std::ops::Range<usize>>> = match changed.filter(|_| same)
+        {
+            Some((x, y, w, h)) => {
+                Box::new((y..y + h).map(move |row| row * map.width + x..row * map.width + x + w))
+            }
+            None => Box::new(std::iter::once(0..map.data.len())),
+        };
+        for c in rows.flatten() {
+            let (now, before) = (map.data[c], &mut self.last[c]);
             if now == *before {
                 continue;
             }

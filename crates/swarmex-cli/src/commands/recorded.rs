@@ -159,7 +159,8 @@ struct Moment {
 struct RobotAt {
     robot: String,
     pose: [f64; 2],
-    cell: [usize; 2],
+    /// Its cell, or none when it is off the map or on another robot's cell.
+    cell: Option<[usize; 2]>,
 }
 
 /// The planning map with row 0 at the top (as map files and `swarmex plan` have it) and the robots'
@@ -302,10 +303,7 @@ pub fn replay(args: ReplayArgs) -> Result<()> {
             .map(|(i, (ns, p))| RobotAt {
                 robot: ns.clone(),
                 pose: [p.x, p.y],
-                cell: kept
-                    .iter()
-                    .position(|&k| k == i)
-                    .map_or([usize::MAX, usize::MAX], |j| xy(cells[j])),
+                cell: kept.iter().position(|&k| k == i).map(|j| xy(cells[j])),
             })
             .collect();
         moments.push(Moment { t, robots, targets });
@@ -346,11 +344,7 @@ fn print_moments(moments: &[Moment]) {
         |c: Option<[usize; 2]>| c.map_or("stays".to_string(), |[x, y]| format!("({x}, {y})"));
     for m in moments {
         for (i, r) in m.robots.iter().enumerate() {
-            let at = if r.cell[0] == usize::MAX {
-                "off the map".to_string()
-            } else {
-                cell(Some(r.cell))
-            };
+            let at = r.cell.map_or("not planned".to_string(), |c| cell(Some(c)));
             print!("{:>9.3}  {:<12} {:>12}", m.t, r.robot, at);
             for (_, t) in &m.targets {
                 print!("  {:>16}", cell(t[i]));
@@ -633,7 +627,7 @@ pub fn score(args: ScoreArgs) -> Result<()> {
                         thresholds,
                     )
                 });
-                s.note_map(map, t);
+                s.note_map(map, rec.changed, t);
             }
             Event::Tf | Event::Odometry => {
                 if let Some(s) = scorer.as_mut() {
