@@ -8,7 +8,12 @@
 //! `<ns>/odom` -> `<ns>/base_link`, on `/tf` with prefixed frames or on `/<ns>/tf` without), and writes a
 //! report of how the exploration went.
 
+mod publish;
+mod serve;
 mod world;
+
+use publish::{publish_full, publish_tf, publish_updates, BadInput};
+use serve::{finish, serve};
 
 pub use world::{Outcome, SimRobot, TeamWorld};
 
@@ -16,11 +21,8 @@ use crate::dds::{self, qos, DdsError, Network};
 use crate::frames::Pose2;
 use crate::msgs::*;
 use crate::occupancy::Placement;
-use ros2_client::action::{ActionServer, GetResultResponse, SendGoalResponse};
-use ros2_client::action_msgs::{
-    CancelGoalResponse, CancelGoalResponseEnum, GoalId, GoalInfo, GoalStatus, GoalStatusArray,
-    GoalStatusEnum,
-};
+use ros2_client::action::ActionServer;
+use ros2_client::action_msgs::{GoalId, GoalStatusEnum};
 use ros2_client::builtin_interfaces::{Duration as RosDuration, Time};
 use ros2_client::{ActionTypeName, Publisher, RmwRequestId, ServiceMapping};
 use serde::Serialize;
@@ -29,7 +31,6 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use swarmex_grid::Knowledge;
 
 /// Whose maps the team publishes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -131,10 +132,6 @@ struct Served {
     /// Result requests not yet answered, with their goal.
     waiting: Vec<(RmwRequestId, GoalId)>,
     muted_said: bool,
-}
-
-fn key(goal: &GoalId) -> String {
-    serde_json::to_string(goal).expect("a goal id serialises")
 }
 
 /// Runs the team until `stop` is set; returns its report.
@@ -312,128 +309,14 @@ fn write_report(setup: &TeamSetup, report: &mut TeamReport) {
     }
 }
 
-/// Answers robot `r`'s action requests: new goals, result requests, cancels.
-fn serve(r: usize, setup: &mut TeamSetup, served: &mut Served, report: &mut RobotReport) {
-    while let Ok(Some((request, goal))) = served.server.receive_goal() {
-        report.goals += 1;
-        let target = goal_cell(setup, &goal.goal.pose);
-        let response = SendGoalResponse {
-            accepted: target.is_some(),
-            stamp: Time::now(),
-        };
-        let _ = served.server.send_goal_response(request, response);
-        let Some(target) = target else {
-            report.rejected += 1;
-            served
-                .ended
-                .insert(key(&goal.goal_id), GoalStatusEnum::Aborted);
-            continue;
-        };
-        if served.active.is_some() {
-            // Nav2 aborts the goal a new one preempts.
-            report.preempted += 1;
-            finish(served, GoalStatusEnum::Aborted);
-        }
-        served.active = Some((goal.goal_id, Time::now()));
-        if setup.world.set_goal(r, target).is_none() {
-            report.aborted += 1;
-            finish(served, GoalStatusEnum::Aborted);
-        }
-    }
-    while let Ok(Some((request, asked))) = served.server.receive_result_request() {
-        served.waiting.push((request, asked.goal_id));
-    }
-    while let Ok(Some((request, cancel))) = served.server.receive_cancel_request() {
-        // The request's goal id is read through its serialised form (ros2-client keeps it private).
-        let asked = serde_json::to_value(&cancel).ok();
-        let asked_id = asked
-            .as_ref()
-            .and_then(|v| v.get("goal_info")?.get("goal_id").cloned());
-        let zero = asked_id.as_ref().is_some_and(|id| {
-            id.to_string()
-                .chars()
-                .all(|c| !c.is_ascii_digit() || c == '0')
-        });
-        let matches = served.active.is_some_and(|(id, _)| {
-            zero || asked_id
-                .as_ref()
-                .is_some_and(|a| serde_json::to_value(id).ok().as_ref() == Some(a))
-        });
-        let response = if matches {
-            let (id, stamp) = served.active.expect("matched an active goal");
-            report.canceled += 1;
-            setup.world.robots[r].goal = None;
-            finish(served, GoalStatusEnum::Canceled);
-            CancelGoalResponse {
-                return_code: CancelGoalResponseEnum::None,
-                goals_canceling: vec![GoalInfo { goal_id: id, stamp }],
-            }
-        } else {
-            CancelGoalResponse {
-                return_code: CancelGoalResponseEnum::UnknownGoal,
-                goals_canceling: Vec::new(),
-            }
-        };
-        let _ = served.server.send_cancel_response(request, response);
-    }
-    answer_results(served);
-}
-
-/// Ends the active goal so, and answers whoever waits for it.
-fn finish(served: &mut Served, status: GoalStatusEnum) {
-    if let Some((id, stamp)) = served.active.take() {
-        served.ended.insert(key(&id), status);
-        let _ = served.server.send_goal_statuses(GoalStatusArray {
-            status_list: vec![GoalStatus {
-                goal_info: GoalInfo { goal_id: id, stamp },
-                status,
-            }],
-        });
-    }
-    answer_results(served);
-}
-
-fn answer_results(served: &mut Served) {
-    let mut still = Vec::new();
-    for (request, goal) in std::mem::take(&mut served.waiting) {
-        match served.ended.get(&key(&goal)) {
-            Some(&status) => {
-                let result = NavigateResult {
-                    error_code: if status == GoalStatusEnum::Succeeded {
-                        0
-                    } else {
-                        9000
-                    },
-                    error_msg: String::new(),
-                };
-                let _ = served
-                    .server
-                    .send_result(request, GetResultResponse { status, result });
-            }
-            None => still.push((request, goal)),
-        }
-    }
-    served.waiting = still;
-}
-
-/// The cell a goal pose names, if it is in `map` (or unnamed), finite and on the grid.
-fn goal_cell(setup: &TeamSetup, pose: &PoseStamped) -> Option<usize> {
-    let frame = crate::frames::frame_name(&pose.header.frame_id);
-    let p = &pose.pose.position;
-    if !(frame.is_empty() || frame == "map") || !p.x.is_finite() || !p.y.is_finite() {
-        return None;
-    }
-    setup.placement.cell_in(&setup.world.truth, p.x, p.y)
-}
-
-fn centre_pose(placement: &Placement, world: &TeamWorld, cell: usize) -> Pose2 {
+pub(super) fn centre_pose(placement: &Placement, world: &TeamWorld, cell: usize) -> Pose2 {
     let (x, y) = world.truth.xy(cell);
     let (x, y) = placement.centre(x, y);
     Pose2 { x, y, yaw: 0.0 }
 }
 
 /// Robot `r`'s pose: in `map`, or (`odom`) relative to its start.
-fn pose_of(setup: &TeamSetup, starts: &[Pose2], r: usize, odom: bool) -> Pose2 {
+pub(super) fn pose_of(setup: &TeamSetup, starts: &[Pose2], r: usize, odom: bool) -> Pose2 {
     let here = centre_pose(&setup.placement, &setup.world, setup.world.robots[r].cell);
     if odom {
         Pose2 {
@@ -443,243 +326,5 @@ fn pose_of(setup: &TeamSetup, starts: &[Pose2], r: usize, odom: bool) -> Pose2 {
         }
     } else {
         here
-    }
-}
-
-fn transform(parent: &str, child: &str, pose: Pose2) -> TransformStamped {
-    TransformStamped {
-        header: Header::now(parent),
-        child_frame_id: child.into(),
-        transform: Transform {
-            translation: Point {
-                x: pose.x,
-                y: pose.y,
-                z: 0.0,
-            },
-            rotation: Quaternion::from_yaw(pose.yaw),
-        },
-    }
-}
-
-/// `map` (or `<ns>/map`) -> `<ns>/odom` once on `/tf_static` (or `/<ns>/tf`), `<ns>/odom` ->
-/// `<ns>/base_link` every move.
-fn publish_tf(
-    setup: &TeamSetup,
-    starts: &[Pose2],
-    served: &[Served],
-    shared: &Publisher<TfMessage>,
-    tf_static: &Publisher<TfMessage>,
-    static_sent: &mut bool,
-) {
-    let mut shared_msg = Vec::new();
-    let mut statics = Vec::new();
-    for (r, ns) in setup.namespaces.iter().enumerate() {
-        let odom_in_map = match setup.maps {
-            TeamMaps::Merged => starts[r],
-            TeamMaps::PerRobot => Pose2::IDENTITY,
-        };
-        let map_frame = match setup.maps {
-            TeamMaps::Merged => "map".to_string(),
-            TeamMaps::PerRobot => format!("{ns}/map"),
-        };
-        let base = pose_of(setup, starts, r, true);
-        match setup.tf {
-            TfTopics::Shared => {
-                statics.push(transform(&map_frame, &format!("{ns}/odom"), odom_in_map));
-                shared_msg.push(transform(
-                    &format!("{ns}/odom"),
-                    &format!("{ns}/base_link"),
-                    base,
-                ));
-            }
-            TfTopics::Namespaced => {
-                // `map` here is the global map, or with a map a robot, the robot's own (`<ns>/map`).
-                let msg = TfMessage {
-                    transforms: vec![
-                        transform("map", "odom", odom_in_map),
-                        transform("odom", "base_link", base),
-                    ],
-                };
-                if let Some(p) = &served[r].tf {
-                    let _ = p.publish(msg);
-                }
-            }
-        }
-    }
-    if !shared_msg.is_empty() {
-        let _ = shared.publish(TfMessage {
-            transforms: shared_msg,
-        });
-    }
-    if !statics.is_empty() && !*static_sent {
-        *static_sent = true;
-        let _ = tf_static.publish(TfMessage {
-            transforms: statics,
-        });
-    }
-}
-
-fn value(k: Knowledge) -> i8 {
-    match k {
-        Knowledge::Free => 0,
-        Knowledge::Obstacle => 100,
-        Knowledge::Unknown => -1,
-    }
-}
-
-/// A map's message: the team's (`robot` None) or robot `robot`'s own, in its own frame.
-fn grid_message(setup: &TeamSetup, starts: &[Pose2], robot: Option<usize>) -> OccupancyGrid {
-    let (known, frame, origin) = match robot {
-        None => (
-            &setup.world.known,
-            "map".to_string(),
-            setup.placement.origin,
-        ),
-        Some(r) => (
-            &setup.world.robots[r].own,
-            format!("{}/map", setup.namespaces[r]),
-            Pose2 {
-                x: setup.placement.origin.x - starts[r].x,
-                y: setup.placement.origin.y - starts[r].y,
-                yaw: 0.0,
-            },
-        ),
-    };
-    OccupancyGrid {
-        header: Header::now(&frame),
-        info: MapMetaData {
-            map_load_time: Time::now(),
-            resolution: setup.placement.resolution as f32,
-            width: known.width() as u32,
-            height: known.height() as u32,
-            origin: Pose {
-                position: Point {
-                    x: origin.x,
-                    y: origin.y,
-                    z: 0.0,
-                },
-                orientation: Quaternion::from_yaw(origin.yaw),
-            },
-        },
-        data: known.cells().iter().map(|&k| value(k)).collect(),
-    }
-}
-
-fn publish_full(
-    setup: &TeamSetup,
-    starts: &[Pose2],
-    served: &[Served],
-    merged: Option<&(Publisher<OccupancyGrid>, Publisher<OccupancyGridUpdate>)>,
-) {
-    if let Some((maps, _)) = merged {
-        let _ = maps.publish(grid_message(setup, starts, None));
-    }
-    for (r, s) in served.iter().enumerate() {
-        if let Some((maps, _)) = &s.map {
-            let _ = maps.publish(grid_message(setup, starts, Some(r)));
-        }
-    }
-}
-
-/// The rectangle sensed since the last move, as an update of each published map.
-fn publish_updates(
-    setup: &mut TeamSetup,
-    served: &[Served],
-    merged: Option<&(Publisher<OccupancyGrid>, Publisher<OccupancyGridUpdate>)>,
-) {
-    let Some((x0, y0, x1, y1)) = setup.world.take_changed() else {
-        return;
-    };
-    let update = |known: &swarmex_grid::Grid<Knowledge>, frame: String| {
-        let mut data = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                data.push(value(known[y * known.width() + x]));
-            }
-        }
-        OccupancyGridUpdate {
-            header: Header::now(&frame),
-            x: x0 as i32,
-            y: y0 as i32,
-            width: (x1 - x0 + 1) as u32,
-            height: (y1 - y0 + 1) as u32,
-            data,
-        }
-    };
-    if let Some((_, updates)) = merged {
-        let _ = updates.publish(update(&setup.world.known, "map".into()));
-    }
-    for (r, s) in served.iter().enumerate() {
-        if let Some((_, updates)) = &s.map {
-            let frame = format!("{}/map", setup.namespaces[r]);
-            let _ = updates.publish(update(&setup.world.robots[r].own, frame));
-        }
-    }
-}
-
-/// Malformed and out-of-order messages, sent beside the real ones.
-struct BadInput {
-    maps: Publisher<OccupancyGrid>,
-    updates: Publisher<OccupancyGridUpdate>,
-    tf: Publisher<TfMessage>,
-}
-
-impl BadInput {
-    fn new(node: &mut ros2_client::Node) -> Result<BadInput, DdsError> {
-        Ok(BadInput {
-            maps: dds::publisher(node, "/map", qos::map())?,
-            updates: dds::publisher(node, "/map_updates", qos::stream())?,
-            tf: dds::publisher(node, "/tf", qos::stream())?,
-        })
-    }
-
-    fn send(&self, setup: &TeamSetup) {
-        let empty = || grid_message(setup, &[], None);
-        // Resolution 0; a size that does not match the data; more cells than any limit.
-        let mut zero = empty();
-        zero.info.resolution = 0.0;
-        let mut short = empty();
-        short.data.truncate(short.data.len() / 2);
-        let mut huge = empty();
-        huge.info.width = 100_000;
-        huge.info.height = 100_000;
-        for m in [zero, short, huge] {
-            let _ = self.maps.publish(m);
-        }
-        // An update outside the map.
-        let _ = self.updates.publish(OccupancyGridUpdate {
-            header: Header::now("map"),
-            x: setup.world.truth.width() as i32,
-            y: 0,
-            width: 4,
-            height: 4,
-            data: vec![0; 16],
-        });
-        // A NaN pose, a loop under the namespace `ghost` (a robot a coordinator may be told of that never
-        // publishes a pose), and a transform stamped in the past for a real robot.
-        let nan = transform(
-            "map",
-            "nan/base_link",
-            Pose2 {
-                x: f64::NAN,
-                y: 0.0,
-                yaw: 0.0,
-            },
-        );
-        let a = transform("ghost/odom", "ghost/base_link", Pose2::IDENTITY);
-        let b = transform("ghost/base_link", "ghost/odom", Pose2::IDENTITY);
-        let mut old = transform(
-            &format!("{}/odom", setup.namespaces[0]),
-            &format!("{}/base_link", setup.namespaces[0]),
-            Pose2 {
-                x: 1e6,
-                y: 1e6,
-                yaw: 0.0,
-            },
-        );
-        old.header.stamp = Time::from_nanos(1);
-        let _ = self.tf.publish(TfMessage {
-            transforms: vec![nan, a, b, old],
-        });
     }
 }
