@@ -62,23 +62,7 @@ pub fn write_long_recording(
             out.write(
                 "/map",
                 t_ns,
-                &OccupancyGrid {
-                    header: Header {
-                        stamp,
-                        frame_id: "map".into(),
-                    },
-                    info: MapMetaData {
-                        map_load_time: stamp,
-                        resolution: resolution as f32,
-                        width: w as u32,
-                        height: h as u32,
-                        origin: Pose {
-                            position: Point::default(),
-                            orientation: Quaternion::from_yaw(0.0),
-                        },
-                    },
-                    data,
-                },
+                &OccupancyGrid::at_origin("map", stamp, resolution, w, h, data),
             )?;
             written.maps += 1;
         }

@@ -223,7 +223,7 @@ pub fn diagnose(map: &OccupancyMap, robots: &[(String, Pose2)], a: &Assumptions)
             });
         }
         if let Some(b) = &a.boundary {
-            if !inside(b, centroid[0], centroid[1]) {
+            if !swarmex_ros::occupancy::inside_polygon(b, centroid[0], centroid[1]) {
                 why_not.push(WhyNot::OutsideBoundary);
             }
         }
@@ -360,20 +360,6 @@ fn frontier_regions(known: &Grid<Knowledge>, free: impl Fn(Knowledge) -> bool) -
 fn blacklisted(list: &[(f64, f64)], at: [f64; 2], res: f64) -> bool {
     list.iter()
         .any(|&(x, y)| (at[0] - x).abs() < 5.0 * res && (at[1] - y).abs() < 5.0 * res)
-}
-
-/// Whether a point lies inside a polygon (even-odd rule).
-fn inside(polygon: &[(f64, f64)], x: f64, y: f64) -> bool {
-    let mut inside = false;
-    let mut j = polygon.len() - 1;
-    for i in 0..polygon.len() {
-        let ((xi, yi), (xj, yj)) = (polygon[i], polygon[j]);
-        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }
 
 /// explore_lite's frontier search and choice for one robot, as m-explore-ros2 does it: the map read

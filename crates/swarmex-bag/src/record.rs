@@ -144,23 +144,7 @@ pub fn write_run(
             out.write(
                 "/map",
                 t_ns,
-                &OccupancyGrid {
-                    header: Header {
-                        stamp,
-                        frame_id: "map".into(),
-                    },
-                    info: MapMetaData {
-                        map_load_time: stamp,
-                        resolution: how.resolution as f32,
-                        width: w as u32,
-                        height: h as u32,
-                        origin: Pose {
-                            position: Point::default(),
-                            orientation: Quaternion::from_yaw(0.0),
-                        },
-                    },
-                    data: rows,
-                },
+                &OccupancyGrid::at_origin("map", stamp, how.resolution, w, h, rows),
             )?;
             written.messages += 1;
         } else if let Some(before) = &last {

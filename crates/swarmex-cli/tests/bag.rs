@@ -201,23 +201,7 @@ fn hand_made(
             .collect(),
     };
     out.write("/tf", 1_000_000_000, &tf).unwrap();
-    let grid = OccupancyGrid {
-        header: Header {
-            stamp,
-            frame_id: "map".into(),
-        },
-        info: MapMetaData {
-            map_load_time: stamp,
-            resolution: 0.05,
-            width: rows[0].len() as u32,
-            height: rows.len() as u32,
-            origin: Pose {
-                position: Point::default(),
-                orientation: Quaternion::from_yaw(0.0),
-            },
-        },
-        data,
-    };
+    let grid = OccupancyGrid::at_origin("map", stamp, 0.05, rows[0].len(), rows.len(), data);
     out.write("/map", 1_000_000_000, &grid).unwrap();
     out.finish().unwrap();
     file.display().to_string()

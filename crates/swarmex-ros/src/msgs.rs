@@ -167,6 +167,36 @@ pub struct OccupancyGrid {
 }
 typed!(OccupancyGrid, "nav_msgs", "OccupancyGrid");
 
+impl OccupancyGrid {
+    /// A grid in `frame` stamped `stamp`, its cell (0, 0) at the frame's origin.
+    pub fn at_origin(
+        frame: &str,
+        stamp: Time,
+        resolution: f64,
+        width: usize,
+        height: usize,
+        data: Vec<i8>,
+    ) -> OccupancyGrid {
+        OccupancyGrid {
+            header: Header {
+                stamp,
+                frame_id: frame.into(),
+            },
+            info: MapMetaData {
+                map_load_time: stamp,
+                resolution: resolution as f32,
+                width: width as u32,
+                height: height as u32,
+                origin: Pose {
+                    position: Point::default(),
+                    orientation: Quaternion::from_yaw(0.0),
+                },
+            },
+            data,
+        }
+    }
+}
+
 /// `map_msgs/OccupancyGridUpdate`: a rectangle of a published grid, replaced.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct OccupancyGridUpdate {

@@ -314,6 +314,20 @@ fn placed(map: &OccupancyMap, start: &Pose2) -> Placement {
     }
 }
 
+/// Whether a point lies inside a polygon (even-odd rule), corners in order.
+pub fn inside_polygon(polygon: &[(f64, f64)], x: f64, y: f64) -> bool {
+    let mut inside = false;
+    let mut j = polygon.len() - 1;
+    for i in 0..polygon.len() {
+        let ((xi, yi), (xj, yj)) = (polygon[i], polygon[j]);
+        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
 /// How an [`OccupancyMap`] becomes a [`PlanningMap`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reading {
@@ -591,5 +605,23 @@ mod tests {
         assert_eq!((merged.width, merged.height), (3, 1));
         // Cell 1 is a's obstacle and b's free cell: the higher occupancy wins; cell 2 is b's unknown.
         assert_eq!(merged.data, vec![0, 100, -1]);
+    }
+
+    #[test]
+    fn points_in_and_out_of_a_polygon() {
+        let square = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)];
+        assert!(inside_polygon(&square, 1.0, 1.0));
+        assert!(!inside_polygon(&square, 3.0, 1.0));
+        assert!(!inside_polygon(&square, -0.1, 1.0));
+        let l = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ];
+        assert!(inside_polygon(&l, 0.5, 1.5));
+        assert!(!inside_polygon(&l, 1.5, 1.5));
     }
 }

@@ -49,7 +49,7 @@ impl Coordinator {
         if let Some(boundary) = &self.boundary {
             for c in 0..known.len() {
                 let (x, y) = planning.placement.centre(known.xy(c).0, known.xy(c).1);
-                if !inside(boundary, x, y) {
+                if !crate::occupancy::inside_polygon(boundary, x, y) {
                     known[c] = Knowledge::Obstacle;
                 }
             }
@@ -417,41 +417,4 @@ fn frontier_cells(known: &Grid<Knowledge>) -> Vec<usize> {
                 || (y + 1 < h && known[c + w] == Knowledge::Free)
         })
         .collect()
-}
-
-/// Whether a point lies inside a polygon (even-odd rule).
-fn inside(polygon: &[(f64, f64)], x: f64, y: f64) -> bool {
-    let mut inside = false;
-    let mut j = polygon.len() - 1;
-    for i in 0..polygon.len() {
-        let ((xi, yi), (xj, yj)) = (polygon[i], polygon[j]);
-        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
-}
-
-#[cfg(test)]
-mod tests {
-    use super::inside;
-
-    #[test]
-    fn points_in_and_out_of_a_polygon() {
-        let square = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)];
-        assert!(inside(&square, 1.0, 1.0));
-        assert!(!inside(&square, 3.0, 1.0));
-        assert!(!inside(&square, -0.1, 1.0));
-        let l = [
-            (0.0, 0.0),
-            (2.0, 0.0),
-            (2.0, 1.0),
-            (1.0, 1.0),
-            (1.0, 2.0),
-            (0.0, 2.0),
-        ];
-        assert!(inside(&l, 0.5, 1.5));
-        assert!(!inside(&l, 1.5, 1.5));
-    }
 }
