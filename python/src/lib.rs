@@ -12,8 +12,8 @@ use swarmex_dt::Dist;
 use swarmex_grid::{Grid, Knowledge, Terrain, NEIGHBOURS};
 use swarmex_lab::document::{MapSize, RunDocument};
 use swarmex_lab::prepare::{self, MapNameError, PrepareError};
-use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_lab::runner::RunMap;
+use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_lab::{load_map, LoadError};
 use swarmex_maps::{MapCell, MapError};
 use swarmex_sim::strategy::{Plan, Strategy, TeamView};
@@ -355,8 +355,9 @@ impl Sim {
             let strategy = Box::new(Actions {
                 wanted: Arc::clone(&wanted),
             });
-            let sim = Simulation::with_strategy_on_map(map.truth, map.unmapped, &settings, strategy)
-                .map_err(value_error)?;
+            let sim =
+                Simulation::with_strategy_on_map(map.truth, map.unmapped, &settings, strategy)
+                    .map_err(value_error)?;
             Ok(Sim {
                 sim,
                 actions: Some(wanted),
