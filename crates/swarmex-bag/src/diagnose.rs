@@ -254,7 +254,8 @@ pub fn diagnose(map: &OccupancyMap, robots: &[(String, Pose2)], a: &Assumptions)
     regions.sort_by(|a, b| {
         b.cells
             .cmp(&a.cells)
-            .then(a.centroid.partial_cmp(&b.centroid).unwrap())
+            .then(a.centroid[0].total_cmp(&b.centroid[0]))
+            .then(a.centroid[1].total_cmp(&b.centroid[1]))
     });
     for (i, r) in regions.iter_mut().enumerate() {
         r.id = i;
