@@ -6,6 +6,7 @@
 use crate::{BagError, BagWriter};
 use std::path::Path;
 use swarmex_grid::{Grid, Terrain};
+use swarmex_ros::frames::Pose2;
 use swarmex_ros::msgs::*;
 
 /// What was written.
@@ -69,20 +70,13 @@ pub fn write_long_recording(
         let transforms = robots
             .iter()
             .enumerate()
-            .map(|(i, &c)| TransformStamped {
-                header: Header {
-                    stamp,
-                    frame_id: "map".into(),
-                },
-                child_frame_id: format!("robot{}/base_link", i + 1),
-                transform: Transform {
-                    translation: Point {
-                        x: ((c % w) as f64 + 0.5) * resolution,
-                        y: ((c / w) as f64 + 0.5) * resolution,
-                        z: 0.0,
-                    },
-                    rotation: Quaternion::from_yaw(0.0),
-                },
+            .map(|(i, &c)| {
+                let at = Pose2 {
+                    x: ((c % w) as f64 + 0.5) * resolution,
+                    y: ((c / w) as f64 + 0.5) * resolution,
+                    yaw: 0.0,
+                };
+                TransformStamped::planar("map", &format!("robot{}/base_link", i + 1), stamp, at)
             })
             .collect();
         out.write("/tf", t_ns, &TfMessage { transforms })?;

@@ -8,6 +8,7 @@ use crate::{BagError, BagWriter};
 use swarmex_grid::{Grid, Knowledge};
 use swarmex_ros::frames::Pose2;
 use swarmex_ros::msgs::*;
+use swarmex_ros::occupancy::{flipped_cell, occupancy_of};
 use swarmex_sim::Simulation;
 
 /// How a run is written.
@@ -30,32 +31,6 @@ pub struct Written {
     pub messages: u64,
 }
 
-fn value(k: Knowledge) -> i8 {
-    match k {
-        Knowledge::Free => 0,
-        Knowledge::Obstacle => 100,
-        Knowledge::Unknown => -1,
-    }
-}
-
-fn transform(parent: &str, child: &str, p: Pose2, stamp: Stamp) -> TransformStamped {
-    TransformStamped {
-        header: Header {
-            stamp,
-            frame_id: parent.into(),
-        },
-        child_frame_id: child.into(),
-        transform: Transform {
-            translation: Point {
-                x: p.x,
-                y: p.y,
-                z: 0.0,
-            },
-            rotation: Quaternion::from_yaw(p.yaw),
-        },
-    }
-}
-
 /// A message time.
 pub type Stamp = ros2_client::builtin_interfaces::Time;
 
@@ -67,10 +42,7 @@ pub fn write_run(
 ) -> Result<Written, BagError> {
     let mut written = Written::default();
     let (w, h) = (sim.world().known.width(), sim.world().known.height());
-    let flip = |c: usize| {
-        let (x, y) = (c % w, c / w);
-        (h - 1 - y) * w + x
-    };
+    let flip = |c: usize| flipped_cell(w, h, c);
     let robots = sim.world().positions.len();
     let names: Vec<String> = (1..=robots).map(|i| format!("robot{i}")).collect();
     let centre = |c: usize| {
@@ -90,7 +62,9 @@ pub fn write_run(
         if step == 0 {
             let statics = names
                 .iter()
-                .map(|ns| transform("map", &format!("{ns}/odom"), Pose2::IDENTITY, stamp))
+                .map(|ns| {
+                    TransformStamped::planar("map", &format!("{ns}/odom"), stamp, Pose2::IDENTITY)
+                })
                 .collect();
             out.write(
                 "/tf_static",
@@ -105,7 +79,14 @@ pub fn write_run(
         let tf = names
             .iter()
             .zip(&poses)
-            .map(|(ns, &p)| transform(&format!("{ns}/odom"), &format!("{ns}/base_link"), p, stamp))
+            .map(|(ns, &p)| {
+                TransformStamped::planar(
+                    &format!("{ns}/odom"),
+                    &format!("{ns}/base_link"),
+                    stamp,
+                    p,
+                )
+            })
             .collect();
         out.write("/tf", t_ns, &TfMessage { transforms: tf })?;
         for (ns, &p) in names.iter().zip(&poses) {
@@ -137,7 +118,7 @@ pub fn write_run(
         let known = &world.known;
         let mut rows = vec![0i8; w * h];
         for c in 0..known.len() {
-            rows[flip(c)] = value(known[c]);
+            rows[flip(c)] = occupancy_of(known[c]);
         }
         let whole = last.is_none() || step.is_multiple_of(how.full_every.max(1));
         if whole {

@@ -6,6 +6,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use swarmex_bag::BagWriter;
+use swarmex_ros::frames::Pose2;
 use swarmex_ros::msgs::*;
 
 fn swarmex(args: &[&str]) -> Output {
@@ -183,20 +184,13 @@ fn hand_made(
         transforms: robots
             .iter()
             .enumerate()
-            .map(|(i, &(x, y))| TransformStamped {
-                header: Header {
-                    stamp,
-                    frame_id: "map".into(),
-                },
-                child_frame_id: format!("robot{}/base_link", i + 1),
-                transform: Transform {
-                    translation: Point {
-                        x: (x as f64 + 0.5) * 0.05,
-                        y: (y as f64 + 0.5) * 0.05,
-                        z: 0.0,
-                    },
-                    rotation: Quaternion::from_yaw(0.0),
-                },
+            .map(|(i, &(x, y))| {
+                let at = Pose2 {
+                    x: (x as f64 + 0.5) * 0.05,
+                    y: (y as f64 + 0.5) * 0.05,
+                    yaw: 0.0,
+                };
+                TransformStamped::planar("map", &format!("robot{}/base_link", i + 1), stamp, at)
             })
             .collect(),
     };

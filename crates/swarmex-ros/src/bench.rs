@@ -86,18 +86,7 @@ pub fn map_to_goals(
                     y: (y as f64 + 0.5) * resolution,
                     yaw: 0.0,
                 };
-                TransformStamped {
-                    header: Header::now("map"),
-                    child_frame_id: format!("{ns}/base_link"),
-                    transform: Transform {
-                        translation: Point {
-                            x: at.x,
-                            y: at.y,
-                            z: 0.0,
-                        },
-                        rotation: Quaternion::from_yaw(0.0),
-                    },
-                }
+                TransformStamped::planar("map", &format!("{ns}/base_link"), Time::now(), at)
             })
             .collect(),
     };

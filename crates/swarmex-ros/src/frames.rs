@@ -1,7 +1,8 @@
 //! Frames as TF gives them (REP 105): a tree of transforms, each the latest the coordinator has heard
 //! of a child in its parent, and the planar pose of one frame in another found by walking it.
 
-use crate::msgs::TransformStamped;
+use crate::msgs::{Header, Point, Quaternion, Transform, TransformStamped};
+use ros2_client::builtin_interfaces::Time;
 use std::collections::HashMap;
 use thiserror::Error;
 
@@ -62,6 +63,27 @@ impl Pose2 {
             _ => return None,
         };
         pose.is_finite().then_some(pose)
+    }
+}
+
+impl TransformStamped {
+    /// The planar pose `pose` of `child` in `parent`, stamped `stamp`.
+    pub fn planar(parent: &str, child: &str, stamp: Time, pose: Pose2) -> TransformStamped {
+        TransformStamped {
+            header: Header {
+                stamp,
+                frame_id: parent.into(),
+            },
+            child_frame_id: child.into(),
+            transform: Transform {
+                translation: Point {
+                    x: pose.x,
+                    y: pose.y,
+                    z: 0.0,
+                },
+                rotation: Quaternion::from_yaw(pose.yaw),
+            },
+        }
     }
 }
 

@@ -314,6 +314,41 @@ fn placed(map: &OccupancyMap, start: &Pose2) -> Placement {
     }
 }
 
+/// Cell `c` of a `width` x `height` grid as the grid with its rows in the other order numbers it
+/// (map files put row 0 at the top, ROS grids at the origin, the bottom): the same column, the
+/// mirrored row. Flipping twice gives the cell back.
+pub fn flipped_cell(width: usize, height: usize, c: usize) -> usize {
+    (height - 1 - c / width) * width + c % width
+}
+
+/// The grid with its rows in the other order (see [`flipped_cell`]).
+pub fn flipped_rows<T: Clone>(g: &Grid<T>) -> Grid<T> {
+    let cells = g
+        .cells()
+        .chunks(g.width().max(1))
+        .rev()
+        .flatten()
+        .cloned()
+        .collect();
+    Grid::from_vec(g.width(), g.height(), cells).expect("the same size")
+}
+
+/// A known cell's value in an occupancy grid: 0 free, 100 an obstacle, -1 unknown.
+pub fn occupancy_of(k: Knowledge) -> i8 {
+    match k {
+        Knowledge::Free => 0,
+        Knowledge::Obstacle => 100,
+        Knowledge::Unknown => -1,
+    }
+}
+
+/// The 4-neighbours of cell `c` inside the grid, in the order +x, -x, +y, -y.
+pub fn neighbours4<T>(g: &Grid<T>, c: usize) -> impl Iterator<Item = usize> + '_ {
+    [(1, 0), (-1, 0), (0, 1), (0, -1)]
+        .into_iter()
+        .filter_map(move |(dx, dy)| g.offset(c, dx, dy))
+}
+
 /// Whether a point lies inside a polygon (even-odd rule), corners in order.
 pub fn inside_polygon(polygon: &[(f64, f64)], x: f64, y: f64) -> bool {
     let mut inside = false;
@@ -623,5 +658,17 @@ mod tests {
         ];
         assert!(inside_polygon(&l, 0.5, 1.5));
         assert!(!inside_polygon(&l, 1.5, 1.5));
+    }
+
+    #[test]
+    fn flipping_rows_mirrors_rows_and_cells_alike() {
+        let g = Grid::from_vec(3, 2, vec![0, 1, 2, 3, 4, 5]).unwrap();
+        let f = flipped_rows(&g);
+        assert_eq!(f.cells(), &[3, 4, 5, 0, 1, 2]);
+        for c in 0..6 {
+            assert_eq!(f[flipped_cell(3, 2, c)], g[c]);
+            assert_eq!(flipped_cell(3, 2, flipped_cell(3, 2, c)), c);
+        }
+        assert_eq!(flipped_rows(&f).cells(), g.cells());
     }
 }

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Duration;
-use swarmex_grid::{Grid, Terrain};
+use swarmex_grid::Grid;
 use swarmex_ros::dds::Network;
 use swarmex_ros::frames::Pose2;
-use swarmex_ros::occupancy::{Placement, Reading, Thresholds};
+use swarmex_ros::occupancy::{flipped_cell, flipped_rows, Placement, Reading, Thresholds};
 use swarmex_ros::params::{MapSource, Mode, Params};
 use swarmex_ros::team::{TeamMaps, TeamSetup, TeamWorld, TfTopics};
 
@@ -325,11 +325,6 @@ pub struct TeamArgs {
     config: ConfigArgs,
 }
 
-/// Row `y` of a map file (row 0 at the top) as a ROS grid row (row 0 at the origin, the bottom).
-fn flip(height: usize, y: usize) -> usize {
-    height - 1 - y
-}
-
 pub fn run_team(args: TeamArgs) -> Result<()> {
     let mut config = args.config.load()?;
     args.map.apply(&mut config)?;
@@ -338,15 +333,13 @@ pub fn run_team(args: TeamArgs) -> Result<()> {
     let world = prepared.sim.world();
     let settings = prepared.sim.config();
     let (w, h) = (world.truth.width(), world.truth.height());
-    let flipped = |cell: usize| {
-        let (x, y) = world.truth.xy(cell);
-        flip(h, y) * w + x
-    };
-    let mut truth = Grid::new(w, h, Terrain::Obstacle);
-    for c in 0..truth.len() {
-        truth[flipped(c)] = world.truth[c];
-    }
-    let starts: Vec<usize> = world.positions.iter().map(|&c| flipped(c)).collect();
+    // The map file's rows (row 0 at the top) in ROS's order (row 0 at the origin, the bottom).
+    let truth = flipped_rows(&world.truth);
+    let starts: Vec<usize> = world
+        .positions
+        .iter()
+        .map(|&c| flipped_cell(w, h, c))
+        .collect();
     let robots = starts.len();
     let names = if args.namespaces.is_empty() {
         (1..=robots).map(|i| format!("robot{i}")).collect()
@@ -378,7 +371,7 @@ pub fn run_team(args: TeamArgs) -> Result<()> {
         }
         for y in y0..=y1 {
             for x in x0..=x1 {
-                refused[flip(h, y) * w + x] = true;
+                refused[flipped_cell(w, h, y * w + x)] = true;
             }
         }
     }

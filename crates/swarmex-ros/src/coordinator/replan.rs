@@ -5,7 +5,7 @@
 use super::{Command, Coordinator, Goal};
 use crate::frames::Pose2;
 use crate::markers::Picture;
-use crate::occupancy::PlanningMap;
+use crate::occupancy::{neighbours4, PlanningMap};
 use crate::params::Mode;
 use serde::Serialize;
 use swarmex_grid::{Grid, Knowledge};
@@ -378,13 +378,6 @@ pub(super) fn rows(known: &Grid<Knowledge>) -> Vec<String> {
                 .collect()
         })
         .collect()
-}
-
-/// The 4-neighbours of a cell.
-fn neighbours4(known: &Grid<Knowledge>, c: usize) -> impl Iterator<Item = usize> + '_ {
-    [(1, 0), (-1, 0), (0, 1), (0, -1)]
-        .into_iter()
-        .filter_map(move |(dx, dy)| known.offset(c, dx, dy))
 }
 
 /// The known free cells a robot can reach from `starts` through known free cells (4-connected: the

@@ -5,23 +5,14 @@ use super::{pose_of, Served, TeamMaps, TeamSetup, TfTopics};
 use crate::dds::{self, qos, DdsError};
 use crate::frames::Pose2;
 use crate::msgs::*;
+use crate::occupancy::occupancy_of;
 use ros2_client::builtin_interfaces::Time;
 use ros2_client::Publisher;
 use swarmex_grid::Knowledge;
 
+/// A transform stamped now.
 fn transform(parent: &str, child: &str, pose: Pose2) -> TransformStamped {
-    TransformStamped {
-        header: Header::now(parent),
-        child_frame_id: child.into(),
-        transform: Transform {
-            translation: Point {
-                x: pose.x,
-                y: pose.y,
-                z: 0.0,
-            },
-            rotation: Quaternion::from_yaw(pose.yaw),
-        },
-    }
+    TransformStamped::planar(parent, child, Time::now(), pose)
 }
 
 /// `map` (or `<ns>/map`) -> `<ns>/odom` once on `/tf_static` (or `/<ns>/tf`), `<ns>/odom` ->
@@ -82,14 +73,6 @@ pub(super) fn publish_tf(
     }
 }
 
-fn value(k: Knowledge) -> i8 {
-    match k {
-        Knowledge::Free => 0,
-        Knowledge::Obstacle => 100,
-        Knowledge::Unknown => -1,
-    }
-}
-
 /// A map's message: the team's (`robot` None) or robot `robot`'s own, in its own frame.
 fn grid_message(setup: &TeamSetup, starts: &[Pose2], robot: Option<usize>) -> OccupancyGrid {
     let (known, frame, origin) = match robot {
@@ -124,7 +107,7 @@ fn grid_message(setup: &TeamSetup, starts: &[Pose2], robot: Option<usize>) -> Oc
                 orientation: Quaternion::from_yaw(origin.yaw),
             },
         },
-        data: known.cells().iter().map(|&k| value(k)).collect(),
+        data: known.cells().iter().map(|&k| occupancy_of(k)).collect(),
     }
 }
 
@@ -157,7 +140,7 @@ pub(super) fn publish_updates(
         let mut data = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
         for y in y0..=y1 {
             for x in x0..=x1 {
-                data.push(value(known[y * known.width() + x]));
+                data.push(occupancy_of(known[y * known.width() + x]));
             }
         }
         OccupancyGridUpdate {

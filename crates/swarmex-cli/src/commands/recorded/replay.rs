@@ -10,7 +10,7 @@ use swarmex_grid::{Grid, Knowledge};
 use swarmex_lab::prepare::MomentPlanner;
 use swarmex_render::animation::{Animation, AnimationOptions};
 use swarmex_ros::frames::Pose2;
-use swarmex_ros::occupancy::{PlanningMap, Reading as MapReading};
+use swarmex_ros::occupancy::{flipped_cell, flipped_rows, PlanningMap, Reading as MapReading};
 use swarmex_sim::Plan;
 
 #[derive(clap::Args)]
@@ -73,7 +73,6 @@ fn top_first(
     poses: &[(String, Pose2)],
 ) -> (Grid<Knowledge>, Vec<usize>, Vec<usize>) {
     let (w, h) = (planning.known.width(), planning.known.height());
-    let flip = |c: usize| (h - 1 - c / w) * w + c % w;
     let mut known = planning.known.clone();
     let mut cells = Vec::new();
     let mut kept = Vec::new();
@@ -89,11 +88,9 @@ fn top_first(
     for &c in &cells {
         known[c] = Knowledge::Free;
     }
-    let mut top = known.clone();
-    for c in 0..known.len() {
-        top[flip(c)] = known[c];
-    }
-    (top, cells.into_iter().map(flip).collect(), kept)
+    let top = flipped_rows(&known);
+    let cells = cells.into_iter().map(|c| flipped_cell(w, h, c)).collect();
+    (top, cells, kept)
 }
 
 pub fn replay(args: ReplayArgs) -> Result<()> {

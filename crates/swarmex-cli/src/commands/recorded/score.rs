@@ -6,9 +6,9 @@ use anyhow::Result;
 use std::path::PathBuf;
 use swarmex_bag::score::{Scorer, Truth};
 use swarmex_bag::{follow, Event};
-use swarmex_grid::{Grid, Terrain};
+
 use swarmex_ros::frames::Pose2;
-use swarmex_ros::occupancy::Placement;
+use swarmex_ros::occupancy::{flipped_rows, Placement};
 
 #[derive(clap::Args)]
 pub struct ScoreArgs {
@@ -38,11 +38,7 @@ pub fn score(args: ScoreArgs) -> Result<()> {
     let read =
         swarmex_maps::read(&args.truth, &Default::default()).map_err(|e| bad(e.to_string()))?;
     let truth_top = read.truth();
-    let (w, h) = (truth_top.width(), truth_top.height());
-    let mut cells = Grid::new(w, h, Terrain::Obstacle);
-    for c in 0..truth_top.len() {
-        cells[(h - 1 - c / w) * w + c % w] = truth_top[c];
-    }
+    let cells = flipped_rows(&truth_top);
     let thresholds = MapFlags {
         free_thresh: args.free_thresh,
         occupied_thresh: args.occupied_thresh,
