@@ -6,7 +6,7 @@ use crate::course::Courses;
 use crate::motion::{MotionRules, Resolver};
 use crate::paths::Walk;
 use crate::planning::GroupPlanner;
-use crate::sensor::Sensor;
+use crate::sensor::{Heading, Sensor};
 use crate::strategy::{OwnSensing, Strategy, TeamView};
 use crate::window::Window;
 use crate::world::World;
@@ -17,6 +17,8 @@ use swarmex_grid::{Knowledge, Terrain};
 /// courses'.
 pub(crate) struct Pipeline {
     pub(crate) sensor: Sensor,
+    /// Whether the robots sense all around at time 0 (`scan_on_start`).
+    pub(crate) scan_on_start: bool,
     /// How the robots walk to their targets (`paths`).
     pub(crate) walk: Walk,
     pub(crate) resolver: Resolver,
@@ -97,9 +99,12 @@ impl Pipeline {
     /// Stage 2, second half: moves are applied; returns true when any robot moved.
     pub(crate) fn apply_moves(&mut self, world: &mut World, courses: &mut Courses) -> bool {
         self.moved.clear();
-        for (i, (pos, &next)) in world.positions.iter_mut().zip(&self.next).enumerate() {
+        let width = world.truth.width();
+        let moves = world.positions.iter_mut().zip(&mut world.headings);
+        for (i, ((pos, heading), &next)) in moves.zip(&self.next).enumerate() {
             let moved = *pos != next;
             if moved {
+                *heading = Heading::of_move(width, *pos, next).unwrap_or(*heading);
                 *pos = next;
                 courses.advance(i);
             }
@@ -124,16 +129,16 @@ impl Pipeline {
 
     /// Stage 4: the robots that moved sense; the shared map is updated. (A robot that stayed would sense
     /// only what it already sensed from the same cell: the ground truth does not change.)
-    pub(crate) fn sense_movers(&self, world: &mut World) {
+    pub(crate) fn sense_movers(&mut self, world: &mut World) {
         for r in 0..world.positions.len() {
             if self.moved[r] {
-                self.sense(world, r);
+                self.sense(world, r, false);
             }
         }
     }
 
-    /// Every robot senses (time 0).
-    pub(crate) fn sense_all(&self, world: &mut World) {
+    /// Every robot senses (time 0), all around with `scan_on_start`.
+    pub(crate) fn sense_all(&mut self, world: &mut World) {
         if let Some(net) = &mut world.comm {
             // Each robot knows its own cell, as the shared map knows every start.
             for (r, &p) in world.positions.iter().enumerate() {
@@ -141,7 +146,7 @@ impl Pipeline {
             }
         }
         for r in 0..world.positions.len() {
-            self.sense(world, r);
+            self.sense(world, r, self.scan_on_start);
         }
         if let Some(net) = &mut world.comm {
             let working = vec![true; world.positions.len()];
@@ -156,21 +161,31 @@ impl Pipeline {
         }
         let working = world.working();
         if let Some(net) = &mut world.comm {
-            net.exchange(&world.truth, &self.sensor, &world.positions, &working, step);
+            let (positions, headings) = (&world.positions, &world.headings);
+            net.exchange(
+                &world.truth,
+                &self.sensor,
+                positions,
+                headings,
+                &working,
+                step,
+            );
         }
     }
 
-    fn sense(&self, world: &mut World, r: usize) {
+    /// Robot `r` senses as it faces, or all around.
+    fn sense(&mut self, world: &mut World, r: usize, around: bool) {
         let World {
             truth,
             known,
             positions,
+            headings,
             goal,
             coverage,
             comm,
             ..
         } = world;
-        self.sensor.sense(truth, known, positions[r], |c, new| {
+        let record = |c, new| {
             if new {
                 goal.record(c);
             }
@@ -178,7 +193,13 @@ impl Pipeline {
             if let Some(net) = comm {
                 net.sensed(r, c);
             }
-        });
+        };
+        match around {
+            true => self.sensor.sense_around(truth, known, positions[r], record),
+            false => self
+                .sensor
+                .sense(truth, known, positions[r], headings[r], record),
+        }
     }
 
     /// A robot that wanted to move into a cell it did not know, and stayed because the truth has an

@@ -11,7 +11,7 @@ use crate::paths::Walk;
 use crate::pipeline::Pipeline;
 use crate::planning::GroupPlanner;
 use crate::report::{self, Report};
-use crate::sensor::Sensor;
+use crate::sensor::{Heading, Sensor};
 use crate::start::{self, StartError};
 use crate::strategy::{self, Explanation, Plan, Strategy, TeamView};
 use crate::streams::{failure_draw, rng_for, Stream};
@@ -192,6 +192,7 @@ impl Simulation {
                     failed: None,
                 })
                 .collect(),
+            headings: vec![Heading::default(); n],
             positions: starts,
             steps: 0,
             idle_steps: 0,
@@ -207,19 +208,13 @@ impl Simulation {
                 .then(|| Network::new(&config.comm, config.seed, n, base, truth_width, cells)),
             failures: Vec::new(),
         };
-        let mut sensor = Sensor::on_grid(
-            config.sensor.range.0,
-            config.sensor.line_of_sight,
-            config.sensor.sensor_shape,
-            truth_width,
-            truth_height,
-        );
-        sensor = sensor.with_walls(config.sensor.sensor_walls);
+        let mut sensor = Sensor::for_run(config, truth_width, truth_height);
         if let Some(unsensed) = unsensed {
             sensor = sensor.with_unmapped(unsensed);
         }
         let pipeline = Pipeline {
             sensor,
+            scan_on_start: config.sensor.scan_on_start,
             resolver: Resolver::new(),
             rules: MotionRules {
                 congestion: motion.congestion,

@@ -20,6 +20,8 @@ pub enum Stream {
     Failure = 4,
     /// Which links fail in a step (`comm_loss`, SPEC 11): one draw per pair in range, in order.
     LinkLoss = 5,
+    /// Which beams return nothing (`beam_dropout`, SPEC 13): one draw per beam cast, in order.
+    BeamDropout = 6,
 }
 
 /// Returns the random stream `stream` of the run seeded with `seed`.

@@ -3,6 +3,7 @@
 use crate::comm::{Network, OwnMaps};
 use crate::config::Failure;
 use crate::goal::Goal;
+use crate::sensor::Heading;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
 /// What one robot has done so far.
@@ -35,6 +36,8 @@ pub struct World {
     pub known: Grid<Knowledge>,
     /// Each robot's cell, robot 0 first.
     pub positions: Vec<usize>,
+    /// Each robot's heading (SPEC 13): the direction of its last move, east at the start.
+    pub headings: Vec<Heading>,
     /// Each robot's counters, in the same order.
     pub robots: Vec<RobotStats>,
     /// Steps taken so far.

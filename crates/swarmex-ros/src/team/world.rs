@@ -83,10 +83,11 @@ impl TeamWorld {
         let at = self.robots[r].cell;
         let mut fresh = Vec::new();
         let robot = &mut self.robots[r];
+        // The team's lidars see all around.
         self.sensor
-            .sense(&self.truth, &mut robot.own, at, |_, _| {});
+            .sense_around(&self.truth, &mut robot.own, at, |_, _| {});
         self.sensor
-            .sense(&self.truth, &mut self.known, at, |cell, new| {
+            .sense_around(&self.truth, &mut self.known, at, |cell, new| {
                 if new {
                     fresh.push(cell);
                 }

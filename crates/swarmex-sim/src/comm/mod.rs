@@ -20,7 +20,7 @@ pub use records::{Heard, Record, Records};
 
 use crate::config::{Cells, CommConfig, Hops, Limit, SharePositions};
 use crate::goal::Goal;
-use crate::sensor::Sensor;
+use crate::sensor::{Heading, Sensor};
 use crate::streams::{rng_for, Stream};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -221,6 +221,7 @@ impl Network {
         truth: &Grid<Terrain>,
         sensor: &Sensor,
         positions: &[usize],
+        headings: &[Heading],
         working: &[bool],
         step: u64,
     ) {
@@ -239,7 +240,7 @@ impl Network {
         for i in (0..self.nodes_at.len()).filter(|&i| self.nodes_working[i]) {
             self.records.hear(i, i, self.nodes_at[i], step);
         }
-        self.sight(truth, sensor, positions, working, step);
+        self.sight(truth, sensor, positions, headings, working, step);
         let Network {
             maps,
             goal,
@@ -318,12 +319,13 @@ impl Network {
         truth: &Grid<Terrain>,
         sensor: &Sensor,
         positions: &[usize],
+        headings: &[Heading],
         working: &[bool],
         step: u64,
     ) {
         for i in (0..positions.len()).filter(|&i| working[i]) {
             for (k, &cell) in positions.iter().enumerate() {
-                if k != i && sensor.sees(truth, positions[i], cell) {
+                if k != i && sensor.sees(truth, positions[i], headings[i], cell) {
                     self.records.hear(i, k, cell, step);
                 }
             }

@@ -369,6 +369,36 @@ impl Config {
             format!("\"{}\"", self.comm.end),
             "\"team-knows\" without a base (give `base = \"x,y\"` for \"base-knows\")",
         )?;
+        let sensor = &self.sensor;
+        let narrowed = sensor.sensor_fov < 360.0 || sensor.sensor_beams.is_some();
+        rule(
+            !narrowed || sensor.sensor_shape != SensorShape::ExploreBench,
+            "sensor_shape",
+            format!("\"{}\"", sensor.sensor_shape),
+            "\"disc\" or \"square\" with sensor_fov or sensor_beams (Explore-Bench's scan is all around)",
+        )?;
+        if let Some(beams) = sensor.sensor_beams {
+            rule(
+                sensor.sensor_shape == SensorShape::Disc,
+                "sensor_shape",
+                format!("\"{}\"", sensor.sensor_shape),
+                &format!("\"disc\" with sensor_beams = {beams} (a beam reaches sensor_range from the robot)"),
+            )?;
+            rule(
+                sensor.sensor_walls == WallRule::First,
+                "sensor_walls",
+                format!("\"{}\"", sensor.sensor_walls),
+                &format!(
+                    "\"first\" with sensor_beams = {beams} (a beam stops at the first obstacle)"
+                ),
+            )?;
+        }
+        rule(
+            sensor.beam_dropout == 0.0 || sensor.sensor_beams.is_some(),
+            "beam_dropout",
+            sensor.beam_dropout.to_string(),
+            "0 without sensor_beams (give sensor_beams for a sensor whose beams drop out)",
+        )?;
         rule(
             !self.map.is_empty(),
             "map",

@@ -131,6 +131,16 @@ pub struct SensorConfig<L = Length> {
     /// What an obstacle on a line of sight hides: `first` (all behind it) or `surface` (all but the
     /// obstacles behind it, from the first on). Default `first`.
     pub sensor_walls: WallRule,
+    /// The field of view in degrees, (0, 360], centred on the robot's heading (SPEC 13). Default 360.
+    pub sensor_fov: f64,
+    /// A ray-cast sensor of this many beams over the field of view (SPEC 13); `None` (the default):
+    /// every cell in range by SPEC 3's line rule.
+    pub sensor_beams: Option<u32>,
+    /// The chance, in [0, 1), that a beam returns nothing. Default 0.
+    pub beam_dropout: f64,
+    /// Whether every robot senses all around once at time 0, as a robot that turns in place before it
+    /// sets off. Default false.
+    pub scan_on_start: bool,
 }
 
 /// Moves, their costs, and congestion.
@@ -291,6 +301,10 @@ impl<L: LengthIn> Default for SensorConfig<L> {
             line_of_sight: true,
             sensor_shape: SensorShape::Disc,
             sensor_walls: WallRule::First,
+            sensor_fov: 360.0,
+            sensor_beams: None,
+            beam_dropout: 0.0,
+            scan_on_start: false,
         }
     }
 }

@@ -181,6 +181,49 @@ pub static OPTIONS: &[OptionSpec] = &[
         field!(sensor.sensor_walls),
     )
     .when_set(),
+    // The sensor as robots have it (SPEC 13).
+    spec(
+        "sensor_fov",
+        S::Sensor,
+        G::Model,
+        Kind::Number,
+        "field of view in degrees around the robot's heading (the direction of its last move): a cell is sensed only when its bearing is within half of it",
+        field!(sensor.sensor_fov),
+    )
+    .range(Range::LeftOpen(0.0, 360.0))
+    .noun("number of degrees")
+    .when_set(),
+    spec(
+        "sensor_beams",
+        S::Sensor,
+        G::Model,
+        Kind::Whole,
+        "a ray-cast sensor of this many beams spread evenly over the field of view, each sensing the cells it passes up to the first obstacle or the range",
+        field!(sensor.sensor_beams),
+    )
+    .range(Range::Between(1, 1_000_000))
+    .default(DefaultIs::Absent("none: every cell in range by the line rule"))
+    .when_set(),
+    spec(
+        "beam_dropout",
+        S::Sensor,
+        G::Model,
+        Kind::Number,
+        "the chance that a beam returns nothing, from its own seeded stream (with `sensor_beams`)",
+        field!(sensor.beam_dropout),
+    )
+    .range(Range::RightOpen(0.0, 1.0))
+    .noun("probability")
+    .when_set(),
+    spec(
+        "scan_on_start",
+        S::Sensor,
+        G::Model,
+        Kind::Flag,
+        "at time 0 every robot senses all around once, as a robot that turns in place before it sets off",
+        field!(sensor.scan_on_start),
+    )
+    .when_set(),
     // Motion, costs and congestion (SPEC 2, 6).
     spec(
         "motion",

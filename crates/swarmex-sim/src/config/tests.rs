@@ -51,6 +51,11 @@ fn keys_match_the_sections_in_order() {
     };
     full.sensor.sensor_shape = SensorShape::Square;
     full.sensor.sensor_walls = crate::config::WallRule::Surface;
+    // And SPEC 13's.
+    full.sensor.sensor_fov = 90.0;
+    full.sensor.sensor_beams = Some(16);
+    full.sensor.beam_dropout = 0.1;
+    full.sensor.scan_on_start = true;
     full.motion.motion = Connectivity::Four;
     full.motion.robots_share_cells = true;
     full.motion.paths = crate::config::PathRule::ExploreBench;
@@ -341,4 +346,68 @@ fn strategy_parameters_belong_to_strategies() {
             assert!(option(key).is_some(), "{}: no key {key}", strategy.name);
         }
     }
+}
+
+#[test]
+fn spec_13s_sensor_options_refuse_what_they_cannot_do() {
+    let refused = |pairs: &[&str]| -> String {
+        let mut c = Config::default();
+        for pair in pairs {
+            if let Err(e) = c.set_pair(pair) {
+                return e.to_string();
+            }
+        }
+        c.resolve(100, None).unwrap_err().to_string()
+    };
+    for (pairs, message) in [
+        (
+            &["sensor_fov=0"][..],
+            "sensor_fov = 0: expected a number of degrees in (0, 360]",
+        ),
+        (
+            &["sensor_fov=400"],
+            "sensor_fov = 400: expected a number of degrees in (0, 360]",
+        ),
+        (
+            &["sensor_beams=0"],
+            "sensor_beams = 0: expected a whole number from 1 to 1000000",
+        ),
+        (
+            &["sensor_beams=8", "beam_dropout=1"],
+            "beam_dropout = 1: expected a probability in [0, 1)",
+        ),
+        (
+            &["beam_dropout=0.2"],
+            "beam_dropout = 0.2: expected 0 without sensor_beams",
+        ),
+        (
+            &["sensor_beams=8", "sensor_shape=\"square\""],
+            "sensor_shape = \"square\": expected \"disc\" with sensor_beams = 8",
+        ),
+        (
+            &["sensor_beams=8", "sensor_walls=\"surface\""],
+            "sensor_walls = \"surface\": expected \"first\" with sensor_beams = 8",
+        ),
+        (
+            &["sensor_fov=90", "sensor_shape=\"explore-bench\""],
+            "sensor_shape = \"explore-bench\": expected \"disc\" or \"square\" with sensor_fov",
+        ),
+    ] {
+        let e = refused(pairs);
+        assert!(e.starts_with(message), "{pairs:?}: {e}");
+    }
+    let mut c = Config::default();
+    for pair in [
+        "sensor_fov=90",
+        "sensor_beams=16",
+        "beam_dropout=0.5",
+        "scan_on_start=true",
+    ] {
+        c.set_pair(pair).unwrap();
+    }
+    let run = c.resolve(100, None).unwrap();
+    assert_eq!(
+        (run.sensor.sensor_fov, run.sensor.sensor_beams),
+        (90.0, Some(16))
+    );
 }

@@ -301,7 +301,14 @@ mod tests {
         let disc = super::super::Sensor::shaped(10.0, true, crate::config::SensorShape::Square);
         let from = truth.index(15, 5);
         let by_sight: Vec<usize> = (5..25)
-            .filter(|&x| disc.sees(&truth, from, truth.index(x, 2)))
+            .filter(|&x| {
+                disc.sees(
+                    &truth,
+                    from,
+                    crate::sensor::Heading::East,
+                    truth.index(x, 2),
+                )
+            })
             .collect();
         // Far along the wall, where the line of sight meets it edge-on, the scan sees it (its rays
         // from the sides run along row 2); nearer, a ray from the top border stops at the wall's

@@ -1,12 +1,20 @@
 //! The range sensor (SPEC 3): every cell within Euclidean range (or within Chebyshev range: a square
-//! window) whose line of sight is clear; or Explore-Bench's own scan ([`explore_bench`]).
+//! window) whose line of sight is clear; or Explore-Bench's own scan ([`explore_bench`]). SPEC 13's
+//! options narrow it: a field of view around the robot's [`Heading`], or N beams ([`beams`]) that
+//! may drop out.
 
-use crate::config::{SensorShape, WallRule};
+use crate::config::{RunConfig, SensorShape, WallRule};
+use crate::streams::{rng_for, Stream};
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
+mod beams;
 mod explore_bench;
+mod heading;
 
+use beams::BeamSensor;
+pub use beams::Dropout;
 use explore_bench::ExploreBenchScan;
+pub use heading::{FieldOfView, Heading};
 
 /// One cell the sensor can see, relative to the robot, with the cells its line of sight crosses.
 #[derive(Clone, Debug)]
@@ -17,24 +25,30 @@ struct Ray {
     between: Vec<(isize, isize)>,
 }
 
-/// A range sensor: the disc or square of SPEC 3 with its precomputed rays, or Explore-Bench's scan,
-/// chosen once by the configuration's `sensor_shape`.
+/// A range sensor: the disc or square of SPEC 3 with its precomputed rays (within a field of view),
+/// N beams, or Explore-Bench's scan, chosen once by the configuration.
 #[derive(Clone, Debug)]
 pub struct Sensor {
     scan: Scan,
     /// The map's own unknown cells, when the simulation was given them: Explore-Bench's scan neither
     /// stops at them nor knows them (the disc and square take them as the obstacles the truth has).
     unmapped: Option<Grid<bool>>,
+    /// Which beams return nothing (`beam_dropout`), for a beam sensor.
+    dropout: Option<Dropout>,
+    /// The cells of one beam scan, to give each once (beams cross near the robot).
+    met: Vec<usize>,
 }
 
 /// How a sensor finds the cells it senses.
 #[derive(Clone, Debug)]
 enum Scan {
     Rays(RaySensor),
+    Beams(BeamSensor),
     ExploreBench(ExploreBenchScan),
 }
 
-/// SPEC 3's sensor: every cell within range whose Bresenham line of sight is clear.
+/// SPEC 3's sensor: every cell within range whose Bresenham line of sight is clear (and, with a field
+/// of view, whose bearing it covers: SPEC 13).
 ///
 /// A cell is sensed when the distance between cell centres is at most the range (Euclidean for the disc,
 /// Chebyshev for the square: `|dx|` and `|dy|` at most the range) and, with line of sight on,
@@ -50,6 +64,10 @@ struct RaySensor {
     /// Whether the rays hold their lines; a sensor whose lines would pass [`LINE_BUDGET`] cells draws
     /// each line as it senses (the same cells: its memory stays bounded whatever the range).
     lines_kept: bool,
+    /// With a field of view narrower than all around, the rays it covers facing each heading (indices
+    /// into `rays`, by [`Heading::index`]).
+    views: Option<Box<[Vec<u32>; 8]>>,
+    fov: FieldOfView,
 }
 
 /// The most cells the precomputed lines of sight may hold in all (64 MiB).
@@ -91,7 +109,33 @@ impl Sensor {
         Sensor {
             scan,
             unmapped: None,
+            dropout: None,
+            met: Vec::new(),
         }
+    }
+
+    /// Returns the sensor a run's settings describe for a grid of `width` x `height` cells: SPEC 3's
+    /// shape and walls, or N beams, within the field of view, with beam dropout drawn from the run's
+    /// own stream.
+    pub fn for_run(config: &RunConfig, width: usize, height: usize) -> Self {
+        let s = &config.sensor;
+        let fov = FieldOfView::degrees(s.sensor_fov);
+        let mut sensor = match s.sensor_beams {
+            Some(beams) => Sensor {
+                scan: Scan::Beams(BeamSensor::new(beams, fov, s.range.0, s.line_of_sight)),
+                unmapped: None,
+                dropout: None,
+                met: Vec::new(),
+            },
+            None => Self::on_grid(s.range.0, s.line_of_sight, s.sensor_shape, width, height)
+                .with_walls(s.sensor_walls)
+                .with_field_of_view(fov),
+        };
+        if s.beam_dropout > 0.0 {
+            let rng = rng_for(config.seed, Stream::BeamDropout);
+            sensor.dropout = Some(Dropout::new(s.beam_dropout, rng));
+        }
+        sensor
     }
 
     /// Returns the sensor with the wall rule `walls` (`sensor_walls`; the disc and the square only:
@@ -99,6 +143,15 @@ impl Sensor {
     pub fn with_walls(mut self, walls: WallRule) -> Self {
         if let Scan::Rays(rays) = &mut self.scan {
             rays.walls = walls;
+        }
+        self
+    }
+
+    /// Returns the sensor covering only the bearings of `fov` around the robot's heading (the disc
+    /// and the square; Explore-Bench's scan is all around).
+    pub fn with_field_of_view(mut self, fov: FieldOfView) -> Self {
+        if let Scan::Rays(rays) = &mut self.scan {
+            rays.set_field_of_view(fov);
         }
         self
     }
@@ -115,12 +168,14 @@ impl Sensor {
         self.unmapped.as_ref()
     }
 
-    /// Returns true when a robot on cell `from` of `truth` senses cell `to`, as [`Sensor::sense`]
-    /// senses it: for the disc and square, SPEC 3's rule for a cell (in range for the sensor's shape and,
-    /// with line of sight, no obstacle strictly between on the line drawn from `from`).
-    pub fn sees(&self, truth: &Grid<Terrain>, from: usize, to: usize) -> bool {
+    /// Returns true when a robot on cell `from` of `truth` facing `heading` senses cell `to`, as
+    /// [`Sensor::sense`] senses it: for the disc and square, SPEC 3's rule for a cell (in range for the
+    /// sensor's shape and, with line of sight, no obstacle strictly between on the line drawn from
+    /// `from`) within the field of view; for beams, some beam meets it (whatever the dropout).
+    pub fn sees(&self, truth: &Grid<Terrain>, from: usize, heading: Heading, to: usize) -> bool {
         match &self.scan {
-            Scan::Rays(rays) => rays.sees(truth, from, to),
+            Scan::Rays(rays) => rays.sees(truth, from, heading, to),
+            Scan::Beams(beams) => beams.sees(truth, from, heading, to),
             Scan::ExploreBench(scan) => {
                 let mut seen = false;
                 scan.scan(truth, self.unmapped.as_ref(), from, |c| seen |= c == to);
@@ -129,24 +184,50 @@ impl Sensor {
         }
     }
 
-    /// Returns the number of cells an unobstructed sensor covers.
+    /// Returns the number of cells an unobstructed sensor covers (facing east).
     pub fn footprint(&self) -> usize {
         match &self.scan {
-            Scan::Rays(rays) => rays.rays.len(),
+            Scan::Rays(rays) => rays.cast_count(Heading::East),
+            Scan::Beams(beams) => beams.footprint(),
             Scan::ExploreBench(scan) => scan.footprint(),
         }
     }
 
-    /// Senses from cell `at`: records what it sees of `truth` into `known`, and calls `seen(cell, new)` for
-    /// every cell in view, `new` being true when the cell was unknown before.
+    /// Senses from cell `at` facing `heading`: records what it sees of `truth` into `known`, and calls
+    /// `seen(cell, new)` once for every cell in view, `new` being true when the cell was unknown before.
     pub fn sense(
-        &self,
+        &mut self,
         truth: &Grid<Terrain>,
         known: &mut Grid<Knowledge>,
         at: usize,
+        heading: Heading,
+        seen: impl FnMut(usize, bool),
+    ) {
+        self.sense_as(truth, known, at, heading, false, seen);
+    }
+
+    /// Senses from cell `at` all around, as a robot that turns in place (`scan_on_start`); otherwise as
+    /// [`Sensor::sense`].
+    pub fn sense_around(
+        &mut self,
+        truth: &Grid<Terrain>,
+        known: &mut Grid<Knowledge>,
+        at: usize,
+        seen: impl FnMut(usize, bool),
+    ) {
+        self.sense_as(truth, known, at, Heading::East, true, seen);
+    }
+
+    fn sense_as(
+        &mut self,
+        truth: &Grid<Terrain>,
+        known: &mut Grid<Knowledge>,
+        at: usize,
+        heading: Heading,
+        around: bool,
         mut seen: impl FnMut(usize, bool),
     ) {
-        let record = |target: usize| {
+        let mut record = |target: usize| {
             let new = known[target].is_unknown();
             if new {
                 known[target] = Knowledge::sensed(truth[target]);
@@ -154,7 +235,17 @@ impl Sensor {
             seen(target, new);
         };
         match &self.scan {
-            Scan::Rays(rays) => rays.scan(truth, at, record),
+            Scan::Rays(rays) => rays.scan(truth, at, heading, around, record),
+            Scan::Beams(beams) => {
+                let met = &mut self.met;
+                met.clear();
+                beams.scan(truth, at, heading, around, self.dropout.as_mut(), |c| {
+                    met.push(c)
+                });
+                met.sort_unstable();
+                met.dedup();
+                met.iter().for_each(|&c| record(c));
+            }
             Scan::ExploreBench(scan) => scan.scan(truth, self.unmapped.as_ref(), at, record),
         }
     }
@@ -202,14 +293,39 @@ impl RaySensor {
             line_of_sight,
             walls: WallRule::First,
             lines_kept,
+            views: None,
+            fov: FieldOfView::full(),
         }
     }
 
-    fn sees(&self, truth: &Grid<Terrain>, from: usize, to: usize) -> bool {
+    /// Covers only the bearings of `fov` around the heading: the rays of each heading listed once.
+    fn set_field_of_view(&mut self, fov: FieldOfView) {
+        self.fov = fov;
+        self.views = (!fov.is_full()).then(|| {
+            Box::new(Heading::ALL.map(|h| {
+                let covered = self.rays.iter().enumerate();
+                covered
+                    .filter(|(_, r)| fov.covers(h, r.dx, r.dy))
+                    .map(|(i, _)| i as u32)
+                    .collect()
+            }))
+        });
+    }
+
+    /// The number of rays a robot facing `heading` casts.
+    fn cast_count(&self, heading: Heading) -> usize {
+        match &self.views {
+            Some(views) => views[heading.index()].len(),
+            None => self.rays.len(),
+        }
+    }
+
+    fn sees(&self, truth: &Grid<Terrain>, from: usize, heading: Heading, to: usize) -> bool {
         let (x0, y0) = truth.xy(from);
         let (x1, y1) = truth.xy(to);
         let (dx, dy) = (x1 as isize - x0 as isize, y1 as isize - y0 as isize);
         in_range(self.shape, self.range, dx, dy)
+            && self.fov.covers(heading, dx, dy)
             && (!self.line_of_sight
                 || self.walls.allows(
                     bresenham_between(dx, dy).into_iter().map(|(bx, by)| {
@@ -219,11 +335,35 @@ impl RaySensor {
                 ))
     }
 
-    /// Calls `visit` for every cell a robot on cell `at` senses.
-    fn scan(&self, truth: &Grid<Terrain>, at: usize, mut visit: impl FnMut(usize)) {
+    /// Calls `visit` for every cell a robot on cell `at` facing `heading` (or all around) senses.
+    fn scan(
+        &self,
+        truth: &Grid<Terrain>,
+        at: usize,
+        heading: Heading,
+        around: bool,
+        visit: impl FnMut(usize),
+    ) {
+        match (&self.views, around) {
+            (Some(views), false) => {
+                let rays = views[heading.index()].iter();
+                self.cast(truth, at, rays.map(|&i| &self.rays[i as usize]), visit)
+            }
+            _ => self.cast(truth, at, self.rays.iter(), visit),
+        }
+    }
+
+    /// Calls `visit` for every cell of `rays` a robot on cell `at` senses.
+    fn cast<'a>(
+        &'a self,
+        truth: &Grid<Terrain>,
+        at: usize,
+        rays: impl Iterator<Item = &'a Ray>,
+        mut visit: impl FnMut(usize),
+    ) {
         let (x, y) = truth.xy(at);
         let (x, y) = (x as isize, y as isize);
-        'rays: for ray in &self.rays {
+        'rays: for ray in rays {
             let Some(target) = truth.checked_index(x + ray.dx, y + ray.dy) else {
                 continue;
             };
@@ -329,226 +469,4 @@ fn bresenham_between(dx: isize, dy: isize) -> Vec<(isize, isize)> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use swarmex_grid::ascii;
-
-    #[test]
-    fn footprint_of_range_5_is_81_cells() {
-        // Cells with dx^2 + dy^2 <= 25.
-        assert_eq!(Sensor::new(5.0, true).footprint(), 81);
-        assert_eq!(Sensor::new(1.0, true).footprint(), 5);
-        assert_eq!(Sensor::new(1.5, true).footprint(), 9);
-        assert_eq!(Sensor::new(0.0, true).footprint(), 1);
-    }
-
-    #[test]
-    fn a_robot_sees_another_where_it_would_sense_its_cell() {
-        let truth = ascii::parse(
-            "..........\n...#......\n..........\n.....##...\n..........\n..........\n",
-        )
-        .unwrap();
-        for shape in [SensorShape::Disc, SensorShape::Square] {
-            for los in [true, false] {
-                let sensor = Sensor::shaped(3.5, los, shape);
-                for from in 0..truth.len() {
-                    let mut known = Grid::new(truth.width(), truth.height(), Knowledge::Unknown);
-                    let mut sensed = vec![false; truth.len()];
-                    sensor.sense(&truth, &mut known, from, |c, _| sensed[c] = true);
-                    for (to, &seen) in sensed.iter().enumerate() {
-                        assert_eq!(
-                            sensor.sees(&truth, from, to),
-                            seen,
-                            "{shape:?} {los} {from} {to}"
-                        );
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn bresenham_lines() {
-        assert_eq!(bresenham_between(3, 0), vec![(1, 0), (2, 0)]);
-        assert_eq!(bresenham_between(-2, -2), vec![(-1, -1)]);
-        assert_eq!(bresenham_between(1, 1), vec![]);
-        assert_eq!(bresenham_between(4, 2), vec![(1, 0), (2, 1), (3, 1)]);
-    }
-
-    #[test]
-    fn walls_hide_what_is_behind_them_but_are_seen() {
-        let truth = ascii::parse(".......\n...#...\n.......\n").unwrap();
-        let mut known = truth.same_size(Knowledge::Unknown);
-        let at = truth.index(1, 1);
-        let mut fresh = Vec::new();
-        let mut in_view = 0;
-        Sensor::new(5.0, true).sense(&truth, &mut known, at, |c, new| {
-            in_view += 1;
-            if new {
-                fresh.push(c);
-            }
-        });
-        assert_eq!(known[truth.index(3, 1)], Knowledge::Obstacle);
-        assert_eq!(known[truth.index(4, 1)], Knowledge::Unknown);
-        assert_eq!(known[truth.index(6, 1)], Knowledge::Unknown);
-        assert_eq!(known[truth.index(3, 0)], Knowledge::Free);
-        assert_eq!(known[truth.index(6, 0)], Knowledge::Unknown, "out of range");
-        assert_eq!(
-            fresh.len(),
-            known.cells().iter().filter(|k| !k.is_unknown()).count()
-        );
-        // Without line of sight everything in range is seen.
-        let mut all = truth.same_size(Knowledge::Unknown);
-        Sensor::new(5.0, false).sense(&truth, &mut all, at, |_, _| {});
-        assert_eq!(all[truth.index(4, 1)], Knowledge::Free);
-        for c in 0..truth.len() {
-            let (x, y) = truth.xy(c);
-            let in_range = (x as i64 - 1).pow(2) + (y as i64 - 1).pow(2) <= 25;
-            assert_eq!(!all[c].is_unknown(), in_range, "({x},{y})");
-        }
-    }
-
-    /// The Bresenham line swarmex senses along (SPEC 3), written out again per target, step by step:
-    /// the cells strictly between `(x0, y0)` and `(x1, y1)`.
-    fn line_between(x0: i64, y0: i64, x1: i64, y1: i64) -> Vec<(i64, i64)> {
-        let (ax, ay) = ((x1 - x0).abs(), (y1 - y0).abs());
-        let (sx, sy) = ((x1 - x0).signum(), (y1 - y0).signum());
-        let (mut x, mut y, mut err) = (x0, y0, ax - ay);
-        let mut out = Vec::new();
-        loop {
-            let e2 = 2 * err;
-            if e2 > -ay {
-                err -= ay;
-                x += sx;
-            }
-            if e2 < ax {
-                err += ax;
-                y += sy;
-            }
-            if (x, y) == (x1, y1) {
-                return out;
-            }
-            out.push((x, y));
-        }
-    }
-
-    #[test]
-    fn the_square_sensor_sees_what_a_brute_force_ray_check_sees() {
-        let mut seed = 11u64;
-        let mut roll = move || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 33) as usize
-        };
-        for trial in 0..40 {
-            let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
-            let cells = (0..w * h)
-                .map(|_| {
-                    if roll() % 4 == 0 {
-                        Terrain::Obstacle
-                    } else {
-                        Terrain::Free
-                    }
-                })
-                .collect();
-            let truth = Grid::from_vec(w, h, cells).unwrap();
-            let at = roll() % truth.len();
-            let range = (roll() % 8) as f64 + 0.5 * (roll() % 2) as f64;
-            let mut known = truth.same_size(Knowledge::Unknown);
-            Sensor::shaped(range, true, SensorShape::Square).sense(
-                &truth,
-                &mut known,
-                at,
-                |_, _| {},
-            );
-            let (x0, y0) = truth.xy(at);
-            let reach = range.floor() as i64;
-            for c in 0..truth.len() {
-                let (x, y) = truth.xy(c);
-                let (dx, dy) = (x as i64 - x0 as i64, y as i64 - y0 as i64);
-                let in_window = dx.abs() <= reach && dy.abs() <= reach;
-                let clear = c == at
-                    || line_between(x0 as i64, y0 as i64, x as i64, y as i64)
-                        .iter()
-                        .all(|&(bx, by)| {
-                            truth[truth.index(bx as usize, by as usize)] == Terrain::Free
-                        });
-                assert_eq!(
-                    !known[c].is_unknown(),
-                    in_window && clear,
-                    "trial {trial}: ({x}, {y}) from ({x0}, {y0}), range {range}"
-                );
-            }
-        }
-        // The square holds the disc and its corners: (2r + 1)^2 cells.
-        assert_eq!(
-            Sensor::shaped(5.0, true, SensorShape::Square).footprint(),
-            121
-        );
-    }
-
-    /// The wall-surface rule, checked against its definition written out cell by cell: a free cell
-    /// needs a clear line; an obstacle needs every cell of its line from the first obstacle on to be an
-    /// obstacle. It sees all the first rule sees, and more only of obstacles.
-    #[test]
-    fn the_surface_rule_sees_what_its_definition_says() {
-        let mut seed = 29u64;
-        let mut roll = move || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 33) as usize
-        };
-        let mut more = 0;
-        for trial in 0..40 {
-            let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
-            let cells = (0..w * h)
-                .map(|_| match roll() % 3 {
-                    0 => Terrain::Obstacle,
-                    _ => Terrain::Free,
-                })
-                .collect();
-            let truth = Grid::from_vec(w, h, cells).unwrap();
-            let at = roll() % truth.len();
-            let range = 2.0 + (roll() % 7) as f64;
-            let shape = [SensorShape::Disc, SensorShape::Square][roll() % 2];
-            let surface = Sensor::shaped(range, true, shape).with_walls(WallRule::Surface);
-            let first = Sensor::shaped(range, true, shape);
-            let (mut by_surface, mut by_first) = (
-                truth.same_size(Knowledge::Unknown),
-                truth.same_size(Knowledge::Unknown),
-            );
-            surface.sense(&truth, &mut by_surface, at, |_, _| {});
-            first.sense(&truth, &mut by_first, at, |_, _| {});
-            let (x0, y0) = truth.xy(at);
-            for c in 0..truth.len() {
-                let (x, y) = truth.xy(c);
-                let (dx, dy) = (x as isize - x0 as isize, y as isize - y0 as isize);
-                let line: Vec<Terrain> = line_between(x0 as i64, y0 as i64, x as i64, y as i64)
-                    .iter()
-                    .map(|&(bx, by)| truth[truth.index(bx as usize, by as usize)])
-                    .collect();
-                let first_obstacle = line.iter().position(|&t| t == Terrain::Obstacle);
-                let seen = c == at
-                    || match first_obstacle {
-                        None => true,
-                        Some(k) => {
-                            truth[c] == Terrain::Obstacle
-                                && line[k..].iter().all(|&t| t == Terrain::Obstacle)
-                        }
-                    };
-                let want = in_range(shape, range, dx, dy) && seen;
-                assert_eq!(
-                    !by_surface[c].is_unknown(),
-                    want,
-                    "trial {trial}: ({x}, {y})"
-                );
-                assert_eq!(surface.sees(&truth, at, c), want);
-                if !by_first[c].is_unknown() {
-                    assert!(!by_surface[c].is_unknown());
-                } else if want {
-                    assert_eq!(truth[c], Terrain::Obstacle);
-                    more += 1;
-                }
-            }
-        }
-        assert!(more > 0, "the rule never saw more than the first rule");
-    }
-}
+mod tests;

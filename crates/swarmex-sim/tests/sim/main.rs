@@ -14,6 +14,7 @@ mod golden;
 mod invariants;
 mod links;
 mod planner;
+mod sensors;
 mod strategies;
 
 /// The default configuration with each `(key, value)` set as `--set KEY=VALUE` sets it.
