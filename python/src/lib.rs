@@ -495,14 +495,7 @@ impl Sim {
 
     /// Each robot's energy so far.
     fn energy(&self) -> Vec<f64> {
-        let c = self.sim.config();
-        let (mc, sc) = (c.motion.move_cost, c.motion.stay_cost);
-        self.sim
-            .world()
-            .robots
-            .iter()
-            .map(|r| r.energy(mc, sc))
-            .collect()
+        self.sim.energies()
     }
 
     /// The report so far, as JSON text (`run --json`'s fields without the map and coverage).

@@ -6,7 +6,7 @@ use crate::course::Courses;
 use crate::motion::{MotionRules, Resolver};
 use crate::paths::Walk;
 use crate::planning::GroupPlanner;
-use crate::sensor::{Heading, Sensor};
+use crate::sensor::{Heading, TeamSensors};
 use crate::strategy::{OwnSensing, Strategy, TeamView};
 use crate::window::Window;
 use crate::world::World;
@@ -16,7 +16,13 @@ use swarmex_grid::{Knowledge, Terrain};
 /// The step pipeline's scratch: buffers reused across steps. The run's state is the world's and the
 /// courses'.
 pub(crate) struct Pipeline {
-    pub(crate) sensor: Sensor,
+    /// Each robot's sensor (one a kind).
+    pub(crate) sensors: TeamSensors,
+    /// Each robot's speed (moves a step), and the fastest: the sub-steps of a step.
+    pub(crate) speeds: Vec<u32>,
+    pub(crate) max_speed: u32,
+    /// The moves each robot made in this step.
+    pub(crate) moves_made: Vec<u32>,
     /// Whether the robots sense all around at time 0 (`scan_on_start`).
     pub(crate) scan_on_start: bool,
     /// How the robots walk to their targets (`paths`).
@@ -74,14 +80,26 @@ impl Pipeline {
                 .apply(&world.truth, &world.positions, self.rules.corners, plans);
         }
         courses.step();
+        self.moves_made.fill(0);
+        self.want(world, courses, 0);
+    }
+
+    /// Says which cell each robot wants in sub-step `sub` of the step (SPEC 13's speed): the next
+    /// cell of its path if its speed allows a move more, else its own.
+    pub(crate) fn want(&mut self, world: &World, courses: &Courses, sub: u32) {
         self.wanted.clear();
-        self.wanted.extend(
-            world
-                .positions
-                .iter()
-                .enumerate()
-                .map(|(i, &pos)| courses.wanted(i, pos)),
-        );
+        let speeds = &self.speeds;
+        self.wanted
+            .extend(
+                world
+                    .positions
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &pos)| match speeds[i] > sub {
+                        true => courses.wanted(i, pos),
+                        false => pos,
+                    }),
+            );
     }
 
     /// Stage 2, first half: congestion and conflicts decide which wanted moves happen.
@@ -107,20 +125,21 @@ impl Pipeline {
                 *heading = Heading::of_move(width, *pos, next).unwrap_or(*heading);
                 *pos = next;
                 courses.advance(i);
+                self.moves_made[i] += 1;
             }
             self.moved.push(moved);
         }
         self.moved.contains(&true)
     }
 
-    /// Stage 3: every working robot pays for its step, moved or not.
+    /// Stage 3: every working robot pays for its step: each move it made, or the stay.
     pub(crate) fn charge(&self, world: &mut World) {
-        for (r, &moved) in world.robots.iter_mut().zip(&self.moved) {
+        for (r, &made) in world.robots.iter_mut().zip(&self.moves_made) {
             if r.failed.is_some() {
                 continue;
             }
-            if moved {
-                r.moves += 1;
+            if made > 0 {
+                r.moves += u64::from(made);
             } else {
                 r.stays += 1;
             }
@@ -164,7 +183,7 @@ impl Pipeline {
             let (positions, headings) = (&world.positions, &world.headings);
             net.exchange(
                 &world.truth,
-                &self.sensor,
+                &self.sensors,
                 positions,
                 headings,
                 &working,
@@ -195,10 +214,15 @@ impl Pipeline {
             }
         };
         match around {
-            true => self.sensor.sense_around(truth, known, positions[r], record),
-            false => self
-                .sensor
-                .sense(truth, known, positions[r], headings[r], record),
+            true => self
+                .sensors
+                .robot_mut(r)
+                .sense_around(truth, known, positions[r], record),
+            false => {
+                self.sensors
+                    .robot_mut(r)
+                    .sense(truth, known, positions[r], headings[r], record)
+            }
         }
     }
 

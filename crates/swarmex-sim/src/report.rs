@@ -9,11 +9,14 @@ use serde::Serialize;
 /// One robot's share of a [`Report`].
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct RobotReport {
+    /// Its kind's name, in a team of kinds (`team`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
     /// Start cell `[x, y]`.
     pub start: [usize; 2],
     /// Final cell `[x, y]`.
     pub end: [usize; 2],
-    /// Steps in which it moved.
+    /// Moves it made (one a step, or up to its speed in a team of kinds).
     pub moves: u64,
     /// Steps in which it stayed.
     pub stays: u64,
@@ -124,15 +127,19 @@ pub struct Report {
 /// says whether robots may fail in the run (then the report lists its failures).
 pub(crate) fn build(world: &World, config: &RunConfig, end: Option<End>, failing: bool) -> Report {
     let w = world;
-    let (mc, sc) = (config.motion.move_cost, config.motion.stay_cost);
+    let (kinds, kind_of) = (config.kinds(), config.kind_of_robots());
+    let named = !config.team.is_uniform();
     let robots: Vec<RobotReport> = w
         .robots
         .iter()
         .zip(&w.positions)
-        .map(|(r, &pos)| {
+        .zip(&kind_of)
+        .map(|((r, &pos), &k)| {
             let (sx, sy) = w.truth.xy(r.start);
             let (ex, ey) = w.truth.xy(pos);
+            let (mc, sc) = (kinds[k].move_cost, kinds[k].stay_cost);
             RobotReport {
+                kind: named.then(|| kinds[k].name.clone()),
                 start: [sx, sy],
                 end: [ex, ey],
                 moves: r.moves,

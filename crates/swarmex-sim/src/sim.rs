@@ -11,7 +11,7 @@ use crate::paths::Walk;
 use crate::pipeline::Pipeline;
 use crate::planning::GroupPlanner;
 use crate::report::{self, Report};
-use crate::sensor::{Heading, Sensor};
+use crate::sensor::{Heading, TeamSensors};
 use crate::start::{self, StartError};
 use crate::strategy::{self, Explanation, Plan, Strategy, TeamView};
 use crate::streams::{failure_draw, rng_for, Stream};
@@ -208,12 +208,21 @@ impl Simulation {
                 .then(|| Network::new(&config.comm, config.seed, n, base, truth_width, cells)),
             failures: Vec::new(),
         };
-        let mut sensor = Sensor::for_run(config, truth_width, truth_height);
+        let mut sensors = TeamSensors::for_run(config, truth_width, truth_height);
         if let Some(unsensed) = unsensed {
-            sensor = sensor.with_unmapped(unsensed);
+            sensors = sensors.with_unmapped(unsensed);
         }
+        let kinds = config.kinds();
+        let speeds: Vec<u32> = config
+            .kind_of_robots()
+            .iter()
+            .map(|&k| kinds[k].speed)
+            .collect();
         let pipeline = Pipeline {
-            sensor,
+            sensors,
+            max_speed: speeds.iter().copied().max().unwrap_or(1),
+            speeds,
+            moves_made: vec![0; n],
             scan_on_start: config.sensor.scan_on_start,
             resolver: Resolver::new(),
             rules: MotionRules {
@@ -262,6 +271,15 @@ impl Simulation {
     /// Returns the world as it is now.
     pub fn world(&self) -> &World {
         &self.world
+    }
+
+    /// Returns each robot's energy so far, at its kind's costs.
+    pub fn energies(&self) -> Vec<f64> {
+        let (kinds, kind_of) = (self.config.kinds(), self.config.kind_of_robots());
+        let robots = self.world.robots.iter().zip(kind_of);
+        robots
+            .map(|(r, k)| r.energy(kinds[k].move_cost, kinds[k].stay_cost))
+            .collect()
     }
 
     /// Returns the run's settings: the configuration with its lengths in cells and the map-dependent
@@ -351,16 +369,25 @@ impl Simulation {
             }
         }
         let t1 = Instant::now();
-        // 2. Congestion and conflicts are resolved; moves are applied.
-        p.resolve(w, &mut self.motion_rng);
-        let moved = p.apply_moves(w, courses);
+        // 2. Congestion and conflicts are resolved; moves are applied. 4. The robots that moved sense
+        //    (the others see what they saw); the shared map is updated. A team with robots faster
+        //    than a cell a step does both once a sub-step (SPEC 13), its fastest robots' moves last.
+        let (mut moved, mut sensing) = (false, Duration::ZERO);
+        for sub in 0..p.max_speed {
+            if sub > 0 {
+                p.want(w, courses, sub);
+            }
+            p.resolve(w, &mut self.motion_rng);
+            moved |= p.apply_moves(w, courses);
+            let t = Instant::now();
+            p.sense_movers(w);
+            p.touch_obstacles(w);
+            sensing += t.elapsed();
+        }
         // 3. Energy is charged.
         p.charge(w);
         let t2 = Instant::now();
-        // 4. The robots that moved sense (the others see what they saw); the shared map is updated, and
-        //    with own maps the robots that share exchange maps and positions.
-        p.sense_movers(w);
-        p.touch_obstacles(w);
+        // 4. With own maps, the robots that share exchange maps and positions.
         p.exchange(w, w.steps + 1);
         let t3 = Instant::now();
         // 5. The step counter advances; the end is checked.
@@ -377,8 +404,8 @@ impl Simulation {
         let t4 = Instant::now();
         let times = &mut self.times;
         times.plan += t1 - t0;
-        times.motion += t2 - t1;
-        times.sense += t3 - t2;
+        times.motion += (t2 - t1).saturating_sub(sensing);
+        times.sense += t3 - t2 + sensing;
         times.rest += t4 - t3;
         self.end
     }
@@ -466,7 +493,7 @@ impl Simulation {
                 &w.known,
                 &alive,
                 self.config.motion.corners(),
-                self.pipeline.sensor.unmapped(),
+                self.pipeline.sensors.unmapped(),
             ),
             // Every mapped cell stays to be known, whoever failed.
             CoverageCells::Mapped => w.goal.recounted(&w.known),

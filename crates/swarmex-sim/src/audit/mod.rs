@@ -116,13 +116,50 @@ impl Audit {
         Ok(())
     }
 
-    /// The moves: one cell, corners kept, each paid for, no sharing or swapping.
+    /// The moves: one cell (up to a robot's speed in a team of kinds, whose moves of one step are
+    /// checked as a whole: no further than its moves, each paid for), corners kept, each paid for, no
+    /// sharing or swapping.
     fn moves(&self, world: &World, config: &RunConfig) -> Result<(), Violation> {
         let (truth, step) = (&world.truth, world.steps);
         let motion = &config.motion;
+        let (kinds, kind_of) = (config.kinds(), config.kind_of_robots());
+        let made = |i: usize| world.robots[i].moves.saturating_sub(self.robots[i].moves);
         for (i, (&from, &to)) in self.positions.iter().zip(&world.positions).enumerate() {
             let ((fx, fy), (tx, ty)) = (truth.xy(from), truth.xy(to));
             let moved = from != to;
+            let speed = u64::from(kinds[kind_of[i]].speed);
+            if speed > 1 {
+                let (rb, ra) = (&self.robots[i], &world.robots[i]);
+                let far = fx.abs_diff(tx).max(fy.abs_diff(ty)) as u64;
+                let (m, stayed) = (made(i), ra.stays.saturating_sub(rb.stays));
+                let paid = match (rb.failed.is_some() || ra.failed.is_some(), m) {
+                    (true, _) => m == 0 && stayed == 0 && !moved,
+                    (false, 0) => stayed == 1 && !moved,
+                    (false, m) => m <= speed && stayed == 0 && far <= m,
+                };
+                if !paid || ra.moves < rb.moves || ra.stays < rb.stays {
+                    return broken(
+                        step,
+                        "a robot's moves in a step: more than its speed, further than its moves, or not paid once",
+                        format!(
+                            "robot {i} (speed {speed}) from ({fx}, {fy}) to ({tx}, {ty}): moves {} -> {}, stays {} -> {}",
+                            rb.moves, ra.moves, rb.stays, ra.stays
+                        ),
+                    );
+                }
+                if !motion.robots_share_cells {
+                    if let Some(j) =
+                        (0..world.positions.len()).find(|&j| j != i && world.positions[j] == to)
+                    {
+                        return broken(
+                            step,
+                            "two robots in one cell",
+                            format!("robots {j} and {i} at ({tx}, {ty})"),
+                        );
+                    }
+                }
+                continue;
+            }
             if fx.abs_diff(tx) > 1 || fy.abs_diff(ty) > 1 {
                 return broken(
                     step,
@@ -181,7 +218,11 @@ impl Audit {
                             format!("robots {j} and {i} at ({tx}, {ty})"),
                         );
                     }
-                    if moved && to == self.positions[j] && world.positions[j] == from {
+                    if moved
+                        && made(j) <= 1
+                        && to == self.positions[j]
+                        && world.positions[j] == from
+                    {
                         return broken(
                             step,
                             "two robots swapped cells",

@@ -20,7 +20,7 @@ pub use records::{Heard, Record, Records};
 
 use crate::config::{Cells, CommConfig, Hops, Limit, SharePositions};
 use crate::goal::Goal;
-use crate::sensor::{Heading, Sensor};
+use crate::sensor::{Heading, TeamSensors};
 use crate::streams::{rng_for, Stream};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -219,7 +219,7 @@ impl Network {
     pub fn exchange(
         &mut self,
         truth: &Grid<Terrain>,
-        sensor: &Sensor,
+        sensors: &TeamSensors,
         positions: &[usize],
         headings: &[Heading],
         working: &[bool],
@@ -240,7 +240,7 @@ impl Network {
         for i in (0..self.nodes_at.len()).filter(|&i| self.nodes_working[i]) {
             self.records.hear(i, i, self.nodes_at[i], step);
         }
-        self.sight(truth, sensor, positions, headings, working, step);
+        self.sight(truth, sensors, positions, headings, working, step);
         let Network {
             maps,
             goal,
@@ -317,7 +317,7 @@ impl Network {
     fn sight(
         &mut self,
         truth: &Grid<Terrain>,
-        sensor: &Sensor,
+        sensors: &TeamSensors,
         positions: &[usize],
         headings: &[Heading],
         working: &[bool],
@@ -325,7 +325,11 @@ impl Network {
     ) {
         for i in (0..positions.len()).filter(|&i| working[i]) {
             for (k, &cell) in positions.iter().enumerate() {
-                if k != i && sensor.sees(truth, positions[i], headings[i], cell) {
+                if k != i
+                    && sensors
+                        .robot(i)
+                        .sees(truth, positions[i], headings[i], cell)
+                {
                     self.records.hear(i, k, cell, step);
                 }
             }

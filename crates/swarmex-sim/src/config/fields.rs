@@ -4,7 +4,7 @@
 //! A field has the same path in a [`Config`] and in its resolved form, a [`RunConfig`]; only lengths
 //! change type (a [`Length`] given, [`Cells`] resolved), and `field!(length PATH)` converts them.
 
-use super::{Cells, Config, FailureList, Length, RunConfig};
+use super::{Cells, Config, FailureList, Length, RunConfig, Team};
 use std::sync::LazyLock;
 
 /// One option's field, reached from the table: written, read from TOML, compared with its default,
@@ -37,6 +37,15 @@ macro_rules! field {
         field!(@with $($path).+; |c, r, resolution| match c.$($path).+.in_cells(resolution) {
             Some(cells) => {
                 r.$($path).+ = cells;
+                true
+            }
+            None => false,
+        }; serde::Deserialize::deserialize)
+    };
+    (team $($path:ident).+) => {
+        field!(@with $($path).+; |c, r, resolution| match c.$($path).+.in_cells(resolution) {
+            Some(team) => {
+                r.$($path).+ = team;
                 true
             }
             None => false,
@@ -175,3 +184,4 @@ impl AsNumber for bool {}
 impl AsNumber for String {}
 impl AsNumber for Vec<[usize; 2]> {}
 impl AsNumber for FailureList {}
+impl AsNumber for Team {}

@@ -27,6 +27,7 @@ mod length;
 pub mod options;
 mod sections;
 mod table;
+mod team;
 
 pub use comm_values::{BaseCell, Limit};
 pub use failures::{Failure, FailureList};
@@ -42,6 +43,7 @@ pub use sections::{
     CommConfig, FailureConfig, MapReading, MmpfConfig, MotionConfig, PotentialFieldConfig,
     ScheduleConfig, SensorConfig, StartConfig, StrategyParams, TangJarvisConfig,
 };
+pub use team::{KindSettings, RobotKind, Team, MAX_RADIUS, MAX_SPEED};
 
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use thiserror::Error;
@@ -57,6 +59,8 @@ pub struct Config<L = Length> {
     pub map: String,
     /// Number of robots.
     pub robots: usize,
+    /// The team as kinds of robots (SPEC 13); empty: every robot as the top-level options say.
+    pub team: Team,
     /// Base seed of every random choice (start placement, congestion, conflict order).
     pub seed: u64,
     /// Seed of the start placement alone, so that runs with different seeds can share their starts
@@ -93,6 +97,7 @@ impl<L: LengthIn> Default for Config<L> {
         Config {
             map: "random".into(),
             robots: 4,
+            team: Team::default(),
             seed: 0,
             start_seed: None,
             strategy: StrategyKind::TANG_JARVIS,
@@ -369,15 +374,24 @@ impl Config {
             format!("\"{}\"", self.comm.end),
             "\"team-knows\" without a base (give `base = \"x,y\"` for \"base-knows\")",
         )?;
+        self.check_team()?;
         let sensor = &self.sensor;
-        let narrowed = sensor.sensor_fov < 360.0 || sensor.sensor_beams.is_some();
+        // What the top level or some kind of the team asks of the sensor.
+        let kinds = &self.team.0;
+        let beams = sensor
+            .sensor_beams
+            .or_else(|| kinds.iter().find_map(|k| k.sensor_beams));
+        let narrow = sensor.sensor_fov < 360.0
+            || kinds
+                .iter()
+                .any(|k| k.sensor_fov.is_some_and(|f| f < 360.0));
         rule(
-            !narrowed || sensor.sensor_shape != SensorShape::ExploreBench,
+            !(narrow || beams.is_some()) || sensor.sensor_shape != SensorShape::ExploreBench,
             "sensor_shape",
             format!("\"{}\"", sensor.sensor_shape),
             "\"disc\" or \"square\" with sensor_fov or sensor_beams (Explore-Bench's scan is all around)",
         )?;
-        if let Some(beams) = sensor.sensor_beams {
+        if let Some(beams) = beams {
             rule(
                 sensor.sensor_shape == SensorShape::Disc,
                 "sensor_shape",
@@ -394,7 +408,7 @@ impl Config {
             )?;
         }
         rule(
-            sensor.beam_dropout == 0.0 || sensor.sensor_beams.is_some(),
+            sensor.beam_dropout == 0.0 || beams.is_some(),
             "beam_dropout",
             sensor.beam_dropout.to_string(),
             "0 without sensor_beams (give sensor_beams for a sensor whose beams drop out)",

@@ -105,6 +105,8 @@ pub enum Kind {
     Limit,
     /// Failures, `"ROBOT@STEP,..."`.
     FailureList,
+    /// Kinds of robots, a list of tables.
+    Team,
 }
 
 impl Kind {
@@ -121,6 +123,7 @@ impl Kind {
             Kind::Cell => "cell",
             Kind::Limit => "limit",
             Kind::FailureList => "failures",
+            Kind::Team => "team",
         }
     }
 

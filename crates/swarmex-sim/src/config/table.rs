@@ -26,6 +26,16 @@ pub static OPTIONS: &[OptionSpec] = &[
     spec("robots", S::Run, G::Run, Kind::Whole, "number of robots", field!(robots))
         .range(Range::AtLeast(1.0))
         .run_set("robots"),
+    spec(
+        "team",
+        S::Run,
+        G::Model,
+        Kind::Team,
+        "the team as kinds, in robot order: a list of `{ count, name, speed, radius, sensor_range, sensor_fov, sensor_beams, move_cost, stay_cost }`, each value the top-level option's (speed 1, radius 0) where left out; one kind may leave its count out and take the rest",
+        field!(team team),
+    )
+    .default(DefaultIs::Absent("every robot as the top-level options say"))
+    .when_set(),
     spec("seed", S::Run, G::Run, Kind::Whole, "seed of every random choice", field!(seed seed))
         .run_set("seed"),
     spec(

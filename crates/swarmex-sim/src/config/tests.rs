@@ -56,6 +56,14 @@ fn keys_match_the_sections_in_order() {
     full.sensor.sensor_beams = Some(16);
     full.sensor.beam_dropout = 0.1;
     full.sensor.scan_on_start = true;
+    full.team = crate::config::Team(vec![
+        crate::config::RobotKind {
+            count: Some(1),
+            speed: Some(2),
+            ..Default::default()
+        },
+        crate::config::RobotKind::default(),
+    ]);
     full.motion.motion = Connectivity::Four;
     full.motion.robots_share_cells = true;
     full.motion.paths = crate::config::PathRule::ExploreBench;
@@ -409,5 +417,113 @@ fn spec_13s_sensor_options_refuse_what_they_cannot_do() {
     assert_eq!(
         (run.sensor.sensor_fov, run.sensor.sensor_beams),
         (90.0, Some(16))
+    );
+}
+
+#[test]
+fn a_team_of_kinds_reads_fills_in_the_top_level_options_and_names_itself() {
+    let c = Config::from_toml(
+        "robots = 5\nsensor_range = 4\nmove_cost = 2\nteam = [{ name = \"scout\", count = 1, speed = 2, sensor_range = 8 }, { radius = 1, stay_cost = 0 }]\n",
+    )
+    .unwrap();
+    let run = c.resolve(100, None).unwrap();
+    let kinds = run.kinds();
+    assert_eq!(kinds.len(), 2);
+    let (scout, rest) = (&kinds[0], &kinds[1]);
+    assert_eq!(
+        (scout.name.as_str(), scout.count, scout.speed),
+        ("scout", 1, 2)
+    );
+    assert_eq!(
+        (scout.sensor_range, scout.radius, scout.move_cost),
+        (8.0, 0.0, 2.0)
+    );
+    assert_eq!(
+        (rest.name.as_str(), rest.count, rest.speed),
+        ("kind 2", 4, 1)
+    );
+    assert_eq!(
+        (rest.sensor_range, rest.radius, rest.stay_cost),
+        (4.0, 1.0, 0.0)
+    );
+    assert_eq!(run.kind_of_robots(), vec![0, 1, 1, 1, 1]);
+    assert_eq!(run.team.label(run.robots), "scout 1 + kind 2 4");
+    // The default team is one kind of every robot, as the top-level options say.
+    let plain = Config::default().resolve(100, None).unwrap();
+    assert_eq!(plain.kinds().len(), 1);
+    assert_eq!(plain.kinds()[0].count, 4);
+    assert_eq!(plain.team.label(4), "");
+    // A kind's range in metres is converted with the map's resolution.
+    let mut m = Config::default();
+    m.set_pair("team=[{ count = 4, sensor_range = \"2m\" }]")
+        .unwrap();
+    assert_eq!(
+        m.resolve(100, Some(0.5)).unwrap().kinds()[0].sensor_range,
+        4.0
+    );
+    assert!(m.resolve(100, None).is_err());
+}
+
+#[test]
+fn a_team_that_does_not_add_up_or_has_a_bad_kind_is_refused() {
+    let refused = |team: &str| -> String {
+        let mut c = Config::default();
+        match c.set_pair(&format!("team={team}")) {
+            Err(e) => e.to_string(),
+            Ok(()) => c.resolve(100, None).unwrap_err().to_string(),
+        }
+    };
+    for (team, message) in [
+        (
+            "[{ count = 3 }]",
+            "the kinds' counts add up to 3, but robots = 4",
+        ),
+        (
+            "[{ count = 3 }, { count = 3 }]",
+            "the kinds' counts add up to 6, but robots = 4",
+        ),
+        (
+            "[{ count = 5 }, { speed = 2 }]",
+            "the kinds' counts add up to 5, more than robots = 4",
+        ),
+        (
+            "[{ speed = 2 }, { radius = 1 }]",
+            "2 kinds leave their count out",
+        ),
+        (
+            "[{ count = 4, speed = 0 }]",
+            "kind 1 (kind 1): speed = 0: expected a whole number from 1 to 64",
+        ),
+        (
+            "[{ name = \"wide\", radius = -1 }]",
+            "wide (kind 1): radius = -1: expected a number of cells from 0 to 64",
+        ),
+        (
+            "[{ sensor_fov = 0 }]",
+            "sensor_fov = 0: expected a number of degrees in (0, 360]",
+        ),
+        (
+            "[{ count = 0 }, {}]",
+            "count = 0: expected a whole number from 1 up",
+        ),
+        (
+            "[{ sensor_beams = 0 }]",
+            "sensor_beams = 0: expected a whole number from 1 to 1000000",
+        ),
+        (
+            "[{ move_cost = -1 }]",
+            "move_cost = -1: expected a finite number >= 0",
+        ),
+    ] {
+        let e = refused(team);
+        assert!(
+            e.starts_with("team = ") && e.contains(message),
+            "{team}: {e}"
+        );
+    }
+    let e = refused("[{ sped = 2 }]");
+    assert!(
+        e.contains("unknown field `sped`") && e.contains("speed"),
+        "{e}"
     );
 }

@@ -3,8 +3,10 @@
 //! options narrow it: a field of view around the robot's [`Heading`], or N beams ([`beams`]) that
 //! may drop out.
 
-use crate::config::{RunConfig, SensorShape, WallRule};
-use crate::streams::{rng_for, Stream};
+use crate::config::{KindSettings, RunConfig, SensorShape, WallRule};
+use crate::streams::Stream;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 
 mod beams;
@@ -15,6 +17,55 @@ use beams::BeamSensor;
 pub use beams::Dropout;
 use explore_bench::ExploreBenchScan;
 pub use heading::{FieldOfView, Heading};
+
+/// Each robot's sensor: one a kind of the team (SPEC 13), the default team's one sensor for all.
+#[derive(Clone, Debug)]
+pub struct TeamSensors {
+    kinds: Vec<Sensor>,
+    /// Each robot's kind, an index into `kinds`.
+    kind_of: Vec<usize>,
+}
+
+impl TeamSensors {
+    /// The sensors of a run's team on a grid of `width` x `height` cells.
+    pub fn for_run(config: &RunConfig, width: usize, height: usize) -> Self {
+        let kinds = config.kinds();
+        TeamSensors {
+            kinds: kinds
+                .iter()
+                .enumerate()
+                .map(|(i, k)| Sensor::for_kind(config, k, i, width, height))
+                .collect(),
+            kind_of: config.kind_of_robots(),
+        }
+    }
+
+    /// Returns the sensors for a map whose own unknown cells are true in `unmapped` (see
+    /// [`Sensor::with_unmapped`]).
+    pub fn with_unmapped(mut self, unmapped: Grid<bool>) -> Self {
+        self.kinds = self
+            .kinds
+            .into_iter()
+            .map(|s| s.with_unmapped(unmapped.clone()))
+            .collect();
+        self
+    }
+
+    /// Returns the map's own unknown cells, where the sensors were given them.
+    pub fn unmapped(&self) -> Option<&Grid<bool>> {
+        self.kinds.first().and_then(Sensor::unmapped)
+    }
+
+    /// Robot `robot`'s sensor.
+    pub fn robot(&self, robot: usize) -> &Sensor {
+        &self.kinds[self.kind_of[robot]]
+    }
+
+    /// Robot `robot`'s sensor, to sense with.
+    pub fn robot_mut(&mut self, robot: usize) -> &mut Sensor {
+        &mut self.kinds[self.kind_of[robot]]
+    }
+}
 
 /// One cell the sensor can see, relative to the robot, with the cells its line of sight crosses.
 #[derive(Clone, Debug)]
@@ -114,25 +165,32 @@ impl Sensor {
         }
     }
 
-    /// Returns the sensor a run's settings describe for a grid of `width` x `height` cells: SPEC 3's
-    /// shape and walls, or N beams, within the field of view, with beam dropout drawn from the run's
-    /// own stream.
-    pub fn for_run(config: &RunConfig, width: usize, height: usize) -> Self {
+    /// Returns the sensor of kind `index` of a run's team (`kind`, one of `config.kinds()`) for a grid
+    /// of `width` x `height` cells: SPEC 3's shape and walls, or N beams, within the field of view, with
+    /// beam dropout drawn from the run's own stream (each kind its own).
+    pub fn for_kind(
+        config: &RunConfig,
+        kind: &KindSettings,
+        index: usize,
+        width: usize,
+        height: usize,
+    ) -> Self {
         let s = &config.sensor;
-        let fov = FieldOfView::degrees(s.sensor_fov);
-        let mut sensor = match s.sensor_beams {
+        let (range, fov) = (kind.sensor_range, FieldOfView::degrees(kind.sensor_fov));
+        let mut sensor = match kind.sensor_beams {
             Some(beams) => Sensor {
-                scan: Scan::Beams(BeamSensor::new(beams, fov, s.range.0, s.line_of_sight)),
+                scan: Scan::Beams(BeamSensor::new(beams, fov, range, s.line_of_sight)),
                 unmapped: None,
                 dropout: None,
                 met: Vec::new(),
             },
-            None => Self::on_grid(s.range.0, s.line_of_sight, s.sensor_shape, width, height)
+            None => Self::on_grid(range, s.line_of_sight, s.sensor_shape, width, height)
                 .with_walls(s.sensor_walls)
                 .with_field_of_view(fov),
         };
-        if s.beam_dropout > 0.0 {
-            let rng = rng_for(config.seed, Stream::BeamDropout);
+        if s.beam_dropout > 0.0 && matches!(sensor.scan, Scan::Beams(_)) {
+            let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+            rng.set_stream(Stream::BeamDropout as u64 | (index as u64) << 32);
             sensor.dropout = Some(Dropout::new(s.beam_dropout, rng));
         }
         sensor

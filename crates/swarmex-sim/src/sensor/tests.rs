@@ -222,6 +222,11 @@ fn the_surface_rule_sees_what_its_definition_says() {
     assert!(more > 0, "the rule never saw more than the first rule");
 }
 
+/// The sensor of a run's first kind.
+fn for_run(config: &RunConfig, width: usize, height: usize) -> Sensor {
+    Sensor::for_kind(config, &config.kinds()[0], 0, width, height)
+}
+
 /// A seeded roll for the random cases below.
 fn roller(mut seed: u64) -> impl FnMut() -> usize {
     move || {
@@ -393,7 +398,7 @@ fn beams_see_what_a_brute_force_segment_check_sees() {
             c.sensor.sensor_beams = Some(beams);
             c.resolve(truth.len(), None).unwrap()
         };
-        let mut sensor = Sensor::for_run(&settings, truth.width(), truth.height());
+        let mut sensor = for_run(&settings, truth.width(), truth.height());
         let mut known = truth.same_size(Knowledge::Unknown);
         let mut given = Vec::new();
         sensor.sense(&truth, &mut known, at, heading, |c, _| given.push(c));
@@ -472,7 +477,7 @@ fn dropped_beams_sense_nothing_and_the_seed_decides_which() {
         c.sensor.sensor_beams = Some(64);
         c.sensor.beam_dropout = dropout;
         c.seed = seed;
-        Sensor::for_run(&c.resolve(truth.len(), None).unwrap(), 41, 41)
+        for_run(&c.resolve(truth.len(), None).unwrap(), 41, 41)
     };
     let scan = |sensor: &mut Sensor| {
         let mut known = truth.same_size(Knowledge::Unknown);
@@ -511,7 +516,7 @@ fn a_narrow_beam_sensor_turning_in_place_covers_the_full_turn() {
         c.sensor.range = crate::config::Length::Cells(12.0);
         c.sensor.sensor_fov = fov;
         c.sensor.sensor_beams = Some(beams);
-        Sensor::for_run(&c.resolve(truth.len(), None).unwrap(), 31, 31)
+        for_run(&c.resolve(truth.len(), None).unwrap(), 31, 31)
     };
     let cells = |sensor: &mut Sensor, around: bool| {
         let mut known = truth.same_size(Knowledge::Unknown);

@@ -16,6 +16,7 @@ mod links;
 mod planner;
 mod sensors;
 mod strategies;
+mod teams;
 
 /// The default configuration with each `(key, value)` set as `--set KEY=VALUE` sets it.
 pub fn config(pairs: &[(&str, &str)]) -> swarmex_sim::Config {

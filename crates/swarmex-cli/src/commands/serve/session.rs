@@ -67,11 +67,7 @@ pub fn xy(world: &World, cell: usize) -> Xy {
 }
 
 fn energy(sim: &Simulation) -> f64 {
-    let (w, m) = (sim.world(), &sim.config().motion);
-    w.robots
-        .iter()
-        .map(|r| r.energy(m.move_cost, m.stay_cost))
-        .sum()
+    sim.energies().iter().sum()
 }
 
 impl Session {
