@@ -208,6 +208,7 @@ impl Experiment {
         // Listed failures must name robots of every team, the smallest included.
         let smallest = robots.iter().copied().min().unwrap_or(1);
         check_failures(&base, &swept, smallest)?;
+        check_teams(&base, &swept, &robots)?;
         Ok(Experiment {
             name: match file.name {
                 Some(name) => check_name(name)?,
@@ -384,8 +385,16 @@ impl Experiment {
     }
 
     /// Returns the text of sweep value `v` of sweep `k`, as runs.csv records it.
+    /// A team (`team`) is named by its kinds, `scout 1 + carrier`.
     pub fn value_text(&self, k: usize, v: usize) -> String {
-        value_text(&self.swept[k].values[v])
+        let value = &self.swept[k].values[v];
+        let team = (self.swept[k].key == "team")
+            .then(|| value.clone().try_into::<swarmex_sim::config::Team>().ok())
+            .flatten();
+        match team {
+            Some(team) => team.name(),
+            None => value_text(value),
+        }
     }
 }
 
@@ -449,6 +458,44 @@ fn options(
         }
     }
     Ok((base, swept))
+}
+
+/// Checks that the team, given once or swept, adds up to every team size.
+fn check_teams(
+    base: &Config,
+    swept: &[SweptOption],
+    robots: &[usize],
+) -> Result<(), ExperimentError> {
+    let teams: Vec<(Option<usize>, Config)> = match swept.iter().find(|s| s.key == "team") {
+        None => vec![(None, base.clone())],
+        Some(sweep) => sweep
+            .values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let mut c = base.clone();
+                c.set_value("team", v.clone(), "").expect("sweep values were checked");
+                (Some(i), c)
+            })
+            .collect(),
+    };
+    for (index, team) in teams {
+        for &n in robots {
+            let mut c = team.clone();
+            c.robots = n;
+            if let Err(source) = c.validate() {
+                return Err(match index {
+                    Some(index) => ExperimentError::SweepValue {
+                        key: "team".into(),
+                        index,
+                        source,
+                    },
+                    None => ExperimentError::Config(source),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Checks that listed failures, given once or swept, name robots of a team of `robots`.

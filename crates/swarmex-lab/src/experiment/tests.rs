@@ -265,3 +265,32 @@ fn a_name_is_one_folder_name() {
         assert_eq!(named(good).unwrap().name, good);
     }
 }
+
+#[test]
+fn teams_are_swept_by_their_kinds_and_named_by_them() {
+    let e = Experiment::from_toml(
+        "maps = ['empty']\nrobots = [2, 4]\ntrials = 1\n[config]\nteam = [[{ name = 'scout', count = 1, speed = 2 }, { name = 'carrier' }], [{ name = 'uniform' }]]\n",
+    )
+    .unwrap();
+    assert_eq!(e.run_count(), 4);
+    assert_eq!(e.value_text(0, 0), "scout 1 + carrier");
+    assert_eq!(e.value_text(0, 1), "uniform");
+    let runs = e.runs();
+    let mixed = runs.iter().find(|r| r.values == [0] && r.robots == 4).unwrap();
+    let kinds = mixed.config.resolve(100, None).unwrap().kinds();
+    assert_eq!((kinds[0].count, kinds[1].count), (1, 3));
+    // One team for every run is one option, not a sweep.
+    let one = Experiment::from_toml(
+        "maps = ['empty']\nrobots = 4\n[config]\nteam = [{ count = 1, speed = 2 }, { count = 3 }]\n",
+    )
+    .unwrap();
+    assert!(one.swept.is_empty() && one.base.team.0.len() == 2);
+    // A team that does not add up to a team size is refused before any run.
+    let e = Experiment::from_toml(
+        "maps = ['empty']\nrobots = [2, 4]\n[config]\nteam = [{ count = 1, speed = 2 }, { count = 3 }]\n",
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("add up to 4, but robots = 2"), "{e}");
+}

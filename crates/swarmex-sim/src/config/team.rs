@@ -91,6 +91,19 @@ impl Team {
             .join(" + ")
     }
 
+    /// Returns the team as `runs.csv` names it, whatever the team size: each kind's name with its
+    /// count (none for the kind that takes the rest), `scout 1 + carrier`.
+    pub fn name(&self) -> String {
+        let kinds = self.0.iter().enumerate();
+        kinds
+            .map(|(i, k)| match k.count {
+                Some(n) => format!("{} {n}", kind_name(k, i)),
+                None => kind_name(k, i),
+            })
+            .collect::<Vec<_>>()
+            .join(" + ")
+    }
+
     /// Returns each kind's count in a team of `robots`, or why they do not add up to it.
     pub fn counts(&self, robots: usize) -> Result<Vec<usize>, String> {
         let given: usize = self.0.iter().filter_map(|k| k.count).sum();
