@@ -166,6 +166,7 @@ impl MomentPlanner {
             corners: self.settings.motion.corners(),
             robots_share_cells: self.settings.motion.robots_share_cells,
             window: swarmex_sim::window::Window::whole(known.width(), known.height()),
+            closed: None,
             own_sensing: None,
         };
         plans.clear();

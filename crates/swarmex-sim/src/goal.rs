@@ -56,6 +56,12 @@ impl Goal {
         Self::counted(member, known, false)
     }
 
+    /// The goal of the cells `member` marks (a team with footprints: see `footprint.rs`), with what
+    /// `known` knows of them counted.
+    pub(crate) fn of_cells(member: Vec<bool>, known: &Grid<Knowledge>) -> Self {
+        Self::counted(member, known, false)
+    }
+
     /// The goal of the cells `member` marks, with what `known` knows of them counted.
     fn counted(member: Vec<bool>, known: &Grid<Knowledge>, above: bool) -> Self {
         let total = member.iter().filter(|&&m| m).count();

@@ -50,6 +50,7 @@ pub mod course;
 mod detour;
 mod end;
 pub mod envs;
+mod footprint;
 pub mod goal;
 pub mod motion;
 mod paths;

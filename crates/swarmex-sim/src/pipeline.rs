@@ -3,6 +3,7 @@
 
 use crate::config::RunConfig;
 use crate::course::Courses;
+use crate::footprint::Footprints;
 use crate::motion::{MotionRules, Resolver};
 use crate::paths::Walk;
 use crate::planning::GroupPlanner;
@@ -23,6 +24,8 @@ pub(crate) struct Pipeline {
     pub(crate) max_speed: u32,
     /// The moves each robot made in this step.
     pub(crate) moves_made: Vec<u32>,
+    /// The team's configuration space, when its robots have a footprint (SPEC 13).
+    pub(crate) footprints: Option<Footprints>,
     /// Whether the robots sense all around at time 0 (`scan_on_start`).
     pub(crate) scan_on_start: bool,
     /// How the robots walk to their targets (`paths`).
@@ -60,12 +63,16 @@ impl Pipeline {
                     corners: self.rules.corners,
                     robots_share_cells: self.rules.share_cells,
                     window: Window::whole(world.known.width(), world.known.height()),
+                    closed: None,
                     own_sensing: world.coverage.own.as_ref().map(|maps| OwnSensing {
                         maps,
                         window: Window::whole(world.truth.width(), world.truth.height()),
                     }),
                 };
-                strategy.plan(&view, rng, plans);
+                // A team with footprints plans on its configuration space (one radius for every robot:
+                // SPEC 13's case where the two-label kernel stays the engine).
+                let closed = self.footprints.as_ref().map(|f| f.known_closed());
+                strategy.plan(&TeamView { closed, ..view }, rng, plans);
             } else {
                 self.groups.plan(
                     world,
@@ -82,6 +89,38 @@ impl Pipeline {
         courses.step();
         self.moves_made.fill(0);
         self.want(world, courses, 0);
+    }
+
+    /// A robot with a footprint that wants a cell its radius does not fit on the ground truth stays,
+    /// and learns the obstacles that close the cell, as a robot that pushed against them (SPEC 2's
+    /// touch, for its footprint).
+    pub(crate) fn hold_wide_robots(&mut self, world: &mut World) {
+        let Some(f) = &mut self.footprints else {
+            return;
+        };
+        for r in 0..world.positions.len() {
+            let (at, wanted) = (world.positions[r], self.wanted[r]);
+            let Some(space) = f.of(r) else { continue };
+            if wanted == at || world.truth[wanted] != Terrain::Free || space.fits(wanted) {
+                continue;
+            }
+            self.wanted[r] = at;
+            for o in space.obstacles_closing(&world.truth, wanted) {
+                let World {
+                    truth,
+                    known,
+                    goal,
+                    coverage,
+                    ..
+                } = &mut *world;
+                if known[o].is_unknown() {
+                    known[o] = Knowledge::sensed(truth[o]);
+                    goal.record(o);
+                    f.learn_obstacle(o);
+                }
+                coverage.record(r, o);
+            }
+        }
     }
 
     /// Says which cell each robot wants in sub-step `sub` of the step (SPEC 13's speed): the next
@@ -204,9 +243,16 @@ impl Pipeline {
             comm,
             ..
         } = world;
+        let footprints = &mut self.footprints;
         let record = |c, new| {
             if new {
                 goal.record(c);
+                if let Some(f) = footprints
+                    .as_mut()
+                    .filter(|_| truth[c] == Terrain::Obstacle)
+                {
+                    f.learn_obstacle(c);
+                }
             }
             coverage.record(r, c);
             if let Some(net) = comm {
@@ -231,7 +277,7 @@ impl Pipeline {
     /// sensor that may leave a robot's neighbours unknown (Explore-Bench's scan, whose centre can be a
     /// cell off the robot's) lets a robot plan into one; the disc and the square of range 1.5 and more
     /// always know them.
-    pub(crate) fn touch_obstacles(&self, world: &mut World) {
+    pub(crate) fn touch_obstacles(&mut self, world: &mut World) {
         for r in 0..world.positions.len() {
             let (at, wanted) = (world.positions[r], self.wanted[r]);
             if self.moved[r] || wanted == at || world.truth[wanted] != Terrain::Obstacle {
@@ -248,6 +294,9 @@ impl Pipeline {
             if known[wanted].is_unknown() {
                 known[wanted] = Knowledge::sensed(truth[wanted]);
                 goal.record(wanted);
+                if let Some(f) = &mut self.footprints {
+                    f.learn_obstacle(wanted);
+                }
             }
             coverage.record(r, wanted);
             if let Some(net) = comm {

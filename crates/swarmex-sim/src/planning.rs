@@ -348,6 +348,7 @@ impl GroupPlanner {
             corners: rules.corners,
             robots_share_cells: rules.share_cells,
             window,
+            closed: None,
             own_sensing: world
                 .coverage
                 .own

@@ -5,6 +5,7 @@ use crate::comm::{Network, OwnMaps};
 use crate::config::{Config, CoverageCells, EndRule, Failure, RunConfig, SensorShape};
 use crate::course::Courses;
 use crate::end::End;
+use crate::footprint::Footprints;
 use crate::goal::Goal;
 use crate::motion::{MotionRules, Resolver};
 use crate::paths::Walk;
@@ -147,7 +148,14 @@ impl Simulation {
         config: &RunConfig,
         strategy: Box<dyn Strategy>,
     ) -> Result<Self, SimError> {
-        let starts = start::place(&truth, config)?;
+        let kinds = config.kinds();
+        let kind_of = config.kind_of_robots();
+        let radii: Vec<f64> = kind_of.iter().map(|&k| kinds[k].radius).collect();
+        let footprints = Footprints::new(&truth, &radii);
+        let starts = match &footprints {
+            None => start::place(&truth, config)?,
+            Some(f) => place_with_footprints(&truth, f, config)?,
+        };
         let n = starts.len();
         let mut known = truth.same_size(Knowledge::Unknown);
         for &s in &starts {
@@ -173,11 +181,14 @@ impl Simulation {
         let unsensed = unmapped
             .clone()
             .filter(|_| config.sensor.sensor_shape == SensorShape::ExploreBench);
-        let goal = match config.schedule.coverage_cells {
-            CoverageCells::Goal => {
+        let goal = match (config.schedule.coverage_cells, &footprints) {
+            (CoverageCells::Goal, None) => {
                 Goal::new(&truth, &known, &starts, motion.corners(), unsensed.as_ref())
             }
-            CoverageCells::Mapped => Goal::mapped(&known, unmapped.as_ref()),
+            (CoverageCells::Goal, Some(f)) => {
+                Goal::of_cells(f.goal_cells(&truth, &starts, motion.corners()), &known)
+            }
+            (CoverageCells::Mapped, _) => Goal::mapped(&known, unmapped.as_ref()),
         };
         let (cells, truth_width, truth_height) = (truth.len(), truth.width(), truth.height());
         let world = World {
@@ -223,6 +234,7 @@ impl Simulation {
             max_speed: speeds.iter().copied().max().unwrap_or(1),
             speeds,
             moves_made: vec![0; n],
+            footprints,
             scan_on_start: config.sensor.scan_on_start,
             resolver: Resolver::new(),
             rules: MotionRules {
@@ -314,6 +326,7 @@ impl Simulation {
             corners: self.pipeline.rules.corners,
             robots_share_cells: false,
             window: Window::whole(w.known.width(), w.known.height()),
+            closed: None,
             own_sensing: None,
         };
         Some(strategy::explain(&view, robot))
@@ -377,6 +390,7 @@ impl Simulation {
             if sub > 0 {
                 p.want(w, courses, sub);
             }
+            p.hold_wide_robots(w);
             p.resolve(w, &mut self.motion_rng);
             moved |= p.apply_moves(w, courses);
             let t = Instant::now();
@@ -526,4 +540,34 @@ impl Simulation {
             None
         }
     }
+}
+
+/// Places the starts of a team with footprints: on the cells its widest robot fits (the truth with
+/// the cells its radius closes taken as obstacles), fixed starts each checked against its own robot.
+fn place_with_footprints(
+    truth: &Grid<Terrain>,
+    footprints: &Footprints,
+    config: &RunConfig,
+) -> Result<Vec<usize>, StartError> {
+    let widest = footprints.radius(footprints.spaces.len() - 1);
+    if config.start.mode == crate::config::StartMode::Fixed {
+        let starts = start::place(truth, config)?;
+        for (index, &c) in starts.iter().enumerate() {
+            if footprints.of(index).is_some_and(|s| !s.fits(c)) {
+                let (x, y) = truth.xy(c);
+                let radius = footprints.of_robot[index].map_or(0.0, |s| footprints.radius(s));
+                return Err(StartError::FixedNoRoom {
+                    index,
+                    cell: [x, y],
+                    radius,
+                });
+            }
+        }
+        return Ok(starts);
+    }
+    let room = footprints.start_truth();
+    if room.cells().iter().all(|&t| t != Terrain::Free) {
+        return Err(StartError::NoRoom { radius: widest });
+    }
+    start::place(room, config)
 }

@@ -13,6 +13,26 @@ pub enum StartError {
     /// The map has no free cell at all.
     #[error("the map has no free cell to start on")]
     NoFreeCell,
+    /// No cell of the map fits the team's widest robot (SPEC 13's footprints).
+    #[error(
+        "team: radius = {radius} leaves no start cell: no free cell of the map is further than {radius}          cells from every obstacle (give the kind a smaller radius)"
+    )]
+    NoRoom {
+        /// The widest kind's radius.
+        radius: f64,
+    },
+    /// A fixed start too near an obstacle for its robot's footprint.
+    #[error(
+        "starts[{index}] = {cell:?}: a robot of radius {radius} does not fit there (an obstacle lies within          {radius} cells)"
+    )]
+    FixedNoRoom {
+        /// Its place in `starts`.
+        index: usize,
+        /// The cell `[x, y]`.
+        cell: [usize; 2],
+        /// The robot's radius.
+        radius: f64,
+    },
     /// The cluster around the drawn centre has fewer free cells than robots.
     #[error(
         "{robots} robots do not fit the start cluster: no cell of the map has more than {room} free cells \

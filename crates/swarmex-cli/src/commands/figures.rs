@@ -264,6 +264,7 @@ pub fn planner_figures(
         corners: config.motion.corners(),
         robots_share_cells: config.motion.robots_share_cells,
         window: swarmex_sim::window::Window::whole(known.width(), known.height()),
+        closed: None,
         own_sensing: None,
     };
     let mut written = Vec::new();

@@ -474,7 +474,8 @@ fn check_teams(
             .enumerate()
             .map(|(i, v)| {
                 let mut c = base.clone();
-                c.set_value("team", v.clone(), "").expect("sweep values were checked");
+                c.set_value("team", v.clone(), "")
+                    .expect("sweep values were checked");
                 (Some(i), c)
             })
             .collect(),

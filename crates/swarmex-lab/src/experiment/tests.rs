@@ -276,7 +276,10 @@ fn teams_are_swept_by_their_kinds_and_named_by_them() {
     assert_eq!(e.value_text(0, 0), "scout 1 + carrier");
     assert_eq!(e.value_text(0, 1), "uniform");
     let runs = e.runs();
-    let mixed = runs.iter().find(|r| r.values == [0] && r.robots == 4).unwrap();
+    let mixed = runs
+        .iter()
+        .find(|r| r.values == [0] && r.robots == 4)
+        .unwrap();
     let kinds = mixed.config.resolve(100, None).unwrap().kinds();
     assert_eq!((kinds[0].count, kinds[1].count), (1, 3));
     // One team for every run is one option, not a sweep.

@@ -60,11 +60,14 @@ impl Audit {
             known: Grid::new(1, 1, Knowledge::Unknown),
             positions: Vec::new(),
             robots: Vec::new(),
+            // The references read SPEC 5 on the shared map: not on own maps, nor on a footprint's
+            // configuration space.
             reference: config
                 .strategy
                 .info()
                 .reference
-                .filter(|_| !config.comm.is_limited()),
+                .filter(|_| !config.comm.is_limited())
+                .filter(|_| config.kinds().iter().all(|k| k.radius == 0.0)),
             sampled: false,
         })
     }

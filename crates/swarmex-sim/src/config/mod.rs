@@ -375,6 +375,27 @@ impl Config {
             "\"team-knows\" without a base (give `base = \"x,y\"` for \"base-knows\")",
         )?;
         self.check_team()?;
+        let radii: Vec<f64> = self
+            .team
+            .0
+            .iter()
+            .map(|k| k.radius.unwrap_or(0.0))
+            .collect();
+        let wide = radii.iter().any(|&r| r > 0.0);
+        rule(
+            radii.windows(2).all(|w| w[0] == w[1]),
+            "team",
+            format!("kinds of radii {radii:?}"),
+            "one radius for every kind (the team plans on one configuration space; give every kind the same \
+             radius)",
+        )?;
+        rule(
+            !wide || (!self.comm.is_limited() && !self.failure.any()),
+            "team",
+            "a kind with a radius".into(),
+            "no kind with a radius above 0 with own maps or failures (footprints take the shared map and a \
+             team that works throughout)",
+        )?;
         let sensor = &self.sensor;
         // What the top level or some kind of the team asks of the sensor.
         let kinds = &self.team.0;

@@ -423,7 +423,7 @@ fn spec_13s_sensor_options_refuse_what_they_cannot_do() {
 #[test]
 fn a_team_of_kinds_reads_fills_in_the_top_level_options_and_names_itself() {
     let c = Config::from_toml(
-        "robots = 5\nsensor_range = 4\nmove_cost = 2\nteam = [{ name = \"scout\", count = 1, speed = 2, sensor_range = 8 }, { radius = 1, stay_cost = 0 }]\n",
+        "robots = 5\nsensor_range = 4\nmove_cost = 2\nteam = [{ name = \"scout\", count = 1, speed = 2, sensor_range = 8, radius = 1 }, { radius = 1, stay_cost = 0 }]\n",
     )
     .unwrap();
     let run = c.resolve(100, None).unwrap();
@@ -436,7 +436,7 @@ fn a_team_of_kinds_reads_fills_in_the_top_level_options_and_names_itself() {
     );
     assert_eq!(
         (scout.sensor_range, scout.radius, scout.move_cost),
-        (8.0, 0.0, 2.0)
+        (8.0, 1.0, 2.0)
     );
     assert_eq!(
         (rest.name.as_str(), rest.count, rest.speed),

@@ -76,6 +76,10 @@ pub struct TeamView<'a> {
     pub robots_share_cells: bool,
     /// The part of the grid `known` covers: the whole grid, or a group's window (SPEC 11).
     pub window: Window,
+    /// The cells the team's configuration space closes (SPEC 13's footprints: within its robots'
+    /// radius of a known obstacle): known ones no robot is planned through, unknown ones stay targets
+    /// (sensed from beside them); `None` for robots of radius 0.
+    pub closed: Option<&'a Grid<bool>>,
     /// The cells each robot sensed itself, when the run keeps them (Explore-Bench's per-robot maps).
     pub own_sensing: Option<OwnSensing<'a>>,
 }
@@ -256,6 +260,12 @@ pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
 /// cells), and lists each robot's node in `robots`, robot 0 first: the map every strategy's DTs run on.
 pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<Node>) {
     mask.build(view.known, view.corners);
+    if let Some(closed) = view.closed {
+        let known = view.known;
+        for c in (0..closed.len()).filter(|&c| closed[c] && !known[c].is_unknown()) {
+            mask.block(c);
+        }
+    }
     robots.clear();
     if view.robots_share_cells {
         robots.extend(view.positions.iter().map(|&r| mask.node(r)));

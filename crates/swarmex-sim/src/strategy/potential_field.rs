@@ -291,6 +291,7 @@ mod tests {
             corners: Corners::Round,
             robots_share_cells: false,
             window: crate::window::Window::whole(known.width(), known.height()),
+            closed: None,
             own_sensing: None,
         };
         let mut plans = vec![Plan::default(); positions.len()];

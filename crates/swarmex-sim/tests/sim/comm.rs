@@ -252,6 +252,7 @@ fn detection_decides_whether_the_others_plan_around_a_failed_robot() {
                     corners,
                     robots_share_cells: false,
                     window: swarmex_sim::window::Window::whole(known.width(), known.height()),
+                    closed: None,
                     own_sensing: None,
                 },
                 &mut ChaCha8Rng::seed_from_u64(0),

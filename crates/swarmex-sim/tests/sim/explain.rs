@@ -26,6 +26,7 @@ fn the_planner_takes_the_largest_gap_that_explain_finds() {
                     corners: config.motion.corners(),
                     robots_share_cells: config.motion.robots_share_cells,
                     window: swarmex_sim::window::Window::whole(w.known.width(), w.known.height()),
+                    closed: None,
                     own_sensing: None,
                 };
                 let mut plans = vec![Plan::default(); robots];

@@ -308,6 +308,7 @@ fn plan_on(
         corners: Corners::Round,
         robots_share_cells: false,
         window: swarmex_sim::window::Window::whole(known.width(), known.height()),
+        closed: None,
         own_sensing: None,
     };
     let mut plans = vec![Plan::default(); team];

@@ -93,6 +93,7 @@ fn targets(kind: &str, rows: &[&str], robots: &[[i64; 2]]) -> Vec<Option<[usize;
         corners: Corners::Round,
         robots_share_cells: false,
         window: swarmex_sim::window::Window::whole(known.width(), known.height()),
+        closed: None,
         own_sensing: None,
     };
     let settings = config(kind, robots.len())

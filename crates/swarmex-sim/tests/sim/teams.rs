@@ -105,3 +105,80 @@ fn every_strategy_runs_a_mixed_team_within_the_rules() {
         assert!(r.moves > 0, "{}", info.name);
     }
 }
+
+/// A room joined to another by a door one cell wide: a robot of radius 1 does not fit it.
+const DOORWAY: &str = "\
+#############
+#.....#.....#
+#.....#.....#
+#...........#
+#.....#.....#
+#.....#.....#
+#############
+";
+
+#[test]
+fn a_wide_robot_does_not_pass_a_narrow_door_and_plans_around_it() {
+    let truth = swarmex_grid::ascii::parse(DOORWAY).unwrap();
+    let run = |team: &str, strategy: &str| {
+        let c = config(&[
+            ("robots", "1"),
+            ("team", team),
+            ("strategy", strategy),
+            ("start", "\"fixed\""),
+            ("starts", "[[2, 3]]"),
+            ("sensor_range", "3"),
+            ("check", "true"),
+            ("max_steps", "400"),
+        ]);
+        let mut sim = Simulation::new(truth.clone(), &c).unwrap();
+        let mut furthest = 0;
+        while sim.end().is_none() {
+            sim.step();
+            furthest = furthest.max(sim.world().positions[0] % truth.width());
+        }
+        (sim.report(), furthest)
+    };
+    for strategy in ["\"tang-jarvis\"", "\"nearest-frontier\"", "\"hungarian\""] {
+        let (narrow, far) = run("[{ count = 1 }]", strategy);
+        assert!(narrow.complete && far > 6, "{strategy}: {narrow:?}");
+        let (wide, far) = run("[{ count = 1, radius = 1 }]", strategy);
+        assert!(wide.violation.is_none(), "{strategy}: {:?}", wide.violation);
+        assert!(
+            far < 6,
+            "{strategy}: the wide robot went through the door to x = {far}"
+        );
+        // R and B are what it can reach and sense: the far room beyond its sensor's range is none of it.
+        assert!(wide.goal_cells < narrow.goal_cells, "{strategy}");
+        assert!(
+            wide.complete,
+            "{strategy}: {:?} {}",
+            wide.reason, wide.steps
+        );
+    }
+}
+
+#[test]
+fn a_radius_that_leaves_no_start_cell_is_refused() {
+    let truth = swarmex_grid::ascii::parse(DOORWAY).unwrap();
+    let c = config(&[("robots", "2"), ("team", "[{ count = 2, radius = 3 }]")]);
+    let e = Simulation::new(truth.clone(), &c)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.starts_with("team: radius = 3 leaves no start cell"),
+        "{e}"
+    );
+    let c = config(&[
+        ("robots", "1"),
+        ("team", "[{ count = 1, radius = 1 }]"),
+        ("start", "\"fixed\""),
+        ("starts", "[[1, 1]]"),
+    ]);
+    let e = Simulation::new(truth, &c).err().unwrap().to_string();
+    assert!(
+        e.contains("starts[0] = [1, 1]: a robot of radius 1 does not fit"),
+        "{e}"
+    );
+}
