@@ -265,6 +265,10 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     if schema.balance {
         out.push_str(",explored_mean,explored_mean_ci95,explored_std,explored_std_ci95");
     }
+    let timed = in_seconds(experiment);
+    if timed {
+        out.push_str(",seconds_mean,seconds_ci95,t90_seconds_mean,t90_seconds_ci95");
+    }
     out.push('\n');
     for r in rows {
         let mut fields = vec![r.environment.clone(), r.strategy.clone()];
@@ -308,6 +312,14 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
                 fields.push(c);
             }
         }
+        if timed {
+            let scale = step_seconds(experiment, r).unwrap_or(f64::NAN);
+            for e in [r.steps, r.t90] {
+                let (m, c) = num(e, scale, 2);
+                fields.push(m);
+                fields.push(c);
+            }
+        }
         let quoted: Vec<String> = fields
             .into_iter()
             .map(|f| {
@@ -324,9 +336,28 @@ pub fn to_csv(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     out
 }
 
+/// Returns true when the experiment gives times in seconds (`step_seconds` set or swept).
+fn in_seconds(experiment: &Experiment) -> bool {
+    experiment.base.schedule.step_seconds.is_some()
+        || experiment.swept.iter().any(|s| s.key == "step_seconds")
+}
+
+/// The seconds a step of `row`'s runs stands for: its swept `step_seconds`, or the experiment's.
+pub fn step_seconds(experiment: &Experiment, row: &SummaryRow) -> Option<f64> {
+    let swept = experiment
+        .swept
+        .iter()
+        .position(|s| s.key == "step_seconds");
+    match swept {
+        Some(k) => row.values.get(k).and_then(|v| v.parse().ok()),
+        None => experiment.base.schedule.step_seconds,
+    }
+}
+
 /// `summary.md`: a Markdown table per group, efficiencies in percent, each value ± its 95% interval.
 pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
     let mut out = String::new();
+    let timed = in_seconds(experiment);
     let pm = |e: Option<Estimate>, scale: f64, digits: usize| {
         let (m, c) = num(e, scale, digits);
         if c.is_empty() {
@@ -349,12 +380,18 @@ pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
             }
             let _ = writeln!(out, "\n### {title}\n");
             out.push_str(
-                "| robots | runs | incomplete | steps | energy | time eff. % | energy eff. % | t90 | overlap % |\n\
-                 |---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                "| robots | runs | incomplete | steps | energy | time eff. % | energy eff. % | t90 | overlap % |",
             );
+            out.push_str(if timed {
+                " time (s) | t90 (s) |\n"
+            } else {
+                "\n"
+            });
+            out.push_str("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+            out.push_str(if timed { "---:|---:|\n" } else { "\n" });
             last = Some(group);
         }
-        let _ = writeln!(
+        let _ = write!(
             out,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.robots,
@@ -367,6 +404,16 @@ pub fn to_markdown(experiment: &Experiment, rows: &[SummaryRow]) -> String {
             pm(r.t90, 1.0, 1),
             pm(r.overlap, 100.0, 1),
         );
+        if timed {
+            let scale = step_seconds(experiment, r).unwrap_or(f64::NAN);
+            let _ = write!(
+                out,
+                " {} | {} |",
+                pm(r.steps, scale, 1),
+                pm(r.t90, scale, 1)
+            );
+        }
+        out.push('\n');
     }
     out
 }

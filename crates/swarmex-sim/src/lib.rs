@@ -74,7 +74,7 @@ pub use config::{
 };
 pub use course::Courses;
 pub use end::End;
-pub use report::{BaseKnows, CommReport, Report, RobotReport};
+pub use report::{BaseKnows, CommReport, Report, RobotReport, Seconds};
 pub use sim::{SimError, Simulation, StageTimes};
 pub use strategy::{Plan, Strategy, TangJarvis, TeamView};
 pub use streams::{rng_for, Stream};

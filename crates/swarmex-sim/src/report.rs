@@ -70,6 +70,19 @@ pub struct BaseKnows {
     pub goal_known: f64,
 }
 
+/// A run's times in seconds (`step_seconds`, SPEC 13).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Seconds {
+    /// The seconds a step stands for.
+    pub step_seconds: f64,
+    /// The exploration time T.
+    pub time: f64,
+    /// Until half of R and B was known.
+    pub t50: Option<f64>,
+    /// Until 90% of R and B was known.
+    pub t90: Option<f64>,
+}
+
 /// The outcome of a run.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Report {
@@ -111,6 +124,9 @@ pub struct Report {
     /// Coverage over time: entry p is the first step at which at least p% of R and B was known, for
     /// p = 0, 1, ... up to the highest whole percent reached (101 entries when complete).
     pub percent_steps: Vec<u64>,
+    /// The times in seconds, with `step_seconds`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seconds: Option<Seconds>,
     /// Each robot, robot 0 first.
     pub robots: Vec<RobotReport>,
     /// Each failure (robot, step) in the order they happened; present when the run may fail robots.
@@ -211,6 +227,12 @@ pub(crate) fn build(world: &World, config: &RunConfig, end: Option<End>, failing
         overlap: w.coverage.overlap(),
         balance,
         percent_steps: w.coverage.percent_steps.clone(),
+        seconds: config.schedule.step_seconds.map(|s| Seconds {
+            step_seconds: s,
+            time: w.steps as f64 * s,
+            t50: w.coverage.t50.map(|t| t as f64 * s),
+            t90: w.coverage.t90.map(|t| t as f64 * s),
+        }),
         robots,
         failures: failing.then(|| w.failures.clone()),
         comm,

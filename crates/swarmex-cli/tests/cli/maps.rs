@@ -333,3 +333,64 @@ fn convert_carries_the_provenance_lines() {
     };
     assert_eq!(cells(&back), cells(&read(Path::new(shipped))));
 }
+
+/// `step_seconds` on a map with a cell size: the report gives seconds beside steps; a sweep's summaries
+/// give them too; on a map without a cell size it is refused.
+#[test]
+fn step_seconds_give_times_in_seconds_on_a_map_with_a_cell_size() {
+    let map = real("tb3_sandbox.yaml");
+    let json: serde_json::Value = serde_json::from_str(&ok(&[
+        "run",
+        "--map",
+        &map,
+        "--robots",
+        "2",
+        "--set",
+        "step_seconds=0.25",
+        "--json",
+    ]))
+    .unwrap();
+    let steps = json["steps"].as_f64().unwrap();
+    assert_eq!(json["seconds"]["time"].as_f64().unwrap(), steps * 0.25);
+    assert_eq!(
+        json["seconds"]["t90"].as_f64().unwrap(),
+        json["t90"].as_f64().unwrap() * 0.25
+    );
+    rejects(
+        &["run", "--env", "maze", "--set", "step_seconds=0.25"],
+        "step_seconds = 0.25: expected a map with a cell size",
+    );
+    rejects(
+        &["run", "--map", &map, "--set", "step_seconds=0"],
+        "step_seconds = 0: expected a finite number of seconds > 0",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let experiment = write(
+        dir.path(),
+        "timed.toml",
+        &format!(
+            "name = \"timed\"\nmaps = [{map:?}]\nrobots = [2]\ntrials = 2\n[config]\nstep_seconds = [0.5, 2]\n"
+        ),
+    );
+    let out = dir.path().join("out");
+    ok(&["sweep", &experiment, "--out", out.to_str().unwrap()]);
+    let md = read(&out.join("summary.md"));
+    assert!(md.contains("| time (s) | t90 (s) |"), "{md}");
+    let csv = read(&out.join("summary.csv"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    for row in rows {
+        let scale: f64 = row[col("step_seconds")].parse().unwrap();
+        let steps: f64 = row[col("steps_mean")].parse().unwrap();
+        let seconds: f64 = row[col("seconds_mean")].parse().unwrap();
+        assert!(
+            (seconds - steps * scale).abs() < 0.01 * scale.max(1.0),
+            "{row:?}"
+        );
+    }
+}

@@ -466,6 +466,16 @@ impl Config {
     /// and the defaults that depend on the map or on other keys filled in ([`DefaultIs::Resolved`]).
     pub fn resolve(&self, cells: usize, resolution: Option<f64>) -> Result<RunConfig, ConfigError> {
         self.validate()?;
+        if let (Some(seconds), None) = (self.schedule.step_seconds, resolution) {
+            return Err(ConfigError::OutOfRange {
+                key: "step_seconds",
+                value: seconds.to_string(),
+                expected:
+                    "a map with a cell size (a ROS map's resolution, or cell_size): a step's \
+                           seconds go with the metres of the cell a robot crosses in it"
+                        .into(),
+            });
+        }
         self.check_failures(self.robots)?;
         // Own maps take a bit a cell a robot: refused before any is allocated when they would pass
         // MAX_OWN_MAP_BITS.

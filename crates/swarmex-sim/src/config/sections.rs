@@ -208,6 +208,9 @@ pub struct ScheduleConfig {
     /// Verify after every step what SPEC promises, and end the run at the first rule broken
     /// (`check-failed`, with the report's `violation`). Changes nothing else. Default false.
     pub check: bool,
+    /// The seconds one step stands for (SPEC 13), on a map with a cell size: reports then give times
+    /// in seconds beside steps. Default none.
+    pub step_seconds: Option<f64>,
 }
 
 /// Where the robots start.
@@ -344,6 +347,7 @@ impl Default for ScheduleConfig {
             stop_coverage: 1.0,
             coverage_cells: CoverageCells::Goal,
             check: false,
+            step_seconds: None,
         }
     }
 }

@@ -407,6 +407,18 @@ pub static OPTIONS: &[OptionSpec] = &[
         field!(schedule.check),
     )
     .when_set(),
+    spec(
+        "step_seconds",
+        S::Schedule,
+        G::Model,
+        Kind::Number,
+        "the seconds one step stands for, on a map with a cell size: reports and summaries give the exploration time and t90 in seconds beside steps",
+        field!(schedule.step_seconds),
+    )
+    .range(Range::Above(0.0))
+    .noun("number of seconds")
+    .default(DefaultIs::Absent("none"))
+    .when_set(),
     // Starts (SPEC 9).
     spec(
         "start",

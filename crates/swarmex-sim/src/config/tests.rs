@@ -70,6 +70,7 @@ fn keys_match_the_sections_in_order() {
     full.schedule.stop_coverage = 0.98;
     full.schedule.coverage_cells = crate::config::CoverageCells::Mapped;
     full.schedule.check = true;
+    full.schedule.step_seconds = Some(0.5);
     let json = serde_json::to_value(&full).unwrap();
     let names: Vec<&str> = json
         .as_object()

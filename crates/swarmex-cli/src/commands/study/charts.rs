@@ -249,6 +249,18 @@ pub fn write_coverage(
     use swarmex_lab::summary::coverage_curves;
     let compare = experiment.strategies.len() > 1;
     let curves = coverage_curves(experiment, records, 240, compare);
+    // With `step_seconds` (set or swept), time in seconds: each curve at its runs' step.
+    let swept_seconds = experiment
+        .swept
+        .iter()
+        .position(|s| s.key == "step_seconds");
+    let timed = swept_seconds.is_some() || experiment.base.schedule.step_seconds.is_some();
+    let time_scale = |c: &swarmex_lab::summary::CoverageCurve| -> f64 {
+        match swept_seconds {
+            Some(k) => c.values.get(k).and_then(|v| v.parse().ok()).unwrap_or(1.0),
+            None => experiment.base.schedule.step_seconds.unwrap_or(1.0),
+        }
+    };
     // The cells a run must know, as the runs counted them.
     let y_label = match experiment.base.schedule.coverage_cells {
         swarmex_sim::config::CoverageCells::Goal => "known (% of R ∪ B)",
@@ -291,14 +303,20 @@ pub fn write_coverage(
                     points: c
                         .points
                         .iter()
-                        .map(|&(t, f)| (t as f64, 100.0 * f, f64::NAN))
+                        .map(|&(t, f)| (t as f64 * time_scale(c), 100.0 * f, f64::NAN))
                         .collect(),
                 })
                 .collect::<Vec<_>>()
         };
         let panel = |title: String, series: Vec<Series>, legend: bool| Chart {
             title,
-            x_label: if compare { "steps (log)" } else { "steps" }.into(),
+            x_label: match (compare, timed) {
+                (true, false) => "steps (log)",
+                (false, false) => "steps",
+                (true, true) => "seconds (log)",
+                (false, true) => "seconds",
+            }
+            .into(),
             y_label: y_label.into(),
             series,
             bands: vec![],
