@@ -9,6 +9,7 @@
 //! map grows, never per robot or per step. Planning closes the known cells of it; an unknown cell stays
 //! open, so that a planner still heads for it and the robot senses it from beside it.
 
+use crate::strategy::Closed;
 use swarmex_grid::{moves, Corners, Grid, Terrain};
 
 /// The configuration space of one radius.
@@ -19,8 +20,6 @@ pub(crate) struct Space {
     disc: Vec<(isize, isize)>,
     /// The truth with every cell closed to the radius an obstacle: where such a robot may move.
     pub(crate) truth: Grid<Terrain>,
-    /// The cells the known obstacles close: where planning may not send such a robot.
-    pub(crate) known_closed: Grid<bool>,
 }
 
 impl Space {
@@ -38,7 +37,6 @@ impl Space {
             radius,
             disc,
             truth: truth.clone(),
-            known_closed: truth.same_size(false),
         };
         for c in (0..truth.len()).filter(|&c| truth[c] == Terrain::Obstacle) {
             let closed: Vec<usize> = space.around(truth, c).collect();
@@ -74,6 +72,8 @@ impl Space {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Footprints {
     pub(crate) spaces: Vec<Space>,
+    /// Each space's cells the known obstacles close: where planning may not send its robots.
+    pub(crate) known_closed: Vec<Grid<bool>>,
     /// Each robot's space (an index into `spaces`), `None` for a robot of radius 0.
     pub(crate) of_robot: Vec<Option<usize>>,
 }
@@ -93,28 +93,31 @@ impl Footprints {
             .iter()
             .map(|&r| distinct.iter().position(|&d| d == r))
             .collect();
-        Some(Footprints { spaces, of_robot })
+        Some(Footprints {
+            known_closed: vec![truth.same_size(false); spaces.len()],
+            spaces,
+            of_robot,
+        })
     }
 
     /// Notes that obstacle cell `c` became known: every space closes the cells within its radius.
     pub(crate) fn learn_obstacle(&mut self, c: usize) {
-        for space in &mut self.spaces {
-            let (x, y) = space.known_closed.xy(c);
+        for (space, closed) in self.spaces.iter().zip(&mut self.known_closed) {
+            let (x, y) = closed.xy(c);
             for &(dx, dy) in &space.disc {
-                if let Some(n) = space
-                    .known_closed
-                    .checked_index(x as isize + dx, y as isize + dy)
-                {
-                    space.known_closed[n] = true;
+                if let Some(n) = closed.checked_index(x as isize + dx, y as isize + dy) {
+                    closed[n] = true;
                 }
             }
         }
     }
 
-    /// Returns the cells the known obstacles close to the team's radius (every robot with a footprint
-    /// has the same: [`crate::config::Config::validate`] refuses kinds of different radii).
-    pub(crate) fn known_closed(&self) -> &Grid<bool> {
-        &self.spaces[0].known_closed
+    /// What planning takes of the spaces (see [`crate::strategy::Closed`]).
+    pub(crate) fn closed(&self) -> Closed<'_> {
+        Closed {
+            cells: &self.known_closed,
+            of_robot: &self.of_robot,
+        }
     }
 
     /// Returns robot `r`'s space, if it has a footprint.
@@ -214,6 +217,7 @@ mod tests {
             }
             let space = f.of(1).unwrap();
             assert!(f.of(0).is_none());
+            let known_closed = &f.known_closed[0];
             for c in 0..truth.len() {
                 let (x, y) = truth.xy(c);
                 let near = |set: &[usize]| {
@@ -228,7 +232,7 @@ mod tests {
                     near(&obstacles),
                     "trial {trial}: ({x}, {y}) r {radius}"
                 );
-                assert_eq!(space.known_closed[c], near(&known_half), "trial {trial}");
+                assert_eq!(known_closed[c], near(&known_half), "trial {trial}");
             }
         }
     }

@@ -69,9 +69,8 @@ impl Pipeline {
                         window: Window::whole(world.truth.width(), world.truth.height()),
                     }),
                 };
-                // A team with footprints plans on its configuration space (one radius for every robot:
-                // SPEC 13's case where the two-label kernel stays the engine).
-                let closed = self.footprints.as_ref().map(|f| f.known_closed());
+                // A team with footprints plans each robot on its own configuration space.
+                let closed = self.footprints.as_ref().map(|f| f.closed());
                 strategy.plan(&TeamView { closed, ..view }, rng, plans);
             } else {
                 self.groups.plan(

@@ -375,20 +375,11 @@ impl Config {
             "\"team-knows\" without a base (give `base = \"x,y\"` for \"base-knows\")",
         )?;
         self.check_team()?;
-        let radii: Vec<f64> = self
+        let wide = self
             .team
             .0
             .iter()
-            .map(|k| k.radius.unwrap_or(0.0))
-            .collect();
-        let wide = radii.iter().any(|&r| r > 0.0);
-        rule(
-            radii.windows(2).all(|w| w[0] == w[1]),
-            "team",
-            format!("kinds of radii {radii:?}"),
-            "one radius for every kind (the team plans on one configuration space; give every kind the same \
-             radius)",
-        )?;
+            .any(|k| k.radius.is_some_and(|r| r > 0.0));
         rule(
             !wide || (!self.comm.is_limited() && !self.failure.any()),
             "team",

@@ -7,7 +7,7 @@
 //! to the nearest frontier cell (`nearest_until`), or until every frontier cell is settled
 //! (`compute_covering`), never over the unknown space beyond.
 
-use super::{team_mask, Plan, TeamView};
+use super::{team_mask, Plan, SpaceMasks, TeamView};
 use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Mask, Node};
 use swarmex_grid::{Grid, Knowledge};
 
@@ -111,6 +111,9 @@ pub(crate) struct Fields {
     pub robots: Vec<Node>,
     /// Robot i's Self-Map.
     pub maps: Vec<Field>,
+    /// With robots on different configuration spaces (SPEC 13's footprints), each robot's own mask,
+    /// which its Self-Map and paths take.
+    spaces: Option<SpaceMasks>,
     dt: DistanceTransform,
     found: Vec<Node>,
 }
@@ -120,17 +123,36 @@ impl Fields {
     /// run their own sweeps on it.
     pub fn mask_only(&mut self, view: &TeamView<'_>) {
         team_mask(view, &mut self.mask, &mut self.robots);
+        match view.closed.filter(|c| c.shared().is_none()) {
+            Some(closed) => self
+                .spaces
+                .get_or_insert_with(SpaceMasks::default)
+                .build(view, closed),
+            None => self.spaces = None,
+        }
+    }
+
+    /// Robot i's mask: the view's, or its own space's.
+    fn mask_of(&self, i: usize) -> &Mask {
+        match &self.spaces {
+            Some(spaces) => spaces.of(i),
+            None => &self.mask,
+        }
     }
 
     /// Builds the mask of a view and every robot's Self-Map, each exact on the frontier cells of
     /// `frontier` and on every cell nearer than the farthest of them (enough to rank them and head for
     /// any): each sweep stops once it has settled them all, instead of covering the map.
     pub fn compute_covering(&mut self, view: &TeamView<'_>, frontier: &Frontier) {
-        team_mask(view, &mut self.mask, &mut self.robots);
+        self.mask_only(view);
         let n = self.robots.len();
         self.maps.resize_with(n.max(self.maps.len()), Field::new);
-        let (mask, member) = (&self.mask, &frontier.member);
+        let member = &frontier.member;
         for i in 0..n {
+            let mask = match &self.spaces {
+                Some(spaces) => spaces.of(i),
+                None => &self.mask,
+            };
             self.dt.run_covering(
                 mask,
                 &[self.robots[i]],
@@ -148,21 +170,25 @@ impl Fields {
     pub fn nearest_until(&mut self, i: usize, target: impl Fn(usize) -> bool) -> Option<usize> {
         let n = self.robots.len();
         self.maps.resize_with(n.max(self.maps.len()), Field::new);
-        let (mask, from) = (&self.mask, self.robots[i]);
+        let from = self.robots[i];
+        let mask = match &self.spaces {
+            Some(spaces) => spaces.of(i),
+            None => &self.mask,
+        };
         let stop = |node: Node| node != from && target(mask.cell(node));
         self.dt
             .run_until(mask, &[from], &mut self.maps[i], stop, &mut self.found);
-        self.found.iter().map(|&node| self.mask.cell(node)).min()
+        self.found.iter().map(|&node| mask.cell(node)).min()
     }
 
     /// Returns robot i's distance to cell `c`.
     pub fn dist(&self, i: usize, c: usize) -> Dist {
-        self.maps[i].at(&self.mask, c)
+        self.maps[i].at(self.mask_of(i), c)
     }
 
     /// Makes `plan` robot i's shortest path to cell `goal` on its Self-Map.
     pub fn head_for(&mut self, i: usize, goal: usize, plan: &mut Plan) {
-        let (mask, map) = (&self.mask, &self.maps[i]);
+        let (mask, map) = (self.mask_of(i), &self.maps[i]);
         let (from, to) = (self.robots[i], mask.node(goal));
         path_down(mask, |node| map[node], from, to, &mut plan.path);
         plan.target = Some(goal);

@@ -76,12 +76,96 @@ pub struct TeamView<'a> {
     pub robots_share_cells: bool,
     /// The part of the grid `known` covers: the whole grid, or a group's window (SPEC 11).
     pub window: Window,
-    /// The cells the team's configuration space closes (SPEC 13's footprints: within its robots'
-    /// radius of a known obstacle): known ones no robot is planned through, unknown ones stay targets
-    /// (sensed from beside them); `None` for robots of radius 0.
-    pub closed: Option<&'a Grid<bool>>,
+    /// The cells the robots' configuration spaces close (SPEC 13's footprints: within a robot's radius
+    /// of a known obstacle); `None` when every robot has radius 0.
+    pub closed: Option<Closed<'a>>,
     /// The cells each robot sensed itself, when the run keeps them (Explore-Bench's per-robot maps).
     pub own_sensing: Option<OwnSensing<'a>>,
+}
+
+/// The configuration spaces of a team with footprints (SPEC 13): each space's closed cells, and each
+/// robot's space. A closed cell that is known, no robot of that space is planned through; an unknown
+/// one stays a target (a robot senses it from beside it).
+#[derive(Clone, Copy, Debug)]
+pub struct Closed<'a> {
+    /// Each space's closed cells.
+    pub cells: &'a [Grid<bool>],
+    /// Each robot's space (an index into `cells`), `None` for a robot of radius 0.
+    pub of_robot: &'a [Option<usize>],
+}
+
+impl<'a> Closed<'a> {
+    /// The space every robot of the view shares (`Some(None)`: radius 0), or `None` when they differ.
+    pub fn shared(&self) -> Option<Option<usize>> {
+        let first = *self.of_robot.first()?;
+        self.of_robot.iter().all(|&s| s == first).then_some(first)
+    }
+
+    /// The spaces of the view's robots, each once, radius 0 first.
+    pub fn spaces(&self) -> Vec<Option<usize>> {
+        let mut spaces = self.of_robot.to_vec();
+        spaces.sort();
+        spaces.dedup();
+        spaces
+    }
+
+    /// Builds into `mask` the map of `view` (every robot's cell blocked, into `robots`) with the known
+    /// cells space `space` closes blocked too.
+    pub fn mask(
+        &self,
+        view: &TeamView<'_>,
+        space: Option<usize>,
+        mask: &mut Mask,
+        robots: &mut Vec<Node>,
+    ) {
+        team_mask(
+            &TeamView {
+                closed: None,
+                ..*view
+            },
+            mask,
+            robots,
+        );
+        if let Some(cells) = space.map(|s| &self.cells[s]) {
+            let known = view.known;
+            for c in (0..cells.len()).filter(|&c| cells[c] && !known[c].is_unknown()) {
+                mask.block(c);
+            }
+        }
+    }
+}
+
+/// The masks of a team whose robots plan on different configuration spaces: one a space, and each
+/// robot's.
+#[derive(Default)]
+pub(crate) struct SpaceMasks {
+    masks: Vec<Mask>,
+    /// Each robot's mask, an index into `masks`.
+    of_robot: Vec<usize>,
+    scratch: Vec<Node>,
+}
+
+impl SpaceMasks {
+    /// Builds a mask for each space of `closed` on `view`.
+    pub fn build(&mut self, view: &TeamView<'_>, closed: Closed<'_>) {
+        let spaces = closed.spaces();
+        self.masks.resize_with(spaces.len(), Mask::new);
+        for (mask, &space) in self.masks.iter_mut().zip(&spaces) {
+            closed.mask(view, space, mask, &mut self.scratch);
+        }
+        self.of_robot.clear();
+        self.of_robot.extend(
+            closed
+                .of_robot
+                .iter()
+                .map(|s| spaces.iter().position(|t| t == s).expect("listed")),
+        );
+    }
+
+    /// Robot `i`'s mask.
+    pub fn of(&self, i: usize) -> &Mask {
+        &self.masks[self.of_robot[i]]
+    }
 }
 
 /// The cells each robot sensed itself (not those it was told of), seen through a view whose map may be
@@ -259,13 +343,12 @@ pub fn from_config(config: &RunConfig) -> Box<dyn Strategy> {
 /// Builds `mask` from the view's shared map with every robot's cell blocked (none when robots share
 /// cells), and lists each robot's node in `robots`, robot 0 first: the map every strategy's DTs run on.
 pub(crate) fn team_mask(view: &TeamView<'_>, mask: &mut Mask, robots: &mut Vec<Node>) {
-    mask.build(view.known, view.corners);
-    if let Some(closed) = view.closed {
-        let known = view.known;
-        for c in (0..closed.len()).filter(|&c| closed[c] && !known[c].is_unknown()) {
-            mask.block(c);
-        }
+    if let Some(space) = view.closed.and_then(|c| c.shared().map(|s| (c, s))) {
+        // Every robot on one configuration space: its closed cells blocked for all.
+        let (closed, space) = space;
+        return closed.mask(view, space, mask, robots);
     }
+    mask.build(view.known, view.corners);
     robots.clear();
     if view.robots_share_cells {
         robots.extend(view.positions.iter().map(|&r| mask.node(r)));

@@ -182,3 +182,150 @@ fn a_radius_that_leaves_no_start_cell_is_refused() {
         "{e}"
     );
 }
+
+/// SPEC 5 read literally for a team whose robots have different radii: robot i's Self-Map on its own
+/// configuration space (the known cells within its radius of a known obstacle closed, every other
+/// robot's cell closed), each other robot j's distances on j's own space, O the least of them; the
+/// candidates and the choice as SPEC 5 says. Returns each robot's target.
+fn literal_targets(
+    known: &swarmex_grid::Grid<swarmex_grid::Knowledge>,
+    positions: &[usize],
+    radii: &[f64],
+    epsilon: f64,
+) -> Vec<Option<usize>> {
+    use swarmex_dt::{Dist, DistanceTransform};
+    use swarmex_grid::{Corners, Grid, Knowledge};
+    let n = positions.len();
+    let closed = |r: f64| -> Vec<usize> {
+        (0..known.len())
+            .filter(|&c| {
+                !known[c].is_unknown()
+                    && (0..known.len()).any(|o| {
+                        let ((x, y), (ox, oy)) = (known.xy(c), known.xy(o));
+                        known[o] == Knowledge::Obstacle
+                            && (x as f64 - ox as f64).hypot(y as f64 - oy as f64) <= r + 1e-9
+                    })
+            })
+            .collect()
+    };
+    let mut dt = DistanceTransform::new();
+    let maps: Vec<Grid<Dist>> = (0..n)
+        .map(|j| {
+            let mut blocked: Vec<usize> =
+                (0..n).filter(|&k| k != j).map(|k| positions[k]).collect();
+            blocked.extend(closed(radii[j]));
+            let mut out = Grid::new(1, 1, Dist::ZERO);
+            dt.compute(
+                known,
+                &[positions[j]],
+                &blocked,
+                Corners::default(),
+                &mut out,
+            );
+            out
+        })
+        .collect();
+    let cells = |d: Dist| d.to_cells().unwrap_or(f64::INFINITY);
+    (0..n)
+        .map(|i| {
+            let mut candidates = Vec::new();
+            for c in (0..known.len()).filter(|&c| known[c].is_unknown()) {
+                let s = cells(maps[i][c]);
+                let o = (0..n)
+                    .filter(|&j| j != i)
+                    .map(|j| cells(maps[j][c]))
+                    .fold(f64::INFINITY, f64::min);
+                if s.is_finite() && s > 0.0 && o >= s && o > 0.0 {
+                    candidates.push((c, s, o - s));
+                }
+            }
+            let best = candidates
+                .iter()
+                .map(|x| x.2)
+                .fold(f64::NEG_INFINITY, f64::max);
+            candidates
+                .iter()
+                .filter(|x| match best.is_infinite() {
+                    true => x.2.is_infinite(),
+                    false => x.2 >= best - epsilon,
+                })
+                .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
+                .map(|x| x.0)
+        })
+        .collect()
+}
+
+#[test]
+fn tang_jarvis_plans_robots_of_different_radii_each_on_its_own_space_as_spec_5_reads() {
+    let mut checked = 0;
+    for env in [PaperEnv::Random, PaperEnv::Chamber, PaperEnv::Empty] {
+        for seed in 0..3 {
+            let seed = seed.to_string();
+            let c = config(&[
+                ("robots", "4"),
+                ("seed", &seed),
+                (
+                    "team",
+                    "[{ count = 1, radius = 2 }, { count = 2, radius = 1 }, {}]",
+                ),
+            ]);
+            let mut sim = Simulation::new(env.shipped(), &c).unwrap();
+            let radii = [2.0, 1.0, 1.0, 0.0];
+            for _ in 0..30 {
+                let (known, positions) = (sim.world().known.clone(), sim.world().positions.clone());
+                if sim.step().is_some() {
+                    break;
+                }
+                let want = literal_targets(&known, &positions, &radii, 1e-9);
+                let got: Vec<Option<usize>> = sim.plans().iter().map(|p| p.target).collect();
+                assert_eq!(got, want, "{env:?} seed {seed} step {}", sim.world().steps);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 200, "{checked}");
+}
+
+#[test]
+fn in_a_team_of_radii_the_narrow_robot_takes_the_door_the_wide_one_cannot() {
+    let truth = swarmex_grid::ascii::parse(DOORWAY).unwrap();
+    for strategy in [
+        "\"tang-jarvis\"",
+        "\"nearest-frontier\"",
+        "\"minpos\"",
+        "\"hungarian\"",
+        "\"burgard\"",
+    ] {
+        let c = config(&[
+            ("robots", "2"),
+            (
+                "team",
+                "[{ name = \"wide\", count = 1, radius = 1 }, { name = \"narrow\" }]",
+            ),
+            ("strategy", strategy),
+            ("start", "\"fixed\""),
+            ("starts", "[[2, 3], [3, 3]]"),
+            ("sensor_range", "3"),
+            ("check", "true"),
+            ("max_steps", "400"),
+        ]);
+        let mut sim = Simulation::new(truth.clone(), &c).unwrap();
+        let mut furthest = [0, 0];
+        while sim.end().is_none() {
+            sim.step();
+            for (r, f) in furthest.iter_mut().enumerate() {
+                *f = (*f).max(sim.world().positions[r] % truth.width());
+            }
+        }
+        let report = sim.report();
+        assert!(
+            report.complete,
+            "{strategy}: {:?} after {}",
+            report.reason, report.steps
+        );
+        assert!(
+            furthest[0] < 6 && furthest[1] > 6,
+            "{strategy}: {furthest:?}"
+        );
+    }
+}

@@ -29,7 +29,7 @@ mod survey;
 
 pub use explain::{explain, Explanation};
 
-use super::{team_mask, Needs, OpenSides, Plan, Strategy, StrategyInfo, TeamView};
+use super::{team_mask, Needs, OpenSides, Plan, SpaceMasks, Strategy, StrategyInfo, TeamView};
 use crate::config::{Criterion, Kernel, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
@@ -42,8 +42,12 @@ pub struct TangJarvis {
     params: TangJarvisConfig,
     mask: Mask,
     robots: Vec<Node>,
-    /// The kernel, chosen at the first plan for the team's size (again should a larger team come).
+    /// The kernel, chosen at the first plan for the team's size (again should a larger team come, or
+    /// robots on different configuration spaces).
     survey: Option<Box<dyn Survey>>,
+    survey_kernel: Option<Kernel>,
+    /// Each robot's own mask, with robots on different configuration spaces.
+    spaces: SpaceMasks,
     /// A team of one among robots without plans, by the two-label kernel: waves that stop at its choice.
     solo: SoloSearch,
     entries: Vec<Entry>,
@@ -69,6 +73,8 @@ impl TangJarvis {
             mask: Mask::new(),
             robots: Vec::new(),
             survey: None,
+            survey_kernel: None,
+            spaces: SpaceMasks::default(),
             solo: SoloSearch::default(),
             entries: Vec::new(),
             choice: Vec::new(),
@@ -180,14 +186,29 @@ impl TangJarvis {
             // The survey's waves cover the map.
             return false;
         }
-        if self.survey.as_ref().is_none_or(|s| s.capacity() < n) {
-            self.survey = Some(survey_for(self.params.kernel, n));
+        // Robots on different configuration spaces (SPEC 13's footprints): each robot's Self-Map on its
+        // own space, O the least of the others' (the per-robot kernel on each robot's mask, exact; the
+        // two-label kernel takes one mask for the team).
+        let mixed = view.closed.filter(|c| c.shared().is_none());
+        if let Some(c) = mixed {
+            self.spaces.build(&closed, c);
+        }
+        let wanted = match mixed {
+            Some(_) => Kernel::PerRobot,
+            None => self.params.kernel,
+        };
+        if self.survey_kernel != Some(wanted)
+            || self.survey.as_ref().is_none_or(|s| s.capacity() < n)
+        {
+            self.survey = Some(survey_for(wanted, n));
+            self.survey_kernel = Some(wanted);
         }
         let survey = self.survey.as_deref_mut().expect("just made");
         let moment = Moment {
             known: view.known,
             mask: &self.mask,
             robots: &self.robots,
+            spaces: mixed.map(|_| &self.spaces),
         };
         let gaps = self.params.selection == Selection::MaxGap;
         survey.survey(&moment, gaps, &mut self.entries);
@@ -207,6 +228,7 @@ impl TangJarvis {
                     known: view.known,
                     mask: &self.mask,
                     robots: &self.robots,
+                    spaces: mixed.map(|_| &self.spaces),
                 };
                 survey.path(&moment, i, choice.cell, &mut plan.path);
             }
@@ -229,6 +251,7 @@ impl TangJarvis {
                 known: view.known,
                 mask: &self.mask,
                 robots: &self.robots,
+                spaces: None,
             };
             let p = &self.params;
             let choice = match self

@@ -3,6 +3,7 @@
 //! planner first sees its team: the two-label transform ([`TwoLabelSurvey`], bit sets or tie lists by team
 //! size) or one Self-Map per robot ([`PerRobotSurvey`], the reference).
 
+use super::super::SpaceMasks;
 use swarmex_dt::{
     path_down, BitSets, Dist, DistanceTransform, Field, Mask, NearestLabels, Node, TieLists,
     TieSets, TwoLabel, UnknownEdge, MAX_SOURCES, NO_SOURCE,
@@ -43,6 +44,16 @@ pub(super) struct Moment<'a> {
     pub known: &'a Grid<Knowledge>,
     pub mask: &'a Mask,
     pub robots: &'a [Node],
+    /// With robots on different configuration spaces, each robot's own mask (the per-robot kernel
+    /// takes it).
+    pub spaces: Option<&'a SpaceMasks>,
+}
+
+impl Moment<'_> {
+    /// Robot `j`'s mask: its own space's, or the team's.
+    pub fn mask_of(&self, j: usize) -> &Mask {
+        self.spaces.map_or(self.mask, |s| s.of(j))
+    }
 }
 
 /// How the planner finds each unknown cell's nearest robots.
@@ -148,7 +159,7 @@ impl Survey for PerRobotSurvey {
             self.self_maps.push(Field::new());
         }
         for (j, &r) in moment.robots.iter().enumerate() {
-            self.dt.run(moment.mask, &[r], &mut self.self_maps[j]);
+            self.dt.run(moment.mask_of(j), &[r], &mut self.self_maps[j]);
         }
         entries.clear();
         for (c, p) in moment.mask.nodes() {
@@ -189,6 +200,12 @@ impl Survey for PerRobotSurvey {
 
     fn path(&self, moment: &Moment<'_>, i: usize, goal: Node, path: &mut Vec<usize>) {
         let map = &self.self_maps[i];
-        path_down(moment.mask, |node| map[node], moment.robots[i], goal, path);
+        path_down(
+            moment.mask_of(i),
+            |node| map[node],
+            moment.robots[i],
+            goal,
+            path,
+        );
     }
 }
