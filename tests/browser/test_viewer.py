@@ -246,3 +246,40 @@ def test_a_large_run_plays(page):
     assert b.js("window.swarmex.stats.frames") > 10
     assert text(b, "counters").startswith("step ")
     b.screenshot(OUT / "viewer-random-256-64.png")
+
+
+def test_a_team_of_kinds_is_drawn_by_kind_with_each_sensors_wedge_and_rays(page):
+    """SPEC 13 in the viewer: a scout with 24 beams and carriers with a 90-degree view, each drawn in
+    its kind's shape, the beams as rays and the views as wedges; the run is the command line's."""
+    b = page
+    team = '[{ name = "scout", count = 1, speed = 2, sensor_beams = 24 }, { name = "carrier", sensor_fov = 90 }]'
+    choose(b, "env", "random")
+    b.wait("window.swarmex.map.width === 50")
+    choose(b, "robots", "3")
+    choose(b, "strategy", "tang-jarvis")
+    b.js(f"document.getElementById('more').value = {json.dumps('team=' + team)}")
+    b.js("document.getElementById('go').click()")
+    b.wait("window.swarmex.run !== null")
+    choose(b, "speed", "10")
+    b.js("document.getElementById('stepb').click()")
+    b.wait("window.swarmex.steps.length === 11 && !window.swarmex.busy")
+    views = b.js("window.swarmex.steps[10].views")
+    assert len(views) == 3 and len(views[0]["rays"]) == 24, views
+    assert all(abs(v["fov"] - 3.14159265 / 2) < 1e-6 and v["rays"] == [] for v in views[1:]), views
+    assert all(0 < length <= 5 + 1e-9 for _, length in views[0]["rays"])
+    table = text(b, "robots-table")
+    assert "kinds: ● scout  ■ carrier" in table and "robot   0 ● scout:" in table, table
+    with_views = canvas(b)
+    b.screenshot(OUT / "viewer-kinds.png")
+    # The configuration file the page writes holds the team as TOML, not as a string.
+    assert "team = " + team in text(b, "toml"), text(b, "toml")
+    # The same moment without the views drawn differs: the wedges and rays are on the canvas.
+    b.js("window.swarmex.steps[10].views = null; draw()")
+    assert canvas(b) != with_views
+    choose(b, "speed", "50")
+    b.js("document.getElementById('play').click()")
+    b.wait("window.swarmex.frames.length > 0 && window.swarmex.frames.at(-1).done", timeout=300)
+    expected = cli_json("--env", "random", "--robots", "3", "--strategy", "tang-jarvis", "--set", "team=" + team)
+    report = b.js("fetch(`/api/runs/${window.swarmex.run.id}/report`).then((r) => r.json())")
+    assert report == expected
+    assert [r["kind"] for r in report["robots"]] == ["scout", "carrier", "carrier"]

@@ -9,7 +9,7 @@
 //! at least a second, and returns the GIF's bytes. Maps larger than `max_side` pixels at one pixel per cell are drawn smaller,
 //! each pixel showing the cell under its centre.
 
-use crate::{disc, robot_colour, thick_line, Marks, FAILED, FREE, LINK, OBSTACLE};
+use crate::{robot_colour, thick_line, Marks, FAILED, FREE, LINK, OBSTACLE};
 use image::{Rgb, RgbImage};
 use plotters::prelude::*;
 use std::collections::{HashMap, VecDeque};
@@ -333,6 +333,8 @@ impl Animation {
             }
         }
         m.marks
+            .draw_views(&mut img, &m.positions, centre, s, trail_colour);
+        m.marks
             .draw_links(&mut img, &m.positions, centre, (0.15 * s).max(1.0));
         let half = (0.45 * s).max(3.0);
         for (i, target) in m.targets.iter().enumerate() {
@@ -359,8 +361,7 @@ impl Animation {
         let r = (0.5 * s).max(3.0);
         for (i, &p) in m.positions.iter().enumerate() {
             let (x, y) = centre(p);
-            disc(&mut img, x, y, r, Rgb([0, 0, 0]));
-            disc(&mut img, x, y, r - 1.0, robot_colour(i));
+            crate::draw_robot(&mut img, x, y, r, m.marks.kind(i), robot_colour(i));
         }
         m.marks.draw_failed(&mut img, &m.positions, centre, r + 1.0);
         self.caption(&mut img, m, until);
@@ -390,6 +391,9 @@ impl Animation {
         }
         if !m.marks.links.is_empty() {
             text += ", lines: links";
+        }
+        if !m.marks.kind_names.is_empty() {
+            text += &format!(" · {}", m.marks.kinds_legend());
         }
         let buffer: &mut [u8] = img.as_mut();
         let root =
@@ -532,6 +536,7 @@ mod tests {
             links: vec![(0, 1)],
             failed: vec![1],
             base: None,
+            ..Marks::default()
         });
         assert_eq!(count(&plain, LINK) + count(&plain, FAILED), 0);
         assert!(count(&marked, LINK) > 20, "a line between the two robots");
@@ -541,11 +546,13 @@ mod tests {
             links: vec![(0, 2)],
             failed: vec![],
             base: Some(150),
+            ..Marks::default()
         });
         let only_link = draw(&Marks {
             links: vec![(0, 2)],
             failed: vec![],
             base: None,
+            ..Marks::default()
         });
         assert_eq!(count(&only_link, LINK), 0, "no base, no end to draw to");
         assert!(count(&based, LINK) > 40, "the link and the base's square");

@@ -12,6 +12,8 @@
 pub mod animation;
 pub mod charts;
 pub mod figures;
+pub mod robots;
+pub use robots::{draw_robot, draw_view, Shape, ViewMark};
 mod text;
 
 pub use image;
@@ -125,7 +127,7 @@ pub const FAILED: Rgb<u8> = Rgb([200, 0, 0]);
 
 /// What a picture marks beyond the map and the robots (SPEC 11 and 12): the links between robots in
 /// contact and the robots that failed, by robot number.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Marks {
     /// Each linked pair of nodes: robots by number, then the base station (number = team size).
     pub links: Vec<(usize, usize)>,
@@ -133,9 +135,47 @@ pub struct Marks {
     pub failed: Vec<usize>,
     /// The base station's cell, when there is one.
     pub base: Option<usize>,
+    /// Each robot's sensor where it has a field of view or beams (SPEC 13); empty when none has.
+    pub views: Vec<Option<ViewMark>>,
+    /// Each robot's kind in a team of kinds (an index into `kind_names`); empty for the default team.
+    pub kinds: Vec<usize>,
+    /// The kinds' names.
+    pub kind_names: Vec<String>,
 }
 
 impl Marks {
+    /// Robot `i`'s kind (0 for the default team).
+    pub fn kind(&self, i: usize) -> usize {
+        self.kinds.get(i).copied().unwrap_or(0)
+    }
+
+    /// The kinds as a legend line, `● scout  ■ carrier` (empty for the default team).
+    pub fn kinds_legend(&self) -> String {
+        let kinds = self.kind_names.iter().enumerate();
+        kinds
+            .map(|(k, name)| format!("{} {name}", Shape::of_kind(k).glyph()))
+            .collect::<Vec<_>>()
+            .join("  ")
+    }
+
+    /// Draws every robot's sensor wedge and beams (`px` pixels a cell) in its trail colour: under the
+    /// robots, so draw it first.
+    pub fn draw_views(
+        &self,
+        img: &mut RgbImage,
+        positions: &[usize],
+        centre: impl Fn(usize) -> (f32, f32),
+        px: f32,
+        colour: impl Fn(usize) -> Rgb<u8>,
+    ) {
+        for (i, view) in self.views.iter().enumerate() {
+            if let (Some(view), Some(&p)) = (view, positions.get(i)) {
+                let width = (px * 0.12).clamp(1.0, 3.0);
+                draw_view(img, centre(p), view, px, width, colour(i));
+            }
+        }
+    }
+
     /// Draws a line between every linked pair, `centre` giving a robot's cell's centre in pixels: under
     /// the robots, so draw it first.
     pub fn draw_links(
@@ -196,8 +236,9 @@ impl Marks {
     }
 }
 
-/// Marks the end of a [`trajectories`] picture: the links of its last moment and a cross on each
-/// failed robot, whose trail ends where it failed.
+/// Marks the end of a [`trajectories`] picture: each robot's sensor wedge and beams, the links of its
+/// last moment, robots of a team of kinds in their kind's shape, and a cross on each failed robot,
+/// whose trail ends where it failed.
 pub fn mark_trajectories(
     img: &mut RgbImage,
     grid_width: usize,
@@ -216,7 +257,20 @@ pub fn mark_trajectories(
             ((c / grid_width) as f32 + 0.5) * px,
         )
     };
+    marks.draw_views(img, &ends, centre, px, robot_colour);
     marks.draw_links(img, &ends, centre, (px * 0.12).max(1.0));
+    // Robots of the second kind on: their shape at the end (the first kind's is the disc drawn).
+    for (i, &end) in ends.iter().enumerate().filter(|&(i, _)| marks.kind(i) > 0) {
+        let (x, y) = centre(end);
+        draw_robot(
+            img,
+            x,
+            y,
+            (px * 0.5).max(3.0),
+            marks.kind(i),
+            robot_colour(i),
+        );
+    }
     marks.draw_failed(img, &ends, centre, (px * 0.6).max(3.0));
 }
 

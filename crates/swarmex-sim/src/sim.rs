@@ -285,6 +285,12 @@ impl Simulation {
         &self.world
     }
 
+    /// Returns what a picture draws of each robot's sensor now (SPEC 13's field of view and beams);
+    /// empty when every robot sees all around without beams.
+    pub fn sensor_views(&self) -> Vec<Option<crate::sensor::SensorView>> {
+        self.pipeline.sensors.views(&self.world)
+    }
+
     /// Returns each robot's energy so far, at its kind's costs.
     pub fn energies(&self) -> Vec<f64> {
         let (kinds, kind_of) = (self.config.kinds(), self.config.kind_of_robots());

@@ -9,7 +9,7 @@ use swarmex_grid::{Grid, Knowledge};
 use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_render::figures::{self, robot_label};
 use swarmex_sim::strategy::explain;
-use swarmex_sim::{Config, Simulation, StrategyKind, TeamView, World};
+use swarmex_sim::{Config, Simulation, StrategyKind, TeamView};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -63,12 +63,17 @@ pub fn run(args: Args) -> Result<()> {
         changes: false,
     });
     let mut moment = None;
-    let report = sim.run_observed(|w| {
-        trace.note(w);
-        if w.steps == args.at {
-            moment = Some(Moment::of(w, args.view));
+    loop {
+        trace.note(sim.world());
+        if sim.world().steps == args.at {
+            moment = Some(Moment::of(&sim, args.view));
         }
-    });
+        if sim.end().is_some() {
+            break;
+        }
+        sim.step();
+    }
+    let report = sim.report();
     let Some(moment) = moment else {
         return Err(bad(format!(
             "--at {}: the run ended after {} steps; choose a moment up to {}",
@@ -130,7 +135,8 @@ struct Moment {
 }
 
 impl Moment {
-    fn of(w: &World, view: Option<usize>) -> Moment {
+    fn of(sim: &Simulation, view: Option<usize>) -> Moment {
+        let w = sim.world();
         let own = match (view, &w.comm) {
             (Some(v), Some(net)) => {
                 let mut map = w.truth.same_size(Knowledge::Unknown);
@@ -152,7 +158,7 @@ impl Moment {
         Moment {
             known: w.known.clone(),
             positions: w.positions.clone(),
-            marks: super::marks(w),
+            marks: super::marks(sim),
             own,
         }
     }
@@ -180,7 +186,7 @@ impl Figures<'_> {
             world.truth.width(),
             trails,
             px,
-            &super::marks(world),
+            &super::marks(self.sim),
             self.sim.config(),
             outcome,
         );

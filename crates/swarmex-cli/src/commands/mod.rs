@@ -33,13 +33,35 @@ pub fn observe(
         &w.positions,
         targets,
         w.goal.known_fraction(),
-        &marks(w),
+        &marks(sim),
     );
 }
 
-/// What the pictures of a moment mark: the links of the last exchange and the failed robots.
-pub fn marks(world: &swarmex_sim::World) -> swarmex_render::Marks {
+/// What the pictures of a moment mark: the links of the last exchange, the failed robots, each
+/// robot's sensor where it has a field of view or beams, and the kinds of a team of kinds.
+pub fn marks(sim: &swarmex_sim::Simulation) -> swarmex_render::Marks {
+    let world = sim.world();
+    let config = sim.config();
+    let views = sim.sensor_views().into_iter().map(|v| {
+        v.map(|v| swarmex_render::ViewMark {
+            heading: v.heading as f32,
+            fov: v.fov as f32,
+            range: v.range as f32,
+            rays: v.rays.iter().map(|&(a, l)| (a as f32, l as f32)).collect(),
+        })
+    });
+    let team = !config.team.is_uniform();
     swarmex_render::Marks {
+        views: views.collect(),
+        kinds: if team {
+            config.kind_of_robots()
+        } else {
+            Vec::new()
+        },
+        kind_names: match team {
+            true => config.kinds().into_iter().map(|k| k.name).collect(),
+            false => Vec::new(),
+        },
         links: world
             .comm
             .as_ref()
@@ -101,6 +123,15 @@ pub fn trajectory_legend(
     }
     if !marks.failed.is_empty() {
         keys.push((Some(swarmex_render::FAILED), "crossed: failed".to_string()));
+    }
+    if !marks.kind_names.is_empty() {
+        keys.push((None, format!("at the end: {}", marks.kinds_legend())));
+    }
+    if marks.views.iter().any(Option::is_some) {
+        keys.push((
+            None,
+            "wedges and rays: the field of view and beams at the end".to_string(),
+        ));
     }
     keys.push((
         None,

@@ -245,7 +245,7 @@ fn draw_trajectories(
         extent.width,
         &trails,
         px,
-        &super::marks(world),
+        &super::marks(sim),
         sim.config(),
         &super::outcome(report),
     );

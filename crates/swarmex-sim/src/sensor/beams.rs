@@ -21,7 +21,8 @@ pub(super) struct BeamSensor {
     /// The turns of the same sensor turning in place all around (`scan_on_start`): as many beams to
     /// the full turn as the field of view has to its width.
     around: Vec<f64>,
-    range: f64,
+    pub(super) fov: FieldOfView,
+    pub(super) range: f64,
     /// Whether obstacles stop a beam (`line_of_sight`).
     blocked: bool,
 }
@@ -59,6 +60,7 @@ impl BeamSensor {
         BeamSensor {
             turns: spread(beams, fov),
             around: spread(around_count, FieldOfView::full()),
+            fov,
             range,
             blocked,
         }
@@ -132,6 +134,27 @@ impl BeamSensor {
         })
     }
 
+    /// Returns each beam of a robot on `at` facing `heading`: its angle, and how far it goes before an
+    /// obstacle stops it (or its range), in cells.
+    pub(super) fn rays(
+        &self,
+        truth: &Grid<Terrain>,
+        at: usize,
+        heading: Heading,
+    ) -> Vec<(f64, f64)> {
+        let (x, y) = truth.xy(at);
+        self.turns
+            .iter()
+            .map(|&turn| {
+                let angle = heading.angle() + turn;
+                (
+                    angle,
+                    walk(truth, x, y, angle, self.range, self.blocked, |_| {}),
+                )
+            })
+            .collect()
+    }
+
     /// The most cells one unobstructed scan meets (for the sensor's footprint): the beams walked on
     /// an open grid around its centre.
     pub(super) fn footprint(&self) -> usize {
@@ -166,7 +189,7 @@ fn spread(beams: u32, fov: FieldOfView) -> Vec<f64> {
 /// [`Heading::angle`]) out to `range`, calling `visit` with each cell it meets after the robot's own,
 /// in the order it meets them: where it passes a cell corner, the two cells beside the corner and the
 /// one beyond. With `blocked` it stops after the first crossing that meets an obstacle; it stops where
-/// it leaves the grid.
+/// it leaves the grid. Returns how far it went: to that crossing, or the range.
 pub(super) fn walk(
     truth: &Grid<Terrain>,
     x0: usize,
@@ -175,7 +198,7 @@ pub(super) fn walk(
     range: f64,
     blocked: bool,
     mut visit: impl FnMut(usize),
-) {
+) -> f64 {
     let (ux, uy) = (angle.cos(), angle.sin());
     let axis = |u: f64| -> (isize, f64) {
         if u == 0.0 {
@@ -196,7 +219,7 @@ pub(super) fn walk(
     loop {
         let t = next_x.min(next_y);
         if t > range + EDGE {
-            return;
+            return range;
         }
         let hit = if (next_x - next_y).abs() <= EDGE {
             let beside = meet(x + sx, y).unwrap_or(false) | meet(x, y + sy).unwrap_or(false);
@@ -204,7 +227,7 @@ pub(super) fn walk(
             (next_x, next_y) = (next_x + delta_x, next_y + delta_y);
             match meet(x, y) {
                 Some(beyond) => beside | beyond,
-                None => return,
+                None => return t,
             }
         } else {
             if next_x < next_y {
@@ -216,11 +239,11 @@ pub(super) fn walk(
             }
             match meet(x, y) {
                 Some(hit) => hit,
-                None => return,
+                None => return t,
             }
         };
         if hit && blocked {
-            return;
+            return t;
         }
     }
 }

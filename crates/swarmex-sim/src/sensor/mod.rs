@@ -18,6 +18,20 @@ pub use beams::Dropout;
 use explore_bench::ExploreBenchScan;
 pub use heading::{FieldOfView, Heading};
 
+/// What a picture draws of a robot's sensor (SPEC 13): its field of view as a wedge, its beams as rays.
+/// Angles in radians, in grid coordinates (see [`Heading::angle`]); lengths in cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorView {
+    /// The heading.
+    pub heading: f64,
+    /// The field of view's width (a full turn for beams all around).
+    pub fov: f64,
+    /// The range.
+    pub range: f64,
+    /// Each beam's angle and how far it went; empty without beams.
+    pub rays: Vec<(f64, f64)>,
+}
+
 /// Each robot's sensor: one a kind of the team (SPEC 13), the default team's one sensor for all.
 #[derive(Clone, Debug)]
 pub struct TeamSensors {
@@ -54,6 +68,21 @@ impl TeamSensors {
     /// Returns the map's own unknown cells, where the sensors were given them.
     pub fn unmapped(&self) -> Option<&Grid<bool>> {
         self.kinds.first().and_then(Sensor::unmapped)
+    }
+
+    /// Returns what a picture draws of each robot's sensor in `world` ([`Sensor::view`]): empty when
+    /// every robot sees all around without beams.
+    pub fn views(&self, world: &crate::World) -> Vec<Option<SensorView>> {
+        let views: Vec<Option<SensorView>> = (0..world.positions.len())
+            .map(|r| {
+                self.robot(r)
+                    .view(&world.truth, world.positions[r], world.headings[r])
+            })
+            .collect();
+        match views.iter().any(Option::is_some) {
+            true => views,
+            false => Vec::new(),
+        }
     }
 
     /// Robot `robot`'s sensor.
@@ -240,6 +269,22 @@ impl Sensor {
                 seen
             }
         }
+    }
+
+    /// Returns what a picture draws of this sensor on a robot on cell `at` facing `heading` (SPEC 13):
+    /// its field of view and its beams; `None` for a sensor that sees all around without beams.
+    pub fn view(&self, truth: &Grid<Terrain>, at: usize, heading: Heading) -> Option<SensorView> {
+        let (fov, range, rays) = match &self.scan {
+            Scan::Rays(r) if !r.fov.is_full() => (r.fov, r.range, Vec::new()),
+            Scan::Beams(b) => (b.fov, b.range, b.rays(truth, at, heading)),
+            _ => return None,
+        };
+        Some(SensorView {
+            heading: heading.angle(),
+            fov: fov.width(),
+            range,
+            rays,
+        })
     }
 
     /// Returns the number of cells an unobstructed sensor covers (facing east).

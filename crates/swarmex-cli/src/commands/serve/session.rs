@@ -20,6 +20,19 @@ pub struct StepRecord {
     pub targets: Vec<Option<Xy>>,
     pub known_fraction: f64,
     pub energy: f64,
+    /// Each robot's sensor where some robot has a field of view or beams (SPEC 13).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub views: Vec<Option<View>>,
+}
+
+/// A robot's sensor as the page draws it: heading and field of view in radians (grid coordinates: x
+/// east, y south), range in cells, each beam as `[angle, length]`.
+#[derive(Debug, Serialize)]
+pub struct View {
+    pub heading: f64,
+    pub fov: f64,
+    pub range: f64,
+    pub rays: Vec<[f64; 2]>,
 }
 
 /// One frame for the page: the counters and plans of now, the steps run since the last frame, and the
@@ -42,6 +55,11 @@ pub struct Frame {
     pub steps: Vec<StepRecord>,
     /// `[x, y, code, step]`: code 0 unknown, 1 free, 2 obstacle; the step at which it became so.
     pub changed: Vec<[u64; 4]>,
+    /// In a team of kinds (SPEC 13): each robot's kind, an index into `kind_names`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub kinds: Vec<usize>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub kind_names: Vec<String>,
 }
 
 /// A run and what of it the page has not been sent yet.
@@ -107,6 +125,19 @@ impl Session {
             targets: self.targets(),
             known_fraction: w.goal.known_fraction(),
             energy: energy(&self.sim),
+            views: self
+                .sim
+                .sensor_views()
+                .into_iter()
+                .map(|v| {
+                    v.map(|v| View {
+                        heading: v.heading,
+                        fov: v.fov,
+                        range: v.range,
+                        rays: v.rays.iter().map(|&(a, l)| [a, l]).collect(),
+                    })
+                })
+                .collect(),
         });
     }
 
@@ -152,6 +183,20 @@ impl Session {
                     [x as u64, y as u64, code(c.now), c.step]
                 })
                 .collect(),
+            kinds: match self.sim.config().team.is_uniform() {
+                true => Vec::new(),
+                false => self.sim.config().kind_of_robots(),
+            },
+            kind_names: match self.sim.config().team.is_uniform() {
+                true => Vec::new(),
+                false => self
+                    .sim
+                    .config()
+                    .kinds()
+                    .into_iter()
+                    .map(|k| k.name)
+                    .collect(),
+            },
         }
     }
 
