@@ -240,6 +240,27 @@ pub fn time_run(
     Ok((t.elapsed(), report))
 }
 
+/// The robots-as-they-are workload (SPEC 13): `robots` Tang-Jarvis robots placed uniformly on `truth`
+/// (seed 1) with the options `pairs` (`KEY=VALUE` as `--set` takes them), stepped up to `steps` steps.
+/// Returns the stages' wall times and the steps taken.
+pub fn time_robots_as_they_are(
+    truth: &Grid<Terrain>,
+    robots: usize,
+    pairs: &[&str],
+    steps: u64,
+) -> Result<(swarmex_sim::StageTimes, u64), SimError> {
+    let mut config = team_config(robots, Kernel::TwoLabel);
+    for pair in pairs {
+        config.set_pair(pair).map_err(SimError::Config)?;
+    }
+    let mut sim = Simulation::new(truth.clone(), &config)?;
+    let mut taken = 0;
+    while taken < steps && sim.step().is_none() {
+        taken += 1;
+    }
+    Ok((sim.stage_times(), taken.max(1)))
+}
+
 /// What a stretch of steps cost: wall time per step, the steps taken, and the mean number of groups that
 /// planned (components of the links; 1 under the shared map).
 #[derive(Clone, Copy, Debug)]

@@ -380,10 +380,15 @@ impl Animation {
                 100.0 * m.known_share
             ),
             None => format!(
-                "step {} · {:.0}% known · {} robots, squares: targets",
+                "step {} · {:.0}% known · {} robots, {}squares: targets",
                 m.step,
                 100.0 * m.known_share,
-                m.positions.len()
+                m.positions.len(),
+                if m.marks.kind_names.is_empty() {
+                    ""
+                } else {
+                    "hollow "
+                }
             ),
         };
         if !m.marks.failed.is_empty() {

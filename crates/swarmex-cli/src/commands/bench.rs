@@ -40,6 +40,10 @@ pub struct Args {
     /// Only the ROS coordinator: from a map message to every robot's goal, on large maps.
     #[arg(long)]
     ros: bool,
+    /// Only robots as they are (SPEC 13): sensing's share of a step with a field of view and with
+    /// lidar beams, and what footprints of one radius and of several cost the planner.
+    #[arg(long)]
+    sensors: bool,
     /// Only replaying: write a recording of this many minutes of a 4096 x 4112 map (a map every 5 s,
     /// TF at 10 Hz) and time `swarmex replay` on it.
     #[arg(long, value_name = "MINUTES")]
@@ -70,6 +74,9 @@ pub fn run(args: Args) -> Result<()> {
 
     if args.comm {
         return comm(args.quick, args.comm_steps, args.comm_whole);
+    }
+    if args.sensors {
+        return sensors(args.quick);
     }
     if args.ros {
         ros(args.quick);
@@ -150,7 +157,11 @@ pub fn run(args: Args) -> Result<()> {
     // 3. Own maps and links.
     comm(args.quick, args.comm_steps, args.comm_whole)?;
 
-    // 4. A whole run.
+    // 4. Robots as they are.
+    println!();
+    sensors(args.quick)?;
+
+    // 5. A whole run.
     if !args.quick && args.run_robots > 0 {
         let n = args.run_robots;
         let (t, report) = bench::time_run(&map, n, Kernel::TwoLabel)
@@ -203,6 +214,50 @@ fn ros(quick: bool) {
             );
         }
     }
+}
+
+/// Robots as they are (SPEC 13) on den520d upscaled 4x with 64 robots: each sensor's share of the step,
+/// and the planner's step with footprints (one radius for the team: one configuration space; two
+/// radii: a Self-Map a robot on its own space).
+fn sensors(quick: bool) -> Result<()> {
+    let map = bench::den520d_x4();
+    let (robots, steps) = (64, if quick { 20 } else { 100 });
+    println!(
+        "## Robots as they are: {robots} Tang-Jarvis robots on den520d upscaled 4x ({}x{}), the first \
+         {steps} steps (target: sensing under a tenth of the step with sensor_beams = 360)\n",
+        map.width(),
+        map.height()
+    );
+    println!("| options | per step | planning | sensing | sensing's share |");
+    println!("|---|---:|---:|---:|---:|");
+    let cases: [(&str, &[&str]); 7] = [
+        ("the paper's sensor (range 5)", &[]),
+        ("sensor_fov = 90", &["sensor_fov=90"]),
+        ("sensor_beams = 360", &["sensor_beams=360"]),
+        (
+            "sensor_beams = 360, range 20",
+            &["sensor_beams=360", "sensor_range=20"],
+        ),
+        ("sensor_beams = 16", &["sensor_beams=16"]),
+        ("radius 1, every robot", &["team=[{ radius = 1 }]"]),
+        (
+            "radius 1 for half, 0 for half",
+            &["team=[{ count = 32, radius = 1 }, {}]"],
+        ),
+    ];
+    for (name, pairs) in cases {
+        let (t, taken) = bench::time_robots_as_they_are(&map, robots, pairs, steps)
+            .map_err(|e| bad(format!("{name}: {e}")))?;
+        let per = |d: Duration| d / taken as u32;
+        println!(
+            "| {name} | {} | {} | {} | {:.1}% |",
+            ms(per(t.total())),
+            ms(per(t.plan)),
+            ms(per(t.sense)),
+            100.0 * t.sense.as_secs_f64() / t.total().as_secs_f64().max(1e-12)
+        );
+    }
+    Ok(())
 }
 
 /// `swarmex replay` on a long recording of a large map: writing it, then replaying it whole.

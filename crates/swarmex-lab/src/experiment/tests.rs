@@ -297,3 +297,19 @@ fn teams_are_swept_by_their_kinds_and_named_by_them() {
     .to_string();
     assert!(e.contains("add up to 4, but robots = 2"), "{e}");
 }
+
+#[test]
+fn every_shipped_experiment_reads() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments");
+    let mut read = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let e = Experiment::from_toml(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+            assert!(e.run_count() > 0, "{path:?}");
+            read += 1;
+        }
+    }
+    assert!(read >= 13, "{read}");
+}

@@ -115,8 +115,10 @@ pub struct Sensor {
     unmapped: Option<Grid<bool>>,
     /// Which beams return nothing (`beam_dropout`), for a beam sensor.
     dropout: Option<Dropout>,
-    /// The cells of one beam scan, to give each once (beams cross near the robot).
-    met: Vec<usize>,
+    /// The cells of one beam scan, to give each once (beams cross near the robot): the scan each cell
+    /// was last met in, and the scan's number.
+    met: Vec<u32>,
+    scans: u32,
 }
 
 /// How a sensor finds the cells it senses.
@@ -191,6 +193,7 @@ impl Sensor {
             unmapped: None,
             dropout: None,
             met: Vec::new(),
+            scans: 0,
         }
     }
 
@@ -212,6 +215,7 @@ impl Sensor {
                 unmapped: None,
                 dropout: None,
                 met: Vec::new(),
+                scans: 0,
             },
             None => Self::on_grid(range, s.line_of_sight, s.sensor_shape, width, height)
                 .with_walls(s.sensor_walls)
@@ -340,14 +344,18 @@ impl Sensor {
         match &self.scan {
             Scan::Rays(rays) => rays.scan(truth, at, heading, around, record),
             Scan::Beams(beams) => {
-                let met = &mut self.met;
-                met.clear();
+                if self.met.len() != truth.len() || self.scans == u32::MAX {
+                    self.met = vec![0; truth.len()];
+                    self.scans = 0;
+                }
+                self.scans += 1;
+                let (met, scan) = (&mut self.met, self.scans);
                 beams.scan(truth, at, heading, around, self.dropout.as_mut(), |c| {
-                    met.push(c)
+                    if met[c] != scan {
+                        met[c] = scan;
+                        record(c);
+                    }
                 });
-                met.sort_unstable();
-                met.dedup();
-                met.iter().for_each(|&c| record(c));
             }
             Scan::ExploreBench(scan) => scan.scan(truth, self.unmapped.as_ref(), at, record),
         }
