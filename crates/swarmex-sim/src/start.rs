@@ -15,7 +15,8 @@ pub enum StartError {
     NoFreeCell,
     /// No cell of the map fits the team's widest robot (SPEC 13's footprints).
     #[error(
-        "team: radius = {radius} leaves no start cell: no free cell of the map is further than {radius}          cells from every obstacle (give the kind a smaller radius)"
+        "team: radius = {radius} leaves no start cell: no free cell of the map is further than {radius} \
+         cells from every obstacle (give the kind a smaller radius)"
     )]
     NoRoom {
         /// The widest kind's radius.
@@ -23,7 +24,8 @@ pub enum StartError {
     },
     /// A fixed start too near an obstacle for its robot's footprint.
     #[error(
-        "starts[{index}] = {cell:?}: a robot of radius {radius} does not fit there (an obstacle lies within          {radius} cells)"
+        "starts[{index}] = {cell:?}: a robot of radius {radius} does not fit there (an obstacle lies within \
+         {radius} cells)"
     )]
     FixedNoRoom {
         /// Its place in `starts`.

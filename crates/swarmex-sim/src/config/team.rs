@@ -189,12 +189,12 @@ impl<L: LengthIn> Config<L> {
         };
         self.team.counts(self.robots).map_err(bad)?;
         for (i, k) in self.team.0.iter().enumerate() {
+            let which = match &k.name {
+                Some(name) => format!("{name} (kind {})", i + 1),
+                None => format!("kind {}", i + 1),
+            };
             let at = |key: &str, value: String, expected: &str| {
-                bad(format!(
-                    "{} (kind {}): {key} = {value}: expected {expected}",
-                    kind_name(k, i),
-                    i + 1
-                ))
+                bad(format!("{which}: {key} = {value}: expected {expected}"))
             };
             if k.count == Some(0) {
                 return Err(at("count", "0".into(), "a whole number from 1 up"));

@@ -493,7 +493,7 @@ fn a_team_that_does_not_add_up_or_has_a_bad_kind_is_refused() {
         ),
         (
             "[{ count = 4, speed = 0 }]",
-            "kind 1 (kind 1): speed = 0: expected a whole number from 1 to 64",
+            "kind 1: speed = 0: expected a whole number from 1 to 64",
         ),
         (
             "[{ name = \"wide\", radius = -1 }]",

@@ -277,9 +277,12 @@ impl Strategy for Mmpf {
             // Explore-Bench measures each robot's distances on the cells it sensed itself.
             let own = view.own_sensing.map(|own| (own, view.ids[i]));
             self.free.clear();
+            // A robot with a footprint measures and descends only over the cells its radius fits.
             self.free
                 .extend(known.cells().iter().enumerate().map(|(c, k)| {
-                    *k == Knowledge::Free && own.is_none_or(|(own, id)| own.sensed(id, c))
+                    *k == Knowledge::Free
+                        && own.is_none_or(|(own, id)| own.sensed(id, c))
+                        && !view.closed_to(i, c)
                 }));
             let slot = match own {
                 Some((_, id)) if keep => id + 1,

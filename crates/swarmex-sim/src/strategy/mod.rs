@@ -101,6 +101,13 @@ impl<'a> Closed<'a> {
         self.of_robot.iter().all(|&s| s == first).then_some(first)
     }
 
+    /// Returns true when robot `robot`'s space closes cell `cell` of the view's map `known` to its paths
+    /// (a known cell its radius does not fit).
+    pub fn closes(&self, robot: usize, cell: usize, known: &Grid<Knowledge>) -> bool {
+        let space = self.of_robot.get(robot).copied().flatten();
+        space.is_some_and(|s| self.cells[s][cell] && !known[cell].is_unknown())
+    }
+
     /// The spaces of the view's robots, each once, radius 0 first.
     pub fn spaces(&self) -> Vec<Option<usize>> {
         let mut spaces = self.of_robot.to_vec();
@@ -186,6 +193,13 @@ impl OwnSensing<'_> {
 }
 
 impl TeamView<'_> {
+    /// Returns true when robot `robot` may not be planned onto cell `cell`: its configuration space
+    /// closes it (SPEC 13's footprints).
+    pub fn closed_to(&self, robot: usize, cell: usize) -> bool {
+        self.closed
+            .is_some_and(|c| c.closes(robot, cell, self.known))
+    }
+
     /// Returns `0, 1, ..., n - 1`: the ids of a view whose robots are the whole team in order.
     pub fn identity(n: usize) -> Vec<usize> {
         (0..n).collect()

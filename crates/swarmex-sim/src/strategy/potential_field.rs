@@ -218,7 +218,10 @@ impl Strategy for PotentialField {
                     let Some(n) = step(view.known, at, dx, dy, view.corners) else {
                         continue;
                     };
-                    if view.known[n] == Knowledge::Obstacle || view.positions.contains(&n) {
+                    if view.known[n] == Knowledge::Obstacle
+                        || view.positions.contains(&n)
+                        || view.closed_to(i, n)
+                    {
                         continue;
                     }
                     let (ux, uy) = (dx as f64, dy as f64);

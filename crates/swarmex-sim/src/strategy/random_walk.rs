@@ -1,6 +1,7 @@
 //! `random-walk`: the lower bound. Each step every robot takes a move drawn uniformly (from the
 //! strategy's seeded stream) among its legal moves on the shared map: the neighbours it may enter under
-//! the move rule that no known obstacle or robot occupies. A robot with none stays. It has no parameters,
+//! the move rule that no known obstacle or robot occupies (and its footprint fits). A robot with none
+//! stays. It has no parameters,
 //! and it does not finish large maps within `max_steps`: it is there to show what planning buys.
 
 use super::{Needs, Plan, Strategy, StrategyInfo, TeamView};
@@ -31,7 +32,10 @@ impl Strategy for RandomWalk {
             self.moves.clear();
             for &(dx, dy) in &NEIGHBOURS {
                 if let Some(n) = step(view.known, at, dx, dy, view.corners) {
-                    if view.known[n] != Knowledge::Obstacle && !view.positions.contains(&n) {
+                    if view.known[n] != Knowledge::Obstacle
+                        && !view.positions.contains(&n)
+                        && !view.closed_to(i, n)
+                    {
                         self.moves.push(n);
                     }
                 }

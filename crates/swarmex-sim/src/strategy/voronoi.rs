@@ -6,6 +6,10 @@
 //! own region, or waits if its region has none. Its path stays in its region, so it walks down the
 //! shared DT.
 //!
+//! Robots on different configuration spaces (SPEC 13's footprints) measure each their own Self-Map on
+//! their own space; a cell then goes to the robot nearest it on its own space (the lowest-numbered on a
+//! tie).
+//!
 //! Parameter: `min_frontier_size` (default 1).
 
 use super::frontier::{Fields, Frontier};
@@ -49,6 +53,9 @@ pub const INFO: StrategyInfo = StrategyInfo {
 impl Strategy for VoronoiFrontier {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
+        if view.closed.is_some_and(|c| c.shared().is_none()) {
+            return self.plan_by_own_spaces(view, plans);
+        }
         self.fields.mask_only(view);
         let (mask, robots) = (&self.fields.mask, &self.fields.robots);
         let labels: &dyn NearestLabels = if robots.len() <= MAX_SOURCES {
@@ -79,6 +86,34 @@ impl Strategy for VoronoiFrontier {
             path_down(mask, s, robots[i], mask.node(g), &mut plan.path);
             plan.target = Some(g);
             plan.fallback = false;
+        }
+    }
+}
+
+impl VoronoiFrontier {
+    /// The rule on each robot's own configuration space: every frontier cell to the robot nearest it by
+    /// its own Self-Map, each robot to the nearest frontier cell it was given.
+    fn plan_by_own_spaces(&mut self, view: &TeamView<'_>, plans: &mut [Plan]) {
+        self.fields.compute_covering(view, &self.frontier);
+        let n = view.positions.len();
+        let mut goal: Vec<Option<(Dist, usize)>> = vec![None; n];
+        for &f in &self.frontier.cells {
+            let nearest = (0..n)
+                .map(|i| (self.fields.dist(i, f), i))
+                .filter(|(d, _)| d.is_reachable())
+                .min();
+            // A frontier cell a robot stands on is no robot's goal, as in the shared DT's rule.
+            if let Some((d, i)) = nearest.filter(|&(d, _)| d > Dist::ZERO) {
+                if goal[i].is_none_or(|b| (d, f) < b) {
+                    goal[i] = Some((d, f));
+                }
+            }
+        }
+        for (i, plan) in plans.iter_mut().enumerate() {
+            match goal[i] {
+                Some((_, g)) => self.fields.head_for(i, g, plan),
+                None => plan.stay(true),
+            }
         }
     }
 }

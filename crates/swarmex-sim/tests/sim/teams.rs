@@ -295,6 +295,7 @@ fn in_a_team_of_radii_the_narrow_robot_takes_the_door_the_wide_one_cannot() {
         "\"minpos\"",
         "\"hungarian\"",
         "\"burgard\"",
+        "\"voronoi-frontier\"",
     ] {
         let c = config(&[
             ("robots", "2"),
