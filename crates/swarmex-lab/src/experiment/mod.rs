@@ -432,6 +432,14 @@ fn options(
         }
         let single = base.set_value(key, value.clone(), &value.to_string());
         match (single, value) {
+            // One team of kinds for every run is a sweep of one value, so that runs.csv names it.
+            (Ok(()), _) if key == "team" && !base.team.is_uniform() => {
+                base.team = Default::default();
+                swept.push(SweptOption {
+                    key: key.clone(),
+                    values: vec![value.clone()],
+                });
+            }
             (Ok(()), _) => {}
             (Err(ConfigError::UnknownKey { key }), _) => {
                 return Err(ExperimentError::Config(ConfigError::UnknownKey { key }))

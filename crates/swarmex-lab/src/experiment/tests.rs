@@ -282,12 +282,16 @@ fn teams_are_swept_by_their_kinds_and_named_by_them() {
         .unwrap();
     let kinds = mixed.config.resolve(100, None).unwrap().kinds();
     assert_eq!((kinds[0].count, kinds[1].count), (1, 3));
-    // One team for every run is one option, not a sweep.
+    // One team for every run is a sweep of one value, so that runs.csv names it; its identity reads
+    // back as the same experiment.
     let one = Experiment::from_toml(
         "maps = ['empty']\nrobots = 4\n[config]\nteam = [{ count = 1, speed = 2 }, { count = 3 }]\n",
     )
     .unwrap();
-    assert!(one.swept.is_empty() && one.base.team.0.len() == 2);
+    assert!(one.base.team.is_uniform() && one.swept.len() == 1 && one.swept[0].values.len() == 1);
+    assert_eq!(one.value_text(0, 0), "kind 1 1 + kind 2 3");
+    assert_eq!(one.runs()[0].config.team.0.len(), 2);
+    assert!(one.same_as(&one.identity_file()));
     // A team that does not add up to a team size is refused before any run.
     let e = Experiment::from_toml(
         "maps = ['empty']\nrobots = [2, 4]\n[config]\nteam = [{ count = 1, speed = 2 }, { count = 3 }]\n",
