@@ -137,8 +137,9 @@ impl Footprints {
 
     /// Returns SPEC 8's goal cells of a team whose robots start on `starts` (SPEC 13): R, the cells
     /// some robot can reach (a robot of radius 0 its free region, one with a footprint its space), and
-    /// the cells it senses from there, B: every other cell sharing an edge with a cell of R (the
-    /// obstacles, and the free cells a footprint does not fit on).
+    /// B, every other cell sharing an edge with a cell of R (the obstacles, and the free cells a
+    /// footprint does not fit on, which a robot senses from beside them). A wider space's region from
+    /// a cell already reached lies inside the region reached, so one mark serves every space.
     pub(crate) fn goal_cells(
         &self,
         truth: &Grid<Terrain>,
