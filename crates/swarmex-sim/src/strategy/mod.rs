@@ -173,6 +173,21 @@ impl SpaceMasks {
     pub fn of(&self, i: usize) -> &Mask {
         &self.masks[self.of_robot[i]]
     }
+
+    /// The number of spaces (masks).
+    pub fn count(&self) -> usize {
+        self.masks.len()
+    }
+
+    /// Space `m`'s mask.
+    pub fn mask(&self, m: usize) -> &Mask {
+        &self.masks[m]
+    }
+
+    /// Robot `i`'s space (an index below [`SpaceMasks::count`]).
+    pub fn space_of(&self, i: usize) -> usize {
+        self.of_robot[i]
+    }
 }
 
 /// The cells each robot sensed itself (not those it was told of), seen through a view whose map may be

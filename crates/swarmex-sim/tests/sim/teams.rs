@@ -258,12 +258,20 @@ fn literal_targets(
 #[test]
 fn tang_jarvis_plans_robots_of_different_radii_each_on_its_own_space_as_spec_5_reads() {
     let mut checked = 0;
-    for env in [PaperEnv::Random, PaperEnv::Chamber, PaperEnv::Empty] {
+    // The two-label kernel (one transform a space) and the per-robot one (a transform a robot).
+    let kernels = [
+        (PaperEnv::Random, "\"two-label\""),
+        (PaperEnv::Chamber, "\"two-label\""),
+        (PaperEnv::Empty, "\"two-label\""),
+        (PaperEnv::Random, "\"per-robot\""),
+    ];
+    for (env, kernel) in kernels {
         for seed in 0..3 {
             let seed = seed.to_string();
             let c = config(&[
                 ("robots", "4"),
                 ("seed", &seed),
+                ("kernel", kernel),
                 (
                     "team",
                     "[{ count = 1, radius = 2 }, { count = 2, radius = 1 }, {}]",
@@ -278,7 +286,12 @@ fn tang_jarvis_plans_robots_of_different_radii_each_on_its_own_space_as_spec_5_r
                 }
                 let want = literal_targets(&known, &positions, &radii, 1e-9);
                 let got: Vec<Option<usize>> = sim.plans().iter().map(|p| p.target).collect();
-                assert_eq!(got, want, "{env:?} seed {seed} step {}", sim.world().steps);
+                assert_eq!(
+                    got,
+                    want,
+                    "{env:?} {kernel} seed {seed} step {}",
+                    sim.world().steps
+                );
                 checked += 1;
             }
         }

@@ -34,7 +34,7 @@ use crate::config::{Criterion, Kernel, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
 use solo::{Reach, Solo, SoloSearch};
-use survey::{survey_for, Entry, Moment, Survey};
+use survey::{survey_for, Entry, Moment, SpacesSurvey, Survey};
 use swarmex_dt::{path_down, DistanceTransform, Field, Mask, Node};
 
 /// The Tang-Jarvis planner, with its kernel and scratch buffers kept between steps.
@@ -45,7 +45,7 @@ pub struct TangJarvis {
     /// The kernel, chosen at the first plan for the team's size (again should a larger team come, or
     /// robots on different configuration spaces).
     survey: Option<Box<dyn Survey>>,
-    survey_kernel: Option<Kernel>,
+    survey_kernel: Option<(Kernel, bool)>,
     /// Each robot's own mask, with robots on different configuration spaces.
     spaces: SpaceMasks,
     /// A team of one among robots without plans, by the two-label kernel: waves that stop at its choice.
@@ -187,20 +187,21 @@ impl TangJarvis {
             return false;
         }
         // Robots on different configuration spaces (SPEC 13's footprints): each robot's Self-Map on its
-        // own space, O the least of the others' (the per-robot kernel on each robot's mask, exact; the
-        // two-label kernel takes one mask for the team).
+        // own space, O the least of the others' on theirs.
         let mixed = view.closed.filter(|c| c.shared().is_none());
         if let Some(c) = mixed {
             self.spaces.build(&closed, c);
         }
-        let wanted = match mixed {
-            Some(_) => Kernel::PerRobot,
-            None => self.params.kernel,
-        };
+        // With several spaces the per-robot reference stays the per-robot kernel; the two-label kernel
+        // becomes one two-label transform a space.
+        let wanted = (self.params.kernel, mixed.is_some());
         if self.survey_kernel != Some(wanted)
             || self.survey.as_ref().is_none_or(|s| s.capacity() < n)
         {
-            self.survey = Some(survey_for(wanted, n));
+            self.survey = Some(match wanted {
+                (Kernel::TwoLabel, true) => Box::new(SpacesSurvey::default()),
+                (kernel, _) => survey_for(kernel, n),
+            });
             self.survey_kernel = Some(wanted);
         }
         let survey = self.survey.as_deref_mut().expect("just made");

@@ -138,6 +138,117 @@ impl<S: TieSets + Send> Survey for TwoLabelSurvey<S> {
     }
 }
 
+/// Robots on several configuration spaces (SPEC 13's footprints): one two-label transform a space,
+/// its robots the sources on its own mask, combined cell by cell: a cell's nearest robot is the nearest
+/// of the spaces' nearest, and the nearest other robot's distance the least of its own space's second
+/// and the other spaces' first. Exact as [`PerRobotSurvey`] is (robot j's distances are on j's space),
+/// at a few transforms a space instead of one a robot. Like the per-robot kernel it looks at every
+/// unknown cell: with robots on different spaces, a gap may grow along a shortest path (a cell open to
+/// one robot may be closed to another), so the edge cells are not enough.
+#[derive(Default)]
+pub(super) struct SpacesSurvey {
+    labels: Vec<TwoLabel<TieLists>>,
+    /// Each space's robots (team indices, ascending) and their nodes.
+    members: Vec<Vec<u32>>,
+    nodes: Vec<Node>,
+    unknown: Vec<Node>,
+}
+
+impl SpacesSurvey {
+    /// The team index of space `m`'s local source `j`.
+    fn global(&self, m: usize, j: u32) -> u32 {
+        self.members[m][j as usize]
+    }
+}
+
+impl Survey for SpacesSurvey {
+    fn capacity(&self) -> usize {
+        usize::MAX
+    }
+
+    fn survey(&mut self, moment: &Moment<'_>, _gaps: bool, entries: &mut Vec<Entry>) {
+        let spaces = moment.spaces.expect("robots on several spaces");
+        let k = spaces.count();
+        self.labels.resize_with(k, TwoLabel::new);
+        self.members.resize_with(k, Vec::new);
+        self.unknown.clear();
+        self.unknown.extend(
+            moment
+                .mask
+                .nodes()
+                .filter(|&(c, _)| moment.known[c].is_unknown())
+                .map(|(_, p)| p),
+        );
+        for m in 0..k {
+            self.members[m].clear();
+            self.nodes.clear();
+            for (i, &r) in moment.robots.iter().enumerate() {
+                if spaces.space_of(i) == m {
+                    self.members[m].push(i as u32);
+                    self.nodes.push(r);
+                }
+            }
+            self.labels[m].run_for(spaces.mask(m), &self.nodes, &self.unknown);
+        }
+        entries.clear();
+        for &p in &self.unknown {
+            // The nearest of the spaces' nearest (the lowest team index on a tie), and how many are
+            // that near.
+            let (mut d1, mut who, mut space) = (Dist::UNREACHABLE, u32::MAX, 0);
+            for m in 0..k {
+                let f = self.labels[m].first(p);
+                if f.dist.is_reachable() {
+                    let g = self.global(m, f.source);
+                    if (f.dist, g) < (d1, who) {
+                        (d1, who, space) = (f.dist, g, m);
+                    }
+                }
+            }
+            if !d1.is_reachable() {
+                continue;
+            }
+            let mut d2 = self.labels[space].second(p).dist;
+            for m in (0..k).filter(|&m| m != space) {
+                d2 = d2.min(self.labels[m].first(p).dist);
+            }
+            entries.push(Entry {
+                cell: p,
+                who,
+                tied: d2 == d1,
+                d1,
+                d2,
+            });
+        }
+    }
+
+    fn for_each_tied(&self, e: &Entry, f: &mut dyn FnMut(usize)) {
+        let p = e.cell;
+        for (m, labels) in self.labels.iter().enumerate() {
+            let first = labels.first(p);
+            if first.dist != e.d1 {
+                continue;
+            }
+            f(self.global(m, first.source) as usize);
+            let second = labels.second(p);
+            if second.source != NO_SOURCE && second.dist == e.d1 {
+                f(self.global(m, second.source) as usize);
+            }
+            labels.for_each_extra_tie(p, &mut |j| f(self.global(m, j) as usize));
+        }
+    }
+
+    fn path(&self, moment: &Moment<'_>, i: usize, goal: Node, path: &mut Vec<usize>) {
+        let spaces = moment.spaces.expect("robots on several spaces");
+        let m = spaces.space_of(i);
+        let local = self.members[m]
+            .iter()
+            .position(|&g| g as usize == i)
+            .expect("every robot is in its space") as u32;
+        let s = |node| self.labels[m].dist_from(node, local);
+        path_down(moment.mask_of(i), s, moment.robots[i], goal, path);
+    }
+}
+
 /// One Self-Map per robot, the direct reading of SPEC 5; O(nN). It looks at every unknown cell, so its
 /// agreeing with [`TwoLabelSurvey`] checks that the edge cells are enough.
 #[derive(Default)]
