@@ -192,6 +192,7 @@ fn literal_targets(
     positions: &[usize],
     radii: &[f64],
     epsilon: f64,
+    time: bool,
 ) -> Vec<Option<usize>> {
     use swarmex_dt::{Dist, DistanceTransform};
     use swarmex_grid::{Corners, Grid, Knowledge};
@@ -251,6 +252,16 @@ fn literal_targets(
                 })
                 .min_by(|a, b| (a.1, a.0).partial_cmp(&(b.1, b.0)).unwrap())
                 .map(|x| x.0)
+                // The time criterion's fallback: the nearest unknown cell on the robot's own space.
+                .or_else(|| {
+                    let unknown = (0..known.len()).filter(|&c| known[c].is_unknown());
+                    time.then(|| {
+                        unknown
+                            .filter(|&c| maps[i][c].is_reachable())
+                            .min_by_key(|&c| (maps[i][c], c))
+                    })
+                    .flatten()
+                })
         })
         .collect()
 }
@@ -260,18 +271,20 @@ fn tang_jarvis_plans_robots_of_different_radii_each_on_its_own_space_as_spec_5_r
     let mut checked = 0;
     // The two-label kernel (one transform a space) and the per-robot one (a transform a robot).
     let kernels = [
-        (PaperEnv::Random, "\"two-label\""),
-        (PaperEnv::Chamber, "\"two-label\""),
-        (PaperEnv::Empty, "\"two-label\""),
-        (PaperEnv::Random, "\"per-robot\""),
+        (PaperEnv::Random, "\"two-label\"", "\"energy\""),
+        (PaperEnv::Chamber, "\"two-label\"", "\"energy\""),
+        (PaperEnv::Empty, "\"two-label\"", "\"energy\""),
+        (PaperEnv::Random, "\"per-robot\"", "\"energy\""),
+        (PaperEnv::Chamber, "\"two-label\"", "\"time\""),
     ];
-    for (env, kernel) in kernels {
+    for (env, kernel, criterion) in kernels {
         for seed in 0..3 {
             let seed = seed.to_string();
             let c = config(&[
                 ("robots", "4"),
                 ("seed", &seed),
                 ("kernel", kernel),
+                ("criterion", criterion),
                 (
                     "team",
                     "[{ count = 1, radius = 2 }, { count = 2, radius = 1 }, {}]",
@@ -284,7 +297,8 @@ fn tang_jarvis_plans_robots_of_different_radii_each_on_its_own_space_as_spec_5_r
                 if sim.step().is_some() {
                     break;
                 }
-                let want = literal_targets(&known, &positions, &radii, 1e-9);
+                let want =
+                    literal_targets(&known, &positions, &radii, 1e-9, criterion.contains("time"));
                 let got: Vec<Option<usize>> = sim.plans().iter().map(|p| p.target).collect();
                 assert_eq!(
                     got,

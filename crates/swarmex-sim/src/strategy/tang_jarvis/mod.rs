@@ -90,7 +90,11 @@ impl TangJarvis {
     /// smallest index) into `found[0]`, with its Self-Map so far in `fallback_field`. Returns false when
     /// no unknown cell is reachable.
     fn nearest_unknown(&mut self, view: &TeamView<'_>, i: usize) -> bool {
-        let (mask, known) = (&self.mask, view.known);
+        let known = view.known;
+        let mask = match view.closed.is_some_and(|c| c.shared().is_none()) {
+            true => self.spaces.of(i),
+            false => &self.mask,
+        };
         let unknown = |node| mask.is_open(node) && known[mask.cell(node)].is_unknown();
         self.dt.run_until(
             mask,
@@ -306,8 +310,12 @@ impl TangJarvis {
             return true;
         }
         let (goal, field) = (self.found[0], &self.fallback_field);
+        let mask = match view.closed.is_some_and(|c| c.shared().is_none()) {
+            true => self.spaces.of(i),
+            false => &self.mask,
+        };
         path_down(
-            &self.mask,
+            mask,
             |node| field[node],
             self.robots[i],
             goal,
