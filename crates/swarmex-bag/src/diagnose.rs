@@ -6,7 +6,9 @@ use serde::Serialize;
 use swarmex_dt::{Dist, DistanceTransform};
 use swarmex_grid::{Corners, Grid, Knowledge, Terrain};
 use swarmex_ros::frames::Pose2;
-use swarmex_ros::occupancy::{neighbours4, OccupancyMap, PlanningMap, Reading, Thresholds};
+use swarmex_ros::occupancy::{
+    neighbours4, neighbours8, OccupancyMap, PlanningMap, Reading, Thresholds,
+};
 
 /// What the diagnosis assumes.
 #[derive(Clone, Debug)]
@@ -306,21 +308,6 @@ pub fn diagnose(map: &OccupancyMap, robots: &[(String, Pose2)], a: &Assumptions)
         explore_lite,
         graded_cells,
     }
-}
-
-fn neighbours8<T>(g: &Grid<T>, c: usize) -> impl Iterator<Item = usize> + '_ {
-    [
-        (1, 0),
-        (-1, 0),
-        (0, 1),
-        (0, -1),
-        (1, 1),
-        (1, -1),
-        (-1, 1),
-        (-1, -1),
-    ]
-    .into_iter()
-    .filter_map(move |(dx, dy)| g.offset(c, dx, dy))
 }
 
 /// The frontier regions of `known`: unknown cells with a 4-neighbour `free` says is free, grouped by

@@ -344,9 +344,29 @@ pub fn occupancy_of(k: Knowledge) -> i8 {
 
 /// The 4-neighbours of cell `c` inside the grid, in the order +x, -x, +y, -y.
 pub fn neighbours4<T>(g: &Grid<T>, c: usize) -> impl Iterator<Item = usize> + '_ {
-    [(1, 0), (-1, 0), (0, 1), (0, -1)]
-        .into_iter()
-        .filter_map(move |(dx, dy)| g.offset(c, dx, dy))
+    STEPS8[..4]
+        .iter()
+        .filter_map(move |&(dx, dy)| g.offset(c, dx, dy))
+}
+
+/// The steps to the eight neighbours in the order the ROS side walks them (explore_lite's
+/// `nhood8`): +x, -x, +y, -y, then the diagonals.
+pub const STEPS8: [(isize, isize); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (1, -1),
+    (-1, 1),
+    (-1, -1),
+];
+
+/// The 8-neighbours of cell `c` inside the grid, in the order of [`STEPS8`].
+pub fn neighbours8<T>(g: &Grid<T>, c: usize) -> impl Iterator<Item = usize> + '_ {
+    STEPS8
+        .iter()
+        .filter_map(move |&(dx, dy)| g.offset(c, dx, dy))
 }
 
 /// Whether a point lies inside a polygon (even-odd rule), corners in order.

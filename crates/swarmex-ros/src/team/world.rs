@@ -3,6 +3,7 @@
 //! as Nav2's planners take them with `allow_unknown`), one cell a move, replanned when a known obstacle
 //! or a robot bars it, sensing after every move.
 
+use crate::occupancy::STEPS8;
 use pathfinding::prelude::astar;
 use swarmex_grid::{Grid, Knowledge, Terrain};
 use swarmex_sim::sensor::Sensor;
@@ -140,16 +141,7 @@ impl TeamWorld {
         };
         let successors = |&c: &usize| {
             let mut next = Vec::with_capacity(8);
-            for (dx, dy) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (dx, dy) in STEPS8 {
                 let Some(n) = self.known.offset(c, dx, dy) else {
                     continue;
                 };
