@@ -120,8 +120,8 @@ impl Audit {
     }
 
     /// The moves: one cell (up to a robot's speed in a team of kinds, whose moves of one step are
-    /// checked as a whole: no further than its moves, each paid for), corners kept, each paid for, no
-    /// sharing or swapping.
+    /// checked as a whole: no further than its moves, each paid for), corners kept, each paid for; then
+    /// every pair: no sharing or swapping.
     fn moves(&self, world: &World, config: &RunConfig) -> Result<(), Violation> {
         let (truth, step) = (&world.truth, world.steps);
         let motion = &config.motion;
@@ -149,17 +149,6 @@ impl Audit {
                             rb.moves, ra.moves, rb.stays, ra.stays
                         ),
                     );
-                }
-                if !motion.robots_share_cells {
-                    if let Some(j) =
-                        (0..world.positions.len()).find(|&j| j != i && world.positions[j] == to)
-                    {
-                        return broken(
-                            step,
-                            "two robots in one cell",
-                            format!("robots {j} and {i} at ({tx}, {ty})"),
-                        );
-                    }
                 }
                 continue;
             }
@@ -212,26 +201,28 @@ impl Audit {
                     ),
                 );
             }
-            if !motion.robots_share_cells {
-                for j in 0..i {
-                    if to == world.positions[j] {
-                        return broken(
-                            step,
-                            "two robots in one cell",
-                            format!("robots {j} and {i} at ({tx}, {ty})"),
-                        );
-                    }
-                    if moved
-                        && made(j) <= 1
-                        && to == self.positions[j]
-                        && world.positions[j] == from
-                    {
-                        return broken(
-                            step,
-                            "two robots swapped cells",
-                            format!("robots {j} and {i}"),
-                        );
-                    }
+        }
+        if motion.robots_share_cells {
+            return Ok(());
+        }
+        // Every pair: no two robots in one cell, and none swapped by single moves.
+        for (i, (&from, &to)) in self.positions.iter().zip(&world.positions).enumerate() {
+            for j in 0..i {
+                if to == world.positions[j] {
+                    let (tx, ty) = truth.xy(to);
+                    return broken(
+                        step,
+                        "two robots in one cell",
+                        format!("robots {j} and {i} at ({tx}, {ty})"),
+                    );
+                }
+                let single = made(i) <= 1 && made(j) <= 1;
+                if from != to && single && to == self.positions[j] && world.positions[j] == from {
+                    return broken(
+                        step,
+                        "two robots swapped cells",
+                        format!("robots {j} and {i}"),
+                    );
                 }
             }
         }
