@@ -41,7 +41,6 @@ pub fn observe(
 /// robot's sensor where it has a field of view or beams, and the kinds of a team of kinds.
 pub fn marks(sim: &swarmex_sim::Simulation) -> swarmex_render::Marks {
     let world = sim.world();
-    let config = sim.config();
     let views = sim.sensor_views().into_iter().map(|v| {
         v.map(|v| swarmex_render::ViewMark {
             heading: v.heading as f32,
@@ -50,18 +49,11 @@ pub fn marks(sim: &swarmex_sim::Simulation) -> swarmex_render::Marks {
             rays: v.rays.iter().map(|&(a, l)| (a as f32, l as f32)).collect(),
         })
     });
-    let team = !config.team.is_uniform();
+    let (kinds, kind_names) = sim.config().named_kinds().unwrap_or_default();
     swarmex_render::Marks {
         views: views.collect(),
-        kinds: if team {
-            config.kind_of_robots()
-        } else {
-            Vec::new()
-        },
-        kind_names: match team {
-            true => config.kinds().into_iter().map(|k| k.name).collect(),
-            false => Vec::new(),
-        },
+        kinds,
+        kind_names,
         links: world
             .comm
             .as_ref()

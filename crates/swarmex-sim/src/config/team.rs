@@ -163,6 +163,13 @@ impl RunConfig {
             .collect()
     }
 
+    /// Returns, for a team of kinds, each robot's kind and the kinds' names, as reports and pictures
+    /// name them; `None` for the default team.
+    pub fn named_kinds(&self) -> Option<(Vec<usize>, Vec<String>)> {
+        let names = self.kinds().into_iter().map(|k| k.name).collect();
+        (!self.team.is_uniform()).then(|| (self.kind_of_robots(), names))
+    }
+
     /// Returns each robot's kind (an index into [`Config::kinds`]), robot 0 first: the kinds in the
     /// list's order.
     pub fn kind_of_robots(&self) -> Vec<usize> {

@@ -188,6 +188,11 @@ impl Sensor {
                 height,
             )),
         };
+        Self::of_scan(scan)
+    }
+
+    /// A sensor that finds its cells by `scan`, nothing else set.
+    fn of_scan(scan: Scan) -> Self {
         Sensor {
             scan,
             unmapped: None,
@@ -210,13 +215,12 @@ impl Sensor {
         let s = &config.sensor;
         let (range, fov) = (kind.sensor_range, FieldOfView::degrees(kind.sensor_fov));
         let mut sensor = match kind.sensor_beams {
-            Some(beams) => Sensor {
-                scan: Scan::Beams(BeamSensor::new(beams, fov, range, s.line_of_sight)),
-                unmapped: None,
-                dropout: None,
-                met: Vec::new(),
-                scans: 0,
-            },
+            Some(beams) => Self::of_scan(Scan::Beams(BeamSensor::new(
+                beams,
+                fov,
+                range,
+                s.line_of_sight,
+            ))),
             None => Self::on_grid(range, s.line_of_sight, s.sensor_shape, width, height)
                 .with_walls(s.sensor_walls)
                 .with_field_of_view(fov),

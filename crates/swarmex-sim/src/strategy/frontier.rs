@@ -7,7 +7,7 @@
 //! to the nearest frontier cell (`nearest_until`), or until every frontier cell is settled
 //! (`compute_covering`), never over the unknown space beyond.
 
-use super::{team_mask, Plan, SpaceMasks, TeamView};
+use super::{robot_mask, team_mask, Plan, SpaceMasks, TeamView};
 use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Mask, Node};
 use swarmex_grid::{Grid, Knowledge};
 
@@ -123,7 +123,7 @@ impl Fields {
     /// run their own sweeps on it.
     pub fn mask_only(&mut self, view: &TeamView<'_>) {
         team_mask(view, &mut self.mask, &mut self.robots);
-        match view.closed.filter(|c| c.shared().is_none()) {
+        match view.own_spaces() {
             Some(closed) => self
                 .spaces
                 .get_or_insert_with(SpaceMasks::default)
@@ -134,10 +134,7 @@ impl Fields {
 
     /// Robot i's mask: the view's, or its own space's.
     fn mask_of(&self, i: usize) -> &Mask {
-        match &self.spaces {
-            Some(spaces) => spaces.of(i),
-            None => &self.mask,
-        }
+        robot_mask(self.spaces.as_ref(), &self.mask, i)
     }
 
     /// Builds the mask of a view and every robot's Self-Map, each exact on the frontier cells of
@@ -149,10 +146,7 @@ impl Fields {
         self.maps.resize_with(n.max(self.maps.len()), Field::new);
         let member = &frontier.member;
         for i in 0..n {
-            let mask = match &self.spaces {
-                Some(spaces) => spaces.of(i),
-                None => &self.mask,
-            };
+            let mask = robot_mask(self.spaces.as_ref(), &self.mask, i);
             self.dt.run_covering(
                 mask,
                 &[self.robots[i]],
@@ -171,10 +165,7 @@ impl Fields {
         let n = self.robots.len();
         self.maps.resize_with(n.max(self.maps.len()), Field::new);
         let from = self.robots[i];
-        let mask = match &self.spaces {
-            Some(spaces) => spaces.of(i),
-            None => &self.mask,
-        };
+        let mask = robot_mask(self.spaces.as_ref(), &self.mask, i);
         let stop = |node: Node| node != from && target(mask.cell(node));
         self.dt
             .run_until(mask, &[from], &mut self.maps[i], stop, &mut self.found);

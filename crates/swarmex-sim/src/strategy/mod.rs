@@ -142,6 +142,11 @@ impl<'a> Closed<'a> {
     }
 }
 
+/// Robot `i`'s mask: its own space's, with robots on several `spaces`, else the team's.
+pub(crate) fn robot_mask<'m>(spaces: Option<&'m SpaceMasks>, team: &'m Mask, i: usize) -> &'m Mask {
+    spaces.map_or(team, |s| s.of(i))
+}
+
 /// The masks of a team whose robots plan on different configuration spaces: one a space, and each
 /// robot's.
 #[derive(Default)]
@@ -213,6 +218,12 @@ impl TeamView<'_> {
     pub fn closed_to(&self, robot: usize, cell: usize) -> bool {
         self.closed
             .is_some_and(|c| c.closes(robot, cell, self.known))
+    }
+
+    /// The robots' configuration spaces when they do not all share one: then each robot plans on its
+    /// own ([`SpaceMasks`]).
+    pub fn own_spaces(&self) -> Option<Closed<'_>> {
+        self.closed.filter(|c| c.shared().is_none())
     }
 
     /// Returns `0, 1, ..., n - 1`: the ids of a view whose robots are the whole team in order.

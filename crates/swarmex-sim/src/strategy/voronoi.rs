@@ -53,7 +53,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
 impl Strategy for VoronoiFrontier {
     fn plan(&mut self, view: &TeamView<'_>, _rng: &mut dyn RngCore, plans: &mut [Plan]) {
         self.frontier.find(view.known, self.min_size);
-        if view.closed.is_some_and(|c| c.shared().is_none()) {
+        if view.own_spaces().is_some() {
             return self.plan_by_own_spaces(view, plans);
         }
         self.fields.mask_only(view);

@@ -150,6 +150,7 @@ impl Session {
 
     /// The frame of now, with the steps and cells not sent before.
     pub fn frame(&mut self) -> Frame {
+        let (kinds, kind_names) = self.sim.config().named_kinds().unwrap_or_default();
         let w = self.sim.world();
         let end = self.sim.end();
         let reason = end.and_then(End::reason);
@@ -183,20 +184,8 @@ impl Session {
                     [x as u64, y as u64, code(c.now), c.step]
                 })
                 .collect(),
-            kinds: match self.sim.config().team.is_uniform() {
-                true => Vec::new(),
-                false => self.sim.config().kind_of_robots(),
-            },
-            kind_names: match self.sim.config().team.is_uniform() {
-                true => Vec::new(),
-                false => self
-                    .sim
-                    .config()
-                    .kinds()
-                    .into_iter()
-                    .map(|k| k.name)
-                    .collect(),
-            },
+            kinds,
+            kind_names,
         }
     }
 

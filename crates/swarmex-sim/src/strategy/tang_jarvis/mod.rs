@@ -29,7 +29,9 @@ mod survey;
 
 pub use explain::{explain, Explanation};
 
-use super::{team_mask, Needs, OpenSides, Plan, SpaceMasks, Strategy, StrategyInfo, TeamView};
+use super::{
+    robot_mask, team_mask, Needs, OpenSides, Plan, SpaceMasks, Strategy, StrategyInfo, TeamView,
+};
 use crate::config::{Criterion, Kernel, Selection, TangJarvisConfig};
 use rand::RngCore;
 use select::{choose, Choice, Choosing};
@@ -91,10 +93,8 @@ impl TangJarvis {
     /// no unknown cell is reachable.
     fn nearest_unknown(&mut self, view: &TeamView<'_>, i: usize) -> bool {
         let known = view.known;
-        let mask = match view.closed.is_some_and(|c| c.shared().is_none()) {
-            true => self.spaces.of(i),
-            false => &self.mask,
-        };
+        let spaces = view.own_spaces().map(|_| &self.spaces);
+        let mask = robot_mask(spaces, &self.mask, i);
         let unknown = |node| mask.is_open(node) && known[mask.cell(node)].is_unknown();
         self.dt.run_until(
             mask,
@@ -192,7 +192,7 @@ impl TangJarvis {
         }
         // Robots on different configuration spaces (SPEC 13's footprints): each robot's Self-Map on its
         // own space, O the least of the others' on theirs.
-        let mixed = view.closed.filter(|c| c.shared().is_none());
+        let mixed = view.own_spaces();
         if let Some(c) = mixed {
             self.spaces.build(&closed, c);
         }
@@ -310,12 +310,9 @@ impl TangJarvis {
             return true;
         }
         let (goal, field) = (self.found[0], &self.fallback_field);
-        let mask = match view.closed.is_some_and(|c| c.shared().is_none()) {
-            true => self.spaces.of(i),
-            false => &self.mask,
-        };
+        let spaces = view.own_spaces().map(|_| &self.spaces);
         path_down(
-            mask,
+            robot_mask(spaces, &self.mask, i),
             |node| field[node],
             self.robots[i],
             goal,

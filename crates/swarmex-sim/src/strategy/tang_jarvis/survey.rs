@@ -52,7 +52,7 @@ pub(super) struct Moment<'a> {
 impl Moment<'_> {
     /// Robot `j`'s mask: its own space's, or the team's.
     pub fn mask_of(&self, j: usize) -> &Mask {
-        self.spaces.map_or(self.mask, |s| s.of(j))
+        super::super::robot_mask(self.spaces, self.mask, j)
     }
 }
 
