@@ -105,23 +105,9 @@ fn line_between(x0: i64, y0: i64, x1: i64, y1: i64) -> Vec<(i64, i64)> {
 
 #[test]
 fn the_square_sensor_sees_what_a_brute_force_ray_check_sees() {
-    let mut seed = 11u64;
-    let mut roll = move || {
-        seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-        (seed >> 33) as usize
-    };
+    let mut roll = roller(11);
     for trial in 0..40 {
-        let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
-        let cells = (0..w * h)
-            .map(|_| {
-                if roll() % 4 == 0 {
-                    Terrain::Obstacle
-                } else {
-                    Terrain::Free
-                }
-            })
-            .collect();
-        let truth = Grid::from_vec(w, h, cells).unwrap();
+        let truth = random_grid(&mut roll, 4);
         let at = roll() % truth.len();
         let range = (roll() % 8) as f64 + 0.5 * (roll() % 2) as f64;
         let mut known = truth.same_size(Knowledge::Unknown);
@@ -161,21 +147,10 @@ fn the_square_sensor_sees_what_a_brute_force_ray_check_sees() {
 /// obstacle. It sees all the first rule sees, and more only of obstacles.
 #[test]
 fn the_surface_rule_sees_what_its_definition_says() {
-    let mut seed = 29u64;
-    let mut roll = move || {
-        seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-        (seed >> 33) as usize
-    };
+    let mut roll = roller(29);
     let mut more = 0;
     for trial in 0..40 {
-        let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
-        let cells = (0..w * h)
-            .map(|_| match roll() % 3 {
-                0 => Terrain::Obstacle,
-                _ => Terrain::Free,
-            })
-            .collect();
-        let truth = Grid::from_vec(w, h, cells).unwrap();
+        let truth = random_grid(&mut roll, 3);
         let at = roll() % truth.len();
         let range = 2.0 + (roll() % 7) as f64;
         let shape = [SensorShape::Disc, SensorShape::Square][roll() % 2];
@@ -227,7 +202,7 @@ fn for_run(config: &RunConfig, width: usize, height: usize) -> Sensor {
     Sensor::for_kind(config, &config.kinds()[0], 0, width, height)
 }
 
-/// A seeded roll for the random cases below.
+/// A seeded roll for the random cases of these tests.
 fn roller(mut seed: u64) -> impl FnMut() -> usize {
     move || {
         seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
@@ -235,7 +210,8 @@ fn roller(mut seed: u64) -> impl FnMut() -> usize {
     }
 }
 
-/// A random grid of 5 to 24 cells a side, an obstacle one cell in `one_in`.
+/// A random grid of 5 to 24 cells a side, each cell an obstacle when its roll is a multiple of
+/// `one_in`.
 fn random_grid(roll: &mut impl FnMut() -> usize, one_in: usize) -> Grid<Terrain> {
     let (w, h) = (5 + roll() % 20, 5 + roll() % 20);
     let cells = (0..w * h)
