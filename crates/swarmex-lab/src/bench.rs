@@ -359,6 +359,12 @@ impl Stretch {
     }
 }
 
+/// Returns how many threads a run started here plans its groups on (those of rayon's pool: one per
+/// core, or `RAYON_NUM_THREADS`).
+pub fn planning_threads() -> usize {
+    rayon::current_num_threads()
+}
+
 /// The large workload of the communication benchmark: `robots` Tang-Jarvis robots placed uniformly on
 /// `truth` (seed 1) with `comm_range` set, stepped from the start up to each of `marks` (ascending; a
 /// run that ends sooner stops there, and `u64::MAX` runs to the end). Returns one stretch a mark and

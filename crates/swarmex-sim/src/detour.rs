@@ -12,10 +12,18 @@
 use crate::strategy::{Fields, Plan, TeamView};
 
 /// The scratch of the detours: the view's mask (built at the first detour of a view) and one sweep.
-#[derive(Default)]
 pub(crate) struct Detours {
     fields: Fields,
     built: bool,
+}
+
+impl Default for Detours {
+    fn default() -> Self {
+        Detours {
+            fields: Fields::one_at_a_time(),
+            built: false,
+        }
+    }
 }
 
 impl Detours {

@@ -248,11 +248,7 @@ impl Simulation {
             next: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
             ids: TeamView::identity(n),
-            groups: GroupPlanner::new(
-                config.strategy.info().needs.view_margin,
-                config.comm.end == EndRule::BaseKnows,
-                config.strategy.info().needs.plans_in_part,
-            ),
+            groups: GroupPlanner::new(config, config.comm.end == EndRule::BaseKnows),
         };
         let mut sim = Simulation {
             world,

@@ -356,10 +356,11 @@ fn comm(quick: bool, large_steps: u64, whole: bool) -> Result<()> {
     let (stretches, report) = bench::time_comm_large(&map, n, "20", &marks)
         .map_err(|e| bad(format!("{n} robots: {e}")))?;
     println!(
-        "\n{n} robots placed uniformly on den520d upscaled 4x ({}x{}), comm_range = 20 (target: at least \
-         2 steps/s over every stretch, peak memory under 1 GiB)\n",
+        "\n{n} robots placed uniformly on den520d upscaled 4x ({}x{}), comm_range = 20, groups planned on \
+         {} threads (target: at least 2 steps/s over every stretch, peak memory under 1 GiB)\n",
         map.width(),
         map.height(),
+        bench::planning_threads(),
     );
     println!("| steps from the start | per step | steps/s | components on average |");
     println!("|---|---:|---:|---:|");

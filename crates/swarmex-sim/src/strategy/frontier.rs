@@ -109,8 +109,11 @@ pub(crate) struct Fields {
     pub mask: Mask,
     /// Each robot's node.
     pub robots: Vec<Node>,
-    /// Robot i's Self-Map.
+    /// Robot i's Self-Map (with [`Fields::one_at_a_time`], the last robot's swept, in slot 0).
     pub maps: Vec<Field>,
+    /// Whether only the last robot swept keeps its Self-Map, for users that head each robot for its
+    /// target before sweeping the next: one field the size of the map instead of one a robot.
+    one_at_a_time: bool,
     /// With robots on different configuration spaces (SPEC 13's footprints), each robot's own mask,
     /// which its Self-Map and paths take.
     spaces: Option<SpaceMasks>,
@@ -119,6 +122,24 @@ pub(crate) struct Fields {
 }
 
 impl Fields {
+    /// Returns fields that keep only the last robot's Self-Map ([`Fields::nearest_until`] then
+    /// [`Fields::head_for`] for one robot at a time).
+    pub fn one_at_a_time() -> Self {
+        Fields {
+            one_at_a_time: true,
+            ..Fields::default()
+        }
+    }
+
+    /// The slot of robot i's Self-Map in `maps`.
+    fn slot(&self, i: usize) -> usize {
+        if self.one_at_a_time {
+            0
+        } else {
+            i
+        }
+    }
+
     /// Builds the mask of a view (every robot's cell blocked) without any Self-Map, for strategies that
     /// run their own sweeps on it.
     pub fn mask_only(&mut self, view: &TeamView<'_>) {
@@ -162,24 +183,26 @@ impl Fields {
     /// it. The sweep stops at the first such cells it settles, instead of covering the map. Needs
     /// [`Fields::mask_only`] first.
     pub fn nearest_until(&mut self, i: usize, target: impl Fn(usize) -> bool) -> Option<usize> {
-        let n = self.robots.len();
-        self.maps.resize_with(n.max(self.maps.len()), Field::new);
+        let slot = self.slot(i);
+        if self.maps.len() <= slot {
+            self.maps.resize_with(slot + 1, Field::new);
+        }
         let from = self.robots[i];
         let mask = robot_mask(self.spaces.as_ref(), &self.mask, i);
         let stop = |node: Node| node != from && target(mask.cell(node));
         self.dt
-            .run_until(mask, &[from], &mut self.maps[i], stop, &mut self.found);
+            .run_until(mask, &[from], &mut self.maps[slot], stop, &mut self.found);
         self.found.iter().map(|&node| mask.cell(node)).min()
     }
 
     /// Returns robot i's distance to cell `c`.
     pub fn dist(&self, i: usize, c: usize) -> Dist {
-        self.maps[i].at(self.mask_of(i), c)
+        self.maps[self.slot(i)].at(self.mask_of(i), c)
     }
 
     /// Makes `plan` robot i's shortest path to cell `goal` on its Self-Map.
     pub fn head_for(&mut self, i: usize, goal: usize, plan: &mut Plan) {
-        let (mask, map) = (self.mask_of(i), &self.maps[i]);
+        let (mask, map) = (self.mask_of(i), &self.maps[self.slot(i)]);
         let (from, to) = (self.robots[i], mask.node(goal));
         path_down(mask, |node| map[node], from, to, &mut plan.path);
         plan.target = Some(goal);

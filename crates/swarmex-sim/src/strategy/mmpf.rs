@@ -255,6 +255,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
         own_sensing: true,
         view_margin: None,
         plans_in_part: 0,
+        independent_plans: false,
     },
     explore_bench: true,
     reference: None,

@@ -363,6 +363,10 @@ pub struct Needs {
     /// The largest team that plans on a part of its window first ([`Strategy::plan_in_part`]); 0 for
     /// none.
     pub plans_in_part: usize,
+    /// Whether its plans depend on the view alone: it draws no random numbers, and what it keeps from
+    /// one plan to the next (scratch, kernels sized for a team) decides only how fast it plans. Groups
+    /// may then plan at once, each on a strategy of its own.
+    pub independent_plans: bool,
 }
 
 impl Needs {
@@ -372,6 +376,7 @@ impl Needs {
         own_sensing: false,
         view_margin: Some(1),
         plans_in_part: 0,
+        independent_plans: true,
     };
 }
 

@@ -23,7 +23,7 @@ impl NearestFrontier {
         NearestFrontier {
             min_size,
             frontier: Frontier::default(),
-            fields: Fields::default(),
+            fields: Fields::one_at_a_time(),
         }
     }
 }

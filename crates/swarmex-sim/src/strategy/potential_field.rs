@@ -174,6 +174,7 @@ pub const INFO: StrategyInfo = StrategyInfo {
         own_sensing: false,
         view_margin: None,
         plans_in_part: 0,
+        independent_plans: false,
     },
     explore_bench: false,
     reference: None,

@@ -20,7 +20,11 @@ pub const INFO: StrategyInfo = StrategyInfo {
     source: "lower bound",
     build: |_| Box::new(RandomWalk::default()),
     parameters: &[],
-    needs: Needs::WINDOW,
+    // Its plans are its own stream's draws.
+    needs: Needs {
+        independent_plans: false,
+        ..Needs::WINDOW
+    },
     explore_bench: false,
     reference: None,
 };

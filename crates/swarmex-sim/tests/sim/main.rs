@@ -17,6 +17,7 @@ mod planner;
 mod sensors;
 mod strategies;
 mod teams;
+mod threads;
 
 /// The default configuration with each `(key, value)` set as `--set KEY=VALUE` sets it.
 pub fn config(pairs: &[(&str, &str)]) -> swarmex_sim::Config {

@@ -1,14 +1,4 @@
-//! Stage 1 when the robots do not all plan from one shared map: with own maps (SPEC 11) each group of
-//! robots that share plans from its map and its records of the others; with failures (SPEC 12) the
-//! failed robots stay, and the others plan without them (detected: their cells known obstacles) or
-//! with them (undetected: still robots, in the Others-Map).
-//!
-//! A group is a component of the links with relaying (`comm_hops = "multi"`) and links of unlimited
-//! bandwidth: its robots hold one map and one set of records after the exchange, so it plans once.
-//! Otherwise each robot plans with the robots it shares with (its direct links with `comm_hops = 1`, its
-//! component with relaying), from its own map, and keeps its own plan. A base station is no robot: it
-//! is in no team. A record older than `record_ttl` steps stands for no robot; the ages of the records
-//! that do are counted for the report.
+//! One group's planning: the robots it plans with, its window and map, and its strategy's plans.
 //!
 //! A group plans on a window of the grid: the rectangle of the cells its map knows and of the robots it
 //! plans with, grown by a margin. Outside the known cells everything is unknown, so passable, and any
@@ -20,7 +10,6 @@
 //! potential field remembers cells from plan to plan, so it plans on the whole grid.
 
 use crate::comm::{Bounds, Heard, Network};
-use crate::config::Hops;
 use crate::detour::Detours;
 use crate::motion::MotionRules;
 use crate::strategy::{OpenSides, OwnSensing, Plan, Strategy, TeamView};
@@ -32,14 +21,58 @@ use swarmex_grid::{Grid, Knowledge};
 /// How far beyond its robots a small team's first part of its window reaches, until its planning
 /// says how far it needs. Each part that is not enough is followed by one `PART_GROWTH` times wider,
 /// then the whole window.
-const FIRST_PART: usize = 48;
+pub(super) const FIRST_PART: usize = 48;
 /// See [`FIRST_PART`].
 const PART_GROWTH: usize = 4;
 
-/// The scratch of planning by groups: one group's window, robots and plans at a time.
-pub(crate) struct GroupPlanner {
+/// What the strategy asks of planning by groups.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Rules {
     /// How far windows reach beyond what a group knows; `None` for the whole grid.
-    margin: Option<usize>,
+    pub margin: Option<usize>,
+    /// With `end = "base-knows"`: robots with nothing to explore walk to the base.
+    pub homing: bool,
+    /// The largest team the strategy may plan on a part of its window ([`Strategy::plan_in_part`]).
+    pub in_part: usize,
+}
+
+/// What every task of a step reads.
+pub(super) struct Context<'a> {
+    pub world: &'a World,
+    pub net: &'a Network,
+    pub rules: Rules,
+    pub motion: MotionRules,
+    pub detection: bool,
+}
+
+/// One planning of a step: the team that plans (sorted), the robot whose map and records it plans
+/// from, and the one robot whose plan it keeps (`None`: the whole team's).
+pub(super) struct Task {
+    pub team: Vec<usize>,
+    pub observer: usize,
+    pub keep: Option<usize>,
+}
+
+impl Task {
+    /// The robot whose part margin the task reads and writes: one a task in a step.
+    pub fn key(&self) -> usize {
+        self.keep.unwrap_or(self.observer)
+    }
+}
+
+/// What one task says: its robots' plans (by robot), whether each planned robot now waits on robots
+/// it does not share with, the ages of the records it planned with (sum and number), and the part
+/// margin its key robot starts with next time.
+#[derive(Default)]
+pub(super) struct Outcome {
+    pub plans: Vec<(usize, Plan)>,
+    pub waits: Vec<(usize, bool)>,
+    pub ages: (u64, u64),
+    pub margin: Option<(usize, usize)>,
+}
+
+/// The scratch of one group's planning: its window, map, robots and plans, kept between tasks.
+pub(super) struct Group {
     /// The group's window: its map's cells are the window's.
     window: Window,
     known: Grid<Knowledge>,
@@ -54,27 +87,12 @@ pub(crate) struct GroupPlanner {
     taken: Vec<bool>,
     /// With own maps: the detours from the strategy's plans (a wait that ages; heading home).
     detours: Detours,
-    /// With `end = "base-knows"`: robots with nothing to explore walk to the base.
-    homing: bool,
-    /// The largest team the strategy may plan on a part of its window ([`Strategy::plan_in_part`]).
-    in_part: usize,
-    /// By robot: the margin of the part its team's planning starts with (`usize::MAX`: the whole
-    /// window), from the part that was enough the last time. It decides only how much is swept.
-    part_margin: Vec<usize>,
-    /// The robots planned since the last [`GroupPlanner::take_waits`], each with whether it now waits
-    /// on robots it does not share with.
-    waits: Vec<(usize, bool)>,
-    /// The ages of the records planned with since the last [`GroupPlanner::take_record_ages`]: their
-    /// sum and number.
-    ages: (u64, u64),
+    out: Outcome,
 }
 
-impl GroupPlanner {
-    /// Returns a planner whose windows reach `margin` cells beyond what a group knows (at least 1), or
-    /// cover the whole grid (`None`); with `homing`, robots with nothing to explore head for the base.
-    pub fn new(margin: Option<usize>, homing: bool, in_part: usize) -> Self {
-        GroupPlanner {
-            margin: margin.map(|m| m.max(1)),
+impl Default for Group {
+    fn default() -> Self {
+        Group {
             window: Window::whole(1, 1),
             known: Grid::new(1, 1, Knowledge::Unknown),
             robots: Vec::new(),
@@ -85,109 +103,78 @@ impl GroupPlanner {
             in_team: Vec::new(),
             taken: Vec::new(),
             detours: Detours::default(),
-            homing,
-            in_part,
-            part_margin: Vec::new(),
-            waits: Vec::new(),
-            ages: (0, 0),
+            out: Outcome::default(),
         }
     }
+}
 
-    /// Returns the robots planned since the last call, each with whether it now waits on robots it
-    /// does not share with (its strategy left it without a target while it plans with such robots).
-    pub fn take_waits(&mut self) -> std::vec::Drain<'_, (usize, bool)> {
-        self.waits.drain(..)
+impl Group {
+    /// Plans `task`, its key robot's first part `margin` cells beyond its robots.
+    pub fn plan_task(
+        &mut self,
+        cx: &Context<'_>,
+        task: &Task,
+        margin: usize,
+        strategy: &mut dyn Strategy,
+        rng: &mut dyn RngCore,
+    ) -> Outcome {
+        self.start(cx.world, &task.team);
+        self.gather(cx.world, Some((cx.net, task.observer)), cx.detection);
+        self.plan_group(cx, task, margin, strategy, rng);
+        std::mem::take(&mut self.out)
     }
 
-    /// Returns the ages of the records planned with since the last call (their sum and number).
-    pub fn take_record_ages(&mut self) -> (u64, u64) {
-        std::mem::take(&mut self.ages)
-    }
-
-    /// Writes every robot's plan into `plans`: failed robots stay, the others plan by groups.
-    pub fn plan(
+    /// Plans the working robots `team` together from the shared map, on the whole grid (failures
+    /// without own maps).
+    pub fn plan_shared(
         &mut self,
         world: &World,
         detection: bool,
-        rules: MotionRules,
+        team: Vec<usize>,
+        motion: MotionRules,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
-        plans: &mut [Plan],
-    ) {
-        let n = world.positions.len();
-        let working = world.working();
-        for (plan, _) in plans.iter_mut().zip(&working).filter(|(_, &w)| !w) {
-            plan.stay(false);
-        }
-        self.in_team.resize(n, false);
-        self.taken.resize(world.truth.len(), false);
-        let Some(net) = &world.comm else {
-            // One shared map, the whole grid: the working robots plan together.
-            self.team.clear();
-            self.team.extend((0..n).filter(|&i| working[i]));
-            self.gather(world, None, detection);
-            self.window = Window::whole(world.truth.width(), world.truth.height());
-            self.known.clone_from(&world.known);
-            self.run(world, None, strategy, rng, rules, plans, None, None);
-            return;
+    ) -> Outcome {
+        self.start(world, &team);
+        self.gather(world, None, detection);
+        self.window = Window::whole(world.truth.width(), world.truth.height());
+        self.known.clone_from(&world.known);
+        let rules = Rules {
+            margin: None,
+            homing: false,
+            in_part: 0,
         };
-        let groups = net.links.groups();
-        if net.component_shares_map() {
-            for group in &groups {
-                self.team.clear();
-                self.team.extend(group.iter().filter(|&&i| i < n));
-                let Some(&observer) = self.team.first() else {
-                    continue;
-                };
-                self.gather(world, Some((net, observer)), detection);
-                self.plan_group(world, net, observer, strategy, rng, rules, plans, None);
-            }
-            return;
-        }
-        for i in (0..n).filter(|&i| working[i]) {
-            self.team.clear();
-            self.team.push(i);
-            match net.hops() {
-                Hops::One => self.team.extend(&net.links.neighbours[i]),
-                Hops::Multi => {
-                    let c = net.links.component[i];
-                    let group = groups.iter().find(|g| Some(g[0]) == c);
-                    self.team
-                        .extend(group.into_iter().flatten().filter(|&&k| k != i));
-                }
-            }
-            self.team.retain(|&k| k < n);
-            self.team.sort_unstable();
-            self.gather(world, Some((net, i)), detection);
-            self.plan_group(world, net, i, strategy, rng, rules, plans, Some(i));
-        }
+        self.run(world, None, rules, strategy, rng, motion, None, None);
+        std::mem::take(&mut self.out)
     }
 
-    /// Plans the gathered group from robot `observer`'s map (only robot `keep`'s plan, when given): a
-    /// small team first on parts of its window around the robots it plans with, while the strategy can
-    /// tell that a part gives the plans of the whole window; else on the whole window.
-    #[allow(clippy::too_many_arguments)]
+    /// Sets the team, and sizes the marks to the world.
+    fn start(&mut self, world: &World, team: &[usize]) {
+        self.team.clear();
+        self.team.extend_from_slice(team);
+        self.in_team.resize(world.positions.len(), false);
+        self.taken.resize(world.truth.len(), false);
+    }
+
+    /// Plans the gathered group of `task`: a small team first on parts of its window around the
+    /// robots it plans with, starting `margin` cells beyond them, while the strategy can tell that a
+    /// part gives the plans of the whole window; else on the whole window.
     fn plan_group(
         &mut self,
-        world: &World,
-        net: &Network,
-        observer: usize,
+        cx: &Context<'_>,
+        task: &Task,
+        mut margin: usize,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
-        rules: MotionRules,
-        plans: &mut [Plan],
-        keep: Option<usize>,
     ) {
-        let whole = self.window_bounds(world, net, observer);
-        if self.team.len() <= self.in_part {
+        let (world, net, observer) = (cx.world, cx.net, task.observer);
+        let whole = self.window_bounds(world, net, observer, cx.rules);
+        if self.team.len() <= cx.rules.in_part {
             let mut around = Bounds::EMPTY;
             for &(_, cell, _) in &self.robots {
                 let (x, y) = world.truth.xy(cell);
                 around.include(x, y);
             }
-            let first = self.team[0];
-            self.part_margin.resize(world.positions.len(), FIRST_PART);
-            let mut margin = self.part_margin[first];
             for _ in 0..2 {
                 let part = around.grown(margin, whole);
                 if part == whole {
@@ -200,27 +187,39 @@ impl GroupPlanner {
                     south: part.y1 < whole.y1,
                 };
                 self.set_window(world, net, observer, part);
-                if self.run(
+                let planned = self.run(
                     world,
                     Some(net),
+                    cx.rules,
                     strategy,
                     rng,
-                    rules,
-                    plans,
-                    keep,
+                    cx.motion,
+                    task.keep,
                     Some(open),
-                ) {
+                );
+                if planned {
                     // Enough: start a little narrower next time.
-                    self.part_margin[first] = (margin - margin / 8).max(FIRST_PART);
+                    let next = (margin - margin / 8).max(FIRST_PART);
+                    self.out.margin = Some((task.key(), next));
                     return;
                 }
                 margin = margin.saturating_mul(PART_GROWTH);
             }
             // The whole window was needed: try a part half as wide next time.
-            self.part_margin[first] = (margin / 2).max(FIRST_PART);
+            self.out.margin = Some((task.key(), (margin / 2).max(FIRST_PART)));
         }
         self.set_window(world, net, observer, whole);
-        self.run(world, Some(net), strategy, rng, rules, plans, keep, None);
+        let (rules, motion) = (cx.rules, cx.motion);
+        self.run(
+            world,
+            Some(net),
+            rules,
+            strategy,
+            rng,
+            motion,
+            task.keep,
+            None,
+        );
     }
 
     /// Lists the group's robots: the team at their cells, then the others it knows of at their
@@ -258,8 +257,8 @@ impl GroupPlanner {
                 self.taken[cell] = true;
                 self.robots.push((k, cell, heard));
                 if let (Heard::Working, Some(age)) = (heard, age) {
-                    self.ages.0 += age;
-                    self.ages.1 += 1;
+                    self.out.ages.0 += age;
+                    self.out.ages.1 += 1;
                 }
             }
         }
@@ -271,18 +270,18 @@ impl GroupPlanner {
 
     /// Returns the group's window: robot `observer`'s known cells and the group's robots (and the base,
     /// for robots that may head home), grown by the margin.
-    fn window_bounds(&self, world: &World, net: &Network, observer: usize) -> Bounds {
+    fn window_bounds(&self, world: &World, net: &Network, observer: usize, rules: Rules) -> Bounds {
         let truth = &world.truth;
         let mut b = net.maps.bounds(observer);
         for &(_, cell, _) in &self.robots {
             let (x, y) = truth.xy(cell);
             b.include(x, y);
         }
-        if let (true, Some((_, cell))) = (self.homing, net.base()) {
+        if let (true, Some((_, cell))) = (rules.homing, net.base()) {
             let (x, y) = truth.xy(cell);
             b.include(x, y);
         }
-        let m = self.margin.unwrap_or(usize::MAX / 2);
+        let m = rules.margin.unwrap_or(usize::MAX / 2);
         let grid = Bounds {
             x0: 0,
             y0: 0,
@@ -304,8 +303,8 @@ impl GroupPlanner {
             .expand_window(observer, truth, bounds, &mut self.known);
     }
 
-    /// Plans the gathered group in its window and moves its plans, in grid cells, into `plans` (only
-    /// robot `keep`'s, when given). With `part` (the window is a part of the group's, which goes on
+    /// Plans the gathered group in its window and moves its plans, in grid cells, into the outcome
+    /// (only robot `keep`'s, when given). With `part` (the window is a part of the group's, which goes on
     /// beyond those sides) returns false, writing nothing, when the strategy cannot tell that the part
     /// gives the plans of the whole or a detour would need the whole; else true.
     #[allow(clippy::too_many_arguments)]
@@ -313,10 +312,10 @@ impl GroupPlanner {
         &mut self,
         world: &World,
         net: Option<&Network>,
+        rules: Rules,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
-        rules: MotionRules,
-        plans: &mut [Plan],
+        motion: MotionRules,
         keep: Option<usize>,
         part: Option<OpenSides>,
     ) -> bool {
@@ -345,8 +344,8 @@ impl GroupPlanner {
             known: &self.known,
             positions: &self.positions,
             ids: &self.ids,
-            corners: rules.corners,
-            robots_share_cells: rules.share_cells,
+            corners: motion.corners,
+            robots_share_cells: motion.share_cells,
             window,
             closed: None,
             own_sensing: world
@@ -376,7 +375,7 @@ impl GroupPlanner {
                     && others
                     && ttl.is_some_and(|t| waited.is_some_and(|w| w >= t))
             };
-            let base = net.base().filter(|_| self.homing);
+            let base = net.base().filter(|_| rules.homing);
             let heads_home = |k: usize, id: usize, plan: &Plan| {
                 base.is_some_and(|(node, cell)| {
                     let linked = match net.component_shares_map() {
@@ -415,7 +414,8 @@ impl GroupPlanner {
             }
             for (k, &id) in self.team.iter().enumerate() {
                 if keep.is_none_or(|i| i == id) {
-                    self.waits.push((id, others && plans[k].target.is_none()));
+                    let waits = others && plans[k].target.is_none();
+                    self.out.waits.push((id, waits));
                 }
             }
         }
@@ -424,7 +424,7 @@ impl GroupPlanner {
                 let plan = &mut self.plans[k];
                 plan.target = plan.target.map(|c| window.global(c));
                 plan.path.iter_mut().for_each(|c| *c = window.global(*c));
-                std::mem::swap(&mut plans[id], plan);
+                self.out.plans.push((id, std::mem::take(plan)));
             }
         }
         true
