@@ -16,6 +16,7 @@ use crate::strategy::{OpenSides, OwnSensing, Plan, Strategy, TeamView};
 use crate::window::Window;
 use crate::world::World;
 use rand::RngCore;
+use std::ops::Range;
 use swarmex_grid::{Grid, Knowledge};
 
 /// How far beyond its robots a small team's first part of its window reaches, until its planning
@@ -38,6 +39,8 @@ pub(super) struct Rules {
 
 /// What every task of a step reads.
 pub(super) struct Context<'a> {
+    /// The teams of the step's tasks, one after another.
+    pub members: &'a [usize],
     pub world: &'a World,
     pub net: &'a Network,
     pub rules: Rules,
@@ -45,10 +48,10 @@ pub(super) struct Context<'a> {
     pub detection: bool,
 }
 
-/// One planning of a step: the team that plans (sorted), the robot whose map and records it plans
-/// from, and the one robot whose plan it keeps (`None`: the whole team's).
+/// One planning of a step: its team (a range of the step's list of members, sorted), the robot whose
+/// map and records it plans from, and the one robot whose plan it keeps (`None`: the whole team's).
 pub(super) struct Task {
-    pub team: Vec<usize>,
+    pub team: Range<usize>,
     pub observer: usize,
     pub keep: Option<usize>,
 }
@@ -71,6 +74,33 @@ pub(super) struct Outcome {
     pub margin: Option<(usize, usize)>,
 }
 
+/// What the tasks said, gathered in task order: the waits and record ages for the report, and each
+/// robot's part margin (see [`Task::key`]).
+#[derive(Default)]
+pub(super) struct Said {
+    pub waits: Vec<(usize, bool)>,
+    pub ages: (u64, u64),
+    pub part_margin: Vec<usize>,
+}
+
+impl Outcome {
+    /// Writes the outcome's plans into `plans` (the plans they replace into `spare`, to be reused) and
+    /// the rest into `said`, leaving it empty.
+    pub fn deliver(&mut self, plans: &mut [Plan], said: &mut Said, spare: &mut Vec<Plan>) {
+        for (id, mut plan) in self.plans.drain(..) {
+            std::mem::swap(&mut plans[id], &mut plan);
+            spare.push(plan);
+        }
+        said.waits.append(&mut self.waits);
+        said.ages.0 += self.ages.0;
+        said.ages.1 += self.ages.1;
+        if let Some((robot, margin)) = self.margin.take() {
+            said.part_margin[robot] = margin;
+        }
+        self.ages = (0, 0);
+    }
+}
+
 /// The scratch of one group's planning: its window, map, robots and plans, kept between tasks.
 pub(super) struct Group {
     /// The group's window: its map's cells are the window's.
@@ -87,7 +117,9 @@ pub(super) struct Group {
     taken: Vec<bool>,
     /// With own maps: the detours from the strategy's plans (a wait that ages; heading home).
     detours: Detours,
-    out: Outcome,
+    /// What the last task said, and plans to reuse.
+    pub out: Outcome,
+    pub spare: Vec<Plan>,
 }
 
 impl Default for Group {
@@ -104,12 +136,13 @@ impl Default for Group {
             taken: Vec::new(),
             detours: Detours::default(),
             out: Outcome::default(),
+            spare: Vec::new(),
         }
     }
 }
 
 impl Group {
-    /// Plans `task`, its key robot's first part `margin` cells beyond its robots.
+    /// Plans `task` into [`Group::out`], its key robot's first part `margin` cells beyond its robots.
     pub fn plan_task(
         &mut self,
         cx: &Context<'_>,
@@ -117,25 +150,24 @@ impl Group {
         margin: usize,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
-    ) -> Outcome {
-        self.start(cx.world, &task.team);
+    ) {
+        self.start(cx.world, &cx.members[task.team.clone()]);
         self.gather(cx.world, Some((cx.net, task.observer)), cx.detection);
         self.plan_group(cx, task, margin, strategy, rng);
-        std::mem::take(&mut self.out)
     }
 
-    /// Plans the working robots `team` together from the shared map, on the whole grid (failures
-    /// without own maps).
+    /// Plans the working robots `team` together from the shared map into [`Group::out`], on the whole
+    /// grid (failures without own maps).
     pub fn plan_shared(
         &mut self,
         world: &World,
         detection: bool,
-        team: Vec<usize>,
+        team: &[usize],
         motion: MotionRules,
         strategy: &mut dyn Strategy,
         rng: &mut dyn RngCore,
-    ) -> Outcome {
-        self.start(world, &team);
+    ) {
+        self.start(world, team);
         self.gather(world, None, detection);
         self.window = Window::whole(world.truth.width(), world.truth.height());
         self.known.clone_from(&world.known);
@@ -145,7 +177,6 @@ impl Group {
             in_part: 0,
         };
         self.run(world, None, rules, strategy, rng, motion, None, None);
-        std::mem::take(&mut self.out)
     }
 
     /// Sets the team, and sizes the marks to the world.
@@ -424,7 +455,8 @@ impl Group {
                 let plan = &mut self.plans[k];
                 plan.target = plan.target.map(|c| window.global(c));
                 plan.path.iter_mut().for_each(|c| *c = window.global(*c));
-                self.out.plans.push((id, std::mem::take(plan)));
+                let spare = self.spare.pop().unwrap_or_default();
+                self.out.plans.push((id, std::mem::replace(plan, spare)));
             }
         }
         true

@@ -23,7 +23,7 @@ use crate::config::{Hops, RunConfig};
 use crate::motion::MotionRules;
 use crate::strategy::{Needs, Plan, Strategy};
 use crate::world::World;
-use group::{Group, Outcome, Rules, Task};
+use group::{Group, Outcome, Rules, Said, Task};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -36,22 +36,17 @@ const PARALLEL_CELLS: usize = 256 * 256;
 /// Planning by groups: the tasks of a step, the scratch that plans them, and what they said.
 pub(crate) struct GroupPlanner {
     rules: Rules,
-    /// By robot: the margin of the part its planning starts with, from the part that was enough the
-    /// last time. It decides only how much is swept.
-    part_margin: Vec<usize>,
     tasks: Vec<Task>,
+    /// The tasks' teams, one after another.
+    members: Vec<usize>,
     /// The scratch of planning one after another, with the run's strategy.
     serial: Group,
     /// With a strategy whose plans depend on the view alone: the run's settings, to build one
     /// strategy a worker, and the workers, made as threads ask for them.
     spares: Option<RunConfig>,
     workers: Vec<Mutex<(Group, Box<dyn Strategy>)>>,
-    /// The robots planned since the last [`GroupPlanner::take_waits`], each with whether it now waits
-    /// on robots it does not share with.
-    waits: Vec<(usize, bool)>,
-    /// The ages of the records planned with since the last [`GroupPlanner::take_record_ages`]: their
-    /// sum and number.
-    ages: (u64, u64),
+    /// The waits and record ages since they were last taken, and the part margins.
+    said: Said,
 }
 
 impl GroupPlanner {
@@ -66,25 +61,24 @@ impl GroupPlanner {
                 homing,
                 in_part: needs.plans_in_part,
             },
-            part_margin: Vec::new(),
             tasks: Vec::new(),
+            members: Vec::new(),
             serial: Group::default(),
             spares: needs.independent_plans.then(|| config.clone()),
             workers: Vec::new(),
-            waits: Vec::new(),
-            ages: (0, 0),
+            said: Said::default(),
         }
     }
 
     /// Returns the robots planned since the last call, each with whether it now waits on robots it
     /// does not share with (its strategy left it without a target while it plans with such robots).
     pub fn take_waits(&mut self) -> std::vec::Drain<'_, (usize, bool)> {
-        self.waits.drain(..)
+        self.said.waits.drain(..)
     }
 
     /// Returns the ages of the records planned with since the last call (their sum and number).
     pub fn take_record_ages(&mut self) -> (u64, u64) {
-        std::mem::take(&mut self.ages)
+        std::mem::take(&mut self.said.ages)
     }
 
     /// Writes every robot's plan into `plans`: failed robots stay, the others plan by groups.
@@ -102,61 +96,61 @@ impl GroupPlanner {
         for (plan, _) in plans.iter_mut().zip(&working).filter(|(_, &w)| !w) {
             plan.stay(false);
         }
-        self.part_margin.resize(n, group::FIRST_PART);
+        self.said.part_margin.resize(n, group::FIRST_PART);
         let Some(net) = &world.comm else {
             // One shared map, the whole grid: the working robots plan together.
-            let team = (0..n).filter(|&i| working[i]).collect();
-            let out = self
-                .serial
-                .plan_shared(world, detection, team, motion, strategy, rng);
-            self.apply(out, plans);
+            self.members.clear();
+            self.members.extend((0..n).filter(|&i| working[i]));
+            let serial = &mut self.serial;
+            serial.plan_shared(world, detection, &self.members, motion, strategy, rng);
+            serial.out.deliver(plans, &mut self.said, &mut serial.spare);
             return;
         };
         self.list_tasks(net, &working);
         let context = group::Context {
+            members: &self.members,
             world,
             net,
             rules: self.rules,
             motion,
             detection,
         };
-        let margins = &self.part_margin;
         let threads = rayon::current_num_threads();
         let parallel = self.spares.is_some()
             && threads > 1
             && self.tasks.len() > 1
             && world.truth.len() >= PARALLEL_CELLS;
-        let outcomes: Vec<Outcome> = if parallel {
-            let config = self.spares.as_ref().expect("checked");
-            while self.workers.len() < threads {
-                let strategy = crate::strategy::from_config(config);
-                self.workers.push(Mutex::new((Group::default(), strategy)));
-            }
-            let workers = &self.workers;
-            self.tasks
-                .par_iter()
-                .map(|task| {
-                    let me = rayon::current_thread_index().unwrap_or(0) % workers.len();
-                    let mut worker = workers[me].lock().unwrap_or_else(|e| e.into_inner());
-                    let (group, strategy) = &mut *worker;
-                    // The strategy draws nothing from it: its plans depend on the view alone.
-                    let mut rng = ChaCha8Rng::seed_from_u64(0);
-                    let margin = margins[task.key()];
-                    group.plan_task(&context, task, margin, &mut **strategy, &mut rng)
-                })
-                .collect()
-        } else {
+        if !parallel {
             let serial = &mut self.serial;
-            self.tasks
-                .iter()
-                .map(|task| {
-                    let margin = margins[task.key()];
-                    serial.plan_task(&context, task, margin, strategy, rng)
-                })
-                .collect()
-        };
-        for out in outcomes {
-            self.apply(out, plans);
+            for task in &self.tasks {
+                let margin = self.said.part_margin[task.key()];
+                serial.plan_task(&context, task, margin, strategy, rng);
+                serial.out.deliver(plans, &mut self.said, &mut serial.spare);
+            }
+            return;
+        }
+        let config = self.spares.as_ref().expect("checked");
+        while self.workers.len() < threads {
+            let strategy = crate::strategy::from_config(config);
+            self.workers.push(Mutex::new((Group::default(), strategy)));
+        }
+        let (workers, margins) = (&self.workers, &self.said.part_margin);
+        let outcomes: Vec<Outcome> = self
+            .tasks
+            .par_iter()
+            .map(|task| {
+                let me = rayon::current_thread_index().unwrap_or(0) % workers.len();
+                let mut worker = workers[me].lock().unwrap_or_else(|e| e.into_inner());
+                let (group, strategy) = &mut *worker;
+                // The strategy draws nothing from it: its plans depend on the view alone.
+                let mut rng = ChaCha8Rng::seed_from_u64(0);
+                let margin = margins[task.key()];
+                group.plan_task(&context, task, margin, &mut **strategy, &mut rng);
+                std::mem::take(&mut group.out)
+            })
+            .collect();
+        for mut out in outcomes {
+            out.deliver(plans, &mut self.said, &mut self.serial.spare);
         }
     }
 
@@ -165,13 +159,16 @@ impl GroupPlanner {
     fn list_tasks(&mut self, net: &Network, working: &[bool]) {
         let n = working.len();
         self.tasks.clear();
+        self.members.clear();
         let groups = net.links.groups();
         if net.component_shares_map() {
             for group in &groups {
-                let team: Vec<usize> = group.iter().copied().filter(|&i| i < n).collect();
-                if let Some(&observer) = team.first() {
+                let from = self.members.len();
+                self.members
+                    .extend(group.iter().copied().filter(|&i| i < n));
+                if let Some(&observer) = self.members.get(from) {
                     self.tasks.push(Task {
-                        team,
+                        team: from..self.members.len(),
                         observer,
                         keep: None,
                     });
@@ -180,35 +177,27 @@ impl GroupPlanner {
             return;
         }
         for i in (0..n).filter(|&i| working[i]) {
-            let mut team = vec![i];
+            let from = self.members.len();
+            self.members.push(i);
+            // The robots it shares with (the base, numbered after the robots, is none).
             match net.hops() {
-                Hops::One => team.extend(&net.links.neighbours[i]),
+                Hops::One => {
+                    let linked = net.links.neighbours[i].iter().copied();
+                    self.members.extend(linked.filter(|&k| k < n));
+                }
                 Hops::Multi => {
                     let c = net.links.component[i];
                     let group = groups.iter().find(|g| Some(g[0]) == c);
-                    team.extend(group.into_iter().flatten().filter(|&&k| k != i));
+                    let others = group.into_iter().flatten().copied();
+                    self.members.extend(others.filter(|&k| k != i && k < n));
                 }
             }
-            team.retain(|&k| k < n);
-            team.sort_unstable();
+            self.members[from..].sort_unstable();
             self.tasks.push(Task {
-                team,
+                team: from..self.members.len(),
                 observer: i,
                 keep: Some(i),
             });
-        }
-    }
-
-    /// Takes one task's plans, waits, record ages and part margin.
-    fn apply(&mut self, out: Outcome, plans: &mut [Plan]) {
-        for (id, plan) in out.plans {
-            plans[id] = plan;
-        }
-        self.waits.extend(out.waits);
-        self.ages.0 += out.ages.0;
-        self.ages.1 += out.ages.1;
-        if let Some((robot, margin)) = out.margin {
-            self.part_margin[robot] = margin;
         }
     }
 }
