@@ -31,6 +31,10 @@ enum Command {
     Compare(commands::compare::Args),
     /// Merge results folders of one experiment (e.g. its shards) and rebuild summaries and charts.
     Merge(commands::merge::Args),
+    /// Run an experiment as a Slurm job array: write the job script, submit it, and with --wait merge.
+    Slurm(commands::slurm::Args),
+    /// How far each results folder is (its shard, the runs it holds of its runs), from its files alone.
+    Status(commands::status::Args),
     /// Time the distance transform, the planner's kernels and a whole run on this machine.
     Bench(commands::bench::Args),
     /// Look at map files (show) and convert them between MovingAI, ROS YAML + PGM, PNG and ASCII.
@@ -81,6 +85,8 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep::run(args),
         Command::Compare(args) => commands::compare::run(args),
         Command::Merge(args) => commands::merge::run(args),
+        Command::Status(args) => commands::status::run(args),
+        Command::Slurm(args) => commands::slurm::run(args),
         Command::Generate(args) => commands::generate::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Maps(args) => commands::maps::run(args),

@@ -9,6 +9,7 @@
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`sweep`]: running an experiment into its results folder, resumable;
+//! - [`shards`]: the shards of a run set, their folders' markers and progress, and whether folders cover it;
 //! - [`summary`]: means, confidence intervals and efficiencies;
 //! - [`paper`]: the paper's statements of SPEC 10, judged on a study's figures;
 //! - [`families`]: the spread over instances of generated maps, and the shape of a parameter's effect;
@@ -27,6 +28,7 @@ pub mod paper;
 pub mod prepare;
 pub mod record;
 pub mod runner;
+pub mod shards;
 pub mod step_log;
 pub mod store;
 pub mod summary;
@@ -37,6 +39,7 @@ pub use experiment::{Experiment, ExperimentError, RunSpec};
 pub use load::{load_map, LoadError, LoadedMap};
 pub use prepare::{plan_once, prepare, PrepareError, PreparedRun};
 pub use record::{RunKey, RunRecord};
+pub use shards::Shard;
 pub use store::{Store, StoreError};
 pub use summary::{summarise, SummaryRow};
 pub use trace::RunTrace;
@@ -46,13 +49,3 @@ pub const PAPER_EXPERIMENT: &str = include_str!("../../../experiments/paper.toml
 
 /// The comparison of every strategy in the paper's environments, which `swarmex compare` runs.
 pub const COMPARE_EXPERIMENT: &str = include_str!("../../../experiments/compare.toml");
-
-/// Returns the runs of `runs` whose index `i` satisfies `i % count == index - 1`: shard `index` of `count`
-/// (from 1). The shards of one run set are disjoint and together cover it.
-pub fn shard(runs: Vec<RunSpec>, index: usize, count: usize) -> Vec<RunSpec> {
-    runs.into_iter()
-        .enumerate()
-        .filter(|(i, _)| i % count == index - 1)
-        .map(|(_, r)| r)
-        .collect()
-}

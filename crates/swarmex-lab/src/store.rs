@@ -65,6 +65,49 @@ pub enum StoreError {
         /// Who holds it: `process N` as its lock file says, or `another process`.
         holder: String,
     },
+    /// A folder asked to hold another part of the run set than it does.
+    #[error(
+        "{dir} holds {held} of its experiment, not {asked}: give each shard its own --out folder"
+    )]
+    OtherShard {
+        /// The folder.
+        dir: PathBuf,
+        /// What it holds (`shard K/N`, or the whole run set).
+        held: String,
+        /// What it was asked to hold.
+        asked: String,
+    },
+    /// A shard marker that does not name a shard.
+    #[error("{path}: {reason}")]
+    BadShard {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The folders given to `merge` do not hold the whole run set.
+    #[error(
+        "the folders hold {held} of the experiment's {total} runs ({detail}); give the missing \
+         shards' folders, or --partial to merge what there is"
+    )]
+    Incomplete {
+        /// The runs the folders hold.
+        held: usize,
+        /// The runs of the experiment.
+        total: usize,
+        /// Which shards fall short, or the first run missing.
+        detail: String,
+    },
+    /// Shards given to `merge` of run sets of different numbers of trials (their runs are not one
+    /// set's).
+    #[error(
+        "the folders are shards of run sets of different trials ({said}): sweep every shard with the \
+         same --trials"
+    )]
+    MixedTrials {
+        /// Each shard folder and what it holds.
+        said: String,
+    },
     /// A malformed runs.csv.
     #[error("{path}, line {line}: {reason}")]
     BadRow {
@@ -313,7 +356,12 @@ pub fn read_coverage(
     schema: &Schema,
     repair: bool,
 ) -> Result<HashMap<RunKey, Vec<u64>>, StoreError> {
-    let rows = read_rows(path, &schema.coverage_header(), repair)?;
+    let cut = if repair {
+        CutRow::Repair
+    } else {
+        CutRow::Refuse
+    };
+    let rows = read_rows(path, &schema.coverage_header(), cut)?;
     let mut out = HashMap::new();
     for (line, fields) in rows {
         let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
@@ -389,7 +437,42 @@ pub fn sort<'a>(experiment: &Experiment, records: &'a [RunRecord]) -> Vec<&'a Ru
 /// Reads a `runs.csv` with the columns of `schema`. With `repair`, a last line without its newline (a
 /// row cut short by a crash) is removed from the file; without, it is an error.
 pub fn read_runs(path: &Path, schema: &Schema, repair: bool) -> Result<Vec<RunRecord>, StoreError> {
-    let rows = read_rows(path, &schema.header(), repair)?;
+    let cut = if repair {
+        CutRow::Repair
+    } else {
+        CutRow::Refuse
+    };
+    records_of(path, schema, read_rows(path, &schema.header(), cut)?)
+}
+
+/// Reads a `runs.csv` as far as its last whole row, leaving the file as it is (another process may be
+/// appending to it).
+pub fn read_runs_so_far(path: &Path, schema: &Schema) -> Result<Vec<RunRecord>, StoreError> {
+    records_of(
+        path,
+        schema,
+        read_rows(path, &schema.header(), CutRow::Skip)?,
+    )
+}
+
+/// What reading a CSV file does with a last line without its newline (a row cut short by a crash, or
+/// being written).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum CutRow {
+    /// An error.
+    Refuse,
+    /// Removed from the file.
+    Repair,
+    /// Read past, the file left alone.
+    Skip,
+}
+
+/// The records of `runs.csv` rows read from `path`.
+fn records_of(
+    path: &Path,
+    schema: &Schema,
+    rows: Vec<(usize, Vec<String>)>,
+) -> Result<Vec<RunRecord>, StoreError> {
     rows.into_iter()
         .map(|(line, fields)| {
             let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
@@ -407,23 +490,28 @@ pub fn read_runs(path: &Path, schema: &Schema, repair: bool) -> Result<Vec<RunRe
 fn read_rows(
     path: &Path,
     expected: &[String],
-    repair: bool,
+    cut: CutRow,
 ) -> Result<Vec<(usize, Vec<String>)>, StoreError> {
     let text = std::fs::read_to_string(path).map_err(io_err(path))?;
     let complete_len = text.rfind('\n').map_or(0, |i| i + 1);
     if complete_len < text.len() {
-        if !repair {
-            return Err(StoreError::BadRow {
-                path: path.into(),
-                line: text.lines().count(),
-                reason: "the last row is cut short".into(),
-            });
+        match cut {
+            CutRow::Refuse => {
+                return Err(StoreError::BadRow {
+                    path: path.into(),
+                    line: text.lines().count(),
+                    reason: "the last row is cut short".into(),
+                })
+            }
+            CutRow::Repair => {
+                let file = OpenOptions::new()
+                    .write(true)
+                    .open(path)
+                    .map_err(io_err(path))?;
+                file.set_len(complete_len as u64).map_err(io_err(path))?;
+            }
+            CutRow::Skip => {}
         }
-        let file = OpenOptions::new()
-            .write(true)
-            .open(path)
-            .map_err(io_err(path))?;
-        file.set_len(complete_len as u64).map_err(io_err(path))?;
     }
     let text = &text[..complete_len];
     let mut reader = csv::ReaderBuilder::new()

@@ -6,6 +6,7 @@
 use crate::load::{load_map, map_key, LoadError};
 use crate::record::{RunKey, RunRecord};
 use crate::runner::{self, RunError, RunMap};
+use crate::shards::{self, Marker, Shard};
 use crate::store::{self, Store, StoreError};
 use crate::{Experiment, RunSpec};
 use std::collections::hash_map::Entry;
@@ -77,8 +78,8 @@ pub fn load_maps(
 /// Which part of an experiment's run set a sweep runs, on how many threads, and when it stops.
 #[derive(Clone, Copy, Debug)]
 pub struct SweepPlan<'a> {
-    /// Shard `k` of `n` (from 1), or the whole run set.
-    pub shard: Option<(usize, usize)>,
+    /// One shard of the run set, or the whole.
+    pub shard: Option<Shard>,
     /// Worker threads (at least 1).
     pub threads: usize,
     /// Once set, no run starts and the runs under way finish and are recorded; the sweep then returns
@@ -107,9 +108,17 @@ pub fn run(
     let (store, existing) = Store::open(dir, experiment)?;
     let done: HashSet<_> = existing.iter().map(RunRecord::key).collect();
     let mut runs = experiment.runs();
-    if let Some((k, n)) = shard {
-        runs = crate::shard(runs, k, n);
+    if let Some(s) = shard {
+        runs = s.runs(runs);
     }
+    // A shard's folder says so, and holds that shard alone.
+    let keys: HashSet<_> = runs.iter().map(|r| RunKey::of(experiment, r)).collect();
+    let fit = existing.iter().all(|r| keys.contains(&r.key()));
+    let marker = shard.map(|shard| Marker {
+        shard,
+        trials: experiment.trials,
+    });
+    shards::mark(dir, marker, fit)?;
     let total = runs.len();
     runs.retain(|spec| !done.contains(&RunKey::of(experiment, spec)));
     started(total, total - runs.len());

@@ -13,6 +13,8 @@ pub mod reproduce;
 pub mod ros;
 pub mod run;
 pub mod serve;
+pub mod slurm;
+pub mod status;
 mod study;
 pub mod sweep;
 

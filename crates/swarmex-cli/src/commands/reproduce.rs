@@ -42,10 +42,10 @@ pub fn run(mut args: Args) -> Result<()> {
     let beside = instances.as_ref().map_or(&[][..], |i| &i.spread[..]);
     let summaries = study::write_outputs(&dir, &experiment, &records, beside)?;
     study::print_summary(&experiment, &summaries);
-    if let Some((k, n)) = args.run.shard {
+    if let Some(shard) = args.run.shard {
         // A shard holds part of every team's trials: the statements are judged on the merged study.
         println!(
-            "\nshard {k}/{n}: the paper's statements are judged on the whole study, which `swarmex merge` \
+            "\nshard {shard}: the paper's statements are judged on the whole study, which `swarmex merge` \
              of the shards' folders writes (reference.md, efficiency.md)"
         );
     } else {

@@ -19,7 +19,7 @@ use swarmex_lab::families::{self, Family, SpreadRow};
 use swarmex_lab::store::FolderLock;
 use swarmex_lab::sweep::SweepPlan;
 use swarmex_lab::sweep::{self, SweepError};
-use swarmex_lab::{Experiment, RunRecord, StoreError, SummaryRow};
+use swarmex_lab::{Experiment, RunRecord, Shard, StoreError, SummaryRow};
 
 /// How far an experiment has got, on standard error: a bar on a terminal, else a line every 10 seconds
 /// (`SWARMEX_PROGRESS_SECONDS` sets another interval) with the runs done, the time elapsed and an estimate
@@ -113,7 +113,7 @@ pub struct RunArgs {
     pub threads: Option<u32>,
     /// Run only the K-th of N disjoint parts of the run set, e.g. --shard 2/8 (then `swarmex merge`).
     #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-    pub shard: Option<(usize, usize)>,
+    pub shard: Option<Shard>,
     /// Set an option of every run, e.g. `--set sensor_range=7` (repeatable; not for swept keys). It is
     /// part of the experiment's identity, so give such a variant its own --out folder.
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -135,17 +135,8 @@ impl RunArgs {
     }
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let err = || format!("expected K/N with 1 <= K <= N, e.g. 2/8; got {s:?}");
-    let (k, n) = s.split_once('/').ok_or_else(err)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| err())?,
-        n.trim().parse().map_err(|_| err())?,
-    );
-    if k == 0 || n == 0 || k > n {
-        return Err(err());
-    }
-    Ok((k, n))
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s)
 }
 
 /// Store errors are about the user's folders (exit 2), except plain I/O failures (exit 1).
@@ -182,7 +173,7 @@ pub fn run(
             experiment.name,
             total,
             args.shard
-                .map(|(k, n)| format!(" in shard {k}/{n}"))
+                .map(|s| format!(" in shard {s}"))
                 .unwrap_or_default(),
             existing,
             dir.display(),
