@@ -248,11 +248,7 @@ pub fn check_cover(
     let mut whole = experiment.clone();
     whole.trials = match trials.iter().next() {
         Some(&t) => t,
-        None => records
-            .iter()
-            .map(|r| r.trial as usize + 1)
-            .max()
-            .unwrap_or(1),
+        None => records.iter().map(|r| r.trial + 1).max().unwrap_or(1),
     };
     let held: HashSet<RunKey> = records.iter().map(|r| r.key()).collect();
     let missing = missing(&whole, &held);
