@@ -12,3 +12,4 @@ mod limits;
 mod maps;
 mod readme;
 mod serve;
+mod shards;
