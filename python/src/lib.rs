@@ -2,6 +2,8 @@
 //! libraries'; this module only turns Python values into configurations, maps and arrays and back.
 //! The Python side (`swarmex/__init__.py`) gives the documented API.
 
+mod chunks;
+
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyModule;
@@ -538,6 +540,8 @@ fn _swarmex(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_json, m)?)?;
     m.add_function(wrap_pyfunction!(load_map_cells, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(chunks::run_chunk, m)?)?;
+    m.add_class::<chunks::ChunkedSweep>()?;
     m.add_class::<Sim>()?;
     Ok(())
 }

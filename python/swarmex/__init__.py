@@ -286,6 +286,9 @@ def sweep(
     threads: Optional[int] = None,
     out: Union[None, str, Path] = None,
     maps_from: Union[None, str, Path] = None,
+    executor: Any = None,
+    chunk_size: Optional[int] = None,
+    progress: Optional[bool] = None,
 ):
     """Runs an experiment, as ``swarmex sweep`` does: a file, or its contents as a dict (the keys of an
     experiment file: ``name``, ``maps``, ``robots``, ``trials``, ``strategies``, a ``config`` dict).
@@ -310,9 +313,18 @@ def sweep(
         if not Path(maps_from).is_dir():
             raise SwarmexFileNotFoundError(f"maps_from {maps_from}: not a folder")
         base = str(maps_from)
-    folder = _swarmex.sweep_rows(
-        text, is_json, named, base, None if out is None else str(out), threads
-    )
+    if executor is not None:
+        from ._executor import sweep_on
+
+        base = str(Path(base).resolve())
+        folder = sweep_on(
+            executor, text, is_json, named, base, None if out is None else str(out),
+            chunk_size, progress,
+        )
+    else:
+        folder = _swarmex.sweep_rows(
+            text, is_json, named, base, None if out is None else str(out), threads
+        )
     with open(Path(folder) / "runs.csv", newline="") as f:
         rows = [{k: _typed(v) for k, v in row.items()} for row in csv.DictReader(f)]
     try:

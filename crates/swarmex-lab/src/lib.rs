@@ -9,6 +9,7 @@
 //! - [`runner`]: running a set of runs in parallel;
 //! - [`record`] and [`store`]: `runs.csv` rows and the results folder (resumable, crash-safe, mergeable);
 //! - [`sweep`]: running an experiment into its results folder, resumable;
+//! - [`chunks`]: a sweep through the caller's executor (Python's `concurrent.futures`, Dask): chunks out, rows back;
 //! - [`shards`]: the shards of a run set, their folders' markers and progress, and whether folders cover it;
 //! - [`summary`]: means, confidence intervals and efficiencies;
 //! - [`paper`]: the paper's statements of SPEC 10, judged on a study's figures;
@@ -19,6 +20,7 @@
 #![forbid(unsafe_code)]
 
 pub mod bench;
+pub mod chunks;
 pub mod crash;
 pub mod document;
 pub mod experiment;

@@ -30,6 +30,9 @@ pub enum SweepError {
     /// A run cannot start.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// A chunk of runs sent elsewhere cannot be run, or did not all come back.
+    #[error("{0}")]
+    Chunk(String),
     /// The caller asked it to stop: the runs finished so far are in the folder, which resumes.
     #[error("interrupted after {ran} runs; the folder keeps them and resumes")]
     Interrupted {
@@ -64,9 +67,17 @@ pub fn load_maps(
     experiment: &Experiment,
     base: &Path,
 ) -> Result<(Vec<RunMap>, HashMap<String, usize>), LoadError> {
+    load_maps_of(&experiment.runs(), base)
+}
+
+/// Loads each distinct map of `runs` once, as [`load_maps`] does for a whole run set.
+pub fn load_maps_of(
+    runs: &[RunSpec],
+    base: &Path,
+) -> Result<(Vec<RunMap>, HashMap<String, usize>), LoadError> {
     let mut index: HashMap<String, usize> = HashMap::new();
     let mut maps = Vec::new();
-    for spec in &experiment.runs() {
+    for spec in runs {
         if let Entry::Vacant(slot) = index.entry(map_key(&spec.config)) {
             slot.insert(maps.len());
             maps.push(load_map(&spec.config, base)?.run_map());

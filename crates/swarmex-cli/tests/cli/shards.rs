@@ -26,7 +26,16 @@ fn a_shards_folder_holds_that_shard_alone_and_says_how_far_it_is() {
         "holds shard 1/3 of 3 trials of its experiment, not shard 2/3 of 3 trials",
     );
     rejects(
-        &["sweep", &exp, "--out", &dir("s1"), "--shard", "1/3", "--trials", "4"],
+        &[
+            "sweep",
+            &exp,
+            "--out",
+            &dir("s1"),
+            "--shard",
+            "1/3",
+            "--trials",
+            "4",
+        ],
         "not shard 1/3 of 4 trials",
     );
     rejects(
@@ -40,7 +49,10 @@ fn a_shards_folder_holds_that_shard_alone_and_says_how_far_it_is() {
         &["sweep", &exp, "--out", &dir("whole"), "--shard", "1/3"],
         "holds the whole run set of its experiment, not shard 1/3",
     );
-    rejects(&["sweep", &exp, "--shard", "4/3"], "expected K/N with 1 <= K <= N");
+    rejects(
+        &["sweep", &exp, "--shard", "4/3"],
+        "expected K/N with 1 <= K <= N",
+    );
     // Shard 2 cut short: status counts its rows from the folder alone.
     ok(&["sweep", &exp, "--out", &dir("s2"), "--shard", "2/3"]);
     let runs = tmp.path().join("s2/runs.csv");
@@ -51,7 +63,8 @@ fn a_shards_folder_holds_that_shard_alone_and_says_how_far_it_is() {
     assert!(table.contains("| 1/3 | 8 | 8 | 100% |"), "{table}");
     assert!(table.contains("| 2/3 | 3 | 8 | 38% |"), "{table}");
     assert!(
-        table.contains("small: 11 of 24 runs (46%) in 2 of 3 shards; no folder given for shard 3/3"),
+        table
+            .contains("small: 11 of 24 runs (46%) in 2 of 3 shards; no folder given for shard 3/3"),
         "{table}"
     );
     // merge: the missing shard and the short one named, nothing written; --partial merges.
@@ -65,7 +78,14 @@ fn a_shards_folder_holds_that_shard_alone_and_says_how_far_it_is() {
         "has 3 of 8; no folder holds shard 3/3)",
     );
     assert!(!merged.exists());
-    ok(&["merge", &dir("s1"), &dir("s2"), "--out", &dir("merged"), "--partial"]);
+    ok(&[
+        "merge",
+        &dir("s1"),
+        &dir("s2"),
+        "--out",
+        &dir("merged"),
+        "--partial",
+    ]);
     assert_eq!(read(&merged.join("runs.csv")).lines().count(), 12);
     // The shard resumes; the three merge into the whole, into shard 1's folder too.
     ok(&["sweep", &exp, "--out", &dir("s2"), "--shard", "2/3"]);
@@ -77,9 +97,30 @@ fn a_shards_folder_holds_that_shard_alone_and_says_how_far_it_is() {
     );
     assert!(!tmp.path().join("s1/shard.toml").exists(), "the whole now");
     // Shards of different trial counts do not make one run set.
-    ok(&["sweep", &exp, "--out", &dir("t1"), "--shard", "1/2", "--trials", "2"]);
-    ok(&["sweep", &exp, "--out", &dir("t2"), "--shard", "2/2", "--trials", "4"]);
-    rejects(&["merge", &dir("t1"), &dir("t2")], "shards of run sets of different trials");
+    ok(&[
+        "sweep",
+        &exp,
+        "--out",
+        &dir("t1"),
+        "--shard",
+        "1/2",
+        "--trials",
+        "2",
+    ]);
+    ok(&[
+        "sweep",
+        &exp,
+        "--out",
+        &dir("t2"),
+        "--shard",
+        "2/2",
+        "--trials",
+        "4",
+    ]);
+    rejects(
+        &["merge", &dir("t1"), &dir("t2")],
+        "shards of run sets of different trials",
+    );
 }
 
 #[test]
@@ -88,8 +129,24 @@ fn slurm_writes_the_job_script_and_refuses_what_slurm_would() {
     let exp = write(tmp.path(), "exp.toml", SMALL);
     let out = tmp.path().join("res").to_string_lossy().into_owned();
     let said = ok(&[
-        "slurm", &exp, "--tasks", "4", "--cpus-per-task", "2", "--time", "1:30:00", "--partition",
-        "short", "--account", "lab-1", "--trials", "2", "--set", "max_steps=900", "--out", &out,
+        "slurm",
+        &exp,
+        "--tasks",
+        "4",
+        "--cpus-per-task",
+        "2",
+        "--time",
+        "1:30:00",
+        "--partition",
+        "short",
+        "--account",
+        "lab-1",
+        "--trials",
+        "2",
+        "--set",
+        "max_steps=900",
+        "--out",
+        &out,
         "--no-submit",
     ]);
     assert!(said.contains("(4 tasks of 2 CPUs, 16 runs)"), "{said}");
@@ -111,9 +168,18 @@ fn slurm_writes_the_job_script_and_refuses_what_slurm_would() {
     for (args, needle) in [
         (vec!["--tasks", "0"], "--tasks"),
         (vec!["--tasks", "25"], "the experiment has 24 runs"),
-        (vec!["--tasks", "2", "--time", "soon"], "expected a Slurm time limit"),
-        (vec!["--tasks", "2", "--partition", "a b"], "expected a name of letters"),
-        (vec!["--tasks", "2", "--set", "sensor_range=-1"], "--set sensor_range=-1"),
+        (
+            vec!["--tasks", "2", "--time", "soon"],
+            "expected a Slurm time limit",
+        ),
+        (
+            vec!["--tasks", "2", "--partition", "a b"],
+            "expected a name of letters",
+        ),
+        (
+            vec!["--tasks", "2", "--set", "sensor_range=-1"],
+            "--set sensor_range=-1",
+        ),
     ] {
         let mut all = vec!["slurm", exp.as_str(), "--no-submit"];
         all.extend(args);
