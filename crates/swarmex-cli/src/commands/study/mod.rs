@@ -203,6 +203,7 @@ pub fn run(
         },
         SweepError::Store(e) => store_error(e),
         SweepError::Run(e) => bad(e),
+        e @ SweepError::Chunk(_) => bad(e),
         e @ SweepError::Interrupted { .. } => anyhow::Error::new(e),
     })?;
     if done.ran > 0 {
