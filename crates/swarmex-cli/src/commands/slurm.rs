@@ -45,7 +45,7 @@ pub struct Args {
     /// Write the script only.
     #[arg(long, conflicts_with = "wait")]
     no_submit: bool,
-    /// Wait for the array to end, then merge the shards into OUT.
+    /// Wait for the array to end (asking squeue each second), then merge the shards into OUT.
     #[arg(long)]
     wait: bool,
 }
@@ -141,28 +141,26 @@ pub fn run(args: Args) -> Result<()> {
         return Ok(());
     }
     let mut sbatch = Command::new("sbatch");
-    sbatch.arg("--parsable");
-    if args.wait {
-        sbatch.arg("--wait");
-    }
-    sbatch.arg(&script);
+    sbatch.arg("--parsable").arg(&script);
     let shard_dirs: Vec<PathBuf> = (1..=job.tasks).map(|k| job.shard_dir(k)).collect();
     let ran = sbatch.output().map_err(|e| {
         bad(format!(
             "sbatch: {e} (is Slurm installed here? --no-submit writes the script only)"
         ))
     })?;
+    // `--parsable` prints the job's number, then `;cluster` on a federation.
     let said = String::from_utf8_lossy(&ran.stdout).trim().to_string();
+    let job = said.split(';').next().unwrap_or_default().to_string();
+    if !ran.status.success() || job.is_empty() {
+        return Err(bad(format!(
+            "sbatch refused {}: {}",
+            script.display(),
+            String::from_utf8_lossy(&ran.stderr).trim()
+        )));
+    }
     if !args.wait {
-        if !ran.status.success() {
-            return Err(bad(format!(
-                "sbatch refused {}: {}",
-                script.display(),
-                String::from_utf8_lossy(&ran.stderr).trim()
-            )));
-        }
         println!(
-            "submitted job {said}; see how far it is: swarmex status {}-shard-*; then swarmex merge \
+            "submitted job {job}; see how far it is: swarmex status {}-shard-*; then swarmex merge \
              {}-shard-* --out {}",
             out.display(),
             out.display(),
@@ -170,7 +168,9 @@ pub fn run(args: Args) -> Result<()> {
         );
         return Ok(());
     }
-    // The array has ended (sbatch --wait fails when a task did): merge when every shard is whole.
+    println!("submitted job {job}; waiting for its {} tasks", args.tasks);
+    wait_for_job(&job)?;
+    // The array has ended: merge when every shard is whole.
     let mut short = Vec::new();
     for dir in &shard_dirs {
         match shards::progress(dir) {
@@ -186,7 +186,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     if !short.is_empty() {
         anyhow::bail!(
-            "job {said} ended with shards unfinished ({}); the tasks' logs are {}-%j_K.out; submit \
+            "job {job} ended with shards unfinished ({}); the tasks' logs are {}-%j_K.out; submit \
              those tasks again (sbatch --array=K {}) and they resume",
             short.join("; "),
             out.display(),
@@ -242,6 +242,22 @@ impl Job {
         s += "    --threads \"${SLURM_CPUS_PER_TASK:-1}\" \\\n";
         s += "    --out \"${OUT}-shard-${SLURM_ARRAY_TASK_ID}\"\n";
         s
+    }
+}
+
+/// Waits until Slurm no longer lists job `job` (every array task ended), asking `squeue` each second:
+/// sooner than `sbatch --wait`, whose polls grow to half a minute apart.
+fn wait_for_job(job: &str) -> Result<()> {
+    loop {
+        let listed = Command::new("squeue")
+            .args(["-h", "-j", job, "-o", "%i"])
+            .output()
+            .map_err(|e| bad(format!("squeue: {e} (needed to wait for job {job})")))?;
+        // squeue fails for a job it no longer knows: ended.
+        if !listed.status.success() || listed.stdout.iter().all(u8::is_ascii_whitespace) {
+            return Ok(());
+        }
+        std::thread::sleep(std::time::Duration::from_secs(1));
     }
 }
 
