@@ -2,13 +2,12 @@
 //! K/N into `OUT-shard-K`, as `scripts/slurm/sweep.sbatch` does), submits it with `sbatch`, and with
 //! `--wait` merges the shards into `OUT` once the array has ended.
 
-use super::merge;
-use crate::input::{bad, read_text};
+use super::{merge, study};
+use crate::input::bad;
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use swarmex_lab::shards;
-use swarmex_lab::Experiment;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -66,25 +65,14 @@ struct Job {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let text = read_text(&args.experiment, "experiment file")?;
-    let mut experiment = Experiment::from_toml(&text).map_err(|e| {
-        bad(format!(
-            "experiment file {}: {e}",
-            args.experiment.display()
-        ))
-    })?;
+    let mut experiment = study::read_experiment(&args.experiment)?;
     let mut options = Vec::new();
     if let Some(t) = args.trials {
         experiment.trials = t as usize;
         options.extend(["--trials".to_string(), t.to_string()]);
     }
+    study::apply_sets(&args.set, &mut experiment)?;
     for pair in &args.set {
-        let (key, value) = pair
-            .split_once('=')
-            .ok_or_else(|| bad(format!("--set {pair}: expected KEY=VALUE")))?;
-        experiment
-            .set(key.trim(), value.trim())
-            .map_err(|e| bad(format!("--set {pair}: {e}")))?;
         options.extend(["--set".to_string(), pair.clone()]);
     }
     let runs = experiment.runs().len();

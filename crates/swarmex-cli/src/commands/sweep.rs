@@ -1,10 +1,9 @@
 //! `swarmex sweep`: any experiment file.
 
 use super::study::{self, RunArgs};
-use crate::input::{bad, read_text};
+use crate::input::bad;
 use anyhow::Result;
 use std::path::PathBuf;
-use swarmex_lab::Experiment;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -23,13 +22,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let text = read_text(&args.experiment, "experiment file")?;
-    let mut experiment = Experiment::from_toml(&text).map_err(|e| {
-        bad(format!(
-            "experiment file {}: {e}",
-            args.experiment.display()
-        ))
-    })?;
+    let mut experiment = study::read_experiment(&args.experiment)?;
     if let Some(t) = args.trials {
         experiment.trials = t as usize;
     }

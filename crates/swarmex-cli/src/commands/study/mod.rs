@@ -7,7 +7,7 @@ mod charts;
 mod family_outputs;
 mod sweep_charts;
 
-use crate::input::bad;
+use crate::input::{bad, read_text};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::HashSet;
@@ -123,16 +123,28 @@ pub struct RunArgs {
 impl RunArgs {
     /// Applies the `--set` overrides to an experiment.
     pub fn apply(&self, experiment: &mut Experiment) -> Result<()> {
-        for pair in &self.set {
-            let (key, value) = pair
-                .split_once('=')
-                .ok_or_else(|| bad(format!("--set {pair}: expected KEY=VALUE")))?;
-            experiment
-                .set(key.trim(), value.trim())
-                .map_err(|e| bad(format!("--set {pair}: {e}")))?;
-        }
-        Ok(())
+        apply_sets(&self.set, experiment)
     }
+}
+
+/// Applies `--set KEY=VALUE` overrides to an experiment.
+pub fn apply_sets(pairs: &[String], experiment: &mut Experiment) -> Result<()> {
+    for pair in pairs {
+        let (key, value) = pair
+            .split_once('=')
+            .ok_or_else(|| bad(format!("--set {pair}: expected KEY=VALUE")))?;
+        experiment
+            .set(key.trim(), value.trim())
+            .map_err(|e| bad(format!("--set {pair}: {e}")))?;
+    }
+    Ok(())
+}
+
+/// Reads an experiment file (exit 2 naming the file on a bad one).
+pub fn read_experiment(path: &Path) -> Result<Experiment> {
+    let text = read_text(path, "experiment file")?;
+    Experiment::from_toml(&text)
+        .map_err(|e| bad(format!("experiment file {}: {e}", path.display())))
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
