@@ -63,7 +63,13 @@ def sweep_on(
         futures = {}
         try:
             for chunk in chunks:
-                futures[executor.submit(run_chunk, text, is_json, named, base, chunk)] = chunk
+                try:
+                    future = executor.submit(run_chunk, text, is_json, named, base, chunk)
+                except Exception as e:
+                    raise SwarmexError(
+                        f"the executor refused a chunk of {len(chunk)} runs: {type(e).__name__}: {e}"
+                    ) from e
+                futures[future] = chunk
             for future in cf.as_completed(futures):
                 try:
                     identity, rows = future.result()

@@ -168,6 +168,14 @@ def test_rows_of_another_experiment_are_refused_and_not_written(tmp_path, experi
     assert rows(out) == 0
 
 
+def test_an_executor_that_refuses_work_raises_and_writes_nothing(tmp_path, experiment):
+    pool = cf.ThreadPoolExecutor(1)
+    pool.shutdown()
+    with pytest.raises(swarmex.SwarmexError, match="the executor refused a chunk of .* RuntimeError"):
+        swarmex.sweep(experiment, executor=pool, out=tmp_path / "shut", progress=False)
+    assert rows(tmp_path / "shut") == 0
+
+
 def test_bad_executors_and_chunk_sizes_raise(tmp_path, experiment):
     with pytest.raises(swarmex.SwarmexValueError, match="expected a concurrent.futures.Executor"):
         swarmex.sweep(experiment, executor=object(), out=tmp_path / "a")
