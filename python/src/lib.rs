@@ -3,6 +3,7 @@
 //! The Python side (`swarmex/__init__.py`) gives the documented API.
 
 mod chunks;
+mod vector;
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -542,6 +543,7 @@ fn _swarmex(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_rows, m)?)?;
     m.add_function(wrap_pyfunction!(chunks::run_chunk, m)?)?;
     m.add_class::<chunks::ChunkedSweep>()?;
+    m.add_class::<vector::VectorSims>()?;
     m.add_class::<Sim>()?;
     Ok(())
 }

@@ -82,3 +82,8 @@ class ExplorationEnv(gym.Env):
         reward = self._known_reward * gained - self._energy_cost * float(paid.sum())
         info = {"known_fraction": self._team.known_fraction}
         return self._observe(), float(reward), bool(ended), bool(truncated), info
+
+
+from ._vector import VectorExplorationEnv  # noqa: E402  (many environments stepped in Rust)
+
+__all__ = ["ExplorationEnv", "VectorExplorationEnv"]
