@@ -544,6 +544,7 @@ fn _swarmex(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(chunks::run_chunk, m)?)?;
     m.add_class::<chunks::ChunkedSweep>()?;
     m.add_class::<vector::VectorSims>()?;
+    m.add("MAP_SPLITS", vector::SPLITS.to_vec())?;
     m.add_class::<Sim>()?;
     Ok(())
 }

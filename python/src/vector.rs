@@ -7,23 +7,30 @@ use crate::{config_of, map_name, map_of, prepare, value_error, Actions, FREE, OB
 use numpy::{PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArrayDyn};
 use pyo3::prelude::*;
 use rayon::prelude::*;
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 use swarmex_grid::{Knowledge, NEIGHBOURS};
 use swarmex_lab::runner::RunMap;
+use swarmex_sim::Config;
 use swarmex_sim::{RunConfig, Simulation};
 
 /// One environment: its simulation, the moves it is stepped by, and what it knew and paid so far.
 struct Env {
+    /// The map's name (a family's member).
+    name: String,
     sim: Simulation,
     wanted: Arc<Mutex<Vec<Option<usize>>>>,
     known: usize,
     energy: f64,
 }
 
-/// What every environment shares: the map, the settings, the observation's shape, the episode limit.
+/// What every environment shares: the map (or the family it draws one from each episode), the settings,
+/// the observation's shape, the episode limit.
 struct Setup {
     settings: RunConfig,
     map: RunMap,
+    /// With a family of maps: the options before a map resolves them, and the family.
+    family: Option<(Config, Family)>,
     view: Option<usize>,
     max_steps: u64,
     /// Whether the options fix the start placement's seed (else each environment's seed gives it).
@@ -32,7 +39,23 @@ struct Setup {
 
 impl Setup {
     fn start(&self, seed: u64) -> Result<Env, String> {
-        let mut settings = self.settings.clone();
+        let drawn;
+        let mut name = self.settings.map.clone();
+        let (mut settings, map) = match &self.family {
+            None => (self.settings.clone(), &self.map),
+            Some((config, family)) => {
+                name = family.pick(seed);
+                drawn = load_episode(config, &name)?;
+                let (w, h) = (drawn.1.truth.width(), drawn.1.truth.height());
+                let (w0, h0) = (self.map.truth.width(), self.map.truth.height());
+                if (w, h) != (w0, h0) {
+                    return Err(format!(
+                        "map {name} is {w} x {h}, the environments' maps {w0} x {h0}: a family's maps must share one size"
+                    ));
+                }
+                (drawn.0.clone(), &drawn.1)
+            }
+        };
         settings.seed = seed;
         if !self.fixed_starts {
             settings.start_seed = Some(seed);
@@ -42,8 +65,8 @@ impl Setup {
             wanted: Arc::clone(&wanted),
         });
         let sim = Simulation::with_strategy_on_map(
-            self.map.truth.clone(),
-            self.map.unmapped.clone(),
+            map.truth.clone(),
+            map.unmapped.clone(),
             &settings,
             strategy,
         )
@@ -51,6 +74,7 @@ impl Setup {
         let known = sim.world().known_cells();
         let energy = sim.energies().iter().sum();
         Ok(Env {
+            name,
             sim,
             wanted,
             known,
@@ -141,13 +165,24 @@ impl VectorSims {
                 "num_envs = 0: expected at least one environment",
             ));
         }
-        let config = config_of(&pairs)?;
-        let given = cells.map(|c| map_of(&c)).transpose()?;
-        let (mut settings, map) = prepare(config, map_name(env, map)?, given)?;
-        settings.schedule.replan_every = 1;
+        let mut config = config_of(&pairs)?;
+        config.schedule.replan_every = 1;
+        let family = env
+            .map(Family::parse)
+            .transpose()
+            .map_err(value_error)?
+            .flatten();
+        let (settings, map) = match &family {
+            Some(f) => load_episode(&config, &f.pick(seeds[0])).map_err(value_error)?,
+            None => {
+                let given = cells.map(|c| map_of(&c)).transpose()?;
+                prepare(config.clone(), map_name(env, map)?, given)?
+            }
+        };
         let setup = Setup {
             settings,
             map,
+            family: family.map(|f| (config, f)),
             view,
             max_steps,
             fixed_starts: pairs.iter().any(|(k, _)| k == "start_seed"),
@@ -287,6 +322,11 @@ impl VectorSims {
             .collect()
     }
 
+    /// Each environment's map: its name (for a family, the member its episode drew).
+    fn maps(&self) -> Vec<String> {
+        self.envs.iter().map(|e| e.name.clone()).collect()
+    }
+
     /// Each environment's steps so far.
     fn steps(&self) -> Vec<u64> {
         self.envs.iter().map(|e| e.sim.world().steps).collect()
@@ -338,4 +378,121 @@ fn buffers<'a>(
         ));
     }
     Ok((map, positions))
+}
+
+/// The settings and map of one episode's map, `name` (a recipe).
+fn load_episode(config: &Config, name: &str) -> Result<(RunConfig, RunMap), String> {
+    let mut config = config.clone();
+    config.map = name.to_string();
+    let map = swarmex_lab::load_map(&config, Path::new(""))
+        .map_err(|e| format!("map {name}: {e}"))?
+        .run_map();
+    let settings = swarmex_lab::prepare::settings(&config, &map.truth, map.resolution)
+        .map_err(|e| format!("map {name}: {e}"))?;
+    Ok((settings, map))
+}
+
+/// The frozen splits of a family's seeds, so that studies train, tune and test on the same maps.
+pub const SPLITS: [(&str, u64, u64); 3] = [
+    ("train", 0, 99_999),
+    ("val", 100_000, 100_999),
+    ("test", 101_000, 101_999),
+];
+
+/// A family of generated maps: a recipe whose parameters may be ranges (`maze?seed=0..9999&corridor=1..3`)
+/// or whose seeds are a named split (`maze?split=test`); each episode draws one member from its seed.
+struct Family {
+    recipe: String,
+    params: Vec<(String, Pick)>,
+}
+
+/// One parameter of a family: a value, or a whole-number range drawn from.
+enum Pick {
+    Value(String),
+    Range(u64, u64),
+}
+
+impl Family {
+    /// Reads a family from a recipe name; `None` when no parameter is a range or a split (one map).
+    fn parse(name: &str) -> Result<Option<Family>, String> {
+        let Some((recipe, query)) = name.split_once('?') else {
+            return Ok(None);
+        };
+        let mut params = Vec::new();
+        let mut drawn = false;
+        for pair in query.split('&') {
+            let (key, value) = pair
+                .split_once('=')
+                .ok_or_else(|| format!("{name}: {pair:?}: expected KEY=VALUE"))?;
+            if key == "split" {
+                let (_, lo, hi) = SPLITS.iter().find(|(s, _, _)| *s == value).ok_or_else(|| {
+                    format!("{name}: split {value:?}: expected train, val or test")
+                })?;
+                if params.iter().any(|(k, _): &(String, Pick)| k == "seed") {
+                    return Err(format!("{name}: give seed or split, not both"));
+                }
+                params.push(("seed".to_string(), Pick::Range(*lo, *hi)));
+                drawn = true;
+                continue;
+            }
+            if key == "seed" && params.iter().any(|(k, _)| k == "seed") {
+                return Err(format!("{name}: give seed or split, not both"));
+            }
+            match value.split_once("..") {
+                Some((lo, hi)) => {
+                    let bad = || {
+                        format!(
+                            "{name}: {key}={value}: expected a range LO..HI of whole numbers with LO <= HI"
+                        )
+                    };
+                    let lo: u64 = lo.trim().parse().map_err(|_| bad())?;
+                    let hi: u64 = hi.trim().parse().map_err(|_| bad())?;
+                    if lo > hi {
+                        return Err(bad());
+                    }
+                    params.push((key.to_string(), Pick::Range(lo, hi)));
+                    drawn = true;
+                }
+                None => params.push((key.to_string(), Pick::Value(value.to_string()))),
+            }
+        }
+        if !drawn {
+            return Ok(None);
+        }
+        let family = Family {
+            recipe: recipe.to_string(),
+            params,
+        };
+        // Every member must be a recipe: check the first.
+        swarmex_lab::prepare::shipped_or_generated(&family.pick(0))
+            .map_err(|e| format!("{name}: {e}"))?;
+        Ok(Some(family))
+    }
+
+    /// The member an episode of seed `seed` draws: each ranged parameter from its own hash of the seed.
+    fn pick(&self, seed: u64) -> String {
+        let query: Vec<String> = self
+            .params
+            .iter()
+            .enumerate()
+            .map(|(i, (key, pick))| match pick {
+                Pick::Value(v) => format!("{key}={v}"),
+                Pick::Range(lo, hi) => {
+                    let span = hi - lo + 1;
+                    format!("{key}={}", lo + mix(seed, i as u64) % span)
+                }
+            })
+            .collect();
+        format!("{}?{}", self.recipe, query.join("&"))
+    }
+}
+
+/// SplitMix64 of a seed and a parameter's place: the same draw on every machine.
+fn mix(seed: u64, salt: u64) -> u64 {
+    let mut z = seed
+        .wrapping_add(salt.wrapping_mul(0xA076_1D64_78BD_642F))
+        .wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }

@@ -19,6 +19,10 @@ from ._team import _whole
 from .errors import SwarmexValueError
 
 
+#: The frozen seed ranges of a family's maps (``maze?split=test``): name -> range of map seeds.
+SPLITS = {name: range(lo, hi + 1) for name, lo, hi in _swarmex.MAP_SPLITS}
+
+
 def _seeds(seed: Any, n: int) -> Sequence[int]:
     """The environments' first seeds: ``seed``, ``seed + 1``, ... (an int), or one each (a list)."""
     if isinstance(seed, (list, tuple, np.ndarray)):
@@ -33,8 +37,13 @@ def _seeds(seed: Any, n: int) -> Sequence[int]:
 
 
 class VectorExplorationEnv(gym.vector.VectorEnv):
-    """``num_envs`` exploration environments of one map (keyword options are configuration keys, as for
+    """``num_envs`` exploration environments (keyword options are configuration keys, as for
     :class:`swarmex.gym.ExplorationEnv`), stepped together on ``threads`` threads (0: one per core).
+
+    ``map`` is one map, or a family of generated maps that gives each episode a map of its own: a
+    recipe whose parameters may be ranges (``"maze?seed=0..9999&corridor=1..3"``) or whose seeds are a
+    frozen split (``"maze?split=train"``, ``val``, ``test``: :data:`SPLITS`). The episode's seed draws
+    the member; ``infos["map"]`` names each environment's.
 
     Observations are views of arrays this environment owns and overwrites at the next step
     (``copy=True`` returns copies, made once for the whole batch). Episode ``k`` of environment ``i``
@@ -65,7 +74,8 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
             _whole("view", view, 0)
         env = None
         looks_like_path = isinstance(map, str) and any(c in map for c in "/.\\")
-        if isinstance(map, str) and not Path(map).exists() and not looks_like_path:
+        # A recipe (its query may hold ranges, whose dots are no path's) or a shipped map's name.
+        if isinstance(map, str) and not Path(map).exists() and ("?" in map or not looks_like_path):
             env, map = map, None
         opts = dict(options)
         opts.update(robots=robots, seed=0)
@@ -107,7 +117,10 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
         return {k: v.copy() for k, v in obs.items()} if self._copy else obs
 
     def _infos(self) -> Dict[str, np.ndarray]:
-        return {"known_fraction": np.array(self._native.known_fractions(), dtype=np.float64)}
+        return {
+            "known_fraction": np.array(self._native.known_fractions(), dtype=np.float64),
+            "map": np.array(self._native.maps(), dtype=object),
+        }
 
     def reset(self, *, seed: Any = None, options: Optional[Dict[str, Any]] = None):
         if seed is not None:

@@ -83,3 +83,50 @@ def test_bad_sizes_and_actions_raise():
         vec.step(np.full((2, 2), 9))
     with pytest.raises(ValueError, match="seed: 3 seeds for 2 environments"):
         vec.reset(seed=[1, 2, 3])
+
+
+def test_a_family_draws_a_map_each_episode_and_each_equals_its_single_environment():
+    n = 4
+    vec = VectorExplorationEnv(n, map="maze?seed=0..9999&corridor=1..3", robots=2, max_steps=8, copy=True)
+    obs, info = vec.reset(seed=3)
+    names = list(info["map"])
+    assert len(set(names)) == n, names
+    for name in names:
+        seed, corridor = (int(p.split("=")[1]) for p in name.split("?")[1].split("&"))
+        assert 0 <= seed <= 9999 and 1 <= corridor <= 3
+    for i, name in enumerate(names):
+        o, _ = ExplorationEnv(map=name, robots=2).reset(seed=3 + i)
+        assert np.array_equal(o["map"], obs["map"][i])
+    rng = np.random.default_rng(2)
+    for _ in range(9):
+        obs, _, _, _, info = vec.step(moves(rng, n, 2))
+    assert all(a != b for a, b in zip(info["map"], names)), "the next episode drew another map"
+    again = VectorExplorationEnv(n, map="maze?seed=0..9999&corridor=1..3", robots=2, threads=1)
+    assert list(again.reset(seed=3)[1]["map"]) == names, "the same seeds draw the same maps"
+
+
+def test_the_frozen_splits_draw_from_their_seeds():
+    from swarmex._vector import SPLITS
+
+    assert [k for k in SPLITS] == ["train", "val", "test"]
+    for split, seeds in SPLITS.items():
+        vec = VectorExplorationEnv(6, map=f"random?split={split}")
+        _, info = vec.reset(seed=0)
+        for name in info["map"]:
+            assert int(name.split("seed=")[1]) in seeds, (split, name)
+    assert not set(SPLITS["train"]) & set(SPLITS["test"])
+
+
+@pytest.mark.parametrize(
+    "source, needle",
+    [
+        ("maze?seed=10..2", "expected a range LO..HI"),
+        ("maze?seed=..", "expected a range LO..HI"),
+        ("maze?split=dev", "expected train, val or test"),
+        ("maze?split=test&seed=1..4", "give seed or split, not both"),
+        ("nosuchmap?seed=1..4", "nosuchmap"),
+    ],
+)
+def test_bad_map_families_raise(source, needle):
+    with pytest.raises(ValueError, match=needle):
+        VectorExplorationEnv(2, map=source)
