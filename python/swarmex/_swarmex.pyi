@@ -37,6 +37,45 @@ class ChunkedSweep:
     def finish(self) -> str: ...
     def close(self) -> None: ...
 
+MAP_SPLITS: List[Tuple[str, int, int]]
+
+class VectorSims:
+    def __init__(
+        self,
+        pairs: Sequence[Tuple[str, str]],
+        seeds: List[int],
+        env: Optional[str] = None,
+        map: Optional[str] = None,
+        cells: Optional[npt.NDArray[np.uint8]] = None,
+        view: Optional[int] = None,
+        max_steps: int = 2000,
+        threads: int = 0,
+    ) -> None: ...
+    @property
+    def shape(self) -> Tuple[int, int]: ...
+    def reset(
+        self,
+        which: List[int],
+        seeds: List[int],
+        map: npt.NDArray[np.uint8],
+        positions: npt.NDArray[np.int64],
+    ) -> None: ...
+    def step(
+        self,
+        actions: npt.NDArray[np.int64],
+        restart: List[bool],
+        seeds: List[int],
+        map: npt.NDArray[np.uint8],
+        positions: npt.NDArray[np.int64],
+        gained: npt.NDArray[np.int64],
+        paid: npt.NDArray[np.float64],
+        terminated: npt.NDArray[np.bool_],
+        truncated: npt.NDArray[np.bool_],
+    ) -> None: ...
+    def known_fractions(self) -> List[float]: ...
+    def maps(self) -> List[str]: ...
+    def steps(self) -> List[int]: ...
+
 class Sim:
     def __init__(
         self,
