@@ -165,7 +165,13 @@ def test_rows_of_another_experiment_are_refused_and_not_written(tmp_path, experi
         swarmex.sweep(experiment, executor=executor(1), out=out, chunk_size=3, progress=False)
     text = (out / "runs.csv").read_text()
     assert all(",empty," not in line for line in text.splitlines())
-    assert rows(out) == 0
+    if executor is Confused:
+        assert rows(out) == 0, "another identity: every chunk refused"
+    else:
+        # A chunk of maze runs is the same in both experiments, and may come back first: only rows
+        # that are this experiment's own, as the command line wrote them, are kept.
+        theirs = set((tmp_path / "cli" / "runs.csv").read_text().splitlines())
+        assert all(line in theirs for line in text.splitlines())
 
 
 def test_an_executor_that_refuses_work_raises_and_writes_nothing(tmp_path, experiment):
