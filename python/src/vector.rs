@@ -31,6 +31,8 @@ struct Setup {
     map: RunMap,
     /// With a family of maps: the options before a map resolves them, and the family.
     family: Option<(Config, Family)>,
+    /// With a folder of maps: each map's name, settings and cells, one drawn each episode.
+    folder: Vec<(String, RunConfig, RunMap)>,
     view: Option<usize>,
     max_steps: u64,
     /// Whether the options fix the start placement's seed (else each environment's seed gives it).
@@ -42,6 +44,12 @@ impl Setup {
         let drawn;
         let mut name = self.settings.map.clone();
         let (mut settings, map) = match &self.family {
+            None if !self.folder.is_empty() => {
+                let (n, settings, map) =
+                    &self.folder[(mix(seed, 0) % self.folder.len() as u64) as usize];
+                name = n.clone();
+                (settings.clone(), map)
+            }
             None => (self.settings.clone(), &self.map),
             Some((config, family)) => {
                 name = family.pick(seed);
@@ -148,7 +156,7 @@ impl VectorSims {
     /// `num_envs` environments of the map named by `env` / `map` (or `cells`), each started from its
     /// seed of `seeds`, stepped on `threads` threads (0: one per core).
     #[new]
-    #[pyo3(signature = (pairs, seeds, env=None, map=None, cells=None, view=None, max_steps=2000, threads=0))]
+    #[pyo3(signature = (pairs, seeds, env=None, map=None, cells=None, folder=None, view=None, max_steps=2000, threads=0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         pairs: Vec<(String, String)>,
@@ -156,6 +164,7 @@ impl VectorSims {
         env: Option<&str>,
         map: Option<&str>,
         cells: Option<PyReadonlyArray2<'_, u8>>,
+        folder: Option<&str>,
         view: Option<usize>,
         max_steps: u64,
         threads: usize,
@@ -172,9 +181,14 @@ impl VectorSims {
             .transpose()
             .map_err(value_error)?
             .flatten();
-        let (settings, map) = match &family {
-            Some(f) => load_episode(&config, &f.pick(seeds[0])).map_err(value_error)?,
-            None => {
+        let folder = match folder {
+            Some(dir) => load_folder(&config, Path::new(dir)).map_err(value_error)?,
+            None => Vec::new(),
+        };
+        let (settings, map) = match (&family, folder.first()) {
+            (_, Some((_, settings, map))) => (settings.clone(), map.clone()),
+            (Some(f), None) => load_episode(&config, &f.pick(seeds[0])).map_err(value_error)?,
+            (None, None) => {
                 let given = cells.map(|c| map_of(&c)).transpose()?;
                 prepare(config.clone(), map_name(env, map)?, given)?
             }
@@ -183,6 +197,7 @@ impl VectorSims {
             settings,
             map,
             family: family.map(|f| (config, f)),
+            folder,
             view,
             max_steps,
             fixed_starts: pairs.iter().any(|(k, _)| k == "start_seed"),
@@ -390,6 +405,54 @@ fn load_episode(config: &Config, name: &str) -> Result<(RunConfig, RunMap), Stri
     let settings = swarmex_lab::prepare::settings(&config, &map.truth, map.resolution)
         .map_err(|e| format!("map {name}: {e}"))?;
     Ok((settings, map))
+}
+
+/// Every map file of the folder `dir` (`.map`, `.yaml`/`.yml`, `.pgm`, `.png`, `.txt`; a `.pgm` or `.png`
+/// beside a `.yaml` of its name is that map's image), in name order, each with its settings; all of one
+/// size, so that observations keep their shape.
+fn load_folder(config: &Config, dir: &Path) -> Result<Vec<(String, RunConfig, RunMap)>, String> {
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| format!("map folder {}: {e}", dir.display()))?;
+    let mut files: Vec<std::path::PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file() && swarmex_maps::Format::from_extension(p).is_some())
+        .collect();
+    files.sort();
+    let yaml = |p: &std::path::PathBuf| {
+        ["yaml", "yml"]
+            .iter()
+            .any(|ext| p.with_extension(ext).is_file())
+    };
+    files.retain(|p| {
+        let image = matches!(
+            swarmex_maps::Format::from_extension(p),
+            Some(swarmex_maps::Format::Pgm | swarmex_maps::Format::Png)
+        );
+        !(image && yaml(p))
+    });
+    if files.is_empty() {
+        return Err(format!(
+            "map folder {}: no map files in it (expected .map, .yaml, .pgm, .png, .txt or .ascii)",
+            dir.display()
+        ));
+    }
+    let mut maps: Vec<(String, RunConfig, RunMap)> = Vec::with_capacity(files.len());
+    for path in files {
+        let name = path.display().to_string();
+        let (settings, map) = load_episode(config, &name)?;
+        if let Some((first, _, m)) = maps.first() {
+            let (w0, h0) = (m.truth.width(), m.truth.height());
+            let (w, h) = (map.truth.width(), map.truth.height());
+            if (w, h) != (w0, h0) {
+                return Err(format!(
+                    "map folder {}: {name} is {w} x {h}, {first} {w0} x {h0}: its maps must share one size",
+                    dir.display()
+                ));
+            }
+        }
+        maps.push((name, settings, map));
+    }
+    Ok(maps)
 }
 
 /// The frozen splits of a family's seeds, so that studies train, tune and test on the same maps.

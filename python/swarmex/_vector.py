@@ -42,8 +42,8 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
 
     ``map`` is one map, or a family of generated maps that gives each episode a map of its own: a
     recipe whose parameters may be ranges (``"maze?seed=0..9999&corridor=1..3"``) or whose seeds are a
-    frozen split (``"maze?split=train"``, ``val``, ``test``: :data:`SPLITS`). The episode's seed draws
-    the member; ``infos["map"]`` names each environment's.
+    frozen split (``"maze?split=train"``, ``val``, ``test``: :data:`SPLITS`), or a folder of map files of
+    one size. The episode's seed draws the member; ``infos["map"]`` names each environment's.
 
     Observations are views of arrays this environment owns and overwrites at the next step
     (``copy=True`` returns copies, made once for the whole batch). Episode ``k`` of environment ``i``
@@ -72,7 +72,9 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
         _whole("threads", threads, 0)
         if view is not None:
             _whole("view", view, 0)
-        env = None
+        env, folder = None, None
+        if isinstance(map, (str, Path)) and Path(map).is_dir():
+            folder, map = str(map), None
         looks_like_path = isinstance(map, str) and any(c in map for c in "/.\\")
         # A recipe (its query may hold ranges, whose dots are no path's) or a shipped map's name.
         if isinstance(map, str) and not Path(map).exists() and ("?" in map or not looks_like_path):
@@ -81,7 +83,7 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
         opts.update(robots=robots, seed=0)
         self._native = _swarmex.VectorSims(
             _pairs(opts), _seeds(0, num_envs), view=view, max_steps=max_steps, threads=threads,
-            **_where(env, map),
+            folder=folder, **_where(env, map),
         )
         self.num_envs, self._robots, self._view, self._copy = num_envs, robots, view, copy
         self._known_reward, self._energy_cost = float(known_reward), float(energy_cost)

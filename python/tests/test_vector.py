@@ -130,3 +130,29 @@ def test_the_frozen_splits_draw_from_their_seeds():
 def test_bad_map_families_raise(source, needle):
     with pytest.raises(ValueError, match=needle):
         VectorExplorationEnv(2, map=source)
+
+
+def test_a_folder_of_maps_draws_one_each_episode(tmp_path, root):
+    text = (root / "maps" / "real" / "maze-32-32-2.map").read_text()
+    lines = text.splitlines()
+    (tmp_path / "a.map").write_text(text)
+    # b: the same maze with its first free cell of the top row walled.
+    grid_at = lines.index("map") + 1
+    row = lines[grid_at + 1]
+    lines[grid_at + 1] = row.replace(".", "@", 1)
+    (tmp_path / "b.map").write_text("\n".join(lines) + "\n")
+    (tmp_path / "notes.md").write_text("not a map")
+    vec = VectorExplorationEnv(6, map=tmp_path, robots=2, copy=True)
+    obs, info = vec.reset(seed=0)
+    names = set(info["map"])
+    assert names == {str(tmp_path / "a.map"), str(tmp_path / "b.map")}, names
+    for i, name in enumerate(info["map"]):
+        o, _ = ExplorationEnv(map=name, robots=2).reset(seed=i)
+        assert np.array_equal(o["map"], obs["map"][i])
+    (tmp_path / "c.map").write_text((root / "maps" / "real" / "room-64-64-8.map").read_text())
+    with pytest.raises(ValueError, match="its maps must share one size"):
+        VectorExplorationEnv(2, map=tmp_path)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(ValueError, match="no map files in it"):
+        VectorExplorationEnv(2, map=empty)
