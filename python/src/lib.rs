@@ -20,7 +20,7 @@ use swarmex_lab::trace::{Keep, RunTrace};
 use swarmex_lab::{load_map, LoadError};
 use swarmex_maps::{MapCell, MapError};
 use swarmex_sim::strategy::{Plan, Strategy, TeamView};
-use swarmex_sim::{Config, RunConfig, Simulation};
+use swarmex_sim::{Config, RunConfig, Simulation, World};
 
 /// The cell codes of every array: unknown, free, obstacle.
 const UNKNOWN: u8 = 0;
@@ -97,13 +97,40 @@ fn prepare(
     if let Some(name) = name {
         config.map = name;
     }
+    settings_and_map(&config, cells).map_err(|e| match e {
+        Loading::Map(e) => load_error(e),
+        Loading::Settings(e) => prepare_error(e),
+    })
+}
+
+/// Why a run's map or settings cannot be had.
+enum Loading {
+    Map(LoadError),
+    Settings(PrepareError),
+}
+
+impl std::fmt::Display for Loading {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Loading::Map(e) => e.fmt(f),
+            Loading::Settings(e) => e.fmt(f),
+        }
+    }
+}
+
+/// The map `config` names (or `cells` given) and the settings resolved on it.
+fn settings_and_map(
+    config: &Config,
+    cells: Option<RunMap>,
+) -> Result<(RunConfig, RunMap), Loading> {
     let map = match cells {
         Some(given) => given,
-        None => load_map(&config, Path::new(""))
-            .map_err(load_error)?
+        None => load_map(config, Path::new(""))
+            .map_err(Loading::Map)?
             .run_map(),
     };
-    let settings = prepare::settings(&config, &map.truth, map.resolution).map_err(prepare_error)?;
+    let settings =
+        prepare::settings(config, &map.truth, map.resolution).map_err(Loading::Settings)?;
     Ok((settings, map))
 }
 
@@ -311,6 +338,30 @@ impl Strategy for Actions {
     }
 }
 
+/// Sets each robot's wanted cell from its move (0 stays, 1 to 8 the neighbours in swarmex's order;
+/// already checked to be at most 8), for the [`Actions`] strategy to plan.
+fn want_moves(world: &World, moves: &[u8], wanted: &Mutex<Vec<Option<usize>>>) {
+    let mut w = wanted.lock().expect("not poisoned");
+    for (i, &m) in moves.iter().enumerate() {
+        w[i] = match m {
+            1..=8 => {
+                let (dx, dy) = NEIGHBOURS[m as usize - 1];
+                world.truth.offset(world.positions[i], dx, dy)
+            }
+            _ => None,
+        };
+    }
+}
+
+/// The code of a cell of a map: 0 unknown, 1 free, 2 obstacle.
+fn knowledge_code(k: Knowledge) -> u8 {
+    match k {
+        Knowledge::Unknown => UNKNOWN,
+        Knowledge::Free => FREE,
+        Knowledge::Obstacle => OBSTACLE,
+    }
+}
+
 /// A running exploration, stepped by its strategy or by actions.
 #[pyclass(module = "swarmex._swarmex", unsendable)]
 struct Sim {
@@ -395,23 +446,12 @@ impl Sim {
                 world.positions.len()
             )));
         }
-        {
-            let mut w = wanted.lock().expect("not poisoned");
-            for (i, &m) in moves.iter().enumerate() {
-                w[i] = match m {
-                    0 => None,
-                    1..=8 => {
-                        let (dx, dy) = NEIGHBOURS[m as usize - 1];
-                        world.truth.offset(world.positions[i], dx, dy)
-                    }
-                    other => {
-                        return Err(value_error(format!(
-                            "move {other} for robot {i}: expected 0 (stay) to 8"
-                        )))
-                    }
-                };
-            }
+        if let Some((i, other)) = moves.iter().enumerate().find(|(_, &m)| m > 8) {
+            return Err(value_error(format!(
+                "move {other} for robot {i}: expected 0 (stay) to 8"
+            )));
         }
+        want_moves(self.sim.world(), &moves, wanted);
         Ok(self.step())
     }
 
@@ -453,11 +493,7 @@ impl Sim {
 
     /// The shared map, H x W codes (0 unknown, 1 free, 2 obstacle): a new array each call.
     fn knowledge<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u8>>> {
-        grid_array(py, &self.sim.world().known, |k| match k {
-            Knowledge::Unknown => UNKNOWN,
-            Knowledge::Free => FREE,
-            Knowledge::Obstacle => OBSTACLE,
-        })
+        grid_array(py, &self.sim.world().known, knowledge_code)
     }
 
     /// The ground truth, H x W codes (1 free, 2 obstacle): a new array each call.

@@ -3,13 +3,15 @@
 //! buffer per field. An environment is a pure function of its seed and its actions, so the results do
 //! not depend on the thread count.
 
-use crate::{config_of, map_name, map_of, prepare, value_error, Actions, FREE, OBSTACLE, UNKNOWN};
+use crate::{
+    config_of, knowledge_code, map_name, map_of, prepare, settings_and_map, value_error,
+    want_moves, Actions, OBSTACLE,
+};
 use numpy::{PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArrayDyn};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
-use swarmex_grid::{Knowledge, NEIGHBOURS};
 use swarmex_lab::runner::RunMap;
 use swarmex_sim::Config;
 use swarmex_sim::{RunConfig, Simulation};
@@ -95,16 +97,11 @@ impl Setup {
     fn observe(&self, env: &Env, map: &mut [u8], positions: &mut [i64]) {
         let world = env.sim.world();
         let known = &world.known;
-        let code = |k: Knowledge| match k {
-            Knowledge::Unknown => UNKNOWN,
-            Knowledge::Free => FREE,
-            Knowledge::Obstacle => OBSTACLE,
-        };
         let (w, h) = (known.width() as i64, known.height() as i64);
         match self.view {
             None => {
                 for (out, &k) in map.iter_mut().zip(known.cells()) {
-                    *out = code(k);
+                    *out = knowledge_code(k);
                 }
             }
             Some(r) => {
@@ -119,7 +116,7 @@ impl Setup {
                             *out = if x < 0 || y < 0 || x >= w || y >= h {
                                 OBSTACLE
                             } else {
-                                code(known[(y * w + x) as usize])
+                                knowledge_code(known[(y * w + x) as usize])
                             };
                         }
                     }
@@ -350,19 +347,7 @@ impl VectorSims {
 
 /// Steps one environment by `moves`: what it gained and paid, and whether it ended.
 fn step_env(env: &mut Env, moves: &[u8], max_steps: u64) -> Stepped {
-    {
-        let world = env.sim.world();
-        let mut wanted = env.wanted.lock().expect("not poisoned");
-        for (i, &m) in moves.iter().enumerate() {
-            wanted[i] = match m {
-                1..=8 => {
-                    let (dx, dy) = NEIGHBOURS[m as usize - 1];
-                    world.truth.offset(world.positions[i], dx, dy)
-                }
-                _ => None,
-            };
-        }
-    }
+    want_moves(env.sim.world(), moves, &env.wanted);
     if env.sim.end().is_none() {
         env.sim.step();
     }
@@ -399,12 +384,7 @@ fn buffers<'a>(
 fn load_episode(config: &Config, name: &str) -> Result<(RunConfig, RunMap), String> {
     let mut config = config.clone();
     config.map = name.to_string();
-    let map = swarmex_lab::load_map(&config, Path::new(""))
-        .map_err(|e| format!("map {name}: {e}"))?
-        .run_map();
-    let settings = swarmex_lab::prepare::settings(&config, &map.truth, map.resolution)
-        .map_err(|e| format!("map {name}: {e}"))?;
-    Ok((settings, map))
+    settings_and_map(&config, None).map_err(|e| format!("map {name}: {e}"))
 }
 
 /// Every map file of the folder `dir` (`.map`, `.yaml`/`.yml`, `.pgm`, `.png`, `.txt`; a `.pgm` or `.png`

@@ -125,6 +125,18 @@ def load_map(
     return Map(cells, resolution, None if origin is None else tuple(origin))
 
 
+def _named(env: Optional[str], map: Any, ranges: bool = False):
+    """Reads ``map`` as a shipped map's or a recipe's name when it is a string that is no file and does
+    not look like a path (with ``ranges``, a recipe's query may hold ``LO..HI``, whose dots are no
+    path's); returns ``(env, map)``."""
+    if not isinstance(map, str) or env is not None or Path(map).exists():
+        return env, map
+    looks_like_path = any(c in map for c in "/.\\")
+    if not looks_like_path or (ranges and "?" in map):
+        return map, None
+    return env, map
+
+
 def _where(env: Optional[str], map: Union[None, str, Path, Map]):
     """The map arguments of the native calls: ``env`` name, map file path, or cells."""
     if isinstance(map, Map):
@@ -173,10 +185,7 @@ class Simulation:
     ) -> None:
         """``map`` a shipped map or recipe name (or ``env=``), a map file, or a :class:`Map`;
         ``options`` any configuration key."""
-        # A name that is no file and does not look like a path is a shipped map or a recipe.
-        looks_like_path = isinstance(map, str) and any(c in map for c in "/.\\")
-        if isinstance(map, str) and env is None and not Path(map).exists() and not looks_like_path:
-            env, map = map, None
+        env, map = _named(env, map)
         opts = dict(options)
         opts.update(robots=robots, seed=seed, strategy=strategy)
         self._sim = _swarmex.Sim(_pairs(opts), actions=_actions, **_where(env, map))

@@ -14,7 +14,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from . import _pairs, _swarmex, _where
+from . import _named, _pairs, _swarmex, _where
 from ._team import _whole
 from .errors import SwarmexValueError
 
@@ -72,13 +72,10 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
         _whole("threads", threads, 0)
         if view is not None:
             _whole("view", view, 0)
-        env, folder = None, None
+        folder = None
         if isinstance(map, (str, Path)) and Path(map).is_dir():
             folder, map = str(map), None
-        looks_like_path = isinstance(map, str) and any(c in map for c in "/.\\")
-        # A recipe (its query may hold ranges, whose dots are no path's) or a shipped map's name.
-        if isinstance(map, str) and not Path(map).exists() and ("?" in map or not looks_like_path):
-            env, map = map, None
+        env, map = _named(None, map, ranges=True)
         opts = dict(options)
         opts.update(robots=robots, seed=0)
         self._native = _swarmex.VectorSims(
