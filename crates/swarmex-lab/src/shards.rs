@@ -211,6 +211,23 @@ pub fn progress(dir: &Path) -> Result<(Progress, Experiment), StoreError> {
     Ok((progress, experiment))
 }
 
+/// Returns the shards of the count of `given` that are not among them, when every one of `given` is
+/// of one count (`None` when there are none, or counts differ).
+pub fn absent(given: &[Shard]) -> Option<Vec<Shard>> {
+    let n = given.first()?.count;
+    if given.iter().any(|s| s.count != n) {
+        return None;
+    }
+    let missing = (1..=n).filter(|&k| !given.iter().any(|s| s.index == k));
+    Some(missing.map(|index| Shard { index, count: n }).collect())
+}
+
+/// Shards as `1/4, 3/4`.
+pub fn listed(shards: &[Shard]) -> String {
+    let names: Vec<String> = shards.iter().map(Shard::to_string).collect();
+    names.join(", ")
+}
+
 /// Returns the runs of `experiment` that none of `held` is, in run-set order.
 pub fn missing(experiment: &Experiment, held: &HashSet<RunKey>) -> Vec<RunKey> {
     experiment
@@ -269,16 +286,9 @@ pub fn check_cover(
             ));
         }
     }
-    // With every marker of one count, the shards no folder was given for.
-    let counts: HashSet<usize> = markers.iter().map(|(_, m)| m.shard.count()).collect();
-    if let (1, Some(&n)) = (counts.len(), counts.iter().next()) {
-        let absent: Vec<String> = (1..=n)
-            .filter(|&k| !markers.iter().any(|(_, m)| m.shard.index() == k))
-            .map(|k| format!("{k}/{n}"))
-            .collect();
-        if !absent.is_empty() {
-            short.push(format!("no folder holds shard {}", absent.join(", ")));
-        }
+    let given: Vec<Shard> = markers.iter().map(|(_, m)| m.shard).collect();
+    if let Some(absent) = absent(&given).filter(|a| !a.is_empty()) {
+        short.push(format!("no folder holds shard {}", listed(&absent)));
     }
     if short.is_empty() {
         short.push(format!(

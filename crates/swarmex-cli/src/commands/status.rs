@@ -44,23 +44,12 @@ pub fn run(args: Args) -> Result<()> {
     let one = rows
         .iter()
         .all(|(_, e)| e.same_as(&experiment.identity_file()));
-    let counts: Vec<usize> = rows
-        .iter()
-        .filter_map(|(p, _)| p.shard.map(|s| s.count()))
-        .collect();
-    if one && rows.len() > 1 && counts.len() == rows.len() && counts.iter().all(|&n| n == counts[0])
-    {
-        let n = counts[0];
+    let given: Vec<shards::Shard> = rows.iter().filter_map(|(p, _)| p.shard).collect();
+    let absent = shards::absent(&given).filter(|_| given.len() == rows.len());
+    if let (true, true, Some(absent)) = (one, rows.len() > 1, absent) {
+        let n = given[0].count();
         let done: usize = rows.iter().map(|(p, _)| p.done).sum();
         let total = experiment.runs().len();
-        let given: Vec<usize> = rows
-            .iter()
-            .filter_map(|(p, _)| p.shard.map(|s| s.index()))
-            .collect();
-        let absent: Vec<String> = (1..=n)
-            .filter(|k| !given.contains(k))
-            .map(|k| format!("{k}/{n}"))
-            .collect();
         println!(
             "\n{}: {done} of {total} runs ({:.0}%) in {} of {n} shards{}",
             first.experiment,
@@ -69,7 +58,7 @@ pub fn run(args: Args) -> Result<()> {
             if absent.is_empty() {
                 String::new()
             } else {
-                format!("; no folder given for shard {}", absent.join(", "))
+                format!("; no folder given for shard {}", shards::listed(&absent))
             }
         );
     }
