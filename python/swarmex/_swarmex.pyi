@@ -1,7 +1,7 @@
 """Type stubs of the native module (built from python/src/lib.rs). Use the documented API in
 `swarmex` itself; this module is its engine."""
 
-from typing import List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -47,31 +47,17 @@ class VectorSims:
         env: Optional[str] = None,
         map: Optional[str] = None,
         cells: Optional[npt.NDArray[np.uint8]] = None,
+        folder: Optional[str] = None,
         view: Optional[int] = None,
+        channels: List[str] = ...,
         max_steps: int = 2000,
         threads: int = 0,
     ) -> None: ...
     @property
     def shape(self) -> Tuple[int, int]: ...
-    def reset(
-        self,
-        which: List[int],
-        seeds: List[int],
-        map: npt.NDArray[np.uint8],
-        positions: npt.NDArray[np.int64],
-    ) -> None: ...
-    def step(
-        self,
-        actions: npt.NDArray[np.int64],
-        restart: List[bool],
-        seeds: List[int],
-        map: npt.NDArray[np.uint8],
-        positions: npt.NDArray[np.int64],
-        gained: npt.NDArray[np.int64],
-        paid: npt.NDArray[np.float64],
-        terminated: npt.NDArray[np.bool_],
-        truncated: npt.NDArray[np.bool_],
-    ) -> None: ...
+    def buffers(self) -> Dict[str, npt.NDArray[Any]]: ...
+    def reset(self, which: List[int], seeds: List[int]) -> None: ...
+    def step(self, actions: npt.NDArray[np.int64], restart: List[bool], seeds: List[int]) -> None: ...
     def known_fractions(self) -> List[float]: ...
     def maps(self) -> List[str]: ...
     def steps(self) -> List[int]: ...

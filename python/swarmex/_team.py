@@ -1,13 +1,14 @@
-"""What the two learning environments share: a simulation stepped by moves, what each step gained
-and cost, and windows of the shared map around robots."""
+"""What the learning environments share: a simulation stepped by moves, what each step gained and
+cost, windows of the shared map around robots, and the optional observation channels (the frontier,
+each robot's Self-Map and Others-Map) with their spaces."""
 
 from __future__ import annotations
 
-from typing import Any, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import OBSTACLE, Simulation
+from . import FREE, OBSTACLE, UNKNOWN, Simulation
 from .errors import SwarmexValueError
 
 
@@ -50,7 +51,73 @@ class TeamRun:
         return self.sim._sim.known_fraction
 
 
-def window(known: np.ndarray, r: int, x: int, y: int) -> np.ndarray:
-    """The ``(2r + 1) x (2r + 1)`` cells of ``known`` around ``(x, y)``, cells off the map obstacles."""
-    padded = np.pad(known, r, constant_values=OBSTACLE)
+def window(known: np.ndarray, r: int, x: int, y: int, off_map: Any = OBSTACLE) -> np.ndarray:
+    """The ``(2r + 1) x (2r + 1)`` cells of ``known`` around ``(x, y)``, cells off the map ``off_map``
+    (for the map, obstacles)."""
+    padded = np.pad(known, r, constant_values=off_map)
     return padded[y : y + 2 * r + 1, x : x + 2 * r + 1]
+
+
+#: The optional observation channels, as ``channels=`` names them.
+CHANNELS = ("frontier", "self_map", "others_map")
+
+#: What a Self-Map or Others-Map channel shows where no path reaches, and off the map.
+UNREACHED = -1.0
+
+
+def channels_of(channels: Any) -> Tuple[str, ...]:
+    """The channel names of ``channels`` (a list of :data:`CHANNELS`' names), checked."""
+    if isinstance(channels, str) or not isinstance(channels, (list, tuple)):
+        raise SwarmexValueError(
+            f"channels = {channels!r}: expected a list of names, some of {', '.join(CHANNELS)}"
+        )
+    for c in channels:
+        if c not in CHANNELS:
+            raise SwarmexValueError(f"channel {c!r}: expected one of {', '.join(CHANNELS)}")
+    if len(set(channels)) != len(channels):
+        raise SwarmexValueError(f"channels = {channels!r}: a channel named twice")
+    return tuple(channels)
+
+
+def frontier(known: np.ndarray) -> np.ndarray:
+    """1 where a cell is known free with an unknown 4-neighbour, else 0."""
+    unknown = np.pad(known == UNKNOWN, 1, constant_values=False)
+    beside = unknown[:-2, 1:-1] | unknown[2:, 1:-1] | unknown[1:-1, :-2] | unknown[1:-1, 2:]
+    return ((known == FREE) & beside).astype(np.uint8)
+
+
+def _distances(d: np.ndarray) -> np.ndarray:
+    return np.where(np.isinf(d), UNREACHED, d).astype(np.float32)
+
+
+def channel_layers(sim: Simulation, view: Optional[int], channels: Sequence[str]) -> Dict[str, np.ndarray]:
+    """The channels of ``sim``'s team: ``frontier`` shaped as the map observation (``H x W``, or a
+    window per robot), ``self_map`` and ``others_map`` one layer per robot (``robots x H x W``, or its
+    window), distances in cells and :data:`UNREACHED` where no path reaches."""
+    out: Dict[str, np.ndarray] = {}
+    positions = sim.positions
+    if "frontier" in channels:
+        f = frontier(sim.knowledge)
+        out["frontier"] = f if view is None else np.stack([window(f, view, x, y, 0) for x, y in positions])
+    for name, layer in (("self_map", sim.self_map), ("others_map", sim.others_map)):
+        if name in channels:
+            maps = [_distances(layer(i)) for i in range(len(positions))]
+            if view is not None:
+                maps = [window(m, view, x, y, UNREACHED) for m, (x, y) in zip(maps, positions)]
+            out[name] = np.stack(maps)
+    return out
+
+
+def channel_spaces(gym: Any, grid: Tuple[int, ...], robots: int, height: int, width: int,
+                   view: Optional[int], channels: Sequence[str]) -> Dict[str, Any]:
+    """The observation spaces of the channels: ``grid`` is the map observation's shape."""
+    per_robot = (robots, height, width) if view is None else (robots, 2 * view + 1, 2 * view + 1)
+    out: Dict[str, Any] = {}
+    if "frontier" in channels:
+        out["frontier"] = gym.spaces.Box(0, 1, shape=grid, dtype=np.uint8)
+    for name in ("self_map", "others_map"):
+        if name in channels:
+            # A path visits a cell at most once, each step at most sqrt(2) long.
+            longest = 1.5 * height * width
+            out[name] = gym.spaces.Box(UNREACHED, longest, shape=per_robot, dtype=np.float32)
+    return out

@@ -6,14 +6,17 @@ motion rules (SPEC 2 and 6: one cell a step, obstacles, conflicts, congestion) a
   An illegal move (an obstacle, a cut corner, a cell another robot takes) is a stay, as in SPEC 6.
 - Observation: a dict of ``map``, the shared map (``H x W`` codes 0 unknown, 1 free, 2 obstacle) or,
   with ``view = r``, a ``(2r + 1) x (2r + 1)`` window of it around each robot (cells off the map read as
-  obstacles), and ``positions`` (``robots x 2``, ``(x, y)``).
+  obstacles), and ``positions`` (``robots x 2``, ``(x, y)``). With ``channels``, also ``frontier``
+  (1 on known free cells beside unknown ones, shaped as ``map``), and ``self_map`` and ``others_map``:
+  each robot's Self-Map and Others-Map (SPEC 5, the maps Tang-Jarvis plans on; ``robots x H x W``, or
+  a window of each around its robot), path distances in cells, ``-1`` where no path reaches.
 - Reward: ``known_reward`` per newly known cell minus ``energy_cost`` per unit of energy the team paid.
 - Episode end: SPEC 8 (everything reachable known, or stalled), truncated at ``max_steps``.
 """
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Sequence
 
 try:
     import gymnasium as gym
@@ -23,7 +26,7 @@ except ImportError as e:  # pragma: no cover - what a user without the extra see
     ) from e
 import numpy as np
 
-from ._team import TeamRun, window
+from ._team import TeamRun, channel_layers, channel_spaces, channels_of, window
 
 
 class ExplorationEnv(gym.Env):
@@ -40,9 +43,11 @@ class ExplorationEnv(gym.Env):
         known_reward: float = 1.0,
         energy_cost: float = 1.0,
         max_steps: int = 2000,
+        channels: Sequence[str] = (),
         **options: Any,
     ) -> None:
         super().__init__()
+        self._channels = channels_of(channels)
         self._team = TeamRun(map, robots, max_steps, options, view)
         self._robots, self._view = robots, view
         self._known_reward, self._energy_cost = known_reward, energy_cost
@@ -56,6 +61,7 @@ class ExplorationEnv(gym.Env):
             {
                 "map": gym.spaces.Box(0, 2, shape=shape, dtype=np.uint8),
                 "positions": gym.spaces.Box(0, max(w, h) - 1, shape=(robots, 2), dtype=np.int64),
+                **channel_spaces(gym, shape, robots, h, w, view, self._channels),
             }
         )
 
@@ -69,7 +75,11 @@ class ExplorationEnv(gym.Env):
             grid = known
         else:
             grid = np.stack([window(known, self._view, x, y) for x, y in positions])
-        return {"map": grid.astype(np.uint8), "positions": positions}
+        return {
+            "map": grid.astype(np.uint8),
+            "positions": positions,
+            **channel_layers(self._sim, self._view, self._channels),
+        }
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
         super().reset(seed=seed)

@@ -6,12 +6,17 @@ Each agent's action is ``Discrete(9)`` (0 stays, 1 to 8 the neighbours N, W, E, 
 observation the shared map (or a window of it around the robot, with ``view = r``), its own cell and
 every robot's cell; its reward the team's newly known cells times ``known_reward``, shared equally, minus
 its own energy times ``energy_cost``. Every agent ends when the run does (SPEC 8) or at ``max_steps``.
+With ``channels``, an agent also observes the ``frontier`` (shaped as its ``map``) and its own
+``self_map`` and ``others_map`` (as :class:`swarmex.gym.ExplorationEnv` gives them, one robot's layer).
+
+:class:`VectorParallelExplorationEnv` steps many such environments at once in Rust, each agent's fields
+batched over the environments.
 """
 
 from __future__ import annotations
 
 import functools
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Sequence
 
 import numpy as np
 
@@ -24,7 +29,7 @@ except ImportError as e:  # pragma: no cover - what a user without the extra see
         "(or swarmex's extra: pip install './python[pettingzoo]')"
     ) from e
 
-from ._team import TeamRun, window
+from ._team import TeamRun, channel_layers, channel_spaces, channels_of, window
 
 
 class ParallelExplorationEnv(ParallelEnv):
@@ -40,8 +45,10 @@ class ParallelExplorationEnv(ParallelEnv):
         known_reward: float = 1.0,
         energy_cost: float = 1.0,
         max_steps: int = 2000,
+        channels: Sequence[str] = (),
         **options: Any,
     ) -> None:
+        self._channels = channels_of(channels)
         self._team = TeamRun(map, robots, max_steps, options, view)
         self._robots, self._view = robots, view
         self._known_reward, self._energy_cost = known_reward, energy_cost
@@ -58,6 +65,7 @@ class ParallelExplorationEnv(ParallelEnv):
                 "map": gym.spaces.Box(0, 2, shape=shape, dtype=np.uint8),
                 "position": gym.spaces.Box(0, top, shape=(2,), dtype=np.int64),
                 "positions": gym.spaces.Box(0, top, shape=(self._robots, 2), dtype=np.int64),
+                **_one_robot(channel_spaces(gym, shape, 1, h, w, self._view, self._channels)),
             }
         )
 
@@ -68,11 +76,17 @@ class ParallelExplorationEnv(ParallelEnv):
     def _observe(self) -> Dict[str, Dict[str, np.ndarray]]:
         sim = self._team.sim
         known, positions = sim.knowledge, sim.positions
+        layers = channel_layers(sim, self._view, self._channels)
         out = {}
         for i, agent in enumerate(self.agents):
             x, y = positions[i]
             grid = known if self._view is None else window(known, self._view, x, y)
-            out[agent] = {"map": grid.astype(np.uint8), "position": positions[i], "positions": positions}
+            mine = {
+                k: v if k == "frontier" and self._view is None else v[i] for k, v in layers.items()
+            }
+            out[agent] = {
+                "map": grid.astype(np.uint8), "position": positions[i], "positions": positions, **mine,
+            }
         return out
 
     def reset(self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
@@ -92,3 +106,16 @@ class ParallelExplorationEnv(ParallelEnv):
         if ended or truncated:
             self.agents = []
         return observations, rewards, terminations, truncations, infos
+
+
+def _one_robot(spaces: Dict[str, gym.Space]) -> Dict[str, gym.Space]:
+    """An agent's channel spaces: its own layer of the per-robot ones."""
+    return {
+        k: s if k == "frontier" else gym.spaces.Box(s.low[0], s.high[0], dtype=s.dtype)
+        for k, s in spaces.items()
+    }
+
+
+from ._vector import VectorParallelExplorationEnv  # noqa: E402  (many environments stepped in Rust)
+
+__all__ = ["ParallelExplorationEnv", "VectorParallelExplorationEnv"]

@@ -13,10 +13,16 @@ from swarmex.pettingzoo import ParallelExplorationEnv
 def test_gymnasium_checker_passes_for_one_robot_and_a_team():
     check_env(ExplorationEnv("empty", robots=1), skip_render_check=True)
     check_env(ExplorationEnv("maze", robots=3, view=4), skip_render_check=True)
+    channels = ["frontier", "self_map", "others_map"]
+    check_env(ExplorationEnv("maze", robots=2, channels=channels), skip_render_check=True)
+    check_env(ExplorationEnv("maze", robots=2, view=3, channels=channels), skip_render_check=True)
 
 
 def test_pettingzoo_parallel_api_test_passes():
     parallel_api_test(ParallelExplorationEnv("empty", robots=3), num_cycles=300)
+    channels = ["frontier", "self_map", "others_map"]
+    parallel_api_test(ParallelExplorationEnv("maze", robots=2, channels=channels), num_cycles=100)
+    parallel_api_test(ParallelExplorationEnv("maze", robots=2, view=3, channels=channels), num_cycles=100)
 
 
 def test_moves_into_walls_are_stays_and_rewards_count_new_cells():

@@ -11,6 +11,17 @@ use super::{robot_mask, team_mask, Plan, SpaceMasks, TeamView};
 use swarmex_dt::{path_down, Dist, DistanceTransform, Field, Mask, Node};
 use swarmex_grid::{Grid, Knowledge};
 
+/// Whether cell `c` of `known` is a frontier cell: known free, with an unknown 4-neighbour.
+pub fn frontier_cell(known: &Grid<Knowledge>, c: usize) -> bool {
+    let (x, y) = (c % known.width(), c / known.width());
+    known[c] == Knowledge::Free
+        && [(0, -1), (-1, 0), (1, 0), (0, 1)].iter().any(|&(dx, dy)| {
+            known
+                .checked_index(x as isize + dx, y as isize + dy)
+                .is_some_and(|n| known[n].is_unknown())
+        })
+}
+
 /// The frontier of a shared map: its cells (ascending) and their clusters.
 #[derive(Default)]
 pub(crate) struct Frontier {
@@ -45,15 +56,8 @@ impl Frontier {
         self.last = Some((known.clone(), min_size));
         let (w, h) = (known.width(), known.height());
         self.is_frontier.clear();
-        self.is_frontier.extend((0..known.len()).map(|c| {
-            let (x, y) = (c % w, c / w);
-            known[c] == Knowledge::Free
-                && [(0, -1), (-1, 0), (1, 0), (0, 1)].iter().any(|&(dx, dy)| {
-                    known
-                        .checked_index(x as isize + dx, y as isize + dy)
-                        .is_some_and(|n| known[n].is_unknown())
-                })
-        }));
+        self.is_frontier
+            .extend((0..known.len()).map(|c| frontier_cell(known, c)));
         self.label.clear();
         self.label.resize(known.len(), usize::MAX);
         self.cells.clear();

@@ -36,6 +36,7 @@ pub static STRATEGIES: &[&StrategyInfo] = &[
 
 pub use burgard::Burgard;
 pub use ebench_cost::EbenchCost;
+pub use frontier::frontier_cell;
 pub(crate) use frontier::Fields;
 pub use hungarian::Hungarian;
 pub use minpos::MinPos;
