@@ -94,6 +94,6 @@ class ExplorationEnv(gym.Env):
         return self._observe(), float(reward), bool(ended), bool(truncated), info
 
 
-from ._vector import VectorExplorationEnv  # noqa: E402  (many environments stepped in Rust)
+from ._vector import SPLITS, VectorExplorationEnv  # noqa: E402  (many environments stepped in Rust)
 
-__all__ = ["ExplorationEnv", "VectorExplorationEnv"]
+__all__ = ["ExplorationEnv", "SPLITS", "VectorExplorationEnv"]

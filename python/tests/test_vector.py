@@ -35,13 +35,14 @@ def test_each_environment_is_the_single_one_with_its_seed(view):
 
 
 def trajectory(threads, steps=150):
-    vec = VectorExplorationEnv(8, map="random", robots=3, view=2, max_steps=25, threads=threads, copy=True)
+    vec = VectorExplorationEnv(8, map="random", robots=3, view=2, max_steps=25, threads=threads, copy=True,
+                               channels=["frontier", "self_map", "others_map"])
     obs, _ = vec.reset(seed=4)
     rng = np.random.default_rng(1)
     seen = [obs["positions"]]
     for _ in range(steps):
         obs, r, te, tr, _ = vec.step(moves(rng, 8, 3))
-        seen += [obs["positions"], obs["map"], r, te, tr]
+        seen += [obs["positions"], obs["map"], obs["frontier"], obs["self_map"], obs["others_map"], r, te, tr]
     return seen
 
 
