@@ -66,6 +66,7 @@ class _Batch:
         self.first = np.array(_seeds(0, num_envs), dtype=np.uint64)
         self.episodes = np.zeros(num_envs, dtype=np.uint64)
         self.restart = np.zeros(num_envs, dtype=np.bool_)
+        self._names: Optional[np.ndarray] = None
         self.gained = self.buffers["gained"]
         self.paid = self.buffers["paid"]
 
@@ -87,14 +88,17 @@ class _Batch:
             self.first = np.array(_seeds(seed, self.num_envs), dtype=np.uint64)
         self.episodes[:] = 0
         self.restart[:] = False
+        self._names = None
         self.native.reset(list(range(self.num_envs)), [int(s) for s in self.seeds_now()])
 
     def step(self, moves: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Steps every environment by ``moves`` (environments x robots), restarting those that ended at
         the last step; returns which restarted now, and the end flags (copies)."""
         restart = self.restart.copy()
-        self.episodes[restart] += np.uint64(1)
-        self.native.step(moves, restart.tolist(), [int(s) for s in self.seeds_now()])
+        if restart.any():
+            self.episodes[restart] += np.uint64(1)
+            self._names = None
+        self.native.step(moves, restart, self.seeds_now())
         terminated = self.buffers["terminated"].copy()
         truncated = self.buffers["truncated"].copy()
         self.restart = terminated | truncated
@@ -110,9 +114,11 @@ class _Batch:
         return np.ascontiguousarray(a.reshape(self.num_envs, self.robots), dtype=np.int64)
 
     def infos(self) -> Dict[str, np.ndarray]:
+        if self._names is None:  # the maps change only when an environment restarts
+            self._names = np.array(self.native.maps(), dtype=object)
         return {
             "known_fraction": np.array(self.native.known_fractions(), dtype=np.float64),
-            "map": np.array(self.native.maps(), dtype=object),
+            "map": self._names.copy(),
         }
 
 

@@ -162,11 +162,7 @@ impl World {
 
     /// Returns the number of known cells (free or obstacle).
     pub fn known_cells(&self) -> usize {
-        self.known
-            .cells()
-            .iter()
-            .filter(|k| !k.is_unknown())
-            .count()
+        count_known(self.known.cells())
     }
 
     /// Notes the step count as t50 or t90 when the goal has just become half or 90% known.
@@ -174,5 +170,35 @@ impl World {
         let (total, left) = (self.goal.total(), self.goal.remaining());
         self.coverage
             .note_progress(self.goal.known_fraction(), total - left, total, self.steps);
+    }
+}
+
+/// The cells of `cells` that are known, counted in byte lanes 255 cells at a time (a count that fits a
+/// byte), which the compiler turns into vector adds: the learning environments count every step.
+fn count_known(cells: &[Knowledge]) -> usize {
+    cells
+        .chunks(255)
+        .map(|part| {
+            part.iter()
+                .map(|&k| u8::from(k != Knowledge::Unknown))
+                .sum::<u8>() as usize
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_cells_are_counted_as_a_plain_filter_counts_them() {
+        let kinds = [Knowledge::Unknown, Knowledge::Free, Knowledge::Obstacle];
+        for len in [0, 1, 254, 255, 256, 511, 1000, 2500] {
+            let cells: Vec<Knowledge> = (0..len).map(|i| kinds[(i * 7 + i / 3) % 3]).collect();
+            let plain = cells.iter().filter(|k| !k.is_unknown()).count();
+            assert_eq!(count_known(&cells), plain, "{len} cells");
+            let all_known = vec![Knowledge::Free; len];
+            assert_eq!(count_known(&all_known), len);
+        }
     }
 }

@@ -9,7 +9,7 @@ mod observe;
 
 use crate::{config_of, map_name, map_of, prepare, value_error, want_moves, Actions};
 use family::MapSource;
-use numpy::{PyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArray2};
+use numpy::{PyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use observe::{Channels, Observer, Slots};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -276,7 +276,6 @@ impl VectorSims {
     /// observation.
     fn reset(&mut self, py: Python<'_>, which: Vec<usize>, seeds: Vec<u64>) -> PyResult<()> {
         let n = self.envs.len();
-        let none = vec![None; n];
         let mut restart = vec![false; n];
         let mut seeds_all = vec![0; n];
         for (&i, &seed) in which.iter().zip(&seeds) {
@@ -286,7 +285,7 @@ impl VectorSims {
             restart[i] = true;
             seeds_all[i] = seed;
         }
-        self.run(py, &none, &restart, &seeds_all)
+        self.run(py, None, &restart, &seeds_all)
     }
 
     /// One step of every environment: `actions` (environments x robots, 0 stays, 1 to 8 the
@@ -296,10 +295,11 @@ impl VectorSims {
         &mut self,
         py: Python<'_>,
         actions: PyReadonlyArray2<'_, i64>,
-        restart: Vec<bool>,
-        seeds: Vec<u64>,
+        restart: PyReadonlyArray1<'_, bool>,
+        seeds: PyReadonlyArray1<'_, u64>,
     ) -> PyResult<()> {
         let n = self.envs.len();
+        let (restart, seeds) = (restart.as_slice()?, seeds.as_slice()?);
         if restart.len() != n || seeds.len() != n {
             return Err(value_error("one restart flag and one seed an environment"));
         }
@@ -314,12 +314,8 @@ impl VectorSims {
         if let Some(bad) = actions.iter().find(|&&a| !(0..=8).contains(&a)) {
             return Err(value_error(format!("move {bad}: expected 0 (stay) to 8")));
         }
-        let moves: Vec<Option<Vec<u8>>> = actions
-            .rows()
-            .into_iter()
-            .map(|row| Some(row.iter().map(|&a| a as u8).collect()))
-            .collect();
-        self.run(py, &moves, &restart, &seeds)
+        let moves: Vec<u8> = actions.iter().map(|&a| a as u8).collect();
+        self.run(py, Some(&moves), restart, seeds)
     }
 
     /// Each environment's known share of R and B.
@@ -342,12 +338,13 @@ impl VectorSims {
 }
 
 impl VectorSims {
-    /// Restarts the environments flagged in `restart`, steps those with moves, leaves the rest as they
-    /// are, and writes every environment's observation and outcome into the buffers.
+    /// Restarts the environments flagged in `restart`, steps the others by `moves` (environments x
+    /// robots; none: leaves them as they are), and writes every environment's observation and outcome
+    /// into the buffers.
     fn run(
         &mut self,
         py: Python<'_>,
-        moves: &[Option<Vec<u8>>],
+        moves: Option<&[u8]>,
         restart: &[bool],
         seeds: &[u64],
     ) -> PyResult<()> {
@@ -386,6 +383,7 @@ impl VectorSims {
             .collect();
         let paid_parts = parts(Some(paid.as_slice_mut()?), n);
         let mut out = vec![Stepped::default(); n];
+        let robots = self.setup.maps.first().0.robots;
         let setup = &self.setup;
         let (envs, pool) = (&mut self.envs, &self.pool);
         let failed: Option<String> = py.detach(|| {
@@ -399,8 +397,9 @@ impl VectorSims {
                         paid.fill(0.0);
                         if restart[i] {
                             *env = setup.start(seeds[i])?;
-                        } else if let Some(moves) = &moves[i] {
-                            *o = step_env(env, moves, setup.max_steps, paid);
+                        } else if let Some(moves) = moves {
+                            let mine = &moves[i * robots..(i + 1) * robots];
+                            *o = step_env(env, mine, setup.max_steps, paid);
                         }
                         setup.observer.observe(&env.sim, slots);
                         Ok::<(), String>(())
