@@ -68,7 +68,7 @@ def table(out):
     every = [r for r in data if all(r[done_key.get(k, k)] for k in names)]
     lines = [
         f"| strategy | maps explored (of {n}) | mean steps to explore, the {len(every)} maps all three "
-        f"explored | mean steps to 90% known, all {n} maps |",
+        f"explored | mean steps to 90% known (maps where it never was) |",
         "|---|---:|---:|---:|",
     ]
     for key, label in names.items():
