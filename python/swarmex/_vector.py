@@ -70,14 +70,14 @@ class _Batch:
         self.gained = self.buffers["gained"]
         self.paid = self.buffers["paid"]
 
-    def spaces(self, gym_module) -> Dict[str, Any]:
+    def spaces(self) -> Dict[str, Any]:
         """One environment's observation spaces, field by field."""
         h, w, robots, view = self.height, self.width, self.robots, self.view
         grid = (h, w) if view is None else (robots, 2 * view + 1, 2 * view + 1)
         return {
             "map": gym.spaces.Box(0, 2, shape=grid, dtype=np.uint8),
             "positions": gym.spaces.Box(0, max(w, h) - 1, shape=(robots, 2), dtype=np.int64),
-            **channel_spaces(gym_module, grid, robots, h, w, view, self.channels),
+            **channel_spaces(gym, grid, robots, h, w, view, self.channels),
         }
 
     def seeds_now(self) -> np.ndarray:
@@ -163,7 +163,7 @@ class VectorExplorationEnv(gym.vector.VectorEnv):
             self.single_action_space = gym.spaces.Discrete(9)
         else:
             self.single_action_space = gym.spaces.MultiDiscrete([9] * robots)
-        self.single_observation_space = gym.spaces.Dict(self._batch.spaces(gym))
+        self.single_observation_space = gym.spaces.Dict(self._batch.spaces())
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
 
@@ -218,7 +218,7 @@ class VectorParallelExplorationEnv:
         self._known_reward, self._energy_cost = float(known_reward), float(energy_cost)
         self.possible_agents = [f"robot_{i}" for i in range(robots)]
         self.agents = list(self.possible_agents)
-        team = self._batch.spaces(gym)
+        team = self._batch.spaces()
         mine = {
             k: s if (k == "frontier" or k == "map") and view is None
             else gym.spaces.Box(s.low[0], s.high[0], dtype=s.dtype)
