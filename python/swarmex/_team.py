@@ -108,11 +108,17 @@ def channel_layers(sim: Simulation, view: Optional[int], channels: Sequence[str]
     return out
 
 
-def channel_spaces(gym: Any, grid: Tuple[int, ...], robots: int, height: int, width: int,
-                   view: Optional[int], channels: Sequence[str]) -> Dict[str, Any]:
-    """The observation spaces of the channels: ``grid`` is the map observation's shape."""
+def team_spaces(gym: Any, height: int, width: int, robots: int, view: Optional[int],
+                channels: Sequence[str]) -> Dict[str, Any]:
+    """The spaces of the team's observation fields: ``map`` (``H x W``, or a window per robot),
+    ``positions``, and the channels asked for (``frontier`` shaped as ``map``; ``self_map`` and
+    ``others_map`` a layer per robot)."""
     per_robot = (robots, height, width) if view is None else (robots, 2 * view + 1, 2 * view + 1)
-    out: Dict[str, Any] = {}
+    grid = (height, width) if view is None else per_robot
+    out: Dict[str, Any] = {
+        "map": gym.spaces.Box(0, 2, shape=grid, dtype=np.uint8),
+        "positions": gym.spaces.Box(0, max(width, height) - 1, shape=(robots, 2), dtype=np.int64),
+    }
     if "frontier" in channels:
         out["frontier"] = gym.spaces.Box(0, 1, shape=grid, dtype=np.uint8)
     for name in ("self_map", "others_map"):
@@ -120,4 +126,22 @@ def channel_spaces(gym: Any, grid: Tuple[int, ...], robots: int, height: int, wi
             # A path visits a cell at most once, each step at most sqrt(2) long.
             longest = 1.5 * height * width
             out[name] = gym.spaces.Box(UNREACHED, longest, shape=per_robot, dtype=np.float32)
+    return out
+
+
+def per_robot(field: str, view: Optional[int]) -> bool:
+    """Whether a team's observation field has one layer per robot (an agent sees its own), or is one
+    the robots share: ``positions``, and ``map`` and ``frontier`` when they are the whole map."""
+    return field != "positions" and not (view is None and field in ("map", "frontier"))
+
+
+def agent_spaces(team: Dict[str, Any], view: Optional[int]) -> Dict[str, Any]:
+    """One agent's spaces from the team's (:func:`team_spaces`): its own layer of the per-robot fields,
+    and its own ``position``."""
+    out = {
+        k: type(s)(s.low[0], s.high[0], dtype=s.dtype) if per_robot(k, view) else s
+        for k, s in team.items()
+    }
+    top = team["positions"].high.flat[0]
+    out["position"] = type(team["positions"])(0, top, shape=(2,), dtype=np.int64)
     return out

@@ -16,7 +16,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _named, _pairs, _swarmex, _where
-from ._team import _whole, channel_spaces, channels_of
+from ._team import _whole, agent_spaces, channels_of, per_robot, team_spaces
 from .errors import SwarmexValueError
 
 
@@ -72,13 +72,7 @@ class _Batch:
 
     def spaces(self) -> Dict[str, Any]:
         """One environment's observation spaces, field by field."""
-        h, w, robots, view = self.height, self.width, self.robots, self.view
-        grid = (h, w) if view is None else (robots, 2 * view + 1, 2 * view + 1)
-        return {
-            "map": gym.spaces.Box(0, 2, shape=grid, dtype=np.uint8),
-            "positions": gym.spaces.Box(0, max(w, h) - 1, shape=(robots, 2), dtype=np.int64),
-            **channel_spaces(gym, grid, robots, h, w, view, self.channels),
-        }
+        return team_spaces(gym, self.height, self.width, self.robots, self.view, self.channels)
 
     def seeds_now(self) -> np.ndarray:
         return self.first + self.episodes * np.uint64(self.num_envs)
@@ -218,16 +212,7 @@ class VectorParallelExplorationEnv:
         self._known_reward, self._energy_cost = float(known_reward), float(energy_cost)
         self.possible_agents = [f"robot_{i}" for i in range(robots)]
         self.agents = list(self.possible_agents)
-        team = self._batch.spaces()
-        mine = {
-            k: s if (k == "frontier" or k == "map") and view is None
-            else gym.spaces.Box(s.low[0], s.high[0], dtype=s.dtype)
-            for k, s in team.items() if k != "positions"
-        }
-        top = max(self._batch.width, self._batch.height) - 1
-        mine["position"] = gym.spaces.Box(0, top, shape=(2,), dtype=np.int64)
-        mine["positions"] = team["positions"]
-        self._single = gym.spaces.Dict(mine)
+        self._single = gym.spaces.Dict(agent_spaces(self._batch.spaces(), view))
         self._batched = batch_space(self._single, num_envs)
 
     def observation_space(self, agent: str) -> gym.Space:
@@ -244,13 +229,11 @@ class VectorParallelExplorationEnv:
 
     def _observations(self) -> Dict[str, Dict[str, np.ndarray]]:
         b = self._batch.buffers
-        whole = self._view is None
         out = {}
         for i, agent in enumerate(self.possible_agents):
             fields = {"position": b["positions"][:, i], "positions": b["positions"]}
             for k in ["map", *self._batch.channels]:
-                shared = whole and k in ("map", "frontier")
-                fields[k] = b[k] if shared else b[k][:, i]
+                fields[k] = b[k][:, i] if per_robot(k, self._view) else b[k]
             out[agent] = {k: v.copy() for k, v in fields.items()} if self._copy else fields
         return out
 

@@ -26,7 +26,7 @@ except ImportError as e:  # pragma: no cover - what a user without the extra see
     ) from e
 import numpy as np
 
-from ._team import TeamRun, channel_layers, channel_spaces, channels_of, window
+from ._team import TeamRun, channel_layers, channels_of, team_spaces, window
 
 
 class ExplorationEnv(gym.Env):
@@ -55,14 +55,8 @@ class ExplorationEnv(gym.Env):
             self.action_space = gym.spaces.Discrete(9)
         else:
             self.action_space = gym.spaces.MultiDiscrete([9] * robots)
-        h, w = self._team.height, self._team.width
-        shape = (h, w) if view is None else (robots, 2 * view + 1, 2 * view + 1)
         self.observation_space = gym.spaces.Dict(
-            {
-                "map": gym.spaces.Box(0, 2, shape=shape, dtype=np.uint8),
-                "positions": gym.spaces.Box(0, max(w, h) - 1, shape=(robots, 2), dtype=np.int64),
-                **channel_spaces(gym, shape, robots, h, w, view, self._channels),
-            }
+            team_spaces(gym, self._team.height, self._team.width, robots, view, self._channels)
         )
 
     @property

@@ -29,7 +29,7 @@ except ImportError as e:  # pragma: no cover - what a user without the extra see
         "(or swarmex's extra: pip install './python[pettingzoo]')"
     ) from e
 
-from ._team import TeamRun, channel_layers, channel_spaces, channels_of, window
+from ._team import TeamRun, agent_spaces, channel_layers, channels_of, per_robot, team_spaces, window
 
 
 class ParallelExplorationEnv(ParallelEnv):
@@ -57,17 +57,9 @@ class ParallelExplorationEnv(ParallelEnv):
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> gym.Space:
-        h, w = self._team.height, self._team.width
-        shape = (h, w) if self._view is None else (2 * self._view + 1,) * 2
-        top = max(w, h) - 1
-        return gym.spaces.Dict(
-            {
-                "map": gym.spaces.Box(0, 2, shape=shape, dtype=np.uint8),
-                "position": gym.spaces.Box(0, top, shape=(2,), dtype=np.int64),
-                "positions": gym.spaces.Box(0, top, shape=(self._robots, 2), dtype=np.int64),
-                **_one_robot(channel_spaces(gym, shape, 1, h, w, self._view, self._channels)),
-            }
-        )
+        t = self._team
+        team = team_spaces(gym, t.height, t.width, self._robots, self._view, self._channels)
+        return gym.spaces.Dict(agent_spaces(team, self._view))
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent: str) -> gym.Space:
@@ -81,9 +73,7 @@ class ParallelExplorationEnv(ParallelEnv):
         for i, agent in enumerate(self.agents):
             x, y = positions[i]
             grid = known if self._view is None else window(known, self._view, x, y)
-            mine = {
-                k: v if k == "frontier" and self._view is None else v[i] for k, v in layers.items()
-            }
+            mine = {k: v[i] if per_robot(k, self._view) else v for k, v in layers.items()}
             out[agent] = {
                 "map": grid.astype(np.uint8), "position": positions[i], "positions": positions, **mine,
             }
@@ -106,14 +96,6 @@ class ParallelExplorationEnv(ParallelEnv):
         if ended or truncated:
             self.agents = []
         return observations, rewards, terminations, truncations, infos
-
-
-def _one_robot(spaces: Dict[str, gym.Space]) -> Dict[str, gym.Space]:
-    """An agent's channel spaces: its own layer of the per-robot ones."""
-    return {
-        k: s if k == "frontier" else gym.spaces.Box(s.low[0], s.high[0], dtype=s.dtype)
-        for k, s in spaces.items()
-    }
 
 
 from ._vector import VectorParallelExplorationEnv  # noqa: E402  (many environments stepped in Rust)

@@ -92,7 +92,7 @@ def test_the_vector_parallel_environment_is_the_parallel_one_agent_by_agent(view
     assert agents == singles.envs[0].possible_agents
     expected = [(o, {a: 0.0 for a in agents}, {}, {}) for o in singles.reset()]
     rng = np.random.default_rng(2)
-    rewards = None
+    rewards = ends = cuts = None
     for step in range(60):
         for a in agents:
             assert vec.observation_space(a).contains(obs[a])
