@@ -83,7 +83,7 @@ class _Batch:
         self.episodes[:] = 0
         self.restart[:] = False
         self._names = None
-        self.native.reset(list(range(self.num_envs)), [int(s) for s in self.seeds_now()])
+        self.native.reset(self.seeds_now())
 
     def step(self, moves: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Steps every environment by ``moves`` (environments x robots), restarting those that ended at

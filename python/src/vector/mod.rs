@@ -272,20 +272,17 @@ impl VectorSims {
         Ok(out)
     }
 
-    /// Restarts the environments `which` from `seeds` (one each), and writes every environment's
-    /// observation.
-    fn reset(&mut self, py: Python<'_>, which: Vec<usize>, seeds: Vec<u64>) -> PyResult<()> {
+    /// Restarts every environment from its seed of `seeds`, and writes the observations.
+    fn reset(&mut self, py: Python<'_>, seeds: PyReadonlyArray1<'_, u64>) -> PyResult<()> {
         let n = self.envs.len();
-        let mut restart = vec![false; n];
-        let mut seeds_all = vec![0; n];
-        for (&i, &seed) in which.iter().zip(&seeds) {
-            if i >= n {
-                return Err(value_error(format!("environment {i}: there are {n}")));
-            }
-            restart[i] = true;
-            seeds_all[i] = seed;
+        let seeds = seeds.as_slice()?;
+        if seeds.len() != n {
+            return Err(value_error(format!(
+                "{} seeds for {n} environments, expected one each",
+                seeds.len()
+            )));
         }
-        self.run(py, None, &restart, &seeds_all)
+        self.run(py, None, &vec![true; n], seeds)
     }
 
     /// One step of every environment: `actions` (environments x robots, 0 stays, 1 to 8 the
